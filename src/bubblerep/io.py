@@ -1,0 +1,76 @@
+"""NetCDF in and out: provenance attributes and atomic writes."""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+from typing import Any, Mapping
+
+import xarray as xr
+
+from . import __version__
+
+
+def config_json(config: Mapping[str, Any]) -> str:
+    """Canonical JSON of a config (sorted keys): the same config always gives the same text."""
+    return json.dumps(config, sort_keys=True, separators=(",", ":"), default=str)
+
+
+def config_hash(config: Mapping[str, Any]) -> str:
+    """Short SHA-256 of the canonical JSON of a config."""
+    return hashlib.sha256(config_json(config).encode()).hexdigest()[:16]
+
+
+def git_commit() -> str:
+    """Commit of the source tree (suffix ``-dirty`` with local changes), or ``unknown``."""
+    here = Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
+                                text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
+                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return f"{commit}-dirty" if dirty else commit
+
+
+def provenance(title: str, config: Mapping[str, Any], seed: int | None = None) -> dict[str, Any]:
+    """Global attributes every bubblerep NetCDF file carries (NetCDF attributes cannot be None)."""
+    return {
+        "title": title,
+        "source": f"bubblerep {__version__}",
+        "git_commit": git_commit(),
+        "config": config_json(config),
+        "config_hash": config_hash(config),
+        "seed": "none" if seed is None else int(seed),
+        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "Conventions": "CF-1.10",
+    }
+
+
+def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> Path:
+    """Write ``ds`` to ``path`` atomically: a temporary file in the same folder, then rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def load_netcdf(path: str | os.PathLike) -> xr.Dataset:
+    """Load a file fully into memory and close it (so it can be rewritten right away)."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no such NetCDF file: {path}")
+    return xr.load_dataset(path, engine="netcdf4")

@@ -1,0 +1,246 @@
+"""Typed, validated parameters: liquid, bubble, drive, model switches, solver, initial state.
+
+Every dataclass is frozen, built from a plain dict (a config section) with
+``from_dict``, and validated on construction: a value out of range raises
+:class:`ParameterError` naming the key (``section.field``) and the allowed
+range. Units are in the field names (``_bar``, ``_um``, ``_khz``) or, for the
+dimensionless ones, in the docstrings.
+
+:class:`System` combines the physical sections and turns them into the
+dimensionless coefficients of ``shared/design/MODEL.md``
+(see :mod:`bubblerep.physics.model` for their layout).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Mapping
+
+import numpy as np
+
+BAR_PA = 1.0e5
+UM_M = 1.0e-6
+KHZ_HZ = 1.0e3
+
+
+class ParameterError(ValueError):
+    """A parameter is missing, unknown or out of its allowed range."""
+
+
+def _bounded(default, lo=None, hi=None, *, lo_open=False, hi_open=False, unit="", doc=""):
+    """A dataclass field with an allowed range ``[lo, hi]`` (open ends as flagged)."""
+    return field(
+        default=default,
+        metadata={"lo": lo, "hi": hi, "lo_open": lo_open, "hi_open": hi_open,
+                  "unit": unit, "doc": doc},
+    )
+
+
+def _range_text(meta: Mapping[str, Any]) -> str:
+    lo, hi, unit = meta["lo"], meta["hi"], meta["unit"]
+    unit = f" {unit}" if unit else ""
+    if lo is None and hi is None:
+        return f"finite{unit}"
+    if lo is not None and hi is not None:
+        left = "(" if meta["lo_open"] else "["
+        right = ")" if meta["hi_open"] else "]"
+        return f"in {left}{lo}, {hi}{right}{unit}"
+    if lo is not None:
+        return f"{'>' if meta['lo_open'] else '>='} {lo}{unit}"
+    return f"{'<' if meta['hi_open'] else '<='} {hi}{unit}"
+
+
+class _Section:
+    """Shared validation and dict conversion for the parameter sections."""
+
+    SECTION: ClassVar[str] = ""
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            key = f"{self.SECTION}.{f.name}"
+            if f.type in ("bool", bool):
+                if not isinstance(value, (bool, np.bool_)):
+                    raise ParameterError(f"{key} = {value!r} must be true or false")
+                continue
+            meta = f.metadata
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise ParameterError(f"{key} = {value!r} must be a number {_range_text(meta)}")
+            if f.type in ("int", int) and int(value) != value:
+                raise ParameterError(f"{key} = {value!r} must be an integer {_range_text(meta)}")
+            ok = math.isfinite(value)
+            lo, hi = meta.get("lo"), meta.get("hi")
+            if ok and lo is not None:
+                ok = value > lo if meta["lo_open"] else value >= lo
+            if ok and hi is not None:
+                ok = value < hi if meta["hi_open"] else value <= hi
+            if not ok:
+                raise ParameterError(f"{key} = {value!r} is out of range: must be {_range_text(meta)}")
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any] | None = None):
+        """Build from a config section; unknown keys are an error, missing ones take defaults."""
+        values = dict(values or {})
+        names = [f.name for f in dataclasses.fields(cls)]
+        unknown = sorted(set(values) - set(names))
+        if unknown:
+            raise ParameterError(
+                f"unknown key(s) {', '.join(f'{cls.SECTION}.{k}' for k in unknown)}; "
+                f"allowed: {', '.join(names)}"
+            )
+        return cls(**values)
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class Liquid(_Section):
+    """Liquid properties (water at room temperature, paper Section 2)."""
+
+    SECTION: ClassVar[str] = "liquid"
+    density_kg_m3: float = _bounded(998.0, 0.0, lo_open=True, unit="kg/m^3")
+    sound_speed_m_s: float = _bounded(1500.0, 0.0, lo_open=True, unit="m/s")
+    surface_tension_n_m: float = _bounded(0.0725, 0.0, unit="N/m")
+    viscosity_pa_s: float = _bounded(1.0e-3, 0.0, lo_open=True, unit="Pa s")
+    ambient_pressure_bar: float = _bounded(1.0, 0.0, lo_open=True, unit="bar")
+    vapour_pressure_bar: float = _bounded(0.0, 0.0, unit="bar")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.vapour_pressure_bar >= self.ambient_pressure_bar:
+            raise ParameterError(
+                f"liquid.vapour_pressure_bar = {self.vapour_pressure_bar} must be below "
+                f"liquid.ambient_pressure_bar = {self.ambient_pressure_bar}"
+            )
+
+
+@dataclass(frozen=True)
+class Bubble(_Section):
+    """The gas bubble: equilibrium size and polytropic gas law."""
+
+    SECTION: ClassVar[str] = "bubble"
+    equilibrium_radius_um: float = _bounded(60.0, 0.0, lo_open=True, unit="um")
+    polytropic_exponent: float = _bounded(1.4, 1.0, 5.0 / 3.0)
+
+
+@dataclass(frozen=True)
+class Drive(_Section):
+    """The dual-frequency standing wave: frequencies and (default) pressure amplitudes.
+
+    The amplitudes are the agent's action; here they are defaults for a single
+    run. Batches take per-trajectory amplitudes (:meth:`System.coefficients`).
+    """
+
+    SECTION: ClassVar[str] = "drive"
+    f0_khz: float = _bounded(25.0, 0.0, lo_open=True, unit="kHz")
+    f1_khz: float = _bounded(50.0, 0.0, lo_open=True, unit="kHz")
+    pa0_bar: float = _bounded(0.0, 0.0, unit="bar")
+    pa1_bar: float = _bounded(0.0, 0.0, unit="bar")
+
+
+@dataclass(frozen=True)
+class ModelSwitches(_Section):
+    """Choices where the paper is silent (MODEL.md); defaults as documented there."""
+
+    SECTION: ClassVar[str] = "model"
+    convective_pressure_derivative: bool = field(
+        default=False, metadata={"doc": "add dx/dt * dp/dx to d/dt p in Keller-Miksis"})
+    liquid_velocity_in_drag: bool = field(
+        default=True, metadata={"doc": "Levich drag acts on x' - v_ex (else on x')"})
+
+
+@dataclass(frozen=True)
+class Solver(_Section):
+    """Adaptive RKCK45 settings; times are in acoustic cycles of f0 (tau = t f0)."""
+
+    SECTION: ClassVar[str] = "solver"
+    atol: float = _bounded(1.0e-10, 0.0, 1.0, lo_open=True)
+    rtol: float = _bounded(1.0e-10, 0.0, 1.0, lo_open=True)
+    h_init_cycles: float = _bounded(1.0e-4, 0.0, 1.0, lo_open=True, unit="cycles")
+    h_min_cycles: float = _bounded(1.0e-13, 0.0, 1.0, lo_open=True, unit="cycles")
+    h_max_cycles: float = _bounded(5.0e-2, 0.0, 1.0, lo_open=True, unit="cycles")
+    max_steps: int = _bounded(50_000_000, 1, unit="steps per trajectory")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.h_min_cycles <= self.h_init_cycles <= self.h_max_cycles:
+            raise ParameterError(
+                "solver step sizes must satisfy h_min_cycles <= h_init_cycles <= h_max_cycles, got "
+                f"{self.h_min_cycles}, {self.h_init_cycles}, {self.h_max_cycles}"
+            )
+
+
+@dataclass(frozen=True)
+class InitialState(_Section):
+    """Start of a trajectory. Default: at rest, R = R0, at the node x = 0."""
+
+    SECTION: ClassVar[str] = "initial"
+    x_over_lambda: float = _bounded(0.1, 0.0, 0.5, unit="lambda0")
+    radius_over_r0: float = _bounded(1.0, 0.0, lo_open=True, unit="R0")
+    radius_velocity_m_s: float = _bounded(0.0, unit="m/s")
+    x_velocity_m_s: float = _bounded(0.0, unit="m/s")
+
+    def dimensionless(self, system: "System") -> np.ndarray:
+        """State vector [R/R0, (R/R0)', x/lambda0, (x/lambda0)'] with ' = d/d(t f0)."""
+        r0_m = system.bubble.equilibrium_radius_um * UM_M
+        f0_hz = system.drive.f0_khz * KHZ_HZ
+        return np.array([
+            self.radius_over_r0,
+            self.radius_velocity_m_s / (r0_m * f0_hz),
+            self.x_over_lambda,
+            self.x_velocity_m_s / system.liquid.sound_speed_m_s,
+        ])
+
+
+@dataclass(frozen=True)
+class System:
+    """The physical system: liquid, bubble, drive and the model switches."""
+
+    liquid: Liquid = Liquid()
+    bubble: Bubble = Bubble()
+    drive: Drive = Drive()
+    model: ModelSwitches = ModelSwitches()
+
+    @classmethod
+    def from_dict(cls, config: Mapping[str, Any] | None = None) -> "System":
+        """Build from a config holding (some of) the sections liquid, bubble, drive, model."""
+        config = config or {}
+        return cls(
+            liquid=Liquid.from_dict(config.get("liquid")),
+            bubble=Bubble.from_dict(config.get("bubble")),
+            drive=Drive.from_dict(config.get("drive")),
+            model=ModelSwitches.from_dict(config.get("model")),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"liquid": self.liquid.to_dict(), "bubble": self.bubble.to_dict(),
+                "drive": self.drive.to_dict(), "model": self.model.to_dict()}
+
+    @property
+    def wavelength_m(self) -> float:
+        """lambda0 = c / f0."""
+        return self.liquid.sound_speed_m_s / (self.drive.f0_khz * KHZ_HZ)
+
+    def coefficients(self, pa0_bar=None, pa1_bar=None) -> np.ndarray:
+        """Dimensionless coefficients of MODEL.md, one row per amplitude pair.
+
+        ``pa0_bar``/``pa1_bar`` are scalars or equal-length arrays (default: the
+        drive's amplitudes). Returns shape ``(NCOEF,)`` for scalars, else ``(n, NCOEF)``.
+        """
+        from .physics.model import coefficient_table
+
+        pa0 = self.drive.pa0_bar if pa0_bar is None else pa0_bar
+        pa1 = self.drive.pa1_bar if pa1_bar is None else pa1_bar
+        scalar = np.ndim(pa0) == 0 and np.ndim(pa1) == 0
+        pa0, pa1 = np.broadcast_arrays(np.atleast_1d(np.asarray(pa0, float)),
+                                       np.atleast_1d(np.asarray(pa1, float)))
+        for key, pa in (("pa0_bar", pa0), ("pa1_bar", pa1)):
+            bad = ~np.isfinite(pa) | (pa < 0)
+            if bad.any():
+                raise ParameterError(
+                    f"drive.{key} = {float(pa[bad][0])!r} is out of range: must be >= 0 bar")
+        table = coefficient_table(self, pa0, pa1)
+        return table[0] if scalar else table

@@ -1,0 +1,1 @@
+"""Physics: the dimensionless bubble model (numba) and, later, linear theory."""

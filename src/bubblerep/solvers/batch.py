@@ -1,0 +1,188 @@
+"""Drivers around the RKCK core: many independent trajectories in one call, on CPU threads or a GPU.
+
+:func:`solve_batch` is what every later stage uses (bifurcation diagrams,
+velocity maps, the batched environment); :func:`solve_trajectory` is the
+single-run form. Both run the same compiled per-trajectory integrator
+(:func:`bubblerep.solvers.rkck.integrate_one`); a failing trajectory gets a
+status and leaves its neighbours alone.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from typing import Callable, Literal
+
+import numba
+import numpy as np
+from tqdm.auto import tqdm
+
+from ..params import InitialState, ParameterError, Solver, System
+from .results import BatchResult, Trajectory
+from .rkck import integrate_one_cpu, integrate_rows_parallel
+from .status import Status
+
+Backend = Literal["cpu", "cuda"]
+
+
+@contextlib.contextmanager
+def numba_threads(threads: int | None):
+    """Run numba parallel regions on ``threads`` threads with dynamic scheduling, then restore.
+
+    Trajectories differ in cost (strong driving takes many more steps), so
+    rows are handed out one at a time rather than in equal static blocks.
+    """
+    previous_threads = numba.get_num_threads()
+    if threads is not None:
+        if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
+            raise ParameterError(
+                f"threads = {threads} is out of range: must be in [1, {numba.config.NUMBA_NUM_THREADS}]")
+        numba.set_num_threads(threads)
+    previous_chunk = numba.set_parallel_chunksize(1)
+    try:
+        yield
+    finally:
+        numba.set_parallel_chunksize(previous_chunk)
+        numba.set_num_threads(previous_threads)
+
+
+def _per_run(value, n: int, name: str) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        return np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise ParameterError(f"{name} has shape {arr.shape}; expected a scalar or ({n},)")
+    return arr.copy()
+
+
+def _run_rows_cpu(*args) -> None:
+    integrate_rows_parallel(*args)
+
+
+def _rows_runner(backend: Backend) -> Callable[..., None]:
+    if backend == "cpu":
+        return _run_rows_cpu
+    if backend == "cuda":
+        from .cuda import run_rows_cuda
+
+        return run_rows_cuda
+    raise ParameterError(f"backend = {backend!r} is not one of 'cpu', 'cuda'")
+
+
+def solve_batch(
+    system: System,
+    solver: Solver,
+    pa0_bar,
+    pa1_bar,
+    y0: np.ndarray,
+    n_cycles: int,
+    n_record: int | None = None,
+    tau0=0.0,
+    h0_cycles=None,
+    *,
+    threads: int | None = None,
+    backend: Backend = "cpu",
+    chunk_cycles: int | None = None,
+    progress: bool | str = False,
+) -> BatchResult:
+    """Integrate ``n`` independent trajectories for ``n_cycles`` acoustic cycles each.
+
+    Parameters
+    ----------
+    pa0_bar, pa1_bar : scalar or (n,) pressure amplitudes in bar.
+    y0 : (n, 4) dimensionless initial states (see :meth:`InitialState.dimensionless`).
+    n_record : record per-cycle data for the last ``n_record`` cycles (default: all).
+    tau0 : start time(s) in cycles; integers are at acoustic phase 0.
+    h0_cycles : first step proposal(s), e.g. ``h_next_cycles`` of a previous call.
+    threads : numba threads for the CPU backend (default: numba's current setting).
+    chunk_cycles : integrate in chunks of this many cycles (progress and GPU launch size).
+    progress : show a tqdm bar (a string is used as its description).
+    """
+    y0 = np.array(y0, dtype=float, ndmin=2)
+    if y0.ndim != 2 or y0.shape[1] != 4:
+        raise ParameterError(f"y0 has shape {y0.shape}; expected (n, 4)")
+    n = y0.shape[0]
+    n_cycles = int(n_cycles)
+    n_record = n_cycles if n_record is None else int(n_record)
+    if n_cycles < 0:
+        raise ParameterError(f"n_cycles = {n_cycles} must be >= 0")
+    if not 0 <= n_record <= n_cycles:
+        raise ParameterError(f"n_record = {n_record} must be in [0, n_cycles = {n_cycles}]")
+    coef = np.ascontiguousarray(system.coefficients(_per_run(pa0_bar, n, "pa0_bar"),
+                                                    _per_run(pa1_bar, n, "pa1_bar")))
+    tau = _per_run(tau0, n, "tau0")
+    h = _per_run(solver.h_init_cycles if h0_cycles is None else h0_cycles, n, "h0_cycles")
+    run_rows = _rows_runner(backend)
+
+    state = y0.copy()
+    accepted = np.zeros(n, np.int64)
+    rejected = np.zeros(n, np.int64)
+    status = np.zeros(n, np.int64)
+    x_mean, r_min, r_max = (np.full((n, n_record), np.nan) for _ in range(3))
+    first_recorded = n_cycles - n_record
+
+    if chunk_cycles is None:
+        chunk_cycles = max(1, -(-n_cycles // 100)) if progress else max(1, n_cycles)
+    bar = tqdm(total=n_cycles, unit="cycle", desc=progress if isinstance(progress, str) else "integrating",
+               disable=not progress, leave=False)
+    with numba_threads(threads), bar:
+        for start in range(0, max(n_cycles, 1), chunk_cycles):
+            stop = min(start + chunk_cycles, n_cycles)
+            rows = np.flatnonzero(status == Status.OK) if start else np.arange(n)
+            if rows.size == 0:
+                break
+            rec_start = max(start, first_recorded)
+            n_rec = max(0, stop - rec_start)
+            out_state = np.empty((rows.size, 4))
+            out_tau, out_h = np.empty(rows.size), np.empty(rows.size)
+            out_acc, out_rej, out_status = (np.empty(rows.size, np.int64) for _ in range(3))
+            out_rec = [np.full((rows.size, n_rec), np.nan) for _ in range(3)]
+            budget = solver.max_steps - accepted[rows] - rejected[rows]
+            run_rows(np.ascontiguousarray(state[rows]), tau[rows], h[rows], coef[rows],
+                     stop - start, n_rec, solver.atol, solver.rtol, solver.h_min_cycles, solver.h_max_cycles,
+                     budget, out_state, out_tau, out_h, out_acc, out_rej, out_status, *out_rec)
+            state[rows], tau[rows], h[rows], status[rows] = out_state, out_tau, out_h, out_status
+            accepted[rows] += out_acc
+            rejected[rows] += out_rej
+            cols = slice(rec_start - first_recorded, stop - first_recorded)
+            for full, part in zip((x_mean, r_min, r_max), out_rec):
+                full[rows, cols] = part
+            bar.update(stop - start)
+            bar.set_postfix(failed=int(np.count_nonzero(status)))
+    return BatchResult(state=state, tau=tau, h_next_cycles=h, x_mean=x_mean, r_min=r_min, r_max=r_max,
+                       accepted_steps=accepted, rejected_steps=rejected, status=status)
+
+
+def solve_trajectory(
+    system: System,
+    solver: Solver,
+    initial: InitialState | np.ndarray,
+    n_cycles: int,
+    pa0_bar: float | None = None,
+    pa1_bar: float | None = None,
+    n_record: int | None = None,
+    tau0: float = 0.0,
+    h0_cycles: float | None = None,
+) -> Trajectory:
+    """One trajectory on the calling thread (no thread pool): the environment's hot path.
+
+    ``initial`` is an :class:`InitialState` or a dimensionless state vector of 4.
+    Amplitudes default to ``system.drive``.
+    """
+    y0 = initial.dimensionless(system) if isinstance(initial, InitialState) else np.asarray(initial, float)
+    if y0.shape != (4,):
+        raise ParameterError(f"initial state has shape {y0.shape}; expected (4,)")
+    n_record = int(n_cycles) if n_record is None else int(n_record)
+    if not 0 <= n_record <= n_cycles:
+        raise ParameterError(f"n_record = {n_record} must be in [0, n_cycles = {n_cycles}]")
+    coef = system.coefficients(pa0_bar, pa1_bar)
+    out_state = np.empty((1, 4))
+    out_tau, out_h = np.empty(1), np.empty(1)
+    out_acc, out_rej, out_status = (np.empty(1, np.int64) for _ in range(3))
+    x_mean, r_min, r_max = (np.full((1, n_record), np.nan) for _ in range(3))
+    h0 = solver.h_init_cycles if h0_cycles is None else h0_cycles
+    integrate_one_cpu(0, y0.reshape(1, 4), np.array([float(tau0)]), np.array([float(h0)]), coef,
+                      int(n_cycles), n_record, solver.atol, solver.rtol, solver.h_min_cycles,
+                      solver.h_max_cycles, np.array([solver.max_steps], np.int64), out_state, out_tau,
+                      out_h, out_acc, out_rej, out_status, x_mean, r_min, r_max)
+    return BatchResult(out_state, out_tau, out_h, x_mean, r_min, r_max, out_acc, out_rej,
+                       out_status).trajectory(0)
