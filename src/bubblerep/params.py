@@ -241,6 +241,6 @@ class System:
             bad = ~np.isfinite(pa) | (pa < 0)
             if bad.any():
                 raise ParameterError(
-                    f"drive.{key} = {float(pa[bad][0])!r} is out of range: must be >= 0 bar")
+                    f"drive.{key} = {float(pa[bad][0])!r} is out of range: must be >= 0.0 bar")
         table = coefficient_table(self, pa0, pa1)
         return table[0] if scalar else table

@@ -1,0 +1,76 @@
+"""The ``bubblerep simulate`` command: JSON report, NetCDF output, clear errors."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bubblerep.cli import main
+from bubblerep.io import load_netcdf
+
+
+def run_json(capsys, *argv):
+    rc = main(["simulate", *argv, "--json"])
+    return rc, json.loads(capsys.readouterr().out)
+
+
+def test_simulate_json_report(capsys):
+    rc, report = run_json(capsys, "--pa0", "0.2", "--pa1", "0", "--x0", "0.15", "--cycles", "50")
+    assert rc == 0
+    for key in ("x_final", "r_min", "r_max", "accepted_steps", "rejected_steps", "status", "wall_s"):
+        assert key in report
+    assert report["status"] == "OK" and report["solver"] == "rkck"
+    assert 0.14 < report["x_final"] < 0.16 and report["r_min"] < 1.0 < report["r_max"]
+    assert report["accepted_steps"] > 50 * 50 and 0 < report["wall_s"] < 5
+
+
+def test_simulate_lsoda_agrees_with_rkck(capsys):
+    args = ("--pa0", "0.2", "--pa1", "0", "--x0", "0.05", "--cycles", "20")
+    _, rk = run_json(capsys, *args)
+    _, ref = run_json(capsys, *args, "--solver", "lsoda")
+    assert ref["solver"] == "lsoda" and ref["rejected_steps"] is None
+    assert abs(rk["x_final"] - ref["x_final"]) < 1e-9
+
+
+def test_simulate_writes_netcdf_with_units_and_provenance(tmp_path, capsys):
+    out = tmp_path / "sub" / "trajectory.nc"
+    rc, report = run_json(capsys, "--pa0", "0.3", "--pa1", "0.1", "--x0", "0.1", "--cycles", "7",
+                          "--out", str(out))
+    assert rc == 0 and report["out"] == str(out)
+    ds = load_netcdf(out)
+    assert ds.sizes["cycle"] == 7
+    for name in ("x_mean", "r_min", "r_max", "pa0_bar"):
+        assert ds[name].attrs["units"] and ds[name].attrs["long_name"]
+    for key in ("title", "source", "git_commit", "config", "config_hash", "seed", "created"):
+        assert key in ds.attrs
+    assert json.loads(ds.attrs["config"])["run"]["pa0_bar"] == 0.3
+    assert float(ds.x_mean[-1]) == pytest.approx(report["x_final"], abs=1e-3)
+    assert not list(out.parent.glob("*.tmp"))  # atomic: no temporary left behind
+    assert np.isfinite(ds.x_mean).all()
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["--pa0", "-0.1", "--x0", "0.1", "--cycles", "5"], "drive.pa0_bar"),
+    (["--pa0", "0.1", "--x0", "0.6", "--cycles", "5"], "initial.x_over_lambda"),
+    (["--pa0", "0.1", "--x0", "0.1", "--cycles", "0"], "--cycles"),
+    (["--pa0", "0.1", "--x0", "0.1", "--cycles", "5", "--atol", "0"], "solver.atol"),
+    (["--pa0", "0.1", "--x0", "0.1", "--cycles", "5", "--config", "/no/such.yaml"], "config file not found"),
+])
+def test_bad_parameters_give_one_line_error(capsys, argv, fragment):
+    assert main(["simulate", *argv]) == 2
+    err = capsys.readouterr().err
+    assert fragment in err and len(err.strip().splitlines()) == 1
+
+
+def test_console_script_rejects_bad_arguments():
+    exe = Path(sys.executable).with_name("bubblerep")  # installed beside the interpreter
+    assert exe.is_file(), "the console script is installed with the package"
+    proc = subprocess.run([exe, "simulate", "--pa0", "abc", "--x0", "0.1", "--cycles", "5"],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    assert "invalid float value" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    proc = subprocess.run([exe, "simulate", "--help"], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0 and "--cycles" in proc.stdout and "example" in proc.stdout

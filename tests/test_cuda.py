@@ -1,0 +1,37 @@
+"""The CUDA kernel: under the simulator on any machine, on a real GPU where there is one."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bubblerep.solvers.cuda import cuda_available
+
+CHECK = Path(__file__).with_name("cuda_batch_check.py")
+
+
+def run_check(*args, simulator: bool):
+    env = dict(os.environ)
+    env.pop("NUMBA_ENABLE_CUDASIM", None)
+    if simulator:
+        env["NUMBA_ENABLE_CUDASIM"] = "1"
+    proc = subprocess.run([sys.executable, str(CHECK), *args], capture_output=True, text=True, env=env,
+                          timeout=600)
+    assert proc.stdout.strip(), proc.stderr
+    return proc.returncode, json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def test_kernel_under_simulator_equals_cpu_driver():
+    rc, report = run_check("--exact", simulator=True)
+    assert rc == 0 and report["ok"], report
+    assert report["status_equal"]
+
+
+@pytest.mark.gpu
+@pytest.mark.skipif(not cuda_available(), reason="no CUDA GPU")
+def test_kernel_on_gpu_matches_cpu_driver():
+    rc, report = run_check("--cycles", "20", simulator=False)
+    assert rc == 0 and report["ok"], report

@@ -1,0 +1,39 @@
+"""NetCDF writing: atomic, rewritable, provenance attributes."""
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from bubblerep.io import config_hash, load_netcdf, provenance, write_netcdf
+
+
+def test_write_is_atomic_and_rewritable(tmp_path):
+    path = tmp_path / "a.nc"
+    ds = xr.Dataset({"v": ("x", np.arange(3.0), {"units": "1", "long_name": "v"})})
+    write_netcdf(ds, path)
+    loaded = load_netcdf(path)
+    write_netcdf(ds * 2, path)  # the loaded file does not hold a lock
+    xr.testing.assert_allclose(load_netcdf(path).v, 2 * loaded.v)
+    assert [p.name for p in tmp_path.iterdir()] == ["a.nc"]
+
+
+def test_failed_write_leaves_nothing(tmp_path):
+    bad = xr.Dataset(attrs={"not_allowed": {"a": 1}})  # dict attributes cannot be written
+    with pytest.raises(Exception):
+        write_netcdf(bad, tmp_path / "b.nc")
+    assert not list(tmp_path.iterdir())
+
+
+def test_provenance_is_deterministic_in_the_config():
+    a = provenance("t", {"b": 1, "a": {"y": 2, "x": 1}}, seed=3)
+    b = provenance("t", {"a": {"x": 1, "y": 2}, "b": 1}, seed=3)
+    assert a["config_hash"] == b["config_hash"] == config_hash({"b": 1, "a": {"x": 1, "y": 2}})
+    assert json.loads(a["config"]) == {"a": {"x": 1, "y": 2}, "b": 1}
+    assert all(isinstance(v, (str, int)) for v in a.values())
+
+
+def test_missing_file_is_a_clear_error(tmp_path):
+    with pytest.raises(FileNotFoundError, match="no such NetCDF file"):
+        load_netcdf(tmp_path / "missing.nc")

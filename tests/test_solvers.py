@@ -1,0 +1,126 @@
+"""RKCK45 core and its drivers: accuracy against references, failure statuses, batch consistency."""
+
+import math
+
+import numpy as np
+import pytest
+
+from bubblerep.params import InitialState, ParameterError, Solver, System
+from bubblerep.solvers.batch import solve_batch, solve_trajectory
+from bubblerep.solvers.reference import solve_trajectory_lsoda
+from bubblerep.solvers.status import Status
+
+
+def rest(x):
+    return np.array([1.0, 0.0, x, 0.0])
+
+
+@pytest.mark.parametrize("x0", [0.05, 0.15])
+def test_rkck_matches_lsoda_in_the_regular_regime(system, solver, x0):
+    rk = solve_trajectory(system, solver, InitialState(x_over_lambda=x0), 50, 0.2, 0.0)
+    ref = solve_trajectory_lsoda(system, solver, InitialState(x_over_lambda=x0), 50, 0.2, 0.0)
+    assert rk.ok and ref.ok
+    assert abs(rk.x_final - ref.x_final) < 1e-9
+    np.testing.assert_allclose(rk.x_mean, ref.x_mean, rtol=0, atol=1e-9)
+    assert abs(rk.state[0] - ref.state[0]) < 1e-6
+    # a real drift happened (the comparison is not between two bubbles at rest)
+    assert abs(rk.x_final - x0) > 1e-4
+
+
+def test_converges_with_tolerance(system):
+    """Global error shrinks with the tolerance: 1e-8 is worse than 1e-10 against 1e-12."""
+    def x_final(tol):
+        solver = Solver(atol=tol, rtol=tol, h_min_cycles=1e-14)
+        return solve_trajectory(system, solver, rest(0.1), 20, 0.5, 0.3).x_final
+    reference = x_final(1e-12)
+    assert abs(x_final(1e-10) - reference) < abs(x_final(1e-8) - reference)
+    assert abs(x_final(1e-10) - reference) < 1e-9
+
+
+def test_drag_only_decay_is_exponential(system, solver):
+    """No sound field, initial translational speed: Levich drag gives x' = x'_0 exp(-Dt tau)."""
+    from bubblerep.physics.model import DT
+
+    initial = InitialState(x_over_lambda=0.1, x_velocity_m_s=0.01)
+    y0 = initial.dimensionless(system)
+    traj = solve_trajectory(system, solver, initial, 3, 0.0, 0.0)
+    dt = system.coefficients(0.0, 0.0)[DT]
+    expected = 0.1 + y0[3] * (1.0 - math.exp(-dt * 3)) / dt
+    assert traj.ok
+    assert traj.x_final == pytest.approx(expected, rel=1e-6)
+    assert traj.state[3] == pytest.approx(y0[3] * math.exp(-dt * 3), rel=1e-5)
+
+
+def test_rest_without_driving_stays_at_rest(system, solver):
+    traj = solve_trajectory(system, solver, rest(0.2), 5, 0.0, 0.0)
+    np.testing.assert_allclose(traj.state, rest(0.2), atol=1e-12)
+    np.testing.assert_allclose(traj.x_mean, 0.2, atol=1e-12)
+
+
+def test_cycle_means_match_the_analytic_drag_decay(system, solver):
+    """The integral component gives cycle means exact to tolerance: mean of x0 + v0 (1 - e^(-Dt tau)) / Dt."""
+    from bubblerep.physics.model import DT
+
+    initial = InitialState(x_over_lambda=0.1, x_velocity_m_s=0.01)
+    v0 = initial.dimensionless(system)[3]
+    dt = system.coefficients(0.0, 0.0)[DT]
+    traj = solve_trajectory(system, solver, initial, 4, 0.0, 0.0)
+    k = np.arange(4)
+    expected = 0.1 + v0 / dt * (1.0 - (np.exp(-dt * k) - np.exp(-dt * (k + 1))) / dt)
+    np.testing.assert_allclose(traj.x_mean, expected, rtol=1e-9)
+
+
+def test_batch_equals_single_runs_and_is_thread_independent(system, solver):
+    pa0 = np.array([0.2, 0.5, 0.3, 0.8])
+    pa1 = np.array([0.0, 0.3, 0.1, 0.2])
+    y0 = np.stack([rest(x) for x in (0.05, 0.1, 0.15, 0.2)])
+    one = solve_batch(system, solver, pa0, pa1, y0, 6, 4, threads=1)
+    two = solve_batch(system, solver, pa0, pa1, y0, 6, 4, threads=2, chunk_cycles=4)
+    for name in ("state", "x_mean", "r_min", "r_max", "accepted_steps", "rejected_steps", "status"):
+        np.testing.assert_array_equal(getattr(one, name), getattr(two, name), err_msg=name)
+    for i in range(4):
+        single = solve_trajectory(system, solver, y0[i], 6, pa0[i], pa1[i], n_record=4)
+        np.testing.assert_array_equal(single.state, one.state[i])
+        np.testing.assert_array_equal(single.x_mean, one.x_mean[i])
+        assert single.accepted_steps == one.accepted_steps[i]
+
+
+def test_continuing_from_a_result_equals_one_long_run(system, solver):
+    """The state, phase and step proposal carry over (as between environment steps)."""
+    first = solve_trajectory(system, solver, rest(0.12), 3, 0.4, 0.2)
+    second = solve_trajectory(system, solver, first.state, 2, 0.4, 0.2, tau0=first.tau,
+                              h0_cycles=first.h_next_cycles)
+    straight = solve_trajectory(system, solver, rest(0.12), 5, 0.4, 0.2)
+    np.testing.assert_array_equal(second.state, straight.state)
+    np.testing.assert_array_equal(np.concatenate([first.x_mean, second.x_mean]), straight.x_mean)
+
+
+def test_failures_are_statuses_and_leave_neighbours_alone(system, solver):
+    y0 = np.stack([rest(0.1), rest(0.1), rest(0.1), [np.nan, 0.0, 0.1, 0.0]])
+    pa0 = [0.3, 1.0e5, 0.3, 0.3]  # an absurd amplitude (100 kbar): a violent collapse
+    tiny_budget = Solver(max_steps=100)
+    result = solve_batch(system, solver, pa0, 0.1, y0, 4, threads=2)
+    assert Status(result.status[0]) == Status.OK and Status(result.status[2]) == Status.OK
+    assert Status(result.status[1]) in (Status.STEP_UNDERFLOW, Status.MAX_STEPS)
+    assert Status(result.status[3]) == Status.NONFINITE
+    assert result.n_failed == 2
+    alone = solve_trajectory(system, solver, rest(0.1), 4, 0.3, 0.1)
+    np.testing.assert_array_equal(result.state[0], alone.state)
+    np.testing.assert_array_equal(result.x_mean[2], alone.x_mean)
+    # failed runs: records from the failure on are NaN, flagged by the status, never silently
+    assert np.isnan(result.x_mean[1, -1]) and np.isnan(result.x_mean[3]).all()
+
+    budget = solve_batch(system, tiny_budget, [0.3, 0.3], 0.1, y0[:2], 4)
+    assert list(budget.status) == [Status.MAX_STEPS] * 2
+    assert np.all(budget.accepted_steps + budget.rejected_steps == 100)
+
+
+def test_bad_batch_inputs_are_errors(system, solver):
+    with pytest.raises(ParameterError, match="y0"):
+        solve_batch(system, solver, 0.1, 0.1, np.zeros((3, 3)), 2)
+    with pytest.raises(ParameterError, match="n_record"):
+        solve_batch(system, solver, 0.1, 0.1, rest(0.1)[None], 2, 3)
+    with pytest.raises(ParameterError, match="pa0_bar"):
+        solve_batch(system, solver, [0.1, 0.2], 0.1, rest(0.1)[None], 2)
+    with pytest.raises(ParameterError, match="backend"):
+        solve_batch(system, solver, 0.1, 0.1, rest(0.1)[None], 2, backend="opencl")
