@@ -195,6 +195,14 @@ class InitialState(_Section):
         ])
 
 
+def state_vector(system: "System", initial: "InitialState | np.ndarray") -> np.ndarray:
+    """The dimensionless 4-state of an :class:`InitialState`, or a given 4-vector checked for shape."""
+    y0 = initial.dimensionless(system) if isinstance(initial, InitialState) else np.asarray(initial, float)
+    if y0.shape != (4,):
+        raise ParameterError(f"initial state has shape {y0.shape}; expected (4,)")
+    return y0
+
+
 @dataclass(frozen=True)
 class System:
     """The physical system: liquid, bubble, drive and the model switches."""

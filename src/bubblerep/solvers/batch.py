@@ -16,7 +16,7 @@ import numba
 import numpy as np
 from tqdm.auto import tqdm
 
-from ..params import InitialState, ParameterError, Solver, System
+from ..params import InitialState, ParameterError, Solver, System, state_vector
 from .results import BatchResult, Trajectory
 from .rkck import integrate_one_cpu, integrate_rows_parallel
 from .status import Status
@@ -168,9 +168,7 @@ def solve_trajectory(
     ``initial`` is an :class:`InitialState` or a dimensionless state vector of 4.
     Amplitudes default to ``system.drive``.
     """
-    y0 = initial.dimensionless(system) if isinstance(initial, InitialState) else np.asarray(initial, float)
-    if y0.shape != (4,):
-        raise ParameterError(f"initial state has shape {y0.shape}; expected (4,)")
+    y0 = state_vector(system, initial)
     n_record = int(n_cycles) if n_record is None else int(n_record)
     if not 0 <= n_record <= n_cycles:
         raise ParameterError(f"n_record = {n_record} must be in [0, n_cycles = {n_cycles}]")

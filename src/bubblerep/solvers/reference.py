@@ -11,17 +11,14 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import odeint, solve_ivp
 
-from ..params import InitialState, ParameterError, Solver, System
+from ..params import InitialState, Solver, System, state_vector
 from ..physics.model import rhs_vector
 from .results import Trajectory
 from .status import Status
 
 
 def _initial_vector(system: System, initial) -> np.ndarray:
-    y0 = initial.dimensionless(system) if isinstance(initial, InitialState) else np.asarray(initial, float)
-    if y0.shape != (4,):
-        raise ParameterError(f"initial state has shape {y0.shape}; expected (4,)")
-    return np.append(y0, 0.0)  # fifth component: integral of x/lambda0
+    return np.append(state_vector(system, initial), 0.0)  # fifth component: integral of x/lambda0
 
 
 def solve_trajectory_lsoda(
