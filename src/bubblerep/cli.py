@@ -15,7 +15,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import __version__
-from .params import InitialState, ParameterError, Solver, System
+from .config import Config, read_config, validate_config
+from .params import InitialState, ParameterError, Solver
 
 
 class _Parser(argparse.ArgumentParser):
@@ -25,26 +26,31 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def _load_config(path: str | None) -> dict[str, Any]:
-    if path is None:
-        return {}
-    import yaml
+def _add_config_args(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--config", metavar="FILE.yaml",
+                       help="config file (e.g. config/config.yaml); missing keys take the paper's values")
+    group.add_argument("--config-json", metavar="JSON", help="the same as JSON text (what the Snakemake rules pass)")
 
-    file = Path(path)
-    if not file.is_file():
-        raise ParameterError(f"config file not found: {file}")
-    config = yaml.safe_load(file.read_text()) or {}
-    if not isinstance(config, dict):
-        raise ParameterError(f"config file {file} must hold a mapping of sections")
-    return config
+
+def _config(args: argparse.Namespace) -> tuple[dict[str, Any], Config]:
+    raw = read_config(args.config, args.config_json)
+    return raw, validate_config(raw)
+
+
+def _write(ds, out: str, title: str, raw_config: dict[str, Any]) -> None:
+    from .io import provenance, write_netcdf
+
+    ds.attrs.update(provenance(title, raw_config))
+    path = write_netcdf(ds, out)
+    print(f"wrote {path}")
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    config = _load_config(args.config)
-    system = System.from_dict(config)
-    solver_cfg = dict(config.get("solver") or {})
-    solver_cfg.update({k: v for k, v in (("atol", args.atol), ("rtol", args.rtol)) if v is not None})
-    solver = Solver.from_dict(solver_cfg)
+    raw, cfg = _config(args)
+    system = cfg.system
+    solver = Solver.from_dict({**cfg.solver.to_dict(),
+                               **{k: v for k, v in (("atol", args.atol), ("rtol", args.rtol)) if v is not None}})
     pa0 = system.drive.pa0_bar if args.pa0 is None else args.pa0
     pa1 = system.drive.pa1_bar if args.pa1 is None else args.pa1
     system.coefficients(pa0, pa1)  # validates the amplitudes before any work
@@ -87,6 +93,66 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0 if trajectory.ok else 1
 
 
+def _linear_theory(args: argparse.Namespace) -> int:
+    from .experiments.linear_theory import linear_theory_dataset
+
+    raw, cfg = _config(args)
+    ds = linear_theory_dataset(cfg.system, cfg.linear_theory)
+    _write(ds, args.out, "Linear theory of the dual-frequency standing wave (Fig. 1)", raw)
+    return 0
+
+
+def _bifurcation(args: argparse.Namespace) -> int:
+    from .experiments.bifurcation import run_bifurcation
+
+    raw, cfg = _config(args)
+    if args.pa1 is None:
+        raise ParameterError("--pa1 is required (one of bifurcation.pa1_bar)")
+    cfg.system.coefficients(0.0, args.pa1)  # validates the amplitude before any work
+    start = time.perf_counter()
+    ds = run_bifurcation(cfg.system, cfg.solver, cfg.bifurcation, args.pa1, threads=args.threads,
+                         progress=not args.no_progress)
+    print(f"{ds.x0.size * ds.pa0.size} runs of {cfg.bifurcation.transient_cycles + cfg.bifurcation.recorded_cycles} "
+          f"cycles in {time.perf_counter() - start:.1f} s on {args.threads or 'all'} threads; "
+          f"{ds.attrs['failed_runs']} failed")
+    _write(ds, args.out, f"Bifurcation diagram of the mean position over PA0 at PA1 = {args.pa1:g} bar (Fig. 2)",
+           raw)
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    import importlib
+
+    from .io import load_netcdf
+    from .plots.style import save_figure
+
+    raw, cfg = _config(args)
+    datasets = [load_netcdf(path) for path in args.input]
+    module = importlib.import_module(f".plots.{args.figure}", __package__)
+    fig = module.plot(datasets[0]) if args.figure == "fig1" else module.plot(datasets)
+    for path in save_figure(fig, args.out, dpi=cfg.figures.dpi):
+        print(f"wrote {path}")
+    return 0
+
+
+def _schema(args: argparse.Namespace) -> int:
+    import yaml
+
+    from .config import json_schema
+
+    text = yaml.safe_dump(json_schema(), sort_keys=False, width=100)
+    if args.out:
+        Path(args.out).write_text(text)
+        print(f"wrote {args.out}")
+    else:
+        print(text, end="")
+    return 0
+
+
+FIGURES = {"fig1": "linear theory: field and drift directions (input: linear_theory.nc)",
+           "fig2": "bifurcation diagrams (inputs: one bifurcation NetCDF per PA1)"}
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="bubblerep",
@@ -111,11 +177,45 @@ def build_parser() -> argparse.ArgumentParser:
                      help="rkck: compiled adaptive RKCK45 (default); lsoda: SciPy solve_ivp, the paper's path")
     sim.add_argument("--atol", type=float, help="absolute tolerance (default 1e-10)")
     sim.add_argument("--rtol", type=float, help="relative tolerance (default 1e-10)")
-    sim.add_argument("--config", metavar="FILE.yaml",
-                     help="YAML with sections liquid, bubble, drive, model, solver (defaults: the paper's)")
+    _add_config_args(sim)
     sim.add_argument("--json", action="store_true", help="print one JSON object")
     sim.add_argument("--out", metavar="FILE.nc", help="write the per-cycle trajectory as NetCDF")
     sim.set_defaults(func=_simulate)
+
+    lin = stages.add_parser("linear-theory", help="Fig. 1 data: field profiles and linear drift (NetCDF)",
+                            description="Linear theory of the two standing waves: pressure-amplitude profiles, "
+                                        "antinodes, resonance radii, the drift velocity of each component.")
+    _add_config_args(lin)
+    lin.add_argument("--out", required=True, metavar="FILE.nc")
+    lin.set_defaults(func=_linear_theory)
+
+    bif = stages.add_parser(
+        "bifurcation", help="Fig. 2 data: mean positions over PA0 at one PA1 (NetCDF)",
+        description="For each PA0 of bifurcation.pa0_* and each x0 of bifurcation.x0_over_lambda, start from "
+                    "rest, discard bifurcation.transient_cycles cycles and record the per-cycle mean position "
+                    "of the next bifurcation.recorded_cycles.",
+        epilog="example: bubblerep bifurcation --config config/quick.yaml --pa1 0.1 --threads 2 --out b.nc")
+    _add_config_args(bif)
+    bif.add_argument("--pa1", type=float, metavar="BAR", help="the fixed amplitude at f1, bar")
+    bif.add_argument("--threads", type=int, help="CPU threads (default: all)")
+    bif.add_argument("--no-progress", action="store_true", help="no progress bar")
+    bif.add_argument("--out", required=True, metavar="FILE.nc")
+    bif.set_defaults(func=_bifurcation)
+
+    plot = stages.add_parser("plot", help="render a figure from its NetCDF input(s) as PNG and PDF",
+                             description="Render one figure: " + "; ".join(f"{k}: {v}" for k, v in FIGURES.items()))
+    plot.add_argument("figure", choices=sorted(FIGURES))
+    plot.add_argument("--input", nargs="+", required=True, metavar="FILE.nc")
+    plot.add_argument("--out", required=True, metavar="STEM", help="output path without extension")
+    _add_config_args(plot)
+    plot.set_defaults(func=_plot)
+
+    schema = stages.add_parser("schema", help="print (or write) the config's JSON schema, as YAML",
+                               description="The schema Snakemake validates the config with, generated from "
+                                           "the parameter classes: bubblerep schema --out "
+                                           "workflow/schemas/config.schema.yaml")
+    schema.add_argument("--out", metavar="FILE.yaml")
+    schema.set_defaults(func=_schema)
     return parser
 
 

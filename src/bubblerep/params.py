@@ -29,7 +29,7 @@ class ParameterError(ValueError):
     """A parameter is missing, unknown or out of its allowed range."""
 
 
-def _bounded(default, lo=None, hi=None, *, lo_open=False, hi_open=False, unit="", doc=""):
+def bounded(default, lo=None, hi=None, *, lo_open=False, hi_open=False, unit="", doc=""):
     """A dataclass field with an allowed range ``[lo, hi]`` (open ends as flagged)."""
     return field(
         default=default,
@@ -52,7 +52,22 @@ def _range_text(meta: Mapping[str, Any]) -> str:
     return f"{'<' if meta['hi_open'] else '<='} {hi}{unit}"
 
 
-class _Section:
+def _check_number(key: str, value, meta: Mapping[str, Any], integer: bool) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ParameterError(f"{key} = {value!r} must be a number {_range_text(meta)}")
+    if integer and int(value) != value:
+        raise ParameterError(f"{key} = {value!r} must be an integer {_range_text(meta)}")
+    ok = math.isfinite(value)
+    lo, hi = meta.get("lo"), meta.get("hi")
+    if ok and lo is not None:
+        ok = value > lo if meta["lo_open"] else value >= lo
+    if ok and hi is not None:
+        ok = value < hi if meta["hi_open"] else value <= hi
+    if not ok:
+        raise ParameterError(f"{key} = {value!r} is out of range: must be {_range_text(meta)}")
+
+
+class Section:
     """Shared validation and dict conversion for the parameter sections."""
 
     SECTION: ClassVar[str] = ""
@@ -64,20 +79,14 @@ class _Section:
             if f.type in ("bool", bool):
                 if not isinstance(value, (bool, np.bool_)):
                     raise ParameterError(f"{key} = {value!r} must be true or false")
-                continue
-            meta = f.metadata
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-                raise ParameterError(f"{key} = {value!r} must be a number {_range_text(meta)}")
-            if f.type in ("int", int) and int(value) != value:
-                raise ParameterError(f"{key} = {value!r} must be an integer {_range_text(meta)}")
-            ok = math.isfinite(value)
-            lo, hi = meta.get("lo"), meta.get("hi")
-            if ok and lo is not None:
-                ok = value > lo if meta["lo_open"] else value >= lo
-            if ok and hi is not None:
-                ok = value < hi if meta["hi_open"] else value <= hi
-            if not ok:
-                raise ParameterError(f"{key} = {value!r} is out of range: must be {_range_text(meta)}")
+            elif str(f.type).startswith("tuple"):
+                if isinstance(value, (str, bytes)) or not np.iterable(value) or len(value) == 0:
+                    raise ParameterError(f"{key} = {value!r} must be a non-empty list, each {_range_text(f.metadata)}")
+                for item in value:
+                    _check_number(f"{key}[]", item, f.metadata, integer=False)
+                object.__setattr__(self, f.name, tuple(float(v) for v in value))  # frozen and hashable
+            else:
+                _check_number(key, value, f.metadata, integer=f.type in ("int", int))
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any] | None = None):
@@ -93,20 +102,21 @@ class _Section:
         return cls(**values)
 
     def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        """Plain types only (tuples become lists), as in a config file."""
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in dataclasses.asdict(self).items()}
 
 
 @dataclass(frozen=True)
-class Liquid(_Section):
+class Liquid(Section):
     """Liquid properties (water at room temperature, paper Section 2)."""
 
     SECTION: ClassVar[str] = "liquid"
-    density_kg_m3: float = _bounded(998.0, 0.0, lo_open=True, unit="kg/m^3")
-    sound_speed_m_s: float = _bounded(1500.0, 0.0, lo_open=True, unit="m/s")
-    surface_tension_n_m: float = _bounded(0.0725, 0.0, unit="N/m")
-    viscosity_pa_s: float = _bounded(1.0e-3, 0.0, lo_open=True, unit="Pa s")
-    ambient_pressure_bar: float = _bounded(1.0, 0.0, lo_open=True, unit="bar")
-    vapour_pressure_bar: float = _bounded(0.0, 0.0, unit="bar")
+    density_kg_m3: float = bounded(998.0, 0.0, lo_open=True, unit="kg/m^3")
+    sound_speed_m_s: float = bounded(1500.0, 0.0, lo_open=True, unit="m/s")
+    surface_tension_n_m: float = bounded(0.0725, 0.0, unit="N/m")
+    viscosity_pa_s: float = bounded(1.0e-3, 0.0, lo_open=True, unit="Pa s")
+    ambient_pressure_bar: float = bounded(1.0, 0.0, lo_open=True, unit="bar")
+    vapour_pressure_bar: float = bounded(0.0, 0.0, unit="bar")
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -118,16 +128,16 @@ class Liquid(_Section):
 
 
 @dataclass(frozen=True)
-class Bubble(_Section):
+class Bubble(Section):
     """The gas bubble: equilibrium size and polytropic gas law."""
 
     SECTION: ClassVar[str] = "bubble"
-    equilibrium_radius_um: float = _bounded(60.0, 0.0, lo_open=True, unit="um")
-    polytropic_exponent: float = _bounded(1.4, 1.0, 5.0 / 3.0)
+    equilibrium_radius_um: float = bounded(60.0, 0.0, lo_open=True, unit="um")
+    polytropic_exponent: float = bounded(1.4, 1.0, 5.0 / 3.0)
 
 
 @dataclass(frozen=True)
-class Drive(_Section):
+class Drive(Section):
     """The dual-frequency standing wave: frequencies and (default) pressure amplitudes.
 
     The amplitudes are the agent's action; here they are defaults for a single
@@ -135,14 +145,14 @@ class Drive(_Section):
     """
 
     SECTION: ClassVar[str] = "drive"
-    f0_khz: float = _bounded(25.0, 0.0, lo_open=True, unit="kHz")
-    f1_khz: float = _bounded(50.0, 0.0, lo_open=True, unit="kHz")
-    pa0_bar: float = _bounded(0.0, 0.0, unit="bar")
-    pa1_bar: float = _bounded(0.0, 0.0, unit="bar")
+    f0_khz: float = bounded(25.0, 0.0, lo_open=True, unit="kHz")
+    f1_khz: float = bounded(50.0, 0.0, lo_open=True, unit="kHz")
+    pa0_bar: float = bounded(0.0, 0.0, unit="bar")
+    pa1_bar: float = bounded(0.0, 0.0, unit="bar")
 
 
 @dataclass(frozen=True)
-class ModelSwitches(_Section):
+class ModelSwitches(Section):
     """Choices where the paper is silent (MODEL.md); defaults as documented there."""
 
     SECTION: ClassVar[str] = "model"
@@ -153,16 +163,16 @@ class ModelSwitches(_Section):
 
 
 @dataclass(frozen=True)
-class Solver(_Section):
+class Solver(Section):
     """Adaptive RKCK45 settings; times are in acoustic cycles of f0 (tau = t f0)."""
 
     SECTION: ClassVar[str] = "solver"
-    atol: float = _bounded(1.0e-10, 0.0, 1.0, lo_open=True)
-    rtol: float = _bounded(1.0e-10, 0.0, 1.0, lo_open=True)
-    h_init_cycles: float = _bounded(1.0e-4, 0.0, 1.0, lo_open=True, unit="cycles")
-    h_min_cycles: float = _bounded(1.0e-13, 0.0, 1.0, lo_open=True, unit="cycles")
-    h_max_cycles: float = _bounded(5.0e-2, 0.0, 1.0, lo_open=True, unit="cycles")
-    max_steps: int = _bounded(50_000_000, 1, unit="steps per trajectory")
+    atol: float = bounded(1.0e-10, 0.0, 1.0, lo_open=True)
+    rtol: float = bounded(1.0e-10, 0.0, 1.0, lo_open=True)
+    h_init_cycles: float = bounded(1.0e-4, 0.0, 1.0, lo_open=True, unit="cycles")
+    h_min_cycles: float = bounded(1.0e-13, 0.0, 1.0, lo_open=True, unit="cycles")
+    h_max_cycles: float = bounded(5.0e-2, 0.0, 1.0, lo_open=True, unit="cycles")
+    max_steps: int = bounded(50_000_000, 1, unit="steps per trajectory")
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -174,14 +184,14 @@ class Solver(_Section):
 
 
 @dataclass(frozen=True)
-class InitialState(_Section):
+class InitialState(Section):
     """Start of a trajectory. Default: at rest, R = R0, at the node x = 0."""
 
     SECTION: ClassVar[str] = "initial"
-    x_over_lambda: float = _bounded(0.1, 0.0, 0.5, unit="lambda0")
-    radius_over_r0: float = _bounded(1.0, 0.0, lo_open=True, unit="R0")
-    radius_velocity_m_s: float = _bounded(0.0, unit="m/s")
-    x_velocity_m_s: float = _bounded(0.0, unit="m/s")
+    x_over_lambda: float = bounded(0.1, 0.0, 0.5, unit="lambda0")
+    radius_over_r0: float = bounded(1.0, 0.0, lo_open=True, unit="R0")
+    radius_velocity_m_s: float = bounded(0.0, unit="m/s")
+    x_velocity_m_s: float = bounded(0.0, unit="m/s")
 
     def dimensionless(self, system: "System") -> np.ndarray:
         """State vector [R/R0, (R/R0)', x/lambda0, (x/lambda0)'] with ' = d/d(t f0)."""

@@ -1,0 +1,25 @@
+# bubblerep: every figure of the paper from its config.
+#   snakemake --cores 2 all                          the paper's settings (config/config.yaml)
+#   snakemake --cores 2 fig2                         one figure (targets: fig1, fig2)
+#   snakemake --cores 2 all --configfile config/quick.yaml   the same DAG in minutes
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/physics.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        rules.fig1.output,
+        rules.fig2.output,

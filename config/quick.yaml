@@ -1,0 +1,17 @@
+# The same DAG as config/config.yaml in a few minutes (first contact, CI):
+#   snakemake --cores 2 all --configfile config/quick.yaml
+# Only the sizes shrink; the physics and the solver are the paper's. Keys not given here
+# take the defaults in src/bubblerep, which are the paper's values.
+
+bifurcation:
+  pa1_bar: [0.1]
+  pa0_start_bar: 0.1
+  pa0_stop_bar: 0.6
+  pa0_steps: 26                  # paper: 151
+  x0_over_lambda: [0.075, 0.125, 0.175]  # paper: 5 positions
+  transient_cycles: 1024         # paper: 8192
+  recorded_cycles: 64            # paper: 256
+  progress_chunk_cycles: 128
+
+figures:
+  dpi: 150

@@ -1,0 +1,132 @@
+"""The whole configuration: every section, validated before any work starts.
+
+A config is a mapping of sections (``config/config.yaml`` holds the paper's
+values, every key commented). Missing sections and keys take the defaults,
+which are the paper's; an unknown section or key, or a value out of range, is
+a :class:`~bubblerep.params.ParameterError` naming it.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, ClassVar, Mapping
+
+from .experiments.bifurcation import BifurcationSettings
+from .experiments.linear_theory import LinearTheorySettings
+from .params import ParameterError, Section, Solver, System, bounded
+
+PHYSICS_SECTIONS = ("liquid", "bubble", "drive", "model")
+
+
+@dataclass(frozen=True)
+class FigureSettings(Section):
+    """The ``figures`` config section; every figure is written as PNG and PDF."""
+
+    SECTION: ClassVar[str] = "figures"
+    dpi: int = bounded(200, 50, 1200, unit="dots per inch (PNG)")
+
+
+@dataclass(frozen=True)
+class Config:
+    system: System
+    solver: Solver
+    linear_theory: LinearTheorySettings
+    bifurcation: BifurcationSettings
+    figures: FigureSettings
+
+
+_STAGE_SECTIONS = {
+    "solver": Solver,
+    "linear_theory": LinearTheorySettings,
+    "bifurcation": BifurcationSettings,
+    "figures": FigureSettings,
+}
+SECTIONS = (*PHYSICS_SECTIONS, *_STAGE_SECTIONS)
+
+
+def validate_config(config: Mapping[str, Any] | None) -> Config:
+    """Build every section from a plain mapping; raise :class:`ParameterError` on the first bad key."""
+    config = dict(config or {})
+    unknown = sorted(set(config) - set(SECTIONS))
+    if unknown:
+        raise ParameterError(f"unknown config section(s) {', '.join(unknown)}; allowed: {', '.join(SECTIONS)}")
+    for name, value in config.items():
+        if value is not None and not isinstance(value, Mapping):
+            raise ParameterError(f"config section {name} must be a mapping of keys, got {value!r}")
+    stages = {name: cls.from_dict(config.get(name)) for name, cls in _STAGE_SECTIONS.items()}
+    return Config(system=System.from_dict(config), **stages)
+
+
+def read_config(path: str | Path | None = None, text: str | None = None) -> dict[str, Any]:
+    """The raw mapping from a YAML file, or from JSON/YAML text (what Snakemake rules pass)."""
+    import yaml
+
+    if path is not None and text is not None:
+        raise ParameterError("give a config file or config text, not both")
+    if path is not None:
+        file = Path(path)
+        if not file.is_file():
+            raise ParameterError(f"config file not found: {file}")
+        text = file.read_text()
+    raw = yaml.safe_load(text) if text else {}  # JSON is YAML
+    if raw is None:
+        raw = {}
+    if not isinstance(raw, dict):
+        raise ParameterError("a config must hold a mapping of sections")
+    return raw
+
+
+def sections_json(config: Mapping[str, Any], *names: str) -> str:
+    """Canonical JSON of the named sections (absent ones as {}): a rule's params and its CLI input."""
+    return json.dumps({name: config.get(name) or {} for name in names}, sort_keys=True)
+
+
+def _field_schema(field) -> dict[str, Any]:
+    meta = field.metadata
+    kind = str(field.type)
+    if kind == "bool":
+        schema: dict[str, Any] = {"type": "boolean"}
+    else:
+        number: dict[str, Any] = {"type": "integer" if kind == "int" else "number"}
+        if meta.get("lo") is not None:
+            number["exclusiveMinimum" if meta["lo_open"] else "minimum"] = meta["lo"]
+        if meta.get("hi") is not None:
+            number["exclusiveMaximum" if meta["hi_open"] else "maximum"] = meta["hi"]
+        schema = {"type": "array", "items": number, "minItems": 1} if kind.startswith("tuple") else number
+    default = field.default
+    schema["default"] = list(default) if isinstance(default, tuple) else default
+    description = " ".join(part for part in (meta.get("doc", ""), meta.get("unit", "")) if part)
+    if description:
+        schema["description"] = description
+    return schema
+
+
+def json_schema() -> dict[str, Any]:
+    """JSON schema of the whole config, generated from the parameter dataclasses.
+
+    ``workflow/schemas/config.schema.yaml`` is this, written by ``bubblerep schema``
+    (a test keeps the two equal), so ranges are defined once, in the dataclasses.
+    """
+    import dataclasses
+
+    from .params import Bubble, Drive, Liquid, ModelSwitches
+
+    classes = {"liquid": Liquid, "bubble": Bubble, "drive": Drive, "model": ModelSwitches, **_STAGE_SECTIONS}
+    properties = {}
+    for name, cls in classes.items():
+        properties[name] = {
+            "type": "object",
+            "description": (cls.__doc__ or "").strip().splitlines()[0],
+            "additionalProperties": False,
+            "properties": {f.name: _field_schema(f) for f in dataclasses.fields(cls)},
+        }
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": "bubblerep configuration",
+        "description": "Generated by `bubblerep schema` from src/bubblerep; do not edit by hand.",
+        "type": "object",
+        "additionalProperties": False,
+        "properties": properties,
+    }

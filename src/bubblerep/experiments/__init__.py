@@ -1,0 +1,1 @@
+"""Experiments: each stage of the paper as a function returning an xarray Dataset."""

@@ -1,0 +1,84 @@
+"""Fig. 2: one-parameter bifurcation diagrams of the mean bubble position over PA0 at fixed PA1.
+
+For every (PA0, x0) the bubble starts from rest, runs ``transient_cycles``
+cycles that are discarded, then ``recorded_cycles`` cycles whose per-cycle mean
+position is kept (paper: 151 PA0 values in [0.1, 0.6] bar, 5 initial
+positions in (0.05, 0.2), 8192 + 256 cycles).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+import xarray as xr
+
+from ..params import ParameterError, Section, Solver, System, bounded
+from ..solvers.batch import solve_batch
+from ..solvers.status import STATUS_FLAG_ATTRS
+
+
+@dataclass(frozen=True)
+class BifurcationSettings(Section):
+    """The ``bifurcation`` config section."""
+
+    SECTION: ClassVar[str] = "bifurcation"
+    pa1_bar: tuple[float, ...] = bounded((0.1,), 0.0, unit="bar")
+    pa0_start_bar: float = bounded(0.1, 0.0, unit="bar")
+    pa0_stop_bar: float = bounded(0.6, 0.0, unit="bar")
+    pa0_steps: int = bounded(151, 1)
+    x0_over_lambda: tuple[float, ...] = bounded((0.075, 0.1, 0.125, 0.15, 0.175), 0.0, 0.5, unit="lambda0")
+    transient_cycles: int = bounded(8192, 0, unit="cycles")
+    recorded_cycles: int = bounded(256, 1, unit="cycles")
+    progress_chunk_cycles: int = bounded(256, 1, unit="cycles")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.pa0_stop_bar < self.pa0_start_bar:
+            raise ParameterError(f"bifurcation.pa0_stop_bar = {self.pa0_stop_bar} must be >= "
+                                 f"bifurcation.pa0_start_bar = {self.pa0_start_bar}")
+
+    @property
+    def pa0_grid_bar(self) -> np.ndarray:
+        return np.linspace(self.pa0_start_bar, self.pa0_stop_bar, self.pa0_steps)
+
+
+def run_bifurcation(system: System, solver: Solver, settings: BifurcationSettings, pa1_bar: float,
+                    threads: int | None = None, progress: bool = True) -> xr.Dataset:
+    """All (PA0, x0) runs at one PA1 in one batch; the Dataset has dims (pa0, x0, cycle)."""
+    pa0 = settings.pa0_grid_bar
+    x0 = np.asarray(settings.x0_over_lambda)
+    grid_pa0, grid_x0 = np.meshgrid(pa0, x0, indexing="ij")
+    n = grid_pa0.size
+    y0 = np.zeros((n, 4))
+    y0[:, 0] = 1.0
+    y0[:, 2] = grid_x0.ravel()
+    total = settings.transient_cycles + settings.recorded_cycles
+    result = solve_batch(system, solver, grid_pa0.ravel(), pa1_bar, y0, total, settings.recorded_cycles,
+                         threads=threads, chunk_cycles=settings.progress_chunk_cycles,
+                         progress=f"bifurcation PA1={pa1_bar:g} bar" if progress else False)
+    shape = (pa0.size, x0.size)
+    cycles = np.arange(settings.transient_cycles, total)
+    rec = (*shape, settings.recorded_cycles)
+    return xr.Dataset(
+        {
+            "x_mean": (("pa0", "x0", "cycle"), result.x_mean.reshape(rec),
+                       {"units": "1", "long_name": "cycle-mean bubble position x/lambda0"}),
+            "r_min": (("pa0", "x0", "cycle"), result.r_min.reshape(rec),
+                      {"units": "1", "long_name": "minimum bubble radius R/R0 in the cycle"}),
+            "r_max": (("pa0", "x0", "cycle"), result.r_max.reshape(rec),
+                      {"units": "1", "long_name": "maximum bubble radius R/R0 in the cycle"}),
+            "status": (("pa0", "x0"), result.status.reshape(shape).astype(np.int8),
+                       {"long_name": "integration status", **STATUS_FLAG_ATTRS}),
+            "steps": (("pa0", "x0"), result.accepted_steps.reshape(shape),
+                      {"units": "1", "long_name": "accepted RKCK steps"}),
+        },
+        coords={
+            "pa0": ("pa0", pa0, {"units": "bar", "long_name": "pressure amplitude at f0"}),
+            "x0": ("x0", x0, {"units": "1", "long_name": "initial position x/lambda0"}),
+            "cycle": ("cycle", cycles, {"units": "1", "long_name": "acoustic cycle of f0 since the start"}),
+            "pa1": ((), float(pa1_bar), {"units": "bar", "long_name": "pressure amplitude at f1"}),
+        },
+        attrs={"failed_runs": int(result.n_failed), "transient_cycles": settings.transient_cycles},
+    )

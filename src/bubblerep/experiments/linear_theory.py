@@ -1,0 +1,67 @@
+"""Fig. 1: the linear-theory picture of the two standing waves, as data.
+
+Pressure-amplitude distribution of each component over x/lambda0, the
+pressure antinodes, and the linear drift velocity of each component (its
+sign gives the arrows of Fig. 1), all from :mod:`bubblerep.physics.linear`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+import xarray as xr
+
+from ..params import KHZ_HZ, Section, System, bounded
+from ..physics import linear
+
+
+@dataclass(frozen=True)
+class LinearTheorySettings(Section):
+    """The ``linear_theory`` config section (Fig. 1)."""
+
+    SECTION: ClassVar[str] = "linear_theory"
+    x_max_over_lambda: float = bounded(0.3, 0.0, 0.5, lo_open=True, unit="lambda0")
+    points: int = bounded(601, 11)
+    pa0_bar: float = bounded(0.2, 0.0, lo_open=True, unit="bar")
+    pa1_bar: float = bounded(0.2, 0.0, lo_open=True, unit="bar")
+    observation_window_over_lambda: tuple[float, ...] = bounded((0.05, 0.25), 0.0, 0.5, unit="lambda0")
+
+
+def linear_theory_dataset(system: System, settings: LinearTheorySettings) -> xr.Dataset:
+    x = np.linspace(0.0, settings.x_max_over_lambda, settings.points)
+    pa = (settings.pa0_bar, settings.pa1_bar)
+    profile = linear.pressure_amplitude_profile_bar(system, x, *pa)
+    drift = linear.drift_velocity_m_s(system, x, *pa)
+    freqs_hz = np.array([system.drive.f0_khz, system.drive.f1_khz]) * KHZ_HZ
+    antinodes = linear.antinodes_over_lambda(system, settings.x_max_over_lambda)
+    stable, unstable = linear.linear_equilibria(system, *pa, 0.0, settings.x_max_over_lambda)
+    nan_pad = max(len(a) for a in antinodes)
+    antinode_table = np.full((2, nan_pad), np.nan)
+    for i, a in enumerate(antinodes):
+        antinode_table[i, : len(a)] = a
+    return xr.Dataset(
+        {
+            "pressure_amplitude": (("component", "x"), profile,
+                                   {"units": "bar", "long_name": "local pressure amplitude |PA_i sin(k_i x)|"}),
+            "drift_velocity": (("component", "x"), drift,
+                               {"units": "m s-1", "long_name": "linear quasi-steady drift velocity"}),
+            "antinode": (("component", "antinode_index"), antinode_table,
+                         {"units": "1", "long_name": "pressure antinode x/lambda0 (NaN: none)"}),
+            "resonance_radius": ("component", [linear.resonance_radius(f, system) * 1e6 for f in freqs_hz],
+                                 {"units": "um", "long_name": "linear resonance radius at the frequency"}),
+            "stable_equilibrium": ("stable", stable, {"units": "1", "long_name": "stable linear equilibrium x/lambda0"}),
+            "unstable_equilibrium": ("unstable", unstable,
+                                     {"units": "1", "long_name": "unstable linear equilibrium x/lambda0"}),
+        },
+        coords={
+            "x": ("x", x, {"units": "1", "long_name": "position x/lambda0"}),
+            "component": ("component", ["f0", "f1"], {"long_name": "driving component"}),
+            "frequency": ("component", freqs_hz / KHZ_HZ, {"units": "kHz", "long_name": "driving frequency"}),
+            "pa": ("component", list(pa), {"units": "bar", "long_name": "pressure amplitude"}),
+        },
+        attrs={"equilibrium_radius_um": system.bubble.equilibrium_radius_um,
+               "observation_window_over_lambda": np.array(settings.observation_window_over_lambda),
+               "natural_frequency_khz": linear.natural_frequency_hz(system) / KHZ_HZ},
+    )

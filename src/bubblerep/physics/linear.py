@@ -1,0 +1,127 @@
+"""Linear theory of the bubble in the standing waves (MODEL.md): resonance, Bjerknes force, drift.
+
+All inputs and outputs are SI unless the name says otherwise (``x_over_lambda``
+is in units of lambda0 = c / f0, ``pa_bar`` in bar). Each function takes the
+:class:`~bubblerep.params.System` so that nothing here holds a constant.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..params import BAR_PA, KHZ_HZ, UM_M, Liquid, System
+
+
+def _stiffness_pa(liquid: Liquid, polytropic_exponent: float, radius_m):
+    """K = 3n (P0 - p_v + 2 sigma/R) - 2 sigma/R: the linearised restoring pressure."""
+    p_gas = liquid.ambient_pressure_bar * BAR_PA - liquid.vapour_pressure_bar * BAR_PA
+    laplace = 2.0 * liquid.surface_tension_n_m / radius_m
+    return 3.0 * polytropic_exponent * (p_gas + laplace) - laplace
+
+
+def natural_frequency_hz(system: System, radius_m: float | None = None) -> float:
+    """Linear natural frequency of radial oscillation (surface tension included), Hz."""
+    r = system.bubble.equilibrium_radius_um * UM_M if radius_m is None else radius_m
+    k = _stiffness_pa(system.liquid, system.bubble.polytropic_exponent, r)
+    return math.sqrt(k / (system.liquid.density_kg_m3 * r * r)) / (2.0 * math.pi)
+
+
+def resonance_radius(f_hz: float, system: System | None = None) -> float:
+    """Equilibrium radius (m) whose linear natural frequency is ``f_hz`` (paper: 131 um at 25 kHz)."""
+    system = system or System()
+    if not f_hz > 0:
+        raise ValueError(f"f_hz = {f_hz!r} must be > 0")
+    return brentq(lambda r: natural_frequency_hz(system, r) - f_hz, 1e-7, 1e-1, xtol=1e-15, rtol=1e-13)
+
+
+def _components(system: System):
+    """(angular frequency, wavenumber) of both components, rad/s and rad/m."""
+    c = system.liquid.sound_speed_m_s
+    omega = [2.0 * math.pi * f * KHZ_HZ for f in (system.drive.f0_khz, system.drive.f1_khz)]
+    return [(w, w / c) for w in omega]
+
+
+def bjerknes_force_n(system: System, x_over_lambda, pa0_bar: float, pa1_bar: float) -> np.ndarray:
+    """Time-averaged primary Bjerknes force of each component, shape ``(2, *x.shape)``, N.
+
+    ``<F_i> = -pi R0^3 Re(H_i) PA_i^2 k_i sin(2 k_i x)`` with the damped linear
+    response ``H_i`` (viscosity and radiation); the cross term of f0 and f1
+    averages to zero.
+    """
+    liq, bub = system.liquid, system.bubble
+    r0 = bub.equilibrium_radius_um * UM_M
+    rho, c, mu = liq.density_kg_m3, liq.sound_speed_m_s, liq.viscosity_pa_s
+    k_stiff = _stiffness_pa(liq, bub.polytropic_exponent, r0)
+    x_m = np.asarray(x_over_lambda, float) * system.wavelength_m
+    forces = []
+    for (omega, k), pa_bar in zip(_components(system), (pa0_bar, pa1_bar)):
+        radiation = 1.0 + 1j * omega * r0 / c
+        response = -radiation / (radiation * (k_stiff + 4j * mu * omega) - rho * omega**2 * r0**2)
+        pa = pa_bar * BAR_PA
+        forces.append(-math.pi * r0**3 * response.real * pa**2 * k * np.sin(2.0 * k * x_m))
+    return np.stack(forces)
+
+
+def drift_velocity_m_s(system: System, x_over_lambda, pa0_bar: float, pa1_bar: float) -> np.ndarray:
+    """Quasi-steady drift velocity of each component, ``<F_i> / (12 pi mu R0)``, shape ``(2, ...)``, m/s.
+
+    Sum over the first axis for the total drift.
+    """
+    r0 = system.bubble.equilibrium_radius_um * UM_M
+    return bjerknes_force_n(system, x_over_lambda, pa0_bar, pa1_bar) / (
+        12.0 * math.pi * system.liquid.viscosity_pa_s * r0)
+
+
+def drift_lambda_per_cycle(system: System, x_over_lambda, pa0_bar: float, pa1_bar: float) -> np.ndarray:
+    """Total linear drift in lambda0 per acoustic cycle of f0 (u / (lambda0 f0) = u / c)."""
+    u = drift_velocity_m_s(system, x_over_lambda, pa0_bar, pa1_bar).sum(axis=0)
+    return u / system.liquid.sound_speed_m_s
+
+
+def pressure_amplitude_profile_bar(system: System, x_over_lambda, pa0_bar: float, pa1_bar: float) -> np.ndarray:
+    """Local pressure amplitude |PA_i sin(k_i x)| of each component, shape ``(2, ...)``, bar."""
+    x = np.asarray(x_over_lambda, float)
+    nu1 = system.drive.f1_khz / system.drive.f0_khz
+    return np.stack([np.abs(pa0_bar * np.sin(2.0 * np.pi * x)), np.abs(pa1_bar * np.sin(2.0 * np.pi * nu1 * x))])
+
+
+def antinodes_over_lambda(system: System, x_max_over_lambda: float = 0.5) -> list[np.ndarray]:
+    """Pressure antinodes of each component in [0, x_max] (x/lambda0): (2m+1) / (4 nu_i)."""
+    out = []
+    for nu in (1.0, system.drive.f1_khz / system.drive.f0_khz):
+        m = np.arange(0, int(np.ceil(2.0 * nu * x_max_over_lambda)) + 1)
+        x = (2 * m + 1) / (4.0 * nu)
+        out.append(x[x <= x_max_over_lambda + 1e-12])
+    return out
+
+
+def linear_equilibria(system: System, pa0_bar: float, pa1_bar: float, x_min_over_lambda: float = 0.0,
+                      x_max_over_lambda: float = 0.5, n_grid: int = 4001) -> tuple[np.ndarray, np.ndarray]:
+    """Zeros of the total linear drift in (x_min, x_max), split into (stable, unstable).
+
+    Stable: du/dx < 0 (the drift points towards the zero from both sides).
+    Zeros on the interval ends (the nodes and antinodes at x = 0, 0.25, 0.5)
+    are included when the grid lands on them.
+    """
+    def u(x):
+        return float(drift_lambda_per_cycle(system, x, pa0_bar, pa1_bar))
+
+    grid = np.linspace(x_min_over_lambda, x_max_over_lambda, n_grid)
+    values = drift_lambda_per_cycle(system, grid, pa0_bar, pa1_bar)
+    scale = np.max(np.abs(values)) or 1.0
+    zeros = []
+    for i in range(n_grid - 1):
+        a, b = values[i], values[i + 1]
+        if abs(a) <= 1e-12 * scale:
+            zeros.append(grid[i])
+        elif a * b < 0:
+            zeros.append(brentq(u, grid[i], grid[i + 1], xtol=1e-14))
+    if abs(values[-1]) <= 1e-12 * scale:
+        zeros.append(grid[-1])
+    zeros = np.array(zeros)
+    h = 1e-6
+    slope = np.array([(u(min(z + h, x_max_over_lambda)) - u(max(z - h, x_min_over_lambda))) for z in zeros])
+    return zeros[slope < 0], zeros[slope > 0]

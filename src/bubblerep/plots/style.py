@@ -1,0 +1,51 @@
+"""Shared look of the figures and the one way they are saved (PNG and PDF, atomically)."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import matplotlib as mpl
+from matplotlib.figure import Figure
+
+FORMATS = ("png", "pdf")
+#: the paper colours the f0 component red and the f1 component blue
+COMPONENT_COLORS = {"f0": "#c0392b", "f1": "#1f5fa8"}
+RC = {
+    "font.size": 9,
+    "axes.titlesize": 10,
+    "axes.labelsize": 9,
+    "legend.fontsize": 8,
+    "legend.frameon": False,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "figure.constrained_layout.use": True,
+    "savefig.bbox": "tight",
+}
+
+
+def new_figure(width_in: float = 6.0, height_in: float = 4.0) -> Figure:
+    """A figure with the house style (no pyplot: no global state, no GUI backend)."""
+    with mpl.rc_context(RC):
+        return Figure(figsize=(width_in, height_in))
+
+
+def save_figure(fig: Figure, stem: str | os.PathLike, dpi: int = 200) -> list[Path]:
+    """Write ``stem.png`` and ``stem.pdf``, each to a temporary name first, then renamed."""
+    stem = Path(stem)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    written = []
+    with mpl.rc_context(RC):
+        for ext in FORMATS:
+            path = stem.with_name(f"{stem.name}.{ext}")
+            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".{ext}", dir=path.parent)
+            os.close(fd)
+            try:
+                fig.savefig(tmp, dpi=dpi, format=ext, metadata=None if ext == "pdf" else {"Software": "bubblerep"})
+                os.replace(tmp, path)
+            except BaseException:
+                Path(tmp).unlink(missing_ok=True)
+                raise
+            written.append(path)
+    return written

@@ -1,0 +1,33 @@
+# Figures: one rule per figure, NetCDF in, PNG and PDF out (targets fig1, fig2).
+
+
+rule fig1:
+    input:
+        rules.linear_theory.output,
+    output:
+        figure_outputs("fig1_linear_theory"),
+    log:
+        "logs/fig1.log",
+    threads: 1
+    params:
+        config=stage_config("figures"),
+        source=source_hash("plots/fig1.py", "plots/style.py"),
+        stem=lambda wildcards, output: os.path.splitext(output[0])[0],
+    shell:
+        "{BUBBLEREP} plot fig1 --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"
+
+
+rule fig2:
+    input:
+        expand(rules.bifurcation.output[0], pa1=[pa1_tag(v) for v in SETTINGS.bifurcation.pa1_bar]),
+    output:
+        figure_outputs("fig2_bifurcation"),
+    log:
+        "logs/fig2.log",
+    threads: 1
+    params:
+        config=stage_config("figures"),
+        source=source_hash("plots/fig2.py", "plots/style.py"),
+        stem=lambda wildcards, output: os.path.splitext(output[0])[0],
+    shell:
+        "{BUBBLEREP} plot fig2 --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"

@@ -1,0 +1,30 @@
+# Physics stages: linear theory (Fig. 1 data) and the bifurcation diagrams (Fig. 2 data).
+
+
+rule linear_theory:
+    output:
+        "results/linear_theory.nc",
+    log:
+        "logs/linear_theory.log",
+    threads: 1
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "linear_theory"),
+        source=source_hash("params.py", "physics/linear.py", "experiments/linear_theory.py", "io.py"),
+    shell:
+        "{BUBBLEREP} linear-theory --config-json {params.config:q} --out {output} > {log} 2>&1"
+
+
+rule bifurcation:
+    output:
+        "results/bifurcation/pa1_{pa1}bar.nc",
+    log:
+        "logs/bifurcation/pa1_{pa1}bar.log",
+    wildcard_constraints:
+        pa1=r"\d+\.\d{3}",
+    threads: workflow.cores
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "bifurcation"),
+        source=source_hash(*CORE_SOURCE, "experiments/bifurcation.py"),
+    shell:
+        "{BUBBLEREP} bifurcation --config-json {params.config:q} --pa1 {wildcards.pa1} "
+        "--threads {threads} --out {output} > {log} 2>&1"
