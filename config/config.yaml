@@ -1,6 +1,7 @@
 # bubblerep: the paper's settings (Klapcsik et al., Tables 1-2 and Section 2).
 # Every key is checked against workflow/schemas/config.schema.yaml and the ranges in
 # src/bubblerep (params.py, experiments/*.py) before any job starts.
+# Write floats with a dot (1.0e-10): YAML reads 1e-10 as a string.
 
 liquid:                          # water (paper, Section 2)
   density_kg_m3: 998.0           # rho_L

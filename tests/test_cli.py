@@ -74,3 +74,20 @@ def test_console_script_rejects_bad_arguments():
     assert "invalid float value" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
     proc = subprocess.run([exe, "simulate", "--help"], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0 and "--cycles" in proc.stdout and "example" in proc.stdout
+
+
+def test_bifurcation_stage_needs_its_amplitude(capsys):
+    assert main(["bifurcation", "--out", "x.nc"]) == 2
+    assert "--pa1" in capsys.readouterr().err
+    assert main(["bifurcation", "--pa1", "-1", "--out", "x.nc"]) == 2
+    assert "pa1_bar" in capsys.readouterr().err
+
+
+def test_plot_reports_a_missing_input(tmp_path, capsys):
+    assert main(["plot", "fig2", "--input", str(tmp_path / "none.nc"), "--out", str(tmp_path / "f")]) == 2
+    assert "no such NetCDF file" in capsys.readouterr().err
+
+
+def test_schema_stage_prints_the_schema(capsys):
+    assert main(["schema"]) == 0
+    assert "bifurcation" in capsys.readouterr().out

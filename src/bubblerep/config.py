@@ -60,7 +60,11 @@ def validate_config(config: Mapping[str, Any] | None) -> Config:
 
 
 def read_config(path: str | Path | None = None, text: str | None = None) -> dict[str, Any]:
-    """The raw mapping from a YAML file, or from JSON/YAML text (what Snakemake rules pass)."""
+    """The raw mapping from a YAML file, or from JSON text (what the Snakemake rules pass).
+
+    In YAML write floats with a dot or a sign in the exponent's mantissa (``1.0e-10``):
+    YAML 1.1 reads ``1e-10`` as a string, which validation then rejects.
+    """
     import yaml
 
     if path is not None and text is not None:
@@ -70,9 +74,12 @@ def read_config(path: str | Path | None = None, text: str | None = None) -> dict
         if not file.is_file():
             raise ParameterError(f"config file not found: {file}")
         text = file.read_text()
-    raw = yaml.safe_load(text) if text else {}  # JSON is YAML
-    if raw is None:
+    if not text:
         raw = {}
+    elif path is None:
+        raw = json.loads(text)  # YAML would read 1e-10 (no dot) as a string
+    else:
+        raw = yaml.safe_load(text) or {}
     if not isinstance(raw, dict):
         raise ParameterError("a config must hold a mapping of sections")
     return raw

@@ -1,0 +1,59 @@
+"""The configuration: the shipped files validate, bad keys are named, the schema is generated."""
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from bubblerep.config import json_schema, read_config, sections_json, validate_config
+from bubblerep.params import ParameterError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.parametrize("name", ["config.yaml", "quick.yaml"])
+def test_shipped_configs_validate(name):
+    cfg = validate_config(read_config(ROOT / "config" / name))
+    assert cfg.system.bubble.equilibrium_radius_um == 60.0
+    assert cfg.bifurcation.pa0_start_bar == 0.1 and cfg.bifurcation.pa0_stop_bar == 0.6
+
+
+def test_paper_config_holds_the_papers_values():
+    cfg = validate_config(read_config(ROOT / "config" / "config.yaml"))
+    b = cfg.bifurcation
+    assert (b.pa0_steps, b.transient_cycles, b.recorded_cycles, len(b.x0_over_lambda)) == (151, 8192, 256, 5)
+    assert all(0.05 < x < 0.2 for x in b.x0_over_lambda) and b.pa1_bar == (0.1,)
+    assert cfg.solver.atol == cfg.solver.rtol == 1e-10
+
+
+@pytest.mark.parametrize("config, key", [
+    ({"bifurkation": {}}, "bifurkation"),
+    ({"bifurcation": {"pa0_step": 10}}, "bifurcation.pa0_step"),
+    ({"bifurcation": {"pa0_steps": 0}}, "bifurcation.pa0_steps"),
+    ({"bifurcation": {"pa1_bar": [0.1, -0.2]}}, "bifurcation.pa1_bar"),
+    ({"bifurcation": {"pa1_bar": []}}, "bifurcation.pa1_bar"),
+    ({"bifurcation": {"x0_over_lambda": [0.1, 0.7]}}, "bifurcation.x0_over_lambda"),
+    ({"bifurcation": {"pa0_stop_bar": 0.05}}, "bifurcation.pa0_stop_bar"),
+    ({"bifurcation": {"transient_cycles": 10.5}}, "bifurcation.transient_cycles"),
+    ({"linear_theory": {"x_max_over_lambda": 0.0}}, "linear_theory.x_max_over_lambda"),
+    ({"figures": {"dpi": 5}}, "figures.dpi"),
+    ({"solver": {"atol": "1e-10"}}, "solver.atol"),
+    ({"drive": {"f1_khz": -50}}, "drive.f1_khz"),
+    ({"bubble": 3}, "bubble"),
+])
+def test_bad_key_is_named(config, key):
+    with pytest.raises(ParameterError, match=key.replace(".", r"\.")):
+        validate_config(config)
+
+
+def test_committed_schema_is_the_generated_one():
+    committed = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    assert committed == json_schema(), "run: bubblerep schema --out workflow/schemas/config.schema.yaml"
+
+
+def test_sections_json_is_canonical():
+    assert sections_json({"b": {"y": 1, "x": 2}}, "b", "a") == '{"a": {}, "b": {"x": 2, "y": 1}}'
+
+
+def test_json_text_keeps_floats():
+    assert read_config(text='{"solver": {"atol": 1e-10}}')["solver"]["atol"] == 1e-10
