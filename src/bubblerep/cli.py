@@ -135,6 +135,43 @@ def _plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _train(args: argparse.Namespace) -> int:
+    from .agents.policy import export_policy
+    from .agents.train import train
+    from .envs.vector_env import BubblePositionVectorEnv
+    from .io import provenance, write_netcdf
+
+    raw, cfg = _config(args)
+    training = cfg.training
+    if args.total_env_steps is not None:
+        training = type(training).from_dict({**training.to_dict(), "total_env_steps": args.total_env_steps})
+        raw = {**raw, "training": training.to_dict()}
+    env = BubblePositionVectorEnv(training.num_envs, raw)
+    start = time.perf_counter()
+    result = train(env, cfg.agent, training, checkpoint=args.checkpoint, resume=args.resume,
+                   progress=not args.no_progress)
+    log = result.log
+    print(f"{training.total_env_steps} environment steps in {time.perf_counter() - start:.1f} s; "
+          f"{log.sizes['episode']} episodes, {int(log.failures[-1]) if log.sizes['step'] else 0} failed simulations")
+    log.attrs.update(provenance("DDPG training log", raw, seed=training.seed))
+    print(f"wrote {write_netcdf(log, args.log_out)}")
+    if args.policy_out:
+        print(f"wrote {export_policy(result.agent, args.policy_out, {'config': raw})}")
+    return 0
+
+
+def _policy_act(args: argparse.Namespace) -> int:
+    from .agents.policy import load_policy
+
+    policy = load_policy(args.policy)
+    try:
+        action = policy(np.array(args.obs, np.float32))
+    except ValueError as exc:
+        raise ParameterError(str(exc)) from None
+    print(json.dumps({"obs": args.obs, "action": action.tolist()}))
+    return 0
+
+
 def _schema(args: argparse.Namespace) -> int:
     import yaml
 
@@ -209,6 +246,31 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("--out", required=True, metavar="STEM", help="output path without extension")
     _add_config_args(plot)
     plot.set_defaults(func=_plot)
+
+    tr = stages.add_parser(
+        "train", help="train DDPG on the position-control environment",
+        description="Train DDPG (sections agent, training, env) on the batched environment; writes the "
+                    "training log (NetCDF) and, with --policy-out, the trained actor.",
+        epilog="example: bubblerep train --config config/quick.yaml --total-env-steps 2000 --log-out log.nc "
+               "--policy-out policy.pt")
+    _add_config_args(tr)
+    tr.add_argument("--total-env-steps", type=int, metavar="N", help="override training.total_env_steps")
+    tr.add_argument("--log-out", required=True, metavar="FILE.nc")
+    tr.add_argument("--policy-out", metavar="FILE.pt")
+    tr.add_argument("--checkpoint", metavar="FILE.pt", help="write checkpoints here (see training.checkpoint_*)")
+    tr.add_argument("--resume", metavar="FILE.pt", help="continue from this checkpoint")
+    tr.add_argument("--no-progress", action="store_true")
+    tr.set_defaults(func=_train)
+
+    pol = stages.add_parser("policy", help="use an exported policy")
+    pol_stages = pol.add_subparsers(dest="policy_stage", required=True, metavar="ACTION", parser_class=_Parser)
+    act = pol_stages.add_parser("act", help="print the action for one observation",
+                                description="Observation [4 x_T, 4 x_t, 4 x_(t-1)] (x in lambda0) -> "
+                                            "[PA0, PA1] in bar, as JSON.",
+                                epilog="example: bubblerep policy act --policy p.pt --obs 0.8 0.4 0.4")
+    act.add_argument("--policy", required=True, metavar="FILE.pt")
+    act.add_argument("--obs", required=True, type=float, nargs="+", metavar="X")
+    act.set_defaults(func=_policy_act)
 
     schema = stages.add_parser("schema", help="print (or write) the config's JSON schema, as YAML",
                                description="The schema Snakemake validates the config with, generated from "

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar, Mapping
 
+from .agents.settings import DDPGSettings, TrainingSettings
+from .envs.settings import EnvSettings
 from .experiments.bifurcation import BifurcationSettings
 from .experiments.linear_theory import LinearTheorySettings
 from .params import ParameterError, Section, Solver, System, bounded
@@ -35,6 +37,9 @@ class Config:
     linear_theory: LinearTheorySettings
     bifurcation: BifurcationSettings
     figures: FigureSettings
+    env: EnvSettings
+    agent: DDPGSettings
+    training: TrainingSettings
 
 
 _STAGE_SECTIONS = {
@@ -42,6 +47,9 @@ _STAGE_SECTIONS = {
     "linear_theory": LinearTheorySettings,
     "bifurcation": BifurcationSettings,
     "figures": FigureSettings,
+    "env": EnvSettings,
+    "agent": DDPGSettings,
+    "training": TrainingSettings,
 }
 SECTIONS = (*PHYSICS_SECTIONS, *_STAGE_SECTIONS)
 
@@ -95,8 +103,10 @@ def _field_schema(field) -> dict[str, Any]:
     kind = str(field.type)
     if kind == "bool":
         schema: dict[str, Any] = {"type": "boolean"}
+    elif "choices" in meta:
+        schema = {"type": "string", "enum": list(meta["choices"])}
     else:
-        number: dict[str, Any] = {"type": "integer" if kind == "int" else "number"}
+        number: dict[str, Any] = {"type": "integer" if kind == "int" or "int" in kind else "number"}
         if meta.get("lo") is not None:
             number["exclusiveMinimum" if meta["lo_open"] else "minimum"] = meta["lo"]
         if meta.get("hi") is not None:

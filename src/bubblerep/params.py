@@ -38,6 +38,11 @@ def bounded(default, lo=None, hi=None, *, lo_open=False, hi_open=False, unit="",
     )
 
 
+def choice(default: str, options: tuple[str, ...], *, doc: str = ""):
+    """A dataclass field taking one of ``options``."""
+    return field(default=default, metadata={"choices": tuple(options), "doc": doc})
+
+
 def _range_text(meta: Mapping[str, Any]) -> str:
     lo, hi, unit = meta["lo"], meta["hi"], meta["unit"]
     unit = f" {unit}" if unit else ""
@@ -79,12 +84,17 @@ class Section:
             if f.type in ("bool", bool):
                 if not isinstance(value, (bool, np.bool_)):
                     raise ParameterError(f"{key} = {value!r} must be true or false")
+            elif "choices" in f.metadata:
+                if value not in f.metadata["choices"]:
+                    raise ParameterError(f"{key} = {value!r} must be one of {', '.join(f.metadata['choices'])}")
             elif str(f.type).startswith("tuple"):
                 if isinstance(value, (str, bytes)) or not np.iterable(value) or len(value) == 0:
                     raise ParameterError(f"{key} = {value!r} must be a non-empty list, each {_range_text(f.metadata)}")
+                integer = "int" in str(f.type)
                 for item in value:
-                    _check_number(f"{key}[]", item, f.metadata, integer=False)
-                object.__setattr__(self, f.name, tuple(float(v) for v in value))  # frozen and hashable
+                    _check_number(f"{key}[]", item, f.metadata, integer=integer)
+                cast = int if integer else float
+                object.__setattr__(self, f.name, tuple(cast(v) for v in value))  # frozen and hashable
             else:
                 _check_number(key, value, f.metadata, integer=f.type in ("int", int))
 

@@ -234,3 +234,184 @@ properties:
         maximum: 1200
         default: 200
         description: dots per inch (PNG)
+  env:
+    type: object
+    description: Position-control environment (paper Section 3, Table 2).
+    additionalProperties: false
+    properties:
+      step_cycles:
+        type: integer
+        minimum: 1
+        default: 50
+        description: acoustic cycles per action
+      max_episode_steps:
+        type: integer
+        minimum: 1
+        default: 12
+        description: actions per episode
+      x_min_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        default: 0.05
+        description: lambda0
+      x_max_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        default: 0.25
+        description: lambda0
+      pa_min_bar:
+        type: number
+        minimum: 0.0
+        default: 0.0
+        description: bar
+      pa_max_bar:
+        type: number
+        exclusiveMinimum: 0.0
+        default: 1.0
+        description: bar
+      reward_exponent:
+        type: number
+        exclusiveMinimum: 0.0
+        default: 0.2
+        description: k in r = 1 - (d/d_max)^k
+      success_tolerance_over_lambda:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.5
+        default: 0.01
+        description: lambda0
+      failure_penalty:
+        type: number
+        default: -1.0
+        description: reward of a step whose simulation failed
+      window_exit:
+        type: string
+        enum:
+        - clip
+        - terminate
+        default: clip
+        description: 'bubble outside [x_min, x_max]: clip the observation and go on, or terminate with
+          failure_penalty'
+      observation_scale:
+        type: number
+        exclusiveMinimum: 0.0
+        default: 4.0
+        description: 'observations are scale * x/lambda0 (paper: 4 = 1/x_max)'
+      threads:
+        type: integer
+        minimum: 1
+        default: 1
+        description: numba threads of the batched environment
+  agent:
+    type: object
+    description: 'The ``agent`` config section: hyperparameters (paper Table 1) and the network.'
+    additionalProperties: false
+    properties:
+      learning_rate:
+        type: number
+        exclusiveMinimum: 0.0
+        default: 0.00025
+        description: Adam, actor and critic
+      gamma:
+        type: number
+        minimum: 0.0
+        exclusiveMaximum: 1.0
+        default: 0.99
+        description: discount factor
+      batch_size:
+        type: integer
+        minimum: 1
+        default: 256
+      buffer_size:
+        type: integer
+        minimum: 1
+        default: 10000
+        description: transitions
+      tau:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+        default: 0.005
+        description: soft target update weight
+      exploration_noise:
+        type: number
+        minimum: 0.0
+        default: 0.1
+        description: std of the Gaussian action noise
+      noise_space:
+        type: string
+        enum:
+        - normalized
+        - action
+        default: normalized
+        description: 'normalized: std = noise * (high - low)/2; action: std = noise in action units'
+      policy_delay:
+        type: integer
+        minimum: 1
+        default: 2
+        description: critic updates per actor and target update
+      hidden_layers:
+        type: array
+        items:
+          type: integer
+          minimum: 1
+        minItems: 1
+        default:
+        - 256
+        - 256
+        description: neurons per hidden layer
+      activation:
+        type: string
+        enum:
+        - relu
+        - tanh
+        default: tanh
+        description: hidden-layer activation
+  training:
+    type: object
+    description: The ``training`` config section.
+    additionalProperties: false
+    properties:
+      total_env_steps:
+        type: integer
+        minimum: 1
+        default: 100000
+        description: environment steps (all environments)
+      num_envs:
+        type: integer
+        minimum: 1
+        default: 1
+        description: environments stepped together (one batched call)
+      seed:
+        type: integer
+        minimum: 0
+        default: 1
+      device:
+        type: string
+        enum:
+        - auto
+        - cpu
+        - cuda
+        default: auto
+        description: 'auto: CUDA if available'
+      torch_threads:
+        type: integer
+        minimum: 1
+        default: 1
+        description: fixed, since the thread count changes float results
+      learning_starts:
+        type: integer
+        minimum: 0
+        default: 1000
+        description: environment steps of uniform random actions
+      updates_per_env_step:
+        type: integer
+        minimum: 1
+        default: 1
+      checkpoint_every_env_steps:
+        type: integer
+        minimum: 0
+        default: 0
+        description: '0: only at the end'

@@ -1,0 +1,1 @@
+"""Agents: DDPG (PyTorch): networks, replay buffer, update, training loop, policy export."""

@@ -1,0 +1,67 @@
+"""A trained actor as a standalone file: architecture, action scaling and weights.
+
+Loading needs torch and :mod:`bubblerep.agents.networks` only, not the training code.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from .networks import Actor
+
+POLICY_FORMAT = "bubblerep-policy-1"
+
+
+def export_policy(agent, path: str | Path, metadata: dict[str, Any] | None = None) -> Path:
+    """Write the actor of a :class:`~bubblerep.agents.ddpg.DDPG` agent to ``path``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    actor = agent.actor
+    first, last = actor.net[0], actor.net[-1]
+    torch.save({
+        "format": POLICY_FORMAT,
+        "obs_dim": first.in_features,
+        "act_dim": last.out_features,
+        "hidden_layers": list(agent.settings.hidden_layers),
+        "activation": agent.settings.activation,
+        "action_low": agent.action_low.tolist(),
+        "action_high": agent.action_high.tolist(),
+        "state_dict": {k: v.detach().cpu() for k, v in actor.state_dict().items()},
+        "metadata": metadata or {},
+    }, path)
+    return path
+
+
+class Policy:
+    """obs (…, obs_dim) -> action (…, act_dim), deterministic, on the CPU."""
+
+    def __init__(self, spec: dict[str, Any]):
+        if spec.get("format") != POLICY_FORMAT:
+            raise ValueError(f"not a bubblerep policy file (format {spec.get('format')!r})")
+        self.spec = spec
+        self.actor = Actor(spec["obs_dim"], spec["act_dim"], spec["hidden_layers"], spec["activation"],
+                           spec["action_low"], spec["action_high"])
+        self.actor.load_state_dict(spec["state_dict"])
+        self.actor.eval()
+
+    @property
+    def obs_dim(self) -> int:
+        return self.spec["obs_dim"]
+
+    def __call__(self, obs) -> np.ndarray:
+        obs = np.asarray(obs, np.float32)
+        if obs.shape[-1] != self.obs_dim:
+            raise ValueError(f"observation has {obs.shape[-1]} values; the policy takes {self.obs_dim}")
+        with torch.no_grad():
+            return self.actor(torch.as_tensor(obs)).numpy()
+
+
+def load_policy(path: str | Path) -> Policy:
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no such policy file: {path}")
+    return Policy(torch.load(path, map_location="cpu", weights_only=True))

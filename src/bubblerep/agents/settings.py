@@ -1,0 +1,43 @@
+"""The ``agent`` and ``training`` config sections (plain data: importing them needs no torch)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from ..params import Section, bounded, choice
+
+
+@dataclass(frozen=True)
+class DDPGSettings(Section):
+    """The ``agent`` config section: hyperparameters (paper Table 1) and the network."""
+
+    SECTION: ClassVar[str] = "agent"
+    learning_rate: float = bounded(2.5e-4, 0.0, lo_open=True, doc="Adam, actor and critic")
+    gamma: float = bounded(0.99, 0.0, 1.0, hi_open=True, doc="discount factor")
+    batch_size: int = bounded(256, 1)
+    buffer_size: int = bounded(10_000, 1, unit="transitions")
+    tau: float = bounded(5e-3, 0.0, 1.0, lo_open=True, doc="soft target update weight")
+    exploration_noise: float = bounded(0.1, 0.0, doc="std of the Gaussian action noise")
+    # The paper's 0.1 does not say in which units; CleanRL, its reference, scales the noise
+    # by the action half-range, i.e. 0.1 in the [-1, 1] space of the tanh output (0.05 bar here).
+    noise_space: str = choice("normalized", ("normalized", "action"),
+                              doc="normalized: std = noise * (high - low)/2; action: std = noise in action units")
+    policy_delay: int = bounded(2, 1, doc="critic updates per actor and target update")
+    hidden_layers: tuple[int, ...] = bounded((256, 256), 1, unit="neurons per hidden layer")
+    activation: str = choice("tanh", ("relu", "tanh"), doc="hidden-layer activation")
+
+
+@dataclass(frozen=True)
+class TrainingSettings(Section):
+    """The ``training`` config section."""
+
+    SECTION: ClassVar[str] = "training"
+    total_env_steps: int = bounded(100_000, 1, unit="environment steps (all environments)")
+    num_envs: int = bounded(1, 1, doc="environments stepped together (one batched call)")
+    seed: int = bounded(1, 0)
+    device: str = choice("auto", ("auto", "cpu", "cuda"), doc="auto: CUDA if available")
+    torch_threads: int = bounded(1, 1, doc="fixed, since the thread count changes float results")
+    learning_starts: int = bounded(1000, 0, unit="environment steps of uniform random actions")
+    updates_per_env_step: int = bounded(1, 1)
+    checkpoint_every_env_steps: int = bounded(0, 0, doc="0: only at the end")

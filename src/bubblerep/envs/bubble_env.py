@@ -1,0 +1,105 @@
+"""The position-control environment: one bubble, one Gymnasium ``Env``.
+
+Observation ``[s x_T, s x_t, s x_{t-1}]`` (s = ``env.observation_scale``, paper 4,
+positions in lambda0 clipped to the window), action ``[PA0, PA1]`` in bar. One
+step integrates ``env.step_cycles`` acoustic cycles at fixed amplitudes from
+the carried state (radius, its velocity, position, translational velocity),
+acoustic phase and step size, so steps join into one continuous trajectory.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+import gymnasium as gym
+import numpy as np
+
+from ..config import validate_config
+from ..params import ParameterError
+from ..solvers.batch import solve_trajectory
+from ..solvers.status import Status
+from .settings import EnvSettings
+
+
+def spaces(settings: EnvSettings) -> tuple[gym.spaces.Box, gym.spaces.Box]:
+    """(observation space, action space) of one environment."""
+    s = settings
+    obs = gym.spaces.Box(s.observation_scale * s.x_min_over_lambda, s.observation_scale * s.x_max_over_lambda,
+                         shape=(3,), dtype=np.float32)
+    act = gym.spaces.Box(s.pa_min_bar, s.pa_max_bar, shape=(2,), dtype=np.float32)
+    return obs, act
+
+
+def draw_start(rng: np.random.Generator, settings: EnvSettings, options: Mapping[str, Any] | None):
+    """Initial and target position: uniform in the window, or fixed by ``options`` x0 / x_target.
+
+    Both are always drawn, so fixing one does not shift the random stream.
+    """
+    lo, hi = settings.x_min_over_lambda, settings.x_max_over_lambda
+    x0, x_target = rng.uniform(lo, hi), rng.uniform(lo, hi)
+    options = options or {}
+    unknown = set(options) - {"x0", "x_target"}
+    if unknown:
+        raise ParameterError(f"unknown reset option(s) {sorted(unknown)}; allowed: x0, x_target")
+    for key in ("x0", "x_target"):
+        if key in options:
+            value = float(options[key])
+            if not lo <= value <= hi:
+                raise ParameterError(f"reset option {key} = {value} must be in [{lo}, {hi}] lambda0")
+    return float(options.get("x0", x0)), float(options.get("x_target", x_target))
+
+
+def step_outcome(settings: EnvSettings, x_new, x_target, status):
+    """(reward, terminated, success, failed, left_window) of a step, for arrays of environments."""
+    failed = np.asarray(status) != Status.OK
+    success = ~failed & (np.abs(np.asarray(x_new) - x_target) < settings.success_tolerance_over_lambda)
+    left = ~failed & ~settings.in_window(x_new) if settings.window_exit == "terminate" else np.zeros_like(failed)
+    reward = np.where(failed | left, settings.failure_penalty, settings.reward(x_new, x_target))
+    return reward, success | failed | left, success, failed, left
+
+
+class BubblePositionEnv(gym.Env):
+    """Move the bubble to the target; ``gymnasium.make("bubblerep/BubblePosition-v0", config=...)``.
+
+    ``config`` is a bubblerep config mapping (sections liquid, bubble, drive, model,
+    solver, env); missing sections take the paper's values. Truncation at
+    ``env.max_episode_steps`` comes from the TimeLimit wrapper that ``make`` adds.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, config: Mapping[str, Any] | None = None):
+        cfg = validate_config(config)
+        self.system, self.solver, self.settings = cfg.system, cfg.solver, cfg.env
+        self.observation_space, self.action_space = spaces(self.settings)
+        self._y = self._tau = self._h = self._x_target = None
+
+    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
+        super().reset(seed=seed)
+        x0, self._x_target = draw_start(self.np_random, self.settings, options)
+        self._y = np.array([1.0, 0.0, x0, 0.0])  # at rest, R = R0
+        self._tau = 0.0
+        self._h = self.solver.h_init_cycles
+        return self.settings.observe(self._x_target, x0, x0), {"x": x0, "x_target": self._x_target}
+
+    def step(self, action):
+        if self._y is None:
+            raise RuntimeError("call reset() before step()")
+        s = self.settings
+        pa = np.clip(np.asarray(action, dtype=float).reshape(2), s.pa_min_bar, s.pa_max_bar)
+        traj = solve_trajectory(self.system, self.solver, self._y, s.step_cycles, pa[0], pa[1],
+                                tau0=self._tau, h0_cycles=self._h)
+        x_before = float(self._y[2])
+        x_new = traj.x_final if traj.ok else x_before
+        reward, terminated, success, failed, left = step_outcome(s, x_new, self._x_target, traj.status)
+        if traj.ok:
+            self._y, self._tau, self._h = traj.state, traj.tau, traj.h_next_cycles
+        obs = s.observe(self._x_target, x_new, x_before)
+        info = {
+            "x": x_new, "x_target": self._x_target, "pa_bar": pa,
+            "x_mean_cycles": traj.x_mean, "r_min": float(np.nanmin(traj.r_min)) if traj.ok else np.nan,
+            "r_max": float(np.nanmax(traj.r_max)) if traj.ok else np.nan,
+            "solver_steps": traj.accepted_steps + traj.rejected_steps, "status": traj.status.name,
+            "success": bool(success), "failed": bool(failed), "left_window": bool(left),
+        }
+        return obs, float(reward), bool(terminated), False, info

@@ -1,0 +1,128 @@
+"""N position-control environments stepped together: one call of the parallel batch driver per step.
+
+Equal to N :class:`~bubblerep.envs.bubble_env.BubblePositionEnv` seeded with
+``seed + i`` and given the same actions. Autoreset is Gymnasium 1.x NEXT_STEP:
+the step after an episode ends resets that environment and ignores its action
+(reward 0, not terminated, not truncated); a learner must not store that
+transition.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from ..config import validate_config
+from ..params import ParameterError
+from ..solvers.batch import solve_batch
+from ..solvers.status import Status
+from .bubble_env import draw_start, spaces, step_outcome
+
+
+class BubblePositionVectorEnv(VectorEnv):
+    """``gymnasium.make_vec("bubblerep/BubblePosition-v0", num_envs=N, config=...)``.
+
+    ``max_episode_steps`` given here wins over ``config["env"]["max_episode_steps"]``.
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(self, num_envs: int = 1, config: Mapping[str, Any] | None = None,
+                 max_episode_steps: int | None = None):
+        if int(num_envs) < 1:
+            raise ParameterError(f"num_envs = {num_envs} must be >= 1")
+        cfg = validate_config(config)
+        self.system, self.solver, self.settings = cfg.system, cfg.solver, cfg.env
+        self.num_envs = int(num_envs)
+        self.max_episode_steps = int(max_episode_steps or self.settings.max_episode_steps)
+        self.single_observation_space, self.single_action_space = spaces(self.settings)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        n = self.num_envs
+        self._rngs = [np.random.default_rng() for _ in range(n)]
+        self._y = np.zeros((n, 4))
+        self._tau = np.zeros(n)
+        self._h = np.full(n, self.solver.h_init_cycles)
+        self._x_target = np.zeros(n)
+        self._elapsed = np.zeros(n, np.int64)
+        self._autoreset = np.zeros(n, bool)
+
+    def _reset_rows(self, rows, options=None) -> None:
+        for i in rows:
+            x0, self._x_target[i] = draw_start(self._rngs[i], self.settings, options and {
+                k: np.broadcast_to(v, (self.num_envs,))[i] for k, v in options.items()})
+            self._y[i] = (1.0, 0.0, x0, 0.0)
+        self._tau[rows] = 0.0
+        self._h[rows] = self.solver.h_init_cycles
+        self._elapsed[rows] = 0
+        self._autoreset[rows] = False
+
+    def reset(self, *, seed: int | list[int] | None = None, options: Mapping[str, Any] | None = None):
+        """Reset all environments; ``seed`` int seeds env i with ``seed + i`` (as Gymnasium's SyncVectorEnv).
+
+        ``options`` may hold ``x0`` and ``x_target``, scalars or one value per environment.
+        """
+        if seed is not None:
+            seeds = [seed + i for i in range(self.num_envs)] if np.isscalar(seed) else list(seed)
+            if len(seeds) != self.num_envs:
+                raise ParameterError(f"{len(seeds)} seeds for {self.num_envs} environments")
+            self._rngs = [gym.utils.seeding.np_random(int(s))[0] for s in seeds]
+        self._reset_rows(np.arange(self.num_envs), options)
+        x = self._y[:, 2].copy()
+        return self.settings.observe(self._x_target, x, x), {"x": x, "x_target": self._x_target.copy()}
+
+    def step(self, actions):
+        s, n = self.settings, self.num_envs
+        pa = np.clip(np.asarray(actions, dtype=float).reshape(n, 2), s.pa_min_bar, s.pa_max_bar)
+        resetting = np.flatnonzero(self._autoreset)
+        active = np.flatnonzero(~self._autoreset)
+        x_before = self._y[:, 2].copy()
+
+        status = np.full(n, int(Status.OK))
+        x_mean = np.full((n, s.step_cycles), np.nan)
+        r_min, r_max, steps = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, np.int64)
+        if active.size:
+            batch = solve_batch(self.system, self.solver, pa[active, 0], pa[active, 1], self._y[active],
+                                s.step_cycles, tau0=self._tau[active], h0_cycles=self._h[active],
+                                threads=s.threads)
+            ok = batch.status == Status.OK
+            good = active[ok]
+            self._y[good], self._tau[good], self._h[good] = batch.state[ok], batch.tau[ok], batch.h_next_cycles[ok]
+            status[active], x_mean[active] = batch.status, batch.x_mean
+            r_min[active], r_max[active] = np.nanmin(batch.r_min, axis=1), np.nanmax(batch.r_max, axis=1)
+            steps[active] = batch.accepted_steps + batch.rejected_steps
+        x_new = self._y[:, 2].copy()
+        reward, terminated, success, failed, left = step_outcome(s, x_new, self._x_target, status)
+        self._elapsed[active] += 1
+        truncated = ~terminated & (self._elapsed >= self.max_episode_steps)
+
+        # NEXT_STEP autoreset: these environments start over and ignored their action
+        self._reset_rows(resetting)
+        reward[resetting] = 0.0
+        for flags in (terminated, truncated, success, failed, left):
+            flags[resetting] = False
+        x_before[resetting] = x_new[resetting] = self._y[resetting, 2]
+
+        obs = s.observe(self._x_target, x_new, x_before)
+        self._autoreset = terminated | truncated
+        info = {"x": x_new, "x_target": self._x_target.copy(), "pa_bar": pa, "x_mean_cycles": x_mean,
+                "r_min": r_min, "r_max": r_max, "solver_steps": steps, "status": status,
+                "success": success, "failed": failed, "left_window": left,
+                "reset": np.isin(np.arange(n), resetting)}
+        return obs, reward.astype(np.float64), terminated, truncated, info
+
+    # -- checkpointing: the whole simulation state, so a resumed run continues exactly
+    def get_state(self) -> dict[str, Any]:
+        return {"y": self._y.copy(), "tau": self._tau.copy(), "h": self._h.copy(),
+                "x_target": self._x_target.copy(), "elapsed": self._elapsed.copy(), "autoreset": self._autoreset.copy(),
+                "rngs": [rng.bit_generator.state for rng in self._rngs]}
+
+    def set_state(self, state: Mapping[str, Any]) -> None:
+        for key in ("y", "tau", "h", "x_target", "elapsed", "autoreset"):
+            getattr(self, f"_{key}")[...] = state[key]
+        for rng, rng_state in zip(self._rngs, state["rngs"]):
+            rng.bit_generator.state = rng_state
