@@ -54,3 +54,39 @@ bifurcation:                     # Fig. 2: mean position over PA0 at fixed PA1
 
 figures:
   dpi: 200                       # PNG resolution; every figure is also written as PDF
+
+env:                             # the control problem (paper Section 3, Table 2)
+  step_cycles: 50                # acoustic cycles per action (amplitudes held constant)
+  max_episode_steps: 12          # actions per episode, then truncation
+  x_min_over_lambda: 0.05        # observation limits x_min, x_max (also the random start/target range)
+  x_max_over_lambda: 0.25
+  pa_min_bar: 0.0                # action limits P_A,min, P_A,max for both components
+  pa_max_bar: 1.0
+  reward_exponent: 0.2           # k in r = 1 - (d/d_max)^k
+  success_tolerance_over_lambda: 0.01  # |x - x_T| below this terminates the episode (success)
+  failure_penalty: -1.0          # reward of a step whose simulation failed (not in the paper)
+  window_exit: clip              # bubble outside [x_min, x_max]: clip (observe the edge, go on) or terminate
+  observation_scale: 4.0         # observation = 4 x/lambda0 (paper: normalised by x_max)
+  threads: 1                     # numba threads of the batched environment
+
+agent:                           # DDPG (paper Table 1)
+  learning_rate: 2.5e-4          # Adam, actor and critic
+  gamma: 0.99                    # discount factor
+  batch_size: 256
+  buffer_size: 10000
+  tau: 5.0e-3                    # soft target update weight
+  exploration_noise: 0.1         # Gaussian std...
+  noise_space: normalized        # ...in the [-1, 1] tanh space (0.05 bar here), as CleanRL; 'action': in bar
+  policy_delay: 2                # critic updates per actor/target update (CleanRL's DDPG; not in the paper)
+  hidden_layers: [256, 256]      # the paper's case-study network (256-256-Tanh)
+  activation: tanh               # relu or tanh in the hidden layers
+
+training:
+  total_env_steps: 100000        # environment steps (all environments together); not given in the paper
+  num_envs: 1                    # environments stepped together in one batched call
+  seed: 1                        # seeds Python, NumPy, torch, the environments and the action space
+  device: auto                   # auto (CUDA if available), cpu or cuda
+  torch_threads: 1               # fixed: the thread count changes float results
+  learning_starts: 1000          # uniform random actions before learning (not given in the paper)
+  updates_per_env_step: 1        # gradient updates per environment step
+  checkpoint_every_env_steps: 0  # 0: checkpoint only at the end (when a checkpoint path is given)

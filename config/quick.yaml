@@ -15,3 +15,8 @@ bifurcation:
 
 figures:
   dpi: 150
+
+training:
+  total_env_steps: 2000          # paper-scale training takes hours: see README
+  num_envs: 4
+  learning_starts: 256

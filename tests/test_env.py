@@ -142,3 +142,12 @@ def test_vector_failure_leaves_neighbours_alone():
     single.reset(seed=0, options={"x0": 0.1, "x_target": 0.2})
     _, r0, _, _, info0 = single.step(np.array([0.3, 0.1], np.float32))
     assert info["x"][0] == info0["x"] and reward[0] == r0
+
+
+def test_make_env_takes_the_time_limit_from_the_config():
+    from bubblerep.envs import make_env
+
+    env = make_env({"env": {"max_episode_steps": 2}})
+    env.reset(seed=0, options={"x0": 0.1, "x_target": 0.24})
+    flags = [env.step(np.zeros(2, np.float32))[3] for _ in range(2)]
+    assert flags == [False, True]

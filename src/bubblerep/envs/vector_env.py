@@ -93,7 +93,7 @@ class BubblePositionVectorEnv(VectorEnv):
             good = active[ok]
             self._y[good], self._tau[good], self._h[good] = batch.state[ok], batch.tau[ok], batch.h_next_cycles[ok]
             status[active], x_mean[active] = batch.status, batch.x_mean
-            r_min[active], r_max[active] = np.nanmin(batch.r_min, axis=1), np.nanmax(batch.r_max, axis=1)
+            r_min[good], r_max[good] = batch.r_min[ok].min(axis=1), batch.r_max[ok].max(axis=1)
             steps[active] = batch.accepted_steps + batch.rejected_steps
         x_new = self._y[:, 2].copy()
         reward, terminated, success, failed, left = step_outcome(s, x_new, self._x_target, status)
