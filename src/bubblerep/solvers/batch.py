@@ -54,13 +54,9 @@ def _per_run(value, n: int, name: str) -> np.ndarray:
     return arr.copy()
 
 
-def _run_rows_cpu(*args) -> None:
-    integrate_rows_parallel(*args)
-
-
 def _rows_runner(backend: Backend) -> Callable[..., None]:
     if backend == "cpu":
-        return _run_rows_cpu
+        return integrate_rows_parallel
     if backend == "cuda":
         from .cuda import run_rows_cuda
 
