@@ -29,13 +29,6 @@ V0, V1 = 21, 22  # Pi_i if v_ex enters the drag, else 0
 HARMONIC = 23  # 1.0 if f1 == 2 f0 (trigonometric reduction), else 0.0
 NCOEF = 24
 
-COEFFICIENT_NAMES = (
-    "C0", "C1", "C2", "C3", "C4", "C7", "C7/3", "C4*C7", "C11", "Dt", "3n",
-    "a0", "a1", "Q0", "Q1", "a0*Q0", "a1*Q1", "conv*a0*Q0", "conv*a1*Q1",
-    "4pi*nu0*Pi0", "4pi*nu1*Pi1", "vex*Pi0", "vex*Pi1", "harmonic",
-)
-
-
 def coefficient_table(system, pa0_bar: np.ndarray, pa1_bar: np.ndarray) -> np.ndarray:
     """Coefficients for each amplitude pair, shape ``(n, NCOEF)``.
 

@@ -48,11 +48,11 @@ def plot(ds: xr.Dataset) -> Figure:
             top.annotate("", xy=(end, y), xytext=(start, y),
                          arrowprops={"arrowstyle": "-|>", "color": COMPONENT_COLORS[comp], "lw": 1.6})
     top.set_ylim(0, 1.32)
-    top.set_ylabel(r"$|\sin(k_i x)|$  (pressure amplitude / $P_{A,i}$)")
+    top.set_ylabel(r"amplitude / $P_{A,i}$ = $|\sin(k_i x)|$")
     top.set_title(f"Linear theory, $R_0$ = {ds.attrs['equilibrium_radius_um']:g} µm "
                   f"($R_{{res}}$ = {float(ds.resonance_radius[0]):.0f} µm at {float(ds.frequency[0]):g} kHz, "
-                  f"{float(ds.resonance_radius[1]):.0f} µm at {float(ds.frequency[1]):g} kHz)")
-    top.legend(loc="lower right")
+                  f"{float(ds.resonance_radius[1]):.0f} µm at {float(ds.frequency[1]):g} kHz)", fontsize=9)
+    top.legend(loc="lower center")
 
     scale = 1e3  # mm/s
     for i, comp in enumerate(components):

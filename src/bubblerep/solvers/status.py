@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import enum
 
-import numpy as np
-
 
 class Status(enum.IntEnum):
     OK = 0
@@ -17,11 +15,6 @@ class Status(enum.IntEnum):
     MAX_STEPS = 3
     #: the SciPy reference integrator reported failure
     SCIPY_FAILED = 4
-
-
-def status_names(codes) -> list[str]:
-    """Readable names for an array of status codes."""
-    return [Status(int(c)).name for c in np.ravel(codes)]
 
 
 STATUS_FLAG_ATTRS = {
