@@ -83,16 +83,22 @@ def batch_inputs(n):
 
 
 def bench_threads(system, solver, n, repeats):
-    """Trajectory-steps (of 50 cycles) per second on 1 and 2 threads, alternating."""
+    """Environment steps (50 cycles each) per second on 1 and 2 threads.
+
+    Each repeat times 1 then 2 threads back to back; the scaling is the median of those
+    pairwise ratios, which drifts of a shared machine affect least (min and max kept too).
+    """
     pa0, pa1, y0 = batch_inputs(n)
     rates = {1: [], 2: []}
     for _ in range(repeats):
         for threads in (1, 2):
             dt, _ = timed(lambda: solve_batch(system, solver, pa0, pa1, y0, STEP_CYCLES, 0, threads=threads))
             rates[threads].append(n / dt)
-    best = {t: max(r) for t, r in rates.items()}
-    return {"trajectories": n, "steps_per_s": {str(t): v for t, v in best.items()},
-            "two_thread_scaling": best[2] / best[1]}
+    ratios = [b / a for a, b in zip(rates[1], rates[2])]
+    return {"trajectories": n, "repeats": repeats,
+            "steps_per_s": {str(t): statistics.median(r) for t, r in rates.items()},
+            "two_thread_scaling": statistics.median(ratios),
+            "two_thread_scaling_range": [min(ratios), max(ratios)]}
 
 
 def bench_gpu(system, solver, n):
@@ -126,7 +132,9 @@ def markdown_table(record) -> str:
     rows.append("")
     rows.append(f"Batch of {t['trajectories']} random environment steps: "
                 f"{t['steps_per_s']['1']:.0f} steps/s on 1 thread, {t['steps_per_s']['2']:.0f} on 2 "
-                f"({t['two_thread_scaling']:.2f}x).")
+                f"(median pairwise scaling {t['two_thread_scaling']:.2f}x, range "
+                f"{t['two_thread_scaling_range'][0]:.2f}-{t['two_thread_scaling_range'][1]:.2f}x over "
+                f"{t['repeats']} repeats).")
     return "\n".join(rows)
 
 
@@ -152,7 +160,7 @@ def main() -> None:
             print(f"PA=({pa0}, {pa1}) x0={x0}: RKCK {1e3 * case['seconds']['rkck']:.2f} ms, "
                   f"{case['rkck_vs_lsoda']:.0f}x vs solve_ivp LSODA, {case['rkck_vs_odeint']:.1f}x vs odeint",
                   flush=True)
-    threads = bench_threads(system, solver, args.batch, max(3, args.repeats // 2))
+    threads = bench_threads(system, solver, args.batch, max(5, args.repeats))
     print(f"batch of {args.batch}: 2-thread scaling {threads['two_thread_scaling']:.2f}x", flush=True)
 
     summary = {key: {"min": min(c[key] for c in cases),
