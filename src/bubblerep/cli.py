@@ -223,7 +223,7 @@ def build_parser() -> argparse.ArgumentParser:
                             description="Linear theory of the two standing waves: pressure-amplitude profiles, "
                                         "antinodes, resonance radii, the drift velocity of each component.")
     _add_config_args(lin)
-    lin.add_argument("--out", required=True, metavar="FILE.nc")
+    lin.add_argument("--out", required=True, metavar="FILE.nc", help="where to write the Fig. 1 data")
     lin.set_defaults(func=_linear_theory)
 
     bif = stages.add_parser(
@@ -236,13 +236,13 @@ def build_parser() -> argparse.ArgumentParser:
     bif.add_argument("--pa1", type=float, metavar="BAR", help="the fixed amplitude at f1, bar")
     bif.add_argument("--threads", type=int, help="CPU threads (default: all)")
     bif.add_argument("--no-progress", action="store_true", help="no progress bar")
-    bif.add_argument("--out", required=True, metavar="FILE.nc")
+    bif.add_argument("--out", required=True, metavar="FILE.nc", help="where to write the diagram's data")
     bif.set_defaults(func=_bifurcation)
 
     plot = stages.add_parser("plot", help="render a figure from its NetCDF input(s) as PNG and PDF",
                              description="Render one figure: " + "; ".join(f"{k}: {v}" for k, v in FIGURES.items()))
     plot.add_argument("figure", choices=sorted(FIGURES))
-    plot.add_argument("--input", nargs="+", required=True, metavar="FILE.nc")
+    plot.add_argument("--input", nargs="+", required=True, metavar="FILE.nc", help="the figure's NetCDF input(s)")
     plot.add_argument("--out", required=True, metavar="STEM", help="output path without extension")
     _add_config_args(plot)
     plot.set_defaults(func=_plot)
@@ -255,11 +255,12 @@ def build_parser() -> argparse.ArgumentParser:
                "--policy-out policy.pt")
     _add_config_args(tr)
     tr.add_argument("--total-env-steps", type=int, metavar="N", help="override training.total_env_steps")
-    tr.add_argument("--log-out", required=True, metavar="FILE.nc")
-    tr.add_argument("--policy-out", metavar="FILE.pt")
+    tr.add_argument("--log-out", required=True, metavar="FILE.nc",
+                    help="training log: per episode return, length, success, failure; per step losses")
+    tr.add_argument("--policy-out", metavar="FILE.pt", help="the trained actor (see bubblerep policy act)")
     tr.add_argument("--checkpoint", metavar="FILE.pt", help="write checkpoints here (see training.checkpoint_*)")
     tr.add_argument("--resume", metavar="FILE.pt", help="continue from this checkpoint")
-    tr.add_argument("--no-progress", action="store_true")
+    tr.add_argument("--no-progress", action="store_true", help="no progress bar")
     tr.set_defaults(func=_train)
 
     pol = stages.add_parser("policy", help="use an exported policy")
@@ -276,7 +277,7 @@ def build_parser() -> argparse.ArgumentParser:
                                description="The schema Snakemake validates the config with, generated from "
                                            "the parameter classes: bubblerep schema --out "
                                            "workflow/schemas/config.schema.yaml")
-    schema.add_argument("--out", metavar="FILE.yaml")
+    schema.add_argument("--out", metavar="FILE.yaml", help="write here instead of printing")
     schema.set_defaults(func=_schema)
     return parser
 
