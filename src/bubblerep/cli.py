@@ -38,12 +38,12 @@ def _config(args: argparse.Namespace) -> tuple[dict[str, Any], Config]:
     return raw, validate_config(raw)
 
 
-def _write(ds, out: str, title: str, raw_config: dict[str, Any]) -> None:
+def _write(ds, out: str, title: str, raw_config: dict[str, Any], seed: int | None = None) -> Path:
+    """Add the provenance attributes and write atomically."""
     from .io import provenance, write_netcdf
 
-    ds.attrs.update(provenance(title, raw_config))
-    path = write_netcdf(ds, out)
-    print(f"wrote {path}")
+    ds.attrs.update(provenance(title, raw_config, seed=seed))
+    return write_netcdf(ds, out)
 
 
 def _simulate(args: argparse.Namespace) -> int:
@@ -74,16 +74,13 @@ def _simulate(args: argparse.Namespace) -> int:
     summary = {"solver": args.solver, "pa0_bar": pa0, "pa1_bar": pa1, "x0": args.x0, "cycles": args.cycles,
                **trajectory.summary(), "wall_s": wall_s}
     if args.out:
-        from .io import provenance, write_netcdf
-
         ds = trajectory.to_dataset(first_cycle=0)
         ds["pa0_bar"] = ((), pa0, {"units": "bar", "long_name": "pressure amplitude at f0"})
         ds["pa1_bar"] = ((), pa1, {"units": "bar", "long_name": "pressure amplitude at f1"})
         ds["x0"] = ((), args.x0, {"units": "1", "long_name": "initial position x/lambda0"})
         run = {"pa0_bar": pa0, "pa1_bar": pa1, "x0": args.x0, "cycles": args.cycles, "solver": args.solver}
-        ds.attrs.update(provenance("bubblerep simulate: one trajectory from rest",
-                                   {**system.to_dict(), "solver": solver.to_dict(), "run": run}))
-        summary["out"] = str(write_netcdf(ds, args.out))
+        summary["out"] = str(_write(ds, args.out, "bubblerep simulate: one trajectory from rest",
+                                    {**system.to_dict(), "solver": solver.to_dict(), "run": run}))
     if args.json:
         print(json.dumps(summary))
     else:
@@ -98,7 +95,7 @@ def _linear_theory(args: argparse.Namespace) -> int:
 
     raw, cfg = _config(args)
     ds = linear_theory_dataset(cfg.system, cfg.linear_theory)
-    _write(ds, args.out, "Linear theory of the dual-frequency standing wave (Fig. 1)", raw)
+    print(f"wrote {_write(ds, args.out, 'Linear theory of the dual-frequency standing wave (Fig. 1)', raw)}")
     return 0
 
 
@@ -115,8 +112,8 @@ def _bifurcation(args: argparse.Namespace) -> int:
     print(f"{ds.x0.size * ds.pa0.size} runs of {cfg.bifurcation.transient_cycles + cfg.bifurcation.recorded_cycles} "
           f"cycles in {time.perf_counter() - start:.1f} s on {args.threads or 'all'} threads; "
           f"{ds.attrs['failed_runs']} failed")
-    _write(ds, args.out, f"Bifurcation diagram of the mean position over PA0 at PA1 = {args.pa1:g} bar (Fig. 2)",
-           raw)
+    title = f"Bifurcation diagram of the mean position over PA0 at PA1 = {args.pa1:g} bar (Fig. 2)"
+    print(f"wrote {_write(ds, args.out, title, raw)}")
     return 0
 
 
@@ -139,8 +136,6 @@ def _train(args: argparse.Namespace) -> int:
     from .agents.policy import export_policy
     from .agents.train import train
     from .envs.vector_env import BubblePositionVectorEnv
-    from .io import provenance, write_netcdf
-
     raw, cfg = _config(args)
     training = cfg.training
     if args.total_env_steps is not None:
@@ -153,8 +148,7 @@ def _train(args: argparse.Namespace) -> int:
     log = result.log
     print(f"{training.total_env_steps} environment steps in {time.perf_counter() - start:.1f} s; "
           f"{log.sizes['episode']} episodes, {int(log.failures[-1]) if log.sizes['step'] else 0} failed simulations")
-    log.attrs.update(provenance("DDPG training log", raw, seed=training.seed))
-    print(f"wrote {write_netcdf(log, args.log_out)}")
+    print(f"wrote {_write(log, args.log_out, 'DDPG training log', raw, seed=training.seed)}")
     if args.policy_out:
         print(f"wrote {export_policy(result.agent, args.policy_out, {'config': raw})}")
     return 0
