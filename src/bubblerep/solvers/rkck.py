@@ -95,9 +95,9 @@ def advance_cycle(tau, y1, y2, y3, y4, h, c, atol, rtol, h_min, h_max, steps_lef
     """Integrate one acoustic cycle, from ``tau`` to exactly ``tau + 1``.
 
     ``h`` is the proposed first step (cycles), e.g. the one returned by the
-    previous cycle. Returns ``(y1, y2, y3, y4, h_next, accepted, rejected,
-    status, x_mean, r_min, r_max)``: the state at the cycle end (or at the
-    failure point), the step proposal for the next cycle, the step counts,
+    previous cycle. Returns ``(tau, y1, y2, y3, y4, h_next, accepted,
+    rejected, status, x_mean, r_min, r_max)``: time and state at the cycle end
+    (or at the failure point), the step proposal for the next cycle, the step counts,
     a :class:`Status` code, the cycle-mean of x/lambda0 (NaN on failure) and
     the min/max of R/R0 over the accepted step points.
     """
