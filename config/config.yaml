@@ -3,6 +3,8 @@
 # src/bubblerep (params.py, experiments/*.py) before any job starts.
 # Write floats with a dot (1.0e-10): YAML reads 1e-10 as a string.
 
+run_name: paper                  # outputs go to results/paper/, figures/paper/, logs/paper/
+
 liquid:                          # water (paper, Section 2)
   density_kg_m3: 998.0           # rho_L
   sound_speed_m_s: 1500.0        # c_L; also sets lambda0 = c/f0 = 6 cm
@@ -82,11 +84,35 @@ agent:                           # DDPG (paper Table 1)
   activation: tanh               # relu or tanh in the hidden layers
 
 training:
-  total_env_steps: 100000        # environment steps (all environments together); not given in the paper
+  total_env_steps: 30000         # environment steps (all environments together); not given in the paper
   num_envs: 1                    # environments stepped together in one batched call
   seed: 1                        # seeds Python, NumPy, torch, the environments and the action space
   device: auto                   # auto (CUDA if available), cpu or cuda
   torch_threads: 1               # fixed: the thread count changes float results
   learning_starts: 1000          # uniform random actions before learning (not given in the paper)
   updates_per_env_step: 1        # gradient updates per environment step
-  checkpoint_every_env_steps: 0  # 0: checkpoint only at the end (when a checkpoint path is given)
+  checkpoint_every_env_steps: 5000  # a killed job resumes from here (0: only at the end)
+  eval_every_env_steps: 2500     # deterministic policy on the eval grid this often (0: never)
+  eval_grid_points: 7            # eval grid: 7 x0 times 7 x_T over the window
+  eval_max_steps: 15             # actions per evaluation episode
+  policy_selection: best         # exported policy: best on the eval grid (or last)
+
+ablation:                        # the learning study (README, "Learning"): snakemake learning_ablation
+  seeds: [1, 2, 3]
+  eval_grid_points: 21           # final score: the exported policy from 21 x 21 (x0, x_T) pairs...
+  eval_max_steps: 15             # ...at most 15 actions each (the paper's "less than 15 steps")
+  runs:                          # each: overrides of agent / training keys (and its own seeds)
+    table1:                      # the paper's Table 1 as we read it
+      agent: {exploration_noise: 0.1, success_bootstrap: false}
+    noise:                       # exploration 1.0 in the tanh space = 0.5 bar
+      agent: {exploration_noise: 1.0, success_bootstrap: false}
+    bootstrap:                   # a reached target bootstraps like a truncation
+      agent: {exploration_noise: 0.1, success_bootstrap: true}
+    noise_bootstrap:
+      agent: {exploration_noise: 1.0, success_bootstrap: true}
+    noise_bootstrap_decay:       # noise 0.5 bar falling to 0.05 bar over 20k steps
+      agent: {exploration_noise: 1.0, success_bootstrap: true, noise_decay_env_steps: 20000,
+              exploration_noise_final: 0.1}
+    noise_bootstrap_td3:         # diagnostic: is the failure DDPG's?
+      agent: {exploration_noise: 1.0, success_bootstrap: true, algorithm: td3}
+      seeds: [1]

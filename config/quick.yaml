@@ -3,6 +3,8 @@
 # Only the sizes shrink; the physics and the solver are the paper's. Keys not given here
 # take the defaults in src/bubblerep, which are the paper's values.
 
+run_name: quick                  # outputs under results/quick/ etc.: the paper run stays
+
 bifurcation:
   pa1_bar: [0.1]
   pa0_start_bar: 0.1
@@ -20,3 +22,15 @@ training:
   total_env_steps: 2000          # paper-scale training takes hours: see README
   num_envs: 4
   learning_starts: 256
+  eval_every_env_steps: 1000
+  eval_grid_points: 3
+
+ablation:                        # snakemake learning_ablation --configfile config/quick.yaml: a few minutes
+  seeds: [1]
+  eval_grid_points: 5
+  eval_max_steps: 15
+  runs:
+    table1:
+      agent: {exploration_noise: 0.1, success_bootstrap: false}
+    noise_bootstrap:
+      agent: {exploration_noise: 1.0, success_bootstrap: true}

@@ -62,9 +62,9 @@ def test_no_bootstrapping_through_terminated():
     terminated = torch.tensor([1.0, 1.0, 0.0, 0.0])
     with torch.no_grad():
         q = agent.critic(obs, actions)
-        bootstrap = agent.critic_target(next_obs, agent.actor_target(next_obs))
+        bootstrap = agent.critics_target[0](next_obs, agent.actor_target(next_obs))
         target = rewards + 0.99 * (1 - terminated) * bootstrap
-    loss, _ = agent.update((obs, actions, rewards, next_obs, terminated))
+    loss = agent.update((obs, actions, rewards, next_obs, terminated))["critic_loss"]
     assert loss == pytest.approx(float(((q - target) ** 2).mean()), rel=1e-6)
     assert target[0] == rewards[0] and target[2] != rewards[2]
 
@@ -72,14 +72,14 @@ def test_no_bootstrapping_through_terminated():
 def test_policy_delay_updates_the_actor_every_second_step():
     agent = DDPG(DDPGSettings(hidden_layers=(8,), policy_delay=2), 3, 2, [0, 0], [1, 1], torch.device("cpu"))
     batch = (torch.rand(4, 3), torch.rand(4, 2), torch.rand(4), torch.rand(4, 3), torch.zeros(4))
-    assert [agent.update(batch)[1] is None for _ in range(4)] == [True, False, True, False]
+    assert ["actor_loss" not in agent.update(batch) for _ in range(4)] == [True, False, True, False]
 
 
 def test_exploration_noise_scale():
     agent = DDPG(DDPGSettings(hidden_layers=(8,)), 3, 2, [0, 0], [1, 1], torch.device("cpu"))
-    np.testing.assert_allclose(agent.noise_std, 0.05)  # 0.1 of the half range of [0, 1] bar
+    np.testing.assert_allclose(agent.noise_std(0), 0.05)  # 0.1 of the half range of [0, 1] bar
     bar = DDPG(DDPGSettings(hidden_layers=(8,), noise_space="action"), 3, 2, [0, 0], [1, 1], torch.device("cpu"))
-    np.testing.assert_allclose(bar.noise_std, 0.1)
+    np.testing.assert_allclose(bar.noise_std(0), 0.1)
 
 
 def weights(agent):

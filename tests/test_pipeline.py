@@ -12,11 +12,19 @@ from bubblerep.io import load_netcdf
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = {
+    "run_name": "tiny",
     "bifurcation": {"pa1_bar": [0.1], "pa0_steps": 3, "x0_over_lambda": [0.1, 0.15], "transient_cycles": 6,
                     "recorded_cycles": 3, "progress_chunk_cycles": 3},
     "linear_theory": {"points": 41},
     "figures": {"dpi": 50},
+    "agent": {"hidden_layers": [16, 16], "batch_size": 16},
+    "training": {"total_env_steps": 64, "num_envs": 4, "learning_starts": 32, "eval_every_env_steps": 32,
+                 "eval_grid_points": 2, "eval_max_steps": 2, "checkpoint_every_env_steps": 32,
+                 "policy_selection": "best"},
+    "ablation": {"seeds": [1], "eval_grid_points": 2, "eval_max_steps": 2,
+                 "runs": {"a": {}, "b": {"agent": {"success_bootstrap": True}}}},
 }
+TARGETS = ("fig1", "fig2", "learning_ablation")
 
 
 def snakemake(workdir: Path, config: dict, *args: str) -> subprocess.CompletedProcess:
@@ -36,7 +44,7 @@ def jobs_to_run(proc: subprocess.CompletedProcess) -> set[str]:
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     path = tmp_path_factory.mktemp("dag")
-    proc = snakemake(path, TINY, "fig1", "fig2")
+    proc = snakemake(path, TINY, *TARGETS)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return path
 
@@ -44,17 +52,17 @@ def workdir(tmp_path_factory):
 def test_tiny_run_renders_both_figures(workdir):
     for stem in ("fig1_linear_theory", "fig2_bifurcation"):
         for ext in ("png", "pdf"):
-            assert (workdir / "figures" / f"{stem}.{ext}").stat().st_size > 1000
-    ds = load_netcdf(workdir / "results" / "bifurcation" / "pa1_0.100bar.nc")
+            assert (workdir / "figures" / "tiny" / f"{stem}.{ext}").stat().st_size > 1000
+    ds = load_netcdf(workdir / "results" / "tiny" / "bifurcation" / "pa1_0.100bar.nc")
     assert dict(ds.x_mean.sizes) == {"pa0": 3, "x0": 2, "cycle": 3}
     assert list(ds.cycle.values) == [6, 7, 8]
     assert (ds.status == 0).all() and ds.x_mean.notnull().all()
     assert ds.pa0.attrs["units"] == "bar" and "config_hash" in ds.attrs
-    assert (workdir / "logs" / "bifurcation" / "pa1_0.100bar.log").exists()
+    assert (workdir / "logs" / "tiny" / "bifurcation" / "pa1_0.100bar.log").exists()
 
 
 def test_second_dry_run_has_nothing_to_do(workdir):
-    proc = snakemake(workdir, TINY, "-n", "fig1", "fig2")
+    proc = snakemake(workdir, TINY, "-n", *TARGETS)
     assert proc.returncode == 0
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
@@ -70,6 +78,36 @@ def test_changed_figure_key_reruns_only_figures(workdir):
     changed = {**TINY, "figures": {"dpi": 60}}
     proc = snakemake(workdir, changed, "-n", "fig1", "fig2")
     assert jobs_to_run(proc) == {"fig1", "fig2"}
+
+
+def test_tiny_ablation_trains_every_run_and_summarises(workdir):
+    import pandas as pd
+
+    summary = pd.read_csv(workdir / "results" / "tiny" / "ablation" / "summary.csv")
+    assert summary["run"].tolist() == ["a", "b"] and (summary["seeds"] == 1).all()
+    assert summary["grid_success_mean"].between(0, 1).all()
+    for run in ("a", "b"):
+        grid = load_netcdf(workdir / "results" / "tiny" / "ablation" / run / "seed1" / "grid.nc")
+        assert dict(grid.sizes) == {"x0": 2, "x_target": 2}
+        log = load_netcdf(workdir / "results" / "tiny" / "ablation" / run / "seed1" / "log.nc")
+        assert log.eval_step.values.tolist() == [32, 64]
+        assert '"success_bootstrap":true' in log.attrs["config"] if run == "b" else "false" in log.attrs["config"]
+    assert (workdir / "figures" / "tiny" / "learning_ablation.png").stat().st_size > 1000
+
+
+def test_adding_an_ablation_run_trains_only_that_run(workdir):
+    runs = {**TINY["ablation"]["runs"], "c": {"agent": {"exploration_noise": 0.5}}}
+    proc = snakemake(workdir, {**TINY, "ablation": {**TINY["ablation"], "runs": runs}}, "-n", "learning_ablation")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    trained = re.findall(r"output: results/tiny/ablation/(\w+)/seed1/log.nc", proc.stdout)
+    assert trained == ["c"] and jobs_to_run(proc) == {"ablation_train", "ablation_grid", "learning_ablation"}
+
+
+def test_each_run_name_has_its_own_outputs(workdir):
+    other = {**TINY, "run_name": "other"}
+    proc = snakemake(workdir, other, "-n", "fig1")
+    assert proc.returncode == 0 and jobs_to_run(proc) == {"linear_theory", "fig1"}
+    assert "results/other/linear_theory.nc" in proc.stdout and (workdir / "results" / "tiny").is_dir()
 
 
 def test_bad_config_is_rejected_before_any_job(tmp_path):

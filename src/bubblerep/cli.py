@@ -142,15 +142,28 @@ def _train(args: argparse.Namespace) -> int:
         training = type(training).from_dict({**training.to_dict(), "total_env_steps": args.total_env_steps})
         raw = {**raw, "training": training.to_dict()}
     env = BubblePositionVectorEnv(training.num_envs, raw)
+    resume = args.resume
+    if args.resume_if_exists:
+        if not args.checkpoint:
+            raise ParameterError("--resume-if-exists needs --checkpoint")
+        if Path(args.checkpoint).is_file():
+            resume = args.checkpoint
+            print(f"resuming from {resume}")
     start = time.perf_counter()
-    result = train(env, cfg.agent, training, checkpoint=args.checkpoint, resume=args.resume,
+    result = train(env, cfg.agent, training, checkpoint=args.checkpoint, resume=resume,
                    progress=not args.no_progress)
     log = result.log
     print(f"{training.total_env_steps} environment steps in {time.perf_counter() - start:.1f} s; "
           f"{log.sizes['episode']} episodes, {int(log.failures[-1]) if log.sizes['step'] else 0} failed simulations")
     print(f"wrote {_write(log, args.log_out, 'DDPG training log', raw, seed=training.seed)}")
+    if result.best is not None:
+        print(f"best evaluation at step {result.best['step']}: success {result.best['success']:.3f}, "
+              f"mean steps {result.best['mean_steps']:.2f}")
     if args.policy_out:
-        print(f"wrote {export_policy(result.agent, args.policy_out, {'config': raw})}")
+        selection = training.policy_selection
+        meta = {"config": raw, "selection": selection, "best": result.best}
+        print(f"wrote {export_policy(result.agent, args.policy_out, meta, result.export_state(selection))} "
+              f"({selection} policy)")
     return 0
 
 
@@ -163,6 +176,48 @@ def _policy_act(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise ParameterError(str(exc)) from None
     print(json.dumps({"obs": args.obs, "action": action.tolist()}))
+    return 0
+
+
+def _policy_grid(args: argparse.Namespace) -> int:
+    from .agents.policy import load_policy
+    from .experiments.policy_grid import policy_grid
+
+    raw, cfg = _config(args)
+    for name in ("points", "max_steps"):
+        if getattr(args, name) < 1:
+            raise ParameterError(f"--{name.replace('_', '-')} = {getattr(args, name)} must be >= 1")
+    policy = load_policy(args.policy)
+    start = time.perf_counter()
+    ds = policy_grid(policy, cfg.system, cfg.solver, cfg.env, args.points, args.max_steps,
+                     gamma=cfg.agent.gamma, success_absorbing=not cfg.agent.success_bootstrap)
+    print(f"{args.points}x{args.points} pairs in {time.perf_counter() - start:.1f} s: success "
+          f"{ds.attrs['success_rate']:.3f}, mean steps to target {ds.attrs['mean_steps_to_target']:.2f}, "
+          f"{ds.attrs['failed_simulations']} failed simulations")
+    print(f"wrote {_write(ds, args.out, f'Policy {args.policy} on an x0 x x_T grid', raw)}")
+    return 0
+
+
+def _ablation_summary(args: argparse.Namespace) -> int:
+    from .experiments.ablation import job_table, summary_table
+    from .io import load_netcdf, write_text
+    from .plots.learning_ablation import plot
+    from .plots.style import save_figure
+
+    raw, cfg = _config(args)
+    entries, logs = [], {}
+    for run, seed in cfg.ablation.jobs():
+        folder = Path(args.results) / run / f"seed{seed}"
+        log = load_netcdf(folder / "log.nc")
+        entries.append((run, seed, log, load_netcdf(folder / "grid.nc")))
+        logs.setdefault(run, []).append(log)
+    jobs = job_table(entries)
+    table = summary_table(jobs)
+    write_text(args.csv, table.to_csv(index=False, float_format="%.4g"))
+    write_text(Path(args.csv).with_name("jobs.csv"), jobs.to_dataframe().to_csv(index=False, float_format="%.4g"))
+    print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+    for path in save_figure(plot(logs), args.figure, dpi=cfg.figures.dpi):
+        print(f"wrote {path}")
     return 0
 
 
@@ -253,7 +308,10 @@ def build_parser() -> argparse.ArgumentParser:
                     help="training log: per episode return, length, success, failure; per step losses")
     tr.add_argument("--policy-out", metavar="FILE.pt", help="the trained actor (see bubblerep policy act)")
     tr.add_argument("--checkpoint", metavar="FILE.pt", help="write checkpoints here (see training.checkpoint_*)")
-    tr.add_argument("--resume", metavar="FILE.pt", help="continue from this checkpoint")
+    resume = tr.add_mutually_exclusive_group()
+    resume.add_argument("--resume", metavar="FILE.pt", help="continue from this checkpoint")
+    resume.add_argument("--resume-if-exists", action="store_true",
+                        help="continue from --checkpoint if that file exists (a restarted pipeline job)")
     tr.add_argument("--no-progress", action="store_true", help="no progress bar")
     tr.set_defaults(func=_train)
 
@@ -266,6 +324,28 @@ def build_parser() -> argparse.ArgumentParser:
     act.add_argument("--policy", required=True, metavar="FILE.pt")
     act.add_argument("--obs", required=True, type=float, nargs="+", metavar="X")
     act.set_defaults(func=_policy_act)
+    grid = pol_stages.add_parser(
+        "grid", help="play the policy deterministically from every (x0, x_T) of a grid",
+        description="One episode from rest per pair of an N x N grid over the env window, all pairs batched; "
+                    "writes success, steps and cycles to the target, final distance and failures (NetCDF).",
+        epilog="example: bubblerep policy grid --policy p.pt --config config/config.yaml --points 21 "
+               "--max-steps 15 --out grid.nc")
+    grid.add_argument("--policy", required=True, metavar="FILE.pt")
+    _add_config_args(grid)
+    grid.add_argument("--points", type=int, default=21, metavar="N", help="grid points per axis (default 21)")
+    grid.add_argument("--max-steps", type=int, default=15, metavar="M", help="actions per episode (default 15)")
+    grid.add_argument("--out", required=True, metavar="FILE.nc")
+    grid.set_defaults(func=_policy_grid)
+
+    abl = stages.add_parser(
+        "ablation-summary", help="summarise the learning ablation: CSV tables and the learning-curve figure",
+        description="Reads RESULTS/{run}/seed{seed}/log.nc and grid.nc for every job of the config's ablation "
+                    "section; writes the per-run table (CSV), jobs.csv beside it, and the figure.")
+    _add_config_args(abl)
+    abl.add_argument("--results", required=True, metavar="DIR", help="the ablation's results folder")
+    abl.add_argument("--csv", required=True, metavar="FILE.csv", help="per-run summary")
+    abl.add_argument("--figure", required=True, metavar="STEM", help="figure path without extension")
+    abl.set_defaults(func=_ablation_summary)
 
     schema = stages.add_parser("schema", help="print (or write) the config's JSON schema, as YAML",
                                description="The schema Snakemake validates the config with, generated from "

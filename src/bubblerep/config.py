@@ -9,6 +9,7 @@ a :class:`~bubblerep.params.ParameterError` naming it.
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar, Mapping
@@ -17,6 +18,7 @@ from .agents.settings import DDPGSettings, TrainingSettings
 from .envs.settings import EnvSettings
 from .experiments.bifurcation import BifurcationSettings
 from .experiments.linear_theory import LinearTheorySettings
+from .experiments.runs import RunSet
 from .params import ParameterError, Section, Solver, System, bounded
 
 PHYSICS_SECTIONS = ("liquid", "bubble", "drive", "model")
@@ -30,8 +32,12 @@ class FigureSettings(Section):
     dpi: int = bounded(200, 50, 1200, unit="dots per inch (PNG)")
 
 
+RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+
 @dataclass(frozen=True)
 class Config:
+    run_name: str  # the output root: results/<run_name>/, figures/<run_name>/, logs/<run_name>/
     system: System
     solver: Solver
     linear_theory: LinearTheorySettings
@@ -40,6 +46,7 @@ class Config:
     env: EnvSettings
     agent: DDPGSettings
     training: TrainingSettings
+    ablation: RunSet
 
 
 _STAGE_SECTIONS = {
@@ -51,20 +58,27 @@ _STAGE_SECTIONS = {
     "agent": DDPGSettings,
     "training": TrainingSettings,
 }
-SECTIONS = (*PHYSICS_SECTIONS, *_STAGE_SECTIONS)
+RUN_SET_SECTIONS = ("ablation",)
+SECTIONS = (*PHYSICS_SECTIONS, *_STAGE_SECTIONS, *RUN_SET_SECTIONS)
+DEFAULT_RUN_NAME = "paper"
 
 
 def validate_config(config: Mapping[str, Any] | None) -> Config:
     """Build every section from a plain mapping; raise :class:`ParameterError` on the first bad key."""
     config = dict(config or {})
+    run_name = config.pop("run_name", DEFAULT_RUN_NAME)
+    if not isinstance(run_name, str) or not RUN_NAME.match(run_name):
+        raise ParameterError(f"run_name = {run_name!r} must be a folder name: letters, digits, '_', '-', '.'")
     unknown = sorted(set(config) - set(SECTIONS))
     if unknown:
-        raise ParameterError(f"unknown config section(s) {', '.join(unknown)}; allowed: {', '.join(SECTIONS)}")
+        raise ParameterError(f"unknown config section(s) {', '.join(unknown)}; allowed: run_name, "
+                             f"{', '.join(SECTIONS)}")
     for name, value in config.items():
         if value is not None and not isinstance(value, Mapping):
             raise ParameterError(f"config section {name} must be a mapping of keys, got {value!r}")
     stages = {name: cls.from_dict(config.get(name)) for name, cls in _STAGE_SECTIONS.items()}
-    return Config(system=System.from_dict(config), **stages)
+    run_sets = {name: RunSet.from_dict(name, config.get(name), config) for name in RUN_SET_SECTIONS}
+    return Config(run_name=run_name, system=System.from_dict(config), **stages, **run_sets)
 
 
 def read_config(path: str | Path | None = None, text: str | None = None) -> dict[str, Any]:
@@ -139,6 +153,26 @@ def json_schema() -> dict[str, Any]:
             "additionalProperties": False,
             "properties": {f.name: _field_schema(f) for f in dataclasses.fields(cls)},
         }
+    overrides = {"type": "object", "additionalProperties": False, "properties": {
+        "agent": {"$ref": "#/properties/agent"}, "training": {"$ref": "#/properties/training"},
+        "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1}}}
+    for name in RUN_SET_SECTIONS:
+        properties[name] = {
+            "type": "object",
+            "description": (RunSet.__doc__ or "").strip().splitlines()[0],
+            "additionalProperties": False,
+            "properties": {
+                "runs": {"type": "object", "additionalProperties": overrides,
+                         "description": "run name -> overrides of agent / training keys, and its own seeds"},
+                "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1,
+                          "default": [1]},
+                "eval_grid_points": {"type": "integer", "minimum": 1, "default": RunSet.eval_grid_points},
+                "eval_max_steps": {"type": "integer", "minimum": 1, "default": RunSet.eval_max_steps},
+            },
+        }
+    properties = {"run_name": {"type": "string", "pattern": RUN_NAME.pattern, "default": DEFAULT_RUN_NAME,
+                               "description": "output root: results/, figures/ and logs/<run_name>/"},
+                  **properties}
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "title": "bubblerep configuration",

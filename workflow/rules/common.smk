@@ -6,6 +6,7 @@ from pathlib import Path
 
 import bubblerep
 from bubblerep.config import PHYSICS_SECTIONS, sections_json, validate_config
+from bubblerep.io import config_json
 
 # the bubblerep command of the interpreter running Snakemake (no activated environment needed)
 BUBBLEREP = f'"{sys.executable}" -m bubblerep'
@@ -13,6 +14,8 @@ PACKAGE = Path(bubblerep.__file__).parent
 
 # ranges and cross-key rules of every section, checked before any job starts
 SETTINGS = validate_config(config)
+# each config writes under its own root, so a quick run never replaces the paper run
+RESULTS, FIGURES, LOGS = (f"{top}/{SETTINGS.run_name}" for top in ("results", "figures", "logs"))
 
 
 def source_hash(*parts):
@@ -41,4 +44,4 @@ def pa1_tag(value):
 
 
 def figure_outputs(stem):
-    return [f"figures/{stem}.png", f"figures/{stem}.pdf"]
+    return [f"{FIGURES}/{stem}.png", f"{FIGURES}/{stem}.pdf"]

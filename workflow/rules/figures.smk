@@ -7,7 +7,7 @@ rule fig1:
     output:
         figure_outputs("fig1_linear_theory"),
     log:
-        "logs/fig1.log",
+        LOGS + "/fig1.log",
     threads: 1
     params:
         config=stage_config("figures"),
@@ -23,7 +23,7 @@ rule fig2:
     output:
         figure_outputs("fig2_bifurcation"),
     log:
-        "logs/fig2.log",
+        LOGS + "/fig2.log",
     threads: 1
     params:
         config=stage_config("figures"),

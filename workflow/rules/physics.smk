@@ -3,9 +3,9 @@
 
 rule linear_theory:
     output:
-        "results/linear_theory.nc",
+        RESULTS + "/linear_theory.nc",
     log:
-        "logs/linear_theory.log",
+        LOGS + "/linear_theory.log",
     threads: 1
     params:
         config=stage_config(*PHYSICS_SECTIONS, "linear_theory"),
@@ -16,9 +16,9 @@ rule linear_theory:
 
 rule bifurcation:
     output:
-        "results/bifurcation/pa1_{pa1}bar.nc",
+        RESULTS + "/bifurcation/pa1_{pa1}bar.nc",
     log:
-        "logs/bifurcation/pa1_{pa1}bar.log",
+        LOGS + "/bifurcation/pa1_{pa1}bar.log",
     wildcard_constraints:
         pa1=r"\d+\.\d{3}",
     threads: workflow.cores

@@ -63,62 +63,106 @@ def soft_update(target: torch.nn.Module, source: torch.nn.Module, tau: float) ->
 
 
 class DDPG:
-    """Networks, optimizers and the update rule; the training loop lives in :mod:`.train`."""
+    """Networks, optimizers and the update rule; the training loop lives in :mod:`.train`.
+
+    With ``algorithm = td3`` (a diagnostic, not the paper's method) a second critic is
+    kept, targets take the smaller of the two target critics, and the target action is
+    smoothed with clipped Gaussian noise (Fujimoto et al. 2018).
+    """
+
+    TD3_TARGET_NOISE, TD3_NOISE_CLIP = 0.2, 0.5  # in the [-1, 1] tanh space (Fujimoto et al.)
 
     def __init__(self, settings: DDPGSettings, obs_dim: int, act_dim: int, action_low, action_high,
                  device: torch.device):
         self.settings, self.device = settings, device
         hidden, act = settings.hidden_layers, settings.activation
         self.actor = Actor(obs_dim, act_dim, hidden, act, action_low, action_high).to(device)
-        self.critic = Critic(obs_dim, act_dim, hidden, act).to(device)
+        n_critics = 2 if settings.algorithm == "td3" else 1
+        self.critics = torch.nn.ModuleList(Critic(obs_dim, act_dim, hidden, act) for _ in range(n_critics)).to(device)
         self.actor_target = copy.deepcopy(self.actor)
-        self.critic_target = copy.deepcopy(self.critic)
+        self.critics_target = copy.deepcopy(self.critics)
         self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=settings.learning_rate)
-        self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=settings.learning_rate)
+        self.critic_opt = torch.optim.Adam(self.critics.parameters(), lr=settings.learning_rate)
         self.action_low = np.asarray(action_low, np.float32)
         self.action_high = np.asarray(action_high, np.float32)
-        half_range = (self.action_high - self.action_low) / 2.0
-        self.noise_std = settings.exploration_noise * (half_range if settings.noise_space == "normalized" else 1.0)
+        self.half_range = (self.action_high - self.action_low) / 2.0
         self.updates = 0
 
-    def act(self, obs: np.ndarray, rng: np.random.Generator | None = None) -> np.ndarray:
-        """Deterministic action, plus Gaussian exploration noise if ``rng`` is given; clipped to the bounds."""
+    @property
+    def critic(self) -> Critic:
+        """The (first) critic: Q(obs, action)."""
+        return self.critics[0]
+
+    def noise_std(self, env_steps_learning: int) -> np.ndarray:
+        """Exploration std per action component in bar, after ``env_steps_learning`` steps of learning."""
+        s = self.settings
+        std = s.exploration_noise
+        if s.noise_decay_env_steps:
+            frac = min(max(env_steps_learning, 0) / s.noise_decay_env_steps, 1.0)
+            std = std + frac * (s.exploration_noise_final - std)
+        return std * (self.half_range if s.noise_space == "normalized" else np.ones_like(self.half_range))
+
+    def act(self, obs: np.ndarray, rng: np.random.Generator | None = None,
+            noise_std: np.ndarray | None = None) -> np.ndarray:
+        """Deterministic action, plus Gaussian noise of ``noise_std`` (bar) if ``rng`` is given; clipped."""
         with torch.no_grad():
             action = self.actor(torch.as_tensor(obs, dtype=torch.float32, device=self.device)).cpu().numpy()
         if rng is not None:
-            action = action + rng.normal(0.0, 1.0, action.shape) * self.noise_std
+            std = self.noise_std(0) if noise_std is None else noise_std
+            action = action + rng.normal(0.0, 1.0, action.shape) * std
         return np.clip(action, self.action_low, self.action_high).astype(np.float32)
 
-    def update(self, batch: tuple[torch.Tensor, ...]) -> tuple[float, float | None]:
-        """One critic step (and, every ``policy_delay``, one actor step and soft target updates)."""
+    def _target_action(self, next_obs: torch.Tensor) -> torch.Tensor:
+        action = self.actor_target(next_obs)
+        if self.settings.algorithm != "td3":
+            return action
+        scale = self.actor.action_scale
+        noise = (torch.randn_like(action) * self.TD3_TARGET_NOISE).clamp(-self.TD3_NOISE_CLIP, self.TD3_NOISE_CLIP)
+        low, high = self.actor.action_bias - scale, self.actor.action_bias + scale
+        return torch.max(torch.min(action + noise * scale, high), low)
+
+    def _step(self, optimizer, loss, params) -> float:
+        """One optimizer step; returns the gradient norm before any clipping."""
+        optimizer.zero_grad()
+        loss.backward()
+        clip = self.settings.grad_clip_norm or float("inf")
+        norm = torch.nn.utils.clip_grad_norm_(params, clip)
+        optimizer.step()
+        return float(norm)
+
+    def update(self, batch: tuple[torch.Tensor, ...]) -> dict[str, float]:
+        """One critic step (and, every ``policy_delay``, one actor step and soft target updates).
+
+        Returns ``critic_loss`` and, on actor steps, ``actor_loss``, ``actor_grad_norm`` and
+        ``actor_saturation`` (the fraction of pre-tanh outputs beyond |u| > 2.65, i.e. |tanh| > 0.99).
+        """
         obs, actions, rewards, next_obs, terminated = batch
         s = self.settings
         with torch.no_grad():
-            next_q = self.critic_target(next_obs, self.actor_target(next_obs))
+            next_action = self._target_action(next_obs)
+            next_q = torch.stack([c(next_obs, next_action) for c in self.critics_target]).min(dim=0).values
             target = rewards + s.gamma * (1.0 - terminated) * next_q
-        critic_loss = F.mse_loss(self.critic(obs, actions), target)
-        self.critic_opt.zero_grad()
-        critic_loss.backward()
-        self.critic_opt.step()
+        critic_loss = sum(F.mse_loss(c(obs, actions), target) for c in self.critics)
+        self._step(self.critic_opt, critic_loss, self.critics.parameters())
+        out = {"critic_loss": critic_loss.detach().item() / len(self.critics)}
 
-        actor_loss = None
         self.updates += 1
         if self.updates % s.policy_delay == 0:
-            loss = -self.critic(obs, self.actor(obs)).mean()
-            self.actor_opt.zero_grad()
-            loss.backward()
-            self.actor_opt.step()
+            pre_tanh = self.actor.net(obs)
+            loss = -self.critic(obs, self.actor.squash(pre_tanh)).mean()
+            out["actor_grad_norm"] = self._step(self.actor_opt, loss, self.actor.parameters())
+            out["actor_loss"] = loss.detach().item()
+            out["actor_saturation"] = float((pre_tanh.detach().abs() > 2.65).float().mean())
             soft_update(self.actor_target, self.actor, s.tau)
-            soft_update(self.critic_target, self.critic, s.tau)
-            actor_loss = loss.detach().item()
-        return critic_loss.detach().item(), actor_loss
+            soft_update(self.critics_target, self.critics, s.tau)
+        return out
+
+    _MODULES = ("actor", "critics", "actor_target", "critics_target", "actor_opt", "critic_opt")
 
     def state_dict(self) -> dict[str, Any]:
-        return {name: getattr(self, name).state_dict() for name in
-                ("actor", "critic", "actor_target", "critic_target", "actor_opt", "critic_opt")} | {
-                    "updates": self.updates}
+        return {name: getattr(self, name).state_dict() for name in self._MODULES} | {"updates": self.updates}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        for name in ("actor", "critic", "actor_target", "critic_target", "actor_opt", "critic_opt"):
+        for name in self._MODULES:
             getattr(self, name).load_state_dict(state[name])
         self.updates = state["updates"]

@@ -1,11 +1,93 @@
-"""Evaluate a deterministic policy (no exploration noise) on fresh episodes of a Gymnasium env."""
+"""Evaluate a deterministic controller: fixed (x0, x_T) pairs, or fresh episodes of a Gymnasium env.
+
+:func:`evaluate_pairs` steps all pairs together through one batched environment
+(autoreset disabled, so a finished episode is not simulated again) and records
+per pair whether and when the target was reached; training calls it on a small
+grid, the evaluation map on a large one.
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Callable
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.vector import AutoresetMode
+
+
+@dataclass
+class PairEvaluation:
+    """Per pair (first axis): the outcome of one deterministic episode."""
+
+    x0: np.ndarray                 # initial position, x/lambda0
+    x_target: np.ndarray           # target position, x/lambda0
+    success: np.ndarray            # bool: the target was reached within the step limit
+    failed: np.ndarray             # bool: a simulation failed
+    steps: np.ndarray              # actions taken until the episode ended (success, failure or limit)
+    final_distance: np.ndarray     # |x - x_T| at the end, lambda0
+    discounted_return: np.ndarray  # sum gamma^k r_k, plus the hold tail (see evaluate_pairs)
+    first_obs: np.ndarray          # (n, obs_dim) observation at reset
+    actions: np.ndarray            # (n, max_steps, 2) bar; NaN after the episode's end
+
+    @property
+    def success_rate(self) -> float:
+        return float(self.success.mean())
+
+    @property
+    def mean_steps_to_target(self) -> float:
+        """Mean steps over the successful pairs (NaN if none)."""
+        return float(self.steps[self.success].mean()) if self.success.any() else float("nan")
+
+
+def grid_pairs(lo: float, hi: float, points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Every (x0, x_T) of a ``points`` x ``points`` grid over [lo, hi], x0 the slow index."""
+    axis = np.linspace(lo, hi, points)
+    x0, x_target = np.meshgrid(axis, axis, indexing="ij")
+    return x0.ravel(), x_target.ravel()
+
+
+def evaluate_pairs(act: Callable[[np.ndarray], np.ndarray], env_like, x0, x_target, max_steps: int, *,
+                   gamma: float = 0.99, success_absorbing: bool = True) -> PairEvaluation:
+    """Run ``act`` (batched obs -> actions in bar) from each (x0, x_T) for at most ``max_steps`` steps.
+
+    ``env_like`` is a :class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` whose system,
+    solver and env settings (and numba threads) are used. The discounted return adds, for an
+    episode whose end is not absorbing (the step limit, or a reached target when
+    ``success_absorbing`` is false), the tail ``gamma^T r_T / (1 - gamma)`` of holding the
+    last reward forever, so it is comparable with a critic trained to bootstrap there.
+    """
+    x0, x_target = np.asarray(x0, float), np.asarray(x_target, float)
+    n = x0.size
+    env = type(env_like).from_settings(env_like.system, env_like.solver, env_like.settings, n,
+                                       max_episode_steps=max_steps, autoreset_mode=AutoresetMode.DISABLED)
+    obs, _ = env.reset(seed=0, options={"x0": x0, "x_target": x_target})
+    first_obs = obs.copy()
+    running = np.ones(n, bool)
+    out = {k: np.zeros(n, bool) for k in ("success", "failed")}
+    steps, ret = np.zeros(n, np.int64), np.zeros(n)
+    last_reward, absorbing = np.zeros(n), np.zeros(n, bool)
+    x_final = x0.copy()
+    actions = np.full((n, max_steps, 2), np.nan)
+    for k in range(max_steps):
+        a = np.asarray(act(obs), np.float32)
+        actions[running, k] = a[running]
+        obs, reward, terminated, truncated, info = env.step(a)
+        ret[running] += gamma ** k * reward[running]
+        last_reward[running] = reward[running]
+        steps[running] += 1
+        x_final[running] = info["x"][running]
+        for key in out:
+            out[key] |= info[key] & running
+        ended = running & (terminated | truncated)
+        absorbing |= ended & terminated & (success_absorbing | ~info["success"])
+        running &= ~ended
+        if not running.any():
+            break
+    tail = np.where(absorbing, 0.0, gamma ** steps * last_reward / (1.0 - gamma))
+    return PairEvaluation(x0=x0, x_target=x_target, success=out["success"], failed=out["failed"], steps=steps,
+                          final_distance=np.abs(x_final - x_target), discounted_return=ret + tail,
+                          first_obs=first_obs, actions=actions)
 
 
 def evaluate(act: Callable[[np.ndarray], np.ndarray], env_id: str, episodes: int, seed: int,

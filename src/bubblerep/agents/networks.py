@@ -31,8 +31,12 @@ class Actor(nn.Module):
         self.register_buffer("action_scale", (high - low) / 2.0)
         self.register_buffer("action_bias", (high + low) / 2.0)
 
+    def squash(self, pre_tanh: torch.Tensor) -> torch.Tensor:
+        """The network's raw output -> action in [low, high]."""
+        return self.action_scale * torch.tanh(pre_tanh) + self.action_bias
+
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        return self.action_scale * torch.tanh(self.net(obs)) + self.action_bias
+        return self.squash(self.net(obs))
 
 
 class Critic(nn.Module):

@@ -16,8 +16,12 @@ from .networks import Actor
 POLICY_FORMAT = "bubblerep-policy-1"
 
 
-def export_policy(agent, path: str | Path, metadata: dict[str, Any] | None = None) -> Path:
-    """Write the actor of a :class:`~bubblerep.agents.ddpg.DDPG` agent to ``path``."""
+def export_policy(agent, path: str | Path, metadata: dict[str, Any] | None = None,
+                  state_dict: dict[str, Any] | None = None) -> Path:
+    """Write the actor of a :class:`~bubblerep.agents.ddpg.DDPG` agent to ``path``.
+
+    ``state_dict`` replaces the actor's current weights (e.g. the best ones seen in training).
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     actor = agent.actor
@@ -30,7 +34,7 @@ def export_policy(agent, path: str | Path, metadata: dict[str, Any] | None = Non
         "activation": agent.settings.activation,
         "action_low": agent.action_low.tolist(),
         "action_high": agent.action_high.tolist(),
-        "state_dict": {k: v.detach().cpu() for k, v in actor.state_dict().items()},
+        "state_dict": {k: v.detach().cpu() for k, v in (state_dict or actor.state_dict()).items()},
         "metadata": metadata or {},
     }, path)
     return path

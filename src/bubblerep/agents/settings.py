@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import ClassVar
 
 from ..params import Section, bounded, choice
@@ -23,7 +23,20 @@ class DDPGSettings(Section):
     # by the action half-range, i.e. 0.1 in the [-1, 1] space of the tanh output (0.05 bar here).
     noise_space: str = choice("normalized", ("normalized", "action"),
                               doc="normalized: std = noise * (high - low)/2; action: std = noise in action units")
+    noise_decay_env_steps: int = bounded(0, 0, doc="0: constant noise; else the std falls linearly from "
+                                                  "exploration_noise to exploration_noise_final over this many "
+                                                  "environment steps after learning_starts")
+    exploration_noise_final: float = bounded(0.0, 0.0, doc="the std at the end of the decay (same units)")
+    # The paper ends an episode at success; the tables do not say whether the learner treats
+    # the reached target as absorbing (no value after it) or bootstraps through it.
+    success_bootstrap: bool = field(default=False, metadata={
+        "doc": "false: a reached target is absorbing (value 0 after it); true: bootstrap through it as "
+               "through a truncation (the task goes on: the bubble is to stay there)"})
     policy_delay: int = bounded(2, 1, doc="critic updates per actor and target update")
+    grad_clip_norm: float = bounded(0.0, 0.0, doc="0: off; else clip each network's gradient norm to this")
+    algorithm: str = choice("ddpg", ("ddpg", "td3"),
+                            doc="td3 (diagnostic only): twin critics and target-policy smoothing "
+                                "(Fujimoto et al. 2018, noise 0.2 clipped at 0.5 in the tanh space)")
     hidden_layers: tuple[int, ...] = bounded((256, 256), 1, unit="neurons per hidden layer")
     activation: str = choice("tanh", ("relu", "tanh"), doc="hidden-layer activation")
 
@@ -41,3 +54,11 @@ class TrainingSettings(Section):
     learning_starts: int = bounded(1000, 0, unit="environment steps of uniform random actions")
     updates_per_env_step: int = bounded(1, 1)
     checkpoint_every_env_steps: int = bounded(0, 0, doc="0: only at the end")
+    eval_every_env_steps: int = bounded(0, 0, doc="0: no evaluation during training; else the deterministic "
+                                                  "policy is evaluated on the eval grid this often")
+    eval_grid_points: int = bounded(7, 1, doc="the eval grid: this many x0 times this many x_T, evenly "
+                                              "spaced over the env window")
+    eval_max_steps: int = bounded(15, 1, unit="actions per evaluation episode")
+    policy_selection: str = choice("last", ("last", "best"),
+                                   doc="the exported policy: the last, or the best on the eval grid "
+                                       "(highest success, then fewest steps)")

@@ -3,7 +3,10 @@
 One iteration steps all N environments once, stores the N transitions (minus
 those of environments that were autoresetting, whose action was ignored),
 then makes ``N * updates_per_env_step`` gradient updates once ``learning_starts``
-environment steps of uniform random actions are collected. Everything random
+environment steps of uniform random actions are collected. With
+``eval_every_env_steps`` the deterministic policy is evaluated on a fixed grid of
+(x0, x_T) pairs (success, steps, critic estimate against the Monte-Carlo return,
+the actions it picks) and the best policy so far is kept. Everything random
 draws from one seed; a checkpoint holds all state (networks, optimizers,
 buffer, random generators, the environments' simulation state, the log), so
 that N steps, a resume and M more steps equal N + M steps straight through.
@@ -23,6 +26,7 @@ from tqdm.auto import tqdm
 
 from ..params import ParameterError
 from .ddpg import DDPG, ReplayBuffer
+from .evaluate import evaluate_pairs, grid_pairs
 from .settings import DDPGSettings, TrainingSettings
 
 
@@ -43,12 +47,31 @@ class _Log:
     episode_length: list[int] = field(default_factory=list)
     episode_success: list[float] = field(default_factory=list)
     episode_failed: list[float] = field(default_factory=list)
+    episode_final_distance: list[float] = field(default_factory=list)
     step: list[int] = field(default_factory=list)
     critic_loss: list[float] = field(default_factory=list)
     actor_loss: list[float] = field(default_factory=list)
+    actor_grad_norm: list[float] = field(default_factory=list)
+    actor_saturation: list[float] = field(default_factory=list)
+    noise_std_bar: list[float] = field(default_factory=list)
     failures: list[int] = field(default_factory=list)
     steps_per_second: list[float] = field(default_factory=list)
-    seconds: dict[str, float] = field(default_factory=lambda: {"simulation": 0.0, "updates": 0.0, "other": 0.0})
+    evals: dict[str, list] = field(default_factory=lambda: {k: [] for k in _EVAL_FIELDS})
+    seconds: dict[str, float] = field(default_factory=lambda: {
+        "simulation": 0.0, "updates": 0.0, "evaluation": 0.0, "other": 0.0})
+
+
+# per evaluation: name -> (long_name, units); eval_action_mean has a component axis
+_EVAL_FIELDS = {
+    "eval_step": ("global environment step of the evaluation", "1"),
+    "eval_success": ("fraction of the eval grid's pairs that reach the target", "1"),
+    "eval_mean_steps": ("mean actions to the target over the successful pairs", "1"),
+    "eval_final_distance": ("mean |x - x_T| at the episode's end", "lambda0"),
+    "eval_q_initial": ("mean critic estimate Q(s0, pi(s0)) over the pairs", "1"),
+    "eval_mc_return": ("mean discounted return of the deterministic episodes (with the hold tail)", "1"),
+    "eval_action_mean": ("mean deterministic action over all steps taken", "bar"),
+    "eval_action_at_bound": ("fraction of deterministic actions within 1% of a bound", "1"),
+}
 
 
 @dataclass
@@ -56,12 +79,20 @@ class TrainResult:
     agent: DDPG
     buffer: ReplayBuffer
     log: xr.Dataset
+    best_actor: dict | None = None  # the actor's state_dict at the best evaluation (None without evaluation)
+    best: dict | None = None        # that evaluation: step, success, mean steps
+
+    def export_state(self, selection: str) -> dict:
+        """The actor weights to export: ``last`` or ``best`` (the last when nothing was evaluated)."""
+        if selection == "best" and self.best_actor is not None:
+            return self.best_actor
+        return self.agent.actor.state_dict()
 
 
 def log_dataset(log: _Log) -> xr.Dataset:
     ep = {"units": "1"}
     total = sum(log.seconds.values()) or 1.0
-    return xr.Dataset(
+    ds = xr.Dataset(
         {
             "episode_return": ("episode", np.array(log.episode_return, float),
                                {**ep, "long_name": "undiscounted episodic return"}),
@@ -71,14 +102,26 @@ def log_dataset(log: _Log) -> xr.Dataset:
                                 {**ep, "long_name": "target reached (1), not (0), unknown (NaN)"}),
             "episode_failed": ("episode", np.array(log.episode_failed, float),
                                {**ep, "long_name": "simulation failed (1), not (0), unknown (NaN)"}),
+            "episode_final_distance": ("episode", np.array(log.episode_final_distance, float),
+                                       {"units": "lambda0", "long_name": "|x - x_T| at the episode's end"}),
             "critic_loss": ("step", np.array(log.critic_loss, float), {**ep, "long_name": "mean critic loss"}),
             "actor_loss": ("step", np.array(log.actor_loss, float), {**ep, "long_name": "mean actor loss"}),
+            "actor_grad_norm": ("step", np.array(log.actor_grad_norm, float),
+                                {**ep, "long_name": "mean actor gradient norm (before clipping)"}),
+            "actor_saturation": ("step", np.array(log.actor_saturation, float),
+                                 {**ep, "long_name": "fraction of actor pre-tanh outputs with |tanh| > 0.99"}),
+            "noise_std_bar": ("step", np.array(log.noise_std_bar, float),
+                              {"units": "bar", "long_name": "exploration noise std (first component)"}),
             "failures": ("step", np.array(log.failures, np.int64),
                          {**ep, "long_name": "failed simulations so far"}),
             "steps_per_second": ("step", np.array(log.steps_per_second, float),
                                  {"units": "s-1", "long_name": "environment steps per second (iteration)"}),
-        },
+        } | {name: (("eval", "component"), np.array(log.evals[name], float).reshape(-1, 2))
+                   if name == "eval_action_mean" else ("eval", np.array(log.evals[name], float))
+             for name in _EVAL_FIELDS if name != "eval_step"},
         coords={
+            "eval_step": ("eval", np.array(log.evals["eval_step"], np.int64)),
+            "component": ("component", ["pa0", "pa1"], {"long_name": "pressure-amplitude component"}),
             "episode_end_step": ("episode", np.array(log.episode_step, np.int64),
                                  {**ep, "long_name": "global environment step at the episode's end"}),
             "step": ("step", np.array(log.step, np.int64), {**ep, "long_name": "global environment step"}),
@@ -86,11 +129,38 @@ def log_dataset(log: _Log) -> xr.Dataset:
         attrs={f"seconds_{k}": v for k, v in log.seconds.items()}
         | {f"fraction_{k}": v / total for k, v in log.seconds.items()},
     )
+    for name, (long_name, units) in _EVAL_FIELDS.items():
+        ds[name].attrs.update(units=units, long_name=long_name)
+    return ds
+
+
+def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: TrainingSettings):
+    """The deterministic policy on the eval grid, and the critic's view of its start states."""
+    env_settings = env.settings
+    x0, x_target = grid_pairs(env_settings.x_min_over_lambda, env_settings.x_max_over_lambda,
+                              settings.eval_grid_points)
+    result = evaluate_pairs(agent.act, env, x0, x_target, settings.eval_max_steps, gamma=agent_settings.gamma,
+                            success_absorbing=not agent_settings.success_bootstrap)
+    with torch.no_grad():
+        obs = torch.as_tensor(result.first_obs, device=agent.device)
+        q0 = agent.critic(obs, agent.actor(obs)).cpu().numpy()
+    taken = result.actions[np.isfinite(result.actions[..., 0])]
+    span = agent.action_high - agent.action_low
+    at_bound = (np.minimum(taken - agent.action_low, agent.action_high - taken) < 0.01 * span).mean()
+    return result, {
+        "eval_success": result.success_rate, "eval_mean_steps": result.mean_steps_to_target,
+        "eval_final_distance": float(result.final_distance.mean()), "eval_q_initial": float(q0.mean()),
+        "eval_mc_return": float(result.discounted_return.mean()),
+        "eval_action_mean": taken.mean(axis=0).tolist(), "eval_action_at_bound": float(at_bound),
+    }
 
 
 def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, checkpoint: str | Path | None = None,
           resume: str | Path | None = None, progress: bool = True) -> TrainResult:
-    """Train DDPG on ``env`` (a vector env of ``settings.num_envs`` environments) for ``total_env_steps``."""
+    """Train DDPG on ``env`` (a vector env of ``settings.num_envs`` environments) for ``total_env_steps``.
+
+    Evaluation during training (``eval_every_env_steps``) needs bubblerep's vector env.
+    """
     n = env.num_envs
     if n != settings.num_envs:
         raise ParameterError(f"the env has {n} environments, training.num_envs = {settings.num_envs}")
@@ -106,6 +176,7 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
     buffer = ReplayBuffer(agent_settings.buffer_size, obs_dim, low.size)
     rng = np.random.default_rng(seed)  # exploration, random actions, replay sampling
     log = _Log()
+    best_actor, best = None, None
 
     if resume is None:
         env.action_space.seed(seed)
@@ -126,30 +197,49 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
         obs, prev_done = state["obs"], state["prev_done"]
         ep_return, ep_length = state["ep_return"], state["ep_length"]
         global_step, failures = state["global_step"], state["failures"]
+        best_actor, best = state["best_actor"], state["best"]
 
     def save(path):
         torch.save({"agent": agent.state_dict(), "buffer": buffer.state_dict(), "rng": rng.bit_generator.state,
                     "torch_rng": torch.get_rng_state(), "env": env.get_state() if hasattr(env, "get_state") else None,
                     "log": log, "obs": obs, "prev_done": prev_done, "ep_return": ep_return, "ep_length": ep_length,
-                    "global_step": global_step, "failures": failures,
+                    "global_step": global_step, "failures": failures, "best_actor": best_actor, "best": best,
                     "settings": {"agent": agent_settings.to_dict(), "training": settings.to_dict()}}, path)
 
+    def evaluate_now():
+        nonlocal best_actor, best
+        t = time.perf_counter()
+        _, row = _evaluate(agent, env, agent_settings, settings)
+        log.evals["eval_step"].append(global_step)
+        for key, value in row.items():
+            log.evals[key].append(value)
+        score = (row["eval_success"], -np.nan_to_num(row["eval_mean_steps"], nan=np.inf))
+        if best is None or score > (best["success"], -np.nan_to_num(best["mean_steps"], nan=np.inf)):
+            best_actor = {k: v.detach().clone() for k, v in agent.actor.state_dict().items()}
+            best = {"step": global_step, "success": row["eval_success"], "mean_steps": row["eval_mean_steps"]}
+        log.seconds["evaluation"] += time.perf_counter() - t
+
+    every = settings.eval_every_env_steps
     bar = tqdm(total=settings.total_env_steps, initial=global_step, unit="step", desc="training",
                disable=not progress, leave=False)
     next_checkpoint = global_step + (settings.checkpoint_every_env_steps or settings.total_env_steps + 1)
     with bar:
         while global_step < settings.total_env_steps:
             t0 = time.perf_counter()
+            noise_std = agent.noise_std(global_step - settings.learning_starts)
             if global_step < settings.learning_starts:
                 actions = rng.uniform(low, high, (n, low.size)).astype(np.float32)
             else:
-                actions = agent.act(obs, rng)
+                actions = agent.act(obs, rng, noise_std)
             t1 = time.perf_counter()
             next_obs, rewards, terminated, truncated, info = env.step(actions)
             t2 = time.perf_counter()
 
             keep = ~prev_done  # an autoresetting environment ignored its action: no transition
-            buffer.add(obs[keep], actions[keep], rewards[keep], next_obs[keep], terminated[keep])
+            absorbing = terminated
+            if agent_settings.success_bootstrap and "success" in info:
+                absorbing = terminated & ~np.asarray(info["success"])
+            buffer.add(obs[keep], actions[keep], rewards[keep], next_obs[keep], absorbing[keep])
             ep_return[keep] += rewards[keep]
             ep_length[keep] += 1
             failed = np.asarray(info.get("failed", np.zeros(n, bool))) & keep
@@ -162,34 +252,50 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
                 log.episode_length.append(int(ep_length[i]))
                 log.episode_success.append(float(info["success"][i]) if "success" in info else np.nan)
                 log.episode_failed.append(float(info["failed"][i]) if "failed" in info else np.nan)
+                log.episode_final_distance.append(float(abs(info["x"][i] - info["x_target"][i]))
+                                                  if "x_target" in info else np.nan)
                 ep_return[i], ep_length[i] = 0.0, 0
             prev_done = terminated | truncated
             obs = next_obs
             t3 = time.perf_counter()
 
-            critic_losses, actor_losses = [], []
+            updates = []
             if global_step > settings.learning_starts:
-                for _ in range(n * settings.updates_per_env_step):
-                    critic, actor = agent.update(buffer.sample(agent_settings.batch_size, rng, device))
-                    critic_losses.append(critic)
-                    if actor is not None:
-                        actor_losses.append(actor)
+                updates = [agent.update(buffer.sample(agent_settings.batch_size, rng, device))
+                           for _ in range(n * settings.updates_per_env_step)]
             t4 = time.perf_counter()
 
+            def mean_of(key):
+                values = [u[key] for u in updates if key in u]
+                return float(np.mean(values)) if values else np.nan
+
             log.step.append(global_step)
-            log.critic_loss.append(float(np.mean(critic_losses)) if critic_losses else np.nan)
-            log.actor_loss.append(float(np.mean(actor_losses)) if actor_losses else np.nan)
+            log.critic_loss.append(mean_of("critic_loss"))
+            log.actor_loss.append(mean_of("actor_loss"))
+            log.actor_grad_norm.append(mean_of("actor_grad_norm"))
+            log.actor_saturation.append(mean_of("actor_saturation"))
+            log.noise_std_bar.append(float(noise_std[0]))
             log.failures.append(failures)
             log.steps_per_second.append(n / max(t4 - t0, 1e-12))
             log.seconds["simulation"] += t2 - t1
             log.seconds["updates"] += t4 - t3
             log.seconds["other"] += (t1 - t0) + (t3 - t2)
+            if every and global_step // every > (global_step - n) // every:
+                evaluate_now()
             bar.update(n)
             if log.episode_return:
-                bar.set_postfix(ret=f"{np.mean(log.episode_return[-20:]):.2f}", fail=failures, refresh=False)
+                postfix = {"ret": f"{np.mean(log.episode_return[-20:]):.2f}", "fail": failures}
+                if best is not None:
+                    postfix["eval"] = f"{log.evals['eval_success'][-1]:.2f}"
+                bar.set_postfix(postfix, refresh=False)
             if checkpoint is not None and global_step >= next_checkpoint:
                 save(checkpoint)
                 next_checkpoint += settings.checkpoint_every_env_steps
+    if every and (not log.evals["eval_step"] or log.evals["eval_step"][-1] != global_step):
+        evaluate_now()
     if checkpoint is not None:
         save(checkpoint)
-    return TrainResult(agent=agent, buffer=buffer, log=log_dataset(log))
+    result = TrainResult(agent=agent, buffer=buffer, log=log_dataset(log), best_actor=best_actor, best=best)
+    if best is not None:
+        result.log.attrs.update({f"best_{k}": v for k, v in best.items()})
+    return result

@@ -4,7 +4,9 @@ Equal to N :class:`~bubblerep.envs.bubble_env.BubblePositionEnv` seeded with
 ``seed + i`` and given the same actions. Autoreset is Gymnasium 1.x NEXT_STEP:
 the step after an episode ends resets that environment and ignores its action
 (reward 0, not terminated, not truncated); a learner must not store that
-transition.
+transition. With ``autoreset_mode=AutoresetMode.DISABLED`` (evaluation) an
+environment whose episode has ended holds: it is not simulated again, its
+reward is 0 and its flags are false, until the next ``reset``.
 """
 
 from __future__ import annotations
@@ -32,17 +34,30 @@ class BubblePositionVectorEnv(VectorEnv):
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def __init__(self, num_envs: int = 1, config: Mapping[str, Any] | None = None,
-                 max_episode_steps: int | None = None):
+                 max_episode_steps: int | None = None, autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP):
+        cfg = validate_config(config)
+        self._setup(cfg.system, cfg.solver, cfg.env, num_envs, max_episode_steps, autoreset_mode)
+
+    @classmethod
+    def from_settings(cls, system, solver, settings, num_envs: int = 1, max_episode_steps: int | None = None,
+                      autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP) -> "BubblePositionVectorEnv":
+        """The same from validated objects (:class:`~bubblerep.params.System`, ``Solver``, ``EnvSettings``)."""
+        env = cls.__new__(cls)
+        env._setup(system, solver, settings, num_envs, max_episode_steps, autoreset_mode)
+        return env
+
+    def _setup(self, system, solver, settings, num_envs, max_episode_steps, autoreset_mode) -> None:
         if int(num_envs) < 1:
             raise ParameterError(f"num_envs = {num_envs} must be >= 1")
-        cfg = validate_config(config)
-        self.system, self.solver, self.settings = cfg.system, cfg.solver, cfg.env
-        self.num_envs = int(num_envs)
+        if autoreset_mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED):
+            raise ParameterError(f"autoreset_mode {autoreset_mode} not supported: NEXT_STEP or DISABLED")
+        self.metadata = {**self.metadata, "autoreset_mode": autoreset_mode}
+        self.system, self.solver, self.settings = system, solver, settings
+        self.num_envs = n = int(num_envs)
         self.max_episode_steps = int(max_episode_steps or self.settings.max_episode_steps)
         self.single_observation_space, self.single_action_space = spaces(self.settings)
-        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self.action_space = batch_space(self.single_action_space, self.num_envs)
-        n = self.num_envs
+        self.observation_space = batch_space(self.single_observation_space, n)
+        self.action_space = batch_space(self.single_action_space, n)
         self._rngs = [np.random.default_rng() for _ in range(n)]
         self._y = np.zeros((n, 4))
         self._tau = np.zeros(n)
@@ -78,7 +93,9 @@ class BubblePositionVectorEnv(VectorEnv):
     def step(self, actions):
         s, n = self.settings, self.num_envs
         pa = np.clip(np.asarray(actions, dtype=float).reshape(n, 2), s.pa_min_bar, s.pa_max_bar)
-        resetting = np.flatnonzero(self._autoreset)
+        holding = self.metadata["autoreset_mode"] == AutoresetMode.DISABLED
+        # rows whose episode ended last step: reset now (NEXT_STEP) or held (DISABLED), not simulated
+        resetting = np.flatnonzero(self._autoreset & ~holding)
         active = np.flatnonzero(~self._autoreset)
         x_before = self._y[:, 2].copy()
 
@@ -102,13 +119,14 @@ class BubblePositionVectorEnv(VectorEnv):
 
         # NEXT_STEP autoreset: these environments start over and ignored their action
         self._reset_rows(resetting)
-        reward[resetting] = 0.0
+        idle = np.setdiff1d(np.arange(n), active)
+        reward[idle] = 0.0
         for flags in (terminated, truncated, success, failed, left):
-            flags[resetting] = False
-        x_before[resetting] = x_new[resetting] = self._y[resetting, 2]
+            flags[idle] = False
+        x_before[idle] = x_new[idle] = self._y[idle, 2]
 
         obs = s.observe(self._x_target, x_new, x_before)
-        self._autoreset = terminated | truncated
+        self._autoreset[active] = terminated[active] | truncated[active]
         info = {"x": x_new, "x_target": self._x_target.copy(), "pa_bar": pa, "x_mean_cycles": x_mean,
                 "r_min": r_min, "r_max": r_max, "solver_steps": steps, "status": status,
                 "success": success, "failed": failed, "left_window": left,

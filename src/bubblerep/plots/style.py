@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import matplotlib as mpl
@@ -25,6 +24,11 @@ RC = {
 }
 
 
+def house_style():
+    """Context in which a whole figure is built and drawn (axes, legends, text take the style)."""
+    return mpl.rc_context(RC)
+
+
 def new_figure(width_in: float = 6.0, height_in: float = 4.0) -> Figure:
     """A figure with the house style (no pyplot: no global state, no GUI backend)."""
     with mpl.rc_context(RC):
@@ -32,20 +36,15 @@ def new_figure(width_in: float = 6.0, height_in: float = 4.0) -> Figure:
 
 
 def save_figure(fig: Figure, stem: str | os.PathLike, dpi: int = 200) -> list[Path]:
-    """Write ``stem.png`` and ``stem.pdf``, each to a temporary name first, then renamed."""
+    """Write ``stem.png`` and ``stem.pdf``, each atomically."""
+    from ..io import atomic_path
+
     stem = Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
     written = []
-    with mpl.rc_context(RC):
+    with house_style():
         for ext in FORMATS:
             path = stem.with_name(f"{stem.name}.{ext}")
-            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".{ext}", dir=path.parent)
-            os.close(fd)
-            try:
+            with atomic_path(path, suffix=f".{ext}") as tmp:
                 fig.savefig(tmp, dpi=dpi, format=ext, metadata=None if ext == "pdf" else {"Software": "bubblerep"})
-                os.replace(tmp, path)
-            except BaseException:
-                Path(tmp).unlink(missing_ok=True)
-                raise
             written.append(path)
     return written

@@ -1,0 +1,56 @@
+"""The learning ablation: per run and seed, training cost, evaluation during training, final grid score.
+
+Reads what the training jobs wrote (``log.nc``) and the final grid evaluation of
+the exported policy (``grid.nc``); :func:`summary_table` aggregates over seeds.
+"""
+
+from __future__ import annotations
+
+from typing import Iterable
+
+import numpy as np
+import xarray as xr
+
+
+def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset]]) -> xr.Dataset:
+    """One row (dim ``job``) per (run, seed, training log, grid evaluation)."""
+    rows = []
+    for run, seed, log, grid in entries:
+        seconds = sum(float(log.attrs[k]) for k in log.attrs if k.startswith("seconds_"))
+        last_eval = float(log.eval_success[-1]) if log.sizes.get("eval", 0) else np.nan
+        rows.append({
+            "run": run, "seed": int(seed),
+            "grid_success": float(grid.attrs["success_rate"]),
+            "grid_mean_steps": float(grid.attrs["mean_steps_to_target"]),
+            "grid_points": int(grid.sizes["x0"]),
+            "best_eval_step": float(log.attrs.get("best_step", np.nan)),
+            "best_eval_success": float(log.attrs.get("best_success", np.nan)),
+            "last_eval_success": last_eval,
+            "env_steps": int(log.step[-1]) if log.sizes["step"] else 0,
+            "training_minutes": seconds / 60.0,
+            "failed_simulations": int(log.failures[-1]) if log.sizes["step"] else 0,
+        })
+    if not rows:
+        raise ValueError("no runs to summarise")
+    return xr.Dataset({k: ("job", np.array([r[k] for r in rows])) for k in rows[0]})
+
+
+def summary_table(jobs: xr.Dataset):
+    """Per run (in first-seen order): seeds, final grid success mean/min/max, mean steps, minutes."""
+    import pandas as pd
+
+    df = jobs.to_dataframe()
+    order = list(dict.fromkeys(df["run"]))
+    grouped = df.groupby("run", sort=False)
+    out = pd.DataFrame({
+        "seeds": grouped["seed"].count(),
+        "grid_success_mean": grouped["grid_success"].mean(),
+        "grid_success_min": grouped["grid_success"].min(),
+        "grid_success_max": grouped["grid_success"].max(),
+        "grid_mean_steps": grouped["grid_mean_steps"].mean(),
+        "best_eval_step_mean": grouped["best_eval_step"].mean(),
+        "last_eval_success_mean": grouped["last_eval_success"].mean(),
+        "training_minutes_mean": grouped["training_minutes"].mean(),
+        "failed_simulations": grouped["failed_simulations"].sum(),
+    }).loc[order]
+    return out.reset_index()

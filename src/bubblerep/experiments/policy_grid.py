@@ -1,0 +1,57 @@
+"""A deterministic controller on an x0 x x_T grid: steps to the target per pair (Fig. 5's data).
+
+Every pair is one episode from rest; all pairs step together through one batched
+environment (see :func:`bubblerep.agents.evaluate.evaluate_pairs`).
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+import xarray as xr
+
+from ..agents.evaluate import evaluate_pairs, grid_pairs
+from ..envs.vector_env import BubblePositionVectorEnv
+
+
+def policy_grid(act: Callable[[np.ndarray], np.ndarray], system, solver, env_settings, points: int,
+                max_steps: int, *, gamma: float = 0.99, success_absorbing: bool = True) -> xr.Dataset:
+    """Dataset over (x0, x_target) of success, steps, final distance, failures and return."""
+    lo, hi = env_settings.x_min_over_lambda, env_settings.x_max_over_lambda
+    x0, x_target = grid_pairs(lo, hi, points)
+    env = BubblePositionVectorEnv.from_settings(system, solver, env_settings, 1)
+    res = evaluate_pairs(act, env, x0, x_target, max_steps, gamma=gamma, success_absorbing=success_absorbing)
+    axis = np.linspace(lo, hi, points)
+    shape = (points, points)
+    dims = ("x0", "x_target")
+
+    def grid(values):
+        return np.asarray(values).reshape(shape)
+
+    steps_to_target = np.where(res.success, res.steps, -1)
+    ds = xr.Dataset(
+        {
+            "success": (dims, grid(res.success).astype(np.int8),
+                        {"units": "1", "long_name": "target reached within the step limit (1) or not (0)"}),
+            "steps": (dims, grid(steps_to_target),
+                      {"units": "1", "long_name": "actions until the target was reached; -1: not reached"}),
+            "cycles": (dims, grid(np.where(res.success, res.steps * env_settings.step_cycles, -1)),
+                       {"units": "acoustic cycles", "long_name": "acoustic cycles to the target; -1: not reached"}),
+            "final_distance": (dims, grid(res.final_distance),
+                               {"units": "lambda0", "long_name": "|x - x_T| at the episode's end"}),
+            "failed": (dims, grid(res.failed).astype(np.int8),
+                       {"units": "1", "long_name": "a simulation failed (1) or not (0)"}),
+            "discounted_return": (dims, grid(res.discounted_return),
+                                  {"units": "1", "long_name": "discounted return with the hold tail"}),
+        },
+        coords={
+            "x0": ("x0", axis, {"units": "lambda0", "long_name": "initial position x0/lambda0"}),
+            "x_target": ("x_target", axis, {"units": "lambda0", "long_name": "target position x_T/lambda0"}),
+        },
+        attrs={"max_steps": int(max_steps), "success_rate": res.success_rate,
+               "mean_steps_to_target": res.mean_steps_to_target,
+               "success_within_15_steps": float((res.success & (res.steps <= 15)).mean()),
+               "failed_simulations": int(res.failed.sum())},
+    )
+    return ds

@@ -1,0 +1,102 @@
+"""Named sets of training runs: each run is the config's ``agent`` / ``training`` plus overrides.
+
+The ``ablation`` config section is one such set (the learning study); a run's
+resolved config (all sections a training job reads, its seed included) is what
+its Snakemake job passes and hashes, so editing one run retrains that run only.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+from ..agents.settings import DDPGSettings, TrainingSettings
+from ..params import ParameterError
+
+RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
+# what a training job reads besides agent and training
+TRAINING_INPUT_SECTIONS = ("liquid", "bubble", "drive", "model", "solver", "env")
+
+
+@dataclass(frozen=True)
+class RunSet:
+    """A config section of runs: ``runs`` (name -> overrides), default ``seeds``, and the final evaluation.
+
+    A run's overrides hold ``agent`` and/or ``training`` key overrides and optionally its own
+    ``seeds``. The final evaluation plays the exported policy deterministically from every
+    pair of an ``eval_grid_points`` x ``eval_grid_points`` grid of (x0, x_T) for at most
+    ``eval_max_steps`` steps.
+    """
+
+    section: str
+    runs: Mapping[str, Mapping[str, Any]]
+    seeds: tuple[int, ...] = (1,)
+    eval_grid_points: int = 21
+    eval_max_steps: int = 15
+
+    KEYS = ("runs", "seeds", "eval_grid_points", "eval_max_steps")
+
+    @classmethod
+    def from_dict(cls, section: str, values: Mapping[str, Any] | None,
+                  config: Mapping[str, Any]) -> "RunSet":
+        """Validate every run against the agent and training sections it overrides."""
+        values = dict(values or {})
+        unknown = sorted(set(values) - set(cls.KEYS))
+        if unknown:
+            raise ParameterError(f"unknown key(s) {', '.join(f'{section}.{k}' for k in unknown)}; "
+                                 f"allowed: {', '.join(cls.KEYS)}")
+        seeds = _seeds(f"{section}.seeds", values.get("seeds", [1]))
+        for key in ("eval_grid_points", "eval_max_steps"):
+            value = values.get(key, getattr(cls, key))
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ParameterError(f"{section}.{key} = {value!r} must be an integer >= 1")
+        runs = values.get("runs") or {}
+        if not isinstance(runs, Mapping):
+            raise ParameterError(f"{section}.runs must map run names to overrides, got {runs!r}")
+        for name, spec in runs.items():
+            where = f"{section}.runs.{name}"
+            if not RUN_NAME.match(str(name)):
+                raise ParameterError(f"{where}: a run name takes letters, digits, '_' and '-'")
+            spec = spec or {}
+            if not isinstance(spec, Mapping) or set(spec) - {"agent", "training", "seeds"}:
+                raise ParameterError(f"{where} may hold agent, training and seeds, got {spec!r}")
+            if "seeds" in spec:
+                _seeds(f"{where}.seeds", spec["seeds"])
+            try:
+                _merged(config, spec, seed=1)
+            except ParameterError as err:
+                raise ParameterError(f"{where}: {err}") from None
+        return cls(section=section, runs={k: dict(v or {}) for k, v in runs.items()}, seeds=seeds,
+                   eval_grid_points=values.get("eval_grid_points", cls.eval_grid_points),
+                   eval_max_steps=values.get("eval_max_steps", cls.eval_max_steps))
+
+    def seeds_of(self, name: str) -> tuple[int, ...]:
+        return tuple(self.runs[name].get("seeds", self.seeds))
+
+    def jobs(self) -> list[tuple[str, int]]:
+        """Every (run, seed), in the config's order."""
+        return [(name, seed) for name in self.runs for seed in self.seeds_of(name)]
+
+    def run_config(self, config: Mapping[str, Any], name: str, seed: int) -> dict[str, Any]:
+        """The resolved config of one training job: input sections plus agent and training with overrides."""
+        if name not in self.runs:
+            raise ParameterError(f"{self.section}.runs has no run {name!r}; runs: {', '.join(self.runs)}")
+        return _merged(config, self.runs[name], seed)
+
+
+def _seeds(key: str, value) -> tuple[int, ...]:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__") or not list(value):
+        raise ParameterError(f"{key} = {value!r} must be a non-empty list of integers >= 0")
+    seeds = list(value)
+    if any(isinstance(s, bool) or not isinstance(s, int) or s < 0 for s in seeds) or len(set(seeds)) != len(seeds):
+        raise ParameterError(f"{key} = {value!r} must be distinct integers >= 0")
+    return tuple(seeds)
+
+
+def _merged(config: Mapping[str, Any], spec: Mapping[str, Any], seed: int) -> dict[str, Any]:
+    agent = {**(config.get("agent") or {}), **(spec.get("agent") or {})}
+    training = {**(config.get("training") or {}), **(spec.get("training") or {}), "seed": int(seed)}
+    # validated here, with the section named in the error
+    resolved = {"agent": DDPGSettings.from_dict(agent).to_dict(), "training": TrainingSettings.from_dict(training).to_dict()}
+    return {**{k: config[k] for k in TRAINING_INPUT_SECTIONS if config.get(k)}, **resolved}
