@@ -20,8 +20,7 @@ bubble:
 drive:                           # the two standing waves; node of both at x = 0
   f0_khz: 25.0                   # low-frequency component (antinode at x/lambda0 = 0.25)
   f1_khz: 50.0                   # high-frequency component (antinodes at 0.125, 0.375)
-  pa0_bar: 0.0                   # default amplitudes of a single run (the agent sets them)
-  pa1_bar: 0.0
+                                 # (the amplitudes PA0, PA1 are the agent's action, not config)
 
 model:                           # choices where the paper is silent (shared/design/MODEL.md)
   convective_pressure_derivative: false  # add x' dp/dx to d/dt p in Keller-Miksis (< 1e-6 lambda0 / 50 cycles)
@@ -52,7 +51,6 @@ bifurcation:                     # Fig. 2: mean position over PA0 at fixed PA1
   x0_over_lambda: [0.075, 0.1, 0.125, 0.15, 0.175]
   transient_cycles: 8192         # discarded (paper)
   recorded_cycles: 256           # recorded: per-cycle mean position of each (paper)
-  progress_chunk_cycles: 256     # progress-bar granularity (no effect on results)
 
 figures:
   dpi: 200                       # PNG resolution; every figure is also written as PDF

@@ -13,7 +13,6 @@ bifurcation:
   x0_over_lambda: [0.075, 0.125, 0.175]  # paper: 5 positions
   transient_cycles: 1024         # paper: 8192
   recorded_cycles: 64            # paper: 256
-  progress_chunk_cycles: 128
 
 figures:
   dpi: 150

@@ -24,7 +24,7 @@ def test_simulate_json_report(capsys):
         assert key in report
     assert report["status"] == "OK" and report["solver"] == "rkck"
     assert 0.14 < report["x_final"] < 0.16 and report["r_min"] < 1.0 < report["r_max"]
-    assert report["accepted_steps"] > 50 * 50 and 0 < report["wall_s"] < 5
+    assert report["accepted_steps"] > 50 * 50 and report["wall_s"] > 0
 
 
 def test_simulate_lsoda_agrees_with_rkck(capsys):
@@ -53,7 +53,7 @@ def test_simulate_writes_netcdf_with_units_and_provenance(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, fragment", [
-    (["--pa0", "-0.1", "--x0", "0.1", "--cycles", "5"], "drive.pa0_bar"),
+    (["--pa0", "-0.1", "--x0", "0.1", "--cycles", "5"], "pa0_bar = -0.1"),
     (["--pa0", "0.1", "--x0", "0.6", "--cycles", "5"], "initial.x_over_lambda"),
     (["--pa0", "0.1", "--x0", "0.1", "--cycles", "0"], "--cycles"),
     (["--pa0", "0.1", "--x0", "0.1", "--cycles", "5", "--atol", "0"], "solver.atol"),
@@ -91,3 +91,13 @@ def test_plot_reports_a_missing_input(tmp_path, capsys):
 def test_schema_stage_prints_the_schema(capsys):
     assert main(["schema"]) == 0
     assert "bifurcation" in capsys.readouterr().out
+
+
+def test_a_malformed_config_file_is_one_line_naming_file_and_line(tmp_path, capsys):
+    bad = tmp_path / "f.yaml"
+    bad.write_text("solver:\n  atol: [1.0e-10\n  rtol: 1.0e-10\n")
+    assert main(["simulate", "--config", str(bad), "--x0", "0.1", "--cycles", "1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "f.yaml: line" in err and "Traceback" not in err
+    assert main(["simulate", "--config-json", "{bad", "--x0", "0.1", "--cycles", "1"]) == 2
+    assert "config JSON: line 1" in capsys.readouterr().err

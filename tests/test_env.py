@@ -151,3 +151,19 @@ def test_make_env_takes_the_time_limit_from_the_config():
     env.reset(seed=0, options={"x0": 0.1, "x_target": 0.24})
     flags = [env.step(np.zeros(2, np.float32))[3] for _ in range(2)]
     assert flags == [False, True]
+
+
+def test_thread_counts_stay_as_set_after_a_batched_step():
+    import numba
+    import torch
+
+    previous = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        env = BubblePositionVectorEnv(4, {"env": {"threads": 2}})
+        env.reset(seed=0)
+        env.step(np.full((4, 2), 0.3, np.float32))
+        assert torch.get_num_threads() == 1
+        assert numba.threading_layer() == "workqueue"  # not OpenMP, which shares torch's libgomp
+    finally:
+        torch.set_num_threads(previous)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from bubblerep.io import config_hash, load_netcdf, provenance, write_netcdf
+from bubblerep.io import config_hash, load_netcdf, provenance, write_netcdf, write_text
 
 
 def test_write_is_atomic_and_rewritable(tmp_path):
@@ -21,7 +21,7 @@ def test_write_is_atomic_and_rewritable(tmp_path):
 
 def test_failed_write_leaves_nothing(tmp_path):
     bad = xr.Dataset(attrs={"not_allowed": {"a": 1}})  # dict attributes cannot be written
-    with pytest.raises(Exception):
+    with pytest.raises(TypeError, match="Invalid value for attr"):
         write_netcdf(bad, tmp_path / "b.nc")
     assert not list(tmp_path.iterdir())
 
@@ -37,3 +37,16 @@ def test_provenance_is_deterministic_in_the_config():
 def test_missing_file_is_a_clear_error(tmp_path):
     with pytest.raises(FileNotFoundError, match="no such NetCDF file"):
         load_netcdf(tmp_path / "missing.nc")
+
+
+def test_written_files_respect_the_umask(tmp_path):
+    import os
+
+    old = os.umask(0o022)
+    try:
+        write_netcdf(xr.Dataset({"v": ("x", np.arange(2.0))}), tmp_path / "a.nc")
+        write_text(tmp_path / "b.csv", "a,b\n")
+    finally:
+        os.umask(old)
+    for name in ("a.nc", "b.csv"):
+        assert (tmp_path / name).stat().st_mode & 0o777 == 0o644  # readable by others, as open() would make it

@@ -17,8 +17,6 @@ def test_defaults_are_the_paper_values():
 
 
 @pytest.mark.parametrize("cls, key, value, allowed", [
-    (Drive, "pa0_bar", -0.1, ">= 0.0 bar"),
-    (Drive, "pa1_bar", -1e-9, ">= 0.0 bar"),
     (Bubble, "equilibrium_radius_um", 0.0, "> 0.0 um"),
     (Bubble, "equilibrium_radius_um", -5.0, "> 0.0 um"),
     (Drive, "f0_khz", 0.0, "> 0.0 kHz"),
@@ -51,11 +49,11 @@ def test_unknown_key_and_wrong_type_are_errors():
 
 
 def test_system_round_trip_and_coefficients():
-    system = System.from_dict({"drive": {"pa0_bar": 0.4}, "model": {"convective_pressure_derivative": True}})
+    system = System.from_dict({"drive": {"f1_khz": 75.0}, "model": {"convective_pressure_derivative": True}})
     assert System.from_dict(system.to_dict()) == system
-    assert system.coefficients().shape == (NCOEF,)
+    assert system.coefficients(0.2, 0.1).shape == (NCOEF,)
     assert system.coefficients([0.1, 0.2], [0.0, 0.3]).shape == (2, NCOEF)
-    with pytest.raises(ParameterError, match="drive.pa1_bar = -0.5"):
+    with pytest.raises(ParameterError, match="pa1_bar = -0.5"):
         system.coefficients([0.1, 0.2], [0.0, -0.5])
 
 

@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 TINY = {
     "run_name": "tiny",
     "bifurcation": {"pa1_bar": [0.1], "pa0_steps": 3, "x0_over_lambda": [0.1, 0.15], "transient_cycles": 6,
-                    "recorded_cycles": 3, "progress_chunk_cycles": 3},
+                    "recorded_cycles": 3},
     "linear_theory": {"points": 41},
     "figures": {"dpi": 50},
     "agent": {"hidden_layers": [16, 16], "batch_size": 16},

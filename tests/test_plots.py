@@ -5,7 +5,7 @@ import xarray as xr
 
 from bubblerep.experiments.linear_theory import LinearTheorySettings, linear_theory_dataset
 from bubblerep.params import System
-from bubblerep.plots import fig1, fig2
+from bubblerep.plots import fig1, fig2, learning_ablation
 from bubblerep.plots.style import save_figure
 
 
@@ -38,3 +38,38 @@ def test_fig1_draws_both_components_and_arrows():
     # three regions (0.05-0.125-0.25-0.3) times two components
     assert len(arrows) == 6
     assert len(top.lines) >= 2
+
+
+def test_every_figure_is_built_in_the_house_style():
+    import matplotlib as mpl
+
+    ds = linear_theory_dataset(System(), LinearTheorySettings(points=61))
+    with mpl.rc_context({"axes.spines.top": True, "legend.frameon": True}):  # global defaults say otherwise
+        figures = [fig1.plot(ds), fig2.plot([fake_bifurcation(0.1)]), learning_ablation.plot(fake_logs())]
+    for fig in figures:
+        for ax in fig.axes:
+            assert not ax.spines["top"].get_visible() and not ax.spines["right"].get_visible()
+        legends = [ax.get_legend() for ax in fig.axes if ax.get_legend()] + list(fig.legends)
+        assert legends and not any(leg.get_frame_on() for leg in legends)
+
+
+def fake_logs():
+    def log(shift):
+        return xr.Dataset({"eval_success": ("eval", np.array([0.1, 0.5, 0.9]) - shift),
+                           "episode_success": ("episode", np.array([0.0, 1.0, 1.0, 0.0]))},
+                          coords={"eval_step": ("eval", [10, 20, 30]),
+                                  "episode_end_step": ("episode", [5, 12, 20, 31])})
+    return {"a": [log(0.0), log(0.1)], "b": [log(0.05)]}
+
+
+def test_ablation_figure_draws_a_mean_line_and_band_per_run():
+    fig = learning_ablation.plot(fake_logs())
+    top = fig.axes[0]
+    assert [line.get_label() for line in top.lines] == ["a (2)", "b (1)"]
+    np.testing.assert_allclose(top.lines[0].get_ydata(), [0.05, 0.45, 0.85])
+    assert len(top.collections) == 1  # the band only where there are several seeds
+
+
+def test_ema_matches_a_hand_computed_case():
+    # y0 = 1; y1 = 0.5*3 + 0.5*1 = 2; y2 = 0.5*0 + 0.5*2 = 1
+    np.testing.assert_allclose(learning_ablation.ema(np.array([1.0, 3.0, 0.0]), 0.5), [1.0, 2.0, 1.0])

@@ -51,8 +51,7 @@ def _simulate(args: argparse.Namespace) -> int:
     system = cfg.system
     solver = Solver.from_dict({**cfg.solver.to_dict(),
                                **{k: v for k, v in (("atol", args.atol), ("rtol", args.rtol)) if v is not None}})
-    pa0 = system.drive.pa0_bar if args.pa0 is None else args.pa0
-    pa1 = system.drive.pa1_bar if args.pa1 is None else args.pa1
+    pa0, pa1 = args.pa0, args.pa1
     system.coefficients(pa0, pa1)  # validates the amplitudes before any work
     initial = InitialState(x_over_lambda=args.x0)
     if args.cycles < 1:
@@ -254,8 +253,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "N cycles of f0 at fixed pressure amplitudes. Exit status 1 if the integration failed.",
         epilog="example: bubblerep simulate --pa0 0.5 --pa1 0.3 --x0 0.1 --cycles 50 --json",
     )
-    sim.add_argument("--pa0", type=float, metavar="BAR", help="amplitude at f0 = 25 kHz, bar (>= 0)")
-    sim.add_argument("--pa1", type=float, metavar="BAR", help="amplitude at f1 = 50 kHz, bar (>= 0)")
+    sim.add_argument("--pa0", type=float, default=0.0, metavar="BAR", help="amplitude at f0, bar (>= 0; default 0)")
+    sim.add_argument("--pa1", type=float, default=0.0, metavar="BAR", help="amplitude at f1, bar (>= 0; default 0)")
     sim.add_argument("--x0", type=float, required=True, metavar="X_OVER_LAMBDA",
                      help="initial position x/lambda0, in [0, 0.5]")
     sim.add_argument("--cycles", type=int, required=True, metavar="N", help="acoustic cycles of f0 (>= 1)")

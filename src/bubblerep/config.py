@@ -99,9 +99,18 @@ def read_config(path: str | Path | None = None, text: str | None = None) -> dict
     if not text:
         raw = {}
     elif path is None:
-        raw = json.loads(text)  # YAML would read 1e-10 (no dot) as a string
+        try:
+            raw = json.loads(text)  # YAML would read 1e-10 (no dot) as a string
+        except json.JSONDecodeError as err:
+            raise ParameterError(f"config JSON: line {err.lineno}, column {err.colno}: {err.msg}") from None
     else:
-        raw = yaml.safe_load(text) or {}
+        try:
+            raw = yaml.safe_load(text) or {}
+        except yaml.YAMLError as err:
+            mark = getattr(err, "problem_mark", None)
+            where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
+            problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+            raise ParameterError(f"{file}: {where}{problem}") from None
     if not isinstance(raw, dict):
         raise ParameterError("a config must hold a mapping of sections")
     return raw

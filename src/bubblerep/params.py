@@ -148,17 +148,15 @@ class Bubble(Section):
 
 @dataclass(frozen=True)
 class Drive(Section):
-    """The dual-frequency standing wave: frequencies and (default) pressure amplitudes.
+    """The dual-frequency standing wave: its two frequencies.
 
-    The amplitudes are the agent's action; here they are defaults for a single
-    run. Batches take per-trajectory amplitudes (:meth:`System.coefficients`).
+    The pressure amplitudes are not part of the system: they are the agent's action,
+    or a stage's scan variable, given per trajectory (:meth:`System.coefficients`).
     """
 
     SECTION: ClassVar[str] = "drive"
     f0_khz: float = bounded(25.0, 0.0, lo_open=True, unit="kHz")
     f1_khz: float = bounded(50.0, 0.0, lo_open=True, unit="kHz")
-    pa0_bar: float = bounded(0.0, 0.0, unit="bar")
-    pa1_bar: float = bounded(0.0, 0.0, unit="bar")
 
 
 @dataclass(frozen=True)
@@ -252,16 +250,15 @@ class System:
         """lambda0 = c / f0."""
         return self.liquid.sound_speed_m_s / (self.drive.f0_khz * KHZ_HZ)
 
-    def coefficients(self, pa0_bar=None, pa1_bar=None) -> np.ndarray:
+    def coefficients(self, pa0_bar, pa1_bar) -> np.ndarray:
         """Dimensionless coefficients of MODEL.md, one row per amplitude pair.
 
-        ``pa0_bar``/``pa1_bar`` are scalars or equal-length arrays (default: the
-        drive's amplitudes). Returns shape ``(NCOEF,)`` for scalars, else ``(n, NCOEF)``.
+        ``pa0_bar``/``pa1_bar`` are scalars or equal-length arrays.
+        Returns shape ``(NCOEF,)`` for scalars, else ``(n, NCOEF)``.
         """
         from .physics.model import coefficient_table
 
-        pa0 = self.drive.pa0_bar if pa0_bar is None else pa0_bar
-        pa1 = self.drive.pa1_bar if pa1_bar is None else pa1_bar
+        pa0, pa1 = pa0_bar, pa1_bar
         scalar = np.ndim(pa0) == 0 and np.ndim(pa1) == 0
         pa0, pa1 = np.broadcast_arrays(np.atleast_1d(np.asarray(pa0, float)),
                                        np.atleast_1d(np.asarray(pa1, float)))
@@ -269,6 +266,6 @@ class System:
             bad = ~np.isfinite(pa) | (pa < 0)
             if bad.any():
                 raise ParameterError(
-                    f"drive.{key} = {float(pa[bad][0])!r} is out of range: must be >= 0.0 bar")
+                    f"{key} = {float(pa[bad][0])!r} is out of range: must be >= 0.0 bar")
         table = coefficient_table(self, pa0, pa1)
         return table[0] if scalar else table

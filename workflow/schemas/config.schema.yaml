@@ -61,7 +61,7 @@ properties:
         default: 1.4
   drive:
     type: object
-    description: 'The dual-frequency standing wave: frequencies and (default) pressure amplitudes.'
+    description: 'The dual-frequency standing wave: its two frequencies.'
     additionalProperties: false
     properties:
       f0_khz:
@@ -74,16 +74,6 @@ properties:
         exclusiveMinimum: 0.0
         default: 50.0
         description: kHz
-      pa0_bar:
-        type: number
-        minimum: 0.0
-        default: 0.0
-        description: bar
-      pa1_bar:
-        type: number
-        minimum: 0.0
-        default: 0.0
-        description: bar
   model:
     type: object
     description: Choices where the paper is silent (MODEL.md); defaults as documented there.
@@ -219,11 +209,6 @@ properties:
         default: 8192
         description: cycles
       recorded_cycles:
-        type: integer
-        minimum: 1
-        default: 256
-        description: cycles
-      progress_chunk_cycles:
         type: integer
         minimum: 1
         default: 256

@@ -31,7 +31,6 @@ class BifurcationSettings(Section):
     x0_over_lambda: tuple[float, ...] = bounded((0.075, 0.1, 0.125, 0.15, 0.175), 0.0, 0.5, unit="lambda0")
     transient_cycles: int = bounded(8192, 0, unit="cycles")
     recorded_cycles: int = bounded(256, 1, unit="cycles")
-    progress_chunk_cycles: int = bounded(256, 1, unit="cycles")
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -56,7 +55,7 @@ def run_bifurcation(system: System, solver: Solver, settings: BifurcationSetting
     y0[:, 2] = grid_x0.ravel()
     total = settings.transient_cycles + settings.recorded_cycles
     result = solve_batch(system, solver, grid_pa0.ravel(), pa1_bar, y0, total, settings.recorded_cycles,
-                         threads=threads, chunk_cycles=settings.progress_chunk_cycles,
+                         threads=threads,
                          progress=f"bifurcation PA1={pa1_bar:g} bar" if progress else False)
     shape = (pa0.size, x0.size)
     cycles = np.arange(settings.transient_cycles, total)

@@ -6,7 +6,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
-from .style import COMPONENT_COLORS, new_figure
+from .style import COMPONENT_COLORS, new_figure, styled
 
 
 def _region_edges(ds: xr.Dataset, window) -> np.ndarray:
@@ -16,6 +16,7 @@ def _region_edges(ds: xr.Dataset, window) -> np.ndarray:
     return edges[(edges >= window[0]) & (edges <= x_max)]
 
 
+@styled
 def plot(ds: xr.Dataset) -> Figure:
     observation_window = tuple(np.atleast_1d(ds.attrs["observation_window_over_lambda"]))
     fig = new_figure(6.0, 5.0)

@@ -9,7 +9,7 @@ import xarray as xr
 from matplotlib import colormaps
 from matplotlib.figure import Figure
 
-from .style import COMPONENT_COLORS, new_figure
+from .style import COMPONENT_COLORS, new_figure, styled
 
 #: (x/lambda0, label, colour) of the pressure antinodes and nodes for f1 = 2 f0
 LINES = [(0.0, "node", "0.4"), (0.125, "antinode f1", COMPONENT_COLORS["f1"]),
@@ -54,6 +54,7 @@ def _panel(ax, ds: xr.Dataset) -> None:
     ax.set_ylabel(r"mean position $\bar{x}/\lambda_0$")
 
 
+@styled
 def plot(datasets: Sequence[xr.Dataset]) -> Figure:
     """One panel per PA1 value, sorted by PA1."""
     datasets = sorted(datasets, key=lambda d: float(d.pa1))

@@ -12,7 +12,7 @@ import xarray as xr
 from matplotlib import colormaps
 from matplotlib.figure import Figure
 
-from .style import house_style, new_figure
+from .style import new_figure, styled
 
 
 def ema(values: np.ndarray, alpha: float) -> np.ndarray:
@@ -33,23 +33,23 @@ def _band(ax, curves: Sequence[tuple[np.ndarray, np.ndarray]], color, label) -> 
         ax.fill_between(grid, np.nanmin(ys, axis=0), np.nanmax(ys, axis=0), color=color, alpha=0.2, lw=0)
 
 
+@styled
 def plot(logs: Mapping[str, Sequence[xr.Dataset]], ema_alpha: float = 0.02) -> Figure:
     """``logs``: run name -> its seeds' training logs."""
-    with house_style():
-        fig = new_figure(7.0, 5.2)
-        top, bottom = fig.subplots(2, 1, sharex=True)
-        colors = colormaps["tab10"](np.arange(len(logs)) % 10)
-        for color, (run, seeds) in zip(colors, logs.items()):
-            _band(top, [(d.eval_step.values, d.eval_success.values) for d in seeds if d.sizes.get("eval", 0)],
-                  color, run)
-            _band(bottom, [(d.episode_end_step.values, ema(d.episode_success.values, ema_alpha)) for d in seeds],
-                  color, run)
-        top.set_ylabel("deterministic success\non the eval grid")
-        top.set_ylim(-0.02, 1.02)
-        bottom.set_ylabel(f"training-episode success\n(EMA, $\\alpha$ = {ema_alpha:g})")
-        bottom.set_ylim(-0.02, 1.02)
-        bottom.set_xlabel("global environment step")
-        top.legend(loc="upper left", ncols=2, title="run (seeds): mean, band = range")
-        for ax in (top, bottom):
-            ax.grid(alpha=0.3, lw=0.5)
+    fig = new_figure(7.0, 5.2)
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    colors = colormaps["tab10"](np.arange(len(logs)) % 10)
+    for color, (run, seeds) in zip(colors, logs.items()):
+        _band(top, [(d.eval_step.values, d.eval_success.values) for d in seeds if d.sizes.get("eval", 0)],
+              color, run)
+        _band(bottom, [(d.episode_end_step.values, ema(d.episode_success.values, ema_alpha)) for d in seeds],
+              color, run)
+    top.set_ylabel("deterministic success\non the eval grid")
+    top.set_ylim(-0.02, 1.02)
+    bottom.set_ylabel(f"training-episode success\n(EMA, $\\alpha$ = {ema_alpha:g})")
+    bottom.set_ylim(-0.02, 1.02)
+    bottom.set_xlabel("global environment step")
+    top.legend(loc="upper left", ncols=2, title="run (seeds): mean, band = range")
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3, lw=0.5)
     return fig

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import functools
 import os
 from pathlib import Path
+from typing import Callable
 
 import matplotlib as mpl
 from matplotlib.figure import Figure
@@ -29,10 +31,18 @@ def house_style():
     return mpl.rc_context(RC)
 
 
+def styled(plot: Callable[..., Figure]) -> Callable[..., Figure]:
+    """Decorator of a figure module's ``plot``: the whole figure is built inside the house style."""
+    @functools.wraps(plot)
+    def build(*args, **kwargs) -> Figure:
+        with house_style():
+            return plot(*args, **kwargs)
+    return build
+
+
 def new_figure(width_in: float = 6.0, height_in: float = 4.0) -> Figure:
-    """A figure with the house style (no pyplot: no global state, no GUI backend)."""
-    with mpl.rc_context(RC):
-        return Figure(figsize=(width_in, height_in))
+    """A figure without pyplot (no global state, no GUI backend); call it inside :func:`styled` code."""
+    return Figure(figsize=(width_in, height_in))
 
 
 def save_figure(fig: Figure, stem: str | os.PathLike, dpi: int = 200) -> list[Path]:

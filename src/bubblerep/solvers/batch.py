@@ -2,7 +2,7 @@
 
 :func:`solve_batch` is what every later stage uses (bifurcation diagrams,
 velocity maps, the batched environment); :func:`solve_trajectory` is the
-single-run form. Both run the same compiled per-trajectory integrator
+single-run form, a batch of one. Both run the compiled per-trajectory integrator
 (:func:`bubblerep.solvers.rkck.integrate_one`); a failing trajectory gets a
 status and leaves its neighbours alone.
 """
@@ -10,6 +10,7 @@ status and leaves its neighbours alone.
 from __future__ import annotations
 
 import contextlib
+import os
 from typing import Callable, Literal
 
 import numba
@@ -18,10 +19,16 @@ from tqdm.auto import tqdm
 
 from ..params import InitialState, ParameterError, Solver, System, state_vector
 from .results import BatchResult, Trajectory
-from .rkck import integrate_one_cpu, integrate_rows_parallel
+from .rkck import integrate_rows_parallel, step_settings
 from .status import Status
 
 Backend = Literal["cpu", "cuda"]
+
+# numba's OpenMP layer would share torch's libgomp, and numba setting its thread count
+# then also sets torch's; numba's own workqueue pool keeps the two apart. Read at the
+# first parallel launch; NUMBA_THREADING_LAYER in the environment still wins.
+if "NUMBA_THREADING_LAYER" not in os.environ:
+    numba.config.THREADING_LAYER = "workqueue"
 
 
 @contextlib.contextmanager
@@ -133,9 +140,9 @@ def solve_batch(
             out_acc, out_rej, out_status = (np.empty(rows.size, np.int64) for _ in range(3))
             out_rec = [np.full((rows.size, n_rec), np.nan) for _ in range(3)]
             budget = solver.max_steps - accepted[rows] - rejected[rows]
-            run_rows(np.ascontiguousarray(state[rows]), tau[rows], h[rows], coef[rows],
-                     stop - start, n_rec, solver.atol, solver.rtol, solver.h_min_cycles, solver.h_max_cycles,
-                     budget, out_state, out_tau, out_h, out_acc, out_rej, out_status, *out_rec)
+            run_rows(np.ascontiguousarray(state[rows]), tau[rows], h[rows], coef[rows], stop - start, n_rec,
+                     step_settings(solver), budget,
+                     (out_state, out_tau, out_h, out_acc, out_rej, out_status, *out_rec))
             state[rows], tau[rows], h[rows], status[rows] = out_state, out_tau, out_h, out_status
             accepted[rows] += out_acc
             rejected[rows] += out_rej
@@ -153,30 +160,16 @@ def solve_trajectory(
     solver: Solver,
     initial: InitialState | np.ndarray,
     n_cycles: int,
-    pa0_bar: float | None = None,
-    pa1_bar: float | None = None,
+    pa0_bar: float,
+    pa1_bar: float,
     n_record: int | None = None,
     tau0: float = 0.0,
     h0_cycles: float | None = None,
 ) -> Trajectory:
-    """One trajectory on the calling thread (no thread pool): the environment's hot path.
+    """One trajectory: :func:`solve_batch` with a batch of one, on one thread.
 
     ``initial`` is an :class:`InitialState` or a dimensionless state vector of 4.
-    Amplitudes default to ``system.drive``.
     """
     y0 = state_vector(system, initial)
-    n_record = int(n_cycles) if n_record is None else int(n_record)
-    if not 0 <= n_record <= n_cycles:
-        raise ParameterError(f"n_record = {n_record} must be in [0, n_cycles = {n_cycles}]")
-    coef = system.coefficients(pa0_bar, pa1_bar)
-    out_state = np.empty((1, 4))
-    out_tau, out_h = np.empty(1), np.empty(1)
-    out_acc, out_rej, out_status = (np.empty(1, np.int64) for _ in range(3))
-    x_mean, r_min, r_max = (np.full((1, n_record), np.nan) for _ in range(3))
-    h0 = solver.h_init_cycles if h0_cycles is None else h0_cycles
-    integrate_one_cpu(0, y0.reshape(1, 4), np.array([float(tau0)]), np.array([float(h0)]), coef,
-                      int(n_cycles), n_record, solver.atol, solver.rtol, solver.h_min_cycles,
-                      solver.h_max_cycles, np.array([solver.max_steps], np.int64), out_state, out_tau,
-                      out_h, out_acc, out_rej, out_status, x_mean, r_min, r_max)
-    return BatchResult(out_state, out_tau, out_h, x_mean, r_min, r_max, out_acc, out_rej,
-                       out_status).trajectory(0)
+    return solve_batch(system, solver, pa0_bar, pa1_bar, y0[None], n_cycles, n_record, tau0, h0_cycles,
+                       threads=1).trajectory(0)

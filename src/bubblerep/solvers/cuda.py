@@ -42,15 +42,14 @@ def _kernel():
             c = cuda.local.array(NCOEF, float64)
             for j in range(NCOEF):
                 c[j] = coef[i, j]
-            integrate_one_device(i, y0, tau0, h0, c, n_cycles, n_record, atol, rtol, h_min, h_max,
-                                 step_budget, y_out, tau_out, h_out, accepted_out, rejected_out,
-                                 status_out, x_mean, r_min, r_max)
+            out = (y_out, tau_out, h_out, accepted_out, rejected_out, status_out, x_mean, r_min, r_max)
+            integrate_one_device(i, y0, tau0, h0, c, n_cycles, n_record, (atol, rtol, h_min, h_max),
+                                 step_budget, out)
 
     return integrate_rows_kernel
 
 
-def run_rows_cuda(y0, tau0, h0, coef, n_cycles, n_record, atol, rtol, h_min, h_max, step_budget,
-                  *outputs) -> None:
+def run_rows_cuda(y0, tau0, h0, coef, n_cycles, n_record, settings, step_budget, outputs) -> None:
     """Same contract as :func:`bubblerep.solvers.rkck.integrate_rows_parallel`, on the GPU."""
     if not cuda_available():
         raise RuntimeError("backend 'cuda' needs a CUDA GPU and the numba-cuda package "
@@ -62,8 +61,8 @@ def run_rows_cuda(y0, tau0, h0, coef, n_cycles, n_record, atol, rtol, h_min, h_m
     budget = cuda.to_device(np.ascontiguousarray(step_budget, dtype=np.int64))
     device_out = [cuda.to_device(a) for a in outputs]
     blocks = -(-n // THREADS_PER_BLOCK)
-    _kernel()[blocks, THREADS_PER_BLOCK](*inputs, np.int64(n_cycles), np.int64(n_record), float(atol),
-                                         float(rtol), float(h_min), float(h_max), budget, *device_out)
+    _kernel()[blocks, THREADS_PER_BLOCK](*inputs, np.int64(n_cycles), np.int64(n_record),
+                                         *(float(v) for v in settings), budget, *device_out)
     cuda.synchronize()
     for host, dev in zip(outputs, device_out):
         dev.copy_to_host(host)

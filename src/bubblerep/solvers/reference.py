@@ -26,8 +26,8 @@ def solve_trajectory_lsoda(
     solver: Solver,
     initial: InitialState | np.ndarray,
     n_cycles: int,
-    pa0_bar: float | None = None,
-    pa1_bar: float | None = None,
+    pa0_bar: float,
+    pa1_bar: float,
     tau0: float = 0.0,
 ) -> Trajectory:
     """One trajectory with ``solve_ivp(method="LSODA")``; all cycles recorded.
@@ -65,8 +65,8 @@ def final_state_odeint(
     solver: Solver,
     initial: InitialState | np.ndarray,
     n_cycles: int,
-    pa0_bar: float | None = None,
-    pa1_bar: float | None = None,
+    pa0_bar: float,
+    pa1_bar: float,
 ) -> tuple[np.ndarray, int]:
     """Final state and RHS evaluations with ``scipy.integrate.odeint`` (ODEPACK LSODA, Fortran loop).
 

@@ -91,16 +91,18 @@ def rkck_step(tau, y, h, c, atol, rtol):
 
 
 @numba.njit(cache=True)
-def advance_cycle(tau, y1, y2, y3, y4, h, c, atol, rtol, h_min, h_max, steps_left):
+def advance_cycle(tau, y1, y2, y3, y4, h, c, settings, steps_left):
     """Integrate one acoustic cycle, from ``tau`` to exactly ``tau + 1``.
 
     ``h`` is the proposed first step (cycles), e.g. the one returned by the
-    previous cycle. Returns ``(tau, y1, y2, y3, y4, h_next, accepted,
+    previous cycle; ``settings`` is ``(atol, rtol, h_min, h_max)`` (see
+    :func:`step_settings`). Returns ``(tau, y1, y2, y3, y4, h_next, accepted,
     rejected, status, x_mean, r_min, r_max)``: time and state at the cycle end
     (or at the failure point), the step proposal for the next cycle, the step counts,
     a :class:`Status` code, the cycle-mean of x/lambda0 (NaN on failure) and
     the min/max of R/R0 over the accepted step points.
     """
+    atol, rtol, h_min, h_max = settings
     tau_end = tau + 1.0
     y = (y1, y2, y3, y4, 0.0)  # y[4]: integral of x/lambda0 since the cycle start
     r_min = y1
@@ -137,16 +139,22 @@ def advance_cycle(tau, y1, y2, y3, y4, h, c, atol, rtol, h_min, h_max, steps_lef
     return tau, y[0], y[1], y[2], y[3], h, accepted, rejected, status, x_mean, r_min, r_max
 
 
-def integrate_one(i, y0, tau0, h0, c, n_cycles, n_record, atol, rtol, h_min, h_max, step_budget,
-                  y_out, tau_out, h_out, accepted_out, rejected_out, status_out, x_mean, r_min, r_max):
+def step_settings(solver) -> tuple[float, float, float, float]:
+    """The solver settings the core reads, as one tuple: ``(atol, rtol, h_min, h_max)`` (cycles)."""
+    return (float(solver.atol), float(solver.rtol), float(solver.h_min_cycles), float(solver.h_max_cycles))
+
+
+def integrate_one(i, y0, tau0, h0, c, n_cycles, n_record, settings, step_budget, out):
     """Integrate trajectory ``i`` over ``n_cycles`` cycles; record the last ``n_record``.
 
     Plain Python, compiled twice: for the CPU (:data:`integrate_one_cpu`) and as
     a CUDA device function. Inputs are row ``i`` of ``y0 (n, 4)``, ``tau0 (n,)``,
-    ``h0 (n,)``, ``step_budget (n,)`` (steps allowed, accepted + rejected), and
-    ``c`` (this trajectory's coefficient vector). Outputs go to
-    row ``i`` of the output arrays; recorded cycles not reached stay as preset.
+    ``h0 (n,)``, ``step_budget (n,)`` (steps allowed, accepted + rejected), ``c``
+    (this trajectory's coefficient vector) and ``settings`` (:func:`step_settings`).
+    ``out`` is the tuple ``(y, tau, h, accepted, rejected, status, x_mean, r_min, r_max)``
+    of output arrays: row ``i`` is written; recorded cycles not reached stay as preset.
     """
+    y_out, tau_out, h_out, accepted_out, rejected_out, status_out, x_mean, r_min, r_max = out
     y1, y2, y3, y4 = y0[i, 0], y0[i, 1], y0[i, 2], y0[i, 3]
     tau = tau0[i]
     h = h0[i]
@@ -163,7 +171,7 @@ def integrate_one(i, y0, tau0, h0, c, n_cycles, n_record, atol, rtol, h_min, h_m
     cycle = 0
     while status == OK and cycle < n_cycles:
         tau, y1, y2, y3, y4, h, acc, rej, status, xm, rmin, rmax = advance_cycle(
-            tau, y1, y2, y3, y4, h, c, atol, rtol, h_min, h_max, step_budget[i] - accepted - rejected)
+            tau, y1, y2, y3, y4, h, c, settings, step_budget[i] - accepted - rejected)
         accepted += acc
         rejected += rej
         if status == OK:
@@ -188,11 +196,7 @@ integrate_one_cpu = numba.njit(cache=True)(integrate_one)
 
 
 @numba.njit(cache=True, parallel=True)
-def integrate_rows_parallel(y0, tau0, h0, coef, n_cycles, n_record, atol, rtol, h_min, h_max, step_budget,
-                            y_out, tau_out, h_out, accepted_out, rejected_out, status_out,
-                            x_mean, r_min, r_max):
+def integrate_rows_parallel(y0, tau0, h0, coef, n_cycles, n_record, settings, step_budget, out):
     """All rows of a batch on numba's thread pool (dynamic scheduling set by the caller)."""
     for i in numba.prange(y0.shape[0]):
-        integrate_one_cpu(i, y0, tau0, h0, coef[i], n_cycles, n_record, atol, rtol, h_min, h_max,
-                          step_budget, y_out, tau_out, h_out, accepted_out, rejected_out, status_out,
-                          x_mean, r_min, r_max)
+        integrate_one_cpu(i, y0, tau0, h0, coef[i], n_cycles, n_record, settings, step_budget, out)
