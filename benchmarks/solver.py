@@ -31,7 +31,7 @@ import scipy
 
 from bubblerep import __version__
 from bubblerep.params import InitialState, Solver, System
-from bubblerep.physics.model import rhs_vector
+from bubblerep.physics.model import coefficients, rhs_vector
 from bubblerep.solvers.batch import solve_batch, solve_trajectory
 from bubblerep.solvers.cuda import cuda_available
 from bubblerep.solvers.reference import final_state_odeint, solve_trajectory_lsoda
@@ -150,7 +150,7 @@ def main() -> None:
     # compile (or load from numba's cache) everything before timing
     solve_trajectory(system, solver, InitialState(), 1, 0.1, 0.1)
     solve_batch(system, solver, 0.1, 0.1, InitialState().dimensionless(system)[None], 1, threads=2)
-    rhs_vector(0.0, np.array([1.0, 0.0, 0.1, 0.0, 0.0]), system.coefficients(0.1, 0.1))
+    rhs_vector(0.0, np.array([1.0, 0.0, 0.1, 0.0, 0.0]), coefficients(system, 0.1, 0.1))
 
     cases = []
     for pa0, pa1 in AMPLITUDES_BAR:

@@ -23,7 +23,7 @@ from bubblerep.agents.ddpg import DDPG
 from bubblerep.agents.settings import DDPGSettings, TrainingSettings
 from bubblerep.agents.train import train
 from bubblerep.envs.bubble_env import BubblePositionEnv
-from bubblerep.envs.vector_env import BubblePositionVectorEnv
+from bubblerep.envs import vector_from_config
 
 ARCHITECTURES = [((64, 64), "relu"), ((128, 128), "relu"), ((256, 256), "relu"), ((128, 128, 128), "relu"),
                  ((256, 256), "tanh")]
@@ -43,7 +43,7 @@ def single_env_rate(env_steps: int) -> float:
 
 
 def vector_env_rate(n: int, env_steps: int, threads: int) -> float:
-    env = BubblePositionVectorEnv(n, {"env": {"threads": threads}})
+    env = vector_from_config(n, {"env": {"threads": threads}})
     rng = np.random.default_rng(0)
     env.reset(seed=0)
     env.step(rng.uniform(0, 1, (n, 2)).astype(np.float32))  # compile/load the parallel driver
@@ -68,7 +68,7 @@ def update_ms(hidden, activation, torch_threads: int, repeats: int = 60) -> floa
 
 
 def training_split(n: int, steps: int) -> dict:
-    env = BubblePositionVectorEnv(n, {"env": {"threads": 2}})
+    env = vector_from_config(n, {"env": {"threads": 2}})
     settings = TrainingSettings(total_env_steps=steps, num_envs=n, device="cpu", torch_threads=2,
                                 learning_starts=256)
     start = time.perf_counter()

@@ -22,7 +22,7 @@ drive:                           # the two standing waves; node of both at x = 0
   f1_khz: 50.0                   # high-frequency component (antinodes at 0.125, 0.375)
                                  # (the amplitudes PA0, PA1 are the agent's action, not config)
 
-model:                           # choices where the paper is silent (shared/design/MODEL.md)
+model:                           # choices where the paper is silent (docs/model.md)
   convective_pressure_derivative: false  # add x' dp/dx to d/dt p in Keller-Miksis (< 1e-6 lambda0 / 50 cycles)
   liquid_velocity_in_drag: true          # Levich drag on x' - v_ex, v_ex the acoustic liquid velocity
 
@@ -96,21 +96,22 @@ training:
   policy_selection: best         # exported policy: best on the eval grid (or last)
 
 ablation:                        # the learning study (README, "Learning"): snakemake learning_ablation
-  seeds: [1, 2, 3]
+  seeds: [1]                     # one seed per single change; three where it matters (below)
   eval_grid_points: 21           # final score: the exported policy from 21 x 21 (x0, x_T) pairs...
   eval_max_steps: 15             # ...at most 15 actions each (the paper's "less than 15 steps")
   runs:                          # each: overrides of agent / training keys (and its own seeds)
     table1:                      # the paper's Table 1 as we read it
       agent: {exploration_noise: 0.1, success_bootstrap: false}
+      seeds: [1, 2, 3]
     noise:                       # exploration 1.0 in the tanh space = 0.5 bar
       agent: {exploration_noise: 1.0, success_bootstrap: false}
     bootstrap:                   # a reached target bootstraps like a truncation
       agent: {exploration_noise: 0.1, success_bootstrap: true}
-    noise_bootstrap:
+    noise_bootstrap:             # both: the recipe candidate
       agent: {exploration_noise: 1.0, success_bootstrap: true}
+      seeds: [1, 2, 3]
     noise_bootstrap_decay:       # noise 0.5 bar falling to 0.05 bar over 20k steps
       agent: {exploration_noise: 1.0, success_bootstrap: true, noise_decay_env_steps: 20000,
               exploration_noise_final: 0.1}
     noise_bootstrap_td3:         # diagnostic: is the failure DDPG's?
       agent: {exploration_noise: 1.0, success_bootstrap: true, algorithm: td3}
-      seeds: [1]

@@ -10,7 +10,7 @@ from bubblerep.agents.networks import Actor
 from bubblerep.agents.policy import export_policy, load_policy
 from bubblerep.agents.settings import DDPGSettings, TrainingSettings
 from bubblerep.agents.train import train
-from bubblerep.envs.vector_env import BubblePositionVectorEnv
+from bubblerep.envs import vector_from_config
 
 SMALL_AGENT = DDPGSettings(hidden_layers=(16, 16), batch_size=8, buffer_size=64)
 ENV_CONFIG = {"env": {"max_episode_steps": 3}}
@@ -87,7 +87,7 @@ def weights(agent):
 
 
 def test_training_is_deterministic_and_keeps_autoreset_transitions_out():
-    runs = [train(BubblePositionVectorEnv(2, ENV_CONFIG), SMALL_AGENT, small_training(24), progress=False)
+    runs = [train(vector_from_config(2, ENV_CONFIG), SMALL_AGENT, small_training(24), progress=False)
             for _ in range(2)]
     torch.testing.assert_close(weights(runs[0].agent), weights(runs[1].agent), rtol=0, atol=0)
     log = runs[0].log
@@ -100,17 +100,17 @@ def test_training_is_deterministic_and_keeps_autoreset_transitions_out():
 
 def test_resume_equals_training_straight_through(tmp_path):
     ckpt = tmp_path / "ckpt.pt"
-    train(BubblePositionVectorEnv(2, ENV_CONFIG), SMALL_AGENT, small_training(16), checkpoint=ckpt, progress=False)
-    resumed = train(BubblePositionVectorEnv(2, ENV_CONFIG), SMALL_AGENT, small_training(30), resume=ckpt,
+    train(vector_from_config(2, ENV_CONFIG), SMALL_AGENT, small_training(16), checkpoint=ckpt, progress=False)
+    resumed = train(vector_from_config(2, ENV_CONFIG), SMALL_AGENT, small_training(30), resume=ckpt,
                     progress=False)
-    straight = train(BubblePositionVectorEnv(2, ENV_CONFIG), SMALL_AGENT, small_training(30), progress=False)
+    straight = train(vector_from_config(2, ENV_CONFIG), SMALL_AGENT, small_training(30), progress=False)
     torch.testing.assert_close(weights(resumed.agent), weights(straight.agent), rtol=0, atol=0)
     for name in ("episode_return", "episode_length", "critic_loss"):
         np.testing.assert_array_equal(resumed.log[name], straight.log[name])
 
 
 def test_exported_policy_acts_like_the_agent(tmp_path):
-    result = train(BubblePositionVectorEnv(2, ENV_CONFIG), SMALL_AGENT, small_training(16), progress=False)
+    result = train(vector_from_config(2, ENV_CONFIG), SMALL_AGENT, small_training(16), progress=False)
     path = export_policy(result.agent, tmp_path / "policy.pt")
     policy = load_policy(path)
     obs = np.random.default_rng(0).uniform(0.2, 1.0, (5, 3)).astype(np.float32)

@@ -8,7 +8,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import bubblerep  # noqa: F401  (registers the environment)
-from bubblerep.envs import ENV_ID
+from bubblerep.envs import ENV_ID, single_from_config, vector_from_config
 from bubblerep.envs.bubble_env import BubblePositionEnv
 from bubblerep.envs.settings import EnvSettings
 from bubblerep.envs.vector_env import BubblePositionVectorEnv
@@ -78,7 +78,7 @@ def test_steps_continue_one_trajectory():
 
 
 def test_simulation_failure_ends_the_episode_with_a_flag():
-    env = BubblePositionEnv({"solver": {"max_steps": 10}, "env": {"failure_penalty": -3.0}})
+    env = single_from_config({"solver": {"max_steps": 10}, "env": {"failure_penalty": -3.0}})
     env.reset(seed=0)
     obs, reward, terminated, truncated, info = env.step(np.array([0.5, 0.5], np.float32))
     assert terminated and info["failed"] and info["status"] == "MAX_STEPS" and reward == -3.0
@@ -91,7 +91,7 @@ def test_leaving_the_window_clip_or_terminate():
     clip.reset(seed=0, options={"x0": 0.05, "x_target": 0.2})
     obs, _, terminated, _, info = clip.step(action)
     assert info["x"] < 0.05 and not terminated and obs[1] == np.float32(0.2)
-    stop = BubblePositionEnv({"env": {"window_exit": "terminate"}})
+    stop = single_from_config({"env": {"window_exit": "terminate"}})
     stop.reset(seed=0, options={"x0": 0.05, "x_target": 0.2})
     _, reward, terminated, _, info = stop.step(action)
     assert terminated and info["left_window"] and reward == EnvSettings().failure_penalty
@@ -100,7 +100,7 @@ def test_leaving_the_window_clip_or_terminate():
 def test_vector_env_equals_single_envs_with_the_same_seeds_and_actions():
     n, seed = 3, 11
     config = {"env": {"max_episode_steps": 3}}
-    venv = BubblePositionVectorEnv(n, config)
+    venv = vector_from_config(n, config)
     singles = [gym.make(ENV_ID, config=config, max_episode_steps=3) for _ in range(n)]
     obs_v, _ = venv.reset(seed=seed)
     obs_s = [env.reset(seed=seed + i)[0] for i, env in enumerate(singles)]
@@ -134,11 +134,11 @@ def test_make_vec_uses_the_vector_entry_point():
 
 def test_vector_failure_leaves_neighbours_alone():
     config = {"env": {"pa_max_bar": 1.0e5}}
-    venv = BubblePositionVectorEnv(2, config)
+    venv = vector_from_config(2, config)
     venv.reset(seed=0, options={"x0": 0.1, "x_target": 0.2})
     _, reward, terminated, _, info = venv.step(np.array([[0.3, 0.1], [1.0e5, 0.1]], np.float32))
     assert list(info["failed"]) == [False, True] and terminated[1] and not terminated[0]
-    single = BubblePositionEnv(config)
+    single = single_from_config(config)
     single.reset(seed=0, options={"x0": 0.1, "x_target": 0.2})
     _, r0, _, _, info0 = single.step(np.array([0.3, 0.1], np.float32))
     assert info["x"][0] == info0["x"] and reward[0] == r0
@@ -160,7 +160,7 @@ def test_thread_counts_stay_as_set_after_a_batched_step():
     previous = torch.get_num_threads()
     torch.set_num_threads(1)
     try:
-        env = BubblePositionVectorEnv(4, {"env": {"threads": 2}})
+        env = vector_from_config(4, {"env": {"threads": 2}})
         env.reset(seed=0)
         env.step(np.full((4, 2), 0.3, np.float32))
         assert torch.get_num_threads() == 1

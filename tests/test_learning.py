@@ -9,7 +9,7 @@ from bubblerep.agents.ddpg import DDPG
 from bubblerep.agents.evaluate import evaluate_pairs, grid_pairs
 from bubblerep.agents.settings import DDPGSettings, TrainingSettings
 from bubblerep.agents.train import train
-from bubblerep.envs.vector_env import BubblePositionVectorEnv
+from bubblerep.envs import vector_from_config
 from bubblerep.experiments.runs import RunSet
 from bubblerep.params import ParameterError
 
@@ -71,7 +71,7 @@ def test_actor_step_reports_gradient_norm_and_saturation():
 @pytest.mark.parametrize("bootstrap", [False, True])
 def test_a_reached_target_is_absorbing_unless_bootstrapped(bootstrap):
     # a tolerance as wide as the window: every first step reaches the target
-    env = BubblePositionVectorEnv(2, {"env": {"success_tolerance_over_lambda": 0.5}})
+    env = vector_from_config(2, {"env": {"success_tolerance_over_lambda": 0.5}})
     settings = TrainingSettings(total_env_steps=8, num_envs=2, device="cpu", learning_starts=100)
     result = train(env, DDPGSettings(hidden_layers=(8,), batch_size=4, success_bootstrap=bootstrap), settings,
                    progress=False)
@@ -81,7 +81,7 @@ def test_a_reached_target_is_absorbing_unless_bootstrapped(bootstrap):
 
 
 def test_disabled_autoreset_holds_a_finished_episode():
-    env = BubblePositionVectorEnv(2, {}, max_episode_steps=5, autoreset_mode=AutoresetMode.DISABLED)
+    env = vector_from_config(2, {}, max_episode_steps=5, autoreset_mode=AutoresetMode.DISABLED)
     env.reset(seed=0, options={"x0": [0.1, 0.1], "x_target": [0.105, 0.2]})
     zero = np.zeros((2, 2), np.float32)
     _, reward, terminated, _, info = env.step(zero)  # env 0 starts within tolerance: success at once
@@ -92,7 +92,7 @@ def test_disabled_autoreset_holds_a_finished_episode():
 
 
 def test_evaluate_pairs_on_a_controller_with_a_known_result():
-    env = BubblePositionVectorEnv(1, {})
+    env = vector_from_config(1, {})
     x0, x_target = grid_pairs(0.05, 0.25, 3)
     res = evaluate_pairs(lambda obs: np.zeros((len(obs), 2), np.float32), env, x0, x_target, max_steps=4)
     # no drive, no motion: only the pairs that start on their target succeed, in one step
@@ -108,7 +108,7 @@ def test_evaluate_pairs_on_a_controller_with_a_known_result():
 
 
 def test_training_logs_the_evaluations_and_keeps_the_best_policy():
-    env = BubblePositionVectorEnv(2, {"env": {"max_episode_steps": 3}})
+    env = vector_from_config(2, {"env": {"max_episode_steps": 3}})
     settings = TrainingSettings(total_env_steps=24, num_envs=2, device="cpu", learning_starts=8, seed=2,
                                 eval_every_env_steps=10, eval_grid_points=2, eval_max_steps=2)
     result = train(env, DDPGSettings(hidden_layers=(8,), batch_size=4), settings, progress=False)

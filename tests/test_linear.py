@@ -13,7 +13,7 @@ from bubblerep.solvers.batch import solve_trajectory
 def test_resonance_radii_are_the_papers():
     assert linear.resonance_radius(25e3) * 1e6 == pytest.approx(131.0, abs=0.5)
     assert linear.resonance_radius(50e3) * 1e6 == pytest.approx(66.0, abs=0.5)
-    # the 60 um bubble resonates at about 55 kHz, just above f1 (MODEL.md)
+    # the 60 um bubble resonates at about 55 kHz, just above f1 (docs/model.md)
     assert linear.natural_frequency_hz(System()) == pytest.approx(55e3, rel=0.01)
     with pytest.raises(ValueError):
         linear.resonance_radius(0.0)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from bubblerep.params import System
-from bubblerep.physics.model import HARMONIC, rhs, rhs_vector
+from bubblerep.physics.model import HARMONIC, coefficients, rhs, rhs_vector
 
 
 def dimensional_accelerations(system, pa_pa, t, r, rdot, x, xdot):
@@ -60,7 +60,7 @@ def test_rhs_matches_dimensional_equations(switches):
         y = np.array([rng.uniform(0.3, 3.0), rng.uniform(-20.0, 20.0), rng.uniform(0.0, 0.5),
                       rng.uniform(-1e-3, 1e-3)])
         tau = rng.uniform(0.0, 100.0)
-        coef = system.coefficients(*pa_bar)
+        coef = coefficients(system, *pa_bar)
         dy = rhs(tau, *y, coef)
         r_ddot, x_ddot = dimensional_accelerations(
             system, pa_bar * 1e5, tau / f0, y[0] * r0, y[1] * r0 * f0, y[2] * lam, y[3] * c)
@@ -73,7 +73,7 @@ def test_harmonic_reduction_agrees_with_general_form():
     system = System()
     rng = np.random.default_rng(3)
     for _ in range(100):
-        coef = system.coefficients(*rng.uniform(0, 1, 2))
+        coef = coefficients(system, *rng.uniform(0, 1, 2))
         assert coef[HARMONIC] == 1.0
         general = coef.copy()
         general[HARMONIC] = 0.0
@@ -84,7 +84,7 @@ def test_harmonic_reduction_agrees_with_general_form():
 
 def test_other_frequency_ratio_uses_general_form():
     system = System.from_dict({"drive": {"f1_khz": 37.5}})
-    coef = system.coefficients(0.5, 0.5)
+    coef = coefficients(system, 0.5, 0.5)
     assert coef[HARMONIC] == 0.0
     y = (1.2, 0.3, 0.13, 1e-5)
     tau = 0.37
@@ -96,5 +96,5 @@ def test_other_frequency_ratio_uses_general_form():
 
 
 def test_equilibrium_is_a_fixed_point_without_driving():
-    dy = rhs(0.3, 1.0, 0.0, 0.17, 0.0, System().coefficients(0.0, 0.0))
+    dy = rhs(0.3, 1.0, 0.0, 0.17, 0.0, coefficients(System(), 0.0, 0.0))
     assert dy[:4] == pytest.approx((0.0, 0.0, 0.0, 0.0), abs=1e-12)

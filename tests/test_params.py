@@ -5,7 +5,7 @@ import pytest
 
 from bubblerep.params import (Bubble, Drive, InitialState, Liquid, ModelSwitches, ParameterError, Solver,
                               System)
-from bubblerep.physics.model import NCOEF
+from bubblerep.physics.model import NCOEF, coefficients
 
 
 def test_defaults_are_the_paper_values():
@@ -51,10 +51,10 @@ def test_unknown_key_and_wrong_type_are_errors():
 def test_system_round_trip_and_coefficients():
     system = System.from_dict({"drive": {"f1_khz": 75.0}, "model": {"convective_pressure_derivative": True}})
     assert System.from_dict(system.to_dict()) == system
-    assert system.coefficients(0.2, 0.1).shape == (NCOEF,)
-    assert system.coefficients([0.1, 0.2], [0.0, 0.3]).shape == (2, NCOEF)
+    assert coefficients(system, 0.2, 0.1).shape == (NCOEF,)
+    assert coefficients(system, [0.1, 0.2], [0.0, 0.3]).shape == (2, NCOEF)
     with pytest.raises(ParameterError, match="pa1_bar = -0.5"):
-        system.coefficients([0.1, 0.2], [0.0, -0.5])
+        coefficients(system, [0.1, 0.2], [0.0, -0.5])
 
 
 def test_initial_state_in_dimensionless_units():

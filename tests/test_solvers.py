@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from bubblerep.params import InitialState, ParameterError, Solver, System
+from bubblerep.params import InitialState, ParameterError, Solver
 from bubblerep.solvers.batch import solve_batch, solve_trajectory
 from bubblerep.solvers.reference import solve_trajectory_lsoda
 from bubblerep.solvers.status import Status
@@ -39,12 +39,12 @@ def test_converges_with_tolerance(system):
 
 def test_drag_only_decay_is_exponential(system, solver):
     """No sound field, initial translational speed: Levich drag gives x' = x'_0 exp(-Dt tau)."""
-    from bubblerep.physics.model import DT
+    from bubblerep.physics.model import DRAG, coefficients
 
     initial = InitialState(x_over_lambda=0.1, x_velocity_m_s=0.01)
     y0 = initial.dimensionless(system)
     traj = solve_trajectory(system, solver, initial, 3, 0.0, 0.0)
-    dt = system.coefficients(0.0, 0.0)[DT]
+    dt = coefficients(system, 0.0, 0.0)[DRAG]
     expected = 0.1 + y0[3] * (1.0 - math.exp(-dt * 3)) / dt
     assert traj.ok
     assert traj.x_final == pytest.approx(expected, rel=1e-6)
@@ -59,11 +59,11 @@ def test_rest_without_driving_stays_at_rest(system, solver):
 
 def test_cycle_means_match_the_analytic_drag_decay(system, solver):
     """The integral component gives cycle means exact to tolerance: mean of x0 + v0 (1 - e^(-Dt tau)) / Dt."""
-    from bubblerep.physics.model import DT
+    from bubblerep.physics.model import DRAG, coefficients
 
     initial = InitialState(x_over_lambda=0.1, x_velocity_m_s=0.01)
     v0 = initial.dimensionless(system)[3]
-    dt = system.coefficients(0.0, 0.0)[DT]
+    dt = coefficients(system, 0.0, 0.0)[DRAG]
     traj = solve_trajectory(system, solver, initial, 4, 0.0, 0.0)
     k = np.arange(4)
     expected = 0.1 + v0 / dt * (1.0 - (np.exp(-dt * k) - np.exp(-dt * (k + 1))) / dt)

@@ -47,12 +47,14 @@ def _write(ds, out: str, title: str, raw_config: dict[str, Any], seed: int | Non
 
 
 def _simulate(args: argparse.Namespace) -> int:
+    from .physics.model import coefficients, rhs_vector
+
     raw, cfg = _config(args)
     system = cfg.system
     solver = Solver.from_dict({**cfg.solver.to_dict(),
                                **{k: v for k, v in (("atol", args.atol), ("rtol", args.rtol)) if v is not None}})
     pa0, pa1 = args.pa0, args.pa1
-    system.coefficients(pa0, pa1)  # validates the amplitudes before any work
+    coefficients(system, pa0, pa1)  # validates the amplitudes before any work
     initial = InitialState(x_over_lambda=args.x0)
     if args.cycles < 1:
         raise ParameterError(f"--cycles = {args.cycles} must be >= 1")
@@ -62,10 +64,9 @@ def _simulate(args: argparse.Namespace) -> int:
 
         integrate(system, solver, initial, 0, pa0, pa1)  # compile (or load from cache) first
     else:
-        from .physics.model import rhs_vector
         from .solvers.reference import solve_trajectory_lsoda as integrate
 
-        rhs_vector(0.0, np.array([1.0, 0.0, 0.1, 0.0, 0.0]), system.coefficients(pa0, pa1))
+        rhs_vector(0.0, np.array([1.0, 0.0, 0.1, 0.0, 0.0]), coefficients(system, pa0, pa1))
     start = time.perf_counter()
     trajectory = integrate(system, solver, initial, args.cycles, pa0, pa1)
     wall_s = time.perf_counter() - start
@@ -100,11 +101,12 @@ def _linear_theory(args: argparse.Namespace) -> int:
 
 def _bifurcation(args: argparse.Namespace) -> int:
     from .experiments.bifurcation import run_bifurcation
+    from .physics.model import coefficients
 
     raw, cfg = _config(args)
     if args.pa1 is None:
         raise ParameterError("--pa1 is required (one of bifurcation.pa1_bar)")
-    cfg.system.coefficients(0.0, args.pa1)  # validates the amplitude before any work
+    coefficients(cfg.system, 0.0, args.pa1)  # validates the amplitude before any work
     start = time.perf_counter()
     ds = run_bifurcation(cfg.system, cfg.solver, cfg.bifurcation, args.pa1, threads=args.threads,
                          progress=not args.no_progress)
@@ -140,7 +142,7 @@ def _train(args: argparse.Namespace) -> int:
     if args.total_env_steps is not None:
         training = type(training).from_dict({**training.to_dict(), "total_env_steps": args.total_env_steps})
         raw = {**raw, "training": training.to_dict()}
-    env = BubblePositionVectorEnv(training.num_envs, raw)
+    env = BubblePositionVectorEnv(training.num_envs, cfg.system, cfg.solver, cfg.env)
     resume = args.resume
     if args.resume_if_exists:
         if not args.checkpoint:

@@ -16,8 +16,7 @@ from typing import Any, ClassVar, Mapping
 
 from .agents.settings import DDPGSettings, TrainingSettings
 from .envs.settings import EnvSettings
-from .experiments.bifurcation import BifurcationSettings
-from .experiments.linear_theory import LinearTheorySettings
+from .experiments.settings import BifurcationSettings, LinearTheorySettings
 from .experiments.runs import RunSet
 from .params import ParameterError, Section, Solver, System, bounded
 

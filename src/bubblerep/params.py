@@ -6,9 +6,8 @@ Every dataclass is frozen, built from a plain dict (a config section) with
 range. Units are in the field names (``_bar``, ``_um``, ``_khz``) or, for the
 dimensionless ones, in the docstrings.
 
-:class:`System` combines the physical sections and turns them into the
-dimensionless coefficients of ``shared/design/MODEL.md``
-(see :mod:`bubblerep.physics.model` for their layout).
+:class:`System` combines the physical sections; :func:`bubblerep.physics.model.coefficients`
+turns it into the dimensionless coefficients of the model (``docs/model.md``).
 """
 
 from __future__ import annotations
@@ -20,9 +19,8 @@ from typing import Any, ClassVar, Mapping
 
 import numpy as np
 
-BAR_PA = 1.0e5
-UM_M = 1.0e-6
-KHZ_HZ = 1.0e3
+from .units import KHZ_HZ, UM_M
+
 
 
 class ParameterError(ValueError):
@@ -161,7 +159,7 @@ class Drive(Section):
 
 @dataclass(frozen=True)
 class ModelSwitches(Section):
-    """Choices where the paper is silent (MODEL.md); defaults as documented there."""
+    """Choices where the paper is silent (docs/model.md); defaults as documented there."""
 
     SECTION: ClassVar[str] = "model"
     convective_pressure_derivative: bool = field(
@@ -249,23 +247,3 @@ class System:
     def wavelength_m(self) -> float:
         """lambda0 = c / f0."""
         return self.liquid.sound_speed_m_s / (self.drive.f0_khz * KHZ_HZ)
-
-    def coefficients(self, pa0_bar, pa1_bar) -> np.ndarray:
-        """Dimensionless coefficients of MODEL.md, one row per amplitude pair.
-
-        ``pa0_bar``/``pa1_bar`` are scalars or equal-length arrays.
-        Returns shape ``(NCOEF,)`` for scalars, else ``(n, NCOEF)``.
-        """
-        from .physics.model import coefficient_table
-
-        pa0, pa1 = pa0_bar, pa1_bar
-        scalar = np.ndim(pa0) == 0 and np.ndim(pa1) == 0
-        pa0, pa1 = np.broadcast_arrays(np.atleast_1d(np.asarray(pa0, float)),
-                                       np.atleast_1d(np.asarray(pa1, float)))
-        for key, pa in (("pa0_bar", pa0), ("pa1_bar", pa1)):
-            bad = ~np.isfinite(pa) | (pa < 0)
-            if bad.any():
-                raise ParameterError(
-                    f"{key} = {float(pa[bad][0])!r} is out of range: must be >= 0.0 bar")
-        table = coefficient_table(self, pa0, pa1)
-        return table[0] if scalar else table

@@ -76,7 +76,7 @@ properties:
         description: kHz
   model:
     type: object
-    description: Choices where the paper is silent (MODEL.md); defaults as documented there.
+    description: Choices where the paper is silent (docs/model.md); defaults as documented there.
     additionalProperties: false
     properties:
       convective_pressure_derivative:

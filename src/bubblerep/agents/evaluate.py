@@ -59,8 +59,8 @@ def evaluate_pairs(act: Callable[[np.ndarray], np.ndarray], env_like, x0, x_targ
     """
     x0, x_target = np.asarray(x0, float), np.asarray(x_target, float)
     n = x0.size
-    env = type(env_like).from_settings(env_like.system, env_like.solver, env_like.settings, n,
-                                       max_episode_steps=max_steps, autoreset_mode=AutoresetMode.DISABLED)
+    env = type(env_like)(n, env_like.system, env_like.solver, env_like.settings, max_episode_steps=max_steps,
+                         autoreset_mode=AutoresetMode.DISABLED)
     obs, _ = env.reset(seed=0, options={"x0": x0, "x_target": x_target})
     first_obs = obs.copy()
     running = np.ones(n, bool)

@@ -1,6 +1,32 @@
-"""Gymnasium environments of the position-control problem (single and batched)."""
+"""Gymnasium environments of the position-control problem (single and batched).
+
+The environment classes take validated objects (system, solver, env settings); a
+config mapping becomes those objects here, at the entry points (``gymnasium.make``,
+:func:`make_env`, :func:`vector_from_config`), once.
+"""
 
 ENV_ID = "bubblerep/BubblePosition-v0"
+
+
+def _parts(config):
+    from ..config import validate_config
+
+    cfg = validate_config(config)
+    return cfg.system, cfg.solver, cfg.env
+
+
+def single_from_config(config=None):
+    """:class:`~bubblerep.envs.bubble_env.BubblePositionEnv` of a config mapping (no TimeLimit)."""
+    from .bubble_env import BubblePositionEnv
+
+    return BubblePositionEnv(*_parts(config))
+
+
+def vector_from_config(num_envs: int = 1, config=None, **kwargs):
+    """:class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` of a config mapping."""
+    from .vector_env import BubblePositionVectorEnv
+
+    return BubblePositionVectorEnv(num_envs, *_parts(config), **kwargs)
 
 
 def register_envs() -> None:
@@ -12,8 +38,8 @@ def register_envs() -> None:
     if ENV_ID not in gymnasium.registry:
         gymnasium.register(
             id=ENV_ID,
-            entry_point="bubblerep.envs.bubble_env:BubblePositionEnv",
-            vector_entry_point="bubblerep.envs.vector_env:BubblePositionVectorEnv",
+            entry_point="bubblerep.envs:single_from_config",
+            vector_entry_point="bubblerep.envs:vector_from_config",
             max_episode_steps=EnvSettings().max_episode_steps,
         )
 
@@ -26,8 +52,6 @@ def make_env(config=None):
     """
     import gymnasium
 
-    from ..config import validate_config
-
     register_envs()
-    limit = validate_config(config).env.max_episode_steps
+    limit = _parts(config)[2].max_episode_steps
     return gymnasium.make(ENV_ID, config=config, max_episode_steps=limit)

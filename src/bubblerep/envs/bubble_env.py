@@ -14,8 +14,7 @@ from typing import Any, Mapping
 import gymnasium as gym
 import numpy as np
 
-from ..config import validate_config
-from ..params import ParameterError
+from ..params import ParameterError, Solver, System
 from ..solvers.batch import solve_trajectory
 from ..solvers.status import Status
 from .settings import EnvSettings
@@ -59,18 +58,19 @@ def step_outcome(settings: EnvSettings, x_new, x_target, status):
 
 
 class BubblePositionEnv(gym.Env):
-    """Move the bubble to the target; ``gymnasium.make("bubblerep/BubblePosition-v0", config=...)``.
+    """Move the bubble to the target: one bubble of ``system``, integrated with ``solver`` (default: the paper's).
 
-    ``config`` is a bubblerep config mapping (sections liquid, bubble, drive, model,
-    solver, env); missing sections take the paper's values. Truncation at
-    ``env.max_episode_steps`` comes from the TimeLimit wrapper that ``make`` adds.
+    From a config mapping (sections liquid, bubble, drive, model, solver, env):
+    ``gymnasium.make("bubblerep/BubblePosition-v0", config=...)`` or
+    :func:`bubblerep.envs.make_env`. Truncation at ``settings.max_episode_steps``
+    comes from the TimeLimit wrapper that ``make`` adds.
     """
 
     metadata = {"render_modes": []}
 
-    def __init__(self, config: Mapping[str, Any] | None = None):
-        cfg = validate_config(config)
-        self.system, self.solver, self.settings = cfg.system, cfg.solver, cfg.env
+    def __init__(self, system: System | None = None, solver: Solver | None = None,
+                 settings: EnvSettings | None = None):
+        self.system, self.solver, self.settings = system or System(), solver or Solver(), settings or EnvSettings()
         self.observation_space, self.action_space = spaces(self.settings)
         self._y = self._tau = self._h = self._x_target = None
 

@@ -18,33 +18,28 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from ..config import validate_config
-from ..params import ParameterError
+from ..params import ParameterError, Solver, System
 from ..solvers.batch import solve_batch
 from ..solvers.status import Status
 from .bubble_env import draw_start, spaces, step_outcome
+from .settings import EnvSettings
 
 
 class BubblePositionVectorEnv(VectorEnv):
-    """``gymnasium.make_vec("bubblerep/BubblePosition-v0", num_envs=N, config=...)``.
+    """N environments of :class:`~bubblerep.params.System`, ``Solver`` and ``EnvSettings`` (default: the paper's).
 
-    ``max_episode_steps`` given here wins over ``config["env"]["max_episode_steps"]``.
+    From a config mapping: ``gymnasium.make_vec("bubblerep/BubblePosition-v0", num_envs=N, config=...)``
+    or :func:`bubblerep.envs.vector_from_config`. ``max_episode_steps`` given here wins over
+    ``settings.max_episode_steps``.
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int = 1, config: Mapping[str, Any] | None = None,
-                 max_episode_steps: int | None = None, autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP):
-        cfg = validate_config(config)
-        self._setup(cfg.system, cfg.solver, cfg.env, num_envs, max_episode_steps, autoreset_mode)
-
-    @classmethod
-    def from_settings(cls, system, solver, settings, num_envs: int = 1, max_episode_steps: int | None = None,
-                      autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP) -> "BubblePositionVectorEnv":
-        """The same from validated objects (:class:`~bubblerep.params.System`, ``Solver``, ``EnvSettings``)."""
-        env = cls.__new__(cls)
-        env._setup(system, solver, settings, num_envs, max_episode_steps, autoreset_mode)
-        return env
+    def __init__(self, num_envs: int = 1, system: System | None = None, solver: Solver | None = None,
+                 settings: EnvSettings | None = None, max_episode_steps: int | None = None,
+                 autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP):
+        self._setup(system or System(), solver or Solver(), settings or EnvSettings(), num_envs,
+                    max_episode_steps, autoreset_mode)
 
     def _setup(self, system, solver, settings, num_envs, max_episode_steps, autoreset_mode) -> None:
         if int(num_envs) < 1:

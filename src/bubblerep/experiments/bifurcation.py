@@ -8,39 +8,13 @@ positions in (0.05, 0.2), 8192 + 256 cycles).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import ClassVar
-
 import numpy as np
 import xarray as xr
 
-from ..params import ParameterError, Section, Solver, System, bounded
+from ..params import Solver, System
 from ..solvers.batch import solve_batch
 from ..solvers.status import STATUS_FLAG_ATTRS
-
-
-@dataclass(frozen=True)
-class BifurcationSettings(Section):
-    """The ``bifurcation`` config section."""
-
-    SECTION: ClassVar[str] = "bifurcation"
-    pa1_bar: tuple[float, ...] = bounded((0.1,), 0.0, unit="bar")
-    pa0_start_bar: float = bounded(0.1, 0.0, unit="bar")
-    pa0_stop_bar: float = bounded(0.6, 0.0, unit="bar")
-    pa0_steps: int = bounded(151, 1)
-    x0_over_lambda: tuple[float, ...] = bounded((0.075, 0.1, 0.125, 0.15, 0.175), 0.0, 0.5, unit="lambda0")
-    transient_cycles: int = bounded(8192, 0, unit="cycles")
-    recorded_cycles: int = bounded(256, 1, unit="cycles")
-
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        if self.pa0_stop_bar < self.pa0_start_bar:
-            raise ParameterError(f"bifurcation.pa0_stop_bar = {self.pa0_stop_bar} must be >= "
-                                 f"bifurcation.pa0_start_bar = {self.pa0_start_bar}")
-
-    @property
-    def pa0_grid_bar(self) -> np.ndarray:
-        return np.linspace(self.pa0_start_bar, self.pa0_stop_bar, self.pa0_steps)
+from .settings import BifurcationSettings
 
 
 def run_bifurcation(system: System, solver: Solver, settings: BifurcationSettings, pa1_bar: float,

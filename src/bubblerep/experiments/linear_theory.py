@@ -7,26 +7,13 @@ sign gives the arrows of Fig. 1), all from :mod:`bubblerep.physics.linear`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import ClassVar
-
 import numpy as np
 import xarray as xr
 
-from ..params import KHZ_HZ, Section, System, bounded
+from ..params import System
+from ..units import KHZ_HZ
 from ..physics import linear
-
-
-@dataclass(frozen=True)
-class LinearTheorySettings(Section):
-    """The ``linear_theory`` config section (Fig. 1)."""
-
-    SECTION: ClassVar[str] = "linear_theory"
-    x_max_over_lambda: float = bounded(0.3, 0.0, 0.5, lo_open=True, unit="lambda0")
-    points: int = bounded(601, 11)
-    pa0_bar: float = bounded(0.2, 0.0, lo_open=True, unit="bar")
-    pa1_bar: float = bounded(0.2, 0.0, lo_open=True, unit="bar")
-    observation_window_over_lambda: tuple[float, ...] = bounded((0.05, 0.25), 0.0, 0.5, unit="lambda0")
+from .settings import LinearTheorySettings
 
 
 def linear_theory_dataset(system: System, settings: LinearTheorySettings) -> xr.Dataset:

@@ -20,7 +20,7 @@ def policy_grid(act: Callable[[np.ndarray], np.ndarray], system, solver, env_set
     """Dataset over (x0, x_target) of success, steps, final distance, failures and return."""
     lo, hi = env_settings.x_min_over_lambda, env_settings.x_max_over_lambda
     x0, x_target = grid_pairs(lo, hi, points)
-    env = BubblePositionVectorEnv.from_settings(system, solver, env_settings, 1)
+    env = BubblePositionVectorEnv(1, system, solver, env_settings)
     res = evaluate_pairs(act, env, x0, x_target, max_steps, gamma=gamma, success_absorbing=success_absorbing)
     axis = np.linspace(lo, hi, points)
     shape = (points, points)

@@ -1,4 +1,4 @@
-"""Linear theory of the bubble in the standing waves (MODEL.md): resonance, Bjerknes force, drift.
+"""Linear theory of the bubble in the standing waves (docs/model.md): resonance, Bjerknes force, drift.
 
 All inputs and outputs are SI unless the name says otherwise (``x_over_lambda``
 is in units of lambda0 = c / f0, ``pa_bar`` in bar). Each function takes the
@@ -12,7 +12,8 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from ..params import BAR_PA, KHZ_HZ, UM_M, Liquid, System
+from ..params import Liquid, System
+from ..units import BAR_PA, KHZ_HZ, UM_M
 
 
 def _stiffness_pa(liquid: Liquid, polytropic_exponent: float, radius_m):

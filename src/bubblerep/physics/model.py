@@ -1,4 +1,4 @@
-"""The dimensionless Keller-Miksis + translational model of MODEL.md, compiled with numba.
+"""The dimensionless Keller-Miksis + translational model of docs/model.md (equations, coefficient legend), compiled with numba.
 
 State: ``y1 = R/R0``, ``y2 = y1'``, ``y3 = x/lambda0``, ``y4 = y3'`` with
 ``' = d/dtau``, ``tau = t f0``. The right-hand side also returns ``y3`` as the
@@ -6,7 +6,7 @@ derivative of a fifth, auxiliary component (the running integral of the
 position) so that per-cycle mean positions come out exact to solver tolerance.
 
 The coefficients live in one float64 vector (layout below, built by
-:func:`coefficient_table`). Model switches are folded into the coefficients
+:func:`coefficients`). Model switches are folded into the coefficients
 (a switched-off term has a zero coefficient), so the compiled code has no
 branch but the one choosing the trigonometric reduction for ``f1 = 2 f0``.
 """
@@ -18,8 +18,11 @@ import math
 import numba
 import numpy as np
 
+from ..params import ParameterError
+from ..units import BAR_PA, KHZ_HZ, UM_M
+
 # Layout of the coefficient vector (indices are compile-time constants in numba).
-C0, C1, C2, C3, C4, C7, C7_3, C4C7, C11, DT, N3 = range(11)
+C0, C1, C2, C3, C4, C7, C7_3, C4C7, C11, DRAG, N3 = range(11)
 A0, A1 = 11, 12  # a_i = 2 pi f_i / f0
 Q0, Q1 = 13, 14  # acoustic pressure in Keller-Miksis
 AQ0, AQ1 = 15, 16  # a_i Q_i: the time derivative of the acoustic pressure
@@ -29,13 +32,24 @@ V0, V1 = 21, 22  # Pi_i if v_ex enters the drag, else 0
 HARMONIC = 23  # 1.0 if f1 == 2 f0 (trigonometric reduction), else 0.0
 NCOEF = 24
 
-def coefficient_table(system, pa0_bar: np.ndarray, pa1_bar: np.ndarray) -> np.ndarray:
-    """Coefficients for each amplitude pair, shape ``(n, NCOEF)``.
+def coefficients(system, pa0_bar, pa1_bar) -> np.ndarray:
+    """Dimensionless coefficients of a :class:`~bubblerep.params.System`, one row per amplitude pair.
 
-    Use :meth:`bubblerep.params.System.coefficients`, which validates the amplitudes.
+    ``pa0_bar``/``pa1_bar`` are scalars or equal-length arrays (bar, >= 0, else a
+    :class:`~bubblerep.params.ParameterError`). Shape ``(NCOEF,)`` for scalars, else ``(n, NCOEF)``.
     """
-    from ..params import BAR_PA, KHZ_HZ, UM_M
+    scalar = np.ndim(pa0_bar) == 0 and np.ndim(pa1_bar) == 0
+    pa0, pa1 = np.broadcast_arrays(np.atleast_1d(np.asarray(pa0_bar, float)),
+                                   np.atleast_1d(np.asarray(pa1_bar, float)))
+    for key, pa in (("pa0_bar", pa0), ("pa1_bar", pa1)):
+        bad = ~np.isfinite(pa) | (pa < 0)
+        if bad.any():
+            raise ParameterError(f"{key} = {float(pa[bad][0])!r} is out of range: must be >= 0.0 bar")
+    table = _coefficient_table(system, pa0, pa1)
+    return table[0] if scalar else table
 
+
+def _coefficient_table(system, pa0_bar: np.ndarray, pa1_bar: np.ndarray) -> np.ndarray:
     liq, bub, drv, sw = system.liquid, system.bubble, system.drive, system.model
     rho, c, sigma, mu = liq.density_kg_m3, liq.sound_speed_m_s, liq.surface_tension_n_m, liq.viscosity_pa_s
     p0, pv = liq.ambient_pressure_bar * BAR_PA, liq.vapour_pressure_bar * BAR_PA
@@ -60,7 +74,7 @@ def coefficient_table(system, pa0_bar: np.ndarray, pa1_bar: np.ndarray) -> np.nd
     table[:, C7_3] = table[:, C7] / 3.0
     table[:, C4C7] = table[:, C4] * table[:, C7]
     table[:, C11] = (wavelength / (2.0 * r0)) ** 2
-    table[:, DT] = 18.0 * mu * period / (rho * r0**2)
+    table[:, DRAG] = 18.0 * mu * period / (rho * r0**2)
     table[:, N3] = 3.0 * n
     table[:, [A0, A1]] = a
     table[:, [Q0, Q1]] = q
@@ -108,7 +122,7 @@ def rhs(tau, y1, y2, y3, y4, c):
     denominator = y1 * (1.0 - c7y2) + c[C4C7]
     bjerknes = c[B0] * cx0 * st0 + c[B1] * cx1 * st1
     liquid_velocity = c[V0] * cx0 * ct0 + c[V1] * cx1 * ct1
-    dy4 = -bjerknes - c[DT] * inv_y1 * inv_y1 * (y4 - liquid_velocity) - 3.0 * y2 * y4 * inv_y1
+    dy4 = -bjerknes - c[DRAG] * inv_y1 * inv_y1 * (y4 - liquid_velocity) - 3.0 * y2 * y4 * inv_y1
     return y2, numerator / denominator, y4, dy4, y3
 
 

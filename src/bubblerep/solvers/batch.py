@@ -18,6 +18,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from ..params import InitialState, ParameterError, Solver, System, state_vector
+from ..physics.model import coefficients
 from .results import BatchResult, Trajectory
 from .rkck import integrate_rows_parallel, step_settings
 from .status import Status
@@ -110,7 +111,7 @@ def solve_batch(
         raise ParameterError(f"n_cycles = {n_cycles} must be >= 0")
     if not 0 <= n_record <= n_cycles:
         raise ParameterError(f"n_record = {n_record} must be in [0, n_cycles = {n_cycles}]")
-    coef = np.ascontiguousarray(system.coefficients(_per_run(pa0_bar, n, "pa0_bar"),
+    coef = np.ascontiguousarray(coefficients(system, _per_run(pa0_bar, n, "pa0_bar"),
                                                     _per_run(pa1_bar, n, "pa1_bar")))
     tau = _per_run(tau0, n, "tau0")
     h = _per_run(solver.h_init_cycles if h0_cycles is None else h0_cycles, n, "h0_cycles")

@@ -12,7 +12,7 @@ import numpy as np
 from scipy.integrate import odeint, solve_ivp
 
 from ..params import InitialState, Solver, System, state_vector
-from ..physics.model import rhs_vector
+from ..physics.model import coefficients, rhs_vector
 from .results import Trajectory
 from .status import Status
 
@@ -35,7 +35,7 @@ def solve_trajectory_lsoda(
     Per-cycle mean positions come from the integral component evaluated with
     LSODA's dense output at the cycle ends; radius extrema from its step points.
     """
-    coef = system.coefficients(pa0_bar, pa1_bar)
+    coef = coefficients(system, pa0_bar, pa1_bar)
     y0 = _initial_vector(system, initial)
     n_cycles = int(n_cycles)
     sol = solve_ivp(rhs_vector, (tau0, tau0 + n_cycles), y0, method="LSODA", args=(coef,),
@@ -72,7 +72,7 @@ def final_state_odeint(
 
     Used by the benchmark as a third, compiled-loop baseline.
     """
-    coef = system.coefficients(pa0_bar, pa1_bar)
+    coef = coefficients(system, pa0_bar, pa1_bar)
     y0 = _initial_vector(system, initial)
     y, info = odeint(rhs_vector, y0, [0.0, float(n_cycles)], args=(coef,), tfirst=True,
                      atol=solver.atol, rtol=solver.rtol, h0=solver.h_init_cycles,

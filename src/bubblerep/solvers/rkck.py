@@ -4,7 +4,7 @@ Written once, with scalar state (no heap, no arrays but the coefficient
 vector), so the same source compiles for the CPU (``numba.njit``) and for the
 GPU (called from a ``numba.cuda`` kernel, see :mod:`bubblerep.solvers.cuda`).
 
-Error control as in MPGOS (MODEL.md): per component
+Error control as in MPGOS (docs/model.md): per component
 ``tol_i = max(rtol * max(|y_new_i|, |y_i|), atol)``; a step is accepted iff
 ``err_i < tol_i`` for every component; the next step is
 ``0.9 * min_i(tol_i/err_i)^(1/5)`` (accepted) or ``^(1/4)`` (rejected) times
@@ -36,7 +36,7 @@ A31, A32 = 3.0 / 40.0, 9.0 / 40.0
 A41, A42, A43 = 3.0 / 10.0, -9.0 / 10.0, 6.0 / 5.0
 A51, A52, A53, A54 = -11.0 / 54.0, 5.0 / 2.0, -70.0 / 27.0, 35.0 / 27.0
 A61, A62, A63, A64, A65 = 1631.0 / 55296.0, 175.0 / 512.0, 575.0 / 13824.0, 44275.0 / 110592.0, 253.0 / 4096.0
-C2, C3, C4, C5, C6 = 1.0 / 5.0, 3.0 / 10.0, 3.0 / 5.0, 1.0, 7.0 / 8.0
+NODE2, NODE3, NODE4, NODE5, NODE6 = 1.0 / 5.0, 3.0 / 10.0, 3.0 / 5.0, 1.0, 7.0 / 8.0
 B1, B3, B4, B6 = 37.0 / 378.0, 250.0 / 621.0, 125.0 / 594.0, 512.0 / 1771.0  # fifth order (B2 = B5 = 0)
 E1 = B1 - 2825.0 / 27648.0  # fifth minus fourth order weights
 E3 = B3 - 18575.0 / 48384.0
@@ -66,12 +66,12 @@ def rkck_step(tau, y, h, c, atol, rtol):
     accept); ``ratio`` is NaN when the trial state is not finite or has R <= 0.
     """
     k1 = _rhs5(tau, y, c)
-    k2 = _rhs5(tau + C2 * h, _axpy(y, k1, h * A21), c)
-    k3 = _rhs5(tau + C3 * h, _axpy(_axpy(y, k1, h * A31), k2, h * A32), c)
-    k4 = _rhs5(tau + C4 * h, _axpy(_axpy(_axpy(y, k1, h * A41), k2, h * A42), k3, h * A43), c)
-    k5 = _rhs5(tau + C5 * h, _axpy(_axpy(_axpy(_axpy(y, k1, h * A51), k2, h * A52), k3, h * A53),
+    k2 = _rhs5(tau + NODE2 * h, _axpy(y, k1, h * A21), c)
+    k3 = _rhs5(tau + NODE3 * h, _axpy(_axpy(y, k1, h * A31), k2, h * A32), c)
+    k4 = _rhs5(tau + NODE4 * h, _axpy(_axpy(_axpy(y, k1, h * A41), k2, h * A42), k3, h * A43), c)
+    k5 = _rhs5(tau + NODE5 * h, _axpy(_axpy(_axpy(_axpy(y, k1, h * A51), k2, h * A52), k3, h * A53),
                                    k4, h * A54), c)
-    k6 = _rhs5(tau + C6 * h, _axpy(_axpy(_axpy(_axpy(_axpy(y, k1, h * A61), k2, h * A62), k3, h * A63),
+    k6 = _rhs5(tau + NODE6 * h, _axpy(_axpy(_axpy(_axpy(_axpy(y, k1, h * A61), k2, h * A62), k3, h * A63),
                                          k4, h * A64), k5, h * A65), c)
     y_new = _axpy(_axpy(_axpy(_axpy(y, k1, h * B1), k3, h * B3), k4, h * B4), k6, h * B6)
     zero = (0.0, 0.0, 0.0, 0.0, 0.0)
