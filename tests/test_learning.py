@@ -130,7 +130,8 @@ def test_run_sets_resolve_and_name_bad_keys():
     assert runs.jobs() == [("base", 1), ("base", 2), ("quiet", 5)]
     resolved = runs.run_config(config, "quiet", 5)
     assert resolved["agent"]["exploration_noise"] == 0.1 and resolved["training"]["seed"] == 5
-    assert resolved["training"]["total_env_steps"] == 50 and resolved["env"] == {"threads": 1}
+    assert resolved["training"]["total_env_steps"] == 50 and resolved["env"]["threads"] == 1
+    assert resolved["solver"]["atol"] == 1e-10 and resolved["liquid"]["density_kg_m3"] == 998.0
     assert runs.run_config(config, "base", 1)["agent"]["exploration_noise"] == 0.3
     for bad, key in (({"runs": {"a": {"agent": {"noize": 1}}}}, "ablation.runs.a: unknown key.*agent.noize"),
                      ({"runs": {"a b": {}}}, "ablation.runs.a b"),

@@ -74,6 +74,13 @@ def test_changed_bifurcation_key_reruns_only_bifurcation_and_fig2(workdir):
     assert jobs_to_run(proc) == {"bifurcation", "fig2"}
 
 
+def test_execution_keys_rerun_nothing(workdir):
+    changed = {**TINY, "env": {"threads": 2}, "training": {**TINY["training"], "checkpoint_every_env_steps": 8}}
+    proc = snakemake(workdir, changed, "-n", *TARGETS)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
 def test_changed_figure_key_reruns_only_figures(workdir):
     changed = {**TINY, "figures": {"dpi": 60}}
     proc = snakemake(workdir, changed, "-n", "fig1", "fig2")

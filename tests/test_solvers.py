@@ -85,6 +85,16 @@ def test_batch_equals_single_runs_and_is_thread_independent(system, solver):
         assert single.accepted_steps == one.accepted_steps[i]
 
 
+@pytest.mark.parametrize("chunk", [1, 2, 3, 5])
+def test_chunking_changes_nothing_even_before_the_recorded_cycles(system, solver, chunk):
+    y0 = np.stack([rest(x) for x in (0.07, 0.17)])
+    whole = solve_batch(system, solver, [0.3, 0.6], 0.2, y0, 9, 3, threads=1)
+    chunked = solve_batch(system, solver, [0.3, 0.6], 0.2, y0, 9, 3, threads=1, chunk_cycles=chunk)
+    for name in ("state", "x_mean", "r_min", "r_max", "accepted_steps", "status"):
+        np.testing.assert_array_equal(getattr(whole, name), getattr(chunked, name), err_msg=name)
+    assert np.isfinite(chunked.x_mean).all()
+
+
 def test_continuing_from_a_result_equals_one_long_run(system, solver):
     """The state, phase and step proposal carry over (as between environment steps)."""
     first = solve_trajectory(system, solver, rest(0.12), 3, 0.4, 0.2)

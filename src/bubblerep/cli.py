@@ -46,6 +46,13 @@ def _write(ds, out: str, title: str, raw_config: dict[str, Any], seed: int | Non
     return write_netcdf(ds, out)
 
 
+def _env_settings(cfg: Config, threads: int | None):
+    """The env section, with ``--threads`` (numba threads: how it runs, not what it computes) applied."""
+    if threads is None:
+        return cfg.env
+    return type(cfg.env).from_dict({**cfg.env.to_dict(), "threads": threads})
+
+
 def _simulate(args: argparse.Namespace) -> int:
     from .physics.model import coefficients, rhs_vector
 
@@ -138,11 +145,11 @@ def _train(args: argparse.Namespace) -> int:
     from .agents.train import train
     from .envs.vector_env import BubblePositionVectorEnv
     raw, cfg = _config(args)
-    training = cfg.training
-    if args.total_env_steps is not None:
-        training = type(training).from_dict({**training.to_dict(), "total_env_steps": args.total_env_steps})
-        raw = {**raw, "training": training.to_dict()}
-    env = BubblePositionVectorEnv(training.num_envs, cfg.system, cfg.solver, cfg.env)
+    overrides = {k: v for k, v in (("total_env_steps", args.total_env_steps),
+                                   ("checkpoint_every_env_steps", args.checkpoint_every)) if v is not None}
+    training = type(cfg.training).from_dict({**cfg.training.to_dict(), **overrides})
+    raw = {**raw, "training": training.to_dict()}
+    env = BubblePositionVectorEnv(training.num_envs, cfg.system, cfg.solver, _env_settings(cfg, args.threads))
     resume = args.resume
     if args.resume_if_exists:
         if not args.checkpoint:
@@ -190,7 +197,7 @@ def _policy_grid(args: argparse.Namespace) -> int:
             raise ParameterError(f"--{name.replace('_', '-')} = {getattr(args, name)} must be >= 1")
     policy = load_policy(args.policy)
     start = time.perf_counter()
-    ds = policy_grid(policy, cfg.system, cfg.solver, cfg.env, args.points, args.max_steps,
+    ds = policy_grid(policy, cfg.system, cfg.solver, _env_settings(cfg, args.threads), args.points, args.max_steps,
                      gamma=cfg.agent.gamma, success_absorbing=not cfg.agent.success_bootstrap)
     print(f"{args.points}x{args.points} pairs in {time.perf_counter() - start:.1f} s: success "
           f"{ds.attrs['success_rate']:.3f}, mean steps to target {ds.attrs['mean_steps_to_target']:.2f}, "
@@ -308,7 +315,10 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--log-out", required=True, metavar="FILE.nc",
                     help="training log: per episode return, length, success, failure; per step losses")
     tr.add_argument("--policy-out", metavar="FILE.pt", help="the trained actor (see bubblerep policy act)")
-    tr.add_argument("--checkpoint", metavar="FILE.pt", help="write checkpoints here (see training.checkpoint_*)")
+    tr.add_argument("--checkpoint", metavar="FILE.pt", help="write checkpoints here (see --checkpoint-every)")
+    tr.add_argument("--checkpoint-every", type=int, metavar="N",
+                    help="override training.checkpoint_every_env_steps (0: only at the end)")
+    tr.add_argument("--threads", type=int, metavar="N", help="numba threads of the batched env (env.threads)")
     resume = tr.add_mutually_exclusive_group()
     resume.add_argument("--resume", metavar="FILE.pt", help="continue from this checkpoint")
     resume.add_argument("--resume-if-exists", action="store_true",
@@ -335,6 +345,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_config_args(grid)
     grid.add_argument("--points", type=int, default=21, metavar="N", help="grid points per axis (default 21)")
     grid.add_argument("--max-steps", type=int, default=15, metavar="M", help="actions per episode (default 15)")
+    grid.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
     grid.add_argument("--out", required=True, metavar="FILE.nc")
     grid.set_defaults(func=_policy_grid)
 

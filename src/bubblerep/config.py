@@ -161,8 +161,13 @@ def json_schema() -> dict[str, Any]:
             "additionalProperties": False,
             "properties": {f.name: _field_schema(f) for f in dataclasses.fields(cls)},
         }
+    def without_defaults(section: dict) -> dict:
+        # Snakemake's validate fills in defaults: an override must hold only what the config says
+        return {**section, "properties": {k: {kk: vv for kk, vv in v.items() if kk != "default"}
+                                          for k, v in section["properties"].items()}}
+
     overrides = {"type": "object", "additionalProperties": False, "properties": {
-        "agent": {"$ref": "#/properties/agent"}, "training": {"$ref": "#/properties/training"},
+        "agent": without_defaults(properties["agent"]), "training": without_defaults(properties["training"]),
         "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1}}}
     for name in RUN_SET_SECTIONS:
         properties[name] = {

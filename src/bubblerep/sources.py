@@ -3,8 +3,9 @@
 The pipeline hashes these files into each rule's params, so an edit reruns
 exactly the stages whose code it touches. Imports are read from the source
 (``ast``), also those inside functions (the CLI and the stages import lazily);
-for the modules named ``shallow`` only the module-level imports are followed,
-so the CLI's lazy imports of every stage do not tie all stages together.
+for package ``__init__`` modules and the modules named ``shallow`` only the
+module-level imports are followed, so lazy imports of every stage (the CLI's,
+a package's factories) do not tie all stages together.
 Standard library only: Snakemake imports this while parsing the workflow.
 """
 
@@ -18,29 +19,29 @@ PACKAGE = "bubblerep"
 ROOT = Path(__file__).resolve().parent
 
 
-def module_file(name: str) -> Path | None:
-    """The file of package module ``name`` (dotted, ``bubblerep.`` first), or None if it is not one."""
+def module_file(name: str, root: Path = ROOT) -> Path | None:
+    """The file of package module ``name`` (dotted, ``bubblerep.`` first) under ``root``, or None."""
     if name != PACKAGE and not name.startswith(PACKAGE + "."):
         return None
     parts = name.split(".")[1:]
-    base = ROOT.joinpath(*parts)
+    base = root.joinpath(*parts)
     for candidate in (base.with_suffix(".py"), base / "__init__.py"):
         if candidate.is_file():
             return candidate
     return None
 
 
-def _module_name(file: Path) -> str:
-    parts = list(file.relative_to(ROOT).with_suffix("").parts)
+def _module_name(file: Path, root: Path) -> str:
+    parts = list(file.relative_to(root).with_suffix("").parts)
     if parts[-1] == "__init__":
         parts.pop()
     return ".".join([PACKAGE, *parts])
 
 
-def _imports(file: Path, top_level_only: bool) -> set[str]:
+def _imports(file: Path, top_level_only: bool, root: Path) -> set[str]:
     """Package modules imported by ``file`` (a ``from m import x`` also counts ``m.x`` if that is a module)."""
     tree = ast.parse(file.read_text(), filename=str(file))
-    name = _module_name(file)
+    name = _module_name(file, root)
     package = name if file.name == "__init__.py" else name.rpartition(".")[0]
     nodes = tree.body if top_level_only else ast.walk(tree)
     found = set()
@@ -56,13 +57,14 @@ def _imports(file: Path, top_level_only: bool) -> set[str]:
                 origin = node.module or ""
             found.add(origin)
             found.update(f"{origin}.{alias.name}" for alias in node.names)
-    return {m for m in found if module_file(m) is not None}
+    return {m for m in found if module_file(m, root) is not None}
 
 
-def import_closure(*modules: str, shallow: tuple[str, ...] = ()) -> list[Path]:
+def import_closure(*modules: str, shallow: tuple[str, ...] = (), root: Path = ROOT) -> list[Path]:
     """Sorted files of ``modules`` and every package module they import, transitively.
 
-    A module's parent packages count too (their ``__init__`` runs on import).
+    A module's parent packages count too (their ``__init__`` runs on import). ``root``
+    is the package folder (default: this one).
     """
     seen: dict[str, Path] = {}
     todo = list(modules)
@@ -70,20 +72,20 @@ def import_closure(*modules: str, shallow: tuple[str, ...] = ()) -> list[Path]:
         name = todo.pop()
         if name in seen:
             continue
-        file = module_file(name)
+        file = module_file(name, root)
         if file is None:
             raise ValueError(f"{name} is not a module of the {PACKAGE} package")
         seen[name] = file
         parents = [".".join(name.split(".")[:i]) for i in range(1, name.count(".") + 1)]
         todo.extend(parents)
-        todo.extend(_imports(file, top_level_only=name in shallow or name == PACKAGE))
+        todo.extend(_imports(file, name in shallow or file.name == "__init__.py", root))
     return sorted(seen.values())
 
 
-def source_hash(*modules: str, shallow: tuple[str, ...] = ()) -> str:
+def source_hash(*modules: str, shallow: tuple[str, ...] = (), root: Path = ROOT) -> str:
     """Short SHA-256 over the files of :func:`import_closure` (paths and contents)."""
     digest = hashlib.sha256()
-    for file in import_closure(*modules, shallow=shallow):
-        digest.update(file.relative_to(ROOT).as_posix().encode())
+    for file in import_closure(*modules, shallow=shallow, root=root):
+        digest.update(file.relative_to(root).as_posix().encode())
         digest.update(file.read_bytes())
     return digest.hexdigest()[:16]

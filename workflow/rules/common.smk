@@ -1,16 +1,13 @@
 # Helpers shared by the rules: the command, the config sections a rule depends on, source hashes.
-import hashlib
 import os
 import sys
-from pathlib import Path
 
-import bubblerep
+from bubblerep import sources
 from bubblerep.config import PHYSICS_SECTIONS, sections_json, validate_config
 from bubblerep.io import config_json
 
 # the bubblerep command of the interpreter running Snakemake (no activated environment needed)
 BUBBLEREP = f'"{sys.executable}" -m bubblerep'
-PACKAGE = Path(bubblerep.__file__).parent
 
 # ranges and cross-key rules of every section, checked before any job starts
 SETTINGS = validate_config(config)
@@ -18,25 +15,28 @@ SETTINGS = validate_config(config)
 RESULTS, FIGURES, LOGS = (f"{top}/{SETTINGS.run_name}" for top in ("results", "figures", "logs"))
 
 
-def source_hash(*parts):
-    """SHA-256 of the package files a stage depends on (paths relative to src/bubblerep)."""
-    digest = hashlib.sha256()
-    for part in parts:
-        path = PACKAGE / part
-        files = sorted(path.rglob("*.py")) if path.is_dir() else [path]
-        for file in files:
-            digest.update(str(file.relative_to(PACKAGE)).encode())
-            digest.update(file.read_bytes())
-    return digest.hexdigest()[:16]
+def stage_source(*modules):
+    """Hash of the code a stage runs: its entry modules (under bubblerep.) and all they import,
+    plus the module-level code of the CLI that every rule calls (see bubblerep/sources.py)."""
+    entries = ["bubblerep.cli", *(f"bubblerep.{m}" for m in modules)]
+    return sources.source_hash(*entries, shallow=("bubblerep.cli",))
+
+
+# keys that change how a job runs, not what it computes: kept out of the hashed params
+# (env.threads comes from the rule's threads, the checkpoint interval from here)
+EXECUTION_KEYS = {"env": ("threads",), "training": ("checkpoint_every_env_steps",)}
+CHECKPOINT_EVERY = SETTINGS.training.checkpoint_every_env_steps
+
+
+def results_only(cfg):
+    """A config mapping without the execution keys."""
+    return {name: {k: v for k, v in (section or {}).items() if k not in EXECUTION_KEYS.get(name, ())}
+            if isinstance(section, dict) else section for name, section in cfg.items()}
 
 
 def stage_config(*sections):
-    """Canonical JSON of the config sections a rule depends on: its params and its CLI input."""
-    return sections_json(config, *sections)
-
-
-# source of the simulation core, shared by every stage that integrates the model
-CORE_SOURCE = ("params.py", "physics/model.py", "solvers", "io.py")
+    """Canonical JSON of the config sections a rule depends on (execution keys left out): params and CLI input."""
+    return sections_json(results_only(config), *sections)
 
 
 def pa1_tag(value):

@@ -3,7 +3,11 @@
 # Target: learning_ablation (not in `all`: it is the evidence for the recipe in `agent`/`training`).
 
 ABLATION = SETTINGS.ablation
-TRAINING_SOURCE = source_hash(*CORE_SOURCE, "envs", "agents", "experiments/runs.py", "config.py", "cli.py")
+
+
+def run_config(run, seed):
+    """The resolved config of one ablation job, execution keys left out."""
+    return config_json(results_only(ABLATION.run_config(results_only(config), run, int(seed))))
 
 
 rule ablation_train:
@@ -16,12 +20,13 @@ rule ablation_train:
         seed=r"\d+",
     threads: 1
     params:
-        config=lambda w: config_json(ABLATION.run_config(config, w.run, int(w.seed))),
-        source=TRAINING_SOURCE,
+        config=lambda w: run_config(w.run, w.seed),
+        source=stage_source("agents.train", "agents.policy", "envs.vector_env"),
         checkpoint=lambda w: f"{RESULTS}/ablation/{w.run}/seed{w.seed}/checkpoint.pt",
     shell:
         "{BUBBLEREP} train --config-json {params.config:q} --log-out {output.log} --policy-out {output.policy} "
-        "--checkpoint {params.checkpoint} --resume-if-exists --no-progress > {log} 2>&1"
+        "--checkpoint {params.checkpoint} --checkpoint-every {CHECKPOINT_EVERY} --resume-if-exists "
+        "--threads {threads} --no-progress > {log} 2>&1"
 
 
 rule ablation_grid:
@@ -35,13 +40,13 @@ rule ablation_grid:
         seed=r"\d+",
     threads: 1
     params:
-        config=lambda w: config_json(ABLATION.run_config(config, w.run, int(w.seed))),
-        source=source_hash(*CORE_SOURCE, "envs", "agents", "experiments/policy_grid.py", "config.py", "cli.py"),
+        config=lambda w: run_config(w.run, w.seed),
+        source=stage_source("experiments.policy_grid", "agents.policy"),
         points=ABLATION.eval_grid_points,
         max_steps=ABLATION.eval_max_steps,
     shell:
         "{BUBBLEREP} policy grid --policy {input} --config-json {params.config:q} --points {params.points} "
-        "--max-steps {params.max_steps} --out {output} > {log} 2>&1"
+        "--max-steps {params.max_steps} --threads {threads} --out {output} > {log} 2>&1"
 
 
 rule learning_ablation:
@@ -55,7 +60,7 @@ rule learning_ablation:
     threads: 1
     params:
         config=stage_config("figures", "ablation"),
-        source=source_hash("experiments/ablation.py", "plots/learning_ablation.py", "plots/style.py", "io.py"),
+        source=stage_source("experiments.ablation", "plots.learning_ablation"),
         stem=lambda wildcards, output: os.path.splitext(output.figure[0])[0],
         results=RESULTS + "/ablation",
     shell:

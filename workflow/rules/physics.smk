@@ -9,7 +9,7 @@ rule linear_theory:
     threads: 1
     params:
         config=stage_config(*PHYSICS_SECTIONS, "linear_theory"),
-        source=source_hash("params.py", "physics/linear.py", "experiments/linear_theory.py", "io.py"),
+        source=stage_source("experiments.linear_theory"),
     shell:
         "{BUBBLEREP} linear-theory --config-json {params.config:q} --out {output} > {log} 2>&1"
 
@@ -24,7 +24,7 @@ rule bifurcation:
     threads: workflow.cores
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "bifurcation"),
-        source=source_hash(*CORE_SOURCE, "experiments/bifurcation.py"),
+        source=stage_source("experiments.bifurcation"),
     shell:
         "{BUBBLEREP} bifurcation --config-json {params.config:q} --pa1 {wildcards.pa1} "
         "--threads {threads} --out {output} > {log} 2>&1"

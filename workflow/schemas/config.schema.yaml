@@ -332,7 +332,7 @@ properties:
         description: std of the Gaussian action noise
       noise_space:
         type: string
-        enum:
+        enum: &id001
         - normalized
         - action
         default: normalized
@@ -365,7 +365,7 @@ properties:
         description: '0: off; else clip each network''s gradient norm to this'
       algorithm:
         type: string
-        enum:
+        enum: &id002
         - ddpg
         - td3
         default: ddpg
@@ -373,7 +373,7 @@ properties:
           2018, noise 0.2 clipped at 0.5 in the tanh space)'
       hidden_layers:
         type: array
-        items:
+        items: &id003
           type: integer
           minimum: 1
         minItems: 1
@@ -383,7 +383,7 @@ properties:
         description: neurons per hidden layer
       activation:
         type: string
-        enum:
+        enum: &id004
         - relu
         - tanh
         default: tanh
@@ -409,7 +409,7 @@ properties:
         default: 1
       device:
         type: string
-        enum:
+        enum: &id005
         - auto
         - cpu
         - cuda
@@ -452,7 +452,7 @@ properties:
         description: actions per evaluation episode
       policy_selection:
         type: string
-        enum:
+        enum: &id006
         - last
         - best
         default: last
@@ -471,9 +471,129 @@ properties:
           additionalProperties: false
           properties:
             agent:
-              $ref: '#/properties/agent'
+              type: object
+              description: 'The ``agent`` config section: hyperparameters (paper Table 1) and the network.'
+              additionalProperties: false
+              properties:
+                learning_rate:
+                  type: number
+                  exclusiveMinimum: 0.0
+                  description: Adam, actor and critic
+                gamma:
+                  type: number
+                  minimum: 0.0
+                  exclusiveMaximum: 1.0
+                  description: discount factor
+                batch_size:
+                  type: integer
+                  minimum: 1
+                buffer_size:
+                  type: integer
+                  minimum: 1
+                  description: transitions
+                tau:
+                  type: number
+                  exclusiveMinimum: 0.0
+                  maximum: 1.0
+                  description: soft target update weight
+                exploration_noise:
+                  type: number
+                  minimum: 0.0
+                  description: std of the Gaussian action noise
+                noise_space:
+                  type: string
+                  enum: *id001
+                  description: 'normalized: std = noise * (high - low)/2; action: std = noise in action
+                    units'
+                noise_decay_env_steps:
+                  type: integer
+                  minimum: 0
+                  description: '0: constant noise; else the std falls linearly from exploration_noise
+                    to exploration_noise_final over this many environment steps after learning_starts'
+                exploration_noise_final:
+                  type: number
+                  minimum: 0.0
+                  description: the std at the end of the decay (same units)
+                success_bootstrap:
+                  type: boolean
+                  description: 'false: a reached target is absorbing (value 0 after it); true: bootstrap
+                    through it as through a truncation (the task goes on: the bubble is to stay there)'
+                policy_delay:
+                  type: integer
+                  minimum: 1
+                  description: critic updates per actor and target update
+                grad_clip_norm:
+                  type: number
+                  minimum: 0.0
+                  description: '0: off; else clip each network''s gradient norm to this'
+                algorithm:
+                  type: string
+                  enum: *id002
+                  description: 'td3 (diagnostic only): twin critics and target-policy smoothing (Fujimoto
+                    et al. 2018, noise 0.2 clipped at 0.5 in the tanh space)'
+                hidden_layers:
+                  type: array
+                  items: *id003
+                  minItems: 1
+                  description: neurons per hidden layer
+                activation:
+                  type: string
+                  enum: *id004
+                  description: hidden-layer activation
             training:
-              $ref: '#/properties/training'
+              type: object
+              description: The ``training`` config section.
+              additionalProperties: false
+              properties:
+                total_env_steps:
+                  type: integer
+                  minimum: 1
+                  description: environment steps (all environments)
+                num_envs:
+                  type: integer
+                  minimum: 1
+                  description: environments stepped together (one batched call)
+                seed:
+                  type: integer
+                  minimum: 0
+                device:
+                  type: string
+                  enum: *id005
+                  description: 'auto: CUDA if available'
+                torch_threads:
+                  type: integer
+                  minimum: 1
+                  description: fixed, since the thread count changes float results
+                learning_starts:
+                  type: integer
+                  minimum: 0
+                  description: environment steps of uniform random actions
+                updates_per_env_step:
+                  type: integer
+                  minimum: 1
+                checkpoint_every_env_steps:
+                  type: integer
+                  minimum: 0
+                  description: '0: only at the end'
+                eval_every_env_steps:
+                  type: integer
+                  minimum: 0
+                  description: '0: no evaluation during training; else the deterministic policy is evaluated
+                    on the eval grid this often'
+                eval_grid_points:
+                  type: integer
+                  minimum: 1
+                  description: 'the eval grid: this many x0 times this many x_T, evenly spaced over the
+                    env window'
+                eval_max_steps:
+                  type: integer
+                  minimum: 1
+                  description: actions per evaluation episode
+                policy_selection:
+                  type: string
+                  enum: *id006
+                  description: 'the exported policy: the last, or the best on the eval grid (highest success,
+                    then fewest steps)'
             seeds:
               type: array
               items:

@@ -12,11 +12,10 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from ..agents.settings import DDPGSettings, TrainingSettings
-from ..params import ParameterError
+from ..envs.settings import EnvSettings
+from ..params import ParameterError, Solver, System
 
 RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
-# what a training job reads besides agent and training
-TRAINING_INPUT_SECTIONS = ("liquid", "bubble", "drive", "model", "solver", "env")
 
 
 @dataclass(frozen=True)
@@ -79,7 +78,7 @@ class RunSet:
         return [(name, seed) for name in self.runs for seed in self.seeds_of(name)]
 
     def run_config(self, config: Mapping[str, Any], name: str, seed: int) -> dict[str, Any]:
-        """The resolved config of one training job: input sections plus agent and training with overrides."""
+        """The resolved config of one training job: every section it reads, overrides applied, defaults filled in."""
         if name not in self.runs:
             raise ParameterError(f"{self.section}.runs has no run {name!r}; runs: {', '.join(self.runs)}")
         return _merged(config, self.runs[name], seed)
@@ -97,6 +96,7 @@ def _seeds(key: str, value) -> tuple[int, ...]:
 def _merged(config: Mapping[str, Any], spec: Mapping[str, Any], seed: int) -> dict[str, Any]:
     agent = {**(config.get("agent") or {}), **(spec.get("agent") or {})}
     training = {**(config.get("training") or {}), **(spec.get("training") or {}), "seed": int(seed)}
-    # validated here, with the section named in the error
-    resolved = {"agent": DDPGSettings.from_dict(agent).to_dict(), "training": TrainingSettings.from_dict(training).to_dict()}
-    return {**{k: config[k] for k in TRAINING_INPUT_SECTIONS if config.get(k)}, **resolved}
+    # every section resolved (defaults filled in), so a key left out and a key at its default agree
+    return {**System.from_dict(config).to_dict(), "solver": Solver.from_dict(config.get("solver")).to_dict(),
+            "env": EnvSettings.from_dict(config.get("env")).to_dict(),
+            "agent": DDPGSettings.from_dict(agent).to_dict(), "training": TrainingSettings.from_dict(training).to_dict()}

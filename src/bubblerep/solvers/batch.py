@@ -147,7 +147,7 @@ def solve_batch(
             state[rows], tau[rows], h[rows], status[rows] = out_state, out_tau, out_h, out_status
             accepted[rows] += out_acc
             rejected[rows] += out_rej
-            cols = slice(rec_start - first_recorded, stop - first_recorded)
+            cols = slice(rec_start - first_recorded, rec_start - first_recorded + n_rec)
             for full, part in zip((x_mean, r_min, r_max), out_rec):
                 full[rows, cols] = part
             bar.update(stop - start)
