@@ -7,7 +7,7 @@ seeds x 20k steps with CleanRL's DDPG settings (256-256 ReLU, lr 3e-4, tau
 ``learning_starts`` (1000 instead of 25 000, for the 20k-step budget), then
 evaluates 10 noise-free episodes per seed. Target: every seed better than -200.
 
-    python benchmarks/ddpg_pendulum.py            # writes benchmarks/results/ddpg_pendulum.json
+    python -m benchmarks.ddpg_pendulum            # writes benchmarks/results/ddpg_pendulum.json
 """
 
 from __future__ import annotations

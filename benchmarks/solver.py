@@ -12,8 +12,8 @@ all three on the same numba-compiled right-hand side. The methods are
 interleaved in every repeat so machine noise hits them alike; the record keeps
 ratios. Then the CPU batch driver on 1 and 2 threads, and on a GPU if present.
 
-    python benchmarks/solver.py                # writes benchmarks/results/solver.json
-    python benchmarks/solver.py --repeats 3    # quicker, noisier
+    python -m benchmarks.solver                # writes benchmarks/results/solver.json
+    python -m benchmarks.solver --repeats 3    # quicker, noisier
 """
 
 from __future__ import annotations
@@ -92,7 +92,7 @@ def bench_threads(system, solver, n, repeats):
     rates = {1: [], 2: []}
     for _ in range(repeats):
         for threads in (1, 2):
-            dt, _ = timed(lambda: solve_batch(system, solver, pa0, pa1, y0, STEP_CYCLES, 0, threads=threads))
+            dt, _ = timed(lambda t=threads: solve_batch(system, solver, pa0, pa1, y0, STEP_CYCLES, 0, threads=t))
             rates[threads].append(n / dt)
     ratios = [b / a for a, b in zip(rates[1], rates[2])]
     return {"trajectories": n, "repeats": repeats,

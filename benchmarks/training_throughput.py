@@ -6,7 +6,7 @@
 * the time of one DDPG update (critic + actor, batch 256) for the paper's architectures;
 * where a short training run spends its time: simulation, network updates, everything else.
 
-    python benchmarks/training_throughput.py    # writes benchmarks/results/training_throughput.json
+    python -m benchmarks.training_throughput    # writes benchmarks/results/training_throughput.json
 """
 
 from __future__ import annotations
@@ -22,8 +22,8 @@ import torch
 from bubblerep.agents.ddpg import DDPG
 from bubblerep.agents.settings import DDPGSettings, TrainingSettings
 from bubblerep.agents.train import train
-from bubblerep.envs.bubble_env import BubblePositionEnv
 from bubblerep.envs import vector_from_config
+from bubblerep.envs.bubble_env import BubblePositionEnv
 
 ARCHITECTURES = [((64, 64), "relu"), ((128, 128), "relu"), ((256, 256), "relu"), ((128, 128, 128), "relu"),
                  ((256, 256), "tanh")]

@@ -113,5 +113,8 @@ ablation:                        # the learning study (README, "Learning"): snak
     noise_bootstrap_decay:       # noise 0.5 bar falling to 0.05 bar over 20k steps
       agent: {exploration_noise: 1.0, success_bootstrap: true, noise_decay_env_steps: 20000,
               exploration_noise_final: 0.1}
+    noise_bootstrap_gamma09:     # both, and a horizon of ~10 steps instead of ~100 (gamma 0.99)
+      agent: {exploration_noise: 1.0, success_bootstrap: true, gamma: 0.9}
+      seeds: [1, 2, 3]
     noise_bootstrap_td3:         # diagnostic: is the failure DDPG's?
       agent: {exploration_noise: 1.0, success_bootstrap: true, algorithm: td3}

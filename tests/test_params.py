@@ -3,8 +3,7 @@
 import numpy as np
 import pytest
 
-from bubblerep.params import (Bubble, Drive, InitialState, Liquid, ModelSwitches, ParameterError, Solver,
-                              System)
+from bubblerep.params import Bubble, Drive, InitialState, Liquid, ModelSwitches, ParameterError, Solver, System
 from bubblerep.physics.model import NCOEF, coefficients
 
 

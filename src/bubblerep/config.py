@@ -10,14 +10,15 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, ClassVar, Mapping
+from typing import Any, ClassVar
 
 from .agents.settings import DDPGSettings, TrainingSettings
 from .envs.settings import EnvSettings
-from .experiments.settings import BifurcationSettings, LinearTheorySettings
 from .experiments.runs import RunSet
+from .experiments.settings import BifurcationSettings, LinearTheorySettings
 from .params import ParameterError, Section, Solver, System, bounded
 
 PHYSICS_SECTIONS = ("liquid", "bubble", "drive", "model")

@@ -9,8 +9,9 @@ import json
 import os
 import subprocess
 import tempfile
+from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Any, Iterator, Mapping
+from typing import Any
 
 import xarray as xr
 
@@ -49,7 +50,7 @@ def provenance(title: str, config: Mapping[str, Any], seed: int | None = None) -
         "config": config_json(config),
         "config_hash": config_hash(config),
         "seed": "none" if seed is None else int(seed),
-        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         "Conventions": "CF-1.10",
     }
 

@@ -14,13 +14,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Mapping
+from typing import Any, ClassVar
 
 import numpy as np
 
 from .units import KHZ_HZ, UM_M
-
 
 
 class ParameterError(ValueError):
@@ -199,7 +199,7 @@ class InitialState(Section):
     radius_velocity_m_s: float = bounded(0.0, unit="m/s")
     x_velocity_m_s: float = bounded(0.0, unit="m/s")
 
-    def dimensionless(self, system: "System") -> np.ndarray:
+    def dimensionless(self, system: System) -> np.ndarray:
         """State vector [R/R0, (R/R0)', x/lambda0, (x/lambda0)'] with ' = d/d(t f0)."""
         r0_m = system.bubble.equilibrium_radius_um * UM_M
         f0_hz = system.drive.f0_khz * KHZ_HZ
@@ -211,7 +211,7 @@ class InitialState(Section):
         ])
 
 
-def state_vector(system: "System", initial: "InitialState | np.ndarray") -> np.ndarray:
+def state_vector(system: System, initial: InitialState | np.ndarray) -> np.ndarray:
     """The dimensionless 4-state of an :class:`InitialState`, or a given 4-vector checked for shape."""
     y0 = initial.dimensionless(system) if isinstance(initial, InitialState) else np.asarray(initial, float)
     if y0.shape != (4,):
@@ -229,7 +229,7 @@ class System:
     model: ModelSwitches = ModelSwitches()
 
     @classmethod
-    def from_dict(cls, config: Mapping[str, Any] | None = None) -> "System":
+    def from_dict(cls, config: Mapping[str, Any] | None = None) -> System:
         """Build from a config holding (some of) the sections liquid, bubble, drive, model."""
         config = config or {}
         return cls(

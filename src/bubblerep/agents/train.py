@@ -168,7 +168,7 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
     device = resolve_device(settings.device)
     seed = settings.seed
     random.seed(seed)
-    np.random.seed(seed)
+    np.random.seed(seed)  # noqa: NPY002 (the legacy global RNG, for code that still draws from it)
     torch.manual_seed(seed)
     obs_dim = env.single_observation_space.shape[0]
     low, high = env.single_action_space.low, env.single_action_space.high
@@ -265,15 +265,10 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
                            for _ in range(n * settings.updates_per_env_step)]
             t4 = time.perf_counter()
 
-            def mean_of(key):
-                values = [u[key] for u in updates if key in u]
-                return float(np.mean(values)) if values else np.nan
-
             log.step.append(global_step)
-            log.critic_loss.append(mean_of("critic_loss"))
-            log.actor_loss.append(mean_of("actor_loss"))
-            log.actor_grad_norm.append(mean_of("actor_grad_norm"))
-            log.actor_saturation.append(mean_of("actor_saturation"))
+            for key in ("critic_loss", "actor_loss", "actor_grad_norm", "actor_saturation"):
+                values = [u[key] for u in updates if key in u]
+                getattr(log, key).append(float(np.mean(values)) if values else np.nan)
             log.noise_std_bar.append(float(noise_std[0]))
             log.failures.append(failures)
             log.steps_per_second.append(n / max(t4 - t0, 1e-12))

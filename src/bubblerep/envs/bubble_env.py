@@ -9,7 +9,8 @@ acoustic phase and step size, so steps join into one continuous trajectory.
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import gymnasium as gym
 import numpy as np

@@ -11,7 +11,8 @@ reward is 0 and its flags are false, until the next ``reset``.
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import gymnasium as gym
 import numpy as np

@@ -6,7 +6,7 @@ the exported policy (``grid.nc``); :func:`summary_table` aggregates over seeds.
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 import numpy as np
 import xarray as xr

@@ -11,8 +11,8 @@ import numpy as np
 import xarray as xr
 
 from ..params import System
-from ..units import KHZ_HZ
 from ..physics import linear
+from ..units import KHZ_HZ
 from .settings import LinearTheorySettings
 
 
@@ -38,7 +38,8 @@ def linear_theory_dataset(system: System, settings: LinearTheorySettings) -> xr.
                          {"units": "1", "long_name": "pressure antinode x/lambda0 (NaN: none)"}),
             "resonance_radius": ("component", [linear.resonance_radius(f, system) * 1e6 for f in freqs_hz],
                                  {"units": "um", "long_name": "linear resonance radius at the frequency"}),
-            "stable_equilibrium": ("stable", stable, {"units": "1", "long_name": "stable linear equilibrium x/lambda0"}),
+            "stable_equilibrium": ("stable", stable,
+                                   {"units": "1", "long_name": "stable linear equilibrium x/lambda0"}),
             "unstable_equilibrium": ("unstable", unstable,
                                      {"units": "1", "long_name": "unstable linear equilibrium x/lambda0"}),
         },

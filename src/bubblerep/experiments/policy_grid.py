@@ -6,7 +6,7 @@ environment (see :func:`bubblerep.agents.evaluate.evaluate_pairs`).
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 import xarray as xr

@@ -8,8 +8,9 @@ its Snakemake job passes and hashes, so editing one run retrains that run only.
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from ..agents.settings import DDPGSettings, TrainingSettings
 from ..envs.settings import EnvSettings
@@ -38,7 +39,7 @@ class RunSet:
 
     @classmethod
     def from_dict(cls, section: str, values: Mapping[str, Any] | None,
-                  config: Mapping[str, Any]) -> "RunSet":
+                  config: Mapping[str, Any]) -> RunSet:
         """Validate every run against the agent and training sections it overrides."""
         values = dict(values or {})
         unknown = sorted(set(values) - set(cls.KEYS))
@@ -99,4 +100,5 @@ def _merged(config: Mapping[str, Any], spec: Mapping[str, Any], seed: int) -> di
     # every section resolved (defaults filled in), so a key left out and a key at its default agree
     return {**System.from_dict(config).to_dict(), "solver": Solver.from_dict(config.get("solver")).to_dict(),
             "env": EnvSettings.from_dict(config.get("env")).to_dict(),
-            "agent": DDPGSettings.from_dict(agent).to_dict(), "training": TrainingSettings.from_dict(training).to_dict()}
+            "agent": DDPGSettings.from_dict(agent).to_dict(),
+            "training": TrainingSettings.from_dict(training).to_dict()}

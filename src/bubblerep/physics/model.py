@@ -1,4 +1,6 @@
-"""The dimensionless Keller-Miksis + translational model of docs/model.md (equations, coefficient legend), compiled with numba.
+"""The dimensionless Keller-Miksis + translational model, compiled with numba.
+
+Equations, dimensionless groups and the legend of the coefficient names: ``docs/model.md``.
 
 State: ``y1 = R/R0``, ``y2 = y1'``, ``y3 = x/lambda0``, ``y4 = y3'`` with
 ``' = d/dtau``, ``tau = t f0``. The right-hand side also returns ``y3`` as the

@@ -5,7 +5,7 @@ One colour per run; the line is the mean over its seeds, the band the range.
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import xarray as xr

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import contextlib
 import os
-from typing import Callable, Literal
+from collections.abc import Callable
+from typing import Literal
 
 import numba
 import numpy as np
