@@ -52,7 +52,7 @@ def test_committed_schema_is_the_generated_one():
 
 
 def test_sections_json_is_canonical():
-    assert sections_json({"b": {"y": 1, "x": 2}}, "b", "a") == '{"a": {}, "b": {"x": 2, "y": 1}}'
+    assert sections_json({"b": {"y": 1, "x": 2}}, "b", "a") == '{"a":{},"b":{"x":2,"y":1}}'
 
 
 def test_json_text_keeps_floats():

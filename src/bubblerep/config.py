@@ -116,9 +116,14 @@ def read_config(path: str | Path | None = None, text: str | None = None) -> dict
     return raw
 
 
+def canonical_json(value: Any) -> str:
+    """The one JSON text of a config (sorted keys, no spaces): rule params, CLI input, provenance, hashes."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
+
+
 def sections_json(config: Mapping[str, Any], *names: str) -> str:
     """Canonical JSON of the named sections (absent ones as {}): a rule's params and its CLI input."""
-    return json.dumps({name: config.get(name) or {} for name in names}, sort_keys=True)
+    return canonical_json({name: config.get(name) or {} for name in names})
 
 
 def _field_schema(field) -> dict[str, Any]:

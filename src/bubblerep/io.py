@@ -5,7 +5,6 @@ from __future__ import annotations
 import contextlib
 import datetime as _dt
 import hashlib
-import json
 import os
 import subprocess
 import tempfile
@@ -16,16 +15,12 @@ from typing import Any
 import xarray as xr
 
 from . import __version__
-
-
-def config_json(config: Mapping[str, Any]) -> str:
-    """Canonical JSON of a config (sorted keys): the same config always gives the same text."""
-    return json.dumps(config, sort_keys=True, separators=(",", ":"), default=str)
+from .config import canonical_json
 
 
 def config_hash(config: Mapping[str, Any]) -> str:
     """Short SHA-256 of the canonical JSON of a config."""
-    return hashlib.sha256(config_json(config).encode()).hexdigest()[:16]
+    return hashlib.sha256(canonical_json(config).encode()).hexdigest()[:16]
 
 
 def git_commit() -> str:
@@ -47,7 +42,7 @@ def provenance(title: str, config: Mapping[str, Any], seed: int | None = None) -
         "title": title,
         "source": f"bubblerep {__version__}",
         "git_commit": git_commit(),
-        "config": config_json(config),
+        "config": canonical_json(config),
         "config_hash": config_hash(config),
         "seed": "none" if seed is None else int(seed),
         "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),

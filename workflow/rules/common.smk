@@ -3,8 +3,7 @@ import os
 import sys
 
 from bubblerep import sources
-from bubblerep.config import PHYSICS_SECTIONS, sections_json, validate_config
-from bubblerep.io import config_json
+from bubblerep.config import PHYSICS_SECTIONS, canonical_json, sections_json, validate_config
 
 # the bubblerep command of the interpreter running Snakemake (no activated environment needed)
 BUBBLEREP = f'"{sys.executable}" -m bubblerep'

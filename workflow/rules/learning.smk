@@ -7,7 +7,7 @@ ABLATION = SETTINGS.ablation
 
 def run_config(run, seed):
     """The resolved config of one ablation job, execution keys left out."""
-    return config_json(results_only(ABLATION.run_config(results_only(config), run, int(seed))))
+    return canonical_json(results_only(ABLATION.run_config(results_only(config), run, int(seed))))
 
 
 rule ablation_train:
