@@ -30,6 +30,6 @@ ablation:                        # snakemake learning_ablation --configfile conf
   eval_max_steps: 15
   runs:
     table1:
-      agent: {exploration_noise: 0.1, success_bootstrap: false}
+      agent: {exploration_noise: 0.1, success_end: absorbing}
     noise_bootstrap:
-      agent: {exploration_noise: 1.0, success_bootstrap: true}
+      agent: {exploration_noise: 1.0, success_end: bootstrap}

@@ -68,16 +68,20 @@ def test_actor_step_reports_gradient_norm_and_saturation():
     assert out["actor_grad_norm"] > 0 and 0.0 <= out["actor_saturation"] <= 1.0
 
 
-@pytest.mark.parametrize("bootstrap", [False, True])
-def test_a_reached_target_is_absorbing_unless_bootstrapped(bootstrap):
+@pytest.mark.parametrize("end", ["absorbing", "bootstrap", "hold"])
+def test_what_a_reached_target_stores(end):
     # a tolerance as wide as the window: every first step reaches the target
     env = vector_from_config(2, {"env": {"success_tolerance_over_lambda": 0.5}})
     settings = TrainingSettings(total_env_steps=8, num_envs=2, device="cpu", learning_starts=100)
-    result = train(env, DDPGSettings(hidden_layers=(8,), batch_size=4, success_bootstrap=bootstrap), settings,
+    result = train(env, DDPGSettings(hidden_layers=(8,), batch_size=4, success_end=end, gamma=0.9), settings,
                    progress=False)
-    buf = result.buffer
-    assert buf.size == 4 and (result.log.episode_success == 1).all()
-    np.testing.assert_array_equal(buf.terminated[:buf.size], 0.0 if bootstrap else 1.0)
+    buf, log = result.buffer, result.log
+    assert buf.size == 4 and (log.episode_success == 1).all()
+    np.testing.assert_array_equal(buf.terminated[:buf.size], 0.0 if end == "bootstrap" else 1.0)
+    # the log keeps the environment's reward; the buffer holds r / (1 - gamma) for "hold"
+    stored = np.sort(buf.rewards[:buf.size])
+    expected = np.sort(log.episode_return.values) * (10.0 if end == "hold" else 1.0)
+    np.testing.assert_allclose(stored, expected, rtol=1e-6)
 
 
 def test_disabled_autoreset_holds_a_finished_episode():

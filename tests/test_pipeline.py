@@ -22,7 +22,7 @@ TINY = {
                  "eval_grid_points": 2, "eval_max_steps": 2, "checkpoint_every_env_steps": 32,
                  "policy_selection": "best"},
     "ablation": {"seeds": [1], "eval_grid_points": 2, "eval_max_steps": 2,
-                 "runs": {"a": {}, "b": {"agent": {"success_bootstrap": True}}}},
+                 "runs": {"a": {}, "b": {"agent": {"success_end": "bootstrap"}}}},
 }
 TARGETS = ("fig1", "fig2", "learning_ablation")
 
@@ -98,7 +98,7 @@ def test_tiny_ablation_trains_every_run_and_summarises(workdir):
         assert dict(grid.sizes) == {"x0": 2, "x_target": 2}
         log = load_netcdf(workdir / "results" / "tiny" / "ablation" / run / "seed1" / "log.nc")
         assert log.eval_step.values.tolist() == [32, 64]
-        assert '"success_bootstrap":true' in log.attrs["config"] if run == "b" else "false" in log.attrs["config"]
+        assert '"success_end":"bootstrap"' in log.attrs["config"] if run == "b" else '"absorbing"' in log.attrs["config"]
     assert (workdir / "figures" / "tiny" / "learning_ablation.png").stat().st_size > 1000
 
 

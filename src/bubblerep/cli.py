@@ -199,7 +199,7 @@ def _policy_grid(args: argparse.Namespace) -> int:
     policy = load_policy(args.policy)
     start = time.perf_counter()
     ds = policy_grid(policy, cfg.system, cfg.solver, _env_settings(cfg, args.threads), args.points, args.max_steps,
-                     gamma=cfg.agent.gamma, success_absorbing=not cfg.agent.success_bootstrap)
+                     gamma=cfg.agent.gamma, success_absorbing=cfg.agent.success_end == "absorbing")
     print(f"{args.points}x{args.points} pairs in {time.perf_counter() - start:.1f} s: success "
           f"{ds.attrs['success_rate']:.3f}, mean steps to target {ds.attrs['mean_steps_to_target']:.2f}, "
           f"{ds.attrs['failed_simulations']} failed simulations")

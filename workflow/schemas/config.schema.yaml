@@ -348,11 +348,16 @@ properties:
         minimum: 0.0
         default: 0.0
         description: the std at the end of the decay (same units)
-      success_bootstrap:
-        type: boolean
-        default: false
-        description: 'false: a reached target is absorbing (value 0 after it); true: bootstrap through
-          it as through a truncation (the task goes on: the bubble is to stay there)'
+      success_end:
+        type: string
+        enum: &id002
+        - absorbing
+        - bootstrap
+        - hold
+        default: absorbing
+        description: 'what the learner makes of a reached target: absorbing (value 0 after it), bootstrap
+          (as through a truncation: the task goes on), or hold (absorbing, with the value of keeping that
+          reward forever, r / (1 - gamma))'
       policy_delay:
         type: integer
         minimum: 1
@@ -365,7 +370,7 @@ properties:
         description: '0: off; else clip each network''s gradient norm to this'
       algorithm:
         type: string
-        enum: &id002
+        enum: &id003
         - ddpg
         - td3
         default: ddpg
@@ -373,7 +378,7 @@ properties:
           2018, noise 0.2 clipped at 0.5 in the tanh space)'
       hidden_layers:
         type: array
-        items: &id003
+        items: &id004
           type: integer
           minimum: 1
         minItems: 1
@@ -383,7 +388,7 @@ properties:
         description: neurons per hidden layer
       activation:
         type: string
-        enum: &id004
+        enum: &id005
         - relu
         - tanh
         default: tanh
@@ -409,7 +414,7 @@ properties:
         default: 1
       device:
         type: string
-        enum: &id005
+        enum: &id006
         - auto
         - cpu
         - cuda
@@ -452,7 +457,7 @@ properties:
         description: actions per evaluation episode
       policy_selection:
         type: string
-        enum: &id006
+        enum: &id007
         - last
         - best
         default: last
@@ -514,10 +519,12 @@ properties:
                   type: number
                   minimum: 0.0
                   description: the std at the end of the decay (same units)
-                success_bootstrap:
-                  type: boolean
-                  description: 'false: a reached target is absorbing (value 0 after it); true: bootstrap
-                    through it as through a truncation (the task goes on: the bubble is to stay there)'
+                success_end:
+                  type: string
+                  enum: *id002
+                  description: 'what the learner makes of a reached target: absorbing (value 0 after it),
+                    bootstrap (as through a truncation: the task goes on), or hold (absorbing, with the
+                    value of keeping that reward forever, r / (1 - gamma))'
                 policy_delay:
                   type: integer
                   minimum: 1
@@ -528,17 +535,17 @@ properties:
                   description: '0: off; else clip each network''s gradient norm to this'
                 algorithm:
                   type: string
-                  enum: *id002
+                  enum: *id003
                   description: 'td3 (diagnostic only): twin critics and target-policy smoothing (Fujimoto
                     et al. 2018, noise 0.2 clipped at 0.5 in the tanh space)'
                 hidden_layers:
                   type: array
-                  items: *id003
+                  items: *id004
                   minItems: 1
                   description: neurons per hidden layer
                 activation:
                   type: string
-                  enum: *id004
+                  enum: *id005
                   description: hidden-layer activation
             training:
               type: object
@@ -558,7 +565,7 @@ properties:
                   minimum: 0
                 device:
                   type: string
-                  enum: *id005
+                  enum: *id006
                   description: 'auto: CUDA if available'
                 torch_threads:
                   type: integer
@@ -591,7 +598,7 @@ properties:
                   description: actions per evaluation episode
                 policy_selection:
                   type: string
-                  enum: *id006
+                  enum: *id007
                   description: 'the exported policy: the last, or the best on the eval grid (highest success,
                     then fewest steps)'
             seeds:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar
 
 from ..params import Section, bounded, choice
@@ -29,9 +29,10 @@ class DDPGSettings(Section):
     exploration_noise_final: float = bounded(0.0, 0.0, doc="the std at the end of the decay (same units)")
     # The paper ends an episode at success; the tables do not say whether the learner treats
     # the reached target as absorbing (no value after it) or bootstraps through it.
-    success_bootstrap: bool = field(default=False, metadata={
-        "doc": "false: a reached target is absorbing (value 0 after it); true: bootstrap through it as "
-               "through a truncation (the task goes on: the bubble is to stay there)"})
+    success_end: str = choice("absorbing", ("absorbing", "bootstrap", "hold"),
+                              doc="what the learner makes of a reached target: absorbing (value 0 after it), "
+                                  "bootstrap (as through a truncation: the task goes on), or hold (absorbing, "
+                                  "with the value of keeping that reward forever, r / (1 - gamma))")
     policy_delay: int = bounded(2, 1, doc="critic updates per actor and target update")
     grad_clip_norm: float = bounded(0.0, 0.0, doc="0: off; else clip each network's gradient norm to this")
     algorithm: str = choice("ddpg", ("ddpg", "td3"),

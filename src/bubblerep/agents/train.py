@@ -140,7 +140,7 @@ def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: Training
     x0, x_target = grid_pairs(env_settings.x_min_over_lambda, env_settings.x_max_over_lambda,
                               settings.eval_grid_points)
     result = evaluate_pairs(agent.act, env, x0, x_target, settings.eval_max_steps, gamma=agent_settings.gamma,
-                            success_absorbing=not agent_settings.success_bootstrap)
+                            success_absorbing=agent_settings.success_end == "absorbing")
     with torch.no_grad():
         obs = torch.as_tensor(result.first_obs, device=agent.device)
         q0 = agent.critic(obs, agent.actor(obs)).cpu().numpy()
@@ -236,10 +236,13 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
             t2 = time.perf_counter()
 
             keep = ~prev_done  # an autoresetting environment ignored its action: no transition
-            absorbing = terminated
-            if agent_settings.success_bootstrap and "success" in info:
-                absorbing = terminated & ~np.asarray(info["success"])
-            buffer.add(obs[keep], actions[keep], rewards[keep], next_obs[keep], absorbing[keep])
+            absorbing, stored = terminated, rewards
+            success = np.asarray(info.get("success", np.zeros(n, bool)))
+            if agent_settings.success_end == "bootstrap":
+                absorbing = terminated & ~success
+            elif agent_settings.success_end == "hold":
+                stored = np.where(success, rewards / (1.0 - agent_settings.gamma), rewards)
+            buffer.add(obs[keep], actions[keep], stored[keep], next_obs[keep], absorbing[keep])
             ep_return[keep] += rewards[keep]
             ep_length[keep] += 1
             failed = np.asarray(info.get("failed", np.zeros(n, bool))) & keep
