@@ -145,3 +145,30 @@ def test_run_sets_resolve_and_name_bad_keys():
                      ({"eval_grid_points": 0}, "ablation.eval_grid_points")):
         with pytest.raises(ParameterError, match=key):
             RunSet.from_dict("ablation", bad, config)
+
+
+def test_a_policy_card_describes_the_shipped_policy(tmp_path):
+    import json
+
+    from bubblerep.agents.policy import export_policy
+    from bubblerep.cli import main
+    from bubblerep.experiments.policy_grid import policy_grid
+    from bubblerep.io import provenance, write_netcdf
+
+    env = vector_from_config(2, {"env": {"max_episode_steps": 3}})
+    settings = TrainingSettings(total_env_steps=12, num_envs=2, device="cpu", learning_starts=4, eval_every_env_steps=6,
+                                eval_grid_points=2, eval_max_steps=2)
+    result = train(env, DDPGSettings(hidden_layers=(8,), batch_size=4), settings, progress=False)
+    result.log.attrs.update(provenance("log", {"training": settings.to_dict()}))
+    write_netcdf(result.log, tmp_path / "log.nc")
+    export_policy(result.agent, tmp_path / "p.pt", {"selection": "best", "best": result.best},
+                  result.export_state("best"))
+    grid = policy_grid(result.agent.act, env.system, env.solver, env.settings, 2, 2)
+    write_netcdf(grid, tmp_path / "grid.nc")
+    out = tmp_path / "models" / "case.json"
+    assert main(["policy", "card", "--policy", str(tmp_path / "p.pt"), "--log", str(tmp_path / "log.nc"),
+                 "--grid", str(tmp_path / "grid.nc"), "--out", str(out)]) == 0
+    card = json.loads(out.read_text())
+    assert card["training"]["env_steps"] == 12 and card["grid_evaluation"]["points"] == 2
+    assert card["grid_evaluation"]["success_rate"] == grid.attrs["success_rate"]
+    assert card["best_evaluation"]["step"] == result.best["step"] and (tmp_path / "models" / "case.pt").is_file()

@@ -98,7 +98,8 @@ def test_tiny_ablation_trains_every_run_and_summarises(workdir):
         assert dict(grid.sizes) == {"x0": 2, "x_target": 2}
         log = load_netcdf(workdir / "results" / "tiny" / "ablation" / run / "seed1" / "log.nc")
         assert log.eval_step.values.tolist() == [32, 64]
-        assert '"success_end":"bootstrap"' in log.attrs["config"] if run == "b" else '"absorbing"' in log.attrs["config"]
+        end = "bootstrap" if run == "b" else "absorbing"
+        assert f'"success_end":"{end}"' in log.attrs["config"]
     assert (workdir / "figures" / "tiny" / "learning_ablation.png").stat().st_size > 1000
 
 

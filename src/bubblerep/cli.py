@@ -207,6 +207,38 @@ def _policy_grid(args: argparse.Namespace) -> int:
     return 0
 
 
+def _policy_card(args: argparse.Namespace) -> int:
+    import shutil
+
+    import torch
+
+    from .io import git_commit, load_netcdf, write_text
+
+    spec = torch.load(args.policy, map_location="cpu", weights_only=True)
+    log, grid = load_netcdf(args.log), load_netcdf(args.grid)
+    seconds = {k.removeprefix("seconds_"): float(v) for k, v in log.attrs.items() if k.startswith("seconds_")}
+    card = {
+        "policy": Path(args.out).with_suffix(".pt").name,
+        "network": {"hidden_layers": spec["hidden_layers"], "activation": spec["activation"],
+                    "action_low_bar": spec["action_low"], "action_high_bar": spec["action_high"]},
+        "selection": spec["metadata"].get("selection"), "best_evaluation": spec["metadata"].get("best"),
+        "training": {"env_steps": int(log.step[-1]), "episodes": int(log.sizes["episode"]),
+                     "failed_simulations": int(log.failures[-1]), "seconds": seconds,
+                     "git_commit": log.attrs.get("git_commit"), "created": log.attrs.get("created")},
+        "grid_evaluation": {"points": int(grid.sizes["x0"]), "max_steps": int(grid.attrs["max_steps"]),
+                            "success_rate": float(grid.attrs["success_rate"]),
+                            "mean_steps_to_target": float(grid.attrs["mean_steps_to_target"])},
+        "config": json.loads(log.attrs["config"]),
+        "written_by": git_commit(),
+    }
+    out = Path(args.out)
+    if Path(args.policy).resolve() != out.with_suffix(".pt").resolve():
+        out.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(args.policy, out.with_suffix(".pt"))
+    print(f"wrote {write_text(out, json.dumps(card, indent=1) + chr(10))}")
+    return 0
+
+
 def _ablation_summary(args: argparse.Namespace) -> int:
     from .experiments.ablation import job_table, summary_table
     from .io import load_netcdf, write_text
@@ -349,6 +381,18 @@ def build_parser() -> argparse.ArgumentParser:
     grid.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
     grid.add_argument("--out", required=True, metavar="FILE.nc")
     grid.set_defaults(func=_policy_grid)
+
+    card = pol_stages.add_parser(
+        "card", help="ship a policy: copy it beside a JSON card of its settings, training and grid score",
+        description="Copies --policy to OUT.pt and writes OUT.json: network, selection, training summary "
+                    "(from the training log), grid score (from a policy-grid file) and the run's config.",
+        epilog="example: bubblerep policy card --policy results/paper/ablation/RUN/seed1/policy.pt "
+               "--log .../log.nc --grid .../grid.nc --out models/case_study_policy.json")
+    card.add_argument("--policy", required=True, metavar="FILE.pt")
+    card.add_argument("--log", required=True, metavar="FILE.nc", help="its training log")
+    card.add_argument("--grid", required=True, metavar="FILE.nc", help="its policy-grid evaluation")
+    card.add_argument("--out", required=True, metavar="FILE.json")
+    card.set_defaults(func=_policy_card)
 
     abl = stages.add_parser(
         "ablation-summary", help="summarise the learning ablation: CSV tables and the learning-curve figure",
