@@ -27,3 +27,41 @@ def test_the_version_is_written_once():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     assert "version" not in project and "version" in project["dynamic"]
     assert bubblerep.__version__
+
+
+# ARCHITECTURE's picture, bottom to top; io is a utility every layer may use
+LAYERS = ["units", "params", "sources", "io", "physics", "solvers", "envs", "agents", "experiments", "plots",
+          "config", "cli", "__main__"]
+# entry points that turn a config mapping into objects (the one permitted way up)
+ENTRY_POINTS = {("envs", "config")}
+
+
+def test_no_import_goes_up_a_layer():
+    import ast
+
+    src = ROOT / "src" / "bubblerep"
+
+    def layer(module_path: str) -> str:
+        return module_path.split(".")[0]
+
+    wrong = []
+    for file in src.rglob("*.py"):
+        rel = file.relative_to(src).with_suffix("")
+        if rel.parts == ("__init__",):
+            continue  # the package's own init registers the environments
+        here = rel.parts[0]
+        package = list(rel.parts[:-1])
+        for node in ast.walk(ast.parse(file.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level:
+                base = package[: len(package) - node.level + 1]
+                target = ".".join(base + ([node.module] if node.module else []))
+            elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("bubblerep."):
+                target = node.module.removeprefix("bubblerep.")
+            else:
+                continue
+            if not target:
+                continue
+            there = layer(target)
+            if there in LAYERS and LAYERS.index(there) > LAYERS.index(here) and (here, there) not in ENTRY_POINTS:
+                wrong.append(f"{rel} imports {target}")
+    assert not wrong, wrong

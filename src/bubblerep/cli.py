@@ -82,10 +82,12 @@ def _simulate(args: argparse.Namespace) -> int:
     summary = {"solver": args.solver, "pa0_bar": pa0, "pa1_bar": pa1, "x0": args.x0, "cycles": args.cycles,
                **trajectory.summary(), "wall_s": wall_s}
     if args.out:
+        from .io import cf
+
         ds = trajectory.to_dataset(first_cycle=0)
-        ds["pa0_bar"] = ((), pa0, {"units": "bar", "long_name": "pressure amplitude at f0"})
-        ds["pa1_bar"] = ((), pa1, {"units": "bar", "long_name": "pressure amplitude at f1"})
-        ds["x0"] = ((), args.x0, {"units": "1", "long_name": "initial position x/lambda0"})
+        ds["pa0_bar"] = ((), pa0, cf("bar", "pressure amplitude at f0"))
+        ds["pa1_bar"] = ((), pa1, cf("bar", "pressure amplitude at f1"))
+        ds["x0"] = ((), args.x0, cf("1", "initial position x/lambda0"))
         run = {"pa0_bar": pa0, "pa1_bar": pa1, "x0": args.x0, "cycles": args.cycles, "solver": args.solver}
         summary["out"] = str(_write(ds, args.out, "bubblerep simulate: one trajectory from rest",
                                     {**system.to_dict(), "solver": solver.to_dict(), "run": run}))

@@ -19,7 +19,7 @@ from .agents.settings import DDPGSettings, TrainingSettings
 from .envs.settings import EnvSettings
 from .experiments.runs import RunSet
 from .experiments.settings import BifurcationSettings, LinearTheorySettings
-from .params import ParameterError, Section, Solver, System, bounded
+from .params import ParameterError, Section, Solver, System, bounded, canonical_json
 
 PHYSICS_SECTIONS = ("liquid", "bubble", "drive", "model")
 
@@ -114,11 +114,6 @@ def read_config(path: str | Path | None = None, text: str | None = None) -> dict
     if not isinstance(raw, dict):
         raise ParameterError("a config must hold a mapping of sections")
     return raw
-
-
-def canonical_json(value: Any) -> str:
-    """The one JSON text of a config (sorted keys, no spaces): rule params, CLI input, provenance, hashes."""
-    return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
 
 
 def sections_json(config: Mapping[str, Any], *names: str) -> str:

@@ -15,7 +15,12 @@ from typing import Any
 import xarray as xr
 
 from . import __version__
-from .config import canonical_json
+from .params import canonical_json
+
+
+def cf(units: str, long_name: str, **extra: Any) -> dict[str, Any]:
+    """The CF attributes of a variable: ``units`` and ``long_name`` (and any others)."""
+    return {"units": units, "long_name": long_name, **extra}
 
 
 def config_hash(config: Mapping[str, Any]) -> str:

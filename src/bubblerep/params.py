@@ -13,6 +13,7 @@ turns it into the dimensionless coefficients of the model (``docs/model.md``).
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -21,6 +22,11 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .units import KHZ_HZ, UM_M
+
+
+def canonical_json(value: Any) -> str:
+    """The one JSON text of a config (sorted keys, no spaces): rule params, CLI input, provenance, hashes."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
 
 
 class ParameterError(ValueError):

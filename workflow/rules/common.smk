@@ -3,7 +3,8 @@ import os
 import sys
 
 from bubblerep import sources
-from bubblerep.config import PHYSICS_SECTIONS, canonical_json, sections_json, validate_config
+from bubblerep.config import PHYSICS_SECTIONS, sections_json, validate_config
+from bubblerep.params import canonical_json
 
 # the bubblerep command of the interpreter running Snakemake (no activated environment needed)
 BUBBLEREP = f'"{sys.executable}" -m bubblerep'

@@ -24,6 +24,7 @@ import torch
 import xarray as xr
 from tqdm.auto import tqdm
 
+from ..io import cf
 from ..params import ParameterError
 from .ddpg import DDPG, ReplayBuffer
 from .evaluate import evaluate_pairs, grid_pairs
@@ -90,32 +91,31 @@ class TrainResult:
 
 
 def log_dataset(log: _Log) -> xr.Dataset:
-    ep = {"units": "1"}
     total = sum(log.seconds.values()) or 1.0
     ds = xr.Dataset(
         {
             "episode_return": ("episode", np.array(log.episode_return, float),
-                               {**ep, "long_name": "undiscounted episodic return"}),
+                               cf("1", "undiscounted episodic return")),
             "episode_length": ("episode", np.array(log.episode_length, np.int64),
-                               {**ep, "long_name": "episode length in environment steps"}),
+                               cf("1", "episode length in environment steps")),
             "episode_success": ("episode", np.array(log.episode_success, float),
-                                {**ep, "long_name": "target reached (1), not (0), unknown (NaN)"}),
+                                cf("1", "target reached (1), not (0), unknown (NaN)")),
             "episode_failed": ("episode", np.array(log.episode_failed, float),
-                               {**ep, "long_name": "simulation failed (1), not (0), unknown (NaN)"}),
+                               cf("1", "simulation failed (1), not (0), unknown (NaN)")),
             "episode_final_distance": ("episode", np.array(log.episode_final_distance, float),
-                                       {"units": "lambda0", "long_name": "|x - x_T| at the episode's end"}),
-            "critic_loss": ("step", np.array(log.critic_loss, float), {**ep, "long_name": "mean critic loss"}),
-            "actor_loss": ("step", np.array(log.actor_loss, float), {**ep, "long_name": "mean actor loss"}),
+                                       cf("lambda0", "|x - x_T| at the episode's end")),
+            "critic_loss": ("step", np.array(log.critic_loss, float), cf("1", "mean critic loss")),
+            "actor_loss": ("step", np.array(log.actor_loss, float), cf("1", "mean actor loss")),
             "actor_grad_norm": ("step", np.array(log.actor_grad_norm, float),
-                                {**ep, "long_name": "mean actor gradient norm (before clipping)"}),
+                                cf("1", "mean actor gradient norm (before clipping)")),
             "actor_saturation": ("step", np.array(log.actor_saturation, float),
-                                 {**ep, "long_name": "fraction of actor pre-tanh outputs with |tanh| > 0.99"}),
+                                 cf("1", "fraction of actor pre-tanh outputs with |tanh| > 0.99")),
             "noise_std_bar": ("step", np.array(log.noise_std_bar, float),
-                              {"units": "bar", "long_name": "exploration noise std (first component)"}),
+                              cf("bar", "exploration noise std (first component)")),
             "failures": ("step", np.array(log.failures, np.int64),
-                         {**ep, "long_name": "failed simulations so far"}),
+                         cf("1", "failed simulations so far")),
             "steps_per_second": ("step", np.array(log.steps_per_second, float),
-                                 {"units": "s-1", "long_name": "environment steps per second (iteration)"}),
+                                 cf("s-1", "environment steps per second (iteration)")),
         } | {name: (("eval", "component"), np.array(log.evals[name], float).reshape(-1, 2))
                    if name == "eval_action_mean" else ("eval", np.array(log.evals[name], float))
              for name in _EVAL_FIELDS if name != "eval_step"},
@@ -123,8 +123,8 @@ def log_dataset(log: _Log) -> xr.Dataset:
             "eval_step": ("eval", np.array(log.evals["eval_step"], np.int64)),
             "component": ("component", ["pa0", "pa1"], {"long_name": "pressure-amplitude component"}),
             "episode_end_step": ("episode", np.array(log.episode_step, np.int64),
-                                 {**ep, "long_name": "global environment step at the episode's end"}),
-            "step": ("step", np.array(log.step, np.int64), {**ep, "long_name": "global environment step"}),
+                                 cf("1", "global environment step at the episode's end")),
+            "step": ("step", np.array(log.step, np.int64), cf("1", "global environment step")),
         },
         attrs={f"seconds_{k}": v for k, v in log.seconds.items()}
         | {f"fraction_{k}": v / total for k, v in log.seconds.items()},

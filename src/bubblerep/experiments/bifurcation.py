@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..io import cf
 from ..params import Solver, System
 from ..solvers.batch import solve_batch
 from ..solvers.status import STATUS_FLAG_ATTRS
@@ -37,21 +38,21 @@ def run_bifurcation(system: System, solver: Solver, settings: BifurcationSetting
     return xr.Dataset(
         {
             "x_mean": (("pa0", "x0", "cycle"), result.x_mean.reshape(rec),
-                       {"units": "1", "long_name": "cycle-mean bubble position x/lambda0"}),
+                       cf("1", "cycle-mean bubble position x/lambda0")),
             "r_min": (("pa0", "x0", "cycle"), result.r_min.reshape(rec),
-                      {"units": "1", "long_name": "minimum bubble radius R/R0 in the cycle"}),
+                      cf("1", "minimum bubble radius R/R0 in the cycle")),
             "r_max": (("pa0", "x0", "cycle"), result.r_max.reshape(rec),
-                      {"units": "1", "long_name": "maximum bubble radius R/R0 in the cycle"}),
+                      cf("1", "maximum bubble radius R/R0 in the cycle")),
             "status": (("pa0", "x0"), result.status.reshape(shape).astype(np.int8),
                        {"long_name": "integration status", **STATUS_FLAG_ATTRS}),
             "steps": (("pa0", "x0"), result.accepted_steps.reshape(shape),
-                      {"units": "1", "long_name": "accepted RKCK steps"}),
+                      cf("1", "accepted RKCK steps")),
         },
         coords={
-            "pa0": ("pa0", pa0, {"units": "bar", "long_name": "pressure amplitude at f0"}),
-            "x0": ("x0", x0, {"units": "1", "long_name": "initial position x/lambda0"}),
-            "cycle": ("cycle", cycles, {"units": "1", "long_name": "acoustic cycle of f0 since the start"}),
-            "pa1": ((), float(pa1_bar), {"units": "bar", "long_name": "pressure amplitude at f1"}),
+            "pa0": ("pa0", pa0, cf("bar", "pressure amplitude at f0")),
+            "x0": ("x0", x0, cf("1", "initial position x/lambda0")),
+            "cycle": ("cycle", cycles, cf("1", "acoustic cycle of f0 since the start")),
+            "pa1": ((), float(pa1_bar), cf("bar", "pressure amplitude at f1")),
         },
         attrs={"failed_runs": int(result.n_failed), "transient_cycles": settings.transient_cycles},
     )

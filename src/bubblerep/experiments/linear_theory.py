@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..io import cf
 from ..params import System
 from ..physics import linear
 from ..units import KHZ_HZ
@@ -31,23 +32,23 @@ def linear_theory_dataset(system: System, settings: LinearTheorySettings) -> xr.
     return xr.Dataset(
         {
             "pressure_amplitude": (("component", "x"), profile,
-                                   {"units": "bar", "long_name": "local pressure amplitude |PA_i sin(k_i x)|"}),
+                                   cf("bar", "local pressure amplitude |PA_i sin(k_i x)|")),
             "drift_velocity": (("component", "x"), drift,
-                               {"units": "m s-1", "long_name": "linear quasi-steady drift velocity"}),
+                               cf("m s-1", "linear quasi-steady drift velocity")),
             "antinode": (("component", "antinode_index"), antinode_table,
-                         {"units": "1", "long_name": "pressure antinode x/lambda0 (NaN: none)"}),
+                         cf("1", "pressure antinode x/lambda0 (NaN: none)")),
             "resonance_radius": ("component", [linear.resonance_radius(f, system) * 1e6 for f in freqs_hz],
-                                 {"units": "um", "long_name": "linear resonance radius at the frequency"}),
+                                 cf("um", "linear resonance radius at the frequency")),
             "stable_equilibrium": ("stable", stable,
-                                   {"units": "1", "long_name": "stable linear equilibrium x/lambda0"}),
+                                   cf("1", "stable linear equilibrium x/lambda0")),
             "unstable_equilibrium": ("unstable", unstable,
-                                     {"units": "1", "long_name": "unstable linear equilibrium x/lambda0"}),
+                                     cf("1", "unstable linear equilibrium x/lambda0")),
         },
         coords={
-            "x": ("x", x, {"units": "1", "long_name": "position x/lambda0"}),
+            "x": ("x", x, cf("1", "position x/lambda0")),
             "component": ("component", ["f0", "f1"], {"long_name": "driving component"}),
-            "frequency": ("component", freqs_hz / KHZ_HZ, {"units": "kHz", "long_name": "driving frequency"}),
-            "pa": ("component", list(pa), {"units": "bar", "long_name": "pressure amplitude"}),
+            "frequency": ("component", freqs_hz / KHZ_HZ, cf("kHz", "driving frequency")),
+            "pa": ("component", list(pa), cf("bar", "pressure amplitude")),
         },
         attrs={"equilibrium_radius_um": system.bubble.equilibrium_radius_um,
                "observation_window_over_lambda": np.array(settings.observation_window_over_lambda),

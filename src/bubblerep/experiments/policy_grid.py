@@ -13,6 +13,7 @@ import xarray as xr
 
 from ..agents.evaluate import evaluate_pairs, grid_pairs
 from ..envs.vector_env import BubblePositionVectorEnv
+from ..io import cf
 
 
 def policy_grid(act: Callable[[np.ndarray], np.ndarray], system, solver, env_settings, points: int,
@@ -33,21 +34,21 @@ def policy_grid(act: Callable[[np.ndarray], np.ndarray], system, solver, env_set
     ds = xr.Dataset(
         {
             "success": (dims, grid(res.success).astype(np.int8),
-                        {"units": "1", "long_name": "target reached within the step limit (1) or not (0)"}),
+                        cf("1", "target reached within the step limit (1) or not (0)")),
             "steps": (dims, grid(steps_to_target),
-                      {"units": "1", "long_name": "actions until the target was reached; -1: not reached"}),
+                      cf("1", "actions until the target was reached; -1: not reached")),
             "cycles": (dims, grid(np.where(res.success, res.steps * env_settings.step_cycles, -1)),
-                       {"units": "acoustic cycles", "long_name": "acoustic cycles to the target; -1: not reached"}),
+                       cf("acoustic cycles", "acoustic cycles to the target; -1: not reached")),
             "final_distance": (dims, grid(res.final_distance),
-                               {"units": "lambda0", "long_name": "|x - x_T| at the episode's end"}),
+                               cf("lambda0", "|x - x_T| at the episode's end")),
             "failed": (dims, grid(res.failed).astype(np.int8),
-                       {"units": "1", "long_name": "a simulation failed (1) or not (0)"}),
+                       cf("1", "a simulation failed (1) or not (0)")),
             "discounted_return": (dims, grid(res.discounted_return),
-                                  {"units": "1", "long_name": "discounted return with the hold tail"}),
+                                  cf("1", "discounted return with the hold tail")),
         },
         coords={
-            "x0": ("x0", axis, {"units": "lambda0", "long_name": "initial position x0/lambda0"}),
-            "x_target": ("x_target", axis, {"units": "lambda0", "long_name": "target position x_T/lambda0"}),
+            "x0": ("x0", axis, cf("lambda0", "initial position x0/lambda0")),
+            "x_target": ("x_target", axis, cf("lambda0", "target position x_T/lambda0")),
         },
         attrs={"max_steps": int(max_steps), "success_rate": res.success_rate,
                "mean_steps_to_target": res.mean_steps_to_target,

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from ..io import cf
 from .status import STATUS_FLAG_ATTRS, Status
 
 STATE_NAMES = ("R/R0", "d(R/R0)/dtau", "x/lambda0", "d(x/lambda0)/dtau")
@@ -64,15 +65,15 @@ class Trajectory:
         cycle = np.arange(first_cycle, first_cycle + self.x_mean.size)
         ds = xr.Dataset(
             {
-                "x_mean": ("cycle", self.x_mean, {"units": "1", "long_name": "cycle-mean bubble position x/lambda0"}),
-                "r_min": ("cycle", self.r_min, {"units": "1", "long_name": "minimum bubble radius R/R0 in the cycle"}),
-                "r_max": ("cycle", self.r_max, {"units": "1", "long_name": "maximum bubble radius R/R0 in the cycle"}),
+                "x_mean": ("cycle", self.x_mean, cf("1", "cycle-mean bubble position x/lambda0")),
+                "r_min": ("cycle", self.r_min, cf("1", "minimum bubble radius R/R0 in the cycle")),
+                "r_max": ("cycle", self.r_max, cf("1", "maximum bubble radius R/R0 in the cycle")),
                 "final_state": ("state", np.asarray(self.state, float),
-                                {"units": "1", "long_name": "dimensionless state at the end"}),
+                                cf("1", "dimensionless state at the end")),
                 "status": ((), np.int8(self.status), {"long_name": "integration status", **STATUS_FLAG_ATTRS}),
             },
             coords={
-                "cycle": ("cycle", cycle, {"units": "1", "long_name": "acoustic cycle of f0 (0 = start)"}),
+                "cycle": ("cycle", cycle, cf("1", "acoustic cycle of f0 (0 = start)")),
                 "state": ("state", list(STATE_NAMES), {"long_name": "state component"}),
             },
         )
