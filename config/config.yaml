@@ -101,23 +101,30 @@ ablation:                        # the learning study (README, "Learning"): snak
   eval_max_steps: 15             # ...at most 15 actions each (the paper's "less than 15 steps")
   runs:                          # each: overrides of agent / training keys (and its own seeds)
     table1:                      # the paper's Table 1 as we read it
-      agent: {exploration_noise: 0.1, success_end: absorbing}
+      agent: {exploration_noise: 0.1, success_end: absorbing, gamma: 0.99}
+      training: {total_env_steps: 30000}
       seeds: [1, 2, 3]
     noise:                       # exploration 1.0 in the tanh space = 0.5 bar
-      agent: {exploration_noise: 1.0, success_end: absorbing}
+      agent: {exploration_noise: 1.0, success_end: absorbing, gamma: 0.99}
+      training: {total_env_steps: 30000}
     bootstrap:                   # a reached target bootstraps like a truncation
-      agent: {exploration_noise: 0.1, success_end: bootstrap}
+      agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.99}
+      training: {total_env_steps: 30000}
     noise_bootstrap:             # both: the recipe candidate
-      agent: {exploration_noise: 1.0, success_end: bootstrap}
+      agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.99}
+      training: {total_env_steps: 30000}
       seeds: [1, 2, 3]
-    noise_bootstrap_decay:       # noise 0.5 bar falling to 0.05 bar over 20k steps
-      agent: {exploration_noise: 1.0, success_end: bootstrap, noise_decay_env_steps: 20000,
-              exploration_noise_final: 0.1}
     noise_bootstrap_gamma09:     # both, and a horizon of ~10 steps instead of ~100 (gamma 0.99)
       agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.9}
+      training: {total_env_steps: 30000}
       seeds: [1, 2, 3]
     noise_hold:                  # a reached target is worth holding its reward forever: r / (1 - gamma)
-      agent: {exploration_noise: 1.0, success_end: hold}
+      agent: {exploration_noise: 1.0, success_end: hold, gamma: 0.99}
+      training: {total_env_steps: 30000}
+    noise_bootstrap_gamma09_90k: # the same, three times the budget: where does the curve flatten?
+      agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.9}
+      training: {total_env_steps: 90000}
       seeds: [1, 2, 3]
     noise_bootstrap_td3:         # diagnostic: is the failure DDPG's?
-      agent: {exploration_noise: 1.0, success_end: bootstrap, algorithm: td3}
+      agent: {exploration_noise: 1.0, success_end: bootstrap, algorithm: td3, gamma: 0.99}
+      training: {total_env_steps: 30000}
