@@ -90,37 +90,36 @@ class TrainResult:
         return self.agent.actor.state_dict()
 
 
+# per episode and per global step: name (a _Log list) -> (dim, dtype, units, long_name)
+_LOG_FIELDS = {
+    "episode_return": ("episode", float, "1", "undiscounted episodic return"),
+    "episode_length": ("episode", np.int64, "1", "episode length in environment steps"),
+    "episode_success": ("episode", float, "1", "target reached (1), not (0), unknown (NaN)"),
+    "episode_failed": ("episode", float, "1", "simulation failed (1), not (0), unknown (NaN)"),
+    "episode_final_distance": ("episode", float, "lambda0", "|x - x_T| at the episode's end"),
+    "critic_loss": ("step", float, "1", "mean critic loss"),
+    "actor_loss": ("step", float, "1", "mean actor loss"),
+    "actor_grad_norm": ("step", float, "1", "mean actor gradient norm (before clipping)"),
+    "actor_saturation": ("step", float, "1", "fraction of actor pre-tanh outputs with |tanh| > 0.99"),
+    "noise_std_bar": ("step", float, "bar", "exploration noise std (first component)"),
+    "failures": ("step", np.int64, "1", "failed simulations so far"),
+    "steps_per_second": ("step", float, "s-1", "environment steps per second (iteration)"),
+}
+
+
 def log_dataset(log: _Log) -> xr.Dataset:
     total = sum(log.seconds.values()) or 1.0
-    ds = xr.Dataset(
-        {
-            "episode_return": ("episode", np.array(log.episode_return, float),
-                               cf("1", "undiscounted episodic return")),
-            "episode_length": ("episode", np.array(log.episode_length, np.int64),
-                               cf("1", "episode length in environment steps")),
-            "episode_success": ("episode", np.array(log.episode_success, float),
-                                cf("1", "target reached (1), not (0), unknown (NaN)")),
-            "episode_failed": ("episode", np.array(log.episode_failed, float),
-                               cf("1", "simulation failed (1), not (0), unknown (NaN)")),
-            "episode_final_distance": ("episode", np.array(log.episode_final_distance, float),
-                                       cf("lambda0", "|x - x_T| at the episode's end")),
-            "critic_loss": ("step", np.array(log.critic_loss, float), cf("1", "mean critic loss")),
-            "actor_loss": ("step", np.array(log.actor_loss, float), cf("1", "mean actor loss")),
-            "actor_grad_norm": ("step", np.array(log.actor_grad_norm, float),
-                                cf("1", "mean actor gradient norm (before clipping)")),
-            "actor_saturation": ("step", np.array(log.actor_saturation, float),
-                                 cf("1", "fraction of actor pre-tanh outputs with |tanh| > 0.99")),
-            "noise_std_bar": ("step", np.array(log.noise_std_bar, float),
-                              cf("bar", "exploration noise std (first component)")),
-            "failures": ("step", np.array(log.failures, np.int64),
-                         cf("1", "failed simulations so far")),
-            "steps_per_second": ("step", np.array(log.steps_per_second, float),
-                                 cf("s-1", "environment steps per second (iteration)")),
-        } | {name: (("eval", "component"), np.array(log.evals[name], float).reshape(-1, 2))
-                   if name == "eval_action_mean" else ("eval", np.array(log.evals[name], float))
-             for name in _EVAL_FIELDS if name != "eval_step"},
+    data = {name: (dim, np.array(getattr(log, name), dtype), cf(units, long_name))
+            for name, (dim, dtype, units, long_name) in _LOG_FIELDS.items()}
+    for name, (long_name, units) in _EVAL_FIELDS.items():
+        if name != "eval_step":
+            values = np.array(log.evals[name], float)
+            dims = ("eval", "component") if name == "eval_action_mean" else ("eval",)
+            data[name] = (dims, values.reshape(-1, 2) if len(dims) == 2 else values, cf(units, long_name))
+    return xr.Dataset(
+        data,
         coords={
-            "eval_step": ("eval", np.array(log.evals["eval_step"], np.int64)),
+            "eval_step": ("eval", np.array(log.evals["eval_step"], np.int64), cf("1", _EVAL_FIELDS["eval_step"][0])),
             "component": ("component", ["pa0", "pa1"], {"long_name": "pressure-amplitude component"}),
             "episode_end_step": ("episode", np.array(log.episode_step, np.int64),
                                  cf("1", "global environment step at the episode's end")),
@@ -129,9 +128,6 @@ def log_dataset(log: _Log) -> xr.Dataset:
         attrs={f"seconds_{k}": v for k, v in log.seconds.items()}
         | {f"fraction_{k}": v / total for k, v in log.seconds.items()},
     )
-    for name, (long_name, units) in _EVAL_FIELDS.items():
-        ds[name].attrs.update(units=units, long_name=long_name)
-    return ds
 
 
 def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: TrainingSettings):
