@@ -68,3 +68,13 @@ def test_paper_config_holds_tables_1_and_2():
     assert (agent.learning_rate, agent.gamma, agent.batch_size, agent.buffer_size, agent.tau,
             agent.exploration_noise) == (2.5e-4, 0.99, 256, 10_000, 5e-3, 0.1)
     assert agent.hidden_layers == (256, 256) and agent.activation == "tanh"
+
+
+@pytest.mark.parametrize("name", ["config.yaml", "quick.yaml"])
+def test_shipped_ablations_resolve_every_job(name):
+    raw = read_config(ROOT / "config" / name)
+    ablation = validate_config(raw).ablation
+    jobs = ablation.jobs()
+    assert jobs and ("table1", 1) in jobs
+    table1 = ablation.run_config(raw, "table1", 1)["agent"]
+    assert (table1["exploration_noise"], table1["success_end"]) == (0.1, "absorbing")  # the paper's Table 1

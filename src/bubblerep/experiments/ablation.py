@@ -17,7 +17,15 @@ def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset]]) -> xr.
     rows = []
     for run, seed, log, grid in entries:
         seconds = sum(float(log.attrs[k]) for k in log.attrs if k.startswith("seconds_"))
-        last_eval = float(log.eval_success[-1]) if log.sizes.get("eval", 0) else np.nan
+        evals = log.sizes.get("eval", 0)
+
+        def last_eval(name):
+            return float(log[name][-1]) if evals else np.nan
+
+        def late_mean(name):  # over the last tenth of the global steps
+            values = log[name].values
+            return float(np.nanmean(values[-max(1, values.size // 10):])) if values.size else np.nan
+
         rows.append({
             "run": run, "seed": int(seed),
             "grid_success": float(grid.attrs["success_rate"]),
@@ -25,7 +33,11 @@ def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset]]) -> xr.
             "grid_points": int(grid.sizes["x0"]),
             "best_eval_step": float(log.attrs.get("best_step", np.nan)),
             "best_eval_success": float(log.attrs.get("best_success", np.nan)),
-            "last_eval_success": last_eval,
+            "last_eval_success": last_eval("eval_success"),
+            "last_eval_q_over_mc": last_eval("eval_q_initial") / last_eval("eval_mc_return"),
+            "last_eval_action_at_bound": last_eval("eval_action_at_bound"),
+            "late_actor_saturation": late_mean("actor_saturation"),
+            "late_actor_grad_norm": late_mean("actor_grad_norm"),
             "env_steps": int(log.step[-1]) if log.sizes["step"] else 0,
             "training_minutes": seconds / 60.0,
             "failed_simulations": int(log.failures[-1]) if log.sizes["step"] else 0,
@@ -50,6 +62,10 @@ def summary_table(jobs: xr.Dataset):
         "grid_mean_steps": grouped["grid_mean_steps"].mean(),
         "best_eval_step_mean": grouped["best_eval_step"].mean(),
         "last_eval_success_mean": grouped["last_eval_success"].mean(),
+        "last_eval_q_over_mc": grouped["last_eval_q_over_mc"].mean(),
+        "last_eval_action_at_bound": grouped["last_eval_action_at_bound"].mean(),
+        "late_actor_saturation": grouped["late_actor_saturation"].mean(),
+        "late_actor_grad_norm": grouped["late_actor_grad_norm"].mean(),
         "training_minutes_mean": grouped["training_minutes"].mean(),
         "failed_simulations": grouped["failed_simulations"].sum(),
     }).loc[order]
