@@ -12,20 +12,25 @@ import numpy as np
 import xarray as xr
 
 
+def _last_eval(log: xr.Dataset):
+    """name -> the value at the last evaluation during training (NaN without any)."""
+    return lambda name: float(log[name][-1]) if log.sizes.get("eval", 0) else np.nan
+
+
+def _late_mean(log: xr.Dataset):
+    """name -> its mean over the last tenth of the global steps."""
+    def mean(name):
+        values = log[name].values
+        return float(np.nanmean(values[-max(1, values.size // 10):])) if values.size else np.nan
+    return mean
+
+
 def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset]]) -> xr.Dataset:
     """One row (dim ``job``) per (run, seed, training log, grid evaluation)."""
     rows = []
     for run, seed, log, grid in entries:
         seconds = sum(float(log.attrs[k]) for k in log.attrs if k.startswith("seconds_"))
-        evals = log.sizes.get("eval", 0)
-
-        def last_eval(name):
-            return float(log[name][-1]) if evals else np.nan
-
-        def late_mean(name):  # over the last tenth of the global steps
-            values = log[name].values
-            return float(np.nanmean(values[-max(1, values.size // 10):])) if values.size else np.nan
-
+        last_eval, late_mean = _last_eval(log), _late_mean(log)
         rows.append({
             "run": run, "seed": int(seed),
             "grid_success": float(grid.attrs["success_rate"]),
