@@ -38,7 +38,7 @@ def pendulum_settings(steps: int, seed: int, torch_threads: int) -> tuple[DDPGSe
     return agent, training
 
 
-def run_seed(seed: int, steps: int, eval_episodes: int = 10, torch_threads: int = 2, progress: bool = True) -> dict:
+def run_seed(seed: int, steps: int, eval_episodes: int = 10, torch_threads: int = 1, progress: bool = True) -> dict:
     agent_settings, training = pendulum_settings(steps, seed, torch_threads)
     env = gym.make_vec(ENV_ID, num_envs=1, vectorization_mode="sync")
     start = time.perf_counter()
@@ -59,18 +59,20 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     parser.add_argument("--steps", type=int, default=20_000)
+    parser.add_argument("--torch-threads", type=int, default=1)
     parser.add_argument("--out", type=Path, default=Path(__file__).parent / "results" / "ddpg_pendulum.json")
     args = parser.parse_args()
     runs = []
     for seed in args.seeds:
-        run = run_seed(seed, args.steps)
+        run = run_seed(seed, args.steps, torch_threads=args.torch_threads)
         runs.append(run)
         print(f"seed {seed}: final evaluation {run['final_eval_mean']:.1f} +- {run['final_eval_std']:.1f} "
               f"({run['train_seconds']:.0f} s)", flush=True)
     record = {
         "benchmark": "ddpg_pendulum", "env": ENV_ID, "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "torch": torch.__version__, "gymnasium": gym.__version__, "target": TARGET,
-        "settings": pendulum_settings(args.steps, 0, 2)[0].to_dict(),
+        "settings": pendulum_settings(args.steps, 0, args.torch_threads)[0].to_dict(),
+        "torch_threads": args.torch_threads,
         "seeds": runs, "all_seeds_meet_target": all(r["final_eval_mean"] > TARGET for r in runs),
         "mean_final_eval": float(np.mean([r["final_eval_mean"] for r in runs])),
     }
