@@ -93,6 +93,8 @@ def test_tiny_ablation_trains_every_run_and_summarises(workdir):
     summary = pd.read_csv(workdir / "results" / "tiny" / "ablation" / "summary.csv")
     assert summary["run"].tolist() == ["a", "b"] and (summary["seeds"] == 1).all()
     assert summary["grid_success_mean"].between(0, 1).all()
+    table = (workdir / "results" / "tiny" / "ablation" / "summary.md").read_text().splitlines()
+    assert len(table) == 4 and table[3].startswith("| b | success_end=bootstrap |")
     for run in ("a", "b"):
         grid = load_netcdf(workdir / "results" / "tiny" / "ablation" / run / "seed1" / "grid.nc")
         assert dict(grid.sizes) == {"x0": 2, "x_target": 2}

@@ -242,7 +242,7 @@ def _policy_card(args: argparse.Namespace) -> int:
 
 
 def _ablation_summary(args: argparse.Namespace) -> int:
-    from .experiments.ablation import job_table, summary_table
+    from .experiments.ablation import job_table, markdown_table, summary_table
     from .io import load_netcdf, write_text
     from .plots.learning_ablation import plot
     from .plots.style import save_figure
@@ -258,6 +258,7 @@ def _ablation_summary(args: argparse.Namespace) -> int:
     table = summary_table(jobs)
     write_text(args.csv, table.to_csv(index=False, float_format="%.4g"))
     write_text(Path(args.csv).with_name("jobs.csv"), jobs.to_dataframe().to_csv(index=False, float_format="%.4g"))
+    write_text(Path(args.csv).with_suffix(".md"), markdown_table(table, cfg.ablation.runs))
     print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
     for path in save_figure(plot(logs), args.figure, dpi=cfg.figures.dpi):
         print(f"wrote {path}")
@@ -399,7 +400,7 @@ def build_parser() -> argparse.ArgumentParser:
     abl = stages.add_parser(
         "ablation-summary", help="summarise the learning ablation: CSV tables and the learning-curve figure",
         description="Reads RESULTS/{run}/seed{seed}/log.nc and grid.nc for every job of the config's ablation "
-                    "section; writes the per-run table (CSV), jobs.csv beside it, and the figure.")
+                    "section; writes the per-run table (CSV, and as Markdown beside it), jobs.csv, and the figure.")
     _add_config_args(abl)
     abl.add_argument("--results", required=True, metavar="DIR", help="the ablation's results folder")
     abl.add_argument("--csv", required=True, metavar="FILE.csv", help="per-run summary")

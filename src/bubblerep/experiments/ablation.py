@@ -75,3 +75,22 @@ def summary_table(jobs: xr.Dataset):
         "failed_simulations": grouped["failed_simulations"].sum(),
     }).loc[order]
     return out.reset_index()
+
+
+def markdown_table(summary, overrides) -> str:
+    """The README's ablation table: ``overrides`` maps a run to its overrides (as in the config)."""
+    def settings(run):
+        spec = overrides.get(run, {})
+        return ", ".join(f"{k}={v}" for section in ("agent", "training") for k, v in (spec.get(section) or {}).items())
+
+    lines = ["| run | settings (agent, training) | seeds | 21×21 success: mean (min–max) | mean steps to target "
+             "| critic / MC return (last eval) | deterministic actions at a bound | actor tanh saturation "
+             "| actor gradient norm | minutes per run |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for row in summary.itertuples():
+        lines.append(
+            f"| {row.run} | {settings(row.run)} | {row.seeds} | {row.grid_success_mean:.1%} "
+            f"({row.grid_success_min:.1%}–{row.grid_success_max:.1%}) | {row.grid_mean_steps:.2f} "
+            f"| {row.last_eval_q_over_mc:.2f} | {row.last_eval_action_at_bound:.0%} | {row.late_actor_saturation:.0%} "
+            f"| {row.late_actor_grad_norm:.3f} | {row.training_minutes_mean:.1f} |")
+    return "\n".join(lines) + "\n"
