@@ -69,14 +69,16 @@ env:                             # the control problem (paper Section 3, Table 2
   observation_scale: 4.0         # observation = 4 x/lambda0 (paper: normalised by x_max)
   threads: 1                     # numba threads of the batched environment
 
-agent:                           # DDPG (paper Table 1)
+agent:                           # DDPG: paper Table 1, with the three departures of README "Making the agent learn"
   learning_rate: 2.5e-4          # Adam, actor and critic
-  gamma: 0.99                    # discount factor
+  gamma: 0.9                     # discount factor (Table 1: 0.99; 0.9 lets the critic catch up within the budget)
   batch_size: 256
   buffer_size: 10000
   tau: 5.0e-3                    # soft target update weight
-  exploration_noise: 0.1         # Gaussian std...
-  noise_space: normalized        # ...in the [-1, 1] tanh space (0.05 bar here), as CleanRL; 'action': in bar
+  exploration_noise: 1.0         # Gaussian std (Table 1: 0.1, which collapses onto a bound)...
+  noise_space: normalized        # ...in the [-1, 1] tanh space, 1.0 = 0.5 bar, as CleanRL scales it; 'action': in bar
+  success_end: bootstrap         # a reached target bootstraps like a truncation (the paper's R_max = 1/(1-gamma)
+                                 # reads the task as continuing); 'absorbing' is the termination read literally
   policy_delay: 2                # critic updates per actor/target update (CleanRL's DDPG; not in the paper)
   hidden_layers: [256, 256]      # the paper's case-study network (256-256-Tanh)
   activation: tanh               # relu or tanh in the hidden layers
@@ -124,7 +126,11 @@ ablation:                        # the learning study (README, "Learning"): snak
     noise_bootstrap_gamma09_90k: # the same, three times the budget: where does the curve flatten?
       agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.9}
       training: {total_env_steps: 90000}
-      seeds: [1, 2, 3]
+      seeds: [1, 2]
+    noise_bootstrap_gamma09_gridmax:  # diagnostic: the actor also pulled to the critic's best of a 6 x 6 grid
+      agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.9, actor_grid_points: 6}
+      training: {total_env_steps: 30000}
+      seeds: [1, 2]
     noise_bootstrap_td3:         # diagnostic: is the failure DDPG's?
       agent: {exploration_noise: 1.0, success_end: bootstrap, algorithm: td3, gamma: 0.99}
       training: {total_env_steps: 30000}
