@@ -69,16 +69,17 @@ env:                             # the control problem (paper Section 3, Table 2
   observation_scale: 4.0         # observation = 4 x/lambda0 (paper: normalised by x_max)
   threads: 1                     # numba threads of the batched environment
 
-agent:                           # DDPG: paper Table 1, with the three departures of README "Making the agent learn"
+agent:                           # DDPG: paper Table 1, with the one departure of README "Making the agent learn"
   learning_rate: 2.5e-4          # Adam, actor and critic
-  gamma: 0.9                     # discount factor (Table 1: 0.99; 0.9 lets the critic catch up within the budget)
+  gamma: 0.99                    # discount factor
   batch_size: 256
   buffer_size: 10000
   tau: 5.0e-3                    # soft target update weight
-  exploration_noise: 1.0         # Gaussian std (Table 1: 0.1, which collapses onto a bound)...
-  noise_space: normalized        # ...in the [-1, 1] tanh space, 1.0 = 0.5 bar, as CleanRL scales it; 'action': in bar
-  success_end: bootstrap         # a reached target bootstraps like a truncation (the paper's R_max = 1/(1-gamma)
-                                 # reads the task as continuing); 'absorbing' is the termination read literally
+  exploration_noise: 0.1         # Gaussian std...
+  noise_space: normalized        # ...in the [-1, 1] tanh space (0.05 bar here), as CleanRL; 'action': in bar
+  success_end: bootstrap         # the departure: a reached target bootstraps like a truncation (the paper's
+                                 # R_max = 1/(1-gamma) reads the task as continuing); 'absorbing', the
+                                 # termination read literally, collapses onto zero amplitudes
   policy_delay: 2                # critic updates per actor/target update (CleanRL's DDPG; not in the paper)
   hidden_layers: [256, 256]      # the paper's case-study network (256-256-Tanh)
   activation: tanh               # relu or tanh in the hidden layers
@@ -109,10 +110,15 @@ ablation:                        # the learning study (README, "Learning"): snak
     noise:                       # exploration 1.0 in the tanh space = 0.5 bar
       agent: {exploration_noise: 1.0, success_end: absorbing, gamma: 0.99}
       training: {total_env_steps: 30000}
-    bootstrap:                   # a reached target bootstraps like a truncation
+    bootstrap:                   # a reached target bootstraps like a truncation: the recipe
       agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.99}
       training: {total_env_steps: 30000}
-    noise_bootstrap:             # both: the recipe candidate
+      seeds: [1, 2, 3]
+    bootstrap_gamma09:           # the bootstrap end with a horizon of ~10 steps
+      agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.9}
+      training: {total_env_steps: 30000}
+      seeds: [1, 2]
+    noise_bootstrap:             # both
       agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.99}
       training: {total_env_steps: 30000}
       seeds: [1, 2, 3]
@@ -126,10 +132,6 @@ ablation:                        # the learning study (README, "Learning"): snak
     noise_bootstrap_gamma09_90k: # the same, three times the budget: where does the curve flatten?
       agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.9}
       training: {total_env_steps: 90000}
-      seeds: [1, 2]
-    noise_bootstrap_gamma09_gridmax:  # diagnostic: the actor also pulled to the critic's best of a 6 x 6 grid
-      agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.9, actor_grid_points: 6}
-      training: {total_env_steps: 30000}
       seeds: [1, 2]
     noise_bootstrap_td3:         # diagnostic: is the failure DDPG's?
       agent: {exploration_noise: 1.0, success_end: bootstrap, algorithm: td3, gamma: 0.99}

@@ -65,9 +65,10 @@ def test_paper_config_holds_tables_1_and_2_and_the_recipe():
     assert (env.step_cycles, env.max_episode_steps, env.reward_exponent) == (50, 12, 0.2)
     assert (env.x_min_over_lambda, env.x_max_over_lambda, env.pa_min_bar, env.pa_max_bar) == (0.05, 0.25, 0.0, 1.0)
     assert env.success_tolerance_over_lambda == 0.01 and env.observation_scale == 4.0
-    # Table 1 where the recipe keeps it; the three departures of README "Making the agent learn"
-    assert (agent.learning_rate, agent.batch_size, agent.buffer_size, agent.tau) == (2.5e-4, 256, 10_000, 5e-3)
-    assert (agent.gamma, agent.exploration_noise, agent.success_end) == (0.9, 1.0, "bootstrap")
+    # Table 1, and the one departure of README "Making the agent learn"
+    assert (agent.learning_rate, agent.gamma, agent.batch_size, agent.buffer_size, agent.tau,
+            agent.exploration_noise) == (2.5e-4, 0.99, 256, 10_000, 5e-3, 0.1)
+    assert agent.success_end == "bootstrap"
     assert agent.hidden_layers == (256, 256) and agent.activation == "tanh" and agent.algorithm == "ddpg"
 
 

@@ -173,17 +173,3 @@ def test_a_policy_card_describes_the_shipped_policy(tmp_path):
     assert card["grid_evaluation"]["success_rate"] == grid.attrs["success_rate"]
     assert card["best_evaluation"]["step"] == result.best["step"] and (tmp_path / "models" / "case.pt").is_file()
 
-
-def test_the_grid_max_actor_target_is_the_critics_best_candidate():
-    a = agent(actor_grid_points=3)
-    obs = torch.rand(4, 3)
-    current = torch.full((4, 2), 0.3)
-    best = a._grid_max_action(obs, current)
-    grid = torch.cartesian_prod(torch.linspace(0, 1, 3), torch.linspace(0, 1, 3))
-    with torch.no_grad():
-        for i in range(4):
-            candidates = torch.cat([current[i:i + 1], grid])
-            q = a.critic(obs[i].expand(len(candidates), -1), candidates)
-            torch.testing.assert_close(best[i], candidates[q.argmax()])
-    assert "actor_loss" in agent(actor_grid_points=3, policy_delay=1).update(
-        (obs, torch.rand(4, 2), torch.rand(4), torch.rand(4, 3), torch.zeros(4)))

@@ -368,12 +368,6 @@ properties:
         minimum: 0.0
         default: 0.0
         description: '0: off; else clip each network''s gradient norm to this'
-      actor_grid_points:
-        type: integer
-        minimum: 0
-        default: 0
-        description: 'diagnostic: 0 for DDPG''s actor step; n adds a pull towards the best of an n x n
-          action grid under the critic (is the policy gradient stuck in a local optimum?)'
       algorithm:
         type: string
         enum: &id003
@@ -539,11 +533,6 @@ properties:
                   type: number
                   minimum: 0.0
                   description: '0: off; else clip each network''s gradient norm to this'
-                actor_grid_points:
-                  type: integer
-                  minimum: 0
-                  description: 'diagnostic: 0 for DDPG''s actor step; n adds a pull towards the best of
-                    an n x n action grid under the critic (is the policy gradient stuck in a local optimum?)'
                 algorithm:
                   type: string
                   enum: *id003

@@ -121,17 +121,6 @@ class DDPG:
         low, high = self.actor.action_bias - scale, self.actor.action_bias + scale
         return torch.max(torch.min(action + noise * scale, high), low)
 
-    def _grid_max_action(self, obs: torch.Tensor, current: torch.Tensor) -> torch.Tensor:
-        """Per state, the best of the current action and an action grid under the critic (diagnostic)."""
-        n = self.settings.actor_grid_points
-        axes = [torch.linspace(lo, hi, n, device=obs.device) for lo, hi in zip(self.action_low, self.action_high)]
-        grid = torch.cartesian_prod(*axes)  # (G, act_dim)
-        with torch.no_grad():
-            candidates = torch.cat([current[:, None, :], grid.expand(obs.shape[0], -1, -1)], dim=1)  # (B, G+1, A)
-            b, g, a = candidates.shape
-            q = self.critic(obs[:, None, :].expand(-1, g, -1).reshape(b * g, -1), candidates.reshape(b * g, a))
-            return candidates[torch.arange(b), q.view(b, g).argmax(dim=1)]
-
     def _step(self, optimizer, loss, params) -> float:
         """One optimizer step; returns the gradient norm before any clipping."""
         optimizer.zero_grad()
@@ -160,10 +149,7 @@ class DDPG:
         self.updates += 1
         if self.updates % s.policy_delay == 0:
             pre_tanh = self.actor.net(obs)
-            action = self.actor.squash(pre_tanh)
-            loss = -self.critic(obs, action).mean()
-            if s.actor_grid_points:
-                loss = loss + F.mse_loss(action, self._grid_max_action(obs, action.detach()))
+            loss = -self.critic(obs, self.actor.squash(pre_tanh)).mean()
             out["actor_grad_norm"] = self._step(self.actor_opt, loss, self.actor.parameters())
             out["actor_loss"] = loss.detach().item()
             out["actor_saturation"] = float((pre_tanh.detach().abs() > 2.65).float().mean())

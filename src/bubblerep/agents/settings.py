@@ -35,9 +35,6 @@ class DDPGSettings(Section):
                                   "with the value of keeping that reward forever, r / (1 - gamma))")
     policy_delay: int = bounded(2, 1, doc="critic updates per actor and target update")
     grad_clip_norm: float = bounded(0.0, 0.0, doc="0: off; else clip each network's gradient norm to this")
-    actor_grid_points: int = bounded(0, 0, doc="diagnostic: 0 for DDPG's actor step; n adds a pull towards the "
-                                                "best of an n x n action grid under the critic (is the "
-                                                "policy gradient stuck in a local optimum?)")
     algorithm: str = choice("ddpg", ("ddpg", "td3"),
                             doc="td3 (diagnostic only): twin critics and target-policy smoothing "
                                 "(Fujimoto et al. 2018, noise 0.2 clipped at 0.5 in the tanh space)")
