@@ -114,6 +114,10 @@ ablation:                        # the learning study (README, "Learning"): snak
       agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.99}
       training: {total_env_steps: 30000}
       seeds: [1, 2, 3]
+    bootstrap_60k:               # the recipe, twice the budget (its first 30k steps are the 30k run's)
+      agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.99}
+      training: {total_env_steps: 60000}
+      seeds: [2, 3]
     bootstrap_gamma09:           # the bootstrap end with a horizon of ~10 steps
       agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.9}
       training: {total_env_steps: 30000}
