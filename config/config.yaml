@@ -85,7 +85,8 @@ agent:                           # DDPG: paper Table 1, with the one departure o
   activation: tanh               # relu or tanh in the hidden layers
 
 training:
-  total_env_steps: 30000         # environment steps (all environments together); not given in the paper
+  total_env_steps: 60000         # environment steps (all environments together); not given in the paper:
+                                 # the recipe's curves still rise at 30k (README "Making the agent learn")
   num_envs: 1                    # environments stepped together in one batched call
   seed: 1                        # seeds Python, NumPy, torch, the environments and the action space
   device: auto                   # auto (CUDA if available), cpu or cuda
@@ -110,14 +111,14 @@ ablation:                        # the learning study (README, "Learning"): snak
     noise:                       # exploration 1.0 in the tanh space = 0.5 bar
       agent: {exploration_noise: 1.0, success_end: absorbing, gamma: 0.99}
       training: {total_env_steps: 30000}
-    bootstrap:                   # a reached target bootstraps like a truncation: the recipe
+    bootstrap:                   # a reached target bootstraps like a truncation
       agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.99}
       training: {total_env_steps: 30000}
       seeds: [1, 2, 3]
-    bootstrap_60k:               # the recipe, twice the budget (its first 30k steps are the 30k run's)
+    bootstrap_60k:               # the recipe: the bootstrap end, twice the budget (its first 30k steps are the 30k run's)
       agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.99}
       training: {total_env_steps: 60000}
-      seeds: [2, 3]
+      seeds: [1, 2, 3]
     bootstrap_gamma09:           # the bootstrap end with a horizon of ~10 steps
       agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.9}
       training: {total_env_steps: 30000}
