@@ -36,9 +36,10 @@ def _band(ax, curves: Sequence[tuple[np.ndarray, np.ndarray]], color, label) -> 
 @styled
 def plot(logs: Mapping[str, Sequence[xr.Dataset]], ema_alpha: float = 0.02) -> Figure:
     """``logs``: run name -> its seeds' training logs."""
-    fig = new_figure(7.0, 5.2)
+    fig = new_figure(7.5, 6.5)
     top, bottom = fig.subplots(2, 1, sharex=True)
-    colors = colormaps["tab10"](np.arange(len(logs)) % 10)
+    palette = colormaps["tab10" if len(logs) <= 10 else "tab20"]
+    colors = palette(np.arange(len(logs)) % palette.N)
     for color, (run, seeds) in zip(colors, logs.items()):
         _band(top, [(d.eval_step.values, d.eval_success.values) for d in seeds if d.sizes.get("eval", 0)],
               color, run)
@@ -49,7 +50,8 @@ def plot(logs: Mapping[str, Sequence[xr.Dataset]], ema_alpha: float = 0.02) -> F
     bottom.set_ylabel(f"training-episode success\n(EMA, $\\alpha$ = {ema_alpha:g})")
     bottom.set_ylim(-0.02, 1.02)
     bottom.set_xlabel("global environment step")
-    top.legend(loc="upper left", ncols=2, title="run (seeds): mean, band = range")
+    fig.legend(*top.get_legend_handles_labels(), loc="outside lower center", ncols=3, fontsize=7,
+               title="run (seeds): mean, band = range")
     for ax in (top, bottom):
         ax.grid(alpha=0.3, lw=0.5)
     return fig
