@@ -173,3 +173,12 @@ def test_a_policy_card_describes_the_shipped_policy(tmp_path):
     assert card["grid_evaluation"]["success_rate"] == grid.attrs["success_rate"]
     assert card["best_evaluation"]["step"] == result.best["step"] and (tmp_path / "models" / "case.pt").is_file()
 
+
+
+def test_no_update_before_the_warm_up_ends():
+    env = vector_from_config(2, {"env": {"max_episode_steps": 3}})
+    settings = TrainingSettings(total_env_steps=24, num_envs=2, device="cpu", learning_starts=16, seed=4)
+    log = train(env, DDPGSettings(hidden_layers=(8,), batch_size=4), settings, progress=False).log
+    warm = log.step.values <= 16
+    assert np.isnan(log.critic_loss.values[warm]).all() and np.isfinite(log.critic_loss.values[~warm]).all()
+    np.testing.assert_allclose(log.noise_std_bar, 0.05)  # no decay configured: constant 0.1 x half range
