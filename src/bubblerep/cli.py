@@ -237,7 +237,8 @@ def _policy_card(args: argparse.Namespace) -> int:
     if Path(args.policy).resolve() != out.with_suffix(".pt").resolve():
         out.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(args.policy, out.with_suffix(".pt"))
-    print(f"wrote {write_text(out, json.dumps(card, indent=1) + chr(10))}")
+    written = write_text(out, json.dumps(card, indent=1) + "\n")
+    print(f"wrote {written}")
     return 0
 
 

@@ -10,6 +10,7 @@ Targets do not bootstrap through ``terminated``; they do through truncation.
 from __future__ import annotations
 
 import copy
+import math
 from typing import Any
 
 import numpy as np
@@ -121,14 +122,15 @@ class DDPG:
         low, high = self.actor.action_bias - scale, self.actor.action_bias + scale
         return torch.max(torch.min(action + noise * scale, high), low)
 
-    def _step(self, optimizer, loss, params) -> float:
-        """One optimizer step; returns the gradient norm before any clipping."""
+    def _step(self, optimizer, loss, params, measure: bool = True) -> float:
+        """One optimizer step; returns the gradient norm before any clipping (NaN if neither asked nor clipped)."""
         optimizer.zero_grad()
         loss.backward()
-        clip = self.settings.grad_clip_norm or float("inf")
-        norm = torch.nn.utils.clip_grad_norm_(params, clip)
+        norm = math.nan
+        if self.settings.grad_clip_norm or measure:  # the norm costs a pass over every gradient
+            norm = float(torch.nn.utils.clip_grad_norm_(params, self.settings.grad_clip_norm or math.inf))
         optimizer.step()
-        return float(norm)
+        return norm
 
     def update(self, batch: tuple[torch.Tensor, ...]) -> dict[str, float]:
         """One critic step (and, every ``policy_delay``, one actor step and soft target updates).
@@ -143,7 +145,7 @@ class DDPG:
             next_q = torch.stack([c(next_obs, next_action) for c in self.critics_target]).min(dim=0).values
             target = rewards + s.gamma * (1.0 - terminated) * next_q
         critic_loss = sum(F.mse_loss(c(obs, actions), target) for c in self.critics)
-        self._step(self.critic_opt, critic_loss, self.critics.parameters())
+        self._step(self.critic_opt, critic_loss, self.critics.parameters(), measure=False)
         out = {"critic_loss": critic_loss.detach().item() / len(self.critics)}
 
         self.updates += 1

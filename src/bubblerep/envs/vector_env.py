@@ -91,7 +91,8 @@ class BubblePositionVectorEnv(VectorEnv):
         pa = np.clip(np.asarray(actions, dtype=float).reshape(n, 2), s.pa_min_bar, s.pa_max_bar)
         holding = self.metadata["autoreset_mode"] == AutoresetMode.DISABLED
         # rows whose episode ended last step: reset now (NEXT_STEP) or held (DISABLED), not simulated
-        resetting = np.flatnonzero(self._autoreset & ~holding)
+        idle = np.flatnonzero(self._autoreset)  # not simulated this step
+        resetting = idle[:0] if holding else idle
         active = np.flatnonzero(~self._autoreset)
         x_before = self._y[:, 2].copy()
 
@@ -115,7 +116,6 @@ class BubblePositionVectorEnv(VectorEnv):
 
         # NEXT_STEP autoreset: these environments start over and ignored their action
         self._reset_rows(resetting)
-        idle = np.setdiff1d(np.arange(n), active)
         reward[idle] = 0.0
         for flags in (terminated, truncated, success, failed, left):
             flags[idle] = False
