@@ -1,6 +1,7 @@
 # bubblerep: every figure of the paper from its config.
 #   snakemake --cores 2 all                          the paper's settings (config/config.yaml)
-#   snakemake --cores 2 fig2                         one figure (targets: fig1, fig2)
+#   snakemake --cores 2 fig2                         one figure (targets: fig1 ... fig4)
+#   snakemake --cores 2 case_study_policy            the policy the evaluation stages use
 #   snakemake --cores 2 learning_ablation            the learning study (README, Learning)
 #   snakemake --cores 2 all --configfile config/quick.yaml   the same DAG in minutes
 from snakemake.utils import min_version, validate
@@ -17,6 +18,8 @@ validate(config, "workflow/schemas/config.schema.yaml")
 include: "workflow/rules/common.smk"
 include: "workflow/rules/physics.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/training.smk"
+include: "workflow/rules/sweep.smk"
 include: "workflow/rules/learning.smk"
 
 
@@ -25,3 +28,7 @@ rule all:
     input:
         rules.fig1.output,
         rules.fig2.output,
+        rules.fig3.input,
+        rules.fig4.input,
+        rules.sweep_summary.output,
+        rules.case_study_policy.output,

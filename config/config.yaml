@@ -54,6 +54,9 @@ bifurcation:                     # Fig. 2: mean position over PA0 at fixed PA1
 
 figures:
   dpi: 200                       # PNG resolution; every figure is also written as PDF
+  ema_alpha: 0.02                # learning curves (Figs. 3-4): EMA over episodes, y = a x + (1 - a) y
+  fig4_best_by: success          # Fig. 4's "three best models": late training success (or: return; the
+                                 # return rewards long episodes under this reward, README "Training sweep")
 
 env:                             # the control problem (paper Section 3, Table 2)
   step_cycles: 50                # acoustic cycles per action (amplitudes held constant)
@@ -98,6 +101,22 @@ training:
   eval_grid_points: 7            # eval grid: 7 x0 times 7 x_T over the window
   eval_max_steps: 15             # actions per evaluation episode
   policy_selection: best         # exported policy: best on the eval grid (or last)
+
+sweep:                           # Figs. 3-4 (paper Section 3.1): Table 1 fixed, the network varied
+  seeds: [1]                     # one seed per run, as the paper
+  runs:                          # each: overrides of agent / training keys (and its own seeds)
+    relu_64_64:       {agent: {hidden_layers: [64, 64], activation: relu}}
+    relu_128_128:     {agent: {hidden_layers: [128, 128], activation: relu}}
+    relu_256_256:     {agent: {hidden_layers: [256, 256], activation: relu}}
+    relu_128_128_128: {agent: {hidden_layers: [128, 128, 128], activation: relu}}
+    relu_256_256_256: {agent: {hidden_layers: [256, 256, 256], activation: relu}}
+    relu_128:         {agent: {hidden_layers: [128], activation: relu}}
+    tanh_128_128:     {agent: {hidden_layers: [128, 128], activation: tanh}}
+    tanh_256_256:                # the case-study network; three seeds, since seeds differ by up to
+      agent: {hidden_layers: [256, 256], activation: tanh}  # 20 points of success (README)
+      seeds: [1, 2, 3]
+  case_study: tanh_256_256       # the run whose policy Figs. 5-7 use (its seed: best evaluation during training)
+  case_study_policy: trained     # trained: the sweep's; committed: models/case_study_policy.pt (no training)
 
 ablation:                        # the learning study (README, "Learning"): snakemake learning_ablation
   seeds: [1]                     # one seed per single change; three where it matters (below)

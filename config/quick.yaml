@@ -24,6 +24,8 @@ training:
   eval_every_env_steps: 1000
   eval_grid_points: 3
 
+# sweep: not given, so the paper's eight networks (one seed each), each trained as above
+
 ablation:                        # snakemake learning_ablation --configfile config/quick.yaml: a few minutes
   seeds: [1]
   eval_grid_points: 5

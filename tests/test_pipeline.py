@@ -23,8 +23,12 @@ TINY = {
                  "policy_selection": "best"},
     "ablation": {"seeds": [1], "eval_grid_points": 2, "eval_max_steps": 2,
                  "runs": {"a": {}, "b": {"agent": {"success_end": "bootstrap"}}}},
+    "sweep": {"runs": {"relu_8": {"agent": {"hidden_layers": [8], "activation": "relu"}},
+                       "relu_16_16": {"agent": {"activation": "relu"}},
+                       "tanh_16_16": {"agent": {"activation": "tanh"}, "seeds": [1, 2]}},
+              "case_study": "tanh_16_16"},
 }
-TARGETS = ("fig1", "fig2", "learning_ablation")
+TARGETS = ("all", "learning_ablation")
 
 
 def snakemake(workdir: Path, config: dict, *args: str) -> subprocess.CompletedProcess:
@@ -110,7 +114,7 @@ def test_adding_an_ablation_run_trains_only_that_run(workdir):
     proc = snakemake(workdir, {**TINY, "ablation": {**TINY["ablation"], "runs": runs}}, "-n", "learning_ablation")
     assert proc.returncode == 0, proc.stderr[-2000:]
     trained = re.findall(r"output: results/tiny/ablation/(\w+)/seed1/log.nc", proc.stdout)
-    assert trained == ["c"] and jobs_to_run(proc) == {"ablation_train", "ablation_grid", "learning_ablation"}
+    assert trained == ["c"] and jobs_to_run(proc) == {"train", "ablation_grid", "learning_ablation"}
 
 
 def test_each_run_name_has_its_own_outputs(workdir):
@@ -126,3 +130,40 @@ def test_bad_config_is_rejected_before_any_job(tmp_path):
     assert proc.returncode != 0
     assert "x0_over_lambda" in proc.stdout + proc.stderr
     assert not (tmp_path / "results").exists()
+
+
+def test_tiny_sweep_trains_every_run_renders_figs_3_4_and_picks_the_case_study(workdir):
+    import json
+
+    import pandas as pd
+
+    root = workdir / "results" / "tiny" / "train"
+    summary = pd.read_csv(root / "summary.csv")
+    assert summary["run"].tolist() == ["relu_8", "relu_16_16", "tanh_16_16"]
+    assert summary["seeds"].tolist() == [1, 1, 2] and (summary["env_steps"] == 64).all()
+    assert summary.loc[0, "paper_finding"] == "one hidden layer does not converge"
+    for stem in ("fig3_episodic_return", "fig4_episode_length"):
+        for ext in ("png", "pdf"):
+            assert (workdir / "figures" / "tiny" / f"{stem}.{ext}").stat().st_size > 1000
+    assert (workdir / "logs" / "tiny" / "train" / "tanh_16_16" / "seed2.benchmark.tsv").is_file()
+    selection = json.loads((workdir / "results" / "tiny" / "case_study" / "policy.json").read_text())
+    assert selection["run"] == "tanh_16_16" and selection["seed"] in (1, 2)
+    chosen = root / "tanh_16_16" / f"seed{selection['seed']}" / "policy.pt"
+    assert (workdir / "results" / "tiny" / "case_study" / "policy.pt").read_bytes() == chosen.read_bytes()
+
+
+def test_adding_a_sweep_run_trains_only_that_run(workdir):
+    runs = {**TINY["sweep"]["runs"], "relu_4_4": {"agent": {"hidden_layers": [4, 4], "activation": "relu"}}}
+    proc = snakemake(workdir, {**TINY, "sweep": {**TINY["sweep"], "runs": runs}}, "-n", "fig3", "fig4")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    trained = re.findall(r"output: results/tiny/train/(\w+)/seed1/log.nc", proc.stdout)
+    assert trained == ["relu_4_4"] and jobs_to_run(proc) == {"train", "sweep_figure", "fig3", "fig4"}
+
+
+def test_committed_case_study_policy_needs_no_training(tmp_path):
+    sweep = {**TINY["sweep"], "case_study_policy": "committed"}
+    proc = snakemake(tmp_path, {**TINY, "sweep": sweep}, "case_study_policy")
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    shipped = (ROOT / "models" / "case_study_policy.pt").read_bytes()
+    assert (tmp_path / "results" / "tiny" / "case_study" / "policy.pt").read_bytes() == shipped
+    assert not (tmp_path / "results" / "tiny" / "train").exists()

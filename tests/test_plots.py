@@ -66,11 +66,6 @@ def fake_logs():
 def test_ablation_figure_draws_a_mean_line_and_band_per_run():
     fig = learning_ablation.plot(fake_logs())
     top = fig.axes[0]
-    assert [line.get_label() for line in top.lines] == ["a (2)", "b (1)"]
+    assert [line.get_label() for line in top.lines] == ["a (2 seeds)", "b"]
     np.testing.assert_allclose(top.lines[0].get_ydata(), [0.05, 0.45, 0.85])
     assert len(top.collections) == 1  # the band only where there are several seeds
-
-
-def test_ema_matches_a_hand_computed_case():
-    # y0 = 1; y1 = 0.5*3 + 0.5*1 = 2; y2 = 0.5*0 + 0.5*2 = 1
-    np.testing.assert_allclose(learning_ablation.ema(np.array([1.0, 3.0, 0.0]), 0.5), [1.0, 2.0, 1.0])

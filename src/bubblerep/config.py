@@ -17,9 +17,9 @@ from typing import Any, ClassVar
 
 from .agents.settings import DDPGSettings, TrainingSettings
 from .envs.settings import EnvSettings
-from .experiments.runs import RunSet
+from .experiments.runs import RunSet, Sweep
 from .experiments.settings import BifurcationSettings, LinearTheorySettings
-from .params import ParameterError, Section, Solver, System, bounded, canonical_json
+from .params import ParameterError, Section, Solver, System, bounded, canonical_json, choice
 
 PHYSICS_SECTIONS = ("liquid", "bubble", "drive", "model")
 
@@ -30,6 +30,14 @@ class FigureSettings(Section):
 
     SECTION: ClassVar[str] = "figures"
     dpi: int = bounded(200, 50, 1200, unit="dots per inch (PNG)")
+    ema_alpha: float = bounded(0.02, 0.0, 1.0, lo_open=True,
+                               doc="smoothing factor of the learning curves' exponential moving average "
+                                   "y_i = alpha x_i + (1 - alpha) y_(i-1), per episode (Figs. 3-4)")
+    # The paper plots "the three best models" without a rule; its return grows with episode
+    # length under this reward (a run that never arrives outscores one that arrives in 3 steps)
+    fig4_best_by: str = choice("success", ("success", "return"),
+                               doc="Fig. 4's three best runs: highest late training success (then shorter "
+                                   "episodes), or highest final EMA return (then shorter episodes)")
 
 
 RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -47,6 +55,7 @@ class Config:
     agent: DDPGSettings
     training: TrainingSettings
     ablation: RunSet
+    sweep: Sweep
 
 
 _STAGE_SECTIONS = {
@@ -58,7 +67,7 @@ _STAGE_SECTIONS = {
     "agent": DDPGSettings,
     "training": TrainingSettings,
 }
-RUN_SET_SECTIONS = ("ablation",)
+RUN_SET_SECTIONS = {"ablation": RunSet, "sweep": Sweep}
 SECTIONS = (*PHYSICS_SECTIONS, *_STAGE_SECTIONS, *RUN_SET_SECTIONS)
 DEFAULT_RUN_NAME = "paper"
 
@@ -77,7 +86,7 @@ def validate_config(config: Mapping[str, Any] | None) -> Config:
         if value is not None and not isinstance(value, Mapping):
             raise ParameterError(f"config section {name} must be a mapping of keys, got {value!r}")
     stages = {name: cls.from_dict(config.get(name)) for name, cls in _STAGE_SECTIONS.items()}
-    run_sets = {name: RunSet.from_dict(name, config.get(name), config) for name in RUN_SET_SECTIONS}
+    run_sets = {name: cls.from_dict(name, config.get(name), config) for name, cls in RUN_SET_SECTIONS.items()}
     return Config(run_name=run_name, system=System.from_dict(config), **stages, **run_sets)
 
 
@@ -170,10 +179,10 @@ def json_schema() -> dict[str, Any]:
     overrides = {"type": "object", "additionalProperties": False, "properties": {
         "agent": without_defaults(properties["agent"]), "training": without_defaults(properties["training"]),
         "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1}}}
-    for name in RUN_SET_SECTIONS:
+    for name, cls in RUN_SET_SECTIONS.items():
         properties[name] = {
             "type": "object",
-            "description": (RunSet.__doc__ or "").strip().splitlines()[0],
+            "description": (cls.__doc__ or "").strip().splitlines()[0],
             "additionalProperties": False,
             "properties": {
                 "runs": {"type": "object", "additionalProperties": overrides,
@@ -184,6 +193,12 @@ def json_schema() -> dict[str, Any]:
                 "eval_max_steps": {"type": "integer", "minimum": 1, "default": RunSet.eval_max_steps},
             },
         }
+    properties["sweep"]["properties"].update({
+        "case_study": {"type": "string", "default": Sweep.case_study,
+                       "description": "the run whose policy the evaluation stages use"},
+        "case_study_policy": {"type": "string", "enum": list(Sweep.POLICY_SOURCES), "default": Sweep.case_study_policy,
+                              "description": "trained: the sweep's policy; committed: models/case_study_policy.pt"},
+    })
     properties = {"run_name": {"type": "string", "pattern": RUN_NAME.pattern, "default": DEFAULT_RUN_NAME,
                                "description": "output root: results/, figures/ and logs/<run_name>/"},
                   **properties}

@@ -1,37 +1,14 @@
-# The learning ablation (README "Learning"): one training job per (run, seed), the exported
-# policy played on the final grid, then the summary table and the learning-curve figure.
+# The learning ablation (README "Making the agent learn"): its training jobs (rule train,
+# study "ablation"), the exported policy played on the final grid, then the summary table and
+# the learning-curve figure.
 # Target: learning_ablation (not in `all`: it is the evidence for the recipe in `agent`/`training`).
 
 ABLATION = SETTINGS.ablation
 
 
-def run_config(run, seed):
-    """The resolved config of one ablation job, execution keys left out."""
-    return canonical_json(results_only(ABLATION.run_config(results_only(config), run, int(seed))))
-
-
-rule ablation_train:
-    output:
-        log=RESULTS + "/ablation/{run}/seed{seed}/log.nc",
-        policy=RESULTS + "/ablation/{run}/seed{seed}/policy.pt",
-    log:
-        LOGS + "/ablation/{run}/seed{seed}.log",
-    wildcard_constraints:
-        seed=r"\d+",
-    threads: 1
-    params:
-        config=lambda w: run_config(w.run, w.seed),
-        source=stage_source("agents.train", "agents.policy", "envs.vector_env"),
-        checkpoint=lambda w: f"{RESULTS}/ablation/{w.run}/seed{w.seed}/checkpoint.pt",
-    shell:
-        "{BUBBLEREP} train --config-json {params.config:q} --log-out {output.log} --policy-out {output.policy} "
-        "--checkpoint {params.checkpoint} --checkpoint-every {CHECKPOINT_EVERY} --resume-if-exists "
-        "--threads {threads} --no-progress > {log} 2>&1"
-
-
 rule ablation_grid:
     input:
-        rules.ablation_train.output.policy,
+        RESULTS + "/ablation/{run}/seed{seed}/policy.pt",
     output:
         RESULTS + "/ablation/{run}/seed{seed}/grid.nc",
     log:
@@ -40,7 +17,7 @@ rule ablation_grid:
         seed=r"\d+",
     threads: 1
     params:
-        config=lambda w: run_config(w.run, w.seed),
+        config=lambda w: run_config("ablation", w.run, w.seed),
         source=stage_source("experiments.policy_grid", "agents.policy"),
         points=ABLATION.eval_grid_points,
         max_steps=ABLATION.eval_max_steps,
@@ -51,7 +28,7 @@ rule ablation_grid:
 
 rule learning_ablation:
     input:
-        [f"{RESULTS}/ablation/{run}/seed{seed}/{name}" for run, seed in ABLATION.jobs() for name in ("log.nc", "grid.nc")],
+        study_files("ablation", "log.nc") + study_files("ablation", "grid.nc"),
     output:
         csv=RESULTS + "/ablation/summary.csv",
         figure=figure_outputs("learning_ablation"),

@@ -224,6 +224,21 @@ properties:
         maximum: 1200
         default: 200
         description: dots per inch (PNG)
+      ema_alpha:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+        default: 0.02
+        description: smoothing factor of the learning curves' exponential moving average y_i = alpha x_i
+          + (1 - alpha) y_(i-1), per episode (Figs. 3-4)
+      fig4_best_by:
+        type: string
+        enum:
+        - success
+        - return
+        default: success
+        description: 'Fig. 4''s three best runs: highest late training success (then shorter episodes),
+          or highest final EMA return (then shorter episodes)'
   env:
     type: object
     description: Position-control environment (paper Section 3, Table 2).
@@ -471,7 +486,7 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties:
+        additionalProperties: &id008
           type: object
           additionalProperties: false
           properties:
@@ -624,3 +639,40 @@ properties:
         type: integer
         minimum: 1
         default: 15
+  sweep:
+    type: object
+    description: 'The ``sweep`` section: network sizes and activations with Table 1 fixed (paper Section
+      3.1, Figs. 3-4).'
+    additionalProperties: false
+    properties:
+      runs:
+        type: object
+        additionalProperties: *id008
+        description: run name -> overrides of agent / training keys, and its own seeds
+      seeds:
+        type: array
+        items:
+          type: integer
+          minimum: 0
+        minItems: 1
+        default:
+        - 1
+      eval_grid_points:
+        type: integer
+        minimum: 1
+        default: 21
+      eval_max_steps:
+        type: integer
+        minimum: 1
+        default: 15
+      case_study:
+        type: string
+        default: tanh_256_256
+        description: the run whose policy the evaluation stages use
+      case_study_policy:
+        type: string
+        enum:
+        - trained
+        - committed
+        default: trained
+        description: 'trained: the sweep''s policy; committed: models/case_study_policy.pt'

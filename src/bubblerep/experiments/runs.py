@@ -1,6 +1,7 @@
 """Named sets of training runs: each run is the config's ``agent`` / ``training`` plus overrides.
 
-The ``ablation`` config section is one such set (the learning study); a run's
+The ``ablation`` config section (the learning study) and the ``sweep`` section
+(the paper's architectures and activations, Figs. 3-4) are such sets; a run's
 resolved config (all sections a training job reads, its seed included) is what
 its Snakemake job passes and hashes, so editing one run retrains that run only.
 """
@@ -10,7 +11,7 @@ from __future__ import annotations
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 from ..agents.settings import DDPGSettings, TrainingSettings
 from ..envs.settings import EnvSettings
@@ -35,7 +36,8 @@ class RunSet:
     eval_grid_points: int = 21
     eval_max_steps: int = 15
 
-    KEYS = ("runs", "seeds", "eval_grid_points", "eval_max_steps")
+    KEYS: ClassVar[tuple[str, ...]] = ("runs", "seeds", "eval_grid_points", "eval_max_steps")
+    DEFAULT_RUNS: ClassVar[Mapping[str, Mapping[str, Any]]] = {}
 
     @classmethod
     def from_dict(cls, section: str, values: Mapping[str, Any] | None,
@@ -51,7 +53,7 @@ class RunSet:
             value = values.get(key, getattr(cls, key))
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise ParameterError(f"{section}.{key} = {value!r} must be an integer >= 1")
-        runs = values.get("runs") or {}
+        runs = values.get("runs", cls.DEFAULT_RUNS) or {}
         if not isinstance(runs, Mapping):
             raise ParameterError(f"{section}.runs must map run names to overrides, got {runs!r}")
         for name, spec in runs.items():
@@ -67,9 +69,16 @@ class RunSet:
                 _merged(config, spec, seed=1)
             except ParameterError as err:
                 raise ParameterError(f"{where}: {err}") from None
-        return cls(section=section, runs={k: dict(v or {}) for k, v in runs.items()}, seeds=seeds,
+        runs = {k: dict(v or {}) for k, v in runs.items()}
+        return cls(section=section, runs=runs, seeds=seeds,
                    eval_grid_points=values.get("eval_grid_points", cls.eval_grid_points),
-                   eval_max_steps=values.get("eval_max_steps", cls.eval_max_steps))
+                   eval_max_steps=values.get("eval_max_steps", cls.eval_max_steps),
+                   **cls._extra_keys(section, values, runs))
+
+    @classmethod
+    def _extra_keys(cls, section: str, values: Mapping[str, Any], runs: Mapping[str, Any]) -> dict[str, Any]:
+        """The keys a subclass adds to ``KEYS``, validated."""
+        return {}
 
     def seeds_of(self, name: str) -> tuple[int, ...]:
         return tuple(self.runs[name].get("seeds", self.seeds))
@@ -102,3 +111,41 @@ def _merged(config: Mapping[str, Any], spec: Mapping[str, Any], seed: int) -> di
             "env": EnvSettings.from_dict(config.get("env")).to_dict(),
             "agent": DDPGSettings.from_dict(agent).to_dict(),
             "training": TrainingSettings.from_dict(training).to_dict()}
+
+
+def _network_run(activation: str, *layers: int) -> tuple[str, dict[str, Any]]:
+    return f"{activation}_{'_'.join(map(str, layers))}", {"agent": {"hidden_layers": list(layers),
+                                                                     "activation": activation}}
+
+
+@dataclass(frozen=True)
+class Sweep(RunSet):
+    """The ``sweep`` section: network sizes and activations with Table 1 fixed (paper Section 3.1, Figs. 3-4).
+
+    ``case_study`` names the run whose policy every later stage uses (the seed with the best
+    evaluation during training, when the run has several); ``case_study_policy: committed``
+    makes those stages use the shipped ``models/case_study_policy.pt`` instead of training.
+    """
+
+    case_study: str = "tanh_256_256"
+    case_study_policy: str = "trained"
+
+    KEYS: ClassVar[tuple[str, ...]] = (*RunSet.KEYS, "case_study", "case_study_policy")
+    POLICY_SOURCES: ClassVar[tuple[str, ...]] = ("trained", "committed")
+    # the paper's eight networks, one seed each (Section 3.1)
+    DEFAULT_RUNS: ClassVar[Mapping[str, Mapping[str, Any]]] = dict(
+        [_network_run("relu", *layers) for layers in ((64, 64), (128, 128), (256, 256), (128, 128, 128),
+                                                       (256, 256, 256), (128,))]
+        + [_network_run("tanh", *layers) for layers in ((128, 128), (256, 256))])
+
+    @classmethod
+    def _extra_keys(cls, section, values, runs):
+        case_study = values.get("case_study", cls.case_study)
+        if case_study not in runs:
+            raise ParameterError(f"{section}.case_study = {case_study!r} is not one of its runs: "
+                                 f"{', '.join(runs) or '(none)'}")
+        policy = values.get("case_study_policy", cls.case_study_policy)
+        if policy not in cls.POLICY_SOURCES:
+            raise ParameterError(f"{section}.case_study_policy = {policy!r} must be one of "
+                                 f"{', '.join(cls.POLICY_SOURCES)}")
+        return {"case_study": case_study, "case_study_policy": policy}

@@ -1,0 +1,38 @@
+# Training jobs: one per (study, run, seed), for the sweep (results/.../train/) and the learning
+# ablation (results/.../ablation/). A job's params hold its own resolved config, so editing or
+# adding one run retrains that run only; a killed job resumes from its last checkpoint.
+
+STUDIES = {"train": SETTINGS.sweep, "ablation": SETTINGS.ablation}
+
+
+def run_config(study, run, seed):
+    """The resolved config of one training job, execution keys left out."""
+    return canonical_json(results_only(STUDIES[study].run_config(results_only(config), run, int(seed))))
+
+
+def study_files(study, name, runs=None):
+    """RESULTS/{study}/{run}/seed{seed}/{name} of every job of a study (or of the given runs)."""
+    runset = STUDIES[study]
+    return [f"{RESULTS}/{study}/{run}/seed{seed}/{name}" for run in (runs or runset.runs) for seed in runset.seeds_of(run)]
+
+
+rule train:
+    output:
+        log=RESULTS + "/{study}/{run}/seed{seed}/log.nc",
+        policy=RESULTS + "/{study}/{run}/seed{seed}/policy.pt",
+    log:
+        LOGS + "/{study}/{run}/seed{seed}.log",
+    benchmark:
+        LOGS + "/{study}/{run}/seed{seed}.benchmark.tsv"
+    wildcard_constraints:
+        study="|".join(STUDIES),
+        seed=r"\d+",
+    threads: 1
+    params:
+        config=lambda w: run_config(w.study, w.run, w.seed),
+        source=stage_source("agents.train", "agents.policy", "envs.vector_env"),
+        checkpoint=lambda w: f"{RESULTS}/{w.study}/{w.run}/seed{w.seed}/checkpoint.pt",
+    shell:
+        "{BUBBLEREP} train --config-json {params.config:q} --log-out {output.log} --policy-out {output.policy} "
+        "--checkpoint {params.checkpoint} --checkpoint-every {CHECKPOINT_EVERY} --resume-if-exists "
+        "--threads {threads} --no-progress > {log} 2>&1"
