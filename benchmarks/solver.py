@@ -1,16 +1,20 @@
-"""Solver benchmark: the RKCK core against SciPy's LSODA paths, side by side, plus batch thread scaling.
+"""Solver benchmark: both compiled cores against SciPy's LSODA paths, side by side, plus thread scaling.
 
 One environment step (50 acoustic cycles from rest) at atol = rtol = 1e-10 for
 each (PA0, PA1) in {(0.2, 0), (0.5, 0.3), (1.0, 0.8)} bar and x0 in {0.05,
 0.15}, timed with
 
-* the RKCK45 core (``solve_trajectory``, compiled, one thread),
-* ``scipy.integrate.solve_ivp(method="LSODA")``, the paper's method,
+* the RKCK45 core and the DOP853 core (``solve_trajectory``, compiled, one thread),
+* ``scipy.integrate.solve_ivp(method="LSODA")``, the paper's method, and
 * ``scipy.integrate.odeint`` (ODEPACK LSODA with its loop in Fortran),
 
-all three on the same numba-compiled right-hand side. The methods are
-interleaved in every repeat so machine noise hits them alike; the record keeps
-ratios. Then the CPU batch driver on 1 and 2 threads, and on a GPU if present.
+the baselines in their leanest form: the RHS a careful user would write, one
+``numba.njit`` function of ``(t, y)`` with the coefficients frozen in, returning a
+fresh 4-array (no integral component, no ``args``, no dense output), and the
+plain calls ``solve_ivp(f, (0, 50), y0, method="LSODA", atol=1e-10, rtol=1e-10)``
+and ``odeint(f, y0, [0, 50], tfirst=True, atol=1e-10, rtol=1e-10)``. The methods
+are interleaved in every repeat so machine noise hits them alike; the record
+keeps ratios. Then the CPU batch driver on 1 and 2 threads, and on a GPU if present.
 
     python -m benchmarks.solver                # writes benchmarks/results/solver.json
     python -m benchmarks.solver --repeats 3    # quicker, noisier
@@ -28,18 +32,35 @@ from pathlib import Path
 import numba
 import numpy as np
 import scipy
+from scipy.integrate import odeint, solve_ivp
 
 from bubblerep import __version__
 from bubblerep.params import InitialState, Solver, System
-from bubblerep.physics.model import coefficients, rhs_vector
+from bubblerep.physics.model import coefficients, rhs
 from bubblerep.solvers.batch import solve_batch, solve_trajectory
 from bubblerep.solvers.cuda import cuda_available
-from bubblerep.solvers.reference import final_state_odeint, solve_trajectory_lsoda
 
 AMPLITUDES_BAR = [(0.2, 0.0), (0.5, 0.3), (1.0, 0.8)]
 POSITIONS = [0.05, 0.15]
 STEP_CYCLES = 50
-TARGETS = {"rkck_vs_lsoda": 30.0, "rkck_vs_odeint": 5.0, "two_thread_scaling": 1.8}
+CORES = ("rkck45", "dop853")
+BASELINES = ("lsoda", "odeint")
+# geometric means over the cases, except the per-case floor of dop853_vs_rkck45
+TARGETS = {"dop853_vs_rkck45": 2.0, "dop853_vs_lsoda": 30.0, "dop853_vs_odeint": 15.0, "two_thread_scaling": 1.8}
+
+
+def lean_rhs(c: np.ndarray):
+    """The baseline RHS: ``f(t, y)`` compiled with the coefficient vector ``c`` frozen in."""
+    c = c.copy()
+
+    @numba.njit
+    def f(t, y):
+        d = rhs(t, y[0], y[1], y[2], y[3], c)
+        out = np.empty(4)
+        out[0], out[1], out[2], out[3] = d[0], d[1], d[2], d[3]
+        return out
+
+    return f
 
 
 def timed(fn):
@@ -48,29 +69,45 @@ def timed(fn):
     return time.perf_counter() - start, value
 
 
-def bench_case(system, solver, pa0, pa1, x0, repeats):
+def bench_case(system, pa0, pa1, x0, repeats):
     initial = InitialState(x_over_lambda=x0)
-    times = {"rkck": [], "lsoda": [], "odeint": []}
+    solvers = {m: Solver(method=m) for m in CORES}
+    tol = {"atol": solvers["rkck45"].atol, "rtol": solvers["rkck45"].rtol}
+    f = lean_rhs(coefficients(system, pa0, pa1))
+    y0 = initial.dimensionless(system)
+    f(0.0, y0)  # compile outside the timing
+    runs = {
+        **{m: (lambda m=m: solve_trajectory(system, solvers[m], initial, STEP_CYCLES, pa0, pa1)) for m in CORES},
+        "lsoda": lambda: solve_ivp(f, (0.0, STEP_CYCLES), y0, method="LSODA", **tol),
+        "odeint": lambda: odeint(f, y0, [0.0, STEP_CYCLES], tfirst=True, mxstep=10**8, full_output=True, **tol),
+    }
+    times = {name: [] for name in runs}
+    results = {}
     for _ in range(repeats):
-        dt, rk = timed(lambda: solve_trajectory(system, solver, initial, STEP_CYCLES, pa0, pa1))
-        times["rkck"].append(dt)
-        dt, ref = timed(lambda: solve_trajectory_lsoda(system, solver, initial, STEP_CYCLES, pa0, pa1))
-        times["lsoda"].append(dt)
-        dt, (ode_state, ode_nfe) = timed(
-            lambda: final_state_odeint(system, solver, initial, STEP_CYCLES, pa0, pa1))
-        times["odeint"].append(dt)
+        for name, run in runs.items():
+            times[name].append(timed(run)[0])
+    for name, run in runs.items():
+        results[name] = run()
     med = {k: statistics.median(v) for k, v in times.items()}
-    return {
+    (ode_y, ode_info), ivp = results["odeint"], results["lsoda"]
+    evaluations = {**{m: results[m].rhs_evaluations for m in CORES}, "lsoda": int(ivp.nfev),
+                   "odeint": int(ode_info["nfe"][-1])}
+    case = {
         "pa0_bar": pa0, "pa1_bar": pa1, "x0": x0,
         "seconds": med,
-        "rkck_vs_lsoda": med["lsoda"] / med["rkck"],
-        "rkck_vs_odeint": med["odeint"] / med["rkck"],
-        "rkck_accepted_steps_per_cycle": rk.accepted_steps / STEP_CYCLES,
-        "rkck_rejected_steps": rk.rejected_steps,
-        "rkck_ns_per_rhs": 1e9 * med["rkck"] / rk.rhs_evaluations,
-        "rhs_evaluations": {"rkck": rk.rhs_evaluations, "lsoda": ref.rhs_evaluations, "odeint": ode_nfe},
-        "x_final": {"rkck": rk.x_final, "lsoda": ref.x_final, "odeint": float(ode_state[2])},
+        "accepted_steps_per_cycle": {m: results[m].accepted_steps / STEP_CYCLES for m in CORES},
+        "rejected_steps": {m: results[m].rejected_steps for m in CORES},
+        "rhs_evaluations_per_cycle": {k: v / STEP_CYCLES for k, v in evaluations.items()},
+        "ns_per_rhs": {k: 1e9 * med[k] / v for k, v in evaluations.items()},
+        "x_final": {**{m: results[m].x_final for m in CORES}, "lsoda": float(ivp.y[2, -1]),
+                    "odeint": float(ode_y[-1, 2])},
+        "dop853_vs_rkck45": med["rkck45"] / med["dop853"],
     }
+    for core in CORES:
+        for base in BASELINES:
+            case[f"{core}_vs_{base}"] = med[base] / med[core]
+    case["x_dop853_minus_rkck45"] = case["x_final"]["dop853"] - case["x_final"]["rkck45"]
+    return case
 
 
 def batch_inputs(n):
@@ -119,18 +156,24 @@ def cpu_model() -> str:
 
 
 def markdown_table(record) -> str:
-    rows = ["| PA0, PA1 (bar) | x0 | RKCK (ms) | solve_ivp LSODA (ms) | odeint (ms) | vs LSODA | vs odeint "
-            "| steps/cycle | ns/RHS |",
-            "|---|---|---|---|---|---|---|---|---|"]
+    rows = ["| PA0, PA1 (bar) | x0 | RKCK45 (ms) | DOP853 (ms) | DOP853 vs RKCK45 | solve_ivp LSODA (ms) "
+            "| odeint (ms) | DOP853 vs LSODA | DOP853 vs odeint | RKCK45 vs LSODA | RKCK45 vs odeint "
+            "| steps/cycle RKCK45, DOP853 | RHS/cycle RKCK45, DOP853 |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in record["cases"]:
-        s = c["seconds"]
-        rows.append(f"| {c['pa0_bar']}, {c['pa1_bar']} | {c['x0']} | {1e3 * s['rkck']:.2f} | "
-                    f"{1e3 * s['lsoda']:.0f} | {1e3 * s['odeint']:.1f} | {c['rkck_vs_lsoda']:.0f}x | "
-                    f"{c['rkck_vs_odeint']:.1f}x | {c['rkck_accepted_steps_per_cycle']:.0f} | "
-                    f"{c['rkck_ns_per_rhs']:.0f} |")
+        s, n, e = c["seconds"], c["accepted_steps_per_cycle"], c["rhs_evaluations_per_cycle"]
+        rows.append(f"| {c['pa0_bar']}, {c['pa1_bar']} | {c['x0']} | {1e3 * s['rkck45']:.2f} | "
+                    f"{1e3 * s['dop853']:.2f} | {c['dop853_vs_rkck45']:.2f}x | {1e3 * s['lsoda']:.0f} | "
+                    f"{1e3 * s['odeint']:.1f} | {c['dop853_vs_lsoda']:.0f}x | {c['dop853_vs_odeint']:.1f}x | "
+                    f"{c['rkck45_vs_lsoda']:.0f}x | {c['rkck45_vs_odeint']:.1f}x | {n['rkck45']:.0f}, "
+                    f"{n['dop853']:.0f} | {e['rkck45']:.0f}, {e['dop853']:.0f} |")
+    g = {key: value["geometric_mean"] for key, value in record["summary"].items() if isinstance(value, dict)}
+    rows.append(f"| **geometric mean** | | | | **{g['dop853_vs_rkck45']:.2f}x** | | | **{g['dop853_vs_lsoda']:.0f}x** "
+                f"| **{g['dop853_vs_odeint']:.1f}x** | {g['rkck45_vs_lsoda']:.0f}x | {g['rkck45_vs_odeint']:.1f}x "
+                "| | |")
     t = record["threads"]
     rows.append("")
-    rows.append(f"Batch of {t['trajectories']} random environment steps: "
+    rows.append(f"Batch of {t['trajectories']} random environment steps (RKCK45): "
                 f"{t['steps_per_s']['1']:.0f} steps/s on 1 thread, {t['steps_per_s']['2']:.0f} on 2 "
                 f"(median pairwise scaling {t['two_thread_scaling']:.2f}x, range "
                 f"{t['two_thread_scaling_range'][0]:.2f}-{t['two_thread_scaling_range'][1]:.2f}x over "
@@ -148,27 +191,30 @@ def main() -> None:
 
     system, solver = System(), Solver()
     # compile (or load from numba's cache) everything before timing
-    solve_trajectory(system, solver, InitialState(), 1, 0.1, 0.1)
+    for method in CORES:
+        solve_trajectory(system, Solver(method=method), InitialState(), 1, 0.1, 0.1)
     solve_batch(system, solver, 0.1, 0.1, InitialState().dimensionless(system)[None], 1, threads=2)
-    rhs_vector(0.0, np.array([1.0, 0.0, 0.1, 0.0, 0.0]), coefficients(system, 0.1, 0.1))
 
     cases = []
     for pa0, pa1 in AMPLITUDES_BAR:
         for x0 in POSITIONS:
-            case = bench_case(system, solver, pa0, pa1, x0, args.repeats)
+            case = bench_case(system, pa0, pa1, x0, args.repeats)
             cases.append(case)
-            print(f"PA=({pa0}, {pa1}) x0={x0}: RKCK {1e3 * case['seconds']['rkck']:.2f} ms, "
-                  f"{case['rkck_vs_lsoda']:.0f}x vs solve_ivp LSODA, {case['rkck_vs_odeint']:.1f}x vs odeint",
+            print(f"PA=({pa0}, {pa1}) x0={x0}: RKCK45 {1e3 * case['seconds']['rkck45']:.2f} ms, DOP853 "
+                  f"{1e3 * case['seconds']['dop853']:.2f} ms ({case['dop853_vs_rkck45']:.2f}x), "
+                  f"{case['dop853_vs_lsoda']:.0f}x vs solve_ivp LSODA, {case['dop853_vs_odeint']:.1f}x vs odeint",
                   flush=True)
     threads = bench_threads(system, solver, args.batch, max(5, args.repeats))
     print(f"batch of {args.batch}: 2-thread scaling {threads['two_thread_scaling']:.2f}x", flush=True)
 
+    ratio_keys = ["dop853_vs_rkck45", *(f"{c}_vs_{b}" for c in CORES for b in BASELINES)]
     summary = {key: {"min": min(c[key] for c in cases),
                      "geometric_mean": float(np.exp(np.mean([np.log(c[key]) for c in cases])))}
-               for key in ("rkck_vs_lsoda", "rkck_vs_odeint")}
+               for key in ratio_keys}
     summary["two_thread_scaling"] = threads["two_thread_scaling"]
-    met = {key: (summary[key]["min"] if isinstance(summary[key], dict) else summary[key]) >= target
-           for key, target in TARGETS.items()}
+    met = {"dop853_vs_rkck45 (every case)": summary["dop853_vs_rkck45"]["min"] >= TARGETS["dop853_vs_rkck45"],
+           **{key: summary[key]["geometric_mean"] >= TARGETS[key] for key in ("dop853_vs_lsoda", "dop853_vs_odeint")},
+           "two_thread_scaling": summary["two_thread_scaling"] >= TARGETS["two_thread_scaling"]}
     record = {
         "benchmark": "solver", "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "machine": {"processor": cpu_model(), "cpus": numba.config.NUMBA_NUM_THREADS,
@@ -176,7 +222,10 @@ def main() -> None:
         "versions": {"bubblerep": __version__, "numba": numba.__version__, "numpy": np.__version__,
                      "scipy": scipy.__version__},
         "settings": {"atol": solver.atol, "rtol": solver.rtol, "cycles_per_step": STEP_CYCLES,
-                     "repeats": args.repeats},
+                     "repeats": args.repeats,
+                     "baseline_rhs": "numba.njit f(t, y) -> fresh 4-array, coefficients frozen in; "
+                                     "solve_ivp(f, (0, 50), y0, method='LSODA', atol, rtol) and "
+                                     "odeint(f, y0, [0, 50], tfirst=True, atol, rtol, mxstep=1e8)"},
         "cases": cases, "threads": threads, "summary": summary, "targets": TARGETS, "targets_met": met,
     }
     if cuda_available():

@@ -4,7 +4,7 @@ Run by the tests in a subprocess (``NUMBA_ENABLE_CUDASIM=1`` is read at numba's
 import, so it cannot be switched on inside a pytest run that already imported numba):
 
     NUMBA_ENABLE_CUDASIM=1 python tests/cuda_batch_check.py --exact   # simulator: bit-for-bit
-    python tests/cuda_batch_check.py                                  # real GPU: to 1e-9
+    python tests/cuda_batch_check.py --method dop853                  # real GPU: to 1e-9
 """
 
 import argparse
@@ -21,9 +21,10 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--exact", action="store_true", help="require identical results (simulator)")
     parser.add_argument("--cycles", type=int, default=3)
+    parser.add_argument("--method", default="rkck45", help="solver.method (default rkck45)")
     args = parser.parse_args()
 
-    system, solver = System(), Solver()
+    system, solver = System(), Solver(method=args.method)
     x0 = np.array([0.05, 0.1, 0.15, 0.2, 0.12])
     y0 = np.stack([np.ones_like(x0), np.zeros_like(x0), x0, np.zeros_like(x0)], axis=1)
     y0[4, 0] = np.nan  # one failing row: its status must come back, its neighbours undisturbed

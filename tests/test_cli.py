@@ -22,17 +22,19 @@ def test_simulate_json_report(capsys):
     assert rc == 0
     for key in ("x_final", "r_min", "r_max", "accepted_steps", "rejected_steps", "status", "wall_s"):
         assert key in report
-    assert report["status"] == "OK" and report["solver"] == "rkck"
+    assert report["status"] == "OK" and report["solver"] == "rkck45"
     assert 0.14 < report["x_final"] < 0.16 and report["r_min"] < 1.0 < report["r_max"]
     assert report["accepted_steps"] > 50 * 50 and report["wall_s"] > 0
 
 
-def test_simulate_lsoda_agrees_with_rkck(capsys):
+def test_simulate_lsoda_and_dop853_agree_with_rkck45(capsys):
     args = ("--pa0", "0.2", "--pa1", "0", "--x0", "0.05", "--cycles", "20")
     _, rk = run_json(capsys, *args)
     _, ref = run_json(capsys, *args, "--solver", "lsoda")
+    _, dop = run_json(capsys, *args, "--solver", "dop853")
     assert ref["solver"] == "lsoda" and ref["rejected_steps"] is None
-    assert abs(rk["x_final"] - ref["x_final"]) < 1e-9
+    assert dop["solver"] == "dop853" and dop["accepted_steps"] * 3 < rk["accepted_steps"]
+    assert abs(rk["x_final"] - ref["x_final"]) < 1e-9 and abs(dop["x_final"] - rk["x_final"]) < 1e-9
 
 
 def test_simulate_writes_netcdf_with_units_and_provenance(tmp_path, capsys):

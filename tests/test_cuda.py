@@ -24,14 +24,16 @@ def run_check(*args, simulator: bool):
     return proc.returncode, json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def test_kernel_under_simulator_equals_cpu_driver():
-    rc, report = run_check("--exact", simulator=True)
+@pytest.mark.parametrize("method", ["rkck45", "dop853"])
+def test_kernel_under_simulator_equals_cpu_driver(method):
+    rc, report = run_check("--exact", "--method", method, simulator=True)
     assert rc == 0 and report["ok"], report
     assert report["status_equal"]
 
 
 @pytest.mark.gpu
 @pytest.mark.skipif(not cuda_available(), reason="no CUDA GPU")
-def test_kernel_on_gpu_matches_cpu_driver():
-    rc, report = run_check("--cycles", "20", simulator=False)
+@pytest.mark.parametrize("method", ["rkck45", "dop853"])
+def test_kernel_on_gpu_matches_cpu_driver(method):
+    rc, report = run_check("--cycles", "20", "--method", method, simulator=False)
     assert rc == 0 and report["ok"], report

@@ -1,4 +1,5 @@
-"""RKCK45 core and its drivers: accuracy against references, failure statuses, batch consistency."""
+"""The integrator core (both methods) and its drivers: accuracy against references, failure statuses,
+batch consistency. Every test taking ``solver`` runs for RKCK45 and for DOP853."""
 
 import math
 
@@ -10,13 +11,20 @@ from bubblerep.solvers.batch import solve_batch, solve_trajectory
 from bubblerep.solvers.reference import solve_trajectory_lsoda
 from bubblerep.solvers.status import Status
 
+METHODS = ("rkck45", "dop853")
+
+
+@pytest.fixture(params=METHODS, scope="module")
+def solver(request):
+    return Solver(method=request.param)
+
 
 def rest(x):
     return np.array([1.0, 0.0, x, 0.0])
 
 
 @pytest.mark.parametrize("x0", [0.05, 0.15])
-def test_rkck_matches_lsoda_in_the_regular_regime(system, solver, x0):
+def test_core_matches_lsoda_in_the_regular_regime(system, solver, x0):
     rk = solve_trajectory(system, solver, InitialState(x_over_lambda=x0), 50, 0.2, 0.0)
     ref = solve_trajectory_lsoda(system, solver, InitialState(x_over_lambda=x0), 50, 0.2, 0.0)
     assert rk.ok and ref.ok
@@ -27,10 +35,11 @@ def test_rkck_matches_lsoda_in_the_regular_regime(system, solver, x0):
     assert abs(rk.x_final - x0) > 1e-4
 
 
-def test_converges_with_tolerance(system):
+@pytest.mark.parametrize("method", METHODS)
+def test_converges_with_tolerance(system, method):
     """Global error shrinks with the tolerance: 1e-8 is worse than 1e-10 against 1e-12."""
     def x_final(tol):
-        solver = Solver(atol=tol, rtol=tol, h_min_cycles=1e-14)
+        solver = Solver(method=method, atol=tol, rtol=tol, h_min_cycles=1e-14)
         return solve_trajectory(system, solver, rest(0.1), 20, 0.5, 0.3).x_final
     reference = x_final(1e-12)
     assert abs(x_final(1e-10) - reference) < abs(x_final(1e-8) - reference)
@@ -108,7 +117,7 @@ def test_continuing_from_a_result_equals_one_long_run(system, solver):
 def test_failures_are_statuses_and_leave_neighbours_alone(system, solver):
     y0 = np.stack([rest(0.1), rest(0.1), rest(0.1), [np.nan, 0.0, 0.1, 0.0]])
     pa0 = [0.3, 1.0e5, 0.3, 0.3]  # an absurd amplitude (100 kbar): a violent collapse
-    tiny_budget = Solver(max_steps=100)
+    tiny_budget = Solver(method=solver.method, max_steps=100)
     result = solve_batch(system, solver, pa0, 0.1, y0, 4, threads=2)
     assert Status(result.status[0]) == Status.OK and Status(result.status[2]) == Status.OK
     assert Status(result.status[1]) in (Status.STEP_UNDERFLOW, Status.MAX_STEPS)
@@ -134,3 +143,29 @@ def test_bad_batch_inputs_are_errors(system, solver):
         solve_batch(system, solver, [0.1, 0.2], 0.1, rest(0.1)[None], 2)
     with pytest.raises(ParameterError, match="backend"):
         solve_batch(system, solver, 0.1, 0.1, rest(0.1)[None], 2, backend="opencl")
+
+
+# the regular cases of the solver benchmark: 50 cycles (one environment step) from rest
+REGULAR_CASES = [(0.2, 0.0, 0.05), (0.2, 0.0, 0.15), (0.5, 0.3, 0.05), (0.5, 0.3, 0.15), (1.0, 0.8, 0.05)]
+
+
+def test_dop853_agrees_with_rkck45_and_with_lsoda_at_tight_tolerance(system):
+    pa0, pa1, x0 = (np.array(v) for v in zip(*REGULAR_CASES))
+    y0 = np.stack([rest(x) for x in x0])
+    runs = {m: solve_batch(system, Solver(method=m), pa0, pa1, y0, 50, 50, threads=2) for m in METHODS}
+    assert (runs["dop853"].status == Status.OK).all()
+    np.testing.assert_allclose(runs["dop853"].state[:, 2], runs["rkck45"].state[:, 2], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(runs["dop853"].x_mean, runs["rkck45"].x_mean, rtol=0, atol=1e-9)
+    # fewer steps per cycle: the point of the method
+    assert (runs["dop853"].accepted_steps * 3 < runs["rkck45"].accepted_steps).all()
+    tight = Solver(method="dop853", atol=1e-12, rtol=1e-12, h_min_cycles=1e-14)
+    dop = solve_trajectory(system, tight, rest(0.05), 50, 0.5, 0.3)
+    ref = solve_trajectory_lsoda(system, tight, rest(0.05), 50, 0.5, 0.3)
+    assert abs(dop.x_final - ref.x_final) < 1e-9
+    np.testing.assert_allclose(dop.x_mean, ref.x_mean, rtol=0, atol=1e-9)
+
+
+def test_rhs_evaluations_count_the_kept_first_stage(system):
+    traj = solve_trajectory(system, Solver(method="dop853"), rest(0.1), 2, 0.5, 0.3)
+    assert traj.rejected_steps > 0
+    assert traj.rhs_evaluations == 12 * traj.accepted_steps + 11 * traj.rejected_steps

@@ -19,6 +19,8 @@ from . import __version__
 from .config import Config, read_config, validate_config
 from .params import InitialState, ParameterError, Solver
 
+METHODS = tuple(Solver.__dataclass_fields__["method"].metadata["choices"])  # the compiled cores
+
 
 class _Parser(argparse.ArgumentParser):
     """Bad arguments: one line on stderr, exit status 2."""
@@ -59,15 +61,17 @@ def _simulate(args: argparse.Namespace) -> int:
 
     raw, cfg = _config(args)
     system = cfg.system
-    solver = Solver.from_dict({**cfg.solver.to_dict(),
-                               **{k: v for k, v in (("atol", args.atol), ("rtol", args.rtol)) if v is not None}})
+    method = args.solver if args.solver in METHODS else None
+    solver = Solver.from_dict({**cfg.solver.to_dict(), **{k: v for k, v in (
+        ("atol", args.atol), ("rtol", args.rtol), ("method", method)) if v is not None}})
+    name = "lsoda" if args.solver == "lsoda" else solver.method
     pa0, pa1 = args.pa0, args.pa1
     coefficients(system, pa0, pa1)  # validates the amplitudes before any work
     initial = InitialState(x_over_lambda=args.x0)
     if args.cycles < 1:
         raise ParameterError(f"--cycles = {args.cycles} must be >= 1")
 
-    if args.solver == "rkck":
+    if name != "lsoda":
         from .solvers.batch import solve_trajectory as integrate
 
         integrate(system, solver, initial, 0, pa0, pa1)  # compile (or load from cache) first
@@ -79,7 +83,7 @@ def _simulate(args: argparse.Namespace) -> int:
     trajectory = integrate(system, solver, initial, args.cycles, pa0, pa1)
     wall_s = time.perf_counter() - start
 
-    summary = {"solver": args.solver, "pa0_bar": pa0, "pa1_bar": pa1, "x0": args.x0, "cycles": args.cycles,
+    summary = {"solver": name, "pa0_bar": pa0, "pa1_bar": pa1, "x0": args.x0, "cycles": args.cycles,
                **trajectory.summary(), "wall_s": wall_s}
     if args.out:
         from .io import cf
@@ -88,7 +92,7 @@ def _simulate(args: argparse.Namespace) -> int:
         ds["pa0_bar"] = ((), pa0, cf("bar", "pressure amplitude at f0"))
         ds["pa1_bar"] = ((), pa1, cf("bar", "pressure amplitude at f1"))
         ds["x0"] = ((), args.x0, cf("1", "initial position x/lambda0"))
-        run = {"pa0_bar": pa0, "pa1_bar": pa1, "x0": args.x0, "cycles": args.cycles, "solver": args.solver}
+        run = {"pa0_bar": pa0, "pa1_bar": pa1, "x0": args.x0, "cycles": args.cycles, "solver": name}
         summary["out"] = str(_write(ds, args.out, "bubblerep simulate: one trajectory from rest",
                                     {**system.to_dict(), "solver": solver.to_dict(), "run": run}))
     if args.json:
@@ -374,8 +378,10 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--x0", type=float, required=True, metavar="X_OVER_LAMBDA",
                      help="initial position x/lambda0, in [0, 0.5]")
     sim.add_argument("--cycles", type=int, required=True, metavar="N", help="acoustic cycles of f0 (>= 1)")
-    sim.add_argument("--solver", choices=("rkck", "lsoda"), default="rkck",
-                     help="rkck: compiled adaptive RKCK45 (default); lsoda: SciPy solve_ivp, the paper's path")
+    sim.add_argument("--solver", choices=(*METHODS, "lsoda"),
+                     help="rkck45: compiled adaptive Cash-Karp 4(5), the paper's method; dop853: compiled "
+                          "Dormand-Prince 8(5,3); lsoda: SciPy solve_ivp, the paper's path (default: the "
+                          "config's solver.method, rkck45)")
     sim.add_argument("--atol", type=float, help="absolute tolerance (default 1e-10)")
     sim.add_argument("--rtol", type=float, help="relative tolerance (default 1e-10)")
     _add_config_args(sim)

@@ -176,9 +176,12 @@ class ModelSwitches(Section):
 
 @dataclass(frozen=True)
 class Solver(Section):
-    """Adaptive RKCK45 settings; times are in acoustic cycles of f0 (tau = t f0)."""
+    """Adaptive Runge-Kutta settings; times are in acoustic cycles of f0 (tau = t f0)."""
 
     SECTION: ClassVar[str] = "solver"
+    method: str = choice("rkck45", ("rkck45", "dop853"),
+                         doc="rkck45: Cash-Karp 4(5), the paper's; dop853: Dormand-Prince 8(5,3), "
+                             "fewer steps at tight tolerances (README, Solver)")
     atol: float = bounded(1.0e-10, 0.0, 1.0, lo_open=True)
     rtol: float = bounded(1.0e-10, 0.0, 1.0, lo_open=True)
     h_init_cycles: float = bounded(1.0e-4, 0.0, 1.0, lo_open=True, unit="cycles")

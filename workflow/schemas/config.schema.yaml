@@ -89,9 +89,17 @@ properties:
         description: Levich drag acts on x' - v_ex (else on x')
   solver:
     type: object
-    description: Adaptive RKCK45 settings; times are in acoustic cycles of f0 (tau = t f0).
+    description: Adaptive Runge-Kutta settings; times are in acoustic cycles of f0 (tau = t f0).
     additionalProperties: false
     properties:
+      method:
+        type: string
+        enum:
+        - rkck45
+        - dop853
+        default: rkck45
+        description: 'rkck45: Cash-Karp 4(5), the paper''s; dop853: Dormand-Prince 8(5,3), fewer steps
+          at tight tolerances (README, Solver)'
       atol:
         type: number
         exclusiveMinimum: 0.0

@@ -1,10 +1,10 @@
-"""Drivers around the RKCK core: many independent trajectories in one call, on CPU threads or a GPU.
+"""Drivers around the integrator core: many independent trajectories in one call, on CPU threads or a GPU.
 
 :func:`solve_batch` is what every later stage uses (bifurcation diagrams,
 velocity maps, the batched environment); :func:`solve_trajectory` is the
 single-run form, a batch of one. Both run the compiled per-trajectory integrator
-(:func:`bubblerep.solvers.rkck.integrate_one`); a failing trajectory gets a
-status and leaves its neighbours alone.
+(:func:`bubblerep.solvers.core.integrate_one`, with the method of ``solver.method``);
+a failing trajectory gets a status and leaves its neighbours alone.
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ from tqdm.auto import tqdm
 
 from ..params import InitialState, ParameterError, Solver, System, state_vector
 from ..physics.model import coefficients
+from .core import STAGES, integrate_rows_parallel, step_settings
 from .results import BatchResult, Trajectory
-from .rkck import integrate_rows_parallel, step_settings
 from .status import Status
 
 Backend = Literal["cpu", "cuda"]
@@ -154,7 +154,7 @@ def solve_batch(
             bar.update(stop - start)
             bar.set_postfix(failed=int(np.count_nonzero(status)))
     return BatchResult(state=state, tau=tau, h_next_cycles=h, x_mean=x_mean, r_min=r_min, r_max=r_max,
-                       accepted_steps=accepted, rejected_steps=rejected, status=status)
+                       accepted_steps=accepted, rejected_steps=rejected, status=status, stages=STAGES[solver.method])
 
 
 def solve_trajectory(

@@ -1,4 +1,4 @@
-"""GPU backend: one CUDA thread per trajectory, running the same RKCK source as the CPU.
+"""GPU backend: one CUDA thread per trajectory, running the same integrator source as the CPU.
 
 Needs the ``numba-cuda`` package (``pip install 'bubblerep[gpu]'``) and a GPU,
 or the CUDA simulator (``NUMBA_ENABLE_CUDASIM=1``, read when numba is first
@@ -18,7 +18,7 @@ except ImportError:  # numba without a CUDA target
     cuda = None
 
 from ..physics.model import NCOEF
-from .rkck import integrate_one
+from .core import integrate_one
 
 THREADS_PER_BLOCK = 64  # float64 RK state in registers: small blocks keep occupancy up
 
@@ -33,7 +33,7 @@ def _kernel():
     integrate_one_device = cuda.jit(device=True)(integrate_one)
 
     @cuda.jit
-    def integrate_rows_kernel(y0, tau0, h0, coef, n_cycles, n_record, atol, rtol, h_min, h_max,
+    def integrate_rows_kernel(y0, tau0, h0, coef, n_cycles, n_record, atol, rtol, h_min, h_max, method,
                               step_budget, y_out, tau_out, h_out, accepted_out, rejected_out, status_out,
                               x_mean, r_min, r_max):
         i = cuda.grid(1)
@@ -43,14 +43,14 @@ def _kernel():
             for j in range(NCOEF):
                 c[j] = coef[i, j]
             out = (y_out, tau_out, h_out, accepted_out, rejected_out, status_out, x_mean, r_min, r_max)
-            integrate_one_device(i, y0, tau0, h0, c, n_cycles, n_record, (atol, rtol, h_min, h_max),
+            integrate_one_device(i, y0, tau0, h0, c, n_cycles, n_record, (atol, rtol, h_min, h_max, method),
                                  step_budget, out)
 
     return integrate_rows_kernel
 
 
 def run_rows_cuda(y0, tau0, h0, coef, n_cycles, n_record, settings, step_budget, outputs) -> None:
-    """Same contract as :func:`bubblerep.solvers.rkck.integrate_rows_parallel`, on the GPU."""
+    """Same contract as :func:`bubblerep.solvers.core.integrate_rows_parallel`, on the GPU."""
     if not cuda_available():
         raise RuntimeError("backend 'cuda' needs a CUDA GPU and the numba-cuda package "
                            "(pip install 'bubblerep[gpu]'), or NUMBA_ENABLE_CUDASIM=1")
@@ -61,8 +61,9 @@ def run_rows_cuda(y0, tau0, h0, coef, n_cycles, n_record, settings, step_budget,
     budget = cuda.to_device(np.ascontiguousarray(step_budget, dtype=np.int64))
     device_out = [cuda.to_device(a) for a in outputs]
     blocks = -(-n // THREADS_PER_BLOCK)
-    _kernel()[blocks, THREADS_PER_BLOCK](*inputs, np.int64(n_cycles), np.int64(n_record),
-                                         *(float(v) for v in settings), budget, *device_out)
+    atol, rtol, h_min, h_max, method = settings
+    _kernel()[blocks, THREADS_PER_BLOCK](*inputs, np.int64(n_cycles), np.int64(n_record), float(atol), float(rtol),
+                                         float(h_min), float(h_max), np.int64(method), budget, *device_out)
     cuda.synchronize()
     for host, dev in zip(outputs, device_out):
         dev.copy_to_host(host)

@@ -99,6 +99,7 @@ class BatchResult:
     accepted_steps: np.ndarray  # (n,) int64
     rejected_steps: np.ndarray
     status: np.ndarray  # (n,) int64, Status codes
+    stages: int = 6  # RHS evaluations per accepted step of the method (a rejected step takes one fewer)
 
     def __len__(self) -> int:
         return self.tau.shape[0]
@@ -113,5 +114,6 @@ class BatchResult:
             x_mean=self.x_mean[i].copy(), r_min=self.r_min[i].copy(), r_max=self.r_max[i].copy(),
             accepted_steps=int(self.accepted_steps[i]), rejected_steps=int(self.rejected_steps[i]),
             status=Status(int(self.status[i])),
-            rhs_evaluations=6 * int(self.accepted_steps[i] + self.rejected_steps[i]),
+            rhs_evaluations=self.stages * int(self.accepted_steps[i])
+            + (self.stages - 1) * int(self.rejected_steps[i]),
         )
