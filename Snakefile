@@ -1,6 +1,6 @@
 # bubblerep: every figure of the paper from its config.
 #   snakemake --cores 2 all                          the paper's settings (config/config.yaml)
-#   snakemake --cores 2 fig2                         one figure (targets: fig1 ... fig4)
+#   snakemake --cores 2 fig2                         one figure (targets: fig1 ... fig6)
 #   snakemake --cores 2 case_study_policy            the policy the evaluation stages use
 #   snakemake --cores 2 learning_ablation            the learning study (README, Learning)
 #   snakemake --cores 2 all --configfile config/quick.yaml   the same DAG in minutes
@@ -21,6 +21,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/training.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/learning.smk"
+include: "workflow/rules/evaluate.smk"
 
 
 rule all:
@@ -32,3 +33,7 @@ rule all:
         rules.fig4.input,
         rules.sweep_summary.output,
         rules.case_study_policy.output,
+        rules.fig5.output,
+        rules.fig6.output,
+        rules.push_scan_figure.output,
+        rules.controllers_table.output,

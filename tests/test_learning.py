@@ -98,7 +98,7 @@ def test_disabled_autoreset_holds_a_finished_episode():
 def test_evaluate_pairs_on_a_controller_with_a_known_result():
     env = vector_from_config(1, {})
     x0, x_target = grid_pairs(0.05, 0.25, 3)
-    res = evaluate_pairs(lambda obs: np.zeros((len(obs), 2), np.float32), env, x0, x_target, max_steps=4)
+    res = evaluate_pairs(lambda obs, state: np.zeros((len(obs), 2), np.float32), env, x0, x_target, max_steps=4)
     # no drive, no motion: only the pairs that start on their target succeed, in one step
     np.testing.assert_array_equal(res.success, x0 == x_target)
     np.testing.assert_array_equal(res.steps, np.where(x0 == x_target, 1, 4))
@@ -152,7 +152,7 @@ def test_a_policy_card_describes_the_shipped_policy(tmp_path):
 
     from bubblerep.agents.policy import export_policy
     from bubblerep.cli import main
-    from bubblerep.experiments.policy_grid import policy_grid
+    from bubblerep.experiments.evaluation_map import evaluation_map
     from bubblerep.io import provenance, write_netcdf
 
     env = vector_from_config(2, {"env": {"max_episode_steps": 3}})
@@ -163,7 +163,7 @@ def test_a_policy_card_describes_the_shipped_policy(tmp_path):
     write_netcdf(result.log, tmp_path / "log.nc")
     export_policy(result.agent, tmp_path / "p.pt", {"selection": "best", "best": result.best},
                   result.export_state("best"))
-    grid = policy_grid(result.agent.act, env.system, env.solver, env.settings, 2, 2)
+    grid = evaluation_map(lambda obs, state: result.agent.act(obs), env.system, env.solver, env.settings, 2, 2)
     write_netcdf(grid, tmp_path / "grid.nc")
     out = tmp_path / "models" / "case.json"
     assert main(["policy", "card", "--policy", str(tmp_path / "p.pt"), "--log", str(tmp_path / "log.nc"),

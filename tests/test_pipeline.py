@@ -27,6 +27,9 @@ TINY = {
                        "relu_16_16": {"agent": {"activation": "relu"}},
                        "tanh_16_16": {"agent": {"activation": "tanh"}, "seeds": [1, 2]}},
               "case_study": "tanh_16_16"},
+    "evaluation": {"map_points": 2, "max_steps": 2, "push_pa_start_bar": 0.14, "push_pa_stop_bar": 0.2,
+                   "push_pa_steps": 2, "push_max_steps": 2, "search_candidates": 2, "search_map_points": 2,
+                   "case_max_steps": 3},
 }
 TARGETS = ("all", "learning_ablation")
 
@@ -167,3 +170,25 @@ def test_committed_case_study_policy_needs_no_training(tmp_path):
     shipped = (ROOT / "models" / "case_study_policy.pt").read_bytes()
     assert (tmp_path / "results" / "tiny" / "case_study" / "policy.pt").read_bytes() == shipped
     assert not (tmp_path / "results" / "tiny" / "train").exists()
+
+
+def test_tiny_evaluation_maps_every_controller_and_renders_figs_5_6(workdir):
+    import pandas as pd
+
+    root = workdir / "results" / "tiny" / "evaluate"
+    for name in ("policy", "constant_push", "linear_feedback", "direct_search"):
+        ds = load_netcdf(root / f"map_{name}.nc")
+        assert ds.attrs["controller"] == name and dict(ds.sizes) == {"x0": 2, "x_target": 2}
+    table = pd.read_csv(root / "controllers.csv")
+    assert table["controller"].tolist() == ["policy", "constant_push", "linear_feedback", "direct_search"]
+    case = load_netcdf(root / "case_study.nc")
+    assert case.point_state.shape == (4, 6) and list(case.controller.values)[0] == "policy"
+    for stem in ("fig5_evaluation_map", "fig6_case_study", "push_scan"):
+        assert (workdir / "figures" / "tiny" / f"{stem}.png").stat().st_size > 1000
+
+
+def test_retraining_another_sweep_run_reruns_no_evaluation(workdir):
+    runs = {**TINY["sweep"]["runs"], "relu_16_16": {"agent": {"activation": "relu", "gamma": 0.9}}}
+    proc = snakemake(workdir, {**TINY, "sweep": {**TINY["sweep"], "runs": runs}}, "-n", "all")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert jobs_to_run(proc) == {"train", "sweep_figure", "sweep_summary", "all"}

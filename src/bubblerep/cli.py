@@ -196,7 +196,8 @@ def _policy_act(args: argparse.Namespace) -> int:
 
 def _policy_grid(args: argparse.Namespace) -> int:
     from .agents.policy import load_policy
-    from .experiments.policy_grid import policy_grid
+    from .controllers import PolicyController
+    from .experiments.evaluation_map import evaluation_map
 
     raw, cfg = _config(args)
     for name in ("points", "max_steps"):
@@ -204,8 +205,9 @@ def _policy_grid(args: argparse.Namespace) -> int:
             raise ParameterError(f"--{name.replace('_', '-')} = {getattr(args, name)} must be >= 1")
     policy = load_policy(args.policy)
     start = time.perf_counter()
-    ds = policy_grid(policy, cfg.system, cfg.solver, _env_settings(cfg, args.threads), args.points, args.max_steps,
-                     gamma=cfg.agent.gamma, success_absorbing=cfg.agent.success_end == "absorbing")
+    ds = evaluation_map(PolicyController(policy), cfg.system, cfg.solver, _env_settings(cfg, args.threads),
+                        args.points, args.max_steps, gamma=cfg.agent.gamma,
+                        success_absorbing=cfg.agent.success_end == "absorbing")
     print(f"{args.points}x{args.points} pairs in {time.perf_counter() - start:.1f} s: success "
           f"{ds.attrs['success_rate']:.3f}, mean steps to target {ds.attrs['mean_steps_to_target']:.2f}, "
           f"{ds.attrs['failed_simulations']} failed simulations")
@@ -267,6 +269,72 @@ def _ablation_summary(args: argparse.Namespace) -> int:
     print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
     for path in save_figure(plot(logs), args.figure, dpi=cfg.figures.dpi):
         print(f"wrote {path}")
+    return 0
+
+
+def _evaluation_controller(args: argparse.Namespace, cfg: Config, name: str):
+    from .agents.policy import load_policy
+    from .experiments.evaluation import make_controller
+    from .io import load_netcdf
+
+    policy = load_policy(args.policy) if name == "policy" else None
+    push = None
+    if name == "constant_push":
+        if not args.push_scan:
+            raise ParameterError("the constant push takes its amplitude from --push-scan "
+                                 "(see bubblerep evaluate push-scan)")
+        push = float(load_netcdf(args.push_scan).attrs["push_amplitude_bar"])
+    return make_controller(name, cfg.system, cfg.solver, _env_settings(cfg, args.threads), cfg.evaluation,
+                           policy=policy, push_amplitude_bar=push, threads=args.threads)
+
+
+def _evaluate_map(args: argparse.Namespace) -> int:
+    from .experiments.evaluation_map import evaluation_map
+
+    raw, cfg = _config(args)
+    ev = cfg.evaluation
+    controller = _evaluation_controller(args, cfg, args.controller)
+    points = ev.search_map_points if args.controller == "direct_search" else ev.map_points
+    ds = evaluation_map(controller, cfg.system, cfg.solver, _env_settings(cfg, args.threads), points, ev.max_steps,
+                        gamma=cfg.agent.gamma, success_absorbing=cfg.agent.success_end == "absorbing")
+    print(f"{args.controller}: {points}x{points} map, success {ds.attrs['success_rate']:.3f}, within 15 steps "
+          f"{ds.attrs['success_within_15_steps']:.3f}, {ds.attrs['seconds']:.0f} s, "
+          f"{1e3 * ds.attrs['seconds_per_decision']:.3f} ms per decision")
+    print(f"wrote {_write(ds, args.out, f'Evaluation map of the {args.controller} controller (Fig. 5)', raw)}")
+    return 0
+
+
+def _evaluate_push_scan(args: argparse.Namespace) -> int:
+    from .experiments.evaluation import push_scan
+
+    raw, cfg = _config(args)
+    ds = push_scan(cfg.system, cfg.solver, _env_settings(cfg, args.threads), cfg.evaluation)
+    print(f"fastest constant push: {ds.attrs['fastest_amplitude_bar']} bar, {ds.attrs['fastest_cycles']} cycles")
+    print(f"wrote {_write(ds, args.out, 'Constant push: cycles to the target against amplitude', raw)}")
+    return 0
+
+
+def _evaluate_case_study(args: argparse.Namespace) -> int:
+    from .experiments.evaluation import CONTROLLERS, case_study
+
+    raw, cfg = _config(args)
+    controllers = {name: _evaluation_controller(args, cfg, name) for name in CONTROLLERS}
+    ds = case_study(controllers, cfg.system, cfg.solver, _env_settings(cfg, args.threads), cfg.evaluation)
+    for name, cycles in zip(ds.controller.values, ds.cycles_needed.values):
+        print(f"{name}: {cycles} cycles")
+    print(f"wrote {_write(ds, args.out, 'Case-study trajectories (Fig. 6) and the points of Fig. 7', raw)}")
+    return 0
+
+
+def _evaluate_table(args: argparse.Namespace) -> int:
+    from .experiments.comparison import comparison_table, markdown_table
+    from .io import load_netcdf, write_text
+
+    maps = [load_netcdf(path) for path in args.maps]
+    table = comparison_table(maps, load_netcdf(args.case_study))
+    write_text(args.csv, table.to_csv(index=False, float_format="%.4g"))
+    write_text(Path(args.csv).with_suffix(".md"), markdown_table(table))
+    print(table.to_string(index=False))
     return 0
 
 
@@ -355,7 +423,10 @@ def _schema(args: argparse.Namespace) -> int:
 
 
 FIGURES = {"fig1": "linear theory: field and drift directions (input: linear_theory.nc)",
-           "fig2": "bifurcation diagrams (inputs: one bifurcation NetCDF per PA1)"}
+           "fig2": "bifurcation diagrams (inputs: one bifurcation NetCDF per PA1)",
+           "fig5": "evaluation maps, steps to the target (inputs: one evaluate-map NetCDF per controller)",
+           "fig6": "case-study trajectories (input: the evaluate case-study NetCDF)",
+           "push_scan": "constant push, cycles against amplitude (input: the push-scan NetCDF)"}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -483,6 +554,37 @@ def build_parser() -> argparse.ArgumentParser:
     abl.add_argument("--csv", required=True, metavar="FILE.csv", help="per-run summary")
     abl.add_argument("--figure", required=True, metavar="STEM", help="figure path without extension")
     abl.set_defaults(func=_ablation_summary)
+
+    ev = stages.add_parser("evaluate", help="the controllers: evaluation map (Fig. 5), case study (Fig. 6), table",
+                           description="Controllers: policy (the trained actor), constant_push (the paper's naive "
+                                       "approach), linear_feedback (linear theory), direct_search (one-step "
+                                       "simulated search). Settings: config section evaluation.")
+    ev_stages = ev.add_subparsers(dest="evaluate_stage", required=True, metavar="ACTION", parser_class=_Parser)
+    ev_map = ev_stages.add_parser(
+        "map", help="one controller from every (x0, x_T) of the map, all cells batched (NetCDF)",
+        epilog="example: bubblerep evaluate map --controller policy --policy models/case_study_policy.pt "
+               "--config config/quick.yaml --out map.nc")
+    ev_map.add_argument("--controller", required=True,
+                        choices=("policy", "constant_push", "linear_feedback", "direct_search"))
+    ev_map.add_argument("--out", required=True, metavar="FILE.nc")
+    ev_map.set_defaults(func=_evaluate_map)
+    ev_scan = ev_stages.add_parser("push-scan", help="constant push on the case study: cycles against amplitude")
+    ev_scan.add_argument("--out", required=True, metavar="FILE.nc")
+    ev_scan.set_defaults(func=_evaluate_push_scan)
+    ev_case = ev_stages.add_parser("case-study", help="every controller from the case study's start to its target, "
+                                                      "and the states of Fig. 7's points on the policy's run")
+    ev_case.add_argument("--out", required=True, metavar="FILE.nc")
+    ev_case.set_defaults(func=_evaluate_case_study)
+    for sub in (ev_map, ev_scan, ev_case):
+        _add_config_args(sub)
+        sub.add_argument("--policy", metavar="FILE.pt", help="the trained policy (controller policy)")
+        sub.add_argument("--push-scan", metavar="FILE.nc", help="the push scan (its fastest amplitude)")
+        sub.add_argument("--threads", type=int, metavar="N", help="numba threads")
+    ev_table = ev_stages.add_parser("table", help="per controller: success, steps, cycles, failures, cost (CSV, MD)")
+    ev_table.add_argument("--maps", nargs="+", required=True, metavar="MAP.nc")
+    ev_table.add_argument("--case-study", required=True, metavar="CASE.nc")
+    ev_table.add_argument("--csv", required=True, metavar="FILE.csv")
+    ev_table.set_defaults(func=_evaluate_table)
 
     sweep = stages.add_parser(
         "sweep", help="the training sweep (Figs. 3-4): summary table, figures, the case-study policy",

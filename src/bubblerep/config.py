@@ -18,7 +18,7 @@ from typing import Any, ClassVar
 from .agents.settings import DDPGSettings, TrainingSettings
 from .envs.settings import EnvSettings
 from .experiments.runs import RunSet, Sweep
-from .experiments.settings import BifurcationSettings, LinearTheorySettings
+from .experiments.settings import BifurcationSettings, EvaluationSettings, LinearTheorySettings
 from .params import ParameterError, Section, Solver, System, bounded, canonical_json, choice
 
 PHYSICS_SECTIONS = ("liquid", "bubble", "drive", "model")
@@ -54,11 +54,12 @@ class Config:
     env: EnvSettings
     agent: DDPGSettings
     training: TrainingSettings
+    evaluation: EvaluationSettings
     ablation: RunSet
     sweep: Sweep
 
 
-_STAGE_SECTIONS = {
+STAGE_SECTIONS = {
     "solver": Solver,
     "linear_theory": LinearTheorySettings,
     "bifurcation": BifurcationSettings,
@@ -66,9 +67,10 @@ _STAGE_SECTIONS = {
     "env": EnvSettings,
     "agent": DDPGSettings,
     "training": TrainingSettings,
+    "evaluation": EvaluationSettings,
 }
 RUN_SET_SECTIONS = {"ablation": RunSet, "sweep": Sweep}
-SECTIONS = (*PHYSICS_SECTIONS, *_STAGE_SECTIONS, *RUN_SET_SECTIONS)
+SECTIONS = (*PHYSICS_SECTIONS, *STAGE_SECTIONS, *RUN_SET_SECTIONS)
 DEFAULT_RUN_NAME = "paper"
 
 
@@ -85,9 +87,15 @@ def validate_config(config: Mapping[str, Any] | None) -> Config:
     for name, value in config.items():
         if value is not None and not isinstance(value, Mapping):
             raise ParameterError(f"config section {name} must be a mapping of keys, got {value!r}")
-    stages = {name: cls.from_dict(config.get(name)) for name, cls in _STAGE_SECTIONS.items()}
+    stages = {name: cls.from_dict(config.get(name)) for name, cls in STAGE_SECTIONS.items()}
     run_sets = {name: cls.from_dict(name, config.get(name), config) for name, cls in RUN_SET_SECTIONS.items()}
     return Config(run_name=run_name, system=System.from_dict(config), **stages, **run_sets)
+
+
+def resolved_sections(cfg: Config) -> dict[str, Any]:
+    """Every physics and stage section with its defaults filled in (the run-set sections left out):
+    a key left out and a key at its default give the same text."""
+    return {**cfg.system.to_dict(), **{name: getattr(cfg, name).to_dict() for name in STAGE_SECTIONS}}
 
 
 def read_config(path: str | Path | None = None, text: str | None = None) -> dict[str, Any]:
@@ -162,7 +170,7 @@ def json_schema() -> dict[str, Any]:
 
     from .params import Bubble, Drive, Liquid, ModelSwitches
 
-    classes = {"liquid": Liquid, "bubble": Bubble, "drive": Drive, "model": ModelSwitches, **_STAGE_SECTIONS}
+    classes = {"liquid": Liquid, "bubble": Bubble, "drive": Drive, "model": ModelSwitches, **STAGE_SECTIONS}
     properties = {}
     for name, cls in classes.items():
         properties[name] = {

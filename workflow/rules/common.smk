@@ -3,7 +3,7 @@ import os
 import sys
 
 from bubblerep import sources
-from bubblerep.config import PHYSICS_SECTIONS, sections_json, validate_config
+from bubblerep.config import PHYSICS_SECTIONS, resolved_sections, sections_json, validate_config
 from bubblerep.params import canonical_json
 
 # the bubblerep command of the interpreter running Snakemake (no activated environment needed)
@@ -34,9 +34,14 @@ def results_only(cfg):
             if isinstance(section, dict) else section for name, section in cfg.items()}
 
 
+# the config with every physics and stage section resolved (defaults filled in), the run sets as given
+RESOLVED = {**config, **resolved_sections(SETTINGS)}
+
+
 def stage_config(*sections):
-    """Canonical JSON of the config sections a rule depends on (execution keys left out): params and CLI input."""
-    return sections_json(results_only(config), *sections)
+    """Canonical JSON of the config sections a rule depends on, defaults filled in and execution keys
+    left out: the rule's params and its CLI input."""
+    return sections_json(results_only(RESOLVED), *sections)
 
 
 def pa1_tag(value):

@@ -18,7 +18,7 @@ rule ablation_grid:
     threads: 1
     params:
         config=lambda w: run_config("ablation", w.run, w.seed),
-        source=stage_source("experiments.policy_grid", "agents.policy"),
+        source=stage_source("experiments.evaluation_map", "controllers", "agents.policy"),
         points=ABLATION.eval_grid_points,
         max_steps=ABLATION.eval_max_steps,
     shell:

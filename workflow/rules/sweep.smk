@@ -5,6 +5,10 @@ SWEEP = SETTINGS.sweep
 SWEEP_RESULTS = RESULTS + "/train"
 COMMITTED_POLICY = os.path.join(workflow.basedir, "models", "case_study_policy.pt")
 SWEEP_FIGURES = {"fig3": "fig3_episodic_return", "fig4": "fig4_episode_length"}
+# the sweep section as far as the case-study policy depends on it: its own run, seeds, choice
+CASE_STUDY_SECTION = canonical_json({"sweep": {
+    "runs": {SWEEP.case_study: SWEEP.runs[SWEEP.case_study]}, "seeds": list(SWEEP.seeds_of(SWEEP.case_study)),
+    "case_study": SWEEP.case_study, "case_study_policy": SWEEP.case_study_policy}})
 
 
 rule sweep_summary:
@@ -69,7 +73,7 @@ rule case_study_policy:
         LOGS + "/case_study_policy.log",
     threads: 1
     params:
-        config=stage_config("sweep"),
+        config=CASE_STUDY_SECTION,
         source=stage_source("experiments.sweep"),
     shell:
         "{BUBBLEREP} sweep case-study --config-json {params.config:q} --results {SWEEP_RESULTS} "

@@ -486,6 +486,93 @@ properties:
         default: last
         description: 'the exported policy: the last, or the best on the eval grid (highest success, then
           fewest steps)'
+  evaluation:
+    type: object
+    description: 'The ``evaluation`` config section: the controllers, the map (Fig. 5) and the case study
+      (Fig. 6).'
+    additionalProperties: false
+    properties:
+      map_points:
+        type: integer
+        minimum: 2
+        default: 101
+        description: 'the map: this many x0 times this many x_T over the env window'
+      max_steps:
+        type: integer
+        minimum: 1
+        default: 20
+        description: training used 12; 20 leaves room to count the paper's 'under 15 steps' actions per
+          evaluation episode
+      push_pa_start_bar:
+        type: number
+        minimum: 0.0
+        default: 0.05
+        description: 'constant-push scan: first amplitude bar'
+      push_pa_stop_bar:
+        type: number
+        minimum: 0.0
+        default: 1.0
+        description: 'constant-push scan: last amplitude bar'
+      push_pa_steps:
+        type: integer
+        minimum: 1
+        default: 96
+        description: 'constant-push scan: amplitudes (evenly spaced)'
+      push_max_steps:
+        type: integer
+        minimum: 1
+        default: 400
+        description: 'constant-push scan: give up after this many steps actions'
+      linear_pa_max_bar:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+        minItems: 1
+        default:
+        - 0.2
+        - 0.1
+        description: 'linear feedback: [PA0, PA1] limits where linear theory holds for this bubble (README)
+          bar'
+      search_candidates:
+        type: integer
+        minimum: 2
+        default: 11
+        description: 'direct search: candidates^2 amplitude pairs per decision'
+      search_map_points:
+        type: integer
+        minimum: 2
+        default: 11
+        description: 'direct search: its own (smaller) map'
+      case_x0_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        default: 0.05
+        description: case study start (paper 0.05) lambda0
+      case_x_target_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        default: 0.25
+        description: case study target (paper 0.25) lambda0
+      case_max_steps:
+        type: integer
+        minimum: 1
+        default: 100
+        description: 'case study: steps allowed to every controller actions'
+      case_points_at_steps:
+        type: array
+        items:
+          type: integer
+        minItems: 1
+        default:
+        - 1
+        - 2
+        - 3
+        - -1
+        description: 'Fig. 7''s points 1-4: the starts of these steps of the RL trajectory (1 = the first;
+          -1 = the last) step'
   ablation:
     type: object
     description: 'A config section of runs: ``runs`` (name -> overrides), default ``seeds``, and the final

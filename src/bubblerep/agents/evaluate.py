@@ -47,9 +47,10 @@ def grid_pairs(lo: float, hi: float, points: int) -> tuple[np.ndarray, np.ndarra
     return x0.ravel(), x_target.ravel()
 
 
-def evaluate_pairs(act: Callable[[np.ndarray], np.ndarray], env_like, x0, x_target, max_steps: int, *,
+def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, x_target, max_steps: int, *,
                    gamma: float = 0.99, success_absorbing: bool = True) -> PairEvaluation:
-    """Run ``act`` (batched obs -> actions in bar) from each (x0, x_T) for at most ``max_steps`` steps.
+    """Run ``act`` (batched obs, simulation state -> actions in bar; a :mod:`bubblerep.controllers`
+    controller) from each (x0, x_T) for at most ``max_steps`` steps.
 
     ``env_like`` is a :class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` whose system,
     solver and env settings (and numba threads) are used. The discounted return adds, for an
@@ -70,7 +71,7 @@ def evaluate_pairs(act: Callable[[np.ndarray], np.ndarray], env_like, x0, x_targ
     x_final = x0.copy()
     actions = np.full((n, max_steps, 2), np.nan)
     for k in range(max_steps):
-        a = np.asarray(act(obs), np.float32)
+        a = np.asarray(act(obs, env.simulation_state()), np.float32)
         actions[running, k] = a[running]
         obs, reward, terminated, truncated, info = env.step(a)
         ret[running] += gamma ** k * reward[running]

@@ -135,8 +135,8 @@ def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: Training
     env_settings = env.settings
     x0, x_target = grid_pairs(env_settings.x_min_over_lambda, env_settings.x_max_over_lambda,
                               settings.eval_grid_points)
-    result = evaluate_pairs(agent.act, env, x0, x_target, settings.eval_max_steps, gamma=agent_settings.gamma,
-                            success_absorbing=agent_settings.success_end == "absorbing")
+    result = evaluate_pairs(lambda obs, state: agent.act(obs), env, x0, x_target, settings.eval_max_steps,
+                            gamma=agent_settings.gamma, success_absorbing=agent_settings.success_end == "absorbing")
     with torch.no_grad():
         obs = torch.as_tensor(result.first_obs, device=agent.device)
         q0 = agent.critic(obs, agent.actor(obs)).cpu().numpy()

@@ -129,6 +129,11 @@ class BubblePositionVectorEnv(VectorEnv):
                 "reset": np.isin(np.arange(n), resetting)}
         return obs, reward.astype(np.float64), terminated, truncated, info
 
+    def simulation_state(self) -> dict[str, np.ndarray]:
+        """What a controller may read besides the observation: state ``y`` (n, 4), time ``tau``
+        (cycles), step proposal ``h`` (cycles) and target ``x_target`` (copies)."""
+        return {"y": self._y.copy(), "tau": self._tau.copy(), "h": self._h.copy(), "x_target": self._x_target.copy()}
+
     # -- checkpointing: the whole simulation state, so a resumed run continues exactly
     def get_state(self) -> dict[str, Any]:
         return {"y": self._y.copy(), "tau": self._tau.copy(), "h": self._h.copy(),

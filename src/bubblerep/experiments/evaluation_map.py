@@ -1,12 +1,13 @@
 """A deterministic controller on an x0 x x_T grid: steps to the target per pair (Fig. 5's data).
 
 Every pair is one episode from rest; all pairs step together through one batched
-environment (see :func:`bubblerep.agents.evaluate.evaluate_pairs`).
+environment (see :func:`bubblerep.agents.evaluate.evaluate_pairs`), in chunks of
+at most ``chunk`` pairs.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import time
 
 import numpy as np
 import xarray as xr
@@ -16,13 +17,35 @@ from ..envs.vector_env import BubblePositionVectorEnv
 from ..io import cf
 
 
-def policy_grid(act: Callable[[np.ndarray], np.ndarray], system, solver, env_settings, points: int,
-                max_steps: int, *, gamma: float = 0.99, success_absorbing: bool = True) -> xr.Dataset:
-    """Dataset over (x0, x_target) of success, steps, final distance, failures and return."""
+class _Timed:
+    """A controller that adds up the seconds spent in its decisions."""
+
+    def __init__(self, controller):
+        self.controller, self.seconds = controller, 0.0
+
+    def __call__(self, obs, state):
+        start = time.perf_counter()
+        out = self.controller(obs, state)
+        self.seconds += time.perf_counter() - start
+        return out
+
+
+def evaluation_map(controller, system, solver, env_settings, points: int, max_steps: int, *, gamma: float = 0.99,
+                   success_absorbing: bool = True, chunk: int = 16384) -> xr.Dataset:
+    """Dataset over (x0, x_target) of success, steps, final distance, failures and return.
+
+    ``controller``: ``(obs, simulation state) -> amplitudes`` (see :mod:`bubblerep.controllers`).
+    """
     lo, hi = env_settings.x_min_over_lambda, env_settings.x_max_over_lambda
     x0, x_target = grid_pairs(lo, hi, points)
     env = BubblePositionVectorEnv(1, system, solver, env_settings)
-    res = evaluate_pairs(act, env, x0, x_target, max_steps, gamma=gamma, success_absorbing=success_absorbing)
+    start = time.perf_counter()
+    timed = _Timed(controller)
+    parts = [evaluate_pairs(timed, env, x0[i:i + chunk], x_target[i:i + chunk], max_steps, gamma=gamma,
+                            success_absorbing=success_absorbing) for i in range(0, x0.size, chunk)]
+    seconds = time.perf_counter() - start
+    res = type(parts[0])(**{k: np.concatenate([getattr(p, k) for p in parts])
+                            for k in parts[0].__dataclass_fields__})
     axis = np.linspace(lo, hi, points)
     shape = (points, points)
     dims = ("x0", "x_target")
@@ -50,7 +73,9 @@ def policy_grid(act: Callable[[np.ndarray], np.ndarray], system, solver, env_set
             "x0": ("x0", axis, cf("lambda0", "initial position x0/lambda0")),
             "x_target": ("x_target", axis, cf("lambda0", "target position x_T/lambda0")),
         },
-        attrs={"max_steps": int(max_steps), "success_rate": res.success_rate,
+        attrs={"controller": getattr(controller, "name", "policy"), "max_steps": int(max_steps),
+               "success_rate": res.success_rate, "decisions": int(res.steps.sum()), "seconds": seconds,
+               "seconds_per_decision": timed.seconds / max(1, int(res.steps.sum())),
                "mean_steps_to_target": res.mean_steps_to_target,
                "success_within_15_steps": float((res.success & (res.steps <= 15)).mean()),
                "failed_simulations": int(res.failed.sum())},

@@ -1,0 +1,14 @@
+"""Controllers: what chooses the amplitudes [PA0, PA1] (bar) each environment step, batched.
+
+Every controller is called as ``controller(obs, state)`` with the batched observation
+(n, 3) and the environments' simulation state (:meth:`BubblePositionVectorEnv.simulation_state`:
+``y`` (n, 4), ``tau``, ``h``, ``x_target``), and returns (n, 2) amplitudes in bar. The
+trained policy reads only ``obs``; the baselines read the true position and target.
+"""
+
+from .base import Controller, PolicyController
+from .constant_push import ConstantPush
+from .direct_search import DirectSearch
+from .linear_feedback import LinearFeedback
+
+__all__ = ["Controller", "PolicyController", "ConstantPush", "LinearFeedback", "DirectSearch"]

@@ -1,0 +1,46 @@
+"""The controllers side by side: map success, steps and cycles, failures, decision cost, case-study cycles."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import xarray as xr
+
+
+def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
+    """One row per map (its ``controller`` attribute), with the controller's case-study cycles beside."""
+    import pandas as pd
+
+    case_cycles = dict(zip(case.controller.values.tolist(), case.cycles_needed.values.tolist()))
+    policy_cycles = case_cycles.get("policy", -1)
+    rows = []
+    for ds in maps:
+        name = ds.attrs["controller"]
+        reached = ds.steps.values[ds.success.values == 1]
+        cycles = case_cycles.get(name, -1)
+        rows.append({
+            "controller": name, "map_points": int(ds.sizes["x0"]), "max_steps": int(ds.attrs["max_steps"]),
+            "success": float(ds.attrs["success_rate"]),
+            "success_within_15_steps": float(ds.attrs["success_within_15_steps"]),
+            "mean_steps_to_target": float(reached.mean()) if reached.size else np.nan,
+            "median_steps_to_target": float(np.median(reached)) if reached.size else np.nan,
+            "mean_cycles_to_target": float(reached.mean() * case.attrs["step_cycles"]) if reached.size else np.nan,
+            "failed_simulations": int(ds.attrs["failed_simulations"]),
+            "ms_per_decision": 1e3 * float(ds.attrs["seconds_per_decision"]),
+            "case_cycles": int(cycles),
+            "case_ratio_to_policy": cycles / policy_cycles if cycles > 0 and policy_cycles > 0 else np.nan,
+        })
+    return pd.DataFrame(rows)
+
+
+def markdown_table(table) -> str:
+    lines = ["| controller | map | success | within 15 steps | mean (median) steps to target | mean cycles "
+             "| failed sims | ms per decision | case study 0.05 → 0.25: cycles (× policy) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in table.itertuples():
+        case = f"{r.case_cycles} ({r.case_ratio_to_policy:.1f}×)" if r.case_cycles > 0 else "not reached"
+        lines.append(f"| {r.controller} | {r.map_points}² | {r.success:.1%} | {r.success_within_15_steps:.1%} "
+                     f"| {r.mean_steps_to_target:.2f} ({r.median_steps_to_target:.0f}) | {r.mean_cycles_to_target:.0f} "
+                     f"| {r.failed_simulations} | {r.ms_per_decision:.3g} | {case} |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,135 @@
+"""The evaluation stage: the controllers built from the config, the constant-push scan, the case study.
+
+Each function returns an xarray Dataset; the evaluation map itself is
+:func:`bubblerep.experiments.evaluation_map.evaluation_map`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+from gymnasium.vector import AutoresetMode
+
+from ..agents.evaluate import evaluate_pairs
+from ..controllers import ConstantPush, DirectSearch, LinearFeedback, PolicyController
+from ..envs.vector_env import BubblePositionVectorEnv
+from ..io import cf
+from .settings import EvaluationSettings
+
+CONTROLLERS = ("policy", "constant_push", "linear_feedback", "direct_search")
+
+
+def make_controller(name: str, system, solver, env_settings, evaluation: EvaluationSettings, *, policy=None,
+                    push_amplitude_bar: float | None = None, threads: int | None = None):
+    """The controller ``name`` (one of :data:`CONTROLLERS`) with the config's settings."""
+    if name == "policy":
+        if policy is None:
+            raise ValueError("the policy controller needs a policy")
+        return PolicyController(policy)
+    if name == "constant_push":
+        if push_amplitude_bar is None:
+            raise ValueError("the constant push needs its amplitude (the scan's fastest)")
+        return ConstantPush(system, push_amplitude_bar)
+    if name == "linear_feedback":
+        return LinearFeedback(system, evaluation.linear_pa_max_bar, env_settings.step_cycles,
+                              env_settings.success_tolerance_over_lambda)
+    if name == "direct_search":
+        return DirectSearch(system, solver, evaluation.search_candidates,
+                            (env_settings.pa_min_bar, env_settings.pa_max_bar), env_settings.step_cycles, threads)
+    raise ValueError(f"unknown controller {name!r}; one of {', '.join(CONTROLLERS)}")
+
+
+def push_scan(system, solver, env_settings, evaluation: EvaluationSettings) -> xr.Dataset:
+    """Cycles from the case study's start to its target under a constant push, per amplitude (one batch)."""
+    amps = evaluation.push_grid_bar
+    env = BubblePositionVectorEnv(1, system, solver, env_settings)
+    res = evaluate_pairs(ConstantPush(system, amps), env, np.full(amps.size, evaluation.case_x0_over_lambda),
+                         np.full(amps.size, evaluation.case_x_target_over_lambda), evaluation.push_max_steps)
+    cycles = np.where(res.success, res.steps * env_settings.step_cycles, -1)
+    reached = np.flatnonzero(res.success)
+    fastest = reached[np.argmin(cycles[reached])] if reached.size else None
+    # the amplitude the constant-push controller uses: the fastest, or (none reaching) the closest
+    chosen = fastest if fastest is not None else int(np.argmin(res.final_distance))
+    return xr.Dataset(
+        {"success": ("amplitude", res.success.astype(np.int8), cf("1", "target reached (1) or not (0)")),
+         "cycles": ("amplitude", cycles, cf("acoustic cycles", "cycles to the target (steps x step_cycles); -1: not")),
+         "final_distance": ("amplitude", res.final_distance, cf("lambda0", "|x - x_T| at the end")),
+         "failed": ("amplitude", res.failed.astype(np.int8), cf("1", "a simulation failed"))},
+        coords={"amplitude": ("amplitude", amps, cf("bar", "constant amplitude of the pushing component"))},
+        attrs={"x0": evaluation.case_x0_over_lambda, "x_target": evaluation.case_x_target_over_lambda,
+               "max_steps": evaluation.push_max_steps,
+               "fastest_amplitude_bar": float(amps[fastest]) if fastest is not None else np.nan,
+               "fastest_cycles": int(cycles[fastest]) if fastest is not None else -1,
+               "push_amplitude_bar": float(amps[chosen])},
+    )
+
+
+def run_episode(controller, system, solver, env_settings, x0: float, x_target: float, max_steps: int) -> dict:
+    """One episode with one controller, recorded per step: the state at its start, the action,
+    the per-cycle mean positions. Ends at success, failure or ``max_steps``."""
+    env = BubblePositionVectorEnv(1, system, solver, env_settings, max_episode_steps=max_steps,
+                                  autoreset_mode=AutoresetMode.DISABLED)
+    obs, _ = env.reset(seed=0, options={"x0": x0, "x_target": x_target})
+    starts, actions, x_cycles = [], [], []
+    success = failed = False
+    for _ in range(max_steps):
+        state = env.simulation_state()
+        action = np.asarray(controller(obs, state), float)
+        starts.append(np.concatenate([state["y"][0], [state["tau"][0], state["h"][0]]]))
+        obs, _, terminated, truncated, info = env.step(action.astype(np.float32))
+        actions.append(info["pa_bar"][0])
+        x_cycles.append(info["x_mean_cycles"][0])
+        success, failed = bool(info["success"][0]), bool(info["failed"][0])
+        if terminated[0] or truncated[0]:
+            break
+    return {"start": np.array(starts), "action": np.array(actions), "x_cycles": np.concatenate(x_cycles),
+            "success": success, "failed": failed, "steps": len(actions)}
+
+
+STATE_COMPONENTS = ["R/R0", "d(R/R0)/dtau", "x/lambda0", "d(x/lambda0)/dtau", "tau", "h"]
+
+
+def case_study(controllers, system, solver, env_settings, evaluation: EvaluationSettings) -> xr.Dataset:
+    """Every controller from the case study's start to its target; the points (Fig. 7's states) on the first.
+
+    ``controllers``: name -> controller, the trained policy first (the points are taken on it).
+    """
+    runs = {name: run_episode(c, system, solver, env_settings, evaluation.case_x0_over_lambda,
+                              evaluation.case_x_target_over_lambda, evaluation.case_max_steps)
+            for name, c in controllers.items()}
+    names = list(runs)
+    n_steps = max(r["steps"] for r in runs.values())
+    cycles = env_settings.step_cycles
+    pa = np.full((len(names), n_steps, 2), np.nan)
+    x = np.full((len(names), n_steps * cycles), np.nan)
+    for i, r in enumerate(runs.values()):
+        pa[i, :r["steps"]] = r["action"]
+        x[i, :r["x_cycles"].size] = r["x_cycles"]
+    first = runs[names[0]]
+    # a point past the trajectory's end (a run of fewer steps) falls on its last step start
+    steps = [min(max(s if s > 0 else first["steps"] + 1 + s, 1), first["steps"])
+             for s in evaluation.case_points_at_steps]
+    point_state = first["start"][[s - 1 for s in steps]]
+    needed = np.array([r["steps"] if r["success"] else -1 for r in runs.values()])
+    return xr.Dataset(
+        {"pa": (("controller", "step", "component"), pa, cf("bar", "amplitudes chosen at each step")),
+         "x_mean": (("controller", "cycle"), x, cf("lambda0", "per-cycle mean position")),
+         "steps_needed": ("controller", needed, cf("1", "steps to the target; -1: not reached")),
+         "cycles_needed": ("controller", np.where(needed > 0, needed * cycles, -1),
+                           cf("acoustic cycles", "cycles to the target; -1: not reached")),
+         "failed": ("controller", np.array([r["failed"] for r in runs.values()], np.int8),
+                    cf("1", "a simulation failed")),
+         "point_step": ("point", np.array(steps), cf("1", f"the {names[0]} step starting at each point")),
+         "point_state": (("point", "state"), point_state,
+                         cf("1", "state at the point: R/R0, its tau-derivative, x/lambda0, its tau-derivative, "
+                                 "tau (cycles; the acoustic phase is its fraction), the step proposal h (cycles)")),
+         "point_action": (("point", "component"), first["action"][[s - 1 for s in steps]],
+                          cf("bar", f"the {names[0]}'s action at the point"))},
+        coords={"controller": ("controller", names), "step": ("step", np.arange(1, n_steps + 1)),
+                "cycle": ("cycle", np.arange(1, n_steps * cycles + 1), cf("1", "acoustic cycle (end)")),
+                "component": ("component", ["pa0", "pa1"]), "point": ("point", np.arange(1, len(steps) + 1)),
+                "state": ("state", STATE_COMPONENTS)},
+        attrs={"x0": evaluation.case_x0_over_lambda, "x_target": evaluation.case_x_target_over_lambda,
+               "tolerance": env_settings.success_tolerance_over_lambda, "step_cycles": cycles,
+               "max_steps": evaluation.case_max_steps},
+    )

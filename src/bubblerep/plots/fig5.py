@@ -1,0 +1,43 @@
+"""Fig. 5: steps needed to reach the target over (x0, x_T), one panel per controller, one colour scale."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import xarray as xr
+from matplotlib import colormaps
+from matplotlib.colors import BoundaryNorm
+from matplotlib.figure import Figure
+
+from .style import new_figure, styled
+
+TITLES = {"policy": "trained policy (RL)", "constant_push": "constant push", "linear_feedback": "linear feedback",
+          "direct_search": "direct search"}
+
+
+@styled
+def plot(maps: Sequence[xr.Dataset]) -> Figure:
+    """``maps``: one evaluation map per controller (``evaluation_map`` Datasets)."""
+    max_steps = max(int(ds.attrs["max_steps"]) for ds in maps)
+    cols = min(2, len(maps))
+    rows = -(-len(maps) // cols)
+    fig = new_figure(3.4 * cols + 0.8, 3.2 * rows)
+    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
+    cmap = colormaps["viridis"].resampled(max_steps).with_extremes(bad="0.85")
+    norm = BoundaryNorm(np.arange(0.5, max_steps + 1.5), cmap.N)
+    for ax, ds in zip(axes, maps):
+        steps = np.where(ds.steps.values > 0, ds.steps.values, np.nan).T  # rows: x_T
+        x0, xt = ds.x0.values, ds.x_target.values
+        image = ax.pcolormesh(x0, xt, steps, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+        name = ds.attrs["controller"]
+        ax.set_title(f"{TITLES.get(name, name)}: {ds.attrs['success_rate']:.0%} reached", loc="left")
+        ax.set_xlabel("$x_0/\\lambda_0$")
+        ax.set_ylabel("$x_T/\\lambda_0$")
+        ax.set_aspect("equal")
+    for ax in axes[len(maps):]:
+        ax.set_visible(False)
+    bar = fig.colorbar(image, ax=axes[:len(maps)].tolist(), shrink=0.8,
+                       ticks=np.unique(np.linspace(1, max_steps, min(max_steps, 8)).round()))
+    bar.set_label(f"steps to the target (grey: not within {max_steps})")
+    return fig

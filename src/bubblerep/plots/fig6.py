@@ -1,0 +1,66 @@
+"""Fig. 6: the case study, x0 = 0.05 to x_T = 0.25: position per cycle (top), amplitudes per step (bottom)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import xarray as xr
+from matplotlib.figure import Figure
+
+from .fig5 import TITLES
+from .style import COMPONENT_COLORS, new_figure, styled
+
+STYLES = {"policy": ("k", "-"), "constant_push": ("#8e44ad", "--"), "linear_feedback": ("#e67e22", "-."),
+          "direct_search": ("#16a085", ":")}
+
+
+def _position(ax, ds, names, target, tol):
+    ax.axhspan(target - tol, target + tol, color="0.85", lw=0, label=f"target ± {tol:g}")
+    for name in names:
+        run = ds.sel(controller=name)
+        color, ls = STYLES.get(str(name), ("0.3", "-"))
+        n = int(np.isfinite(run.x_mean.values).sum())
+        label = f"{TITLES.get(str(name), name)}: " + (f"{int(run.cycles_needed)} cycles" if run.cycles_needed > 0
+                                                     else "not reached")
+        ax.plot(ds.cycle.values[:n], run.x_mean.values[:n], color=color, ls=ls, lw=1.3, label=label)
+    ax.set_ylabel("$x/\\lambda_0$ (cycle mean)")
+    ax.grid(alpha=0.3, lw=0.5)
+
+
+@styled
+def plot(datasets: Sequence[xr.Dataset]) -> Figure:
+    """``datasets``: one case-study Dataset (``case_study``); its first controller is the trained policy.
+
+    Top: the policy's trajectory on its own time scale with points 1-4 (Fig. 7's states);
+    middle: its amplitudes per step; bottom: every controller, log time.
+    """
+    ds = datasets[0]
+    fig = new_figure(7.0, 8.0)
+    top, middle, bottom = fig.subplots(3, 1, height_ratios=[3, 2, 3])
+    target, tol, cycles = ds.attrs["x_target"], ds.attrs["tolerance"], int(ds.attrs["step_cycles"])
+    first = str(ds.controller.values[0])
+    run = ds.sel(controller=first)
+    steps = int(np.isfinite(run.pa.values[:, 0]).sum())
+    _position(top, ds, [first], target, tol)
+    for k, (step, state) in enumerate(zip(ds.point_step.values, ds.point_state.values), start=1):
+        cycle, x = (step - 1) * cycles, state[2]
+        top.axvline(cycle, color="#c0392b", ls="--", lw=0.8)
+        top.annotate(str(k), (cycle, x), xytext=(3, 6), textcoords="offset points", color="#c0392b", fontsize=9)
+    top.set_xlim(0, steps * cycles * 1.02)
+    top.legend(loc="lower right", fontsize=7, title="points 1-4: Fig. 7's states")
+    edges = np.arange(steps + 1) * cycles
+    for j, (label, color) in enumerate((("$P_{A0}$ (25 kHz)", COMPONENT_COLORS["f0"]),
+                                         ("$P_{A1}$ (50 kHz)", COMPONENT_COLORS["f1"]))):
+        middle.stairs(run.pa.values[:steps, j], edges, color=color, lw=1.5, label=label)
+    middle.set_xlim(top.get_xlim())
+    middle.set_ylim(-0.03, 1.05)
+    middle.set_ylabel(f"{TITLES.get(first, first)}\namplitude, bar")
+    middle.set_xlabel("acoustic cycle")
+    middle.legend(loc="upper right", fontsize=7)
+    middle.grid(alpha=0.3, lw=0.5)
+    _position(bottom, ds, ds.controller.values, target, tol)
+    bottom.set_xscale("log")
+    bottom.set_xlabel("acoustic cycle (log scale)")
+    bottom.legend(loc="upper left", fontsize=7, title="every controller")
+    return fig
