@@ -1,6 +1,6 @@
 # bubblerep: every figure of the paper from its config.
 #   snakemake --cores 2 all                          the paper's settings (config/config.yaml)
-#   snakemake --cores 2 fig2                         one figure (targets: fig1 ... fig6)
+#   snakemake --cores 2 fig2                         one figure (targets: fig1 ... fig7)
 #   snakemake --cores 2 case_study_policy            the policy the evaluation stages use
 #   snakemake --cores 2 learning_ablation            the learning study (README, Learning)
 #   snakemake --cores 2 all --configfile config/quick.yaml   the same DAG in minutes
@@ -22,6 +22,7 @@ include: "workflow/rules/training.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/learning.smk"
 include: "workflow/rules/evaluate.smk"
+include: "workflow/rules/maps.smk"
 
 
 rule all:
@@ -37,3 +38,5 @@ rule all:
         rules.fig6.output,
         rules.push_scan_figure.output,
         rules.controllers_table.output,
+        rules.fig7.output,
+        rules.velocity_summary.output,

@@ -118,6 +118,28 @@ sweep:                           # Figs. 3-4 (paper Section 3.1): Table 1 fixed,
   case_study: tanh_256_256       # the run whose policy Figs. 5-7 use (its seed: best evaluation during training)
   case_study_policy: trained     # trained: the sweep's; committed: models/case_study_policy.pt (no training)
 
+evaluation:                      # Figs. 5-6 (paper Section 4): the controllers on the map and the case study
+  map_points: 101                # the map: 101 x0 times 101 x_T over the window (paper)
+  max_steps: 20                  # actions per map episode: training used 12; 20 shows the paper's "< 15 steps"
+  push_pa_start_bar: 0.05        # constant push, the paper's "naive approach": the amplitudes scanned on
+  push_pa_stop_bar: 1.0          # the case study; it arrives only for about 0.135-0.145 bar (README),
+  push_pa_steps: 96              # hence the 0.01-bar grid; the map uses the fastest
+  push_max_steps: 400            # give up after 20 000 cycles
+  linear_pa_max_bar: [0.2, 0.1]  # linear feedback: [PA0, PA1] where linear theory holds within 15 % (README)
+  search_candidates: 11          # direct search: 11 x 11 candidate pairs simulated per decision
+  search_map_points: 11          # ... on its own 11 x 11 map (121 one-step simulations per decision)
+  case_x0_over_lambda: 0.05      # the case study (Fig. 6): 0.05 -> 0.25
+  case_x_target_over_lambda: 0.25
+  case_max_steps: 100            # steps allowed to each controller on it
+  case_points_at_steps: [1, 2, 3, -1]  # Fig. 7's points 1-4: starts of the first three steps and of the last
+
+velocity_map:                    # Fig. 7: one step at every (PA0, PA1) from each case-study point
+  pa0_points: 256                # paper: 256 x 256 over [0, 1] bar
+  pa1_points: 256
+  pa_max_bar: 1.0
+  backend: auto                  # cuda where a CUDA GPU is present, else the parallel CPU driver
+  neighbourhood_bar: 0.05        # robustness: mean velocity within +-0.05 bar of the agent's action / the optimum
+
 ablation:                        # the learning study (README, "Learning"): snakemake learning_ablation
   seeds: [1]                     # one seed per single change; three where it matters (below)
   eval_grid_points: 21           # final score: the exported policy from 21 x 21 (x0, x_T) pairs...

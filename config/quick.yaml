@@ -26,6 +26,21 @@ training:
 
 # sweep: not given, so the paper's eight networks (one seed each), each trained as above
 
+evaluation:
+  map_points: 11                 # paper: 101
+  max_steps: 20
+  push_pa_start_bar: 0.13        # paper: 0.05 ... 1.0 in 96 steps
+  push_pa_stop_bar: 0.15
+  push_pa_steps: 3
+  push_max_steps: 400
+  search_candidates: 5           # paper: 11
+  search_map_points: 5           # paper: 11
+  case_max_steps: 40
+
+velocity_map:
+  pa0_points: 32                 # paper: 256
+  pa1_points: 32
+
 ablation:                        # snakemake learning_ablation --configfile config/quick.yaml: a few minutes
   seeds: [1]
   eval_grid_points: 5

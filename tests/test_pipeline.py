@@ -30,6 +30,7 @@ TINY = {
     "evaluation": {"map_points": 2, "max_steps": 2, "push_pa_start_bar": 0.14, "push_pa_stop_bar": 0.2,
                    "push_pa_steps": 2, "push_max_steps": 2, "search_candidates": 2, "search_map_points": 2,
                    "case_max_steps": 3},
+    "velocity_map": {"pa0_points": 3, "pa1_points": 2, "backend": "cpu"},
 }
 TARGETS = ("all", "learning_ablation")
 
@@ -183,8 +184,11 @@ def test_tiny_evaluation_maps_every_controller_and_renders_figs_5_6(workdir):
     assert table["controller"].tolist() == ["policy", "constant_push", "linear_feedback", "direct_search"]
     case = load_netcdf(root / "case_study.nc")
     assert case.point_state.shape == (4, 6) and list(case.controller.values)[0] == "policy"
-    for stem in ("fig5_evaluation_map", "fig6_case_study", "push_scan"):
+    for stem in ("fig5_evaluation_map", "fig6_case_study", "push_scan", "fig7_velocity_maps"):
         assert (workdir / "figures" / "tiny" / f"{stem}.png").stat().st_size > 1000
+    vmap = load_netcdf(workdir / "results" / "tiny" / "velocity_maps" / "point4.nc")
+    assert dict(vmap.sizes) == {"pa0": 3, "pa1": 2} and vmap.attrs["backend"] == "cpu"
+    assert (workdir / "results" / "tiny" / "velocity_maps" / "summary.csv").is_file()
 
 
 def test_retraining_another_sweep_run_reruns_no_evaluation(workdir):

@@ -18,7 +18,7 @@ from typing import Any, ClassVar
 from .agents.settings import DDPGSettings, TrainingSettings
 from .envs.settings import EnvSettings
 from .experiments.runs import RunSet, Sweep
-from .experiments.settings import BifurcationSettings, EvaluationSettings, LinearTheorySettings
+from .experiments.settings import BifurcationSettings, EvaluationSettings, LinearTheorySettings, VelocityMapSettings
 from .params import ParameterError, Section, Solver, System, bounded, canonical_json, choice
 
 PHYSICS_SECTIONS = ("liquid", "bubble", "drive", "model")
@@ -55,6 +55,7 @@ class Config:
     agent: DDPGSettings
     training: TrainingSettings
     evaluation: EvaluationSettings
+    velocity_map: VelocityMapSettings
     ablation: RunSet
     sweep: Sweep
 
@@ -68,6 +69,7 @@ STAGE_SECTIONS = {
     "agent": DDPGSettings,
     "training": TrainingSettings,
     "evaluation": EvaluationSettings,
+    "velocity_map": VelocityMapSettings,
 }
 RUN_SET_SECTIONS = {"ablation": RunSet, "sweep": Sweep}
 SECTIONS = (*PHYSICS_SECTIONS, *STAGE_SECTIONS, *RUN_SET_SECTIONS)

@@ -573,6 +573,41 @@ properties:
         - -1
         description: 'Fig. 7''s points 1-4: the starts of these steps of the RL trajectory (1 = the first;
           -1 = the last) step'
+  velocity_map:
+    type: object
+    description: 'The ``velocity_map`` config section (Fig. 7): one-step velocity over a PA0 x PA1 grid
+      from a state.'
+    additionalProperties: false
+    properties:
+      pa0_points:
+        type: integer
+        minimum: 2
+        default: 256
+        description: grid points in PA0 (paper 256)
+      pa1_points:
+        type: integer
+        minimum: 2
+        default: 256
+        description: grid points in PA1 (paper 256)
+      pa_max_bar:
+        type: number
+        exclusiveMinimum: 0.0
+        default: 1.0
+        description: both axes span [0, pa_max_bar] bar
+      backend:
+        type: string
+        enum:
+        - auto
+        - cpu
+        - cuda
+        default: auto
+        description: 'auto: cuda where a CUDA GPU is present, else cpu'
+      neighbourhood_bar:
+        type: number
+        minimum: 0.0
+        default: 0.05
+        description: 'robustness: velocities averaged over the cells within this distance (in each amplitude)
+          of the agent''s action and of the optimum bar'
   ablation:
     type: object
     description: 'A config section of runs: ``runs`` (name -> overrides), default ``seeds``, and the final

@@ -10,7 +10,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..params import ParameterError, Section, bounded
+from ..params import ParameterError, Section, bounded, choice
 
 
 @dataclass(frozen=True)
@@ -87,3 +87,17 @@ class EvaluationSettings(Section):
     @property
     def push_grid_bar(self) -> np.ndarray:
         return np.linspace(self.push_pa_start_bar, self.push_pa_stop_bar, self.push_pa_steps)
+
+
+@dataclass(frozen=True)
+class VelocityMapSettings(Section):
+    """The ``velocity_map`` config section (Fig. 7): one-step velocity over a PA0 x PA1 grid from a state."""
+
+    SECTION: ClassVar[str] = "velocity_map"
+    pa0_points: int = bounded(256, 2, doc="grid points in PA0 (paper 256)")
+    pa1_points: int = bounded(256, 2, doc="grid points in PA1 (paper 256)")
+    pa_max_bar: float = bounded(1.0, 0.0, lo_open=True, unit="bar", doc="both axes span [0, pa_max_bar]")
+    backend: str = choice("auto", ("auto", "cpu", "cuda"), doc="auto: cuda where a CUDA GPU is present, else cpu")
+    neighbourhood_bar: float = bounded(0.05, 0.0, unit="bar",
+                                       doc="robustness: velocities averaged over the cells within this distance "
+                                           "(in each amplitude) of the agent's action and of the optimum")

@@ -67,3 +67,14 @@ def run_rows_cuda(y0, tau0, h0, coef, n_cycles, n_record, settings, step_budget,
     cuda.synchronize()
     for host, dev in zip(outputs, device_out):
         dev.copy_to_host(host)
+
+
+def device_name() -> str | None:
+    """The CUDA device the kernel runs on (the simulator says so), or None without one."""
+    if not cuda_available():
+        return None
+    try:
+        name = cuda.get_current_device().name
+    except Exception:  # the simulator's device has no usable name on some versions
+        return "CUDA simulator"
+    return name.decode() if isinstance(name, bytes) else str(name)

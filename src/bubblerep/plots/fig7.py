@@ -1,0 +1,43 @@
+"""Fig. 7: velocity maps over PA0 x PA1 at the case study's points 1-4; black: the optimum, green: the agent."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import xarray as xr
+from matplotlib.colors import TwoSlopeNorm
+from matplotlib.figure import Figure
+
+from .style import new_figure, styled
+
+
+@styled
+def plot(maps: Sequence[xr.Dataset]) -> Figure:
+    """``maps``: the velocity maps of points 1, 2, ... (``velocity_map`` Datasets), in order."""
+    cols = min(2, len(maps))
+    rows = -(-len(maps) // cols)
+    fig = new_figure(3.6 * cols + 0.6, 3.3 * rows)
+    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
+    for k, (ax, ds) in enumerate(zip(axes, maps), start=1):
+        v = 1e3 * ds.velocity.values.T  # rows: pa1; in 1e-3 lambda0 per cycle
+        finite = v[np.isfinite(v)]
+        lo, hi = (finite.min(), finite.max()) if finite.size else (-1.0, 1.0)
+        norm = TwoSlopeNorm(0.0, min(lo, -1e-9), max(hi, 1e-9))
+        image = ax.pcolormesh(ds.pa0.values, ds.pa1.values, v, cmap="RdBu_r", norm=norm, shading="nearest",
+                              rasterized=True)
+        bar = fig.colorbar(image, ax=ax, shrink=0.85)
+        bar.set_label("velocity, $10^{-3}\\,\\lambda_0$/cycle")
+        opt, agent = ds.attrs["optimum_pa_bar"], ds.attrs["agent_pa_bar"]
+        ax.plot(*opt, "o", color="k", ms=6, label=f"optimum: {1e3 * ds.attrs['optimum_velocity']:.2f}")
+        ax.plot(*agent, "o", color="#2ecc71", mec="k", mew=0.5, ms=6,
+                label=f"agent: {1e3 * ds.attrs['agent_velocity']:.2f}")
+        x, target = ds.attrs["state"][2], ds.attrs["x_target"]
+        ax.set_title(f"point {k}: $x/\\lambda_0$ = {x:.3f} → {target:g}", loc="left")
+        ax.set_xlabel("$P_{A0}$, bar")
+        ax.set_ylabel("$P_{A1}$, bar")
+        ax.legend(loc="upper left", fontsize=6, framealpha=0.7, frameon=True)
+        ax.set_aspect("equal")
+    for ax in axes[len(maps):]:
+        ax.set_visible(False)
+    return fig
