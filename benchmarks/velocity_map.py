@@ -46,10 +46,30 @@ def main() -> None:
                         help="time the whole grid on 1 thread (default: a half-resolution grid over the same "
                              "amplitude range, a quarter of the cells, scaled)")
     parser.add_argument("--methods", nargs="+", default=["rkck45"], choices=["rkck45", "dop853"])
+    parser.add_argument("--cuda-only", action="store_true",
+                        help="time CUDA only and add it to the existing record (its CPU figures stay those of "
+                             "the machine that wrote them): what benchmarks/gpu_check.sh runs")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "velocity_map.json")
     args = parser.parse_args()
 
     full = VelocityMapSettings(pa0_points=args.grid, pa1_points=args.grid, backend="cpu")
+    if args.cuda_only:
+        record = json.loads(args.out.read_text()) if args.out.is_file() else {"methods": {}}
+        if not cuda_available():
+            raise SystemExit("--cuda-only needs a CUDA GPU")
+        gpu = replace(full, backend="cuda")
+        for method in args.methods:
+            timed_map(replace(gpu, pa0_points=8, pa1_points=8), method)  # compile
+            seconds, _ = timed_map(gpu, method)
+            record["methods"].setdefault(method, {}).update(
+                {"cuda_s": seconds, "cuda_cell_cycles_per_s": args.grid**2 * STEP_CYCLES / seconds})
+            print(f"{method}: CUDA {seconds:.3f} s", flush=True)
+        record.update({"cuda_s": record["methods"][args.methods[0]]["cuda_s"], "cuda_device": device_name(),
+                       "cuda_created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())})
+        record["targets_met"] = {k: (record.get(k) is not None and record[k] <= v) for k, v in TARGETS_S.items()}
+        args.out.write_text(json.dumps(record, indent=2) + "\n")
+        print(f"wrote {args.out}")
+        return
     half = args.grid if args.one_thread_full else max(2, args.grid // 2)  # the same amplitude range and mix
     part = replace(full, pa0_points=half, pa1_points=half)
     timed_map(replace(full, pa0_points=2, pa1_points=2), "rkck45", threads=2)  # compile / load the cache

@@ -19,7 +19,7 @@ from bubblerep.params import Solver, System
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--exact", action="store_true", help="require identical results (simulator)")
-    parser.add_argument("--points", type=int, default=3)
+    parser.add_argument("--points", type=int, default=4)
     parser.add_argument("--method", default="rkck45")
     args = parser.parse_args()
     # the regular regime: weak driving, from rest at 0.1 (amplitudes up to 0.3 bar)
