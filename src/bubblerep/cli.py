@@ -368,6 +368,21 @@ def _velocity_summary(args: argparse.Namespace) -> int:
     return 0
 
 
+def _stage_times(args: argparse.Namespace) -> int:
+    from .io import write_text
+    from .stage_times import markdown_table, read_benchmarks
+
+    rows = read_benchmarks(args.logs)
+    if not rows:
+        raise ParameterError(f"no *.benchmark.tsv under {args.logs}")
+    table = markdown_table(rows)
+    if args.out:
+        print(f"wrote {write_text(args.out, table)}")
+    else:
+        print(table, end="")
+    return 0
+
+
 def _sweep_logs(cfg: Config, results: str, runs=None) -> dict[str, list]:
     """run -> its seeds' training logs, read from RESULTS/{run}/seed{seed}/log.nc."""
     from .io import load_netcdf
@@ -661,6 +676,14 @@ def build_parser() -> argparse.ArgumentParser:
     for sub in (summ, figs, case):
         _add_config_args(sub)
         sub.add_argument("--results", required=True, metavar="DIR", help="the sweep's results folder")
+
+    st = stages.add_parser("stage-times", help="the stage-time table (Markdown) from Snakemake's benchmark files",
+                           description="Reads LOGS/**/*.benchmark.tsv (every rule's benchmark: file) and prints one "
+                                       "row per job with wall time, CPU time and peak memory, subtotals per stage.",
+                           epilog="example: bubblerep stage-times --logs logs/paper")
+    st.add_argument("--logs", required=True, metavar="DIR", help="a run's log folder, e.g. logs/paper")
+    st.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
+    st.set_defaults(func=_stage_times)
 
     schema = stages.add_parser("schema", help="print (or write) the config's JSON schema, as YAML",
                                description="The schema Snakemake validates the config with, generated from "

@@ -82,6 +82,8 @@ rule controllers_table:
         md=EVALUATE + "/controllers.md",
     log:
         LOGS + "/evaluate/controllers_table.log",
+    benchmark:
+        LOGS + "/evaluate/controllers_table.benchmark.tsv",
     threads: 1
     params:
         source=stage_source("experiments.comparison"),
@@ -96,6 +98,8 @@ rule fig5:
         figure_outputs("fig5_evaluation_map"),
     log:
         LOGS + "/fig5.log",
+    benchmark:
+        LOGS + "/fig5.benchmark.tsv",
     threads: 1
     params:
         config=stage_config("figures"),
@@ -112,6 +116,8 @@ rule fig6:
         figure_outputs("fig6_case_study"),
     log:
         LOGS + "/fig6.log",
+    benchmark:
+        LOGS + "/fig6.benchmark.tsv",
     threads: 1
     params:
         config=stage_config("figures"),
@@ -128,6 +134,8 @@ rule push_scan_figure:
         figure_outputs("push_scan"),
     log:
         LOGS + "/push_scan_figure.log",
+    benchmark:
+        LOGS + "/push_scan_figure.benchmark.tsv",
     threads: 1
     params:
         config=stage_config("figures"),

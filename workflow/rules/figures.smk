@@ -8,6 +8,8 @@ rule fig1:
         figure_outputs("fig1_linear_theory"),
     log:
         LOGS + "/fig1.log",
+    benchmark:
+        LOGS + "/fig1.benchmark.tsv",
     threads: 1
     params:
         config=stage_config("figures"),
@@ -24,6 +26,8 @@ rule fig2:
         figure_outputs("fig2_bifurcation"),
     log:
         LOGS + "/fig2.log",
+    benchmark:
+        LOGS + "/fig2.benchmark.tsv",
     threads: 1
     params:
         config=stage_config("figures"),

@@ -13,6 +13,8 @@ rule ablation_grid:
         RESULTS + "/ablation/{run}/seed{seed}/grid.nc",
     log:
         LOGS + "/ablation/{run}/seed{seed}_grid.log",
+    benchmark:
+        LOGS + "/ablation/{run}/seed{seed}_grid.benchmark.tsv",
     wildcard_constraints:
         seed=r"\d+",
     threads: 1
@@ -34,6 +36,8 @@ rule learning_ablation:
         figure=figure_outputs("learning_ablation"),
     log:
         LOGS + "/learning_ablation.log",
+    benchmark:
+        LOGS + "/learning_ablation.benchmark.tsv",
     threads: 1
     params:
         config=stage_config("figures", "ablation"),

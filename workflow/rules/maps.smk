@@ -38,6 +38,8 @@ rule velocity_summary:
         MAPS + "/summary.csv",
     log:
         LOGS + "/velocity_maps/summary.log",
+    benchmark:
+        LOGS + "/velocity_maps/summary.benchmark.tsv",
     threads: 1
     params:
         source=stage_source("experiments.velocity_map"),
@@ -52,6 +54,8 @@ rule fig7:
         figure_outputs("fig7_velocity_maps"),
     log:
         LOGS + "/fig7.log",
+    benchmark:
+        LOGS + "/fig7.benchmark.tsv",
     threads: 1
     params:
         config=stage_config("figures"),

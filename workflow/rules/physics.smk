@@ -6,6 +6,8 @@ rule linear_theory:
         RESULTS + "/linear_theory.nc",
     log:
         LOGS + "/linear_theory.log",
+    benchmark:
+        LOGS + "/linear_theory.benchmark.tsv",
     threads: 1
     params:
         config=stage_config(*PHYSICS_SECTIONS, "linear_theory"),
@@ -19,6 +21,8 @@ rule bifurcation:
         RESULTS + "/bifurcation/pa1_{pa1}bar.nc",
     log:
         LOGS + "/bifurcation/pa1_{pa1}bar.log",
+    benchmark:
+        LOGS + "/bifurcation/pa1_{pa1}bar.benchmark.tsv",
     wildcard_constraints:
         pa1=r"\d+\.\d{3}",
     threads: workflow.cores

@@ -71,6 +71,8 @@ rule case_study_policy:
         selection=RESULTS + "/case_study/policy.json",
     log:
         LOGS + "/case_study_policy.log",
+    benchmark:
+        LOGS + "/case_study_policy.benchmark.tsv",
     threads: 1
     params:
         config=CASE_STUDY_SECTION,

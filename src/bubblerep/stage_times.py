@@ -1,0 +1,63 @@
+"""The stage-time table from Snakemake's ``benchmark:`` files (``logs/<run_name>/**/*.benchmark.tsv``).
+
+Each file holds one job's wall time (``s``), peak memory (``max_rss``, MB) and CPU time; a job is
+named by its file's path under the folder (``train/relu_64_64/seed1``). Jobs are grouped by
+their first path part (a stage: ``train``, ``evaluate``, ...); the table lists every job and a
+total per group and overall.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+SUFFIX = ".benchmark.tsv"
+
+
+def read_benchmarks(folder: str | Path) -> list[dict]:
+    """One row per benchmark file under ``folder``: job, group, seconds, max_rss_mb, cpu_seconds."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise FileNotFoundError(f"no such folder: {folder}")
+    rows = []
+    for path in sorted(folder.rglob(f"*{SUFFIX}")):
+        with path.open() as f:
+            records = list(csv.DictReader(f, delimiter="\t"))
+        if not records:
+            continue
+        last = records[-1]  # a rule run with repeats keeps the last
+        job = str(path.relative_to(folder))[: -len(SUFFIX)]
+        rows.append({"job": job, "group": job.split("/")[0] if "/" in job else job,
+                     "seconds": float(last["s"]), "max_rss_mb": _number(last.get("max_rss")),
+                     "cpu_seconds": _number(last.get("cpu_time"))})
+    return rows
+
+
+def _number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def _minutes(seconds: float) -> str:
+    return f"{int(seconds // 60)} min {seconds % 60:02.0f} s" if seconds >= 60 else f"{seconds:.1f} s"
+
+
+def markdown_table(rows: list[dict]) -> str:
+    """Every job's wall time, peak memory and CPU time, a subtotal per group, the total (sums of wall time:
+    jobs that ran side by side overlap, so the total is the serial cost, not the elapsed time)."""
+    lines = ["| job | wall time | CPU time | peak memory (MB) |", "|---|---|---|---|"]
+    groups: dict[str, list[dict]] = {}
+    for row in rows:
+        groups.setdefault(row["group"], []).append(row)
+    for group, members in groups.items():
+        for row in members:
+            lines.append(f"| {row['job']} | {_minutes(row['seconds'])} | {_minutes(row['cpu_seconds'])} "
+                         f"| {row['max_rss_mb']:.0f} |")
+        if len(members) > 1:
+            lines.append(f"| **{group}** ({len(members)} jobs) | **{_minutes(sum(r['seconds'] for r in members))}** "
+                         f"| {_minutes(sum(r['cpu_seconds'] for r in members))} | |")
+    lines.append(f"| **all** ({len(rows)} jobs) | **{_minutes(sum(r['seconds'] for r in rows))}** "
+                 f"| {_minutes(sum(r['cpu_seconds'] for r in rows))} | |")
+    return "\n".join(lines) + "\n"
