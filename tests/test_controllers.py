@@ -59,19 +59,16 @@ def test_zero_amplitudes_succeed_only_where_x0_is_the_target():
 
 
 class CountingOracle:
-    """Linear feedback that reads the target and counts, per environment, its decisions until one
-    of its steps has landed within the tolerance (the first decision always counts)."""
+    """Linear feedback (it reads the target) that counts how often each environment asks it."""
 
     name = "oracle"
 
     def __init__(self, n, tolerance):
         self.inner = LinearFeedback(System(), (0.2, 0.1), 50, tolerance)
-        self.count, self.arrived, self.tolerance = np.zeros(n, int), None, tolerance
+        self.count = np.zeros(n, int)
 
     def __call__(self, obs, s):
-        within = np.abs(s["y"][:, 2] - s["x_target"]) < self.tolerance
-        self.arrived = np.zeros_like(within) if self.arrived is None else self.arrived | within
-        self.count += ~self.arrived
+        self.count[s["rows"]] += 1
         return self.inner(obs, s)
 
 
@@ -81,7 +78,8 @@ def test_map_steps_equal_the_oracles_own_count():
     ds = evaluation_map(oracle, System(), Solver(), env, 3, 3)
     own = oracle.count.reshape(3, 3)
     np.testing.assert_array_equal(np.where(ds.success.values == 1, ds.steps.values, 3), own)
-    assert ds.attrs["controller"] == "oracle" and ds.attrs["decisions"] >= own.sum()
+    assert ds.attrs["controller"] == "oracle" and ds.attrs["decisions"] == own.sum()
+    assert ds.success.values.diagonal().all() and (own.diagonal() == 1).all()
 
 
 @pytest.fixture(scope="module")

@@ -71,7 +71,11 @@ def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, 
     x_final = x0.copy()
     actions = np.full((n, max_steps, 2), np.nan)
     for k in range(max_steps):
-        a = np.asarray(act(obs, env.simulation_state()), np.float32)
+        # only the running episodes are asked (a finished one is held by the env, its action ignored)
+        state = {key: value[running] for key, value in env.simulation_state().items()}
+        state["rows"] = np.flatnonzero(running)  # which environments these are (for stateful controllers)
+        a = np.zeros((n, 2), np.float32)
+        a[running] = np.asarray(act(obs[running], state), np.float32)
         actions[running, k] = a[running]
         obs, reward, terminated, truncated, info = env.step(a)
         ret[running] += gamma ** k * reward[running]
