@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -196,3 +197,46 @@ def test_retraining_another_sweep_run_reruns_no_evaluation(workdir):
     proc = snakemake(workdir, {**TINY, "sweep": {**TINY["sweep"], "runs": runs}}, "-n", "all")
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert jobs_to_run(proc) == {"train", "sweep_figure", "sweep_summary", "all"}
+
+
+def test_a_killed_training_job_resumes_and_equals_an_uninterrupted_run(tmp_path):
+    """Kill Snakemake (and its job) after the first checkpoint, run again: the job resumes there,
+    and its log and policy equal those of a run that was never interrupted."""
+    import os
+    import signal
+    import time
+
+    import torch
+
+    config = {**TINY, "training": {**TINY["training"], "total_env_steps": 600, "checkpoint_every_env_steps": 100,
+                                   "eval_every_env_steps": 200},
+              "sweep": {"runs": {"relu_16_16": {"agent": {"activation": "relu"}}}, "case_study": "relu_16_16"}}
+    target = "results/tiny/train/relu_16_16/seed1/log.nc"
+    killed, straight = tmp_path / "killed", tmp_path / "straight"
+    for folder in (killed, straight):
+        folder.mkdir()
+        (folder / "config.yaml").write_text(yaml.safe_dump(config))
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"), "--configfile", "config.yaml",
+           "--cores", "1", target]
+    proc = subprocess.Popen(cmd, cwd=killed, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    checkpoint = killed / "results/tiny/train/relu_16_16/seed1/checkpoint.pt"
+    deadline = time.time() + 300
+    while not checkpoint.exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.2)
+    assert checkpoint.exists() and proc.poll() is None, "the job ended before its first checkpoint"
+    os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C: Snakemake stops the job and marks its output incomplete
+    proc.wait(timeout=120)
+    assert not (killed / target).exists()
+    for folder in (killed, straight):
+        done = subprocess.run(cmd, cwd=folder, capture_output=True, text=True, timeout=600)
+        assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    log = (killed / "logs/tiny/train/relu_16_16/seed1.log").read_text()
+    assert "resum" in log.lower()
+    a, b = load_netcdf(killed / target), load_netcdf(straight / target)
+    for name in ("episode_return", "episode_length", "critic_loss", "actor_loss", "eval_success"):
+        np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+    pa = torch.load(killed / "results/tiny/train/relu_16_16/seed1/policy.pt", weights_only=True)
+    pb = torch.load(straight / "results/tiny/train/relu_16_16/seed1/policy.pt", weights_only=True)
+    for key, value in pa["state_dict"].items():
+        assert torch.equal(value, pb["state_dict"][key]), key
