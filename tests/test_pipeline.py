@@ -240,3 +240,13 @@ def test_a_killed_training_job_resumes_and_equals_an_uninterrupted_run(tmp_path)
     pb = torch.load(straight / "results/tiny/train/relu_16_16/seed1/policy.pt", weights_only=True)
     for key, value in pa["state_dict"].items():
         assert torch.equal(value, pb["state_dict"][key]), key
+
+
+def test_the_slurm_profile_resolves_the_whole_dag(tmp_path):
+    configfile = tmp_path / "config.yaml"
+    configfile.write_text(yaml.safe_dump(TINY))
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
+           "--configfile", str(configfile), "--profile", str(ROOT / "profiles" / "slurm"), "-n", "all"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert {"train", "evaluation_map", "velocity_map", "bifurcation"} <= jobs_to_run(proc)
