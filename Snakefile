@@ -23,6 +23,7 @@ include: "workflow/rules/sweep.smk"
 include: "workflow/rules/learning.smk"
 include: "workflow/rules/evaluate.smk"
 include: "workflow/rules/maps.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
@@ -40,3 +41,4 @@ rule all:
         rules.controllers_table.output,
         rules.fig7.output,
         rules.velocity_summary.output,
+        rules.claims.output,

@@ -196,7 +196,7 @@ def test_retraining_another_sweep_run_reruns_no_evaluation(workdir):
     runs = {**TINY["sweep"]["runs"], "relu_16_16": {"agent": {"activation": "relu", "gamma": 0.9}}}
     proc = snakemake(workdir, {**TINY, "sweep": {**TINY["sweep"], "runs": runs}}, "-n", "all")
     assert proc.returncode == 0, proc.stderr[-2000:]
-    assert jobs_to_run(proc) == {"train", "sweep_figure", "sweep_summary", "all"}
+    assert jobs_to_run(proc) == {"train", "sweep_figure", "sweep_summary", "claims", "all"}
 
 
 def test_a_killed_training_job_resumes_and_equals_an_uninterrupted_run(tmp_path):
@@ -250,3 +250,14 @@ def test_the_slurm_profile_resolves_the_whole_dag(tmp_path):
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     assert {"train", "evaluation_map", "velocity_map", "bifurcation"} <= jobs_to_run(proc)
+
+
+def test_the_report_holds_every_figure_and_the_claims(workdir):
+    proc = snakemake(workdir, TINY, "--report", "report.html", "all")
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    html = (workdir / "report.html").read_text(errors="replace")
+    for name in ("fig1_linear_theory.png", "fig2_bifurcation.png", "fig3_episodic_return.png",
+                 "fig5_evaluation_map.png", "fig6_case_study.png", "fig7_velocity_maps.png", "claims.csv"):
+        assert name in html, name
+    claims = (workdir / "results" / "tiny" / "claims.md").read_text()
+    assert "| resonance radius at f0 = 25 kHz | 131 µm | 131.1 µm |" in claims

@@ -383,6 +383,18 @@ def _stage_times(args: argparse.Namespace) -> int:
     return 0
 
 
+def _claims(args: argparse.Namespace) -> int:
+    from .experiments.claims import evaluate_claims, markdown_table
+    from .io import write_text
+
+    table = evaluate_claims(args.results, args.benchmarks)
+    write_text(args.csv, table.to_csv(index=False))
+    write_text(Path(args.csv).with_suffix(".md"), markdown_table(table))
+    counts = table["verdict"].value_counts().to_dict()
+    print(", ".join(f"{v}: {n}" for v, n in counts.items()))
+    return 0
+
+
 def _sweep_logs(cfg: Config, results: str, runs=None) -> dict[str, list]:
     """run -> its seeds' training logs, read from RESULTS/{run}/seed{seed}/log.nc."""
     from .io import load_netcdf
@@ -684,6 +696,17 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--logs", required=True, metavar="DIR", help="a run's log folder, e.g. logs/paper")
     st.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
     st.set_defaults(func=_stage_times)
+
+    cl = stages.add_parser("claims", help="every claim of the paper against ours: CSV and Markdown",
+                           description="Reads the run's results (linear theory, bifurcation, sweep summary, "
+                                       "evaluation, velocity maps) and the benchmark records; one row per claim: "
+                                       "paper value, ours, criterion, verdict (reproduced / differs / not computed).",
+                           epilog="example: bubblerep claims --results results/paper --benchmarks benchmarks/results "
+                                  "--csv results/paper/claims.csv")
+    cl.add_argument("--results", required=True, metavar="DIR", help="a run's results folder")
+    cl.add_argument("--benchmarks", default="benchmarks/results", metavar="DIR", help="the benchmark records")
+    cl.add_argument("--csv", required=True, metavar="FILE.csv", help="the table (also written as FILE.md)")
+    cl.set_defaults(func=_claims)
 
     schema = stages.add_parser("schema", help="print (or write) the config's JSON schema, as YAML",
                                description="The schema Snakemake validates the config with, generated from "

@@ -48,5 +48,11 @@ def pa1_tag(value):
     return f"{value:.3f}"
 
 
-def figure_outputs(stem):
-    return [f"{FIGURES}/{stem}.png", f"{FIGURES}/{stem}.pdf"]
+# captions of the Snakemake report (snakemake --report report.html), one file per figure
+REPORT = os.path.join(workflow.basedir, "workflow", "report")
+
+
+def figure_outputs(stem, caption, category):
+    """The PNG (in the report, with its caption file and category) and the PDF of a figure."""
+    png = report(f"{FIGURES}/{stem}.png", caption=os.path.join(REPORT, f"{caption}.rst"), category=category)
+    return [png, f"{FIGURES}/{stem}.pdf"]

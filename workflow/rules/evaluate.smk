@@ -95,7 +95,7 @@ rule fig5:
     input:
         expand(rules.evaluation_map.output, controller=CONTROLLERS),
     output:
-        figure_outputs("fig5_evaluation_map"),
+        figure_outputs("fig5_evaluation_map", "fig5", "Evaluation"),
     log:
         LOGS + "/fig5.log",
     benchmark:
@@ -113,7 +113,7 @@ rule fig6:
     input:
         rules.case_study.output,
     output:
-        figure_outputs("fig6_case_study"),
+        figure_outputs("fig6_case_study", "fig6", "Evaluation"),
     log:
         LOGS + "/fig6.log",
     benchmark:
@@ -131,7 +131,7 @@ rule push_scan_figure:
     input:
         rules.push_scan.output,
     output:
-        figure_outputs("push_scan"),
+        figure_outputs("push_scan", "push_scan", "Evaluation"),
     log:
         LOGS + "/push_scan_figure.log",
     benchmark:

@@ -5,7 +5,7 @@ rule fig1:
     input:
         rules.linear_theory.output,
     output:
-        figure_outputs("fig1_linear_theory"),
+        figure_outputs("fig1_linear_theory", "fig1", "Physics"),
     log:
         LOGS + "/fig1.log",
     benchmark:
@@ -23,7 +23,7 @@ rule fig2:
     input:
         expand(rules.bifurcation.output[0], pa1=[pa1_tag(v) for v in SETTINGS.bifurcation.pa1_bar]),
     output:
-        figure_outputs("fig2_bifurcation"),
+        figure_outputs("fig2_bifurcation", "fig2", "Physics"),
     log:
         LOGS + "/fig2.log",
     benchmark:

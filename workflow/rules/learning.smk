@@ -33,7 +33,7 @@ rule learning_ablation:
         study_files("ablation", "log.nc") + study_files("ablation", "grid.nc"),
     output:
         csv=RESULTS + "/ablation/summary.csv",
-        figure=figure_outputs("learning_ablation"),
+        figure=figure_outputs("learning_ablation", "learning_ablation", "Training"),
     log:
         LOGS + "/learning_ablation.log",
     benchmark:

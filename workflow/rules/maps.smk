@@ -28,7 +28,7 @@ rule velocity_map:
         source=stage_source("experiments.velocity_map", "solvers.cuda"),
     shell:
         "{BUBBLEREP} velocity-map --case-study {input} --point {wildcards.point} --config-json {params.config:q} "
-        "--threads {threads} --no-progress --out {output} > {log} 2>&1"
+        "--threads {threads} --out {output} > {log} 2>&1"
 
 
 rule velocity_summary:
@@ -51,7 +51,7 @@ rule fig7:
     input:
         expand(rules.velocity_map.output, point=range(1, N_POINTS + 1)),
     output:
-        figure_outputs("fig7_velocity_maps"),
+        figure_outputs("fig7_velocity_maps", "fig7", "Velocity maps"),
     log:
         LOGS + "/fig7.log",
     benchmark:

@@ -34,7 +34,8 @@ rule sweep_figure:
     input:
         study_files("train", "log.nc"),
     output:
-        figure=[f"{FIGURES}/{{figure}}.{ext}" for ext in ("png", "pdf")],
+        figure=[report(f"{FIGURES}/{{figure}}.png", caption=os.path.join(REPORT, "sweep_figure.rst"),
+                       category="Training"), f"{FIGURES}/{{figure}}.pdf"],
     log:
         LOGS + "/{figure}.log",
     benchmark:

@@ -35,4 +35,4 @@ rule train:
     shell:
         "{BUBBLEREP} train --config-json {params.config:q} --log-out {output.log} --policy-out {output.policy} "
         "--checkpoint {params.checkpoint} --checkpoint-every {CHECKPOINT_EVERY} --resume-if-exists "
-        "--threads {threads} --no-progress > {log} 2>&1"
+        "--threads {threads} > {log} 2>&1"

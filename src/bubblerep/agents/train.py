@@ -22,10 +22,10 @@ from pathlib import Path
 import numpy as np
 import torch
 import xarray as xr
-from tqdm.auto import tqdm
 
 from ..io import cf
 from ..params import ParameterError
+from ..progress import progress_bar
 from .ddpg import DDPG, ReplayBuffer
 from .evaluate import evaluate_pairs, grid_pairs
 from .settings import DDPGSettings, TrainingSettings
@@ -216,8 +216,8 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
         log.seconds["evaluation"] += time.perf_counter() - t
 
     every = settings.eval_every_env_steps
-    bar = tqdm(total=settings.total_env_steps, initial=global_step, unit="step", desc="training",
-               disable=not progress, leave=False)
+    bar = progress_bar(total=settings.total_env_steps, initial=global_step, unit="step", desc="training",
+                       disable=not progress)
     next_checkpoint = global_step + (settings.checkpoint_every_env_steps or settings.total_env_steps + 1)
     with bar:
         while global_step < settings.total_env_steps:

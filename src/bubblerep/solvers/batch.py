@@ -16,10 +16,10 @@ from typing import Literal
 
 import numba
 import numpy as np
-from tqdm.auto import tqdm
 
 from ..params import InitialState, ParameterError, Solver, System, state_vector
 from ..physics.model import coefficients
+from ..progress import progress_bar
 from .core import STAGES, integrate_rows_parallel, step_settings
 from .results import BatchResult, Trajectory
 from .status import Status
@@ -127,8 +127,8 @@ def solve_batch(
 
     if chunk_cycles is None:
         chunk_cycles = max(1, -(-n_cycles // 100)) if progress else max(1, n_cycles)
-    bar = tqdm(total=n_cycles, unit="cycle", desc=progress if isinstance(progress, str) else "integrating",
-               disable=not progress, leave=False)
+    bar = progress_bar(total=n_cycles, unit="cycle", desc=progress if isinstance(progress, str) else "integrating",
+                       disable=not progress)
     with numba_threads(threads), bar:
         for start in range(0, max(n_cycles, 1), chunk_cycles):
             stop = min(start + chunk_cycles, n_cycles)

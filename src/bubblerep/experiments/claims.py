@@ -1,0 +1,186 @@
+"""The paper's claims against ours: one row per claim, with its criterion and a verdict.
+
+Each check reads the pipeline's results (NetCDF and CSV files under a run's results folder) and
+the committed benchmark records; a file that is not there makes its claims ``not computed``.
+Verdicts: ``reproduced`` (the criterion holds), ``differs`` (it does not), ``not computed``.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+REPRODUCED, DIFFERS, NOT_COMPUTED = "reproduced", "differs", "not computed"
+
+
+@dataclass(frozen=True)
+class Claim:
+    claim: str
+    paper: str
+    criterion: str
+    source: str                                   # the file it is read from, relative to the results folder
+    check: Callable[[object], tuple[str, bool]]   # loaded file -> (our value as text, criterion holds)
+
+
+def _nc(path):
+    from ..io import load_netcdf
+
+    return load_netcdf(path)
+
+
+def _csv(path):
+    import pandas as pd
+
+    return pd.read_csv(path)
+
+
+def _json(path):
+    return json.loads(Path(path).read_text())
+
+
+LOADERS = {".nc": _nc, ".csv": _csv, ".json": _json}
+
+
+def _end_states(ds):
+    """Per (pa0, x0): the mean of the recorded cycle means."""
+    return ds.x_mean.mean("cycle").values
+
+
+def _coexisting(ds):
+    ends = _end_states(ds)
+    spread = ends.max(axis=1) - ends.min(axis=1)
+    window = ds.pa0.values[spread > 0.01]
+    return (f"end states spread > 0.01 λ0 for PA0 in [{window.min():.3f}, {window.max():.3f}] bar"
+            if window.size else "no PA0 with different end states"), bool(window.size)
+
+
+def _single_above(ds, pa0=0.44):
+    ends = _end_states(ds)[ds.pa0.values >= pa0]
+    ok = bool(ends.size) and (ends.max(axis=1) - ends.min(axis=1)).max() < 0.005 and ends.max() < 0.05
+    return f"all starts end at {ends.min():.4f}-{ends.max():.4f} λ0 for PA0 >= {pa0} bar", bool(ok)
+
+
+def _row(table, column, value):
+    rows = table[table[column] == value]
+    return rows.iloc[0] if len(rows) else None
+
+
+def _finding(run):
+    def check(table):
+        row = _row(table, "run", run)
+        if row is None:
+            raise KeyError(run)
+        return (f"{run}: final EMA return {row.final_ema_return:.2f}, late success {row.late_success_rate:.0%} "
+                f"({row.verdict})", row.verdict == "agrees")
+    return check
+
+
+def _controller(table, name):
+    row = _row(table, "controller", name)
+    if row is None:
+        raise KeyError(name)
+    return row
+
+
+CLAIMS = [
+    Claim("resonance radius at f0 = 25 kHz", "131 µm", "within 1 µm", "linear_theory.nc",
+          lambda d: (f"{d.resonance_radius.values[0]:.1f} µm", abs(d.resonance_radius.values[0] - 131) <= 1)),
+    Claim("resonance radius at f1 = 50 kHz", "66 µm", "within 1 µm", "linear_theory.nc",
+          lambda d: (f"{d.resonance_radius.values[1]:.1f} µm", abs(d.resonance_radius.values[1] - 66) <= 1)),
+    Claim("pressure antinodes in the window: f0 at 0.25, f1 at 0.125 (x/λ0)", "0.25, 0.125", "to 1e-9",
+          "linear_theory.nc", lambda d: (", ".join(f"{v:g}" for v in d.antinode.values.ravel()),
+                                         np.allclose(sorted(d.antinode.values.ravel()), [0.125, 0.25], atol=1e-9))),
+    Claim("Fig. 2: an intermediate equilibrium between the antinodes at low PA0", "between 0.125 and 0.25",
+          "every start ends in (0.125, 0.25) λ0 at the lowest PA0", "bifurcation/pa1_0.100bar.nc",
+          lambda d: (f"{_end_states(d)[0].min():.4f}-{_end_states(d)[0].max():.4f} λ0 at PA0 = {d.pa0.values[0]:g} bar",
+                     bool(((_end_states(d)[0] > 0.125) & (_end_states(d)[0] < 0.25)).all()))),
+    Claim("Fig. 2: co-existing solutions at intermediate PA0", "yes (yellow box)",
+          "some PA0 with end states differing by > 0.01 λ0", "bifurcation/pa1_0.100bar.nc", _coexisting),
+    Claim("Fig. 2: a single stable solution above PA0 = 0.43 bar, 'around x/λ0 = 0.4'",
+          "one solution; 0.4 (read as 0.04: README)", "starts agree to 0.005 λ0 and end below 0.05 λ0",
+          "bifurcation/pa1_0.100bar.nc", _single_above),
+    Claim("from 0.05, high PA0 and zero PA1 push the bubble 'rapidly around 0.082'", "0.082",
+          "one step at (1, 0) bar ends within 0.002 λ0 of 0.082", "velocity_maps/point1.nc",
+          lambda d: (f"{float(d.x_final.sel(pa0=1.0, pa1=0.0, method='nearest')):.4f} λ0",
+                     abs(float(d.x_final.sel(pa0=1.0, pa1=0.0, method="nearest")) - 0.082) <= 0.002)),
+    Claim("two hidden layers of 128 is the best ReLU network", "yes", "highest final EMA return of the ReLU runs",
+          "train/summary.csv", _finding("relu_128_128")),
+    Claim("larger ReLU networks did worse (256-256)", "yes", "final EMA return below 128-128",
+          "train/summary.csv", _finding("relu_256_256")),
+    Claim("larger ReLU networks did worse (128-128-128)", "yes", "final EMA return below 128-128",
+          "train/summary.csv", _finding("relu_128_128_128")),
+    Claim("larger ReLU networks did worse (256-256-256)", "yes", "final EMA return below 128-128",
+          "train/summary.csv", _finding("relu_256_256_256")),
+    Claim("one hidden layer does not converge", "yes", "late training success below 50 %",
+          "train/summary.csv", _finding("relu_128")),
+    Claim("Tanh converges slightly better, with the shortest episodes (256-256)", "yes",
+          "final EMA return above every ReLU run and the shortest final EMA episodes", "train/summary.csv",
+          _finding("tanh_256_256")),
+    Claim("the RL agent reaches the target from 97 % of the (x0, x_T) map", "97 %", "success >= 95 %",
+          "evaluate/controllers.csv",
+          lambda t: (f"{_controller(t, 'policy').success:.1%} of {_controller(t, 'policy').map_points}²",
+                     _controller(t, "policy").success >= 0.95)),
+    Claim("... in under 15 steps", "< 15 steps", "the reached cells need at most 15 steps (>= 95 % within 15)",
+          "evaluate/controllers.csv",
+          lambda t: (f"{_controller(t, 'policy').success_within_15_steps:.1%} within 15 steps, mean "
+                     f"{_controller(t, 'policy').mean_steps_to_target:.2f}",
+                     _controller(t, "policy").success_within_15_steps >= 0.95)),
+    Claim("the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25", "2150 cycles",
+          "the fastest constant push within 20 % of 2150", "evaluate/push_scan.nc",
+          lambda d: (f"{d.attrs['fastest_cycles']} cycles at {d.attrs['fastest_amplitude_bar']:g} bar"
+                     if d.attrs["fastest_cycles"] > 0 else "no constant amplitude arrives",
+                     d.attrs["fastest_cycles"] > 0 and abs(d.attrs["fastest_cycles"] / 2150 - 1) <= 0.2)),
+    Claim("... 7.2 times the RL agent's time", "7.2×", "within 20 % of 7.2", "evaluate/controllers.csv",
+          lambda t: (f"{_controller(t, 'constant_push').case_ratio_to_policy:.1f}× "
+                     f"({_controller(t, 'constant_push').case_cycles} / {_controller(t, 'policy').case_cycles} cycles)",
+                     abs(_controller(t, "constant_push").case_ratio_to_policy / 7.2 - 1) <= 0.2)),
+    Claim("Fig. 7, point 1: the direct search and the agent agree", "same action",
+          "the agent within 0.1 bar of the optimum, at >= 90 % of its velocity", "velocity_maps/summary.csv",
+          lambda t: (f"agent ({t.agent_pa0_bar[0]:.2f}, {t.agent_pa1_bar[0]:.2f}) vs optimum "
+                     f"({t.optimum_pa0_bar[0]:.2f}, {t.optimum_pa1_bar[0]:.2f}) bar, {t.agent_over_optimum[0]:.0%}",
+                     bool(np.hypot(t.agent_pa0_bar[0] - t.optimum_pa0_bar[0], t.agent_pa1_bar[0] - t.optimum_pa1_bar[0])
+                          <= 0.1 and t.agent_over_optimum[0] >= 0.9))),
+    Claim("Fig. 7, point 2: the direct search's optimum at (1.0, 0.8) bar", "(1.0, 0.8) bar",
+          "the optimum within 0.1 bar of (1.0, 0.8)", "velocity_maps/summary.csv",
+          lambda t: (f"({t.optimum_pa0_bar[1]:.2f}, {t.optimum_pa1_bar[1]:.2f}) bar",
+                     bool(np.hypot(t.optimum_pa0_bar[1] - 1.0, t.optimum_pa1_bar[1] - 0.8) <= 0.1))),
+    Claim("policy inference: 1.2 ms per decision (GPU, with transfer)", "1.2 ms", "ours at most 1.2 ms (CPU)",
+          "benchmarks/policy_inference.json",
+          lambda r: (f"{r['single_obs_ms']:.3f} ms (one observation, one CPU thread)", r["single_obs_ms"] <= 1.2)),
+    Claim("a 256 × 256 direct-search map takes 4-5 s (GTX 1070)", "4-5 s",
+          "ours: the CUDA time where measured, else the 2-core CPU time, at most 5 s", "benchmarks/velocity_map.json",
+          lambda r: ((f"{r['cuda_s']:.2f} s on {r['cuda_device']}" if r.get("cuda_s") is not None
+                      else f"{r['cpu_2threads_s']:.0f} s on 2 CPU cores (no GPU run yet)"),
+                     (r["cuda_s"] if r.get("cuda_s") is not None else r["cpu_2threads_s"]) <= 5.0)),
+]
+
+
+def evaluate_claims(results: str | Path, benchmarks: str | Path):
+    """The claims table (pandas): claim, paper, ours, criterion, verdict, source."""
+    import pandas as pd
+
+    rows, cache = [], {}
+    for c in CLAIMS:
+        path = (Path(benchmarks) / Path(c.source).name if c.source.startswith("benchmarks/")
+                else Path(results) / c.source)
+        try:
+            if path not in cache:
+                cache[path] = LOADERS[path.suffix](path)
+            ours, ok = c.check(cache[path])
+            verdict = REPRODUCED if ok else DIFFERS
+        except (FileNotFoundError, KeyError) as err:
+            ours, verdict = f"({type(err).__name__}: {err})", NOT_COMPUTED
+        rows.append({"claim": c.claim, "paper": c.paper, "ours": ours, "criterion": c.criterion,
+                     "verdict": verdict, "source": c.source})
+    return pd.DataFrame(rows)
+
+
+def markdown_table(table) -> str:
+    lines = ["| claim | paper | ours | criterion | verdict | from |", "|---|---|---|---|---|---|"]
+    for r in table.itertuples():
+        lines.append(f"| {r.claim} | {r.paper} | {r.ours} | {r.criterion} | **{r.verdict}** | `{r.source}` |")
+    return "\n".join(lines) + "\n"

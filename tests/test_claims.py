@@ -1,0 +1,73 @@
+"""The claims table on a constructed results set: each verdict path."""
+
+import json
+
+import pandas as pd
+import xarray as xr
+
+from bubblerep.experiments.claims import CLAIMS, DIFFERS, NOT_COMPUTED, REPRODUCED, evaluate_claims, markdown_table
+from bubblerep.experiments.linear_theory import linear_theory_dataset
+from bubblerep.experiments.settings import LinearTheorySettings
+from bubblerep.io import write_netcdf
+from bubblerep.params import System
+
+
+def constructed(tmp_path):
+    results, bench = tmp_path / "results", tmp_path / "benchmarks" / "results"
+    write_netcdf(linear_theory_dataset(System(), LinearTheorySettings(points=41)), results / "linear_theory.nc")
+    # no bifurcation file: its claims are not computed
+    (results / "train").mkdir(parents=True)
+    pd.DataFrame({"run": ["relu_128_128", "relu_256_256", "relu_128_128_128", "relu_256_256_256", "relu_128",
+                          "tanh_256_256"],
+                  "final_ema_return": [1.5, 1.2, 1.1, 1.0, 0.4, 1.3],
+                  "late_success_rate": [0.9, 0.9, 0.9, 0.9, 0.1, 0.95],
+                  "verdict": ["agrees", "agrees", "agrees", "differs", "agrees", "differs"]}).to_csv(
+        results / "train" / "summary.csv", index=False)
+    (results / "evaluate").mkdir()
+    pd.DataFrame({"controller": ["policy", "constant_push"], "success": [0.98, 0.2], "map_points": [101, 101],
+                  "success_within_15_steps": [0.97, 0.2], "mean_steps_to_target": [4.0, 9.0],
+                  "case_cycles": [300, 2200], "case_ratio_to_policy": [1.0, 2200 / 300]}).to_csv(
+        results / "evaluate" / "controllers.csv", index=False)
+    write_netcdf(xr.Dataset(attrs={"fastest_cycles": 17000, "fastest_amplitude_bar": 0.14}),
+                 results / "evaluate" / "push_scan.nc")
+    (results / "velocity_maps").mkdir()
+    pd.DataFrame({"agent_pa0_bar": [0.95, 0.6], "agent_pa1_bar": [0.0, 0.1], "optimum_pa0_bar": [1.0, 1.0],
+                  "optimum_pa1_bar": [0.0, 0.8], "agent_over_optimum": [0.97, 0.5]}).to_csv(
+        results / "velocity_maps" / "summary.csv", index=False)
+    bench.mkdir(parents=True)
+    (bench / "policy_inference.json").write_text(json.dumps({"single_obs_ms": 0.05}))
+    (bench / "velocity_map.json").write_text(json.dumps({"cuda_s": None, "cuda_device": None, "cpu_2threads_s": 200.0}))
+    return results, bench
+
+
+def test_every_verdict_path(tmp_path):
+    results, bench = constructed(tmp_path)
+    table = evaluate_claims(results, bench).set_index("claim")
+    assert len(table) == len(CLAIMS)
+    verdict = table["verdict"]
+    assert verdict["resonance radius at f0 = 25 kHz"] == REPRODUCED
+    assert table.loc["resonance radius at f0 = 25 kHz", "ours"] == "131.1 µm"
+    assert (verdict[[c.claim for c in CLAIMS if c.source.startswith("bifurcation")]] == NOT_COMPUTED).all()
+    assert verdict["from 0.05, high PA0 and zero PA1 push the bubble 'rapidly around 0.082'"] == NOT_COMPUTED
+    assert verdict["two hidden layers of 128 is the best ReLU network"] == REPRODUCED
+    assert verdict["larger ReLU networks did worse (256-256-256)"] == DIFFERS
+    assert verdict["the RL agent reaches the target from 97 % of the (x0, x_T) map"] == REPRODUCED
+    assert verdict["the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25"] == DIFFERS
+    assert verdict["... 7.2 times the RL agent's time"] == REPRODUCED  # 7.33 is within 20 % of 7.2
+    assert verdict["Fig. 7, point 1: the direct search and the agent agree"] == REPRODUCED
+    assert verdict["Fig. 7, point 2: the direct search's optimum at (1.0, 0.8) bar"] == REPRODUCED
+    assert verdict["policy inference: 1.2 ms per decision (GPU, with transfer)"] == REPRODUCED
+    assert verdict["a 256 × 256 direct-search map takes 4-5 s (GTX 1070)"] == DIFFERS
+    md = markdown_table(evaluate_claims(results, bench)).splitlines()
+    assert len(md) == len(CLAIMS) + 2 and md[2].startswith("| resonance radius at f0 = 25 kHz | 131 µm | 131.1 µm |")
+
+
+def test_command_writes_csv_and_markdown(tmp_path, capsys):
+    from bubblerep.cli import main
+
+    results, bench = constructed(tmp_path)
+    assert main(["claims", "--results", str(results), "--benchmarks", str(bench), "--csv",
+                 str(results / "claims.csv")]) == 0
+    assert pd.read_csv(results / "claims.csv").shape[0] == len(CLAIMS)
+    assert (results / "claims.md").read_text().startswith("| claim |")
+    assert "reproduced" in capsys.readouterr().out
