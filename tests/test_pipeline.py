@@ -84,7 +84,8 @@ def test_changed_bifurcation_key_reruns_only_bifurcation_and_fig2(workdir):
 
 
 def test_execution_keys_rerun_nothing(workdir):
-    changed = {**TINY, "env": {"threads": 2}, "training": {**TINY["training"], "checkpoint_every_env_steps": 8}}
+    changed = {**TINY, "env": {"threads": 2}, "training": {**TINY["training"], "checkpoint_every_env_steps": 8},
+               "velocity_map": {**TINY["velocity_map"], "backend": "auto"}}
     proc = snakemake(workdir, changed, "-n", *TARGETS)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "Nothing to be done" in proc.stdout + proc.stderr

@@ -343,12 +343,14 @@ def _velocity_map(args: argparse.Namespace) -> int:
     from .io import load_netcdf
 
     raw, cfg = _config(args)
+    settings = cfg.velocity_map if args.backend is None else type(cfg.velocity_map).from_dict(
+        {**cfg.velocity_map.to_dict(), "backend": args.backend})
     case = load_netcdf(args.case_study)
     if not 1 <= args.point <= case.sizes["point"]:
         raise ParameterError(f"--point = {args.point} must be in [1, {case.sizes['point']}] (the case study's points)")
     point = case.sel(point=args.point)
     ds = velocity_map(cfg.system, cfg.solver, point.point_state.values, point.point_action.values,
-                      float(case.attrs["x_target"]), int(case.attrs["step_cycles"]), cfg.velocity_map,
+                      float(case.attrs["x_target"]), int(case.attrs["step_cycles"]), settings,
                       threads=args.threads, progress=not args.no_progress)
     print(f"point {args.point}: {ds.attrs['cells']} cells on {ds.attrs['backend']} ({ds.attrs['device']}) in "
           f"{ds.attrs['compute_seconds']:.1f} s; optimum {ds.attrs['optimum_pa_bar']} bar, agent "
@@ -654,6 +656,7 @@ def build_parser() -> argparse.ArgumentParser:
     vm.add_argument("--case-study", required=True, metavar="CASE.nc")
     vm.add_argument("--point", type=int, required=True, metavar="K", help="the point, 1-4")
     vm.add_argument("--threads", type=int, metavar="N", help="CPU threads (cpu backend)")
+    vm.add_argument("--backend", choices=("auto", "cpu", "cuda"), help="override velocity_map.backend")
     vm.add_argument("--no-progress", action="store_true", help="no progress bar")
     vm.add_argument("--out", required=True, metavar="FILE.nc")
     vm.set_defaults(func=_velocity_map)

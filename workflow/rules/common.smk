@@ -23,8 +23,9 @@ def stage_source(*modules):
 
 
 # keys that change how a job runs, not what it computes: kept out of the hashed params
-# (env.threads comes from the rule's threads, the checkpoint interval from here)
-EXECUTION_KEYS = {"env": ("threads",), "training": ("checkpoint_every_env_steps",)}
+# (env.threads comes from the rule's threads, the checkpoint interval from here; the CPU and CUDA
+# backends of the velocity maps agree cell by cell, tested)
+EXECUTION_KEYS = {"env": ("threads",), "training": ("checkpoint_every_env_steps",), "velocity_map": ("backend",)}
 CHECKPOINT_EVERY = SETTINGS.training.checkpoint_every_env_steps
 
 

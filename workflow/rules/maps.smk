@@ -28,6 +28,7 @@ rule velocity_map:
         source=stage_source("experiments.velocity_map", "solvers.cuda"),
     shell:
         "{BUBBLEREP} velocity-map --case-study {input} --point {wildcards.point} --config-json {params.config:q} "
+        "--backend {MAP_BACKEND} "
         "--threads {threads} --out {output} > {log} 2>&1"
 
 
