@@ -18,7 +18,7 @@ PANELS = (("relu", "ReLU"), ("tanh", "Tanh"))
 @styled
 def plot(logs: Mapping[str, Sequence[xr.Dataset]], ema_alpha: float) -> Figure:
     """``logs``: run name -> its seeds' training logs (the network is read from each log)."""
-    fig = new_figure(6.5, 6.0)
+    fig = new_figure(7.5, 6.0)
     axes = fig.subplots(2, 1, sharex=True, sharey=True)
     palette = colormaps["tab10"]
     for ax, (activation, title) in zip(axes, PANELS):
@@ -30,7 +30,7 @@ def plot(logs: Mapping[str, Sequence[xr.Dataset]], ema_alpha: float) -> Figure:
         ax.set_ylabel(f"episodic return (EMA, $\\alpha$ = {ema_alpha:g})")
         ax.grid(alpha=0.3, lw=0.5)
         if runs:
-            ax.legend(loc="lower right", ncols=2, title="hidden layers")
+            ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), title="hidden layers")
         else:
             ax.text(0.5, 0.5, f"no {title} run in the sweep", transform=ax.transAxes, ha="center", color="0.4")
     axes[-1].set_xlabel("global environment step")
