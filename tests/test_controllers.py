@@ -141,3 +141,19 @@ def test_push_scan_and_case_study_points_are_the_step_starts(tiny_policy):
         run = solve_batch(system, solver, actions[step - 1, 0], actions[step - 1, 1], y, 50, 0, tau0=tau, h0_cycles=h,
                           threads=1)
         y, tau, h = run.state, run.tau, run.h_next_cycles
+
+
+def test_constant_push_with_one_amplitude_per_environment_follows_the_rows_asked():
+    from bubblerep.agents.evaluate import evaluate_pairs
+    from bubblerep.envs.vector_env import BubblePositionVectorEnv
+
+    push = ConstantPush(System(), [0.1, 0.2, 0.3])
+    s = state([0.2, 0.2], [0.24, 0.24])
+    s["rows"] = np.array([0, 2])
+    np.testing.assert_array_equal(push(None, s), [[0.1, 0.0], [0.3, 0.0]])
+    # the first episode ends at once (x0 = x_T), the second goes on with its own amplitude
+    env = BubblePositionVectorEnv(1, System(), Solver(), EnvSettings())
+    res = evaluate_pairs(ConstantPush(System(), [0.14, 0.3]), env, [0.1, 0.1], [0.1, 0.2], 3)
+    assert res.steps.tolist() == [1, 3] and res.success.tolist() == [True, False]
+    np.testing.assert_array_equal(res.actions[1, :, 0], [0.0, 0.0, 0.0])  # both push up from 0.1; f1 is faster
+    np.testing.assert_allclose(res.actions[1, :, 1], [0.3, 0.3, 0.3], rtol=1e-6)  # at its own 0.3 bar

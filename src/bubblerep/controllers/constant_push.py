@@ -31,5 +31,8 @@ class ConstantPush:
         best = np.argmax(toward, axis=0)
         useful = toward[best, np.arange(x.size)] > 0.0
         out = np.zeros((x.size, 2))
-        out[np.arange(x.size), best] = np.where(useful, np.broadcast_to(self.amplitude_bar, x.shape), 0.0)
+        amplitude = self.amplitude_bar
+        if amplitude.ndim and "rows" in state:  # one amplitude per environment: those of the rows asked
+            amplitude = amplitude[state["rows"]]
+        out[np.arange(x.size), best] = np.where(useful, np.broadcast_to(amplitude, x.shape), 0.0)
         return out
