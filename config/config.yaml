@@ -130,7 +130,7 @@ evaluation:                      # Figs. 5-6 (paper Section 4): the controllers 
   search_map_points: 11          # ... on its own 11 x 11 map (121 one-step simulations per decision)
   case_x0_over_lambda: 0.05      # the case study (Fig. 6): 0.05 -> 0.25
   case_x_target_over_lambda: 0.25
-  case_max_steps: 100            # steps allowed to each controller on it
+  case_max_steps: 400            # steps allowed to each controller on it (the constant push needs 367)
   case_points_at_steps: [1, 2, 3, -1]  # Fig. 7's points 1-4: starts of the first three steps and of the last
 
 velocity_map:                    # Fig. 7: one step at every (PA0, PA1) from each case-study point
