@@ -194,21 +194,24 @@ def _policy_act(args: argparse.Namespace) -> int:
     return 0
 
 
+def _controller_map(cfg: Config, controller, points: int, max_steps: int, threads: int | None):
+    """One controller from every (x0, x_T) of a points x points map, with the config's physics and agent."""
+    from .experiments.evaluation_map import evaluation_map
+
+    return evaluation_map(controller, cfg.system, cfg.solver, _env_settings(cfg, threads), points, max_steps,
+                          gamma=cfg.agent.gamma, success_absorbing=cfg.agent.success_end == "absorbing")
+
+
 def _policy_grid(args: argparse.Namespace) -> int:
     from .agents.policy import load_policy
     from .controllers import PolicyController
-    from .experiments.evaluation_map import evaluation_map
 
     raw, cfg = _config(args)
     for name in ("points", "max_steps"):
         if getattr(args, name) < 1:
             raise ParameterError(f"--{name.replace('_', '-')} = {getattr(args, name)} must be >= 1")
-    policy = load_policy(args.policy)
-    start = time.perf_counter()
-    ds = evaluation_map(PolicyController(policy), cfg.system, cfg.solver, _env_settings(cfg, args.threads),
-                        args.points, args.max_steps, gamma=cfg.agent.gamma,
-                        success_absorbing=cfg.agent.success_end == "absorbing")
-    print(f"{args.points}x{args.points} pairs in {time.perf_counter() - start:.1f} s: success "
+    ds = _controller_map(cfg, PolicyController(load_policy(args.policy)), args.points, args.max_steps, args.threads)
+    print(f"{args.points}x{args.points} pairs in {ds.attrs['seconds']:.1f} s: success "
           f"{ds.attrs['success_rate']:.3f}, mean steps to target {ds.attrs['mean_steps_to_target']:.2f}, "
           f"{ds.attrs['failed_simulations']} failed simulations")
     print(f"wrote {_write(ds, args.out, f'Policy {args.policy} on an x0 x x_T grid', raw)}")
@@ -289,14 +292,10 @@ def _evaluation_controller(args: argparse.Namespace, cfg: Config, name: str):
 
 
 def _evaluate_map(args: argparse.Namespace) -> int:
-    from .experiments.evaluation_map import evaluation_map
-
     raw, cfg = _config(args)
     ev = cfg.evaluation
-    controller = _evaluation_controller(args, cfg, args.controller)
     points = ev.search_map_points if args.controller == "direct_search" else ev.map_points
-    ds = evaluation_map(controller, cfg.system, cfg.solver, _env_settings(cfg, args.threads), points, ev.max_steps,
-                        gamma=cfg.agent.gamma, success_absorbing=cfg.agent.success_end == "absorbing")
+    ds = _controller_map(cfg, _evaluation_controller(args, cfg, args.controller), points, ev.max_steps, args.threads)
     print(f"{args.controller}: {points}x{points} map, success {ds.attrs['success_rate']:.3f}, within 15 steps "
           f"{ds.attrs['success_within_15_steps']:.3f}, {ds.attrs['seconds']:.0f} s, "
           f"{1e3 * ds.attrs['seconds_per_decision']:.3f} ms per decision")
