@@ -128,6 +128,7 @@ def test_push_scan_and_case_study_points_are_the_step_starts(tiny_policy):
                    for name in ("policy", "linear_feedback")}
     case = case_study(controllers, system, solver, env, SMALL)
     assert list(case.controller.values) == ["policy", "linear_feedback"]
+    assert (case.seconds_per_decision.values > 0).all()
     actions = case.pa.sel(controller="policy").values
     n_steps = int(np.isfinite(actions[:, 0]).sum())
     assert case.point_step.values.tolist() == [1, 2, 3, n_steps]

@@ -94,6 +94,27 @@ def test_batch_equals_single_runs_and_is_thread_independent(system, solver):
         assert single.accepted_steps == one.accepted_steps[i]
 
 
+def test_identical_rows_are_integrated_once_with_the_same_result(system, solver, monkeypatch):
+    import bubblerep.solvers.batch as batch
+
+    pa0, pa1 = np.array([0.2, 0.5]), np.array([0.0, 0.3])
+    y0 = np.stack([rest(x) for x in (0.05, 0.1)])
+    distinct = solve_batch(system, solver, pa0, pa1, y0, 6, 4, threads=1)
+    rows_integrated = []
+    runner = batch._rows_runner("cpu")
+    monkeypatch.setattr(batch, "_rows_runner", lambda backend: lambda y, *a: (rows_integrated.append(len(y)),
+                                                                              runner(y, *a)))
+    order = np.array([1, 0, 1, 1, 0])
+    repeated = solve_batch(system, solver, pa0[order], pa1[order], y0[order], 6, 4, threads=1)
+    assert rows_integrated == [2]
+    for name in ("state", "tau", "h_next_cycles", "x_mean", "r_min", "r_max", "accepted_steps", "status"):
+        np.testing.assert_array_equal(getattr(repeated, name), getattr(distinct, name)[order], err_msg=name)
+    # a row differing in one input (here the step proposal) is its own problem
+    rows_integrated.clear()
+    solve_batch(system, solver, pa0[[0, 0]], pa1[[0, 0]], y0[[0, 0]], 6, 4, h0_cycles=[1e-4, 2e-4], threads=1)
+    assert rows_integrated == [2]
+
+
 @pytest.mark.parametrize("chunk", [1, 2, 3, 5])
 def test_chunking_changes_nothing_even_before_the_recorded_cycles(system, solver, chunk):
     y0 = np.stack([rest(x) for x in (0.07, 0.17)])

@@ -1,4 +1,7 @@
-"""The controllers side by side: map success, steps and cycles, failures, decision cost, case-study cycles."""
+"""The controllers side by side: map success, steps and cycles, failures, decision cost, case-study cycles.
+
+The decision cost is the case study's (one environment, what a controller costs online).
+"""
 
 from __future__ import annotations
 
@@ -13,6 +16,8 @@ def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
     import pandas as pd
 
     case_cycles = dict(zip(case.controller.values.tolist(), case.cycles_needed.values.tolist()))
+    # the online cost: one environment (a map shares the simulations its cells have in common)
+    case_seconds = dict(zip(case.controller.values.tolist(), case.seconds_per_decision.values.tolist()))
     policy_cycles = case_cycles.get("policy", -1)
     rows = []
     for ds in maps:
@@ -27,7 +32,7 @@ def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
             "median_steps_to_target": float(np.median(reached)) if reached.size else np.nan,
             "mean_cycles_to_target": float(reached.mean() * case.attrs["step_cycles"]) if reached.size else np.nan,
             "failed_simulations": int(ds.attrs["failed_simulations"]),
-            "ms_per_decision": 1e3 * float(ds.attrs["seconds_per_decision"]),
+            "ms_per_decision": 1e3 * case_seconds.get(name, np.nan),
             "case_cycles": int(cycles),
             "case_ratio_to_policy": cycles / policy_cycles if cycles > 0 and policy_cycles > 0 else np.nan,
         })
@@ -36,7 +41,7 @@ def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
 
 def markdown_table(table) -> str:
     lines = ["| controller | map | success | within 15 steps | mean (median) steps to target | mean cycles "
-             "| failed sims | ms per decision | case study 0.05 → 0.25: cycles (× policy) |",
+             "| failed sims | ms per decision (one env.) | case study 0.05 → 0.25: cycles (× policy) |",
              "|---|---|---|---|---|---|---|---|---|"]
     for r in table.itertuples():
         case = f"{r.case_cycles} ({r.case_ratio_to_policy:.1f}×)" if r.case_cycles > 0 else "not reached"

@@ -6,6 +6,8 @@ Each function returns an xarray Dataset; the evaluation map itself is
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import xarray as xr
 from gymnasium.vector import AutoresetMode
@@ -72,9 +74,12 @@ def run_episode(controller, system, solver, env_settings, x0: float, x_target: f
     obs, _ = env.reset(seed=0, options={"x0": x0, "x_target": x_target})
     starts, actions, x_cycles = [], [], []
     success = failed = False
+    decision_seconds = 0.0
     for _ in range(max_steps):
         state = env.simulation_state()
+        start = time.perf_counter()
         action = np.asarray(controller(obs, state), float)
+        decision_seconds += time.perf_counter() - start
         starts.append(np.concatenate([state["y"][0], [state["tau"][0], state["h"][0]]]))
         obs, _, terminated, truncated, info = env.step(action.astype(np.float32))
         actions.append(info["pa_bar"][0])
@@ -83,7 +88,8 @@ def run_episode(controller, system, solver, env_settings, x0: float, x_target: f
         if terminated[0] or truncated[0]:
             break
     return {"start": np.array(starts), "action": np.array(actions), "x_cycles": np.concatenate(x_cycles),
-            "success": success, "failed": failed, "steps": len(actions)}
+            "success": success, "failed": failed, "steps": len(actions),
+            "seconds_per_decision": decision_seconds / len(actions)}
 
 
 STATE_COMPONENTS = ["R/R0", "d(R/R0)/dtau", "x/lambda0", "d(x/lambda0)/dtau", "tau", "h"]
@@ -119,6 +125,8 @@ def case_study(controllers, system, solver, env_settings, evaluation: Evaluation
                            cf("acoustic cycles", "cycles to the target; -1: not reached")),
          "failed": ("controller", np.array([r["failed"] for r in runs.values()], np.int8),
                     cf("1", "a simulation failed")),
+         "seconds_per_decision": ("controller", np.array([r["seconds_per_decision"] for r in runs.values()]),
+                                  cf("s", "wall time of one decision in a single environment (the online cost)")),
          "point_step": ("point", np.array(steps), cf("1", f"the {names[0]} step starting at each point")),
          "point_state": (("point", "state"), point_state,
                          cf("1", "state at the point: R/R0, its tau-derivative, x/lambda0, its tau-derivative, "

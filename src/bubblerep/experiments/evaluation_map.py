@@ -2,7 +2,9 @@
 
 Every pair is one episode from rest; all pairs step together through one batched
 environment (see :func:`bubblerep.agents.evaluate.evaluate_pairs`), in chunks of
-at most ``chunk`` pairs.
+at most ``chunk`` pairs. Pairs in the same state taking the same action (a constant
+push from one x0 toward many targets) are simulated once (:func:`~bubblerep.solvers.batch.solve_batch`),
+so ``seconds_per_decision`` here is the map's average, not the online cost of a decision.
 """
 
 from __future__ import annotations

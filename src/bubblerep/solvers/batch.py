@@ -63,6 +63,18 @@ def _per_run(value, n: int, name: str) -> np.ndarray:
     return arr.copy()
 
 
+def _unique_problems(*columns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rows equal in every input bit: the first row of each distinct problem, and each row's problem.
+
+    Compared as raw bytes, so NaNs match and -0.0 differs from 0.0: rows called equal are
+    the same computation, and the integrator is deterministic, so sharing the result is exact.
+    """
+    key = np.ascontiguousarray(np.column_stack(columns), dtype=float)
+    raw = key.view(np.dtype((np.void, key.dtype.itemsize * key.shape[1]))).ravel()
+    _, first, inverse = np.unique(raw, return_index=True, return_inverse=True)
+    return first, inverse.ravel()
+
+
 def _rows_runner(backend: Backend) -> Callable[..., None]:
     if backend == "cpu":
         return integrate_rows_parallel
@@ -101,6 +113,8 @@ def solve_batch(
     threads : numba threads for the CPU backend (default: numba's current setting).
     chunk_cycles : integrate in chunks of this many cycles (progress and GPU launch size).
     progress : show a tqdm bar (a string is used as its description).
+
+    Rows identical in every input are integrated once and share the result.
     """
     y0 = np.array(y0, dtype=float, ndmin=2)
     if y0.ndim != 2 or y0.shape[1] != 4:
@@ -112,10 +126,16 @@ def solve_batch(
         raise ParameterError(f"n_cycles = {n_cycles} must be >= 0")
     if not 0 <= n_record <= n_cycles:
         raise ParameterError(f"n_record = {n_record} must be in [0, n_cycles = {n_cycles}]")
-    coef = np.ascontiguousarray(coefficients(system, _per_run(pa0_bar, n, "pa0_bar"),
-                                                    _per_run(pa1_bar, n, "pa1_bar")))
+    pa0, pa1 = _per_run(pa0_bar, n, "pa0_bar"), _per_run(pa1_bar, n, "pa1_bar")
     tau = _per_run(tau0, n, "tau0")
     h = _per_run(solver.h_init_cycles if h0_cycles is None else h0_cycles, n, "h0_cycles")
+    first, inverse = _unique_problems(pa0, pa1, y0, tau, h)
+    if first.size < n:  # identical problems (e.g. one state, one action, many targets): solve each once
+        unique = solve_batch(system, solver, pa0[first], pa1[first], y0[first], n_cycles, n_record, tau[first],
+                             h[first], threads=threads, backend=backend, chunk_cycles=chunk_cycles,
+                             progress=progress)
+        return unique.take(inverse)
+    coef = np.ascontiguousarray(coefficients(system, pa0, pa1))
     run_rows = _rows_runner(backend)
 
     state = y0.copy()

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 import xarray as xr
@@ -103,6 +103,10 @@ class BatchResult:
 
     def __len__(self) -> int:
         return self.tau.shape[0]
+
+    def take(self, rows: np.ndarray) -> BatchResult:
+        """The runs ``rows`` (indices, repeats allowed), as a new batch."""
+        return replace(self, **{f.name: getattr(self, f.name)[rows] for f in fields(self) if f.name != "stages"})
 
     @property
     def n_failed(self) -> int:
