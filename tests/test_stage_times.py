@@ -3,7 +3,7 @@
 import pytest
 
 from bubblerep.cli import main
-from bubblerep.stage_times import markdown_table, read_benchmarks
+from bubblerep.stage_times import job_table, markdown_table, read_benchmarks, stage_table
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
@@ -30,15 +30,24 @@ def test_rows_and_groups(logs):
 
 
 def test_markdown_totals(logs):
-    table = markdown_table(read_benchmarks(logs)).splitlines()
+    table = job_table(read_benchmarks(logs)).splitlines()
     assert "| fig1 | 3.2 s | 2.0 s | 120 |" in table
     assert "| **train** (2 jobs) | **11 min 06 s** | 10 min 50 s | |" in table
     assert table[-1] == "| **all** (3 jobs) | **11 min 09 s** | 10 min 52 s | |"
 
 
+def test_stage_table_sums_per_stage_and_lumps_single_jobs(logs):
+    table = stage_table(read_benchmarks(logs)).splitlines()
+    assert "| figures, tables, small steps | 1 | 3.2 s | 2.0 s | 0.62 | 120 |" in table
+    assert "| train | 2 | 11 min 06 s | 10 min 50 s | 0.98 | 500 |" in table
+    assert table[-1] == "| **all** | 3 | 11 min 09 s | 10 min 52 s | 0.97 | 500 |"
+
+
 def test_command_writes_the_table_and_rejects_an_empty_folder(logs, tmp_path, capsys):
     assert main(["stage-times", "--logs", str(logs), "--out", str(tmp_path / "t.md")]) == 0
-    assert (tmp_path / "t.md").read_text().startswith("| job | wall time |")
+    rows = read_benchmarks(logs)
+    assert (tmp_path / "t.md").read_text() == markdown_table(rows)
+    assert markdown_table(rows).startswith("Per stage:\n\n" + stage_table(rows))
     empty = tmp_path / "empty"
     empty.mkdir()
     assert main(["stage-times", "--logs", str(empty)]) == 2

@@ -3,7 +3,7 @@
 Each file holds one job's wall time (``s``), peak memory (``max_rss``, MB) and CPU time; a job is
 named by its file's path under the folder (``train/relu_64_64/seed1``). Jobs are grouped by
 their first path part (a stage: ``train``, ``evaluate``, ...); the table lists every job and a
-total per group and overall.
+total per group and overall; above it :func:`stage_table` gives the groups alone (the README's table).
 """
 
 from __future__ import annotations
@@ -45,6 +45,11 @@ def _minutes(seconds: float) -> str:
 
 
 def markdown_table(rows: list[dict]) -> str:
+    """The stage table, then the job table (what ``bubblerep stage-times`` writes)."""
+    return f"Per stage:\n\n{stage_table(rows)}\nPer job:\n\n{job_table(rows)}"
+
+
+def job_table(rows: list[dict]) -> str:
     """Every job's wall time, peak memory and CPU time, a subtotal per group, the total (sums of wall time:
     jobs that ran side by side overlap, so the total is the serial cost, not the elapsed time)."""
     lines = ["| job | wall time | CPU time | peak memory (MB) |", "|---|---|---|---|"]
@@ -60,4 +65,21 @@ def markdown_table(rows: list[dict]) -> str:
                          f"| {_minutes(sum(r['cpu_seconds'] for r in members))} | |")
     lines.append(f"| **all** ({len(rows)} jobs) | **{_minutes(sum(r['seconds'] for r in rows))}** "
                  f"| {_minutes(sum(r['cpu_seconds'] for r in rows))} | |")
+    return "\n".join(lines) + "\n"
+
+
+def stage_table(rows: list[dict]) -> str:
+    """One row per stage (group): jobs, summed wall and CPU time, the cores its jobs kept busy on
+    average (CPU / wall), the largest peak memory. Single jobs outside any folder (figures,
+    tables) are one row together."""
+    lumped = "figures, tables, small steps"
+    stages: dict[str, list[dict]] = {}
+    for row in sorted(rows, key=lambda r: r["group"] == r["job"]):  # the lumped row last
+        stages.setdefault(row["group"] if row["group"] != row["job"] else lumped, []).append(row)
+    lines = ["| stage | jobs | wall time (sum) | CPU time (sum) | cores busy | peak memory (MB) |",
+             "|---|---|---|---|---|---|"]
+    for stage, members in [*stages.items(), ("**all**", rows)]:
+        wall, cpu = sum(r["seconds"] for r in members), sum(r["cpu_seconds"] for r in members)
+        lines.append(f"| {stage} | {len(members)} | {_minutes(wall)} | {_minutes(cpu)} | {cpu / wall:.2f} "
+                     f"| {max(r['max_rss_mb'] for r in members):.0f} |")
     return "\n".join(lines) + "\n"
