@@ -66,3 +66,20 @@ def test_no_import_goes_up_a_layer():
                 wrong.append(f"{rel} imports {target}")
     assert not wrong, wrong
 
+
+
+def _readme_block(name: str) -> str:
+    text = (ROOT / "README.md").read_text()
+    begin, end = f"<!-- {name}: begin -->\n", f"<!-- {name}: end -->"
+    assert begin in text and end in text, f"README lacks the {name} block"
+    return text.split(begin, 1)[1].split(end, 1)[0]
+
+
+def test_the_readme_embeds_the_committed_claims_table():
+    assert _readme_block("claims") == (ROOT / "docs" / "claims.md").read_text()
+
+
+def test_the_readme_stage_times_are_generated_from_the_committed_benchmark_files():
+    from bubblerep.stage_times import read_benchmarks, stage_table
+
+    assert _readme_block("stage-times") == stage_table(read_benchmarks(ROOT / "docs" / "stage_times"))
