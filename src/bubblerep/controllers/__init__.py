@@ -7,9 +7,9 @@ the environments asked: only the running episodes are), and returns (n, 2) ampli
 The trained policy reads only ``obs``; the baselines read the true position and target.
 """
 
-from .base import Controller, PolicyController
+from .base import Controller, PolicyController, TimedController
 from .constant_push import ConstantPush
 from .direct_search import DirectSearch
 from .linear_feedback import LinearFeedback
 
-__all__ = ["Controller", "PolicyController", "ConstantPush", "LinearFeedback", "DirectSearch"]
+__all__ = ["Controller", "PolicyController", "TimedController", "ConstantPush", "LinearFeedback", "DirectSearch"]

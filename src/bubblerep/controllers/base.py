@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Mapping
 from typing import Protocol
 
@@ -26,3 +27,16 @@ class PolicyController:
 
     def __call__(self, obs, state):
         return np.asarray(self.policy(obs), float)
+
+
+class TimedController:
+    """``controller``, adding up the wall seconds spent in its decisions (``seconds``)."""
+
+    def __init__(self, controller: Controller):
+        self.controller, self.seconds = controller, 0.0
+
+    def __call__(self, obs, state):
+        start = time.perf_counter()
+        out = self.controller(obs, state)
+        self.seconds += time.perf_counter() - start
+        return out

@@ -6,14 +6,12 @@ Each function returns an xarray Dataset; the evaluation map itself is
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import xarray as xr
 from gymnasium.vector import AutoresetMode
 
 from ..agents.evaluate import evaluate_pairs
-from ..controllers import ConstantPush, DirectSearch, LinearFeedback, PolicyController
+from ..controllers import ConstantPush, DirectSearch, LinearFeedback, PolicyController, TimedController
 from ..envs.vector_env import BubblePositionVectorEnv
 from ..io import cf
 from .settings import EvaluationSettings
@@ -74,12 +72,10 @@ def run_episode(controller, system, solver, env_settings, x0: float, x_target: f
     obs, _ = env.reset(seed=0, options={"x0": x0, "x_target": x_target})
     starts, actions, x_cycles = [], [], []
     success = failed = False
-    decision_seconds = 0.0
+    timed = TimedController(controller)
     for _ in range(max_steps):
         state = env.simulation_state()
-        start = time.perf_counter()
-        action = np.asarray(controller(obs, state), float)
-        decision_seconds += time.perf_counter() - start
+        action = np.asarray(timed(obs, state), float)
         starts.append(np.concatenate([state["y"][0], [state["tau"][0], state["h"][0]]]))
         obs, _, terminated, truncated, info = env.step(action.astype(np.float32))
         actions.append(info["pa_bar"][0])
@@ -89,7 +85,7 @@ def run_episode(controller, system, solver, env_settings, x0: float, x_target: f
             break
     return {"start": np.array(starts), "action": np.array(actions), "x_cycles": np.concatenate(x_cycles),
             "success": success, "failed": failed, "steps": len(actions),
-            "seconds_per_decision": decision_seconds / len(actions)}
+            "seconds_per_decision": timed.seconds / len(actions)}
 
 
 STATE_COMPONENTS = ["R/R0", "d(R/R0)/dtau", "x/lambda0", "d(x/lambda0)/dtau", "tau", "h"]

@@ -15,21 +15,9 @@ import numpy as np
 import xarray as xr
 
 from ..agents.evaluate import evaluate_pairs, grid_pairs
+from ..controllers import TimedController
 from ..envs.vector_env import BubblePositionVectorEnv
 from ..io import cf
-
-
-class _Timed:
-    """A controller that adds up the seconds spent in its decisions."""
-
-    def __init__(self, controller):
-        self.controller, self.seconds = controller, 0.0
-
-    def __call__(self, obs, state):
-        start = time.perf_counter()
-        out = self.controller(obs, state)
-        self.seconds += time.perf_counter() - start
-        return out
 
 
 def evaluation_map(controller, system, solver, env_settings, points: int, max_steps: int, *, gamma: float = 0.99,
@@ -42,7 +30,7 @@ def evaluation_map(controller, system, solver, env_settings, points: int, max_st
     x0, x_target = grid_pairs(lo, hi, points)
     env = BubblePositionVectorEnv(1, system, solver, env_settings)
     start = time.perf_counter()
-    timed = _Timed(controller)
+    timed = TimedController(controller)
     parts = [evaluate_pairs(timed, env, x0[i:i + chunk], x_target[i:i + chunk], max_steps, gamma=gamma,
                             success_absorbing=success_absorbing) for i in range(0, x0.size, chunk)]
     seconds = time.perf_counter() - start
