@@ -179,6 +179,21 @@ ablation:                        # the learning study (README, "Learning"): snak
       agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.9}
       training: {total_env_steps: 90000}
       seeds: [1, 2]
+    bonus_60k:                   # the authors' code's terminal reward (README "Environment"): +100 on arrival,
+      env: {success_reward: 100.0, failure_penalty: -100.0}   # -100 on a failed simulation, both absorbing
+      agent: {exploration_noise: 0.1, success_end: absorbing, gamma: 0.99}
+      training: {total_env_steps: 60000}
+      seeds: [1, 2, 3]
+    bonus:                       # the same at 30k steps (its steps are the first half of bonus_60k's)
+      env: {success_reward: 100.0, failure_penalty: -100.0}
+      agent: {exploration_noise: 0.1, success_end: absorbing, gamma: 0.99}
+      training: {total_env_steps: 30000}
+      seeds: [1, 2, 3]
+    bonus_16env:                 # closer to the authors' layout: 16 environments per vector step, 16 updates
+      env: {success_reward: 100.0, failure_penalty: -100.0}   # per vector step, one per environment step
+      agent: {exploration_noise: 0.1, success_end: absorbing, gamma: 0.99}
+      training: {total_env_steps: 60000, num_envs: 16}
+      seeds: [1, 2, 3]
     noise_bootstrap_td3:         # diagnostic: is the failure DDPG's?
       agent: {exploration_noise: 1.0, success_end: bootstrap, algorithm: td3, gamma: 0.99}
       training: {total_env_steps: 30000}

@@ -187,7 +187,7 @@ def json_schema() -> dict[str, Any]:
                                           for k, v in section["properties"].items()}}
 
     overrides = {"type": "object", "additionalProperties": False, "properties": {
-        "agent": without_defaults(properties["agent"]), "training": without_defaults(properties["training"]),
+        **{key: without_defaults(properties[key]) for key in ("env", "agent", "training")},
         "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1}}}
     for name, cls in RUN_SET_SECTIONS.items():
         properties[name] = {
@@ -196,7 +196,7 @@ def json_schema() -> dict[str, Any]:
             "additionalProperties": False,
             "properties": {
                 "runs": {"type": "object", "additionalProperties": overrides,
-                         "description": "run name -> overrides of agent / training keys, and its own seeds"},
+                         "description": "run name -> overrides of env / agent / training keys, and its own seeds"},
                 "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1,
                           "default": [1]},
                 "eval_grid_points": {"type": "integer", "minimum": 1, "default": RunSet.eval_grid_points},

@@ -299,9 +299,14 @@ properties:
         type: number
         default: -1.0
         description: reward of a step whose simulation failed
+      success_reward:
+        type: number
+        default: 0.0
+        description: 'added to the shaped reward on the step that reaches the target (the authors'' code:
+          100; not in the paper)'
       window_exit:
         type: string
-        enum:
+        enum: &id001
         - clip
         - terminate
         default: clip
@@ -355,7 +360,7 @@ properties:
         description: std of the Gaussian action noise
       noise_space:
         type: string
-        enum: &id001
+        enum: &id002
         - normalized
         - action
         default: normalized
@@ -373,7 +378,7 @@ properties:
         description: the std at the end of the decay (same units)
       success_end:
         type: string
-        enum: &id002
+        enum: &id003
         - absorbing
         - bootstrap
         - hold
@@ -393,7 +398,7 @@ properties:
         description: '0: off; else clip each network''s gradient norm to this'
       algorithm:
         type: string
-        enum: &id003
+        enum: &id004
         - ddpg
         - td3
         default: ddpg
@@ -401,7 +406,7 @@ properties:
           2018, noise 0.2 clipped at 0.5 in the tanh space)'
       hidden_layers:
         type: array
-        items: &id004
+        items: &id005
           type: integer
           minimum: 1
         minItems: 1
@@ -411,7 +416,7 @@ properties:
         description: neurons per hidden layer
       activation:
         type: string
-        enum: &id005
+        enum: &id006
         - relu
         - tanh
         default: tanh
@@ -437,7 +442,7 @@ properties:
         default: 1
       device:
         type: string
-        enum: &id006
+        enum: &id007
         - auto
         - cpu
         - cuda
@@ -480,7 +485,7 @@ properties:
         description: actions per evaluation episode
       policy_selection:
         type: string
-        enum: &id007
+        enum: &id008
         - last
         - best
         default: last
@@ -616,10 +621,70 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: &id008
+        additionalProperties: &id009
           type: object
           additionalProperties: false
           properties:
+            env:
+              type: object
+              description: Position-control environment (paper Section 3, Table 2).
+              additionalProperties: false
+              properties:
+                step_cycles:
+                  type: integer
+                  minimum: 1
+                  description: acoustic cycles per action
+                max_episode_steps:
+                  type: integer
+                  minimum: 1
+                  description: actions per episode
+                x_min_over_lambda:
+                  type: number
+                  minimum: 0.0
+                  maximum: 0.5
+                  description: lambda0
+                x_max_over_lambda:
+                  type: number
+                  minimum: 0.0
+                  maximum: 0.5
+                  description: lambda0
+                pa_min_bar:
+                  type: number
+                  minimum: 0.0
+                  description: bar
+                pa_max_bar:
+                  type: number
+                  exclusiveMinimum: 0.0
+                  description: bar
+                reward_exponent:
+                  type: number
+                  exclusiveMinimum: 0.0
+                  description: k in r = 1 - (d/d_max)^k
+                success_tolerance_over_lambda:
+                  type: number
+                  exclusiveMinimum: 0.0
+                  maximum: 0.5
+                  description: lambda0
+                failure_penalty:
+                  type: number
+                  description: reward of a step whose simulation failed
+                success_reward:
+                  type: number
+                  description: 'added to the shaped reward on the step that reaches the target (the authors''
+                    code: 100; not in the paper)'
+                window_exit:
+                  type: string
+                  enum: *id001
+                  description: 'bubble outside [x_min, x_max]: clip the observation and go on, or terminate
+                    with failure_penalty'
+                observation_scale:
+                  type: number
+                  exclusiveMinimum: 0.0
+                  description: 'observations are scale * x/lambda0 (paper: 4 = 1/x_max)'
+                threads:
+                  type: integer
+                  minimum: 1
+                  description: numba threads of the batched environment
             agent:
               type: object
               description: 'The ``agent`` config section: hyperparameters (paper Table 1) and the network.'
@@ -652,7 +717,7 @@ properties:
                   description: std of the Gaussian action noise
                 noise_space:
                   type: string
-                  enum: *id001
+                  enum: *id002
                   description: 'normalized: std = noise * (high - low)/2; action: std = noise in action
                     units'
                 noise_decay_env_steps:
@@ -666,7 +731,7 @@ properties:
                   description: the std at the end of the decay (same units)
                 success_end:
                   type: string
-                  enum: *id002
+                  enum: *id003
                   description: 'what the learner makes of a reached target: absorbing (value 0 after it),
                     bootstrap (as through a truncation: the task goes on), or hold (absorbing, with the
                     value of keeping that reward forever, r / (1 - gamma))'
@@ -680,17 +745,17 @@ properties:
                   description: '0: off; else clip each network''s gradient norm to this'
                 algorithm:
                   type: string
-                  enum: *id003
+                  enum: *id004
                   description: 'td3 (diagnostic only): twin critics and target-policy smoothing (Fujimoto
                     et al. 2018, noise 0.2 clipped at 0.5 in the tanh space)'
                 hidden_layers:
                   type: array
-                  items: *id004
+                  items: *id005
                   minItems: 1
                   description: neurons per hidden layer
                 activation:
                   type: string
-                  enum: *id005
+                  enum: *id006
                   description: hidden-layer activation
             training:
               type: object
@@ -710,7 +775,7 @@ properties:
                   minimum: 0
                 device:
                   type: string
-                  enum: *id006
+                  enum: *id007
                   description: 'auto: CUDA if available'
                 torch_threads:
                   type: integer
@@ -743,7 +808,7 @@ properties:
                   description: actions per evaluation episode
                 policy_selection:
                   type: string
-                  enum: *id007
+                  enum: *id008
                   description: 'the exported policy: the last, or the best on the eval grid (highest success,
                     then fewest steps)'
             seeds:
@@ -752,7 +817,7 @@ properties:
                 type: integer
                 minimum: 0
               minItems: 1
-        description: run name -> overrides of agent / training keys, and its own seeds
+        description: run name -> overrides of env / agent / training keys, and its own seeds
       seeds:
         type: array
         items:
@@ -777,8 +842,8 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: *id008
-        description: run name -> overrides of agent / training keys, and its own seeds
+        additionalProperties: *id009
+        description: run name -> overrides of env / agent / training keys, and its own seeds
       seeds:
         type: array
         items:

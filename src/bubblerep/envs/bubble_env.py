@@ -54,7 +54,8 @@ def step_outcome(settings: EnvSettings, x_new, x_target, status):
     failed = np.asarray(status) != Status.OK
     success = ~failed & (np.abs(np.asarray(x_new) - x_target) < settings.success_tolerance_over_lambda)
     left = ~failed & ~settings.in_window(x_new) if settings.window_exit == "terminate" else np.zeros_like(failed)
-    reward = np.where(failed | left, settings.failure_penalty, settings.reward(x_new, x_target))
+    shaped = settings.reward(x_new, x_target) + np.where(success, settings.success_reward, 0.0)
+    reward = np.where(failed | left, settings.failure_penalty, shaped)
     return reward, success | failed | left, success, failed, left
 
 

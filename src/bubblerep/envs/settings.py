@@ -25,6 +25,8 @@ class EnvSettings(Section):
     reward_exponent: float = bounded(0.2, 0.0, lo_open=True, doc="k in r = 1 - (d/d_max)^k")
     success_tolerance_over_lambda: float = bounded(0.01, 0.0, 0.5, lo_open=True, unit="lambda0")
     failure_penalty: float = bounded(-1.0, doc="reward of a step whose simulation failed")
+    success_reward: float = bounded(0.0, doc="added to the shaped reward on the step that reaches the target "
+                                             "(the authors' code: 100; not in the paper)")
     window_exit: str = choice("clip", ("clip", "terminate"),
                               doc="bubble outside [x_min, x_max]: clip the observation and go on, "
                                   "or terminate with failure_penalty")
