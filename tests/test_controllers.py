@@ -50,6 +50,21 @@ def test_constant_push_uses_the_component_pointing_to_the_target():
     assert (pa[2] == [0.0, 0.5]).all()                  # below 0.125 both push up: f1 is faster (near resonance)
 
 
+def test_the_single_component_push_uses_its_component_alone_and_only_toward_the_target():
+    f0 = ConstantPush(System(), 0.5, rule="single_component", component="f0")
+    # x = 0.05, 0.1, 0.2 toward 0.25 (the f0 antinode: f0 pulls there from the whole window), 0.2 -> 0.1 (away)
+    pa = f0(None, state([0.05, 0.1, 0.2, 0.2], [0.25, 0.25, 0.24, 0.1]))
+    np.testing.assert_array_equal(pa, [[0.5, 0.0], [0.5, 0.0], [0.5, 0.0], [0.0, 0.0]])
+    f1 = ConstantPush(System(), 0.3, rule="single_component", component="f1")
+    # f1's antinode at 0.125: it pulls up below it, down above it
+    pa = f1(None, state([0.1, 0.1, 0.2, 0.2], [0.12, 0.06, 0.13, 0.24]))
+    np.testing.assert_array_equal(pa, [[0.0, 0.3], [0.0, 0.0], [0.0, 0.3], [0.0, 0.0]])
+    with pytest.raises(ValueError, match="rule"):
+        ConstantPush(System(), 0.5, rule="both")
+    with pytest.raises(ValueError, match="component"):
+        ConstantPush(System(), 0.5, rule="single_component", component="f2")
+
+
 def test_zero_amplitudes_succeed_only_where_x0_is_the_target():
     env = EnvSettings()
     ds = evaluation_map(lambda obs, s: np.zeros((len(obs), 2)), System(), Solver(), env, 3, 2)

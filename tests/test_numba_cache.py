@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import bubblerep
 
 SCRIPT = """
@@ -16,6 +18,7 @@ print(solve_trajectory(System(), Solver(), np.array([1.0, 0.0, 0.1, 0.0]), 3, 0.
 """
 
 
+@pytest.mark.slow  # three fresh compilations of the solver, about a minute
 def test_editing_the_model_recompiles_the_solver_that_inlines_it(tmp_path):
     package = tmp_path / "src" / "bubblerep"
     shutil.copytree(Path(bubblerep.__file__).parent, package, ignore=shutil.ignore_patterns("__pycache__"))

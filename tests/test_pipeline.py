@@ -1,6 +1,8 @@
-"""A tiny end-to-end run of the Snakemake DAG in a temporary folder, and its rerun behaviour."""
+"""A tiny end-to-end run of the Snakemake DAG in a temporary folder, and its rerun behaviour (the slow tier)."""
 
+import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -34,14 +36,17 @@ TINY = {
     "velocity_map": {"pa0_points": 3, "pa1_points": 2, "backend": "cpu"},
 }
 TARGETS = ("all", "learning_ablation")
+pytestmark = pytest.mark.slow  # every test here runs Snakemake; most need the tiny run (about 3 minutes)
 
 
-def snakemake(workdir: Path, config: dict, *args: str) -> subprocess.CompletedProcess:
+def snakemake(workdir: Path, config: dict, *args: str, package: Path | None = None) -> subprocess.CompletedProcess:
+    """Run Snakemake on ``config`` in ``workdir``; ``package``: a folder holding another copy of bubblerep."""
     configfile = workdir / "config.yaml"
     configfile.write_text(yaml.safe_dump(config))
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(workdir),
            "--configfile", str(configfile), "--cores", "2", *args]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    env = {**os.environ, "PYTHONPATH": str(package)} if package else None
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env)
 
 
 def jobs_to_run(proc: subprocess.CompletedProcess) -> set[str]:
@@ -89,6 +94,24 @@ def test_execution_keys_rerun_nothing(workdir):
     proc = snakemake(workdir, changed, "-n", *TARGETS)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize("command, reruns", [
+    ("evaluate", {"push_scan", "evaluation_map", "case_study", "controllers_table"}),
+    ("physics", {"linear_theory", "bifurcation"}),
+])
+def test_an_edit_of_one_command_module_reruns_only_its_stages(workdir, tmp_path, command, reruns):
+    """The rules hash their own command module (bubblerep/cli/COMMAND.py), not the others'."""
+    package = tmp_path / "bubblerep"
+    shutil.copytree(ROOT / "src" / "bubblerep", package, ignore=shutil.ignore_patterns("__pycache__"))
+    with open(package / "cli" / f"{command}.py", "a") as f:
+        f.write("\n# an edit\n")
+    proc = snakemake(workdir, TINY, "-n", *TARGETS, package=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    changed = set(re.findall(r"^rule (\w+):\n(?:    .*\n)*?    reason: [^\n]*Params have changed", proc.stdout,
+                             flags=re.M))
+    assert changed == reruns
+    assert not jobs_to_run(proc) & {"train", "ablation_grid", "learning_ablation", "sweep_summary", "sweep_figure"}
 
 
 def test_changed_figure_key_reruns_only_figures(workdir):

@@ -89,3 +89,24 @@ def source_hash(*modules: str, shallow: tuple[str, ...] = (), root: Path = ROOT)
         digest.update(file.relative_to(root).as_posix().encode())
         digest.update(file.read_bytes())
     return digest.hexdigest()[:16]
+
+
+def _stage_entries(command: str, modules: tuple[str, ...]) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    # the command modules are read shallow: their lazy imports serve several subcommands, and each
+    # rule names the library modules its subcommand runs
+    shallow = (f"{PACKAGE}.cli.common", f"{PACKAGE}.cli.{command}")
+    return (*shallow, *(f"{PACKAGE}.{m}" for m in modules)), shallow
+
+
+def stage_files(command: str, *modules: str, root: Path = ROOT) -> list[Path]:
+    """The files a pipeline stage runs: its command module ``cli/<command>.py`` and ``cli/common.py``
+    (module-level imports), and its library ``modules`` (dotted, without ``bubblerep.``) with all
+    they import. Another stage's command module is not among them."""
+    entries, shallow = _stage_entries(command, modules)
+    return import_closure(*entries, shallow=shallow, root=root)
+
+
+def stage_hash(command: str, *modules: str, root: Path = ROOT) -> str:
+    """:func:`source_hash` of :func:`stage_files`: what a rule passes as its ``source`` param."""
+    entries, shallow = _stage_entries(command, modules)
+    return source_hash(*entries, shallow=shallow, root=root)

@@ -15,11 +15,10 @@ SETTINGS = validate_config(config)
 RESULTS, FIGURES, LOGS = (f"{top}/{SETTINGS.run_name}" for top in ("results", "figures", "logs"))
 
 
-def stage_source(*modules):
-    """Hash of the code a stage runs: its entry modules (under bubblerep.) and all they import,
-    plus the module-level code of the CLI that every rule calls (see bubblerep/sources.py)."""
-    entries = ["bubblerep.cli", *(f"bubblerep.{m}" for m in modules)]
-    return sources.source_hash(*entries, shallow=("bubblerep.cli",))
+def stage_source(command, *modules):
+    """Hash of the code a stage runs: its command module (bubblerep/cli/COMMAND.py), cli/common.py and
+    its library modules with all they import (bubblerep/sources.py, stage_files)."""
+    return sources.stage_hash(command, *modules)
 
 
 # keys that change how a job runs, not what it computes: kept out of the hashed params

@@ -28,7 +28,7 @@ rule push_scan:
     threads: 2
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation"),
-        source=stage_source("experiments.evaluation"),
+        source=stage_source("evaluate", "experiments.evaluation"),
     shell:
         "{BUBBLEREP} evaluate push-scan --config-json {params.config:q} --threads {threads} --out {output} > {log} 2>&1"
 
@@ -47,7 +47,7 @@ rule evaluation_map:
     threads: 2
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "agent", "evaluation"),
-        source=stage_source("experiments.evaluation", "experiments.evaluation_map"),
+        source=stage_source("evaluate", "experiments.evaluation", "experiments.evaluation_map"),
         inputs=lambda w, input: controller_args(input),
     shell:
         "{BUBBLEREP} evaluate map --controller {wildcards.controller} {params.inputs} --config-json "
@@ -67,7 +67,7 @@ rule case_study:
     threads: 2
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation"),
-        source=stage_source("experiments.evaluation"),
+        source=stage_source("evaluate", "experiments.evaluation"),
     shell:
         "{BUBBLEREP} evaluate case-study --policy {input.policy} --push-scan {input.push} --config-json "
         "{params.config:q} --threads {threads} --out {output} > {log} 2>&1"
@@ -86,7 +86,7 @@ rule controllers_table:
         LOGS + "/evaluate/controllers_table.benchmark.tsv",
     threads: 1
     params:
-        source=stage_source("experiments.comparison"),
+        source=stage_source("evaluate", "experiments.comparison"),
     shell:
         "{BUBBLEREP} evaluate table --maps {input.maps} --case-study {input.case} --csv {output.csv} > {log} 2>&1"
 
@@ -103,7 +103,7 @@ rule fig5:
     threads: 1
     params:
         config=stage_config("figures"),
-        source=stage_source("plots.fig5"),
+        source=stage_source("figures", "plots.fig5"),
         stem=lambda wildcards, output: os.path.splitext(output[0])[0],
     shell:
         "{BUBBLEREP} plot fig5 --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"
@@ -121,7 +121,7 @@ rule fig6:
     threads: 1
     params:
         config=stage_config("figures"),
-        source=stage_source("plots.fig6"),
+        source=stage_source("figures", "plots.fig6"),
         stem=lambda wildcards, output: os.path.splitext(output[0])[0],
     shell:
         "{BUBBLEREP} plot fig6 --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"
@@ -139,7 +139,7 @@ rule push_scan_figure:
     threads: 1
     params:
         config=stage_config("figures"),
-        source=stage_source("plots.push_scan"),
+        source=stage_source("figures", "plots.push_scan"),
         stem=lambda wildcards, output: os.path.splitext(output[0])[0],
     shell:
         "{BUBBLEREP} plot push_scan --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"

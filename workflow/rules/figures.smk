@@ -13,7 +13,7 @@ rule fig1:
     threads: 1
     params:
         config=stage_config("figures"),
-        source=stage_source("plots.fig1"),
+        source=stage_source("figures", "plots.fig1"),
         stem=lambda wildcards, output: os.path.splitext(output[0])[0],
     shell:
         "{BUBBLEREP} plot fig1 --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"
@@ -31,7 +31,7 @@ rule fig2:
     threads: 1
     params:
         config=stage_config("figures"),
-        source=stage_source("plots.fig2"),
+        source=stage_source("figures", "plots.fig2"),
         stem=lambda wildcards, output: os.path.splitext(output[0])[0],
     shell:
         "{BUBBLEREP} plot fig2 --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"

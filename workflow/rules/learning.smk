@@ -20,7 +20,7 @@ rule ablation_grid:
     threads: 1
     params:
         config=lambda w: run_config("ablation", w.run, w.seed),
-        source=stage_source("experiments.evaluation_map", "controllers", "agents.policy"),
+        source=stage_source("training", "experiments.evaluation_map", "controllers", "agents.policy"),
         points=ABLATION.eval_grid_points,
         max_steps=ABLATION.eval_max_steps,
     shell:
@@ -41,7 +41,7 @@ rule learning_ablation:
     threads: 1
     params:
         config=stage_config("figures", "ablation"),
-        source=stage_source("experiments.ablation", "plots.learning_ablation"),
+        source=stage_source("ablation", "experiments.ablation", "plots.learning_ablation"),
         stem=lambda wildcards, output: os.path.splitext(output.figure[0])[0],
         results=RESULTS + "/ablation",
     shell:

@@ -25,7 +25,7 @@ rule velocity_map:
         gpu=1 if MAP_BACKEND == "cuda" else 0,
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "velocity_map"),
-        source=stage_source("experiments.velocity_map", "solvers.cuda"),
+        source=stage_source("velocity_maps", "experiments.velocity_map", "solvers.cuda"),
     shell:
         "{BUBBLEREP} velocity-map --case-study {input} --point {wildcards.point} --config-json {params.config:q} "
         "--backend {MAP_BACKEND} "
@@ -43,7 +43,7 @@ rule velocity_summary:
         LOGS + "/velocity_maps/summary.benchmark.tsv",
     threads: 1
     params:
-        source=stage_source("experiments.velocity_map"),
+        source=stage_source("velocity_maps", "experiments.velocity_map"),
     shell:
         "{BUBBLEREP} velocity-summary --maps {input} --csv {output} > {log} 2>&1"
 
@@ -60,7 +60,7 @@ rule fig7:
     threads: 1
     params:
         config=stage_config("figures"),
-        source=stage_source("plots.fig7"),
+        source=stage_source("figures", "plots.fig7"),
         stem=lambda wildcards, output: os.path.splitext(output[0])[0],
     shell:
         "{BUBBLEREP} plot fig7 --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"

@@ -11,7 +11,7 @@ rule linear_theory:
     threads: 1
     params:
         config=stage_config(*PHYSICS_SECTIONS, "linear_theory"),
-        source=stage_source("experiments.linear_theory"),
+        source=stage_source("physics", "experiments.linear_theory"),
     shell:
         "{BUBBLEREP} linear-theory --config-json {params.config:q} --out {output} > {log} 2>&1"
 
@@ -28,7 +28,7 @@ rule bifurcation:
     threads: workflow.cores
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "bifurcation"),
-        source=stage_source("experiments.bifurcation"),
+        source=stage_source("physics", "experiments.bifurcation"),
     shell:
         "{BUBBLEREP} bifurcation --config-json {params.config:q} --pa1 {wildcards.pa1} "
         "--threads {threads} --out {output} > {log} 2>&1"

@@ -17,6 +17,6 @@ rule claims:
         LOGS + "/claims.benchmark.tsv"
     threads: 1
     params:
-        source=stage_source("experiments.claims"),
+        source=stage_source("report", "experiments.claims"),
     shell:
         "{BUBBLEREP} claims --results {RESULTS} --benchmarks {BENCHMARKS:q} --csv {output.csv} > {log} 2>&1"

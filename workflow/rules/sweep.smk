@@ -24,7 +24,7 @@ rule sweep_summary:
     threads: 1
     params:
         config=stage_config("figures", "sweep"),
-        source=stage_source("experiments.sweep"),
+        source=stage_source("sweep", "experiments.sweep"),
     shell:
         "{BUBBLEREP} sweep summary --config-json {params.config:q} --results {SWEEP_RESULTS} --csv {output.csv} "
         "> {log} 2>&1"
@@ -45,7 +45,7 @@ rule sweep_figure:
     threads: 1
     params:
         config=stage_config("figures", "sweep"),
-        source=lambda w: stage_source("experiments.sweep", "plots." + w.figure.split("_")[0]),
+        source=lambda w: stage_source("sweep", "experiments.sweep", "plots." + w.figure.split("_")[0]),
         stem=lambda wildcards, output: os.path.splitext(output.figure[0])[0],
         name=lambda w: w.figure.split("_")[0],
     shell:
@@ -77,7 +77,7 @@ rule case_study_policy:
     threads: 1
     params:
         config=CASE_STUDY_SECTION,
-        source=stage_source("experiments.sweep"),
+        source=stage_source("sweep", "experiments.sweep"),
     shell:
         "{BUBBLEREP} sweep case-study --config-json {params.config:q} --results {SWEEP_RESULTS} "
         "--committed {COMMITTED_POLICY:q} --out {output.policy} > {log} 2>&1"

@@ -30,7 +30,7 @@ rule train:
     threads: 1
     params:
         config=lambda w: run_config(w.study, w.run, w.seed),
-        source=stage_source("agents.train", "agents.policy", "envs.vector_env"),
+        source=stage_source("training", "agents.train", "agents.policy", "envs.vector_env"),
         checkpoint=lambda w: f"{RESULTS}/{w.study}/{w.run}/seed{w.seed}/checkpoint.pt",
     shell:
         "{BUBBLEREP} train --config-json {params.config:q} --log-out {output.log} --policy-out {output.policy} "

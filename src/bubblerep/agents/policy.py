@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from ..params import ParameterError
 from .networks import Actor
 
 POLICY_FORMAT = "bubblerep-policy-1"
@@ -40,12 +41,17 @@ def export_policy(agent, path: str | Path, metadata: dict[str, Any] | None = Non
     return path
 
 
+class PolicyFileError(ParameterError):
+    """A file that is not a bubblerep policy (a ``ValueError``: the CLI reports it in one line)."""
+
+
 class Policy:
     """obs (…, obs_dim) -> action (…, act_dim), deterministic, on the CPU."""
 
     def __init__(self, spec: dict[str, Any]):
-        if spec.get("format") != POLICY_FORMAT:
-            raise ValueError(f"not a bubblerep policy file (format {spec.get('format')!r})")
+        if not isinstance(spec, dict) or spec.get("format") != POLICY_FORMAT:
+            found = spec.get("format") if isinstance(spec, dict) else type(spec).__name__
+            raise PolicyFileError(f"not a bubblerep policy (format {found!r}, expected {POLICY_FORMAT!r})")
         self.spec = spec
         self.actor = Actor(spec["obs_dim"], spec["act_dim"], spec["hidden_layers"], spec["activation"],
                            spec["action_low"], spec["action_high"])
@@ -60,12 +66,24 @@ class Policy:
         obs = np.asarray(obs, np.float32)
         if obs.shape[-1] != self.obs_dim:
             raise ValueError(f"observation has {obs.shape[-1]} values; the policy takes {self.obs_dim}")
+        if not np.isfinite(obs).all():
+            shown = np.array2string(obs, precision=4, threshold=12)
+            raise ValueError(f"observation {shown} is not finite: the policy takes finite positions")
         with torch.no_grad():
             return self.actor(torch.as_tensor(obs)).numpy()
 
 
 def load_policy(path: str | Path) -> Policy:
+    """The policy in ``path``; :class:`PolicyFileError` (a ``ValueError``) naming the file if it holds none."""
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"no such policy file: {path}")
-    return Policy(torch.load(path, map_location="cpu", weights_only=True))
+    try:
+        spec = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as exc:  # torch raises pickle, zip and runtime errors alike for a foreign file
+        raise PolicyFileError(f"{path} is not a bubblerep policy file: torch.load cannot read it "
+                              f"({type(exc).__name__})") from None
+    try:
+        return Policy(spec)
+    except PolicyFileError as exc:
+        raise PolicyFileError(f"{path} is {exc}") from None

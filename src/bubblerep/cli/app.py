@@ -1,0 +1,46 @@
+"""The ``bubblerep`` parser, gathered from the command modules, and its entry point ``main``.
+
+Each module of this package declares one stage's subcommands (``register``); the
+pipeline hashes a rule's own command module and ``common``, not this one, so an edit
+here or in another stage's module reruns nothing that does not run it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from .. import __version__
+from ..params import ParameterError
+from . import ablation, evaluate, figures, physics, report, schema, simulate, sweep, training, velocity_maps
+from .common import Parser
+
+# the order of `bubblerep --help`: the pipeline's stages as they run
+COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, velocity_maps, sweep, report, schema)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = Parser(
+        prog="bubblerep",
+        description="Reproduce 'Position control of an acoustic cavitation bubble by reinforcement learning'.",
+    )
+    parser.add_argument("--version", action="version", version=f"bubblerep {__version__}")
+    stages = parser.add_subparsers(dest="stage", required=True, metavar="STAGE", parser_class=Parser)
+    for module in COMMAND_MODULES:
+        module.register(stages)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ParameterError, FileNotFoundError) as exc:
+        print(f"bubblerep {args.stage}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

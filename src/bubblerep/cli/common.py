@@ -1,0 +1,54 @@
+"""What every command module shares: the parser class, the config arguments, provenance on write.
+
+The pipeline hashes this module (its module-level imports) into every rule.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from ..config import Config, read_config, validate_config
+
+
+class Parser(argparse.ArgumentParser):
+    """Bad arguments: one line on stderr, exit status 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def add_config_args(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--config", metavar="FILE.yaml",
+                       help="config file (e.g. config/config.yaml); missing keys take the paper's values")
+    group.add_argument("--config-json", metavar="JSON", help="the same as JSON text (what the Snakemake rules pass)")
+
+
+def load_config(args: argparse.Namespace) -> tuple[dict[str, Any], Config]:
+    raw = read_config(args.config, args.config_json)
+    return raw, validate_config(raw)
+
+
+def write_dataset(ds, out: str, title: str, raw_config: dict[str, Any], seed: int | None = None) -> Path:
+    """Add the provenance attributes and write atomically."""
+    from ..io import provenance, write_netcdf
+
+    ds.attrs.update(provenance(title, raw_config, seed=seed))
+    return write_netcdf(ds, out)
+
+
+def env_settings(cfg: Config, threads: int | None):
+    """The env section, with ``--threads`` (numba threads: how it runs, not what it computes) applied."""
+    if threads is None:
+        return cfg.env
+    return type(cfg.env).from_dict({**cfg.env.to_dict(), "threads": threads})
+
+
+def controller_map(cfg: Config, controller, points: int, max_steps: int, threads: int | None):
+    """One controller from every (x0, x_T) of a points x points map, with the config's physics and agent."""
+    from ..experiments.evaluation_map import evaluation_map
+
+    return evaluation_map(controller, cfg.system, cfg.solver, env_settings(cfg, threads), points, max_steps,
+                          gamma=cfg.agent.gamma, success_absorbing=cfg.agent.success_end == "absorbing")

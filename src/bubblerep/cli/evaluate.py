@@ -1,0 +1,107 @@
+"""``bubblerep evaluate``: the controllers on the map (Fig. 5), the case study (Fig. 6), the table."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..config import Config
+from ..params import ParameterError
+from .common import Parser, add_config_args, controller_map, env_settings, load_config, write_dataset
+
+
+def _evaluation_controller(args: argparse.Namespace, cfg: Config, name: str):
+    from ..agents.policy import load_policy
+    from ..experiments.evaluation import make_controller
+    from ..io import load_netcdf
+
+    policy = load_policy(args.policy) if name == "policy" else None
+    push = None
+    if name == "constant_push":
+        if not args.push_scan:
+            raise ParameterError("the constant push takes its amplitude from --push-scan "
+                                 "(see bubblerep evaluate push-scan)")
+        push = float(load_netcdf(args.push_scan).attrs["push_amplitude_bar"])
+    return make_controller(name, cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation,
+                           policy=policy, push_amplitude_bar=push, threads=args.threads)
+
+
+def _evaluate_map(args: argparse.Namespace) -> int:
+    raw, cfg = load_config(args)
+    ev = cfg.evaluation
+    points = ev.search_map_points if args.controller == "direct_search" else ev.map_points
+    ds = controller_map(cfg, _evaluation_controller(args, cfg, args.controller), points, ev.max_steps, args.threads)
+    print(f"{args.controller}: {points}x{points} map, success {ds.attrs['success_rate']:.3f}, within 15 steps "
+          f"{ds.attrs['success_within_15_steps']:.3f}, {ds.attrs['seconds']:.0f} s, "
+          f"{1e3 * ds.attrs['seconds_per_decision']:.3f} ms per decision")
+    print(f"wrote {write_dataset(ds, args.out, f'Evaluation map of the {args.controller} controller (Fig. 5)', raw)}")
+    return 0
+
+
+def _evaluate_push_scan(args: argparse.Namespace) -> int:
+    from ..experiments.evaluation import push_scan
+
+    raw, cfg = load_config(args)
+    ds = push_scan(cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation)
+    print(f"fastest constant push: {ds.attrs['fastest_amplitude_bar']} bar, {ds.attrs['fastest_cycles']} cycles")
+    print(f"wrote {write_dataset(ds, args.out, 'Constant push: cycles to the target against amplitude', raw)}")
+    return 0
+
+
+def _evaluate_case_study(args: argparse.Namespace) -> int:
+    from ..experiments.evaluation import CONTROLLERS, case_study
+
+    raw, cfg = load_config(args)
+    controllers = {name: _evaluation_controller(args, cfg, name) for name in CONTROLLERS}
+    ds = case_study(controllers, cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation)
+    for name, cycles in zip(ds.controller.values, ds.cycles_needed.values):
+        print(f"{name}: {cycles} cycles")
+    print(f"wrote {write_dataset(ds, args.out, 'Case-study trajectories (Fig. 6) and the points of Fig. 7', raw)}")
+    return 0
+
+
+def _evaluate_table(args: argparse.Namespace) -> int:
+    from ..experiments.comparison import comparison_table, markdown_table
+    from ..io import load_netcdf, write_text
+
+    maps = [load_netcdf(path) for path in args.maps]
+    table = comparison_table(maps, load_netcdf(args.case_study))
+    write_text(args.csv, table.to_csv(index=False, float_format="%.4g"))
+    write_text(Path(args.csv).with_suffix(".md"), markdown_table(table))
+    print(table.to_string(index=False))
+    return 0
+
+
+def register(stages) -> None:
+    """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
+    ev = stages.add_parser("evaluate", help="the controllers: evaluation map (Fig. 5), case study (Fig. 6), table",
+                           description="Controllers: policy (the trained actor), constant_push (the paper's naive "
+                                       "approach), linear_feedback (linear theory), direct_search (one-step "
+                                       "simulated search). Settings: config section evaluation.")
+    ev_stages = ev.add_subparsers(dest="evaluate_stage", required=True, metavar="ACTION", parser_class=Parser)
+    ev_map = ev_stages.add_parser(
+        "map", help="one controller from every (x0, x_T) of the map, all cells batched (NetCDF)",
+        epilog="example: bubblerep evaluate map --controller policy --policy models/case_study_policy.pt "
+               "--config config/quick.yaml --out map.nc")
+    ev_map.add_argument("--controller", required=True,
+                        choices=("policy", "constant_push", "linear_feedback", "direct_search"))
+    ev_map.add_argument("--out", required=True, metavar="FILE.nc")
+    ev_map.set_defaults(func=_evaluate_map)
+    ev_scan = ev_stages.add_parser("push-scan", help="constant push on the case study: cycles against amplitude")
+    ev_scan.add_argument("--out", required=True, metavar="FILE.nc")
+    ev_scan.set_defaults(func=_evaluate_push_scan)
+    ev_case = ev_stages.add_parser("case-study", help="every controller from the case study's start to its target, "
+                                                      "and the states of Fig. 7's points on the policy's run")
+    ev_case.add_argument("--out", required=True, metavar="FILE.nc")
+    ev_case.set_defaults(func=_evaluate_case_study)
+    for sub in (ev_map, ev_scan, ev_case):
+        add_config_args(sub)
+        sub.add_argument("--policy", metavar="FILE.pt", help="the trained policy (controller policy)")
+        sub.add_argument("--push-scan", metavar="FILE.nc", help="the push scan (its fastest amplitude)")
+        sub.add_argument("--threads", type=int, metavar="N", help="numba threads")
+    ev_table = ev_stages.add_parser("table", help="per controller: success, steps, cycles, failures, cost (CSV, MD)")
+    ev_table.add_argument("--maps", nargs="+", required=True, metavar="MAP.nc")
+    ev_table.add_argument("--case-study", required=True, metavar="CASE.nc")
+    ev_table.add_argument("--csv", required=True, metavar="FILE.csv")
+    ev_table.set_defaults(func=_evaluate_table)
+

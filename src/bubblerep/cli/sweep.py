@@ -1,0 +1,112 @@
+"""``bubblerep sweep``: the training sweep's table, Figs. 3-4 and the case-study policy."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from ..config import Config
+from ..params import ParameterError
+from .common import Parser, add_config_args, load_config
+
+
+def _sweep_logs(cfg: Config, results: str, runs=None) -> dict[str, list]:
+    """run -> its seeds' training logs, read from RESULTS/{run}/seed{seed}/log.nc."""
+    from ..io import load_netcdf
+
+    return {run: [load_netcdf(Path(results) / run / f"seed{seed}" / "log.nc") for seed in cfg.sweep.seeds_of(run)]
+            for run in (runs or cfg.sweep.runs)}
+
+
+def _sweep_summary(args: argparse.Namespace) -> int:
+    from ..experiments.sweep import markdown_table, summary_table
+    from ..io import write_text
+
+    raw, cfg = load_config(args)
+    table = summary_table(_sweep_logs(cfg, args.results), cfg.figures.ema_alpha)
+    write_text(args.csv, table.to_csv(index=False, float_format="%.4g"))
+    write_text(Path(args.csv).with_suffix(".md"), markdown_table(table))
+    print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+    return 0
+
+
+def _sweep_figure(args: argparse.Namespace) -> int:
+    from ..experiments.sweep import best_runs, summary_table
+    from ..plots.style import save_figure
+
+    raw, cfg = load_config(args)
+    logs = _sweep_logs(cfg, args.results)
+    if args.figure == "fig3":
+        from ..plots.fig3 import plot
+
+        fig = plot(logs, cfg.figures.ema_alpha)
+    else:
+        from ..plots.fig4 import plot
+
+        best = best_runs(summary_table(logs, cfg.figures.ema_alpha), by=cfg.figures.fig4_best_by)
+        print(f"three best runs by {cfg.figures.fig4_best_by}: {', '.join(best)}")
+        episode_limit = json.loads(logs[best[0]][0].attrs["config"])["env"]["max_episode_steps"]
+        fig = plot({run: logs[run] for run in best}, cfg.figures.ema_alpha, episode_limit, cfg.figures.fig4_best_by)
+    for path in save_figure(fig, args.out, dpi=cfg.figures.dpi):
+        print(f"wrote {path}")
+    return 0
+
+
+def _sweep_case_study(args: argparse.Namespace) -> int:
+    import shutil
+
+    from ..experiments.sweep import pick_case_study_seed
+    from ..io import atomic_path, write_text
+
+    raw, cfg = load_config(args)
+    sweep = cfg.sweep
+    if sweep.case_study_policy == "committed":
+        source, selection = Path(args.committed), {"source": "committed", "policy": args.committed}
+    else:
+        logs = dict(zip(sweep.seeds_of(sweep.case_study), _sweep_logs(cfg, args.results, [sweep.case_study])[
+            sweep.case_study]))
+        seed = pick_case_study_seed(logs)
+        source = Path(args.results) / sweep.case_study / f"seed{seed}" / "policy.pt"
+        selection = {"source": "trained", "run": sweep.case_study, "seed": seed, "policy": str(source),
+                     "rule": "the seed with the best evaluation during training (success, then fewer steps)",
+                     "best_evaluation": {s: {k.removeprefix("best_"): float(v) for k, v in log.attrs.items()
+                                             if k.startswith("best_")} for s, log in logs.items()}}
+    if not source.is_file():
+        raise ParameterError(f"case-study policy not found: {source}")
+    with atomic_path(args.out, suffix=".pt") as tmp:
+        shutil.copyfile(source, tmp)
+    write_text(Path(args.out).with_suffix(".json"), json.dumps(selection, indent=1) + "\n")
+    print(f"case-study policy: {source} -> {args.out}")
+    return 0
+
+
+def register(stages) -> None:
+    """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
+    sweep = stages.add_parser(
+        "sweep", help="the training sweep (Figs. 3-4): summary table, figures, the case-study policy",
+        description="Reads RESULTS/{run}/seed{seed}/log.nc for every job of the config's sweep section.")
+    sweep_stages = sweep.add_subparsers(dest="sweep_stage", required=True, metavar="ACTION", parser_class=Parser)
+    summ = sweep_stages.add_parser(
+        "summary", help="per run: final EMA return and length, late success, cost, the paper's finding",
+        epilog="example: bubblerep sweep summary --config config/config.yaml --results results/paper/train "
+               "--csv summary.csv")
+    summ.set_defaults(func=_sweep_summary)
+    summ.add_argument("--csv", required=True, metavar="FILE.csv", help="the table (also written as FILE.md)")
+    figs = sweep_stages.add_parser(
+        "plot", help="fig3 (EMA return, ReLU and Tanh panels) or fig4 (EMA length of the three best runs)")
+    figs.add_argument("figure", choices=("fig3", "fig4"))
+    figs.add_argument("--out", required=True, metavar="STEM", help="output path without extension")
+    figs.set_defaults(func=_sweep_figure)
+    case = sweep_stages.add_parser(
+        "case-study", help="the policy every later stage uses (sweep.case_study, sweep.case_study_policy)",
+        description="trained: copies the case-study run's policy from the seed with the best evaluation during "
+                    "training; committed: copies --committed. Writes OUT and OUT.json (what was chosen, why).")
+    case.add_argument("--committed", default="models/case_study_policy.pt", metavar="FILE.pt",
+                      help="the shipped policy (default models/case_study_policy.pt)")
+    case.add_argument("--out", required=True, metavar="FILE.pt")
+    case.set_defaults(func=_sweep_case_study)
+    for sub in (summ, figs, case):
+        add_config_args(sub)
+        sub.add_argument("--results", required=True, metavar="DIR", help="the sweep's results folder")
+

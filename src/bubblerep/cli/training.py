@@ -1,0 +1,170 @@
+"""Training and the exported policy: ``train``, ``policy act``, ``policy grid``, ``policy card``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..params import ParameterError
+from .common import Parser, add_config_args, controller_map, env_settings, load_config, write_dataset
+
+
+def _train(args: argparse.Namespace) -> int:
+    from ..agents.policy import export_policy
+    from ..agents.train import train
+    from ..envs.vector_env import BubblePositionVectorEnv
+    raw, cfg = load_config(args)
+    overrides = {k: v for k, v in (("total_env_steps", args.total_env_steps),
+                                   ("checkpoint_every_env_steps", args.checkpoint_every)) if v is not None}
+    training = type(cfg.training).from_dict({**cfg.training.to_dict(), **overrides})
+    raw = {**raw, "training": training.to_dict()}
+    env = BubblePositionVectorEnv(training.num_envs, cfg.system, cfg.solver, env_settings(cfg, args.threads))
+    resume = args.resume
+    if args.resume_if_exists:
+        if not args.checkpoint:
+            raise ParameterError("--resume-if-exists needs --checkpoint")
+        if Path(args.checkpoint).is_file():
+            resume = args.checkpoint
+            print(f"resuming from {resume}")
+    start = time.perf_counter()
+    result = train(env, cfg.agent, training, checkpoint=args.checkpoint, resume=resume,
+                   progress=not args.no_progress)
+    log = result.log
+    print(f"{training.total_env_steps} environment steps in {time.perf_counter() - start:.1f} s; "
+          f"{log.sizes['episode']} episodes, {int(log.failures[-1]) if log.sizes['step'] else 0} failed simulations")
+    print(f"wrote {write_dataset(log, args.log_out, 'DDPG training log', raw, seed=training.seed)}")
+    if result.best is not None:
+        print(f"best evaluation at step {result.best['step']}: success {result.best['success']:.3f}, "
+              f"mean steps {result.best['mean_steps']:.2f}")
+    if args.policy_out:
+        selection = training.policy_selection
+        meta = {"config": raw, "selection": selection, "best": result.best}
+        print(f"wrote {export_policy(result.agent, args.policy_out, meta, result.export_state(selection))} "
+              f"({selection} policy)")
+    return 0
+
+
+def _policy_act(args: argparse.Namespace) -> int:
+    from ..agents.policy import load_policy
+
+    policy = load_policy(args.policy)
+    try:
+        action = policy(np.array(args.obs, np.float32))
+    except ValueError as exc:
+        raise ParameterError(str(exc)) from None
+    print(json.dumps({"obs": args.obs, "action": action.tolist()}))
+    return 0
+
+
+def _policy_grid(args: argparse.Namespace) -> int:
+    from ..agents.policy import load_policy
+    from ..controllers import PolicyController
+
+    raw, cfg = load_config(args)
+    for name in ("points", "max_steps"):
+        if getattr(args, name) < 1:
+            raise ParameterError(f"--{name.replace('_', '-')} = {getattr(args, name)} must be >= 1")
+    ds = controller_map(cfg, PolicyController(load_policy(args.policy)), args.points, args.max_steps, args.threads)
+    print(f"{args.points}x{args.points} pairs in {ds.attrs['seconds']:.1f} s: success "
+          f"{ds.attrs['success_rate']:.3f}, mean steps to target {ds.attrs['mean_steps_to_target']:.2f}, "
+          f"{ds.attrs['failed_simulations']} failed simulations")
+    print(f"wrote {write_dataset(ds, args.out, f'Policy {args.policy} on an x0 x x_T grid', raw)}")
+    return 0
+
+
+def _policy_card(args: argparse.Namespace) -> int:
+    import shutil
+
+    import torch
+
+    from ..io import git_commit, load_netcdf, write_text
+
+    spec = torch.load(args.policy, map_location="cpu", weights_only=True)
+    log, grid = load_netcdf(args.log), load_netcdf(args.grid)
+    seconds = {k.removeprefix("seconds_"): float(v) for k, v in log.attrs.items() if k.startswith("seconds_")}
+    card = {
+        "policy": Path(args.out).with_suffix(".pt").name,
+        "network": {"hidden_layers": spec["hidden_layers"], "activation": spec["activation"],
+                    "action_low_bar": spec["action_low"], "action_high_bar": spec["action_high"]},
+        "selection": spec["metadata"].get("selection"), "best_evaluation": spec["metadata"].get("best"),
+        "training": {"env_steps": int(log.step[-1]), "episodes": int(log.sizes["episode"]),
+                     "failed_simulations": int(log.failures[-1]), "seconds": seconds,
+                     "git_commit": log.attrs.get("git_commit"), "created": log.attrs.get("created")},
+        "grid_evaluation": {"points": int(grid.sizes["x0"]), "max_steps": int(grid.attrs["max_steps"]),
+                            "success_rate": float(grid.attrs["success_rate"]),
+                            "mean_steps_to_target": float(grid.attrs["mean_steps_to_target"])},
+        "config": json.loads(log.attrs["config"]),
+        "written_by": git_commit(),
+    }
+    out = Path(args.out)
+    if Path(args.policy).resolve() != out.with_suffix(".pt").resolve():
+        out.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(args.policy, out.with_suffix(".pt"))
+    written = write_text(out, json.dumps(card, indent=1) + "\n")
+    print(f"wrote {written}")
+    return 0
+
+
+def register(stages) -> None:
+    """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
+    tr = stages.add_parser(
+        "train", help="train DDPG on the position-control environment",
+        description="Train DDPG (sections agent, training, env) on the batched environment; writes the "
+                    "training log (NetCDF) and, with --policy-out, the trained actor.",
+        epilog="example: bubblerep train --config config/quick.yaml --total-env-steps 2000 --log-out log.nc "
+               "--policy-out policy.pt")
+    add_config_args(tr)
+    tr.add_argument("--total-env-steps", type=int, metavar="N", help="override training.total_env_steps")
+    tr.add_argument("--log-out", required=True, metavar="FILE.nc",
+                    help="training log: per episode return, length, success, failure; per step losses")
+    tr.add_argument("--policy-out", metavar="FILE.pt", help="the trained actor (see bubblerep policy act)")
+    tr.add_argument("--checkpoint", metavar="FILE.pt", help="write checkpoints here (see --checkpoint-every)")
+    tr.add_argument("--checkpoint-every", type=int, metavar="N",
+                    help="override training.checkpoint_every_env_steps (0: only at the end)")
+    tr.add_argument("--threads", type=int, metavar="N", help="numba threads of the batched env (env.threads)")
+    resume = tr.add_mutually_exclusive_group()
+    resume.add_argument("--resume", metavar="FILE.pt", help="continue from this checkpoint")
+    resume.add_argument("--resume-if-exists", action="store_true",
+                        help="continue from --checkpoint if that file exists (a restarted pipeline job)")
+    tr.add_argument("--no-progress", action="store_true", help="no progress bar")
+    tr.set_defaults(func=_train)
+
+    pol = stages.add_parser("policy", help="use an exported policy")
+    pol_stages = pol.add_subparsers(dest="policy_stage", required=True, metavar="ACTION", parser_class=Parser)
+    act = pol_stages.add_parser("act", help="print the action for one observation",
+                                description="Observation [4 x_T, 4 x_t, 4 x_(t-1)] (x in lambda0) -> "
+                                            "[PA0, PA1] in bar, as JSON.",
+                                epilog="example: bubblerep policy act --policy p.pt --obs 0.8 0.4 0.4")
+    act.add_argument("--policy", required=True, metavar="FILE.pt")
+    act.add_argument("--obs", required=True, type=float, nargs="+", metavar="X")
+    act.set_defaults(func=_policy_act)
+    grid = pol_stages.add_parser(
+        "grid", help="play the policy deterministically from every (x0, x_T) of a grid",
+        description="One episode from rest per pair of an N x N grid over the env window, all pairs batched; "
+                    "writes success, steps and cycles to the target, final distance and failures (NetCDF).",
+        epilog="example: bubblerep policy grid --policy p.pt --config config/config.yaml --points 21 "
+               "--max-steps 15 --out grid.nc")
+    grid.add_argument("--policy", required=True, metavar="FILE.pt")
+    add_config_args(grid)
+    grid.add_argument("--points", type=int, default=21, metavar="N", help="grid points per axis (default 21)")
+    grid.add_argument("--max-steps", type=int, default=15, metavar="M", help="actions per episode (default 15)")
+    grid.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
+    grid.add_argument("--out", required=True, metavar="FILE.nc")
+    grid.set_defaults(func=_policy_grid)
+
+    card = pol_stages.add_parser(
+        "card", help="ship a policy: copy it beside a JSON card of its settings, training and grid score",
+        description="Copies --policy to OUT.pt and writes OUT.json: network, selection, training summary "
+                    "(from the training log), grid score (from a policy-grid file) and the run's config.",
+        epilog="example: bubblerep policy card --policy results/paper/ablation/RUN/seed1/policy.pt "
+               "--log .../log.nc --grid .../grid.nc --out models/case_study_policy.json")
+    card.add_argument("--policy", required=True, metavar="FILE.pt")
+    card.add_argument("--log", required=True, metavar="FILE.nc", help="its training log")
+    card.add_argument("--grid", required=True, metavar="FILE.nc", help="its policy-grid evaluation")
+    card.add_argument("--out", required=True, metavar="FILE.json")
+    card.set_defaults(func=_policy_card)
+
