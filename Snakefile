@@ -38,6 +38,7 @@ rule all:
         rules.fig5.output,
         rules.fig6.output,
         rules.push_scan_figure.output,
+        rules.linear_vs_simulated.output,
         rules.controllers_table.output,
         rules.fig7.output,
         rules.velocity_summary.output,

@@ -34,7 +34,7 @@ evaluation:
   push_pa_steps: 3
   push_max_steps: 400
   search_candidates: 5           # paper: 11
-  search_map_points: 5           # paper: 11
+  search_map_points: 6           # paper: 11 (on the map's cells: 10 a multiple of 5)
   case_max_steps: 40
 
 velocity_map:

@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pandas as pd
 import xarray as xr
 
@@ -28,8 +29,12 @@ def constructed(tmp_path):
                   "success_within_15_steps": [0.97, 0.2], "mean_steps_to_target": [4.0, 9.0],
                   "case_cycles": [300, 2200], "case_ratio_to_policy": [1.0, 2200 / 300]}).to_csv(
         results / "evaluate" / "controllers.csv", index=False)
-    write_netcdf(xr.Dataset(attrs={"fastest_cycles": 17000, "fastest_amplitude_bar": 0.14}),
-                 results / "evaluate" / "push_scan.nc")
+    rules = ["faster_component", "single_component"]
+    write_netcdf(xr.Dataset({"fastest_cycles": ("rule", [17000, 2400]), "fastest_amplitude_bar": ("rule", [0.14, 0.5])},
+                            coords={"rule": rules}), results / "evaluate" / "push_scan.nc")
+    write_netcdf(xr.Dataset({"case_simulated_cycles": (("rule", "amplitude"), [[np.nan, 17000.0], [2400.0, 5000.0]])},
+                            coords={"rule": rules, "amplitude": [0.5, 0.14]}, attrs={"case_policy_cycles": 250.0}),
+                 results / "evaluate" / "linear_vs_simulated.nc")
     (results / "velocity_maps").mkdir()
     pd.DataFrame({"agent_pa0_bar": [0.95, 0.6], "agent_pa1_bar": [0.0, 0.1], "optimum_pa0_bar": [1.0, 1.0],
                   "optimum_pa1_bar": [0.0, 0.8], "agent_over_optimum": [0.97, 0.5]}).to_csv(
@@ -52,8 +57,13 @@ def test_every_verdict_path(tmp_path):
     assert verdict["two hidden layers of 128 is the best ReLU network"] == REPRODUCED
     assert verdict["larger ReLU networks did worse (256-256-256)"] == DIFFERS
     assert verdict["the RL agent reaches the target from 97 % of the (x0, x_T) map"] == REPRODUCED
-    assert verdict["the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25"] == DIFFERS
-    assert verdict["... 7.2 times the RL agent's time"] == REPRODUCED  # 7.33 is within 20 % of 7.2
+    # the paper's reading is the single 25 kHz component's scan (2400 cycles: within 20 %), the other its own row
+    assert verdict["the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25"] == REPRODUCED
+    assert table.loc["the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25",
+                     "ours"] == "2400 cycles at 0.5 bar"
+    assert verdict["... read as: each step the component pushing toward the target, the faster one"] == DIFFERS
+    assert verdict["... 7.2 times the RL agent's time"] == DIFFERS  # 2400 / 250 = 9.6: more than 20 % off
+    assert table.loc["... 7.2 times the RL agent's time", "ours"] == "9.6× (2400 / 250 cycles)"
     assert verdict["Fig. 7, point 1: the direct search and the agent agree"] == REPRODUCED
     assert verdict["Fig. 7, point 2: the direct search's optimum at (1.0, 0.8) bar"] == REPRODUCED
     assert verdict["policy inference: 1.2 ms per decision (GPU, with transfer)"] == REPRODUCED

@@ -138,6 +138,10 @@ def test_push_scan_and_case_study_points_are_the_step_starts(tiny_policy):
     system, solver, env = System(), Solver(), EnvSettings()
     scan = push_scan(system, solver, env, SMALL)
     assert scan.sizes["amplitude"] == 2 and np.isfinite(scan.attrs["push_amplitude_bar"])
+    assert scan.rule.values.tolist() == ["faster_component", "single_component"]
+    for rule in scan.rule.values:  # each rule's fastest is the least of its own arriving cycles
+        cycles = scan.cycles.sel(rule=rule).values
+        assert int(scan.fastest_cycles.sel(rule=rule)) == (cycles[cycles > 0].min() if (cycles > 0).any() else -1)
     controllers = {name: make_controller(name, system, solver, env, SMALL, policy=tiny_policy.policy,
                                          push_amplitude_bar=scan.attrs["push_amplitude_bar"], threads=2)
                    for name in ("policy", "linear_feedback")}

@@ -7,6 +7,7 @@ import pytest
 
 from bubblerep.params import InitialState, System
 from bubblerep.physics import linear
+from bubblerep.physics.linear import drift_lambda_per_cycle, travel_cycles
 from bubblerep.solvers.batch import solve_trajectory
 
 
@@ -60,3 +61,31 @@ def test_linear_drift_matches_the_model_in_a_weak_field(system, solver, x0):
     theory = float(linear.drift_lambda_per_cycle(system, x0, 0.2, 0.0)) * 50
     assert np.sign(model) == np.sign(theory) != 0
     assert model / theory == pytest.approx(1.0, abs=0.3)
+
+
+def test_travel_time_of_a_sinusoidal_drift_is_the_analytic_one():
+    """dx/dt = A sin(4 pi x): t = ln(tan(2 pi x1) / tan(2 pi x0)) / (4 pi A)."""
+    a = 2.0e-4  # lambda0 per cycle
+
+    def drift(x):
+        return a * np.sin(4.0 * np.pi * x)
+
+    for x0, x1 in ((0.05, 0.24), (0.1, 0.2), (0.2, 0.06)):
+        exact = np.log(np.tan(2 * np.pi * x1) / np.tan(2 * np.pi * x0)) / (4 * np.pi * a)
+        if x1 < x0:
+            assert travel_cycles(drift, x0, x1) == math.inf  # the drift points up: it never goes down
+        else:
+            assert travel_cycles(drift, x0, x1) == pytest.approx(exact, rel=1e-9)
+    assert travel_cycles(drift, 0.2, 0.3) == math.inf  # the antinode at 0.25 stops it
+    assert travel_cycles(drift, 0.1, 0.1) == 0.0
+
+
+def test_travel_time_under_the_f0_drift_scales_as_one_over_the_amplitude_squared(system):
+    def cycles(pa0_bar):
+        return travel_cycles(lambda x: drift_lambda_per_cycle(system, x, pa0_bar, 0.0), 0.05, 0.24)
+
+    # the f0 drift alone is A sin(4 pi x): the analytic time, with A read off at x = 1/8
+    a = float(drift_lambda_per_cycle(system, 0.125, 0.2, 0.0))
+    exact = np.log(np.tan(2 * np.pi * 0.24) / np.tan(2 * np.pi * 0.05)) / (4 * np.pi * a)
+    assert cycles(0.2) == pytest.approx(exact, rel=1e-9)
+    assert cycles(0.1) == pytest.approx(4.0 * cycles(0.2), rel=1e-9)

@@ -5,10 +5,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_ci_runs_the_readme_test_command():
-    ci_command = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
-    assert ci_command.startswith("python3 -m venv .venv")
-    assert ci_command in (ROOT / "README.md").read_text()
+def test_ci_runs_the_readme_test_command_then_the_slow_tier():
+    commands = [line for line in (ROOT / ".ci" / "run").read_text().splitlines() if line and not line.startswith("#")]
+    fast, slow = commands[-2:]
+    assert fast.startswith("python3 -m venv .venv") and fast.endswith("-m pytest")
+    readme = (ROOT / "README.md").read_text()
+    assert fast in readme and slow == ".venv/bin/python -m pytest -m slow" and slow in readme
 
 
 def test_the_tree_is_ruff_clean():

@@ -18,7 +18,13 @@ from typing import Any, ClassVar
 from .agents.settings import DDPGSettings, TrainingSettings
 from .envs.settings import EnvSettings
 from .experiments.runs import RunSet, Sweep
-from .experiments.settings import BifurcationSettings, EvaluationSettings, LinearTheorySettings, VelocityMapSettings
+from .experiments.settings import (
+    BifurcationSettings,
+    ConstantPushSettings,
+    EvaluationSettings,
+    LinearTheorySettings,
+    VelocityMapSettings,
+)
 from .params import ParameterError, Section, Solver, System, bounded, canonical_json, choice
 
 PHYSICS_SECTIONS = ("liquid", "bubble", "drive", "model")
@@ -55,6 +61,7 @@ class Config:
     agent: DDPGSettings
     training: TrainingSettings
     evaluation: EvaluationSettings
+    constant_push: ConstantPushSettings
     velocity_map: VelocityMapSettings
     ablation: RunSet
     sweep: Sweep
@@ -69,6 +76,7 @@ STAGE_SECTIONS = {
     "agent": DDPGSettings,
     "training": TrainingSettings,
     "evaluation": EvaluationSettings,
+    "constant_push": ConstantPushSettings,
     "velocity_map": VelocityMapSettings,
 }
 RUN_SET_SECTIONS = {"ablation": RunSet, "sweep": Sweep}

@@ -27,7 +27,7 @@ rule push_scan:
         LOGS + "/evaluate/push_scan.benchmark.tsv"
     threads: 2
     params:
-        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation"),
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "constant_push"),
         source=stage_source("evaluate", "experiments.evaluation"),
     shell:
         "{BUBBLEREP} evaluate push-scan --config-json {params.config:q} --threads {threads} --out {output} > {log} 2>&1"
@@ -46,7 +46,8 @@ rule evaluation_map:
         controller="|".join(CONTROLLERS),
     threads: 2
     params:
-        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "agent", "evaluation"),
+        config=lambda w: stage_config(*PHYSICS_SECTIONS, "solver", "env", "agent", "evaluation",
+                                      *(["constant_push"] if w.controller == "constant_push" else [])),
         source=stage_source("evaluate", "experiments.evaluation", "experiments.evaluation_map"),
         inputs=lambda w, input: controller_args(input),
     shell:
@@ -66,7 +67,7 @@ rule case_study:
         LOGS + "/evaluate/case_study.benchmark.tsv"
     threads: 2
     params:
-        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation"),
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "constant_push"),
         source=stage_source("evaluate", "experiments.evaluation"),
     shell:
         "{BUBBLEREP} evaluate case-study --policy {input.policy} --push-scan {input.push} --config-json "
@@ -89,6 +90,47 @@ rule controllers_table:
         source=stage_source("evaluate", "experiments.comparison"),
     shell:
         "{BUBBLEREP} evaluate table --maps {input.maps} --case-study {input.case} --csv {output.csv} > {log} 2>&1"
+
+
+rule linear_comparison:
+    input:
+        scan=rules.push_scan.output,
+        push_map=EVALUATE + "/map_constant_push.nc",
+        policy_map=EVALUATE + "/map_policy.nc",
+        case=rules.case_study.output,
+    output:
+        EVALUATE + "/linear_vs_simulated.nc",
+    log:
+        LOGS + "/evaluate/linear_comparison.log",
+    benchmark:
+        LOGS + "/evaluate/linear_comparison.benchmark.tsv"
+    threads: 1
+    params:
+        config=stage_config(*PHYSICS_SECTIONS),
+        source=stage_source("evaluate", "experiments.linear_comparison"),
+    shell:
+        "{BUBBLEREP} evaluate linear-comparison --push-scan {input.scan} --push-map {input.push_map} "
+        "--policy-map {input.policy_map} --case-study {input.case} --config-json {params.config:q} "
+        "--out {output} > {log} 2>&1"
+
+
+rule linear_vs_simulated:
+    input:
+        rules.linear_comparison.output,
+    output:
+        figure_outputs("linear_vs_simulated", "linear_vs_simulated", "Evaluation"),
+    log:
+        LOGS + "/linear_vs_simulated.log",
+    benchmark:
+        LOGS + "/linear_vs_simulated.benchmark.tsv",
+    threads: 1
+    params:
+        config=stage_config("figures"),
+        source=stage_source("figures", "plots.linear_vs_simulated"),
+        stem=lambda wildcards, output: os.path.splitext(output[0])[0],
+    shell:
+        "{BUBBLEREP} plot linear_vs_simulated --input {input} --out {params.stem} --config-json {params.config:q} "
+        "> {log} 2>&1"
 
 
 rule fig5:

@@ -578,6 +578,29 @@ properties:
         - -1
         description: 'Fig. 7''s points 1-4: the starts of these steps of the RL trajectory (1 = the first;
           -1 = the last) step'
+  constant_push:
+    type: object
+    description: 'The ``constant_push`` config section: the paper''s naive approach, in two readings (README,
+      *Evaluation*).'
+    additionalProperties: false
+    properties:
+      rule:
+        type: string
+        enum:
+        - faster_component
+        - single_component
+        default: faster_component
+        description: 'the constant-push controller on the map and the case study: each step the component
+          whose linear drift points toward the target, the faster when both do (faster_component), or
+          one fixed component alone (single_component); the push scan runs both'
+      component:
+        type: string
+        enum:
+        - f0
+        - f1
+        default: f0
+        description: 'single_component: the pushing component (f0: 25 kHz, whose antinode is the case
+          study''s target 0.25)'
   velocity_map:
     type: object
     description: 'The ``velocity_map`` config section (Fig. 7): one-step velocity over a PA0 x PA1 grid

@@ -21,9 +21,13 @@ def _evaluation_controller(args: argparse.Namespace, cfg: Config, name: str):
         if not args.push_scan:
             raise ParameterError("the constant push takes its amplitude from --push-scan "
                                  "(see bubblerep evaluate push-scan)")
-        push = float(load_netcdf(args.push_scan).attrs["push_amplitude_bar"])
+        scan = load_netcdf(args.push_scan)
+        if scan.attrs["configured_rule"] != cfg.constant_push.rule:
+            raise ParameterError(f"{args.push_scan} chose its amplitude for constant_push.rule = "
+                                 f"{scan.attrs['configured_rule']}, the config asks {cfg.constant_push.rule}")
+        push = float(scan.attrs["push_amplitude_bar"])
     return make_controller(name, cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation,
-                           policy=policy, push_amplitude_bar=push, threads=args.threads)
+                           policy=policy, push_amplitude_bar=push, push=cfg.constant_push, threads=args.threads)
 
 
 def _evaluate_map(args: argparse.Namespace) -> int:
@@ -42,8 +46,10 @@ def _evaluate_push_scan(args: argparse.Namespace) -> int:
     from ..experiments.evaluation import push_scan
 
     raw, cfg = load_config(args)
-    ds = push_scan(cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation)
-    print(f"fastest constant push: {ds.attrs['fastest_amplitude_bar']} bar, {ds.attrs['fastest_cycles']} cycles")
+    ds = push_scan(cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation, cfg.constant_push)
+    for rule, amplitude, cycles in zip(ds.rule.values, ds.fastest_amplitude_bar.values, ds.fastest_cycles.values):
+        print(f"fastest constant push, {rule}: " + (f"{amplitude:g} bar, {cycles} cycles" if cycles > 0
+                                                     else "none arrives"))
     print(f"wrote {write_dataset(ds, args.out, 'Constant push: cycles to the target against amplitude', raw)}")
     return 0
 
@@ -57,6 +63,30 @@ def _evaluate_case_study(args: argparse.Namespace) -> int:
     for name, cycles in zip(ds.controller.values, ds.cycles_needed.values):
         print(f"{name}: {cycles} cycles")
     print(f"wrote {write_dataset(ds, args.out, 'Case-study trajectories (Fig. 6) and the points of Fig. 7', raw)}")
+    return 0
+
+
+def _evaluate_linear_comparison(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from ..experiments.linear_comparison import linear_comparison
+    from ..io import load_netcdf
+
+    raw, cfg = load_config(args)
+    scan, push_map, policy_map, case = (load_netcdf(p) for p in (args.push_scan, args.push_map, args.policy_map,
+                                                                  args.case_study))
+    ds = linear_comparison(cfg.system, scan, push_map, policy_map, case)
+    for rule in ds.rule.values:
+        at = ds.sel(rule=rule).dropna("amplitude", subset=["case_simulated_cycles"])
+        if at.sizes["amplitude"]:
+            fastest = at.isel(amplitude=int(np.argmin(at.case_simulated_cycles.values)))
+            print(f"case study, {rule}: simulated {float(fastest.case_simulated_cycles):.0f} cycles at "
+                  f"{float(fastest.amplitude):g} bar, linear theory {float(fastest.case_linear_cycles):.0f}")
+        else:
+            print(f"case study, {rule}: no simulated push arrives")
+    print(f"map ({ds.attrs['map_rule']}, {ds.attrs['map_amplitude_bar']:g} bar): {ds.attrs['map_cells_compared']} "
+          f"cells both arrive, median simulated / linear {ds.attrs['map_median_simulated_over_linear']:.2f}")
+    print(f"wrote {write_dataset(ds, args.out, 'Linear theory against the simulated constant push', raw)}")
     return 0
 
 
@@ -99,6 +129,20 @@ def register(stages) -> None:
         sub.add_argument("--policy", metavar="FILE.pt", help="the trained policy (controller policy)")
         sub.add_argument("--push-scan", metavar="FILE.nc", help="the push scan (its fastest amplitude)")
         sub.add_argument("--threads", type=int, metavar="N", help="numba threads")
+    ev_lin = ev_stages.add_parser(
+        "linear-comparison", help="the constant push's time by linear theory beside the simulated one and the agent's",
+        description="Integrates dx/dt = u(x), the linear drift (Fig. 1) at the push's amplitudes, for the case "
+                    "study (every amplitude and rule of the push scan) and for every cell of the constant-push "
+                    "map; writes it beside the simulated push and the trained agent (NetCDF).",
+        epilog="example: bubblerep evaluate linear-comparison --push-scan push_scan.nc --push-map "
+               "map_constant_push.nc --policy-map map_policy.nc --case-study case_study.nc --out lin.nc")
+    inputs = (("--push-scan", "the push scan"), ("--push-map", "the constant-push map"),
+                   ("--policy-map", "the policy's map"), ("--case-study", "the case study"))
+    for flag, what in inputs:
+        ev_lin.add_argument(flag, required=True, metavar="FILE.nc", help=what)
+    add_config_args(ev_lin)
+    ev_lin.add_argument("--out", required=True, metavar="FILE.nc")
+    ev_lin.set_defaults(func=_evaluate_linear_comparison)
     ev_table = ev_stages.add_parser("table", help="per controller: success, steps, cycles, failures, cost (CSV, MD)")
     ev_table.add_argument("--maps", nargs="+", required=True, metavar="MAP.nc")
     ev_table.add_argument("--case-study", required=True, metavar="CASE.nc")

@@ -11,6 +11,8 @@ FIGURES = {"fig1": "linear theory: field and drift directions (input: linear_the
            "fig5": "evaluation maps, steps to the target (inputs: one evaluate-map NetCDF per controller)",
            "fig6": "case-study trajectories (input: the evaluate case-study NetCDF)",
            "push_scan": "constant push, cycles against amplitude (input: the push-scan NetCDF)",
+           "linear_vs_simulated": "the constant push's time, linear theory against simulation (input: the "
+                                  "evaluate linear-comparison NetCDF)",
            "fig7": "velocity maps at the case study's points (inputs: one velocity-map NetCDF per point)"}
 
 
@@ -23,7 +25,7 @@ def _plot(args: argparse.Namespace) -> int:
     raw, cfg = load_config(args)
     datasets = [load_netcdf(path) for path in args.input]
     module = importlib.import_module(f"..plots.{args.figure}", __package__)
-    fig = module.plot(datasets[0]) if args.figure == "fig1" else module.plot(datasets)
+    fig = module.plot(datasets[0]) if args.figure in ("fig1", "linear_vs_simulated") else module.plot(datasets)
     for path in save_figure(fig, args.out, dpi=cfg.figures.dpi):
         print(f"wrote {path}")
     return 0

@@ -86,6 +86,34 @@ def _controller(table, name):
     return row
 
 
+def _fastest_push(ds, rule):
+    """(cycles, amplitude in bar) of the fastest constant push of ``rule`` in a push scan; cycles -1: none."""
+    if rule not in ds.rule.values:
+        raise KeyError(rule)
+    run = ds.sel(rule=rule)
+    return int(run.fastest_cycles), float(run.fastest_amplitude_bar)
+
+
+def _push(rule):
+    def check(ds):
+        cycles, amplitude = _fastest_push(ds, rule)
+        return (f"{cycles} cycles at {amplitude:g} bar" if cycles > 0 else "no constant amplitude arrives",
+                cycles > 0 and abs(cycles / 2150 - 1) <= 0.2)
+    return check
+
+
+def _push_over_agent(rule):
+    def check(ds):
+        if rule not in ds.rule.values:
+            raise KeyError(rule)
+        pushes, agent = ds.case_simulated_cycles.sel(rule=rule).values, ds.attrs["case_policy_cycles"]
+        if not (np.isfinite(pushes).any() and np.isfinite(agent)):
+            return "the push or the agent never arrives", False
+        ratio = np.nanmin(pushes) / agent
+        return f"{ratio:.1f}× ({np.nanmin(pushes):.0f} / {agent:.0f} cycles)", abs(ratio / 7.2 - 1) <= 0.2
+    return check
+
+
 CLAIMS = [
     Claim("resonance radius at f0 = 25 kHz", "131 µm", "within 1 µm", "linear_theory.nc",
           lambda d: (f"{d.resonance_radius.values[0]:.1f} µm", abs(d.resonance_radius.values[0] - 131) <= 1)),
@@ -130,14 +158,13 @@ CLAIMS = [
                      f"{_controller(t, 'policy').mean_steps_to_target:.2f}",
                      _controller(t, "policy").success_within_15_steps >= 0.95)),
     Claim("the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25", "2150 cycles",
-          "the fastest constant push within 20 % of 2150", "evaluate/push_scan.nc",
-          lambda d: (f"{d.attrs['fastest_cycles']} cycles at {d.attrs['fastest_amplitude_bar']:g} bar"
-                     if d.attrs["fastest_cycles"] > 0 else "no constant amplitude arrives",
-                     d.attrs["fastest_cycles"] > 0 and abs(d.attrs["fastest_cycles"] / 2150 - 1) <= 0.2)),
-    Claim("... 7.2 times the RL agent's time", "7.2×", "within 20 % of 7.2", "evaluate/controllers.csv",
-          lambda t: (f"{_controller(t, 'constant_push').case_ratio_to_policy:.1f}× "
-                     f"({_controller(t, 'constant_push').case_cycles} / {_controller(t, 'policy').case_cycles} cycles)",
-                     abs(_controller(t, "constant_push").case_ratio_to_policy / 7.2 - 1) <= 0.2)),
+          "the fastest push of the 25 kHz component alone (the paper's reading) within 20 % of 2150",
+          "evaluate/push_scan.nc", _push("single_component")),
+    Claim("... read as: each step the component pushing toward the target, the faster one", "2150 cycles",
+          "the fastest such push within 20 % of 2150", "evaluate/push_scan.nc", _push("faster_component")),
+    Claim("... 7.2 times the RL agent's time", "7.2×",
+          "the 25 kHz push's fastest over the agent's case-study cycles within 20 % of 7.2",
+          "evaluate/linear_vs_simulated.nc", _push_over_agent("single_component")),
     Claim("Fig. 7, point 1: the direct search and the agent agree", "same action",
           "the agent within 0.1 bar of the optimum, at >= 90 % of its velocity", "velocity_maps/summary.csv",
           lambda t: (f"agent ({t.agent_pa0_bar[0]:.2f}, {t.agent_pa1_bar[0]:.2f}) vs optimum "

@@ -1,6 +1,9 @@
 """The controllers side by side: map success, steps and cycles, failures, decision cost, case-study cycles.
 
-The decision cost is the case study's (one environment, what a controller costs online).
+The decision cost is the case study's (one environment, what a controller costs online). The speed
+of control is each controller's steps over the direct search's on the direct search's own (smaller)
+map's cells (:func:`steps_over_reference`): the direct search takes, each step, the amplitudes that
+land closest to the target, so a ratio near 1 is control about as fast as one-step lookahead gets.
 """
 
 from __future__ import annotations
@@ -11,9 +14,31 @@ import numpy as np
 import xarray as xr
 
 
+def steps_over_reference(ds: xr.Dataset, reference: xr.Dataset) -> xr.DataArray:
+    """Per cell of ``reference``'s map: ``ds``'s steps to the target over ``reference``'s, NaN where either
+    does not arrive. ``ds``'s map must hold ``reference``'s cells (the 11 x 11 direct-search map is every
+    tenth cell of the 101 x 101 map)."""
+    try:
+        steps = ds.steps.sel(x0=reference.x0, x_target=reference.x_target, method="nearest", tolerance=1e-9)
+    except KeyError:
+        raise ValueError(f"the {ds.attrs.get('controller')} map does not hold the reference map's cells") from None
+    steps = steps.assign_coords(x0=reference.x0, x_target=reference.x_target)
+    ratio = steps.astype(float) / reference.steps.astype(float)
+    return ratio.where((steps > 0) & (reference.steps > 0)).rename("steps_over_reference")
+
+
+def mean_steps_over_reference(ds: xr.Dataset, reference: xr.Dataset) -> tuple[float, int]:
+    """(mean of :func:`steps_over_reference` over the cells both reach, how many cells that is)."""
+    ratio = steps_over_reference(ds, reference).values
+    both = np.isfinite(ratio)
+    return (float(ratio[both].mean()) if both.any() else np.nan), int(both.sum())
+
+
 def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
     """One row per map (its ``controller`` attribute), with the controller's case-study cycles beside."""
     import pandas as pd
+
+    search = next((ds for ds in maps if ds.attrs["controller"] == "direct_search"), None)
 
     case_cycles = dict(zip(case.controller.values.tolist(), case.cycles_needed.values.tolist()))
     # the online cost: one environment (a map shares the simulations its cells have in common)
@@ -24,6 +49,7 @@ def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
         name = ds.attrs["controller"]
         reached = ds.steps.values[ds.success.values == 1]
         cycles = case_cycles.get(name, -1)
+        speed, cells = mean_steps_over_reference(ds, search) if search is not None else (np.nan, 0)
         rows.append({
             "controller": name, "map_points": int(ds.sizes["x0"]), "max_steps": int(ds.attrs["max_steps"]),
             "success": float(ds.attrs["success_rate"]),
@@ -35,17 +61,20 @@ def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
             "ms_per_decision": 1e3 * case_seconds.get(name, np.nan),
             "case_cycles": int(cycles),
             "case_ratio_to_policy": cycles / policy_cycles if cycles > 0 and policy_cycles > 0 else np.nan,
+            "steps_over_direct_search": speed, "cells_both_reach": cells,
         })
     return pd.DataFrame(rows)
 
 
 def markdown_table(table) -> str:
     lines = ["| controller | map | success | within 15 steps | mean (median) steps to target | mean cycles "
-             "| failed sims | ms per decision (one env.) | case study 0.05 → 0.25: cycles (× policy) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| failed sims | ms per decision (one env.) | case study 0.05 → 0.25: cycles (× policy) "
+             "| steps / direct search's (cells both reach) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in table.itertuples():
         case = f"{r.case_cycles} ({r.case_ratio_to_policy:.1f}×)" if r.case_cycles > 0 else "not reached"
         lines.append(f"| {r.controller} | {r.map_points}² | {r.success:.1%} | {r.success_within_15_steps:.1%} "
                      f"| {r.mean_steps_to_target:.2f} ({r.median_steps_to_target:.0f}) | {r.mean_cycles_to_target:.0f} "
-                     f"| {r.failed_simulations} | {r.ms_per_decision:.3g} | {case} |")
+                     f"| {r.failed_simulations} | {r.ms_per_decision:.3g} | {case} "
+                     f"| {r.steps_over_direct_search:.2f} ({r.cells_both_reach}) |")
     return "\n".join(lines) + "\n"

@@ -12,15 +12,17 @@ from gymnasium.vector import AutoresetMode
 
 from ..agents.evaluate import evaluate_pairs
 from ..controllers import ConstantPush, DirectSearch, LinearFeedback, PolicyController, TimedController
+from ..controllers.constant_push import RULES
 from ..envs.vector_env import BubblePositionVectorEnv
 from ..io import cf
-from .settings import EvaluationSettings
+from .settings import ConstantPushSettings, EvaluationSettings
 
 CONTROLLERS = ("policy", "constant_push", "linear_feedback", "direct_search")
 
 
 def make_controller(name: str, system, solver, env_settings, evaluation: EvaluationSettings, *, policy=None,
-                    push_amplitude_bar: float | None = None, threads: int | None = None):
+                    push_amplitude_bar: float | None = None, push: ConstantPushSettings | None = None,
+                    threads: int | None = None):
     """The controller ``name`` (one of :data:`CONTROLLERS`) with the config's settings."""
     if name == "policy":
         if policy is None:
@@ -29,7 +31,8 @@ def make_controller(name: str, system, solver, env_settings, evaluation: Evaluat
     if name == "constant_push":
         if push_amplitude_bar is None:
             raise ValueError("the constant push needs its amplitude (the scan's fastest)")
-        return ConstantPush(system, push_amplitude_bar)
+        push = push or ConstantPushSettings()
+        return ConstantPush(system, push_amplitude_bar, push.rule, push.component)
     if name == "linear_feedback":
         return LinearFeedback(system, evaluation.linear_pa_max_bar, env_settings.step_cycles,
                               env_settings.success_tolerance_over_lambda)
@@ -39,27 +42,41 @@ def make_controller(name: str, system, solver, env_settings, evaluation: Evaluat
     raise ValueError(f"unknown controller {name!r}; one of {', '.join(CONTROLLERS)}")
 
 
-def push_scan(system, solver, env_settings, evaluation: EvaluationSettings) -> xr.Dataset:
-    """Cycles from the case study's start to its target under a constant push, per amplitude (one batch)."""
+def push_scan(system, solver, env_settings, evaluation: EvaluationSettings,
+              push: ConstantPushSettings | None = None) -> xr.Dataset:
+    """Cycles from the case study's start to its target under a constant push, per rule and amplitude.
+
+    Both rules of :mod:`bubblerep.controllers.constant_push` run over the same amplitudes (one batch
+    each); ``push_amplitude_bar`` is the amplitude the configured rule's controller then uses: its
+    fastest, or (none arriving) the closest.
+    """
+    push = push or ConstantPushSettings()
     amps = evaluation.push_grid_bar
     env = BubblePositionVectorEnv(1, system, solver, env_settings)
-    res = evaluate_pairs(ConstantPush(system, amps), env, np.full(amps.size, evaluation.case_x0_over_lambda),
-                         np.full(amps.size, evaluation.case_x_target_over_lambda), evaluation.push_max_steps)
-    cycles = np.where(res.success, res.steps * env_settings.step_cycles, -1)
-    reached = np.flatnonzero(res.success)
-    fastest = reached[np.argmin(cycles[reached])] if reached.size else None
-    # the amplitude the constant-push controller uses: the fastest, or (none reaching) the closest
-    chosen = fastest if fastest is not None else int(np.argmin(res.final_distance))
+    x0, x_target = evaluation.case_x0_over_lambda, evaluation.case_x_target_over_lambda
+    results = [evaluate_pairs(ConstantPush(system, amps, rule, push.component), env, np.full(amps.size, x0),
+                              np.full(amps.size, x_target), evaluation.push_max_steps) for rule in RULES]
+    success = np.array([r.success for r in results])
+    cycles = np.where(success, np.array([r.steps for r in results]) * env_settings.step_cycles, -1)
+    final_distance = np.array([r.final_distance for r in results])
+    fastest = np.where(success.any(axis=1), np.where(success, cycles, np.iinfo(cycles.dtype).max).argmin(axis=1), -1)
+    configured = RULES.index(push.rule)
+    chosen = fastest[configured] if fastest[configured] >= 0 else int(np.argmin(final_distance[configured]))
+    dims = ("rule", "amplitude")
     return xr.Dataset(
-        {"success": ("amplitude", res.success.astype(np.int8), cf("1", "target reached (1) or not (0)")),
-         "cycles": ("amplitude", cycles, cf("acoustic cycles", "cycles to the target (steps x step_cycles); -1: not")),
-         "final_distance": ("amplitude", res.final_distance, cf("lambda0", "|x - x_T| at the end")),
-         "failed": ("amplitude", res.failed.astype(np.int8), cf("1", "a simulation failed"))},
-        coords={"amplitude": ("amplitude", amps, cf("bar", "constant amplitude of the pushing component"))},
-        attrs={"x0": evaluation.case_x0_over_lambda, "x_target": evaluation.case_x_target_over_lambda,
-               "max_steps": evaluation.push_max_steps,
-               "fastest_amplitude_bar": float(amps[fastest]) if fastest is not None else np.nan,
-               "fastest_cycles": int(cycles[fastest]) if fastest is not None else -1,
+        {"success": (dims, success.astype(np.int8), cf("1", "target reached (1) or not (0)")),
+         "cycles": (dims, cycles, cf("acoustic cycles", "cycles to the target (steps x step_cycles); -1: not")),
+         "final_distance": (dims, final_distance, cf("lambda0", "|x - x_T| at the end")),
+         "failed": (dims, np.array([r.failed for r in results]).astype(np.int8), cf("1", "a simulation failed")),
+         "fastest_amplitude_bar": ("rule", np.where(fastest >= 0, amps[fastest], np.nan),
+                                   cf("bar", "the amplitude that arrives first; NaN: none arrives")),
+         "fastest_cycles": ("rule", np.where(fastest >= 0, cycles[np.arange(len(RULES)), fastest], -1),
+                            cf("acoustic cycles", "cycles of the fastest push; -1: none arrives"))},
+        coords={"rule": ("rule", list(RULES)),
+                "amplitude": ("amplitude", amps, cf("bar", "constant amplitude of the pushing component"))},
+        attrs={"x0": x0, "x_target": x_target, "max_steps": evaluation.push_max_steps,
+               "step_cycles": env_settings.step_cycles, "tolerance": env_settings.success_tolerance_over_lambda,
+               "component": push.component, "configured_rule": push.rule,
                "push_amplitude_bar": float(amps[chosen])},
     )
 

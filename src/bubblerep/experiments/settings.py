@@ -81,12 +81,30 @@ class EvaluationSettings(Section):
             raise ParameterError(f"evaluation.linear_pa_max_bar = {list(self.linear_pa_max_bar)} must be [PA0, PA1]")
         if self.push_pa_stop_bar < self.push_pa_start_bar:
             raise ParameterError("evaluation.push_pa_stop_bar must be >= evaluation.push_pa_start_bar")
+        if (self.map_points - 1) % (self.search_map_points - 1):
+            raise ParameterError(f"evaluation.search_map_points = {self.search_map_points} must lay its cells on the "
+                                 f"map's (map_points = {self.map_points}): map_points - 1 a multiple of "
+                                 f"search_map_points - 1 (the speed of control compares the two on those cells)")
         if any(s == 0 for s in self.case_points_at_steps):
             raise ParameterError("evaluation.case_points_at_steps counts from 1 (or from the end with -1, -2, ...)")
 
     @property
     def push_grid_bar(self) -> np.ndarray:
         return np.linspace(self.push_pa_start_bar, self.push_pa_stop_bar, self.push_pa_steps)
+
+
+@dataclass(frozen=True)
+class ConstantPushSettings(Section):
+    """The ``constant_push`` config section: the paper's naive approach, in two readings (README, *Evaluation*)."""
+
+    SECTION: ClassVar[str] = "constant_push"
+    rule: str = choice("faster_component", ("faster_component", "single_component"),
+                       doc="the constant-push controller on the map and the case study: each step the component "
+                           "whose linear drift points toward the target, the faster when both do "
+                           "(faster_component), or one fixed component alone (single_component); the push scan "
+                           "runs both")
+    component: str = choice("f0", ("f0", "f1"), doc="single_component: the pushing component (f0: 25 kHz, whose "
+                                                     "antinode is the case study's target 0.25)")
 
 
 @dataclass(frozen=True)

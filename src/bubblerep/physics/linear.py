@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.integrate import quad
 from scipy.optimize import brentq
 
 from ..params import Liquid, System
@@ -126,3 +127,24 @@ def linear_equilibria(system: System, pa0_bar: float, pa1_bar: float, x_min_over
     h = 1e-6
     slope = np.array([(u(min(z + h, x_max_over_lambda)) - u(max(z - h, x_min_over_lambda))) for z in zeros])
     return zeros[slope < 0], zeros[slope > 0]
+
+
+def travel_cycles(drift, x0_over_lambda: float, x_end_over_lambda: float, check_points: int = 2001) -> float:
+    """Acoustic cycles to move from x0 to x_end under dx/dt = drift(x): the integral of dx / drift(x).
+
+    ``drift``: x/lambda0 (array) -> velocity in lambda0 per cycle of f0 (e.g. the linear drift of
+    :func:`drift_lambda_per_cycle` at a controller's amplitudes). ``inf`` where the drift does not
+    point from x0 toward x_end on the whole way (checked on ``check_points`` points): a linear
+    equilibrium, or a push the wrong way, stops the bubble before x_end (also at x0 itself: a bubble
+    at rest on an equilibrium stays there).
+    """
+    if x_end_over_lambda == x0_over_lambda:
+        return 0.0
+    direction = math.copysign(1.0, x_end_over_lambda - x0_over_lambda)
+    toward = np.asarray(drift(np.linspace(x0_over_lambda, x_end_over_lambda, check_points))) * direction
+    # a drift zero to rounding (sin(2 pi) at an antinode is 2e-16, not 0) is an equilibrium too
+    if not np.all(toward > 1e-9 * np.abs(toward).max(initial=0.0)) or not toward.max(initial=0.0) > 0:
+        return math.inf
+    cycles, _ = quad(lambda x: 1.0 / float(np.asarray(drift(np.array([x])))[0]), x0_over_lambda,
+                     x_end_over_lambda, limit=200, epsrel=1e-10)
+    return cycles

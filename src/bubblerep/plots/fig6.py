@@ -54,10 +54,12 @@ def plot(datasets: Sequence[xr.Dataset]) -> Figure:
                                          ("$P_{A1}$ (50 kHz)", COMPONENT_COLORS["f1"]))):
         middle.stairs(run.pa.values[:steps, j], edges, color=color, lw=1.5, label=label)
     middle.set_xlim(top.get_xlim())
-    middle.set_ylim(-0.03, 1.05)
+    # the amplitudes end at 1 bar: the band above holds the legend, over no data
+    middle.set_ylim(-0.03, 1.32)
+    middle.set_yticks(np.arange(0.0, 1.01, 0.2))
     middle.set_ylabel(f"{TITLES.get(first, first)}\namplitude, bar")
     middle.set_xlabel("acoustic cycle")
-    middle.legend(loc="upper right", fontsize=7)
+    middle.legend(loc="upper right", fontsize=7, ncol=2, borderaxespad=0.2)
     middle.grid(alpha=0.3, lw=0.5)
     _position(bottom, ds, ds.controller.values, target, tol)
     bottom.set_xscale("log")

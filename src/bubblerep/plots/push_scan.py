@@ -1,33 +1,36 @@
-"""The constant-push scan: cycles from the case study's start to its target against the amplitude."""
+"""The constant-push scan: cycles from the case study's start to its target against the amplitude, both rules."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
-import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from .linear_vs_simulated import RULE_STYLES
 from .style import new_figure, styled
 
 
 @styled
 def plot(datasets: Sequence[xr.Dataset]) -> Figure:
     ds = datasets[0]
-    fig = new_figure(5.0, 3.2)
+    fig = new_figure(5.5, 3.4)
     ax = fig.subplots()
-    reached = ds.cycles.values > 0
-    ax.plot(ds.amplitude.values[reached], ds.cycles.values[reached], "o-", color="#8e44ad", ms=3)
-    if (~reached).any():
-        ax.plot(ds.amplitude.values[~reached], np.full((~reached).sum(), ax.get_ylim()[1]), "x", color="0.4",
-                label=f"not reached in {ds.attrs['max_steps']} steps")
-        ax.legend(loc="upper right")
-    fast = ds.attrs["fastest_amplitude_bar"]
-    if np.isfinite(fast):
-        ax.axvline(fast, color="0.6", lw=0.8, ls="--")
-        ax.set_title(f"fastest: {fast:g} bar, {ds.attrs['fastest_cycles']} cycles", loc="left")
+    for rule in ds.rule.values:
+        color, label = RULE_STYLES.get(str(rule), ("0.3", str(rule)))
+        run = ds.sel(rule=rule)
+        reached = run.cycles.values > 0
+        fast, cycles = float(run.fastest_amplitude_bar), int(run.fastest_cycles)
+        best = f"fastest {fast:g} bar, {cycles} cycles" if cycles > 0 else "never arrives"
+        ax.plot(ds.amplitude.values[reached], run.cycles.values[reached], "o-", color=color, ms=3, lw=1,
+                label=f"{label}: {best}")
+        if cycles > 0:
+            ax.axvline(fast, color=color, lw=0.7, ls="--")
+    ax.axhline(2150, color="0.5", lw=0.8, ls=":", label="paper: 2150 cycles")
     ax.set_xlabel("amplitude of the pushing component, bar")
     ax.set_ylabel(f"cycles, {ds.attrs['x0']:g} → {ds.attrs['x_target']:g} $\\lambda_0$")
     ax.set_yscale("log")
+    ax.set_title(f"amplitudes not plotted: not reached in {ds.attrs['max_steps']} steps", loc="left", fontsize=8)
+    ax.legend(fontsize=7, loc="best")
     ax.grid(alpha=0.3, lw=0.5, which="both")
     return fig

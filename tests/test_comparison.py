@@ -1,0 +1,45 @@
+"""The speed of control: a controller's steps over the direct search's on the direct search's cells."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from bubblerep.experiments.comparison import comparison_table, mean_steps_over_reference, steps_over_reference
+
+
+def constructed_map(name, points, steps):
+    axis = np.linspace(0.05, 0.25, points)
+    steps = np.asarray(steps)
+    return xr.Dataset({"steps": (("x0", "x_target"), steps), "success": (("x0", "x_target"), (steps > 0).astype(int))},
+                      coords={"x0": axis, "x_target": axis},
+                      attrs={"controller": name, "max_steps": 20, "success_rate": float((steps > 0).mean()),
+                             "success_within_15_steps": float(((steps > 0) & (steps <= 15)).mean()),
+                             "failed_simulations": 0})
+
+
+def test_the_ratio_is_taken_on_the_reference_cells_that_both_reach():
+    # the reference is every second cell of a 5 x 5 map (as 11 x 11 of 101 x 101)
+    fine = np.arange(1, 26).reshape(5, 5)
+    fine[0, 2] = -1  # the controller does not reach this one
+    policy = constructed_map("policy", 5, fine)
+    search = constructed_map("direct_search", 3, [[1, 2, 3], [4, -1, 2], [1, 1, 1]])
+    ratio = steps_over_reference(policy, search)
+    expected = np.array([[1 / 1, np.nan, 5 / 3], [11 / 4, np.nan, 15 / 2], [21, 23, 25]])
+    np.testing.assert_allclose(ratio.values, expected)
+    mean, cells = mean_steps_over_reference(policy, search)
+    assert cells == 7 and mean == pytest.approx(np.nanmean(expected))
+    with pytest.raises(ValueError, match="does not hold"):
+        steps_over_reference(constructed_map("policy", 4, np.ones((4, 4), int)), search)
+
+
+def test_the_controllers_table_has_the_speed_column():
+    search = constructed_map("direct_search", 3, [[1, 2, 3], [4, 2, 2], [1, 1, 1]])
+    policy = constructed_map("policy", 5, np.full((5, 5), 2))
+    case = xr.Dataset({"cycles_needed": ("controller", [300, 200]),
+                       "seconds_per_decision": ("controller", [1e-4, 0.5])},
+                      coords={"controller": ["policy", "direct_search"]}, attrs={"step_cycles": 50})
+    table = comparison_table([policy, search], case).set_index("controller")
+    assert table.loc["direct_search", "steps_over_direct_search"] == 1.0
+    assert table.loc["policy", "steps_over_direct_search"] == pytest.approx(np.mean(2 / np.array([1, 2, 3, 4, 2, 2,
+                                                                                                   1, 1, 1])))
+    assert table.loc["policy", "cells_both_reach"] == 9
