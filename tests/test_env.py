@@ -52,6 +52,26 @@ def test_success_terminates():
     assert reward == pytest.approx(1.0 - (0.005 / 0.105) ** 0.2, rel=1e-6)
 
 
+def test_success_reward_and_failure_penalty_reach_the_reward():
+    """The authors' terminal reward: +success_reward on arrival, failure_penalty on a failed simulation."""
+    env = single_from_config({"env": {"success_reward": 100.0, "failure_penalty": -100.0}})
+    env.reset(seed=0, options={"x0": 0.15, "x_target": 0.155})
+    _, reward, terminated, _, info = env.step(np.zeros(2, np.float32))
+    assert terminated and info["success"] and reward == pytest.approx(100.0 + 1.0 - (0.005 / 0.105) ** 0.2, rel=1e-6)
+    env.reset(seed=0, options={"x0": 0.1, "x_target": 0.2})
+    _, reward, terminated, _, info = env.step(np.zeros(2, np.float32))  # not there: the shaped reward alone
+    assert not terminated and reward == pytest.approx(1.0 - (0.1 / 0.15) ** 0.2, rel=1e-6)
+    failing = single_from_config({"solver": {"max_steps": 10}, "env": {"success_reward": 100.0,
+                                                                        "failure_penalty": -100.0}})
+    failing.reset(seed=0)
+    _, reward, terminated, _, info = failing.step(np.array([0.5, 0.5], np.float32))
+    assert terminated and info["failed"] and reward == -100.0
+    vector = vector_from_config(2, {"env": {"success_reward": 100.0}})
+    vector.reset(seed=0, options={"x0": [0.15, 0.1], "x_target": [0.155, 0.2]})
+    _, rewards, *_ = vector.step(np.zeros((2, 2), np.float32))
+    np.testing.assert_allclose(rewards, [100.0 + 1.0 - (0.005 / 0.105) ** 0.2, 1.0 - (0.1 / 0.15) ** 0.2], rtol=1e-6)
+
+
 def test_time_limit_truncates_after_max_episode_steps():
     env = gym.make(ENV_ID)
     assert env.spec.max_episode_steps == 12

@@ -84,6 +84,23 @@ def test_what_a_reached_target_stores(end):
     np.testing.assert_allclose(stored, expected, rtol=1e-6)
 
 
+def test_a_reached_target_with_the_bonus_is_absorbing_in_the_learner():
+    """success_reward 100 with success_end absorbing: the +100 is stored, and nothing is bootstrapped after it."""
+    env = vector_from_config(2, {"env": {"success_tolerance_over_lambda": 0.5, "success_reward": 100.0}})
+    settings = TrainingSettings(total_env_steps=8, num_envs=2, device="cpu", learning_starts=100)
+    result = train(env, DDPGSettings(hidden_layers=(8,), batch_size=4, success_end="absorbing"), settings,
+                   progress=False)
+    buf = result.buffer
+    assert buf.size == 4 and (buf.rewards[:4] > 100.0).all() and (buf.terminated[:4] == 1.0).all()
+    # the critic's target for such a transition is its reward alone
+    agent = result.agent
+    batch = [torch.as_tensor(a[:4]) for a in (buf.obs, buf.actions, buf.rewards, buf.next_obs, buf.terminated)]
+    with torch.no_grad():
+        q = agent.critic(batch[0], batch[1])
+    loss = agent.update(batch)["critic_loss"]
+    assert loss == pytest.approx(float(((q - batch[2]) ** 2).mean()), rel=1e-5)
+
+
 def test_disabled_autoreset_holds_a_finished_episode():
     env = vector_from_config(2, {}, max_episode_steps=5, autoreset_mode=AutoresetMode.DISABLED)
     env.reset(seed=0, options={"x0": [0.1, 0.1], "x_target": [0.105, 0.2]})

@@ -1,4 +1,5 @@
 # Helpers shared by the rules: the command, the config sections a rule depends on, source hashes.
+import json
 import os
 import sys
 

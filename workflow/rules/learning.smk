@@ -28,9 +28,36 @@ rule ablation_grid:
         "--max-steps {params.max_steps} --threads {threads} --out {output} > {log} 2>&1"
 
 
+def speed_config(w):
+    """A job's resolved config with the evaluation section (the case study, the map's step limit)."""
+    return canonical_json({**json.loads(run_config("ablation", w.run, w.seed)),
+                           **json.loads(stage_config("evaluation"))})
+
+
+rule ablation_speed:
+    input:
+        policy=RESULTS + "/ablation/{run}/seed{seed}/policy.pt",
+        reference=RESULTS + "/evaluate/map_direct_search.nc",
+    output:
+        RESULTS + "/ablation/{run}/seed{seed}/speed.nc",
+    log:
+        LOGS + "/ablation/{run}/seed{seed}_speed.log",
+    benchmark:
+        LOGS + "/ablation/{run}/seed{seed}_speed.benchmark.tsv",
+    wildcard_constraints:
+        seed=r"\d+",
+    threads: 1
+    params:
+        config=speed_config,
+        source=stage_source("training", "experiments.control_speed", "agents.policy"),
+    shell:
+        "{BUBBLEREP} policy speed --policy {input.policy} --reference {input.reference} --config-json "
+        "{params.config:q} --threads {threads} --out {output} > {log} 2>&1"
+
+
 rule learning_ablation:
     input:
-        study_files("ablation", "log.nc") + study_files("ablation", "grid.nc"),
+        study_files("ablation", "log.nc") + study_files("ablation", "grid.nc") + study_files("ablation", "speed.nc"),
     output:
         csv=RESULTS + "/ablation/summary.csv",
         figure=figure_outputs("learning_ablation", "learning_ablation", "Training"),

@@ -19,7 +19,7 @@ def _ablation_summary(args: argparse.Namespace) -> int:
     for run, seed in cfg.ablation.jobs():
         folder = Path(args.results) / run / f"seed{seed}"
         log = load_netcdf(folder / "log.nc")
-        entries.append((run, seed, log, load_netcdf(folder / "grid.nc")))
+        entries.append((run, seed, log, load_netcdf(folder / "grid.nc"), load_netcdf(folder / "speed.nc")))
         logs.setdefault(run, []).append(log)
     jobs = job_table(entries)
     table = summary_table(jobs)
@@ -36,8 +36,9 @@ def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     abl = stages.add_parser(
         "ablation-summary", help="summarise the learning ablation: CSV tables and the learning-curve figure",
-        description="Reads RESULTS/{run}/seed{seed}/log.nc and grid.nc for every job of the config's ablation "
-                    "section; writes the per-run table (CSV, and as Markdown beside it), jobs.csv, and the figure.")
+        description="Reads RESULTS/{run}/seed{seed}/log.nc, grid.nc and speed.nc for every job of the config's "
+                    "ablation section; writes the per-run table (CSV, and as Markdown beside it), jobs.csv "
+                    "and the figure.")
     add_config_args(abl)
     abl.add_argument("--results", required=True, metavar="DIR", help="the ablation's results folder")
     abl.add_argument("--csv", required=True, metavar="FILE.csv", help="per-run summary")

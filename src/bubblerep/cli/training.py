@@ -76,6 +76,22 @@ def _policy_grid(args: argparse.Namespace) -> int:
     return 0
 
 
+def _policy_speed(args: argparse.Namespace) -> int:
+    from ..agents.policy import load_policy
+    from ..experiments.control_speed import control_speed
+    from ..io import load_netcdf
+
+    raw, cfg = load_config(args)
+    ds = control_speed(load_policy(args.policy), cfg.system, cfg.solver, env_settings(cfg, args.threads),
+                       cfg.evaluation, load_netcdf(args.reference))
+    case = f"{ds.attrs['case_cycles']} cycles" if ds.attrs["case_cycles"] > 0 else "not reached"
+    print(f"steps over the {ds.attrs['reference']}'s: {ds.attrs['mean_steps_over_reference']:.2f} on the "
+          f"{ds.attrs['cells_both_reach']} cells both reach; case study {ds.attrs['x0']:g} -> "
+          f"{ds.attrs['x_target']:g}: {case}")
+    print(f"wrote {write_dataset(ds, args.out, f'Speed of control of {args.policy}', raw)}")
+    return 0
+
+
 def _policy_card(args: argparse.Namespace) -> int:
     import shutil
 
@@ -156,6 +172,19 @@ def register(stages) -> None:
     grid.add_argument("--out", required=True, metavar="FILE.nc")
     grid.set_defaults(func=_policy_grid)
 
+    speed = pol_stages.add_parser(
+        "speed", help="how fast the policy controls: steps over the direct search's, and the case study's cycles",
+        description="Plays the policy on the reference map's cells with its step limit (the direct search's "
+                    "evaluation map) and on the case study (evaluation.case_*); writes the per-cell ratio of "
+                    "steps, its mean over the cells both reach, and the case study's cycles (NetCDF).",
+        epilog="example: bubblerep policy speed --policy p.pt --reference results/paper/evaluate/"
+               "map_direct_search.nc --config config/config.yaml --out speed.nc")
+    speed.add_argument("--policy", required=True, metavar="FILE.pt")
+    speed.add_argument("--reference", required=True, metavar="MAP.nc", help="the direct search's evaluation map")
+    add_config_args(speed)
+    speed.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
+    speed.add_argument("--out", required=True, metavar="FILE.nc")
+    speed.set_defaults(func=_policy_speed)
     card = pol_stages.add_parser(
         "card", help="ship a policy: copy it beside a JSON card of its settings, training and grid score",
         description="Copies --policy to OUT.pt and writes OUT.json: network, selection, training summary "

@@ -1,7 +1,8 @@
-"""The learning ablation: per run and seed, training cost, evaluation during training, final grid score.
+"""The learning ablation: per run and seed, training cost, evaluation during training, final grid score, speed.
 
-Reads what the training jobs wrote (``log.nc``) and the final grid evaluation of
-the exported policy (``grid.nc``); :func:`summary_table` aggregates over seeds.
+Reads what the training jobs wrote (``log.nc``), the final grid evaluation of the exported
+policy (``grid.nc``) and its speed of control (``speed.nc``: steps over the direct search's,
+the case study's cycles); :func:`summary_table` aggregates over seeds.
 """
 
 from __future__ import annotations
@@ -25,10 +26,10 @@ def _late_mean(log: xr.Dataset):
     return mean
 
 
-def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset]]) -> xr.Dataset:
-    """One row (dim ``job``) per (run, seed, training log, grid evaluation)."""
+def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset, xr.Dataset]]) -> xr.Dataset:
+    """One row (dim ``job``) per (run, seed, training log, grid evaluation, speed of control)."""
     rows = []
-    for run, seed, log, grid in entries:
+    for run, seed, log, grid, speed in entries:
         seconds = sum(float(log.attrs[k]) for k in log.attrs if k.startswith("seconds_"))
         last_eval, late_mean = _last_eval(log), _late_mean(log)
         rows.append({
@@ -36,6 +37,8 @@ def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset]]) -> xr.
             "grid_success": float(grid.attrs["success_rate"]),
             "grid_mean_steps": float(grid.attrs["mean_steps_to_target"]),
             "grid_points": int(grid.sizes["x0"]),
+            "steps_over_direct_search": float(speed.attrs["mean_steps_over_reference"]),
+            "case_cycles": float(speed.attrs["case_cycles"]) if speed.attrs["case_cycles"] > 0 else np.nan,
             "best_eval_step": float(log.attrs.get("best_step", np.nan)),
             "best_eval_success": float(log.attrs.get("best_success", np.nan)),
             "last_eval_success": last_eval("eval_success"),
@@ -65,6 +68,10 @@ def summary_table(jobs: xr.Dataset):
         "grid_success_min": grouped["grid_success"].min(),
         "grid_success_max": grouped["grid_success"].max(),
         "grid_mean_steps": grouped["grid_mean_steps"].mean(),
+        "steps_over_direct_search": grouped["steps_over_direct_search"].mean(),
+        "case_cycles_mean": grouped["case_cycles"].mean(),
+        "case_cycles_max": grouped["case_cycles"].apply(lambda c: c.max() if c.notna().all() else np.nan),
+        "case_reached": grouped["case_cycles"].count(),
         "best_eval_step_mean": grouped["best_eval_step"].mean(),
         "last_eval_success_mean": grouped["last_eval_success"].mean(),
         "last_eval_q_over_mc": grouped["last_eval_q_over_mc"].mean(),
@@ -81,16 +88,25 @@ def markdown_table(summary, overrides) -> str:
     """The README's ablation table: ``overrides`` maps a run to its overrides (as in the config)."""
     def settings(run):
         spec = overrides.get(run, {})
-        return ", ".join(f"{k}={v}" for section in ("agent", "training") for k, v in (spec.get(section) or {}).items())
+        return ", ".join(f"{k}={v}" for section in ("env", "agent", "training")
+                         for k, v in (spec.get(section) or {}).items())
 
-    lines = ["| run | settings (agent, training) | seeds | 21×21 success: mean (min–max) | mean steps to target "
+    def case(row):
+        if not row.case_reached:
+            return "never"
+        worst = f"{row.case_cycles_max:.0f}" if np.isfinite(row.case_cycles_max) else "never"
+        return f"{row.case_cycles_mean:.0f} ({worst}; {row.case_reached}/{row.seeds} arrive)"
+
+    lines = ["| run | settings (env, agent, training) | seeds | 21×21 success: mean (min–max) | mean steps to target "
+             "| steps / direct search's | case study cycles: mean (worst seed) "
              "| critic / MC return (last eval) | deterministic actions at a bound | actor tanh saturation "
              "| actor gradient norm | minutes per run |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for row in summary.itertuples():
         lines.append(
             f"| {row.run} | {settings(row.run)} | {row.seeds} | {row.grid_success_mean:.1%} "
             f"({row.grid_success_min:.1%}–{row.grid_success_max:.1%}) | {row.grid_mean_steps:.2f} "
+            f"| {row.steps_over_direct_search:.2f} | {case(row)} "
             f"| {row.last_eval_q_over_mc:.2f} | {row.last_eval_action_at_bound:.0%} | {row.late_actor_saturation:.0%} "
             f"| {row.late_actor_grad_norm:.3f} | {row.training_minutes_mean:.1f} |")
     return "\n".join(lines) + "\n"

@@ -1,0 +1,51 @@
+"""How fast a policy controls: its steps over the direct search's on the direct search's map, and the case study.
+
+The learning study scores every trained policy this way (``bubblerep policy speed``), beside its
+success on the grid; the evaluation stage's table does the same for the case-study policy
+(:mod:`bubblerep.experiments.comparison`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..controllers import PolicyController
+from ..io import cf
+from .comparison import mean_steps_over_reference, steps_over_reference
+from .evaluation import run_episode
+from .evaluation_map import evaluation_map
+from .settings import EvaluationSettings
+
+
+def control_speed(policy, system, solver, env_settings, evaluation: EvaluationSettings,
+                  reference: xr.Dataset) -> xr.Dataset:
+    """The policy on ``reference``'s map (its cells and step limit) and on the case study.
+
+    ``reference``: the direct search's evaluation map. Returns the policy's steps and their ratio
+    to the reference's per cell, and as attributes the mean ratio over the cells both reach, the
+    case study's cycles (-1: not reached within ``evaluation.case_max_steps``) and the grid success.
+    """
+    controller = PolicyController(policy)
+    points, max_steps = int(reference.sizes["x0"]), int(reference.attrs["max_steps"])
+    grid = evaluation_map(controller, system, solver, env_settings, points, max_steps)
+    if not (np.allclose(grid.x0, reference.x0) and np.allclose(grid.x_target, reference.x_target)):
+        raise ValueError("the reference map's cells are not the env window's grid: another env section?")
+    ratio = steps_over_reference(grid, reference)
+    mean, cells = mean_steps_over_reference(grid, reference)
+    case = run_episode(controller, system, solver, env_settings, evaluation.case_x0_over_lambda,
+                       evaluation.case_x_target_over_lambda, evaluation.case_max_steps)
+    case_cycles = case["steps"] * env_settings.step_cycles if case["success"] else -1
+    dims = ("x0", "x_target")
+    return xr.Dataset(
+        {"steps": (dims, grid.steps.values, cf("1", "the policy's steps to the target; -1: not reached")),
+         "reference_steps": (dims, reference.steps.values, cf("1", "the reference's steps; -1: not reached")),
+         "steps_over_reference": (dims, ratio.values, cf("1", "policy steps / reference steps; NaN: one of "
+                                                              "them does not arrive"))},
+        coords={"x0": reference.x0, "x_target": reference.x_target},
+        attrs={"reference": str(reference.attrs.get("controller")), "max_steps": max_steps,
+               "grid_success": float(grid.attrs["success_rate"]), "mean_steps_over_reference": mean,
+               "cells_both_reach": cells, "case_cycles": int(case_cycles), "case_steps": int(case["steps"]),
+               "case_max_steps": evaluation.case_max_steps, "x0": evaluation.case_x0_over_lambda,
+               "x_target": evaluation.case_x_target_over_lambda},
+    )
