@@ -55,8 +55,8 @@ bifurcation:                     # Fig. 2: mean position over PA0 at fixed PA1
 figures:
   dpi: 200                       # PNG resolution; every figure is also written as PDF
   ema_alpha: 0.02                # learning curves (Figs. 3-4): EMA over episodes, y = a x + (1 - a) y
-  fig4_best_by: success          # Fig. 4's "three best models": late training success (or: return; the
-                                 # return rewards long episodes under this reward, README "Training sweep")
+  fig4_best_by: return           # Fig. 4's "three best models": the highest final EMA return, the paper's
+                                 # yardstick (with the terminal reward it counts arrivals); or: success
 
 env:                             # the control problem (paper Section 3, Table 2)
   step_cycles: 50                # acoustic cycles per action (amplitudes held constant)
@@ -67,12 +67,15 @@ env:                             # the control problem (paper Section 3, Table 2
   pa_max_bar: 1.0
   reward_exponent: 0.2           # k in r = 1 - (d/d_max)^k
   success_tolerance_over_lambda: 0.01  # |x - x_T| below this terminates the episode (success)
-  failure_penalty: -1.0          # reward of a step whose simulation failed (not in the paper)
+  success_reward: 100.0          # added on the step that reaches the target; with failure_penalty -100 the
+  failure_penalty: -100.0        # reward of a step whose simulation failed: the authors' code's terminal
+                                 # reward (README "Environment"; not in the paper, whose shaped reward alone
+                                 # is success_reward 0, failure_penalty -1 here)
   window_exit: clip              # bubble outside [x_min, x_max]: clip (observe the edge, go on) or terminate
   observation_scale: 4.0         # observation = 4 x/lambda0 (paper: normalised by x_max)
   threads: 1                     # numba threads of the batched environment
 
-agent:                           # DDPG: paper Table 1, with the one departure of README "Making the agent learn"
+agent:                           # DDPG: paper Table 1 (README "Making the agent learn")
   learning_rate: 2.5e-4          # Adam, actor and critic
   gamma: 0.99                    # discount factor
   batch_size: 256
@@ -80,9 +83,9 @@ agent:                           # DDPG: paper Table 1, with the one departure o
   tau: 5.0e-3                    # soft target update weight
   exploration_noise: 0.1         # Gaussian std...
   noise_space: normalized        # ...in the [-1, 1] tanh space (0.05 bar here), as CleanRL; 'action': in bar
-  success_end: bootstrap         # the departure: a reached target bootstraps like a truncation (the paper's
-                                 # R_max = 1/(1-gamma) reads the task as continuing); 'absorbing', the
-                                 # termination read literally, collapses onto zero amplitudes
+  success_end: absorbing         # a reached target ends the episode, nothing after it (with env.success_reward,
+                                 # the authors' MDP); without the bonus, absorbing collapses onto zero
+                                 # amplitudes and 'bootstrap' (as through a truncation) is what learns
   policy_delay: 2                # critic updates per actor/target update (CleanRL's DDPG; not in the paper)
   hidden_layers: [256, 256]      # the paper's case-study network (256-256-Tanh)
   activation: tanh               # relu or tanh in the hidden layers
@@ -149,43 +152,52 @@ ablation:                        # the learning study (README, "Learning"): snak
   seeds: [1]                     # one seed per single change; three where it matters (below)
   eval_grid_points: 21           # final score: the exported policy from 21 x 21 (x0, x_T) pairs...
   eval_max_steps: 15             # ...at most 15 actions each (the paper's "less than 15 steps")
-  runs:                          # each: overrides of agent / training keys (and its own seeds)
+  runs:                          # each: overrides of env / agent / training keys (and its own seeds)
     table1:                      # the paper's Table 1 as we read it
+      env: &shaped {success_reward: 0.0, failure_penalty: -1.0}  # the shaped reward alone, as first run
       agent: {exploration_noise: 0.1, success_end: absorbing, gamma: 0.99}
       training: {total_env_steps: 30000}
       seeds: [1, 2, 3]
     noise:                       # exploration 1.0 in the tanh space = 0.5 bar
+      env: *shaped
       agent: {exploration_noise: 1.0, success_end: absorbing, gamma: 0.99}
       training: {total_env_steps: 30000}
     bootstrap:                   # a reached target bootstraps like a truncation
+      env: *shaped
       agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.99}
       training: {total_env_steps: 30000}
       seeds: [1, 2, 3]
-    bootstrap_60k:               # the recipe: the bootstrap end, twice the budget (its first 30k steps are the 30k run's)
+    bootstrap_60k:               # the first recipe: the bootstrap end, twice the budget (its first 30k steps are the 30k run's)
+      env: *shaped
       agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.99}
       training: {total_env_steps: 60000}
       seeds: [1, 2, 3]
     bootstrap_gamma09:           # the bootstrap end with a horizon of ~10 steps
+      env: *shaped
       agent: {exploration_noise: 0.1, success_end: bootstrap, gamma: 0.9}
       training: {total_env_steps: 30000}
       seeds: [1, 2]
     noise_bootstrap:             # both
+      env: *shaped
       agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.99}
       training: {total_env_steps: 30000}
       seeds: [1, 2, 3]
     noise_bootstrap_gamma09:     # both, and a horizon of ~10 steps instead of ~100 (gamma 0.99)
+      env: *shaped
       agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.9}
       training: {total_env_steps: 30000}
       seeds: [1, 2, 3]
     noise_hold:                  # a reached target is worth holding its reward forever: r / (1 - gamma)
+      env: *shaped
       agent: {exploration_noise: 1.0, success_end: hold, gamma: 0.99}
       training: {total_env_steps: 30000}
     noise_bootstrap_gamma09_90k: # the same, three times the budget: where does the curve flatten?
+      env: *shaped
       agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.9}
       training: {total_env_steps: 90000}
       seeds: [1, 2]
-    bonus_60k:                   # the authors' code's terminal reward (README "Environment"): +100 on arrival,
-      env: {success_reward: 100.0, failure_penalty: -100.0}   # -100 on a failed simulation, both absorbing
+    bonus_60k:                   # the recipe: the authors' code's terminal reward (README "Environment"): +100
+      env: {success_reward: 100.0, failure_penalty: -100.0}   # on arrival, -100 on a failed simulation, absorbing
       agent: {exploration_noise: 0.1, success_end: absorbing, gamma: 0.99}
       training: {total_env_steps: 60000}
       seeds: [1, 2, 3]
@@ -197,8 +209,8 @@ ablation:                        # the learning study (README, "Learning"): snak
     bonus_16env:                 # closer to the authors' layout: 16 environments per vector step, 16 updates
       env: {success_reward: 100.0, failure_penalty: -100.0}   # per vector step, one per environment step
       agent: {exploration_noise: 0.1, success_end: absorbing, gamma: 0.99}
-      training: {total_env_steps: 60000, num_envs: 16}
-      seeds: [1, 2, 3]
+      training: {total_env_steps: 60000, num_envs: 16}        # (one seed: what the session's 2 cores allowed)
     noise_bootstrap_td3:         # diagnostic: is the failure DDPG's?
+      env: *shaped
       agent: {exploration_noise: 1.0, success_end: bootstrap, algorithm: td3, gamma: 0.99}
       training: {total_env_steps: 30000}

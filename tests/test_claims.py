@@ -27,7 +27,8 @@ def constructed(tmp_path):
     (results / "evaluate").mkdir()
     pd.DataFrame({"controller": ["policy", "constant_push"], "success": [0.98, 0.2], "map_points": [101, 101],
                   "success_within_15_steps": [0.97, 0.2], "mean_steps_to_target": [4.0, 9.0],
-                  "case_cycles": [300, 2200], "case_ratio_to_policy": [1.0, 2200 / 300]}).to_csv(
+                  "case_cycles": [300, 2200], "case_ratio_to_policy": [1.0, 2200 / 300],
+                  "steps_over_direct_search": [1.4, 3.0], "cells_both_reach": [120, 40]}).to_csv(
         results / "evaluate" / "controllers.csv", index=False)
     rules = ["faster_component", "single_component"]
     write_netcdf(xr.Dataset({"fastest_cycles": ("rule", [17000, 2400]), "fastest_amplitude_bar": ("rule", [0.14, 0.5])},
@@ -57,6 +58,8 @@ def test_every_verdict_path(tmp_path):
     assert verdict["two hidden layers of 128 is the best ReLU network"] == REPRODUCED
     assert verdict["larger ReLU networks did worse (256-256-256)"] == DIFFERS
     assert verdict["the RL agent reaches the target from 97 % of the (x0, x_T) map"] == REPRODUCED
+    assert verdict["the RL agent does the case study 0.05 → 0.25 in about 300 cycles (2150 / 7.2)"] == REPRODUCED
+    assert verdict["the RL agent moves the bubble within the shortest time"] == DIFFERS  # 1.4 > 1.25
     # the paper's reading is the single 25 kHz component's scan (2400 cycles: within 20 %), the other its own row
     assert verdict["the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25"] == REPRODUCED
     assert table.loc["the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25",

@@ -189,6 +189,8 @@ def test_a_policy_card_describes_the_shipped_policy(tmp_path):
     assert card["training"]["env_steps"] == 12 and card["grid_evaluation"]["points"] == 2
     assert card["grid_evaluation"]["success_rate"] == grid.attrs["success_rate"]
     assert card["best_evaluation"]["step"] == result.best["step"] and (tmp_path / "models" / "case.pt").is_file()
+    import hashlib
+    assert card["policy_sha256"] == hashlib.sha256((tmp_path / "models" / "case.pt").read_bytes()).hexdigest()
 
 
 

@@ -93,6 +93,7 @@ def _policy_speed(args: argparse.Namespace) -> int:
 
 
 def _policy_card(args: argparse.Namespace) -> int:
+    import hashlib
     import shutil
 
     import torch
@@ -104,6 +105,7 @@ def _policy_card(args: argparse.Namespace) -> int:
     seconds = {k.removeprefix("seconds_"): float(v) for k, v in log.attrs.items() if k.startswith("seconds_")}
     card = {
         "policy": Path(args.out).with_suffix(".pt").name,
+        "policy_sha256": hashlib.sha256(Path(args.policy).read_bytes()).hexdigest(),
         "network": {"hidden_layers": spec["hidden_layers"], "activation": spec["activation"],
                     "action_low_bar": spec["action_low"], "action_high_bar": spec["action_high"]},
         "selection": spec["metadata"].get("selection"), "best_evaluation": spec["metadata"].get("best"),

@@ -157,6 +157,16 @@ CLAIMS = [
           lambda t: (f"{_controller(t, 'policy').success_within_15_steps:.1%} within 15 steps, mean "
                      f"{_controller(t, 'policy').mean_steps_to_target:.2f}",
                      _controller(t, "policy").success_within_15_steps >= 0.95)),
+    Claim("the RL agent does the case study 0.05 → 0.25 in about 300 cycles (2150 / 7.2)", "≈ 300 cycles",
+          "at most 20 % above 2150 / 7.2 = 299 cycles", "evaluate/controllers.csv",
+          lambda t: (f"{_controller(t, 'policy').case_cycles} cycles" if _controller(t, "policy").case_cycles > 0
+                     else "not reached", 0 < _controller(t, "policy").case_cycles <= 1.2 * 2150 / 7.2)),
+    Claim("the RL agent moves the bubble within the shortest time", "shortest time",
+          "mean steps at most 1.25 × the one-step direct search's, on the cells both reach",
+          "evaluate/controllers.csv",
+          lambda t: (f"{_controller(t, 'policy').steps_over_direct_search:.2f} × the direct search's steps "
+                     f"({_controller(t, 'policy').cells_both_reach} cells)",
+                     _controller(t, "policy").steps_over_direct_search <= 1.25)),
     Claim("the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25", "2150 cycles",
           "the fastest push of the 25 kHz component alone (the paper's reading) within 20 % of 2150",
           "evaluate/push_scan.nc", _push("single_component")),
