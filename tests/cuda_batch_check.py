@@ -10,6 +10,7 @@ import, so it cannot be switched on inside a pytest run that already imported nu
 import argparse
 import json
 import sys
+from dataclasses import fields, replace
 
 import numpy as np
 
@@ -22,6 +23,9 @@ def main() -> int:
     parser.add_argument("--exact", action="store_true", help="require identical results (simulator)")
     parser.add_argument("--cycles", type=int, default=3)
     parser.add_argument("--method", default="rkck45", help="solver.method (default rkck45)")
+    parser.add_argument("--radii", action="store_true",
+                        help="one equilibrium radius per row (domain randomisation); the CPU side is then each "
+                             "row alone with a System of that radius")
     args = parser.parse_args()
 
     system, solver = System(), Solver(method=args.method)
@@ -30,8 +34,16 @@ def main() -> int:
     y0[4, 0] = np.nan  # one failing row: its status must come back, its neighbours undisturbed
     pa0 = np.array([0.2, 0.5, 0.3, 0.4, 0.3])
     pa1 = np.array([0.0, 0.3, 0.1, 0.2, 0.1])
-    cpu = solve_batch(system, solver, pa0, pa1, y0, args.cycles, 2, threads=1)
-    gpu = solve_batch(system, solver, pa0, pa1, y0, args.cycles, 2, backend="cuda")
+    if args.radii:
+        radii = np.array([54.0, 57.0, 60.0, 63.0, 66.0])
+        singles = [solve_batch(System.from_dict({"bubble": {"equilibrium_radius_um": r}}), solver, pa0[i], pa1[i],
+                               y0[i:i + 1], args.cycles, 2, threads=1) for i, r in enumerate(radii)]
+        cpu = replace(singles[0], **{f.name: np.concatenate([getattr(one, f.name) for one in singles])
+                                     for f in fields(singles[0]) if f.name != "stages"})
+        gpu = solve_batch(system, solver, pa0, pa1, y0, args.cycles, 2, backend="cuda", radius_um=radii)
+    else:
+        cpu = solve_batch(system, solver, pa0, pa1, y0, args.cycles, 2, threads=1)
+        gpu = solve_batch(system, solver, pa0, pa1, y0, args.cycles, 2, backend="cuda")
 
     report = {"status_equal": bool(np.array_equal(cpu.status, gpu.status))}
     for name in ("state", "x_mean", "r_min", "r_max"):

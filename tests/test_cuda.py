@@ -32,6 +32,11 @@ def test_kernel_under_simulator_equals_cpu_driver(method):
     assert report["status_equal"]
 
 
+def test_per_row_radii_under_simulator_equal_single_runs_at_those_radii():
+    rc, report = run_check("--exact", "--radii", simulator=True)
+    assert rc == 0 and report["ok"], report
+
+
 @pytest.mark.gpu
 @pytest.mark.skipif(not cuda_available(), reason="no CUDA GPU")
 @pytest.mark.parametrize("method", ["rkck45", "dop853"])

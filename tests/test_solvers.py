@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from bubblerep.params import InitialState, ParameterError, Solver
+from bubblerep.params import InitialState, ParameterError, Solver, System
 from bubblerep.solvers.batch import solve_batch, solve_trajectory
 from bubblerep.solvers.reference import solve_trajectory_lsoda
 from bubblerep.solvers.status import Status
@@ -92,6 +92,23 @@ def test_batch_equals_single_runs_and_is_thread_independent(system, solver):
         np.testing.assert_array_equal(single.state, one.state[i])
         np.testing.assert_array_equal(single.x_mean, one.x_mean[i])
         assert single.accepted_steps == one.accepted_steps[i]
+
+
+def test_per_row_radii_equal_single_runs_of_systems_at_those_radii(system, solver):
+    radii = np.array([54.0, 57.0, 60.0, 63.0, 66.0])
+    y0 = np.stack([rest(0.12)] * radii.size)  # one state, one action: the radius alone tells the rows apart
+    batch = solve_batch(system, solver, 0.5, 0.3, y0, 4, 4, threads=2, radius_um=radii)
+    for i, radius in enumerate(radii):
+        alone = solve_trajectory(System.from_dict({"bubble": {"equilibrium_radius_um": float(radius)}}), solver,
+                                 y0[i], 4, 0.5, 0.3)
+        np.testing.assert_array_equal(alone.state, batch.state[i])
+        np.testing.assert_array_equal(alone.x_mean, batch.x_mean[i])
+        assert alone.accepted_steps == batch.accepted_steps[i]
+    assert len({tuple(row) for row in batch.state}) == radii.size  # and the radii do matter
+    default = solve_batch(system, solver, 0.5, 0.3, y0[:1], 4, 4, threads=1)
+    np.testing.assert_array_equal(default.state, batch.state[2:3])  # 60 um is the system's own
+    with pytest.raises(ParameterError, match="radius_um"):
+        solve_batch(system, solver, 0.5, 0.3, y0[:1], 4, radius_um=-1.0)
 
 
 def test_identical_rows_are_integrated_once_with_the_same_result(system, solver, monkeypatch):

@@ -34,35 +34,42 @@ V0, V1 = 21, 22  # Pi_i if v_ex enters the drag, else 0
 HARMONIC = 23  # 1.0 if f1 == 2 f0 (trigonometric reduction), else 0.0
 NCOEF = 24
 
-def coefficients(system, pa0_bar, pa1_bar) -> np.ndarray:
+def coefficients(system, pa0_bar, pa1_bar, radius_um=None) -> np.ndarray:
     """Dimensionless coefficients of a :class:`~bubblerep.params.System`, one row per amplitude pair.
 
     ``pa0_bar``/``pa1_bar`` are scalars or equal-length arrays (bar, >= 0, else a
-    :class:`~bubblerep.params.ParameterError`). Shape ``(NCOEF,)`` for scalars, else ``(n, NCOEF)``.
+    :class:`~bubblerep.params.ParameterError`). ``radius_um``: the bubble's equilibrium radius
+    per row (a scalar or an array like the amplitudes, um, > 0); default the system's. Shape
+    ``(NCOEF,)`` for scalars, else ``(n, NCOEF)``.
     """
-    scalar = np.ndim(pa0_bar) == 0 and np.ndim(pa1_bar) == 0
-    pa0, pa1 = np.broadcast_arrays(np.atleast_1d(np.asarray(pa0_bar, float)),
-                                   np.atleast_1d(np.asarray(pa1_bar, float)))
+    scalar = np.ndim(pa0_bar) == 0 and np.ndim(pa1_bar) == 0 and np.ndim(radius_um) == 0
+    radius = system.bubble.equilibrium_radius_um if radius_um is None else radius_um
+    pa0, pa1, radius = np.broadcast_arrays(np.atleast_1d(np.asarray(pa0_bar, float)),
+                                           np.atleast_1d(np.asarray(pa1_bar, float)),
+                                           np.atleast_1d(np.asarray(radius, float)))
     for key, pa in (("pa0_bar", pa0), ("pa1_bar", pa1)):
         bad = ~np.isfinite(pa) | (pa < 0)
         if bad.any():
             raise ParameterError(f"{key} = {float(pa[bad][0])!r} is out of range: must be >= 0.0 bar")
-    table = _coefficient_table(system, pa0, pa1)
+    bad = ~np.isfinite(radius) | (radius <= 0)
+    if bad.any():
+        raise ParameterError(f"radius_um = {float(radius[bad][0])!r} is out of range: must be > 0 um")
+    table = _coefficient_table(system, pa0, pa1, radius)
     return table[0] if scalar else table
 
 
-def _coefficient_table(system, pa0_bar: np.ndarray, pa1_bar: np.ndarray) -> np.ndarray:
+def _coefficient_table(system, pa0_bar: np.ndarray, pa1_bar: np.ndarray, radius_um: np.ndarray) -> np.ndarray:
     liq, bub, drv, sw = system.liquid, system.bubble, system.drive, system.model
     rho, c, sigma, mu = liq.density_kg_m3, liq.sound_speed_m_s, liq.surface_tension_n_m, liq.viscosity_pa_s
     p0, pv = liq.ambient_pressure_bar * BAR_PA, liq.vapour_pressure_bar * BAR_PA
-    r0, n = bub.equilibrium_radius_um * UM_M, bub.polytropic_exponent
+    r0, n = np.asarray(radius_um, float) * UM_M, bub.polytropic_exponent  # r0: one per row
     f0 = drv.f0_khz * KHZ_HZ
     nu = np.array([1.0, drv.f1_khz / drv.f0_khz])
     period, wavelength = 1.0 / f0, c / f0
     pg0 = p0 - pv + 2.0 * sigma / r0
 
     pa = np.stack([np.asarray(pa0_bar, float), np.asarray(pa1_bar, float)], axis=-1) * BAR_PA
-    q = pa * period**2 / (rho * r0**2)
+    q = pa * period**2 / (rho * r0[:, None] ** 2)
     pi_ = pa / (rho * c**2)
     a = 2.0 * np.pi * nu
 

@@ -100,6 +100,7 @@ def solve_batch(
     backend: Backend = "cpu",
     chunk_cycles: int | None = None,
     progress: bool | str = False,
+    radius_um=None,
 ) -> BatchResult:
     """Integrate ``n`` independent trajectories for ``n_cycles`` acoustic cycles each.
 
@@ -113,6 +114,8 @@ def solve_batch(
     threads : numba threads for the CPU backend (default: numba's current setting).
     chunk_cycles : integrate in chunks of this many cycles (progress and GPU launch size).
     progress : show a tqdm bar (a string is used as its description).
+    radius_um : scalar or (n,) equilibrium radius per trajectory, um (default: the system's); the
+        state is dimensionless (R/R0), so each row is in units of its own radius.
 
     Rows identical in every input are integrated once and share the result.
     """
@@ -129,13 +132,14 @@ def solve_batch(
     pa0, pa1 = _per_run(pa0_bar, n, "pa0_bar"), _per_run(pa1_bar, n, "pa1_bar")
     tau = _per_run(tau0, n, "tau0")
     h = _per_run(solver.h_init_cycles if h0_cycles is None else h0_cycles, n, "h0_cycles")
-    first, inverse = _unique_problems(pa0, pa1, y0, tau, h)
+    radius = _per_run(system.bubble.equilibrium_radius_um if radius_um is None else radius_um, n, "radius_um")
+    first, inverse = _unique_problems(pa0, pa1, y0, tau, h, radius)
     if first.size < n:  # identical problems (e.g. one state, one action, many targets): solve each once
         unique = solve_batch(system, solver, pa0[first], pa1[first], y0[first], n_cycles, n_record, tau[first],
                              h[first], threads=threads, backend=backend, chunk_cycles=chunk_cycles,
-                             progress=progress)
+                             progress=progress, radius_um=radius[first])
         return unique.take(inverse)
-    coef = np.ascontiguousarray(coefficients(system, pa0, pa1))
+    coef = np.ascontiguousarray(coefficients(system, pa0, pa1, radius))
     run_rows = _rows_runner(backend)
 
     state = y0.copy()
