@@ -65,10 +65,11 @@ def test_paper_config_holds_tables_1_and_2_and_the_recipe():
     assert (env.step_cycles, env.max_episode_steps, env.reward_exponent) == (50, 12, 0.2)
     assert (env.x_min_over_lambda, env.x_max_over_lambda, env.pa_min_bar, env.pa_max_bar) == (0.05, 0.25, 0.0, 1.0)
     assert env.success_tolerance_over_lambda == 0.01 and env.observation_scale == 4.0
-    # Table 1, and the one departure of README "Making the agent learn"
+    # Table 1, with the authors' terminal reward (README "Making the agent learn"), absorbing
     assert (agent.learning_rate, agent.gamma, agent.batch_size, agent.buffer_size, agent.tau,
             agent.exploration_noise) == (2.5e-4, 0.99, 256, 10_000, 5e-3, 0.1)
-    assert agent.success_end == "bootstrap"
+    assert (env.success_reward, env.failure_penalty, agent.success_end) == (100.0, -100.0, "absorbing")
+    assert not cfg.randomization.enabled  # the paper's environment is the exact model
     assert agent.hidden_layers == (256, 256) and agent.activation == "tanh" and agent.algorithm == "ddpg"
 
 
@@ -78,5 +79,7 @@ def test_shipped_ablations_resolve_every_job(name):
     ablation = validate_config(raw).ablation
     jobs = ablation.jobs()
     assert jobs and ("table1", 1) in jobs
-    table1 = ablation.run_config(raw, "table1", 1)["agent"]
-    assert (table1["exploration_noise"], table1["success_end"]) == (0.1, "absorbing")  # the paper's Table 1
+    table1 = ablation.run_config(raw, "table1", 1)
+    # the paper's Table 1, on the shaped reward alone
+    assert (table1["agent"]["exploration_noise"], table1["agent"]["success_end"]) == (0.1, "absorbing")
+    assert (table1["env"]["success_reward"], table1["env"]["failure_penalty"]) == (0.0, -1.0)

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from .agents.settings import DDPGSettings, TrainingSettings
+from .envs.randomization import Randomization
 from .envs.settings import EnvSettings
 from .experiments.runs import RunSet, Sweep
 from .experiments.settings import (
@@ -58,6 +59,7 @@ class Config:
     bifurcation: BifurcationSettings
     figures: FigureSettings
     env: EnvSettings
+    randomization: Randomization
     agent: DDPGSettings
     training: TrainingSettings
     evaluation: EvaluationSettings
@@ -73,6 +75,7 @@ STAGE_SECTIONS = {
     "bifurcation": BifurcationSettings,
     "figures": FigureSettings,
     "env": EnvSettings,
+    "randomization": Randomization,
     "agent": DDPGSettings,
     "training": TrainingSettings,
     "evaluation": EvaluationSettings,
@@ -195,7 +198,7 @@ def json_schema() -> dict[str, Any]:
                                           for k, v in section["properties"].items()}}
 
     overrides = {"type": "object", "additionalProperties": False, "properties": {
-        **{key: without_defaults(properties[key]) for key in ("env", "agent", "training")},
+        **{key: without_defaults(properties[key]) for key in ("env", "randomization", "agent", "training")},
         "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1}}}
     for name, cls in RUN_SET_SECTIONS.items():
         properties[name] = {
@@ -204,7 +207,8 @@ def json_schema() -> dict[str, Any]:
             "additionalProperties": False,
             "properties": {
                 "runs": {"type": "object", "additionalProperties": overrides,
-                         "description": "run name -> overrides of env / agent / training keys, and its own seeds"},
+                         "description": "run name -> overrides of env / randomization / agent / training keys, "
+                                        "and its own seeds"},
                 "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1,
                           "default": [1]},
                 "eval_grid_points": {"type": "integer", "minimum": 1, "default": RunSet.eval_grid_points},

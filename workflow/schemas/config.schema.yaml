@@ -322,6 +322,45 @@ properties:
         minimum: 1
         default: 1
         description: numba threads of the batched environment
+  randomization:
+    type: object
+    description: 'The ``randomization`` config section (default: off). Levels are half-widths (uniform)
+      or stds (Gaussian).'
+    additionalProperties: false
+    properties:
+      radius_relative_spread:
+        type: number
+        minimum: 0.0
+        exclusiveMaximum: 0.5
+        default: 0.0
+        description: 'the bubble''s equilibrium radius per episode: R0 (1 + u), u uniform in [-spread,
+          spread] (the bubble section''s R0 is the centre)'
+      amplitude_error:
+        type: number
+        minimum: 0.0
+        maximum: 1.0
+        default: 0.0
+        description: per step and component, the applied amplitude is the asked one times (1 + e)
+      amplitude_error_distribution:
+        type: string
+        enum: &id002
+        - uniform
+        - gaussian
+        default: uniform
+        description: e uniform in [-amplitude_error, amplitude_error], or Gaussian with std amplitude_error
+      position_noise_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.1
+        default: 0.0
+        description: std of Gaussian noise on each observed position (the camera's per-frame error) lambda0
+      position_offset_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.1
+        default: 0.0
+        description: per episode, a constant offset of the observed positions, uniform in [-offset, offset]
+          (the camera's calibration against the standing wave's node) lambda0
   agent:
     type: object
     description: 'The ``agent`` config section: hyperparameters (paper Table 1) and the network.'
@@ -360,7 +399,7 @@ properties:
         description: std of the Gaussian action noise
       noise_space:
         type: string
-        enum: &id002
+        enum: &id003
         - normalized
         - action
         default: normalized
@@ -378,7 +417,7 @@ properties:
         description: the std at the end of the decay (same units)
       success_end:
         type: string
-        enum: &id003
+        enum: &id004
         - absorbing
         - bootstrap
         - hold
@@ -398,7 +437,7 @@ properties:
         description: '0: off; else clip each network''s gradient norm to this'
       algorithm:
         type: string
-        enum: &id004
+        enum: &id005
         - ddpg
         - td3
         default: ddpg
@@ -406,7 +445,7 @@ properties:
           2018, noise 0.2 clipped at 0.5 in the tanh space)'
       hidden_layers:
         type: array
-        items: &id005
+        items: &id006
           type: integer
           minimum: 1
         minItems: 1
@@ -416,7 +455,7 @@ properties:
         description: neurons per hidden layer
       activation:
         type: string
-        enum: &id006
+        enum: &id007
         - relu
         - tanh
         default: tanh
@@ -442,7 +481,7 @@ properties:
         default: 1
       device:
         type: string
-        enum: &id007
+        enum: &id008
         - auto
         - cpu
         - cuda
@@ -485,7 +524,7 @@ properties:
         description: actions per evaluation episode
       policy_selection:
         type: string
-        enum: &id008
+        enum: &id009
         - last
         - best
         default: last
@@ -644,7 +683,7 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: &id009
+        additionalProperties: &id010
           type: object
           additionalProperties: false
           properties:
@@ -708,6 +747,41 @@ properties:
                   type: integer
                   minimum: 1
                   description: numba threads of the batched environment
+            randomization:
+              type: object
+              description: 'The ``randomization`` config section (default: off). Levels are half-widths
+                (uniform) or stds (Gaussian).'
+              additionalProperties: false
+              properties:
+                radius_relative_spread:
+                  type: number
+                  minimum: 0.0
+                  exclusiveMaximum: 0.5
+                  description: 'the bubble''s equilibrium radius per episode: R0 (1 + u), u uniform in
+                    [-spread, spread] (the bubble section''s R0 is the centre)'
+                amplitude_error:
+                  type: number
+                  minimum: 0.0
+                  maximum: 1.0
+                  description: per step and component, the applied amplitude is the asked one times (1
+                    + e)
+                amplitude_error_distribution:
+                  type: string
+                  enum: *id002
+                  description: e uniform in [-amplitude_error, amplitude_error], or Gaussian with std
+                    amplitude_error
+                position_noise_over_lambda:
+                  type: number
+                  minimum: 0.0
+                  maximum: 0.1
+                  description: std of Gaussian noise on each observed position (the camera's per-frame
+                    error) lambda0
+                position_offset_over_lambda:
+                  type: number
+                  minimum: 0.0
+                  maximum: 0.1
+                  description: per episode, a constant offset of the observed positions, uniform in [-offset,
+                    offset] (the camera's calibration against the standing wave's node) lambda0
             agent:
               type: object
               description: 'The ``agent`` config section: hyperparameters (paper Table 1) and the network.'
@@ -740,7 +814,7 @@ properties:
                   description: std of the Gaussian action noise
                 noise_space:
                   type: string
-                  enum: *id002
+                  enum: *id003
                   description: 'normalized: std = noise * (high - low)/2; action: std = noise in action
                     units'
                 noise_decay_env_steps:
@@ -754,7 +828,7 @@ properties:
                   description: the std at the end of the decay (same units)
                 success_end:
                   type: string
-                  enum: *id003
+                  enum: *id004
                   description: 'what the learner makes of a reached target: absorbing (value 0 after it),
                     bootstrap (as through a truncation: the task goes on), or hold (absorbing, with the
                     value of keeping that reward forever, r / (1 - gamma))'
@@ -768,17 +842,17 @@ properties:
                   description: '0: off; else clip each network''s gradient norm to this'
                 algorithm:
                   type: string
-                  enum: *id004
+                  enum: *id005
                   description: 'td3 (diagnostic only): twin critics and target-policy smoothing (Fujimoto
                     et al. 2018, noise 0.2 clipped at 0.5 in the tanh space)'
                 hidden_layers:
                   type: array
-                  items: *id005
+                  items: *id006
                   minItems: 1
                   description: neurons per hidden layer
                 activation:
                   type: string
-                  enum: *id006
+                  enum: *id007
                   description: hidden-layer activation
             training:
               type: object
@@ -798,7 +872,7 @@ properties:
                   minimum: 0
                 device:
                   type: string
-                  enum: *id007
+                  enum: *id008
                   description: 'auto: CUDA if available'
                 torch_threads:
                   type: integer
@@ -831,7 +905,7 @@ properties:
                   description: actions per evaluation episode
                 policy_selection:
                   type: string
-                  enum: *id008
+                  enum: *id009
                   description: 'the exported policy: the last, or the best on the eval grid (highest success,
                     then fewest steps)'
             seeds:
@@ -840,7 +914,8 @@ properties:
                 type: integer
                 minimum: 0
               minItems: 1
-        description: run name -> overrides of env / agent / training keys, and its own seeds
+        description: run name -> overrides of env / randomization / agent / training keys, and its own
+          seeds
       seeds:
         type: array
         items:
@@ -865,8 +940,9 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: *id009
-        description: run name -> overrides of env / agent / training keys, and its own seeds
+        additionalProperties: *id010
+        description: run name -> overrides of env / randomization / agent / training keys, and its own
+          seeds
       seeds:
         type: array
         items:

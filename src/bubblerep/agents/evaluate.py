@@ -48,12 +48,13 @@ def grid_pairs(lo: float, hi: float, points: int) -> tuple[np.ndarray, np.ndarra
 
 
 def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, x_target, max_steps: int, *,
-                   gamma: float = 0.99, success_absorbing: bool = True) -> PairEvaluation:
+                   gamma: float = 0.99, success_absorbing: bool = True, seed: int = 0) -> PairEvaluation:
     """Run ``act`` (batched obs, simulation state -> actions in bar; a :mod:`bubblerep.controllers`
     controller) from each (x0, x_T) for at most ``max_steps`` steps.
 
     ``env_like`` is a :class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` whose system,
-    solver and env settings (and numba threads) are used. The discounted return adds, for an
+    solver, env settings (and numba threads) and domain randomisation are used; pair i's
+    environment is seeded with ``seed + i`` (what the randomisation draws). The discounted return adds, for an
     episode whose end is not absorbing (the step limit, or a reached target when
     ``success_absorbing`` is false), the tail ``gamma^T r_T / (1 - gamma)`` of holding the
     last reward forever, so it is comparable with a critic trained to bootstrap there.
@@ -61,8 +62,8 @@ def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, 
     x0, x_target = np.asarray(x0, float), np.asarray(x_target, float)
     n = x0.size
     env = type(env_like)(n, env_like.system, env_like.solver, env_like.settings, max_episode_steps=max_steps,
-                         autoreset_mode=AutoresetMode.DISABLED)
-    obs, _ = env.reset(seed=0, options={"x0": x0, "x_target": x_target})
+                         autoreset_mode=AutoresetMode.DISABLED, randomization=env_like.randomization)
+    obs, _ = env.reset(seed=seed, options={"x0": x0, "x_target": x_target})
     first_obs = obs.copy()
     running = np.ones(n, bool)
     out = {k: np.zeros(n, bool) for k in ("success", "failed")}

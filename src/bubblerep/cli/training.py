@@ -22,7 +22,8 @@ def _train(args: argparse.Namespace) -> int:
                                    ("checkpoint_every_env_steps", args.checkpoint_every)) if v is not None}
     training = type(cfg.training).from_dict({**cfg.training.to_dict(), **overrides})
     raw = {**raw, "training": training.to_dict()}
-    env = BubblePositionVectorEnv(training.num_envs, cfg.system, cfg.solver, env_settings(cfg, args.threads))
+    env = BubblePositionVectorEnv(training.num_envs, cfg.system, cfg.solver, env_settings(cfg, args.threads),
+                                  randomization=cfg.randomization)
     resume = args.resume
     if args.resume_if_exists:
         if not args.checkpoint:

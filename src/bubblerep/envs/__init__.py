@@ -12,7 +12,7 @@ def _parts(config):
     from ..config import validate_config
 
     cfg = validate_config(config)
-    return cfg.system, cfg.solver, cfg.env
+    return cfg.system, cfg.solver, cfg.env, cfg.randomization
 
 
 def single_from_config(config=None):
@@ -26,7 +26,8 @@ def vector_from_config(num_envs: int = 1, config=None, **kwargs):
     """:class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` of a config mapping."""
     from .vector_env import BubblePositionVectorEnv
 
-    return BubblePositionVectorEnv(num_envs, *_parts(config), **kwargs)
+    system, solver, settings, randomization = _parts(config)
+    return BubblePositionVectorEnv(num_envs, system, solver, settings, randomization=randomization, **kwargs)
 
 
 def register_envs() -> None:

@@ -18,6 +18,7 @@ import numpy as np
 from ..params import ParameterError, Solver, System
 from ..solvers.batch import solve_trajectory
 from ..solvers.status import Status
+from .randomization import Randomization
 from .settings import EnvSettings
 
 
@@ -71,34 +72,44 @@ class BubblePositionEnv(gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, system: System | None = None, solver: Solver | None = None,
-                 settings: EnvSettings | None = None):
+                 settings: EnvSettings | None = None, randomization: Randomization | None = None):
         self.system, self.solver, self.settings = system or System(), solver or Solver(), settings or EnvSettings()
+        self.randomization = randomization or Randomization()
         self.observation_space, self.action_space = spaces(self.settings)
         self._y = self._tau = self._h = self._x_target = None
+        self._radius_um, self._offset, self._x_seen = self.system.bubble.equilibrium_radius_um, 0.0, None
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
         super().reset(seed=seed)
         x0, self._x_target = draw_start(self.np_random, self.settings, options)
+        self._radius_um, self._offset = self.randomization.draw_episode(self.np_random,
+                                                                        self.system.bubble.equilibrium_radius_um)
         self._y = np.array([1.0, 0.0, x0, 0.0])  # at rest, R = R0
         self._tau = 0.0
         self._h = self.solver.h_init_cycles
-        return self.settings.observe(self._x_target, x0, x0), {"x": x0, "x_target": self._x_target}
+        self._x_seen = self.randomization.observed(self.np_random, x0, self._offset)
+        return self.settings.observe(self._x_target, self._x_seen, self._x_seen), {
+            "x": x0, "x_target": self._x_target, "radius_um": self._radius_um}
 
     def step(self, action):
         if self._y is None:
             raise RuntimeError("call reset() before step()")
-        s = self.settings
+        s, dr = self.settings, self.randomization
         pa = np.clip(np.asarray(action, dtype=float).reshape(2), s.pa_min_bar, s.pa_max_bar)
-        traj = solve_trajectory(self.system, self.solver, self._y, s.step_cycles, pa[0], pa[1],
-                                tau0=self._tau, h0_cycles=self._h)
+        applied = pa * dr.amplitude_factors(self.np_random) if dr.amplitude_error > 0 else pa
+        applied = np.maximum(applied, 0.0)
+        traj = solve_trajectory(self.system, self.solver, self._y, s.step_cycles, applied[0], applied[1],
+                                tau0=self._tau, h0_cycles=self._h, radius_um=self._radius_um)
         x_before = float(self._y[2])
         x_new = traj.x_final if traj.ok else x_before
         reward, terminated, success, failed, left = step_outcome(s, x_new, self._x_target, traj.status)
         if traj.ok:
             self._y, self._tau, self._h = traj.state, traj.tau, traj.h_next_cycles
-        obs = s.observe(self._x_target, x_new, x_before)
+        seen_before, self._x_seen = self._x_seen, dr.observed(self.np_random, x_new, self._offset)
+        obs = s.observe(self._x_target, self._x_seen, seen_before)
         info = {
-            "x": x_new, "x_target": self._x_target, "pa_bar": pa,
+            "x": x_new, "x_target": self._x_target, "pa_bar": pa, "pa_applied_bar": applied,
+            "radius_um": self._radius_um,
             "x_mean_cycles": traj.x_mean, "r_min": float(np.nanmin(traj.r_min)) if traj.ok else np.nan,
             "r_max": float(np.nanmax(traj.r_max)) if traj.ok else np.nan,
             "solver_steps": traj.accepted_steps + traj.rejected_steps, "status": traj.status.name,

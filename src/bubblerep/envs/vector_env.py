@@ -23,6 +23,7 @@ from ..params import ParameterError, Solver, System
 from ..solvers.batch import solve_batch
 from ..solvers.status import Status
 from .bubble_env import draw_start, spaces, step_outcome
+from .randomization import Randomization
 from .settings import EnvSettings
 
 
@@ -38,17 +39,17 @@ class BubblePositionVectorEnv(VectorEnv):
 
     def __init__(self, num_envs: int = 1, system: System | None = None, solver: Solver | None = None,
                  settings: EnvSettings | None = None, max_episode_steps: int | None = None,
-                 autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP):
+                 autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP, randomization: Randomization | None = None):
         self._setup(system or System(), solver or Solver(), settings or EnvSettings(), num_envs,
-                    max_episode_steps, autoreset_mode)
+                    max_episode_steps, autoreset_mode, randomization or Randomization())
 
-    def _setup(self, system, solver, settings, num_envs, max_episode_steps, autoreset_mode) -> None:
+    def _setup(self, system, solver, settings, num_envs, max_episode_steps, autoreset_mode, randomization) -> None:
         if int(num_envs) < 1:
             raise ParameterError(f"num_envs = {num_envs} must be >= 1")
         if autoreset_mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED):
             raise ParameterError(f"autoreset_mode {autoreset_mode} not supported: NEXT_STEP or DISABLED")
         self.metadata = {**self.metadata, "autoreset_mode": autoreset_mode}
-        self.system, self.solver, self.settings = system, solver, settings
+        self.system, self.solver, self.settings, self.randomization = system, solver, settings, randomization
         self.num_envs = n = int(num_envs)
         self.max_episode_steps = int(max_episode_steps or self.settings.max_episode_steps)
         self.single_observation_space, self.single_action_space = spaces(self.settings)
@@ -61,12 +62,19 @@ class BubblePositionVectorEnv(VectorEnv):
         self._x_target = np.zeros(n)
         self._elapsed = np.zeros(n, np.int64)
         self._autoreset = np.zeros(n, bool)
+        # domain randomisation: the episode's radius and camera offset, the last observed position
+        self._radius = np.full(n, system.bubble.equilibrium_radius_um)
+        self._offset = np.zeros(n)
+        self._x_seen = np.zeros(n)
 
     def _reset_rows(self, rows, options=None) -> None:
+        dr, radius = self.randomization, self.system.bubble.equilibrium_radius_um
         for i in rows:
             x0, self._x_target[i] = draw_start(self._rngs[i], self.settings, options and {
                 k: np.broadcast_to(v, (self.num_envs,))[i] for k, v in options.items()})
+            self._radius[i], self._offset[i] = dr.draw_episode(self._rngs[i], radius)
             self._y[i] = (1.0, 0.0, x0, 0.0)
+            self._x_seen[i] = dr.observed(self._rngs[i], x0, self._offset[i])
         self._tau[rows] = 0.0
         self._h[rows] = self.solver.h_init_cycles
         self._elapsed[rows] = 0
@@ -83,8 +91,9 @@ class BubblePositionVectorEnv(VectorEnv):
                 raise ParameterError(f"{len(seeds)} seeds for {self.num_envs} environments")
             self._rngs = [gym.utils.seeding.np_random(int(s))[0] for s in seeds]
         self._reset_rows(np.arange(self.num_envs), options)
-        x = self._y[:, 2].copy()
-        return self.settings.observe(self._x_target, x, x), {"x": x, "x_target": self._x_target.copy()}
+        x, seen = self._y[:, 2].copy(), self._x_seen.copy()
+        return self.settings.observe(self._x_target, seen, seen), {"x": x, "x_target": self._x_target.copy(),
+                                                                   "radius_um": self._radius.copy()}
 
     def step(self, actions):
         s, n = self.settings, self.num_envs
@@ -94,15 +103,20 @@ class BubblePositionVectorEnv(VectorEnv):
         idle = np.flatnonzero(self._autoreset)  # not simulated this step
         resetting = idle[:0] if holding else idle
         active = np.flatnonzero(~self._autoreset)
-        x_before = self._y[:, 2].copy()
+        dr = self.randomization
+        applied = pa.copy()
+        if dr.amplitude_error > 0:
+            for i in active:
+                applied[i] = np.maximum(pa[i] * dr.amplitude_factors(self._rngs[i]), 0.0)
+        seen_before = self._x_seen.copy()
 
         status = np.full(n, int(Status.OK))
         x_mean = np.full((n, s.step_cycles), np.nan)
         r_min, r_max, steps = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, np.int64)
         if active.size:
-            batch = solve_batch(self.system, self.solver, pa[active, 0], pa[active, 1], self._y[active],
+            batch = solve_batch(self.system, self.solver, applied[active, 0], applied[active, 1], self._y[active],
                                 s.step_cycles, tau0=self._tau[active], h0_cycles=self._h[active],
-                                threads=s.threads)
+                                threads=s.threads, radius_um=self._radius[active])
             ok = batch.status == Status.OK
             good = active[ok]
             self._y[good], self._tau[good], self._h[good] = batch.state[ok], batch.tau[ok], batch.h_next_cycles[ok]
@@ -114,16 +128,20 @@ class BubblePositionVectorEnv(VectorEnv):
         self._elapsed[active] += 1
         truncated = ~terminated & (self._elapsed >= self.max_episode_steps)
 
+        for i in active:
+            self._x_seen[i] = dr.observed(self._rngs[i], x_new[i], self._offset[i])
         # NEXT_STEP autoreset: these environments start over and ignored their action
         self._reset_rows(resetting)
         reward[idle] = 0.0
         for flags in (terminated, truncated, success, failed, left):
             flags[idle] = False
-        x_before[idle] = x_new[idle] = self._y[idle, 2]
+        x_new[idle] = self._y[idle, 2]
+        seen_before[idle] = self._x_seen[idle]
 
-        obs = s.observe(self._x_target, x_new, x_before)
+        obs = s.observe(self._x_target, self._x_seen, seen_before)
         self._autoreset[active] = terminated[active] | truncated[active]
-        info = {"x": x_new, "x_target": self._x_target.copy(), "pa_bar": pa, "x_mean_cycles": x_mean,
+        info = {"x": x_new, "x_target": self._x_target.copy(), "pa_bar": pa, "pa_applied_bar": applied,
+                "radius_um": self._radius.copy(), "x_mean_cycles": x_mean,
                 "r_min": r_min, "r_max": r_max, "solver_steps": steps, "status": status,
                 "success": success, "failed": failed, "left_window": left,
                 "reset": np.isin(np.arange(n), resetting)}
@@ -138,10 +156,14 @@ class BubblePositionVectorEnv(VectorEnv):
     def get_state(self) -> dict[str, Any]:
         return {"y": self._y.copy(), "tau": self._tau.copy(), "h": self._h.copy(),
                 "x_target": self._x_target.copy(), "elapsed": self._elapsed.copy(), "autoreset": self._autoreset.copy(),
+                "radius": self._radius.copy(), "offset": self._offset.copy(), "x_seen": self._x_seen.copy(),
                 "rngs": [rng.bit_generator.state for rng in self._rngs]}
 
     def set_state(self, state: Mapping[str, Any]) -> None:
-        for key in ("y", "tau", "h", "x_target", "elapsed", "autoreset"):
+        # a checkpoint written before domain randomisation has no radius, offset or x_seen: the
+        # system's radius, no offset, and the true positions are what such an environment observed
+        state = {"radius": self._radius, "offset": np.zeros(self.num_envs), "x_seen": state["y"][:, 2], **state}
+        for key in ("y", "tau", "h", "x_target", "elapsed", "autoreset", "radius", "offset", "x_seen"):
             getattr(self, f"_{key}")[...] = state[key]
         for rng, rng_state in zip(self._rngs, state["rngs"]):
             rng.bit_generator.state = rng_state

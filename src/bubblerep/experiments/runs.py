@@ -14,18 +14,20 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ..agents.settings import DDPGSettings, TrainingSettings
+from ..envs.randomization import Randomization
 from ..envs.settings import EnvSettings
 from ..params import ParameterError, Solver, System
 
 RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
+OVERRIDDEN = ("env", "randomization", "agent", "training")  # the sections a run may override
 
 
 @dataclass(frozen=True)
 class RunSet:
     """A config section of runs: ``runs`` (name -> overrides), default ``seeds``, and the final evaluation.
 
-    A run's overrides hold ``env``, ``agent`` and/or ``training`` key overrides and optionally its own
-    ``seeds``. The final evaluation plays the exported policy deterministically from every
+    A run's overrides hold ``env``, ``randomization``, ``agent`` and/or ``training`` key overrides and
+    optionally its own ``seeds``. The final evaluation plays the exported policy deterministically from every
     pair of an ``eval_grid_points`` x ``eval_grid_points`` grid of (x0, x_T) for at most
     ``eval_max_steps`` steps.
     """
@@ -61,8 +63,8 @@ class RunSet:
             if not RUN_NAME.match(str(name)):
                 raise ParameterError(f"{where}: a run name takes letters, digits, '_' and '-'")
             spec = spec or {}
-            if not isinstance(spec, Mapping) or set(spec) - {"env", "agent", "training", "seeds"}:
-                raise ParameterError(f"{where} may hold env, agent, training and seeds, got {spec!r}")
+            if not isinstance(spec, Mapping) or set(spec) - {*OVERRIDDEN, "seeds"}:
+                raise ParameterError(f"{where} may hold {', '.join(OVERRIDDEN)} and seeds, got {spec!r}")
             if "seeds" in spec:
                 _seeds(f"{where}.seeds", spec["seeds"])
             try:
@@ -104,11 +106,12 @@ def _seeds(key: str, value) -> tuple[int, ...]:
 
 
 def _merged(config: Mapping[str, Any], spec: Mapping[str, Any], seed: int) -> dict[str, Any]:
-    env, agent = ({**(config.get(key) or {}), **(spec.get(key) or {})} for key in ("env", "agent"))
+    env, randomization, agent = ({**(config.get(key) or {}), **(spec.get(key) or {})} for key in OVERRIDDEN[:3])
     training = {**(config.get("training") or {}), **(spec.get("training") or {}), "seed": int(seed)}
     # every section resolved (defaults filled in), so a key left out and a key at its default agree
     return {**System.from_dict(config).to_dict(), "solver": Solver.from_dict(config.get("solver")).to_dict(),
             "env": EnvSettings.from_dict(env).to_dict(),
+            "randomization": Randomization.from_dict(randomization).to_dict(),
             "agent": DDPGSettings.from_dict(agent).to_dict(),
             "training": TrainingSettings.from_dict(training).to_dict()}
 

@@ -191,11 +191,13 @@ def solve_trajectory(
     n_record: int | None = None,
     tau0: float = 0.0,
     h0_cycles: float | None = None,
+    radius_um: float | None = None,
 ) -> Trajectory:
     """One trajectory: :func:`solve_batch` with a batch of one, on one thread.
 
-    ``initial`` is an :class:`InitialState` or a dimensionless state vector of 4.
+    ``initial`` is an :class:`InitialState` or a dimensionless state vector of 4; ``radius_um``
+    the bubble's equilibrium radius if not the system's.
     """
     y0 = state_vector(system, initial)
     return solve_batch(system, solver, pa0_bar, pa1_bar, y0[None], n_cycles, n_record, tau0, h0_cycles,
-                       threads=1).trajectory(0)
+                       threads=1, radius_um=radius_um).trajectory(0)

@@ -1,0 +1,65 @@
+"""Domain randomisation: what of a real experiment the environment draws at random (config ``randomization``).
+
+Everything is drawn from the environment's own generator (``np_random``, one per environment of
+a vector env), in a fixed order: at reset, after the start and the target, the radius and then
+the camera's offset; at each step, the two amplitude errors before the simulation and the
+position's measurement noise after it. A level of 0 draws nothing, so with every level at 0 (the
+default) the random streams, and every episode, are bit for bit those of an environment without
+randomisation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ..params import Section, bounded, choice
+
+
+@dataclass(frozen=True)
+class Randomization(Section):
+    """The ``randomization`` config section (default: off). Levels are half-widths (uniform) or stds (Gaussian)."""
+
+    SECTION: ClassVar[str] = "randomization"
+    radius_relative_spread: float = bounded(
+        0.0, 0.0, 0.5, hi_open=True,
+        doc="the bubble's equilibrium radius per episode: R0 (1 + u), u uniform in [-spread, spread] (the "
+            "bubble section's R0 is the centre)")
+    amplitude_error: float = bounded(
+        0.0, 0.0, 1.0, doc="per step and component, the applied amplitude is the asked one times (1 + e)")
+    amplitude_error_distribution: str = choice(
+        "uniform", ("uniform", "gaussian"),
+        doc="e uniform in [-amplitude_error, amplitude_error], or Gaussian with std amplitude_error")
+    position_noise_over_lambda: float = bounded(
+        0.0, 0.0, 0.1, unit="lambda0", doc="std of Gaussian noise on each observed position (the camera's "
+                                           "per-frame error)")
+    position_offset_over_lambda: float = bounded(
+        0.0, 0.0, 0.1, unit="lambda0", doc="per episode, a constant offset of the observed positions, uniform in "
+                                           "[-offset, offset] (the camera's calibration against the standing "
+                                           "wave's node)")
+
+    @property
+    def enabled(self) -> bool:
+        return any(getattr(self, name) > 0 for name in ("radius_relative_spread", "amplitude_error",
+                                                        "position_noise_over_lambda", "position_offset_over_lambda"))
+
+    def draw_episode(self, rng: np.random.Generator, radius_um: float) -> tuple[float, float]:
+        """(the episode's equilibrium radius in um, its camera offset in lambda0)."""
+        spread, offset = self.radius_relative_spread, self.position_offset_over_lambda
+        radius = radius_um * (1.0 + rng.uniform(-spread, spread)) if spread > 0 else radius_um
+        return radius, (rng.uniform(-offset, offset) if offset > 0 else 0.0)
+
+    def amplitude_factors(self, rng: np.random.Generator) -> np.ndarray:
+        """(2,) factors 1 + e of one step's applied amplitudes (ones when off)."""
+        e = self.amplitude_error
+        if e == 0:
+            return np.ones(2)
+        draw = rng.uniform(-e, e, 2) if self.amplitude_error_distribution == "uniform" else rng.normal(0.0, e, 2)
+        return 1.0 + draw
+
+    def observed(self, rng: np.random.Generator, x_over_lambda: float, offset: float) -> float:
+        """What the camera reports for a true position."""
+        sigma = self.position_noise_over_lambda
+        return x_over_lambda + offset + (rng.normal(0.0, sigma) if sigma > 0 else 0.0)
