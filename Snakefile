@@ -3,6 +3,7 @@
 #   snakemake --cores 2 fig2                         one figure (targets: fig1 ... fig7)
 #   snakemake --cores 2 case_study_policy            the policy the evaluation stages use
 #   snakemake --cores 2 learning_ablation            the learning study (README, Learning)
+#   snakemake --cores 2 robustness                   the policies under domain randomisation
 #   snakemake --cores 2 all --configfile config/quick.yaml   the same DAG in minutes
 from snakemake.utils import min_version, validate
 
@@ -23,6 +24,7 @@ include: "workflow/rules/sweep.smk"
 include: "workflow/rules/learning.smk"
 include: "workflow/rules/evaluate.smk"
 include: "workflow/rules/maps.smk"
+include: "workflow/rules/robustness.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -42,4 +44,5 @@ rule all:
         rules.controllers_table.output,
         rules.fig7.output,
         rules.velocity_summary.output,
+        rules.robustness.output,
         rules.claims.output,

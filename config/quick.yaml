@@ -50,3 +50,10 @@ ablation:                        # snakemake learning_ablation --configfile conf
       agent: {exploration_noise: 0.1, success_end: absorbing}
     noise_bootstrap:
       agent: {exploration_noise: 1.0, success_end: bootstrap}
+
+robustness:                      # paper: a 21 x 21 grid, 4 radius, 3 amplitude-error and 3 noise levels, 2 seeds
+  eval_grid_points: 5
+  radius_levels: [-0.05, 0.05]
+  amplitude_error_levels: [0.1]
+  position_noise_levels: [0.002]
+  noise_seeds: [1]

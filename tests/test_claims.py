@@ -40,6 +40,11 @@ def constructed(tmp_path):
     pd.DataFrame({"agent_pa0_bar": [0.95, 0.6], "agent_pa1_bar": [0.0, 0.1], "optimum_pa0_bar": [1.0, 1.0],
                   "optimum_pa1_bar": [0.0, 0.8], "agent_over_optimum": [0.97, 0.5]}).to_csv(
         results / "velocity_maps" / "summary.csv", index=False)
+    (results / "robustness").mkdir()
+    pd.DataFrame({"policy": ["nominal", "nominal", "robust", "robust"], "perturbation": ["nominal", "combined"] * 2,
+                  "level": [0.0, 1.0] * 2, "success_mean": [0.98, 0.7, 0.97, 0.93],
+                  "success_min": [0.98, 0.68, 0.97, 0.9], "success_max": [0.98, 0.72, 0.97, 0.95]}).to_csv(
+        results / "robustness" / "summary.csv", index=False)
     bench.mkdir(parents=True)
     (bench / "policy_inference.json").write_text(json.dumps({"single_obs_ms": 0.05}))
     (bench / "velocity_map.json").write_text(json.dumps({"cuda_s": None, "cuda_device": None, "cpu_2threads_s": 200.0}))
@@ -69,6 +74,9 @@ def test_every_verdict_path(tmp_path):
     assert table.loc["... 7.2 times the RL agent's time", "ours"] == "9.6× (2400 / 250 cycles)"
     assert verdict["Fig. 7, point 1: the direct search and the agent agree"] == REPRODUCED
     assert verdict["Fig. 7, point 2: the direct search's optimum at (1.0, 0.8) bar"] == REPRODUCED
+    assert verdict["journal version: the RL agent performs well under domain randomisation"] == REPRODUCED
+    assert table.loc["journal version: the RL agent performs well under domain randomisation", "ours"] == \
+        "robust policy 93.0% (seeds 90.0%-95.0%); the nominal policy 70.0%"
     assert verdict["policy inference: 1.2 ms per decision (GPU, with transfer)"] == REPRODUCED
     assert verdict["a 256 × 256 direct-search map takes 4-5 s (GTX 1070)"] == DIFFERS
     md = markdown_table(evaluate_claims(results, bench)).splitlines()

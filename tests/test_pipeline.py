@@ -34,6 +34,8 @@ TINY = {
                    "push_pa_steps": 2, "push_max_steps": 2, "search_candidates": 2, "search_map_points": 2,
                    "case_max_steps": 3},
     "velocity_map": {"pa0_points": 3, "pa1_points": 2, "backend": "cpu"},
+    "robustness": {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [0.05], "amplitude_error_levels": [0.1],
+                   "position_noise_levels": [0.002], "noise_seeds": [1]},
 }
 TARGETS = ("all", "learning_ablation")
 pytestmark = pytest.mark.slow  # every test here runs Snakemake; most need the tiny run (about 3 minutes)
@@ -214,6 +216,20 @@ def test_tiny_evaluation_maps_every_controller_and_renders_figs_5_6(workdir):
     vmap = load_netcdf(workdir / "results" / "tiny" / "velocity_maps" / "point4.nc")
     assert dict(vmap.sizes) == {"pa0": 3, "pa1": 2} and vmap.attrs["backend"] == "cpu"
     assert (workdir / "results" / "tiny" / "velocity_maps" / "summary.csv").is_file()
+
+
+def test_the_robustness_stage_compares_both_policies_under_every_perturbation(workdir):
+    import pandas as pd
+
+    ds = load_netcdf(workdir / "results" / "tiny" / "robustness" / "robustness.nc")
+    assert ds.policy.values.tolist() == ["nominal", "robust"]
+    assert ds.perturbation.values.tolist() == ["nominal", "radius", "amplitude_error", "position_noise", "combined"]
+    assert ds.success.notnull().all() and float(ds.radius_um[1]) == 63.0
+    summary = pd.read_csv(workdir / "results" / "tiny" / "robustness" / "summary.csv")
+    assert len(summary) == 10 and summary["success_mean"].between(0, 1).all()
+    assert (workdir / "figures" / "tiny" / "robustness.png").stat().st_size > 1000
+    robust = load_netcdf(workdir / "results" / "tiny" / "robustness" / "robust" / "seed1" / "log.nc")
+    assert '"amplitude_error":0.1' in robust.attrs["config"]
 
 
 def test_retraining_another_sweep_run_reruns_no_evaluation(workdir):

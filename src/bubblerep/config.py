@@ -18,7 +18,7 @@ from typing import Any, ClassVar
 from .agents.settings import DDPGSettings, TrainingSettings
 from .envs.randomization import Randomization
 from .envs.settings import EnvSettings
-from .experiments.runs import RunSet, Sweep
+from .experiments.runs import Robustness, RunSet, Sweep
 from .experiments.settings import (
     BifurcationSettings,
     ConstantPushSettings,
@@ -67,6 +67,7 @@ class Config:
     velocity_map: VelocityMapSettings
     ablation: RunSet
     sweep: Sweep
+    robustness: Robustness
 
 
 STAGE_SECTIONS = {
@@ -82,7 +83,7 @@ STAGE_SECTIONS = {
     "constant_push": ConstantPushSettings,
     "velocity_map": VelocityMapSettings,
 }
-RUN_SET_SECTIONS = {"ablation": RunSet, "sweep": Sweep}
+RUN_SET_SECTIONS = {"ablation": RunSet, "sweep": Sweep, "robustness": Robustness}
 SECTIONS = (*PHYSICS_SECTIONS, *STAGE_SECTIONS, *RUN_SET_SECTIONS)
 DEFAULT_RUN_NAME = "paper"
 
@@ -220,6 +221,16 @@ def json_schema() -> dict[str, Any]:
                        "description": "the run whose policy the evaluation stages use"},
         "case_study_policy": {"type": "string", "enum": list(Sweep.POLICY_SOURCES), "default": Sweep.case_study_policy,
                               "description": "trained: the sweep's policy; committed: models/case_study_policy.pt"},
+    })
+    number_list = {"type": "array", "items": {"type": "number"}, "minItems": 1}
+    properties["robustness"]["properties"].update({
+        **{key: {**number_list, "default": list(getattr(Robustness, key)),
+                 "description": f"levels in ({lo}, {hi}], each swept alone"}
+           for key, (lo, hi) in Robustness.LEVELS.items()},
+        "noise_seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1,
+                        "default": list(Robustness.noise_seeds), "description": "seeds of each random level"},
+        "robust_run": {"type": "string", "default": Robustness.robust_run,
+                       "description": "the run whose policy is the robust one; its randomization: the combined level"},
     })
     properties = {"run_name": {"type": "string", "pattern": RUN_NAME.pattern, "default": DEFAULT_RUN_NAME,
                                "description": "output root: results/, figures/ and logs/<run_name>/"},

@@ -1,8 +1,8 @@
-# Training jobs: one per (study, run, seed), for the sweep (results/.../train/) and the learning
-# ablation (results/.../ablation/). A job's params hold its own resolved config, so editing or
+# Training jobs: one per (study, run, seed), for the sweep (results/.../train/), the learning
+# ablation (results/.../ablation/) and the robust policy (results/.../robustness/). A job's params hold its own resolved config, so editing or
 # adding one run retrains that run only; a killed job resumes from its last checkpoint.
 
-STUDIES = {"train": SETTINGS.sweep, "ablation": SETTINGS.ablation}
+STUDIES = {"train": SETTINGS.sweep, "ablation": SETTINGS.ablation, "robustness": SETTINGS.robustness}
 
 
 def run_config(study, run, seed):

@@ -970,3 +970,73 @@ properties:
         - committed
         default: trained
         description: 'trained: the sweep''s policy; committed: models/case_study_policy.pt'
+  robustness:
+    type: object
+    description: 'The ``robustness`` section: the robust policy''s training run, the perturbation levels,
+      the noise seeds.'
+    additionalProperties: false
+    properties:
+      runs:
+        type: object
+        additionalProperties: *id010
+        description: run name -> overrides of env / randomization / agent / training keys, and its own
+          seeds
+      seeds:
+        type: array
+        items:
+          type: integer
+          minimum: 0
+        minItems: 1
+        default:
+        - 1
+      eval_grid_points:
+        type: integer
+        minimum: 1
+        default: 21
+      eval_max_steps:
+        type: integer
+        minimum: 1
+        default: 15
+      radius_levels:
+        type: array
+        items: &id011
+          type: number
+        minItems: 1
+        default:
+        - -0.1
+        - -0.05
+        - 0.05
+        - 0.1
+        description: levels in (-0.5, 0.5], each swept alone
+      amplitude_error_levels:
+        type: array
+        items: *id011
+        minItems: 1
+        default:
+        - 0.05
+        - 0.1
+        - 0.2
+        description: levels in (0.0, 1.0], each swept alone
+      position_noise_levels:
+        type: array
+        items: *id011
+        minItems: 1
+        default:
+        - 0.001
+        - 0.002
+        - 0.005
+        description: levels in (0.0, 0.1], each swept alone
+      noise_seeds:
+        type: array
+        items:
+          type: integer
+          minimum: 0
+        minItems: 1
+        default:
+        - 1
+        - 2
+        description: seeds of each random level
+      robust_run:
+        type: string
+        default: robust
+        description: 'the run whose policy is the robust one; its randomization: the combined level'

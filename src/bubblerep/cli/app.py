@@ -13,11 +13,24 @@ from collections.abc import Sequence
 
 from .. import __version__
 from ..params import ParameterError
-from . import ablation, evaluate, figures, physics, report, schema, simulate, sweep, training, velocity_maps
+from . import (
+    ablation,
+    evaluate,
+    figures,
+    physics,
+    report,
+    robustness,
+    schema,
+    simulate,
+    sweep,
+    training,
+    velocity_maps,
+)
 from .common import Parser
 
 # the order of `bubblerep --help`: the pipeline's stages as they run
-COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, velocity_maps, sweep, report, schema)
+COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, velocity_maps, sweep, robustness, report,
+                   schema)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -13,7 +13,10 @@ FIGURES = {"fig1": "linear theory: field and drift directions (input: linear_the
            "push_scan": "constant push, cycles against amplitude (input: the push-scan NetCDF)",
            "linear_vs_simulated": "the constant push's time, linear theory against simulation (input: the "
                                   "evaluate linear-comparison NetCDF)",
+           "robustness": "success under each perturbation, both policies (input: the robustness NetCDF)",
            "fig7": "velocity maps at the case study's points (inputs: one velocity-map NetCDF per point)"}
+
+SINGLE_INPUT = ("fig1", "linear_vs_simulated", "robustness")  # figures of one Dataset (the others take a list)
 
 
 def _plot(args: argparse.Namespace) -> int:
@@ -25,7 +28,7 @@ def _plot(args: argparse.Namespace) -> int:
     raw, cfg = load_config(args)
     datasets = [load_netcdf(path) for path in args.input]
     module = importlib.import_module(f"..plots.{args.figure}", __package__)
-    fig = module.plot(datasets[0]) if args.figure in ("fig1", "linear_vs_simulated") else module.plot(datasets)
+    fig = module.plot(datasets[0]) if args.figure in SINGLE_INPUT else module.plot(datasets)
     for path in save_figure(fig, args.out, dpi=cfg.figures.dpi):
         print(f"wrote {path}")
     return 0

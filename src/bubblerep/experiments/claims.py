@@ -114,6 +114,16 @@ def _push_over_agent(rule):
     return check
 
 
+def _robust(table):
+    combined = table[table.perturbation == "combined"].set_index("policy")
+    if "robust" not in combined.index:
+        raise KeyError("robust")
+    robust, nominal = combined.loc["robust"], combined.loc["nominal"] if "nominal" in combined.index else None
+    beside = f"; the nominal policy {nominal.success_mean:.1%}" if nominal is not None else ""
+    return (f"robust policy {robust.success_mean:.1%} (seeds {robust.success_min:.1%}-{robust.success_max:.1%})"
+            f"{beside}", robust.success_mean >= 0.9)
+
+
 CLAIMS = [
     Claim("resonance radius at f0 = 25 kHz", "131 µm", "within 1 µm", "linear_theory.nc",
           lambda d: (f"{d.resonance_radius.values[0]:.1f} µm", abs(d.resonance_radius.values[0] - 131) <= 1)),
@@ -185,6 +195,9 @@ CLAIMS = [
           "the optimum within 0.1 bar of (1.0, 0.8)", "velocity_maps/summary.csv",
           lambda t: (f"({t.optimum_pa0_bar[1]:.2f}, {t.optimum_pa1_bar[1]:.2f}) bar",
                      bool(np.hypot(t.optimum_pa0_bar[1] - 1.0, t.optimum_pa1_bar[1] - 0.8) <= 0.1))),
+    Claim("journal version: the RL agent performs well under domain randomisation", "robust",
+          "the robust policy's success under all perturbations at its training ranges >= 90 %",
+          "robustness/summary.csv", _robust),
     Claim("policy inference: 1.2 ms per decision (GPU, with transfer)", "1.2 ms", "ours at most 1.2 ms (CPU)",
           "benchmarks/policy_inference.json",
           lambda r: (f"{r['single_obs_ms']:.3f} ms (one observation, one CPU thread)", r["single_obs_ms"] <= 1.2)),

@@ -1,7 +1,8 @@
 """Named sets of training runs: each run is the config's ``agent`` / ``training`` plus overrides.
 
-The ``ablation`` config section (the learning study) and the ``sweep`` section
-(the paper's architectures and activations, Figs. 3-4) are such sets; a run's
+The ``ablation`` config section (the learning study), the ``sweep`` section (the paper's
+architectures and activations, Figs. 3-4) and the ``robustness`` section (the robust policy's
+training, with the perturbation levels it is judged on) are such sets; a run's
 resolved config (all sections a training job reads, its seed included) is what
 its Snakemake job passes and hashes, so editing one run retrains that run only.
 """
@@ -152,3 +153,58 @@ class Sweep(RunSet):
             raise ParameterError(f"{section}.case_study_policy = {policy!r} must be one of "
                                  f"{', '.join(cls.POLICY_SOURCES)}")
         return {"case_study": case_study, "case_study_policy": policy}
+
+
+@dataclass(frozen=True)
+class Robustness(RunSet):
+    """The ``robustness`` section: the robust policy's training run, the perturbation levels, the noise seeds."""
+
+    radius_levels: tuple[float, ...] = (-0.1, -0.05, 0.05, 0.1)
+    amplitude_error_levels: tuple[float, ...] = (0.05, 0.1, 0.2)
+    position_noise_levels: tuple[float, ...] = (0.001, 0.002, 0.005)
+    noise_seeds: tuple[int, ...] = (1, 2)
+    robust_run: str = "robust"
+
+    KEYS: ClassVar[tuple[str, ...]] = (*RunSet.KEYS, "radius_levels", "amplitude_error_levels",
+                                       "position_noise_levels", "noise_seeds", "robust_run")
+    DEFAULT_RUNS: ClassVar[Mapping[str, Mapping[str, Any]]] = {
+        "robust": {"randomization": {"radius_relative_spread": 0.05, "amplitude_error": 0.1,
+                                     "position_noise_over_lambda": 0.002}}}
+
+    LEVELS: ClassVar[Mapping[str, tuple[float, float]]] = {  # (lo, hi] of each level list
+        "radius_levels": (-0.5, 0.5), "amplitude_error_levels": (0.0, 1.0), "position_noise_levels": (0.0, 0.1)}
+
+    @classmethod
+    def _extra_keys(cls, section, values, runs):
+        out = {}
+        for key, (lo, hi) in cls.LEVELS.items():
+            levels = values.get(key, getattr(cls, key))
+            numbers = isinstance(levels, (list, tuple)) and levels and all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and lo < v <= hi and v != 0 for v in levels)
+            if not numbers:
+                raise ParameterError(f"{section}.{key} = {levels!r} must be a non-empty list of non-zero numbers "
+                                     f"in ({lo}, {hi}]")
+            out[key] = tuple(float(v) for v in levels)
+        out["noise_seeds"] = _seeds(f"{section}.noise_seeds", values.get("noise_seeds", cls.noise_seeds))
+        robust_run = values.get("robust_run", cls.robust_run)
+        if robust_run not in runs:
+            raise ParameterError(f"{section}.robust_run = {robust_run!r} is not one of its runs: {', '.join(runs)}")
+        return {**out, "robust_run": robust_run}
+
+    def training_ranges(self, config: Mapping[str, Any]) -> Randomization:
+        """The robust run's randomisation: the combined condition."""
+        run = self.run_config(config, self.robust_run, self.seeds_of(self.robust_run)[0])
+        return Randomization.from_dict(run["randomization"])
+
+    def conditions(self, training: Randomization) -> list[tuple[str, float, int, float, Randomization]]:
+        """(perturbation, level, noise seed, radius change, randomisation) of every condition, the nominal first."""
+        off = Randomization()
+        out = [("nominal", 0.0, 0, 0.0, off)]
+        out += [("radius", level, 0, level, off) for level in self.radius_levels]
+        for level in self.amplitude_error_levels:
+            out += [("amplitude_error", level, s, 0.0, Randomization(amplitude_error=level)) for s in self.noise_seeds]
+        for level in self.position_noise_levels:
+            out += [("position_noise", level, s, 0.0, Randomization(position_noise_over_lambda=level))
+                    for s in self.noise_seeds]
+        out += [("combined", 1.0, s, 0.0, training) for s in self.noise_seeds]
+        return out

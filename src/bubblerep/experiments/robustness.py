@@ -1,0 +1,72 @@
+"""Robust control (the journal version's domain randomisation): policies under the uncertainty of an experiment.
+
+Each perturbation is swept alone over its levels, then all of them together at the robust
+policy's training ranges: the bubble's radius (fixed per level: R0 (1 + level)), a relative
+amplitude error per step, Gaussian noise on the observed positions. Every condition plays each
+policy deterministically from the pairs of a grid of (x0, x_T), several noise seeds per random
+level (the radius levels are exact, one run each). The ``robustness`` config section is a run
+set too: its one run is the robust policy's training (the recipe with ``randomization`` on).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from ..agents.evaluate import evaluate_pairs, grid_pairs
+from ..controllers import PolicyController
+from ..envs.randomization import Randomization
+from ..envs.vector_env import BubblePositionVectorEnv
+from ..io import cf
+from ..params import System, canonical_json
+from .runs import Robustness
+
+PERTURBATIONS = ("radius", "amplitude_error", "position_noise", "combined")
+
+
+def robustness(policies: Mapping[str, Any], system: System, solver, env_settings, settings: Robustness,
+               training: Randomization, threads: int | None = None) -> xr.Dataset:
+    """Success and mean steps of each policy (name -> callable obs -> action) under every condition."""
+    from dataclasses import replace
+
+    conditions = settings.conditions(training)
+    x0, x_target = grid_pairs(env_settings.x_min_over_lambda, env_settings.x_max_over_lambda,
+                              settings.eval_grid_points)
+    if threads is not None:
+        env_settings = replace(env_settings, threads=threads)
+    success = np.zeros((len(policies), len(conditions)))
+    steps = np.full((len(policies), len(conditions)), np.nan)
+    radius0 = system.bubble.equilibrium_radius_um
+    for j, (_, _, seed, change, randomization) in enumerate(conditions):
+        perturbed = System.from_dict({**system.to_dict(), "bubble": {
+            **system.bubble.to_dict(), "equilibrium_radius_um": radius0 * (1.0 + change)}})
+        env = BubblePositionVectorEnv(1, perturbed, solver, env_settings, randomization=randomization)
+        for i, policy in enumerate(policies.values()):
+            res = evaluate_pairs(PolicyController(policy), env, x0, x_target, settings.eval_max_steps, seed=seed)
+            success[i, j], steps[i, j] = res.success_rate, res.mean_steps_to_target
+    dims = ("policy", "condition")
+    return xr.Dataset(
+        {"success": (dims, success, cf("1", "share of the grid's pairs reaching the target")),
+         "mean_steps": (dims, steps, cf("1", "mean steps of the pairs reaching it"))},
+        coords={"policy": ("policy", list(policies)),
+                "perturbation": ("condition", [c[0] for c in conditions]),
+                "level": ("condition", [c[1] for c in conditions]),
+                "noise_seed": ("condition", [c[2] for c in conditions]),
+                "radius_um": ("condition", [radius0 * (1.0 + c[3]) for c in conditions], cf("um", "bubble R0"))},
+        attrs={"grid_points": settings.eval_grid_points, "max_steps": settings.eval_max_steps,
+               "training_ranges": canonical_json(training.to_dict())},
+    )
+
+
+def summary_table(ds: xr.Dataset):
+    """Per policy, perturbation and level: success mean, min and max over the noise seeds, mean steps."""
+    import pandas as pd
+
+    df = ds.to_dataframe().reset_index()
+    grouped = df.groupby(["policy", "perturbation", "level"], sort=False)
+    return pd.DataFrame({"success_mean": grouped["success"].mean(), "success_min": grouped["success"].min(),
+                         "success_max": grouped["success"].max(), "mean_steps": grouped["mean_steps"].mean(),
+                         "noise_seeds": grouped["success"].count()}).reset_index()

@@ -1,0 +1,48 @@
+"""The robustness stage: its conditions, its section, and a policy's success under each perturbation."""
+
+import numpy as np
+import pytest
+
+from bubblerep.config import validate_config
+from bubblerep.envs.randomization import Randomization
+from bubblerep.envs.settings import EnvSettings
+from bubblerep.experiments.robustness import robustness, summary_table
+from bubblerep.experiments.runs import Robustness
+from bubblerep.params import ParameterError, Solver, System
+
+SMALL = {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [-0.05, 0.05], "amplitude_error_levels": [0.2],
+         "position_noise_levels": [0.004], "noise_seeds": [1, 2]}
+
+
+def test_conditions_sweep_each_perturbation_alone_then_all_at_the_training_ranges():
+    settings = validate_config({"robustness": SMALL}).robustness
+    training = settings.training_ranges({})
+    assert training == Randomization(radius_relative_spread=0.05, amplitude_error=0.1, position_noise_over_lambda=0.002)
+    conditions = settings.conditions(training)
+    assert [(c[0], c[1], c[2]) for c in conditions] == [
+        ("nominal", 0.0, 0), ("radius", -0.05, 0), ("radius", 0.05, 0), ("amplitude_error", 0.2, 1),
+        ("amplitude_error", 0.2, 2), ("position_noise", 0.004, 1), ("position_noise", 0.004, 2),
+        ("combined", 1.0, 1), ("combined", 1.0, 2)]
+    assert conditions[3][4] == Randomization(amplitude_error=0.2) and not conditions[1][4].enabled
+
+
+@pytest.mark.parametrize("bad, key", [({"radius_levels": [0.6]}, "radius_levels"),
+                                      ({"amplitude_error_levels": []}, "amplitude_error_levels"),
+                                      ({"noise_seeds": [1, 1]}, "noise_seeds"),
+                                      ({"robust_run": "other"}, "robust_run")])
+def test_bad_robustness_keys_are_errors(bad, key):
+    with pytest.raises(ParameterError, match=key):
+        Robustness.from_dict("robustness", bad, {})
+
+
+def test_a_policy_doing_nothing_succeeds_only_on_the_diagonal_and_its_perturbed_runs_are_seeded():
+    """Zero amplitudes: the bubble stays; a pair succeeds only where it starts on its target, whatever
+    the radius or the amplitude error, while position noise moves no bubble either."""
+    settings = Robustness.from_dict("robustness", SMALL, {})
+    still = {"nominal": lambda obs: np.zeros((len(obs), 2)), "robust": lambda obs: np.zeros((len(obs), 2))}
+    training = settings.training_ranges({})
+    ds = robustness(still, System(), Solver(), EnvSettings(), settings, training, threads=1)
+    np.testing.assert_array_equal(ds.success.values, 0.5)  # 2 of the 2 x 2 pairs start on their target
+    np.testing.assert_allclose(ds.radius_um.values[:3], [60.0, 57.0, 63.0])
+    table = summary_table(ds)
+    assert len(table) == 2 * 6 and (table.loc[table.perturbation == "combined", "noise_seeds"] == 2).all()
