@@ -137,9 +137,9 @@ evaluation:                      # Figs. 5-6 (paper Section 4): the controllers 
   case_points_at_steps: [1, 2, 3, -1]  # Fig. 7's points 1-4: starts of the first three steps and of the last
 
 constant_push:                   # the paper's naive approach, two readings (README "Evaluation"); the push scan runs both
-  rule: faster_component         # the map's and the case study's constant push: each step the component whose
-                                 # linear drift points toward the target (the faster if both); single_component:
-  component: f0                  # this component alone (f0: 25 kHz, antinode at the case study's target 0.25)
+  rule: single_component         # the map's and the case study's constant push: this component alone (the paper's
+  component: f0                  # reading; f0: 25 kHz, antinode at the case study's target 0.25); faster_component:
+                                 # each step the component whose linear drift points toward the target
 
 velocity_map:                    # Fig. 7: one step at every (PA0, PA1) from each case-study point
   pa0_points: 256                # paper: 256 x 256 over [0, 1] bar
