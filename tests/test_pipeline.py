@@ -211,7 +211,10 @@ def test_tiny_evaluation_maps_every_controller_and_renders_figs_5_6(workdir):
     assert table["controller"].tolist() == ["policy", "constant_push", "linear_feedback", "direct_search"]
     case = load_netcdf(root / "case_study.nc")
     assert case.point_state.shape == (4, 6) and list(case.controller.values)[0] == "policy"
-    for stem in ("fig5_evaluation_map", "fig6_case_study", "push_scan", "fig7_velocity_maps"):
+    lin = load_netcdf(root / "linear_vs_simulated.nc")
+    assert lin.rule.values.tolist() == ["faster_component", "single_component"]
+    assert dict(lin.map_linear_cycles.sizes) == {"x0": 2, "x_target": 2} and (lin.map_linear_cycles.values >= 0).all()
+    for stem in ("fig5_evaluation_map", "fig6_case_study", "push_scan", "fig7_velocity_maps", "linear_vs_simulated"):
         assert (workdir / "figures" / "tiny" / f"{stem}.png").stat().st_size > 1000
     vmap = load_netcdf(workdir / "results" / "tiny" / "velocity_maps" / "point4.nc")
     assert dict(vmap.sizes) == {"pa0": 3, "pa1": 2} and vmap.attrs["backend"] == "cpu"
