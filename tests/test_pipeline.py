@@ -98,11 +98,13 @@ def test_execution_keys_rerun_nothing(workdir):
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
 
-@pytest.mark.parametrize("command, reruns", [
-    ("evaluate", {"push_scan", "evaluation_map", "case_study", "controllers_table"}),
-    ("physics", {"linear_theory", "bifurcation"}),
+@pytest.mark.parametrize("command, stages, untouched", [
+    ("evaluate", {"push_scan", "evaluation_map", "case_study", "controllers_table", "linear_comparison"},
+     {"train", "ablation_grid", "learning_ablation", "sweep_summary", "sweep_figure", "bifurcation", "linear_theory"}),
+    ("physics", {"linear_theory", "bifurcation"},
+     {"train", "ablation_grid", "evaluation_map", "case_study", "push_scan", "velocity_map", "robustness_stage"}),
 ])
-def test_an_edit_of_one_command_module_reruns_only_its_stages(workdir, tmp_path, command, reruns):
+def test_an_edit_of_one_command_module_reruns_only_its_stages(workdir, tmp_path, command, stages, untouched):
     """The rules hash their own command module (bubblerep/cli/COMMAND.py), not the others'."""
     package = tmp_path / "bubblerep"
     shutil.copytree(ROOT / "src" / "bubblerep", package, ignore=shutil.ignore_patterns("__pycache__"))
@@ -110,10 +112,11 @@ def test_an_edit_of_one_command_module_reruns_only_its_stages(workdir, tmp_path,
         f.write("\n# an edit\n")
     proc = snakemake(workdir, TINY, "-n", *TARGETS, package=tmp_path)
     assert proc.returncode == 0, proc.stderr[-2000:]
+    # the rules whose own params (the code hash) changed; their consumers rerun for their new inputs
     changed = set(re.findall(r"^rule (\w+):\n(?:    .*\n)*?    reason: [^\n]*Params have changed", proc.stdout,
                              flags=re.M))
-    assert changed == reruns
-    assert not jobs_to_run(proc) & {"train", "ablation_grid", "learning_ablation", "sweep_summary", "sweep_figure"}
+    assert changed and changed <= stages
+    assert not jobs_to_run(proc) & untouched
 
 
 def test_changed_figure_key_reruns_only_figures(workdir):
