@@ -99,8 +99,9 @@ def test_execution_keys_rerun_nothing(workdir):
 
 
 @pytest.mark.parametrize("command, stages, untouched", [
+    # (the learning study's speed reruns too: it is measured against the direct search's map)
     ("evaluate", {"push_scan", "evaluation_map", "case_study", "controllers_table", "linear_comparison"},
-     {"train", "ablation_grid", "learning_ablation", "sweep_summary", "sweep_figure", "bifurcation", "linear_theory"}),
+     {"train", "ablation_grid", "sweep_summary", "sweep_figure", "bifurcation", "linear_theory"}),
     ("physics", {"linear_theory", "bifurcation"},
      {"train", "ablation_grid", "evaluation_map", "case_study", "push_scan", "velocity_map", "robustness_stage"}),
 ])
@@ -148,7 +149,7 @@ def test_adding_an_ablation_run_trains_only_that_run(workdir):
     proc = snakemake(workdir, {**TINY, "ablation": {**TINY["ablation"], "runs": runs}}, "-n", "learning_ablation")
     assert proc.returncode == 0, proc.stderr[-2000:]
     trained = re.findall(r"output: results/tiny/ablation/(\w+)/seed1/log.nc", proc.stdout)
-    assert trained == ["c"] and jobs_to_run(proc) == {"train", "ablation_grid", "learning_ablation"}
+    assert trained == ["c"] and jobs_to_run(proc) == {"train", "ablation_grid", "ablation_speed", "learning_ablation"}
 
 
 def test_each_run_name_has_its_own_outputs(workdir):
