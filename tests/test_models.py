@@ -1,0 +1,40 @@
+"""The committed policies: each loads, and matches its card (network, weights' hash, what it was trained on)."""
+
+import hashlib
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from bubblerep.agents.policy import load_policy
+
+MODELS = Path(__file__).resolve().parents[1] / "models"
+SHIPPED = ["case_study_policy", "case_study_seed1", "case_study_seed2", "case_study_seed3", "robust_policy"]
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_a_committed_policy_loads_and_matches_its_card(name):
+    path, card = MODELS / f"{name}.pt", json.loads((MODELS / f"{name}.json").read_text())
+    policy = load_policy(path)
+    spec = torch.load(path, map_location="cpu", weights_only=True)
+    assert card["policy"] == path.name
+    assert card["policy_sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
+    assert card["network"]["hidden_layers"] == spec["hidden_layers"] == list(card["config"]["agent"]["hidden_layers"])
+    assert card["network"]["activation"] == spec["activation"] == card["config"]["agent"]["activation"]
+    action = policy(np.array([0.8, 0.4, 0.4], np.float32))
+    assert action.shape == (2,) and np.all((action >= 0) & (action <= 1))
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_the_seed_policies_are_the_case_study_networks_seeds(seed):
+    card = json.loads((MODELS / f"case_study_seed{seed}.json").read_text())
+    assert card["config"]["training"]["seed"] == seed
+    assert card["grid_evaluation"]["points"] == 21 and card["grid_evaluation"]["max_steps"] == 15
+
+
+def test_the_robust_policy_was_trained_with_randomisation():
+    randomization = json.loads((MODELS / "robust_policy.json").read_text())["config"]["randomization"]
+    assert randomization["radius_relative_spread"] > 0 and randomization["amplitude_error"] > 0
+    assert randomization["position_noise_over_lambda"] > 0
