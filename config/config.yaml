@@ -209,7 +209,7 @@ ablation:                        # the learning study (README, "Learning"): snak
     bonus_16env:                 # closer to the authors' layout: 16 environments per vector step, 16 updates
       env: {success_reward: 100.0, failure_penalty: -100.0}   # per vector step, one per environment step
       agent: {exploration_noise: 0.1, success_end: absorbing, gamma: 0.99}
-      training: {total_env_steps: 60000, num_envs: 16}        # (one seed: what the session's 2 cores allowed)
+      training: {total_env_steps: 60000, num_envs: 16}        # (one seed: what the 2 cores allowed)
     noise_bootstrap_td3:         # diagnostic: is the failure DDPG's?
       env: *shaped
       agent: {exploration_noise: 1.0, success_end: bootstrap, algorithm: td3, gamma: 0.99}
