@@ -104,8 +104,9 @@ class BubblePositionVectorEnv(VectorEnv):
         resetting = idle[:0] if holding else idle
         active = np.flatnonzero(~self._autoreset)
         dr = self.randomization
-        applied = pa.copy()
+        applied = pa
         if dr.amplitude_error > 0:
+            applied = pa.copy()
             for i in active:
                 applied[i] = np.maximum(pa[i] * dr.amplitude_factors(self._rngs[i]), 0.0)
         seen_before = self._x_seen.copy()
@@ -128,8 +129,11 @@ class BubblePositionVectorEnv(VectorEnv):
         self._elapsed[active] += 1
         truncated = ~terminated & (self._elapsed >= self.max_episode_steps)
 
-        for i in active:
-            self._x_seen[i] = dr.observed(self._rngs[i], x_new[i], self._offset[i])
+        if dr.position_noise_over_lambda > 0:  # a draw per environment, from its own generator
+            for i in active:
+                self._x_seen[i] = dr.observed(self._rngs[i], x_new[i], self._offset[i])
+        else:  # nothing to draw: no Python loop over the environments in the step
+            self._x_seen[active] = x_new[active] + self._offset[active]
         # NEXT_STEP autoreset: these environments start over and ignored their action
         self._reset_rows(resetting)
         reward[idle] = 0.0
