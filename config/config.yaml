@@ -26,7 +26,10 @@ model:                           # choices where the paper is silent (docs/model
   convective_pressure_derivative: false  # add x' dp/dx to d/dt p in Keller-Miksis (< 1e-6 lambda0 / 50 cycles)
   liquid_velocity_in_drag: true          # Levich drag on x' - v_ex, v_ex the acoustic liquid velocity
 
-solver:                          # adaptive RKCK45; times in acoustic cycles of f0
+solver:                          # adaptive Runge-Kutta; times in acoustic cycles of f0
+  method: dop853                 # Dormand-Prince 8(5,3): the paper's physics to 1e-9 lambda0 on regular
+                                 # trajectories in 1.1-1.4x less time per stage (README "The model and the
+                                 # solver"); rkck45: Cash-Karp 4(5), the paper's GPU direct search's pair
   atol: 1.0e-10                  # absolute tolerance (paper)
   rtol: 1.0e-10                  # relative tolerance (paper)
   h_init_cycles: 1.0e-4          # first step of a run
@@ -77,6 +80,7 @@ env:                             # the control problem (paper Section 3, Table 2
 
 agent:                           # DDPG: paper Table 1 (README "Making the agent learn")
   learning_rate: 2.5e-4          # Adam, actor and critic
+  fused_adam: true               # torch's fused Adam kernel: 1.10x per update (README "Learning"); other rounding
   gamma: 0.99                    # discount factor
   batch_size: 256
   buffer_size: 10000
@@ -115,9 +119,9 @@ sweep:                           # Figs. 3-4 (paper Section 3.1): Table 1 fixed,
     relu_256_256_256: {agent: {hidden_layers: [256, 256, 256], activation: relu}}
     relu_128:         {agent: {hidden_layers: [128], activation: relu}}
     tanh_128_128:     {agent: {hidden_layers: [128, 128], activation: tanh}}
-    tanh_256_256:                # the case-study network; three seeds, since seeds differ by up to
-      agent: {hidden_layers: [256, 256], activation: tanh}  # 20 points of success (README)
-      seeds: [1, 2, 3]
+    tanh_256_256:                # the case-study network; two seeds, since one seed in three of the recipe is
+      agent: {hidden_layers: [256, 256], activation: tanh}  # slow (README "The paper run"): both slow 1 in 9
+      seeds: [1, 2]
   case_study: tanh_256_256       # the run whose policy Figs. 5-7 use (its seed: best evaluation during training)
   case_study_policy: trained     # trained: the sweep's; committed: models/case_study_policy.pt (no training)
 

@@ -75,6 +75,25 @@ def test_policy_delay_updates_the_actor_every_second_step():
     assert ["actor_loss" not in agent.update(batch) for _ in range(4)] == [True, False, True, False]
 
 
+def test_fused_adam_is_adam_up_to_rounding():
+    """agent.fused_adam swaps torch's kernel, not the update rule: ten updates agree to float rounding."""
+    batch = (torch.rand(16, 3), torch.rand(16, 2), torch.rand(16), torch.rand(16, 3), torch.zeros(16))
+    agents = {}
+    for fused in (False, True):
+        torch.manual_seed(0)
+        agents[fused] = DDPG(DDPGSettings(hidden_layers=(8, 8), fused_adam=fused), 3, 2, [0, 0], [1, 1],
+                             torch.device("cpu"))
+        for _ in range(10):
+            agents[fused].update(batch)
+    assert [g.get("fused") for g in agents[True].critic_opt.param_groups] == [True]
+    assert not agents[False].critic_opt.param_groups[0].get("fused")
+    for a, b in zip(agents[False].actor.parameters(), agents[True].actor.parameters()):
+        torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-6)
+    moved = [(a - b).abs().max() for a, b in zip(agents[True].actor.parameters(),
+                                                  agents[True].actor_target.parameters())]
+    assert max(moved) > 1e-4  # the updates did move the actor (away from its slowly following target)
+
+
 def test_exploration_noise_scale():
     agent = DDPG(DDPGSettings(hidden_layers=(8,)), 3, 2, [0, 0], [1, 1], torch.device("cpu"))
     np.testing.assert_allclose(agent.noise_std(0), 0.05)  # 0.1 of the half range of [0, 1] bar

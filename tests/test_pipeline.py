@@ -1,5 +1,6 @@
 """A tiny end-to-end run of the Snakemake DAG in a temporary folder, and its rerun behaviour (the slow tier)."""
 
+import json
 import os
 import re
 import shutil
@@ -11,16 +12,20 @@ import numpy as np
 import pytest
 import yaml
 
+from bubblerep.agents.settings import DDPGSettings
 from bubblerep.io import load_netcdf
+from bubblerep.params import Solver
 
 ROOT = Path(__file__).resolve().parents[1]
-TINY = {
+PAPER = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+TINY = {  # the paper config's solver and optimizer (run in its own folder, the run reads no config/config.yaml)
     "run_name": "tiny",
+    "solver": {"method": PAPER["solver"]["method"]},
     "bifurcation": {"pa1_bar": [0.1], "pa0_steps": 3, "x0_over_lambda": [0.1, 0.15], "transient_cycles": 6,
                     "recorded_cycles": 3},
     "linear_theory": {"points": 41},
     "figures": {"dpi": 50},
-    "agent": {"hidden_layers": [16, 16], "batch_size": 16},
+    "agent": {"hidden_layers": [16, 16], "batch_size": 16, "fused_adam": PAPER["agent"]["fused_adam"]},
     "training": {"total_env_steps": 64, "num_envs": 4, "learning_starts": 32, "eval_every_env_steps": 32,
                  "eval_grid_points": 2, "eval_max_steps": 2, "checkpoint_every_env_steps": 32,
                  "policy_selection": "best"},
@@ -75,6 +80,25 @@ def test_tiny_run_renders_both_figures(workdir):
     assert (ds.status == 0).all() and ds.x_mean.notnull().all()
     assert ds.pa0.attrs["units"] == "bar" and "config_hash" in ds.attrs
     assert (workdir / "logs" / "tiny" / "bifurcation" / "pa1_0.100bar.log").exists()
+
+
+def test_the_paper_configs_solver_and_optimizer_reach_every_stage(workdir):
+    """The tiny run is given config/config.yaml's solver.method and agent.fused_adam (non-defaults):
+    every result that integrated the model or trained a network says so in its provenance."""
+    method, fused = PAPER["solver"]["method"], PAPER["agent"]["fused_adam"]
+    assert (method, fused) != (Solver().method, DDPGSettings().fused_adam)  # else this test proves nothing
+    solved, trained = set(), set()
+    for path in (workdir / "results" / "tiny").rglob("*.nc"):
+        config = json.loads(load_netcdf(path).attrs["config"])
+        stage = path.relative_to(workdir / "results" / "tiny").parts[0]
+        if "solver" in config:
+            assert config["solver"]["method"] == method, path
+            solved.add(stage)
+        if "hidden_layers" in config.get("agent", {}):
+            assert config["agent"]["fused_adam"] == fused, path
+            trained.add(stage)
+    assert solved >= {"bifurcation", "train", "ablation", "evaluate", "velocity_maps", "robustness"}, solved
+    assert trained >= {"train", "ablation", "robustness"}, trained
 
 
 def test_second_dry_run_has_nothing_to_do(workdir):

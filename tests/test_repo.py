@@ -32,8 +32,8 @@ def test_the_version_is_written_once():
 
 
 # ARCHITECTURE's picture, bottom to top; io is a utility every layer may use
-LAYERS = ["units", "params", "sources", "io", "progress", "stage_times", "physics", "solvers", "envs", "agents",
-          "controllers", "experiments", "plots", "config", "cli", "__main__"]
+LAYERS = ["units", "params", "sources", "io", "progress", "stage_times", "run_record", "physics", "solvers", "envs",
+          "agents", "controllers", "experiments", "plots", "config", "cli", "__main__"]
 # entry points that turn a config mapping into objects (the one permitted way up)
 ENTRY_POINTS = {("envs", "config")}
 

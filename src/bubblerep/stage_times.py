@@ -40,8 +40,12 @@ def _number(text):
         return float("nan")
 
 
-def _minutes(seconds: float) -> str:
-    return f"{int(seconds // 60)} min {seconds % 60:02.0f} s" if seconds >= 60 else f"{seconds:.1f} s"
+def minutes_text(seconds: float) -> str:
+    """``100 min 03 s`` (whole seconds), or ``12.3 s`` under a minute: how the README writes a duration."""
+    if seconds < 60:
+        return f"{seconds:.1f} s"
+    whole = round(seconds)
+    return f"{whole // 60} min {whole % 60:02d} s"
 
 
 def markdown_table(rows: list[dict]) -> str:
@@ -58,13 +62,13 @@ def job_table(rows: list[dict]) -> str:
         groups.setdefault(row["group"], []).append(row)
     for group, members in groups.items():
         for row in members:
-            lines.append(f"| {row['job']} | {_minutes(row['seconds'])} | {_minutes(row['cpu_seconds'])} "
+            lines.append(f"| {row['job']} | {minutes_text(row['seconds'])} | {minutes_text(row['cpu_seconds'])} "
                          f"| {row['max_rss_mb']:.0f} |")
         if len(members) > 1:
-            lines.append(f"| **{group}** ({len(members)} jobs) | **{_minutes(sum(r['seconds'] for r in members))}** "
-                         f"| {_minutes(sum(r['cpu_seconds'] for r in members))} | |")
-    lines.append(f"| **all** ({len(rows)} jobs) | **{_minutes(sum(r['seconds'] for r in rows))}** "
-                 f"| {_minutes(sum(r['cpu_seconds'] for r in rows))} | |")
+            wall, cpu = (minutes_text(sum(r[k] for r in members)) for k in ("seconds", "cpu_seconds"))
+            lines.append(f"| **{group}** ({len(members)} jobs) | **{wall}** | {cpu} | |")
+    lines.append(f"| **all** ({len(rows)} jobs) | **{minutes_text(sum(r['seconds'] for r in rows))}** "
+                 f"| {minutes_text(sum(r['cpu_seconds'] for r in rows))} | |")
     return "\n".join(lines) + "\n"
 
 
@@ -80,6 +84,6 @@ def stage_table(rows: list[dict]) -> str:
              "|---|---|---|---|---|---|"]
     for stage, members in [*stages.items(), ("**all**", rows)]:
         wall, cpu = sum(r["seconds"] for r in members), sum(r["cpu_seconds"] for r in members)
-        lines.append(f"| {stage} | {len(members)} | {_minutes(wall)} | {_minutes(cpu)} | {cpu / wall:.2f} "
+        lines.append(f"| {stage} | {len(members)} | {minutes_text(wall)} | {minutes_text(cpu)} | {cpu / wall:.2f} "
                      f"| {max(r['max_rss_mb'] for r in members):.0f} |")
     return "\n".join(lines) + "\n"

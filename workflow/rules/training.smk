@@ -5,6 +5,14 @@
 STUDIES = {"train": SETTINGS.sweep, "ablation": SETTINGS.ablation, "robustness": SETTINGS.robustness}
 
 
+def training_priority(w):
+    """The case-study seeds first, then the robust policy, then the rest: the single-thread evaluation jobs
+    they feed then fill the core an odd training job leaves free, and the two-thread stages close the run."""
+    if w.study == "train" and w.run == SETTINGS.sweep.case_study:
+        return 3
+    return 2 if w.study == "robustness" else 1
+
+
 def run_config(study, run, seed):
     """The resolved config of one training job, execution keys left out."""
     return canonical_json(results_only(STUDIES[study].run_config(results_only(config), run, int(seed))))
@@ -28,6 +36,7 @@ rule train:
         study="|".join(STUDIES),
         seed=r"\d+",
     threads: 1
+    priority: training_priority
     params:
         config=lambda w: run_config(w.study, w.run, w.seed),
         source=stage_source("training", "agents.train", "agents.policy", "envs.vector_env"),

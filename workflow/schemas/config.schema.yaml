@@ -371,6 +371,11 @@ properties:
         exclusiveMinimum: 0.0
         default: 0.00025
         description: Adam, actor and critic
+      fused_adam:
+        type: boolean
+        default: false
+        description: 'Adam''s fused kernel (torch''s fused=True): 1.10x per update on this CPU, other
+          float rounding (README, Learning)'
       gamma:
         type: number
         minimum: 0.0
@@ -791,6 +796,10 @@ properties:
                   type: number
                   exclusiveMinimum: 0.0
                   description: Adam, actor and critic
+                fused_adam:
+                  type: boolean
+                  description: 'Adam''s fused kernel (torch''s fused=True): 1.10x per update on this CPU,
+                    other float rounding (README, Learning)'
                 gamma:
                   type: number
                   minimum: 0.0

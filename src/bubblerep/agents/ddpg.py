@@ -82,8 +82,10 @@ class DDPG:
         self.critics = torch.nn.ModuleList(Critic(obs_dim, act_dim, hidden, act) for _ in range(n_critics)).to(device)
         self.actor_target = copy.deepcopy(self.actor)
         self.critics_target = copy.deepcopy(self.critics)
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=settings.learning_rate)
-        self.critic_opt = torch.optim.Adam(self.critics.parameters(), lr=settings.learning_rate)
+        # fused only when asked: torch's default kernel is what every earlier result was computed with
+        adam = {"lr": settings.learning_rate} | ({"fused": True} if settings.fused_adam else {})
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), **adam)
+        self.critic_opt = torch.optim.Adam(self.critics.parameters(), **adam)
         self.action_low = np.asarray(action_low, np.float32)
         self.action_high = np.asarray(action_high, np.float32)
         self.half_range = (self.action_high - self.action_low) / 2.0

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import ClassVar
 
 from ..params import Section, bounded, choice
@@ -14,6 +14,9 @@ class DDPGSettings(Section):
 
     SECTION: ClassVar[str] = "agent"
     learning_rate: float = bounded(2.5e-4, 0.0, lo_open=True, doc="Adam, actor and critic")
+    fused_adam: bool = field(default=False, metadata={
+        "doc": "Adam's fused kernel (torch's fused=True): 1.10x per update on this CPU, other float rounding "
+               "(README, Learning)"})
     gamma: float = bounded(0.99, 0.0, 1.0, hi_open=True, doc="discount factor")
     batch_size: int = bounded(256, 1)
     buffer_size: int = bounded(10_000, 1, unit="transitions")

@@ -1,4 +1,4 @@
-"""The run's report tables: ``stage-times`` and ``claims``."""
+"""The run's report: ``stage-times``, ``claims`` and ``run-record`` (the whole run's record)."""
 
 from __future__ import annotations
 
@@ -35,6 +35,21 @@ def _claims(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_record(args: argparse.Namespace) -> int:
+    import json
+
+    from ..io import write_text
+    from ..run_record import run_recorded
+
+    command = args.command[1:] if args.command[:1] == ["--"] else args.command
+    if not command:
+        raise ParameterError("run-record needs a command after --, e.g. -- snakemake --cores 2 all")
+    record = run_recorded(command, args.log)
+    print(f"wrote {write_text(args.out, json.dumps(record, indent=1) + chr(10))}: {record['wall_seconds']} s, "
+          f"exit {record['exit_code']}")
+    return record["exit_code"]
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     st = stages.add_parser("stage-times", help="the stage-time table (Markdown) from Snakemake's benchmark files",
@@ -46,6 +61,18 @@ def register(stages) -> None:
     st.add_argument("--logs", required=True, metavar="DIR", help="a run's log folder, e.g. logs/paper")
     st.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
     st.set_defaults(func=_stage_times)
+
+    rr = stages.add_parser("run-record", help="run a command (the paper run) and write its record as JSON",
+                           description="Runs the command after --, shows and logs its output, then writes a JSON "
+                                       "record: the command, the commit, start and end (UTC), wall seconds, exit "
+                                       "code, cores (its --cores), jobs (Snakemake's count) and the machine (CPU, "
+                                       "cores, memory, OS). The exit code is the command's.",
+                           epilog="example: bubblerep run-record --out docs/paper_run.json --log logs/paper_run.log "
+                                  "-- snakemake --cores 2 all")
+    rr.add_argument("--out", required=True, metavar="FILE.json", help="the record")
+    rr.add_argument("--log", required=True, metavar="FILE.log", help="the command's output, as shown")
+    rr.add_argument("command", nargs=argparse.REMAINDER, help="-- then the command line")
+    rr.set_defaults(func=_run_record)
 
     cl = stages.add_parser("claims", help="every claim of the paper against ours: CSV and Markdown",
                            description="Reads the run's results (linear theory, bifurcation, sweep summary, "
