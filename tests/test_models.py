@@ -7,11 +7,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+import yaml
 
 from bubblerep.agents.policy import load_policy
 
-MODELS = Path(__file__).resolve().parents[1] / "models"
-SHIPPED = ["case_study_policy", "case_study_seed1", "case_study_seed2", "case_study_seed3", "robust_policy"]
+ROOT = Path(__file__).resolve().parents[1]
+MODELS = ROOT / "models"
+_SWEEP = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["sweep"]
+SEEDS = _SWEEP["runs"][_SWEEP["case_study"]]["seeds"]  # every seed of the case-study network is shipped
+SHIPPED = ["case_study_policy", *(f"case_study_seed{s}" for s in SEEDS), "robust_policy"]
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -27,7 +31,7 @@ def test_a_committed_policy_loads_and_matches_its_card(name):
     assert action.shape == (2,) and np.all((action >= 0) & (action <= 1))
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
+@pytest.mark.parametrize("seed", SEEDS)
 def test_the_seed_policies_are_the_case_study_networks_seeds(seed):
     card = json.loads((MODELS / f"case_study_seed{seed}.json").read_text())
     assert card["config"]["training"]["seed"] == seed

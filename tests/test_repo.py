@@ -81,6 +81,14 @@ def test_the_readme_embeds_the_committed_claims_table():
     assert _readme_block("claims") == (ROOT / "docs" / "claims.md").read_text()
 
 
+def test_the_readme_embeds_the_committed_sweep_table():
+    assert _readme_block("sweep") == (ROOT / "docs" / "sweep" / "summary.md").read_text()
+
+
+def test_the_readme_embeds_the_committed_controllers_table():
+    assert _readme_block("controllers") == (ROOT / "docs" / "evaluate" / "controllers.md").read_text()
+
+
 def test_the_readme_stage_times_are_generated_from_the_committed_benchmark_files():
     from bubblerep.stage_times import read_benchmarks, stage_table
 
