@@ -23,7 +23,7 @@ import numpy as np
 import torch
 import xarray as xr
 
-from ..io import cf
+from ..io import atomic_path, cf
 from ..params import ParameterError
 from ..progress import progress_bar
 from .ddpg import DDPG, ReplayBuffer
@@ -196,11 +196,13 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
         best_actor, best = state["best_actor"], state["best"]
 
     def save(path):
-        torch.save({"agent": agent.state_dict(), "buffer": buffer.state_dict(), "rng": rng.bit_generator.state,
-                    "torch_rng": torch.get_rng_state(), "env": env.get_state() if hasattr(env, "get_state") else None,
-                    "log": log, "obs": obs, "prev_done": prev_done, "ep_return": ep_return, "ep_length": ep_length,
-                    "global_step": global_step, "failures": failures, "best_actor": best_actor, "best": best,
-                    "settings": {"agent": agent_settings.to_dict(), "training": settings.to_dict()}}, path)
+        state = {"agent": agent.state_dict(), "buffer": buffer.state_dict(), "rng": rng.bit_generator.state,
+                 "torch_rng": torch.get_rng_state(), "env": env.get_state() if hasattr(env, "get_state") else None,
+                 "log": log, "obs": obs, "prev_done": prev_done, "ep_return": ep_return, "ep_length": ep_length,
+                 "global_step": global_step, "failures": failures, "best_actor": best_actor, "best": best,
+                 "settings": {"agent": agent_settings.to_dict(), "training": settings.to_dict()}}
+        with atomic_path(path) as tmp:  # a job killed mid-write keeps its previous checkpoint, never a torn one
+            torch.save(state, tmp)
 
     def evaluate_now():
         nonlocal best_actor, best
