@@ -6,8 +6,8 @@ STUDIES = {"train": SETTINGS.sweep, "ablation": SETTINGS.ablation, "robustness":
 
 
 def training_priority(w):
-    """The case-study seeds first, then the robust policy, then the rest: the single-thread evaluation jobs
-    they feed then fill the core an odd training job leaves free, and the two-thread stages close the run."""
+    """The case-study seeds first (every evaluation and velocity-map stage waits on them), then the robust
+    policy (the robustness stage waits on it), then the rest of the sweep."""
     if w.study == "train" and w.run == SETTINGS.sweep.case_study:
         return 3
     return 2 if w.study == "robustness" else 1

@@ -45,8 +45,8 @@ def _run_record(args: argparse.Namespace) -> int:
     if not command:
         raise ParameterError("run-record needs a command after --, e.g. -- snakemake --cores 2 all")
     record = run_recorded(command, args.log)
-    print(f"wrote {write_text(args.out, json.dumps(record, indent=1) + chr(10))}: {record['wall_seconds']} s, "
-          f"exit {record['exit_code']}")
+    path = write_text(args.out, json.dumps(record, indent=1) + "\n")
+    print(f"wrote {path}: {record['wall_seconds']} s, exit {record['exit_code']}")
     return record["exit_code"]
 
 
