@@ -125,6 +125,14 @@ sweep:                           # Figs. 3-4 (paper Section 3.1): Table 1 fixed,
   case_study: tanh_256_256       # the run whose policy Figs. 5-7 use (its seed: best evaluation during training)
   case_study_policy: trained     # trained: the sweep's; committed: models/case_study_policy.pt (no training)
 
+sweep_statistics:                # the sweep's findings on many seeds (docs "Sweep on many seeds"): snakemake sweep_statistics
+  seeds: [1, 2, 3, 4, 5]         # every sweep network on each seed (the sweep's seed 1, and the case study's 2, are the same jobs)
+  confidence: 0.95               # every interval: percentile bootstrap over seeds (stratified for P(X > Y))
+  bootstrap_resamples: 10000
+  bootstrap_seed: 0              # with the name of what is resampled: every number exactly reproducible
+  curve_points: 241              # global steps at which the banded Figs. 3-4 are evaluated
+  runs_from: trained             # trained: the training jobs (run where missing); committed: docs/sweep/seeds
+
 evaluation:                      # Figs. 5-6 (paper Section 4): the controllers on the map and the case study
   map_points: 101                # the map: 101 x0 times 101 x_T over the window (paper)
   max_steps: 20                  # actions per map episode: training used 12; 20 shows the paper's "< 15 steps"

@@ -24,6 +24,7 @@ from .experiments.settings import (
     ConstantPushSettings,
     EvaluationSettings,
     LinearTheorySettings,
+    SweepStatisticsSettings,
     VelocityMapSettings,
 )
 from .params import ParameterError, Section, Solver, System, bounded, canonical_json, choice
@@ -65,6 +66,7 @@ class Config:
     evaluation: EvaluationSettings
     constant_push: ConstantPushSettings
     velocity_map: VelocityMapSettings
+    sweep_statistics: SweepStatisticsSettings
     ablation: RunSet
     sweep: Sweep
     robustness: Robustness
@@ -82,6 +84,7 @@ STAGE_SECTIONS = {
     "evaluation": EvaluationSettings,
     "constant_push": ConstantPushSettings,
     "velocity_map": VelocityMapSettings,
+    "sweep_statistics": SweepStatisticsSettings,
 }
 RUN_SET_SECTIONS = {"ablation": RunSet, "sweep": Sweep, "robustness": Robustness}
 SECTIONS = (*PHYSICS_SECTIONS, *STAGE_SECTIONS, *RUN_SET_SECTIONS)

@@ -29,6 +29,18 @@ def canonical_json(value: Any) -> str:
     return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
 
 
+# keys that change how a job runs, not what it computes: kept out of the pipeline's hashed params and out of
+# the comparison of a committed run's config with today's (env.threads comes from the rule's threads, the
+# checkpoint interval from the pipeline; the CPU and CUDA velocity maps agree cell by cell, tested)
+EXECUTION_KEYS = {"env": ("threads",), "training": ("checkpoint_every_env_steps",), "velocity_map": ("backend",)}
+
+
+def results_only(config: Mapping[str, Any]) -> dict[str, Any]:
+    """A config mapping without the :data:`EXECUTION_KEYS`."""
+    return {name: {k: v for k, v in (section or {}).items() if k not in EXECUTION_KEYS.get(name, ())}
+            if isinstance(section, Mapping) else section for name, section in config.items()}
+
+
 class ParameterError(ValueError):
     """A parameter is missing, unknown or out of its allowed range."""
 

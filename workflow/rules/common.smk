@@ -5,7 +5,7 @@ import sys
 
 from bubblerep import sources
 from bubblerep.config import PHYSICS_SECTIONS, resolved_sections, sections_json, validate_config
-from bubblerep.params import canonical_json
+from bubblerep.params import canonical_json, results_only
 
 # the bubblerep command of the interpreter running Snakemake (no activated environment needed)
 BUBBLEREP = f'"{sys.executable}" -m bubblerep'
@@ -22,17 +22,7 @@ def stage_source(command, *modules):
     return sources.stage_hash(command, *modules)
 
 
-# keys that change how a job runs, not what it computes: kept out of the hashed params
-# (env.threads comes from the rule's threads, the checkpoint interval from here; the CPU and CUDA
-# backends of the velocity maps agree cell by cell, tested)
-EXECUTION_KEYS = {"env": ("threads",), "training": ("checkpoint_every_env_steps",), "velocity_map": ("backend",)}
 CHECKPOINT_EVERY = SETTINGS.training.checkpoint_every_env_steps
-
-
-def results_only(cfg):
-    """A config mapping without the execution keys."""
-    return {name: {k: v for k, v in (section or {}).items() if k not in EXECUTION_KEYS.get(name, ())}
-            if isinstance(section, dict) else section for name, section in cfg.items()}
 
 
 # the config with every physics and stage section resolved (defaults filled in), the run sets as given

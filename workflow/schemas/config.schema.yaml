@@ -680,6 +680,55 @@ properties:
         default: 0.05
         description: 'robustness: velocities averaged over the cells within this distance (in each amplitude)
           of the agent''s action and of the optimum bar'
+  sweep_statistics:
+    type: object
+    description: 'The ``sweep_statistics`` config section: the sweep''s findings judged on many seeds
+      (Figs. 3-4 with bands).'
+    additionalProperties: false
+    properties:
+      seeds:
+        type: array
+        items:
+          type: integer
+          minimum: 0
+        minItems: 1
+        default:
+        - 1
+        - 2
+        - 3
+        - 4
+        - 5
+        description: every sweep network is trained on each of these seeds; a seed the sweep also trains
+          is the same job
+      confidence:
+        type: number
+        minimum: 0.5
+        exclusiveMaximum: 1.0
+        default: 0.95
+        description: level of every bootstrap interval
+      bootstrap_resamples:
+        type: integer
+        minimum: 100
+        default: 10000
+        description: resamples of every bootstrap interval
+      bootstrap_seed:
+        type: integer
+        minimum: 0
+        default: 0
+        description: seeds every resampling (with the name of what it resamples)
+      curve_points:
+        type: integer
+        minimum: 2
+        default: 241
+        description: global steps at which the banded curves are evaluated
+      runs_from:
+        type: string
+        enum:
+        - trained
+        - committed
+        default: trained
+        description: 'trained: the training jobs'' logs (all of them run where missing); committed: the
+          shipped runs under docs/sweep/seeds (their configs checked against this one)'
   ablation:
     type: object
     description: 'A config section of runs: ``runs`` (name -> overrides), default ``seeds``, and the final

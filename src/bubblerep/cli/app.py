@@ -23,13 +23,15 @@ from . import (
     schema,
     simulate,
     sweep,
+    sweep_statistics,
     training,
     velocity_maps,
 )
 from .common import Parser
 
 # the order of `bubblerep --help`: the pipeline's stages as they run
-COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, velocity_maps, sweep, robustness, report,
+COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, velocity_maps, sweep, sweep_statistics,
+                   robustness, report,
                    schema)
 
 

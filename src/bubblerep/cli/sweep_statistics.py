@@ -1,0 +1,119 @@
+"""``bubblerep sweep-statistics``: the sweep's findings on many seeds (tables, verdicts) and their figures."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..params import ParameterError
+from .common import Parser, add_config_args, load_config, write_dataset
+
+
+def _logs(raw, cfg, runs_dir: Path, name: str) -> dict:
+    """run -> seed -> the job's training log (or its per-episode part), checked against today's config."""
+    from ..experiments.sweep_statistics import check_run_config
+    from ..io import load_netcdf
+    from ..params import results_only
+
+    out = {}
+    for run in cfg.sweep.runs:
+        for seed in cfg.sweep_statistics.seeds:
+            path = runs_dir / run / f"seed{seed}" / name
+            log = load_netcdf(path)
+            check_run_config(json.loads(log.attrs["config"]),
+                             cfg.sweep.run_config(results_only(raw), run, seed), str(path))
+            out.setdefault(run, {})[seed] = log
+    return out
+
+
+def _scores(cfg, scores_dir: Path) -> dict[int, tuple[float, float]]:
+    """seed -> (final-grid success, case-study cycles or NaN) of the case-study network's policies."""
+    from ..io import load_netcdf
+
+    out = {}
+    for seed in cfg.sweep_statistics.seeds:
+        grid = load_netcdf(scores_dir / f"seed{seed}" / "grid.nc")
+        speed = load_netcdf(scores_dir / f"seed{seed}" / "speed.nc")
+        cycles = float(speed.attrs["case_cycles"])
+        out[seed] = (float(grid.attrs["success_rate"]), cycles if cycles > 0 else np.nan)
+    return out
+
+
+def _summary(args: argparse.Namespace) -> int:
+    from ..experiments.sweep_statistics import markdown_tables, statistics_dataset, tables
+    from ..io import write_text
+
+    raw, cfg = load_config(args)
+    st = cfg.sweep_statistics
+    selection = json.loads(Path(args.selection).read_text())
+    selected = int(selection.get("seed", st.seeds[0]))
+    if selected not in st.seeds:
+        raise ParameterError(f"the case-study policy's seed {selected} is not among sweep_statistics.seeds "
+                             f"{list(st.seeds)}")
+    ds = statistics_dataset(_logs(raw, cfg, Path(args.runs), args.log_name), _scores(cfg, Path(args.scores)),
+                            selected, alpha=cfg.figures.ema_alpha, confidence=st.confidence,
+                            resamples=st.bootstrap_resamples, seed=st.bootstrap_seed, curve_points=st.curve_points)
+    ds.attrs["runs_from"] = f"{st.runs_from}: {args.runs}"
+    print(f"wrote {write_dataset(ds, args.out, 'Training sweep on many seeds', raw)}")
+    frames = tables(ds)
+    for name, frame in frames.items():
+        write_text(Path(args.out).with_name(f"{name}s.csv"), frame.to_csv(index=False, float_format="%.4g"))
+    write_text(Path(args.out).with_suffix(".md"), markdown_tables(frames))
+    print(frames["finding"][["finding", "verdict", "first_seed_verdict", "seeds_to_resolve"]].to_string(index=False))
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from ..io import load_netcdf
+    from ..plots import sweep_statistics as plots
+    from ..plots.style import save_figure
+
+    raw, cfg = load_config(args)
+    ds = load_netcdf(args.input)
+    st = cfg.sweep_statistics
+    fig = plots.FIGURES[args.figure](ds, confidence=st.confidence, resamples=st.bootstrap_resamples,
+                                     seed=st.bootstrap_seed)
+    for path in save_figure(fig, args.out, dpi=cfg.figures.dpi):
+        print(f"wrote {path}")
+    return 0
+
+
+def register(stages) -> None:
+    """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
+    from ..plots.sweep_statistics import FIGURES
+
+    stat = stages.add_parser(
+        "sweep-statistics", help="the sweep's findings on many seeds: intervals, P(X > Y), verdicts, banded figures",
+        description="Every sweep network on every seed of sweep_statistics.seeds: per network the mean over seeds "
+                    "with a bootstrap interval, per finding the probability of improvement with its interval, and "
+                    "a verdict from the interval (reproduced, contradicted, unresolved).")
+    actions = stat.add_subparsers(dest="statistics_stage", required=True, metavar="ACTION", parser_class=Parser)
+    summ = actions.add_parser(
+        "summary", help="the tables and the dataset the figures read",
+        description="Reads RUNS/{run}/seed{seed}/LOG_NAME for every sweep run and statistics seed (each checked "
+                    "against this config), and SCORES/seed{seed}/grid.nc and speed.nc of the case-study "
+                    "network; writes OUT (NetCDF), networks.csv, comparisons.csv, findings.csv, headlines.csv "
+                    "beside it and OUT.md.",
+        epilog="example: bubblerep sweep-statistics summary --config config/config.yaml --runs docs/sweep/seeds "
+               "--log-name episodes.nc --scores results/paper/sweep_statistics --selection "
+               "results/paper/case_study/policy.json --out statistics.nc")
+    add_config_args(summ)
+    summ.add_argument("--runs", required=True, metavar="DIR", help="folder of {run}/seed{seed}/ training outputs")
+    summ.add_argument("--log-name", default="log.nc", metavar="NAME",
+                      help="the training log's file name in each job folder (default log.nc; the committed runs: "
+                           "episodes.nc)")
+    summ.add_argument("--scores", required=True, metavar="DIR", help="folder of seed{seed}/grid.nc and speed.nc")
+    summ.add_argument("--selection", required=True, metavar="FILE.json",
+                      help="the case-study policy's selection (which seed the later stages use)")
+    summ.add_argument("--out", required=True, metavar="FILE.nc")
+    summ.set_defaults(func=_summary)
+    plot = actions.add_parser("plot", help=f"a figure from the summary's dataset: {', '.join(FIGURES)}")
+    plot.add_argument("figure", choices=tuple(FIGURES), help="; ".join(f"{k}: {v.__doc__.splitlines()[0]}"
+                                                                     for k, v in FIGURES.items()))
+    add_config_args(plot)
+    plot.add_argument("--input", required=True, metavar="FILE.nc", help="the summary's dataset")
+    plot.add_argument("--out", required=True, metavar="STEM", help="output path without extension")
+    plot.set_defaults(func=_plot)

@@ -1,0 +1,78 @@
+# The sweep on many seeds (docs "Sweep on many seeds"): every sweep network on every seed of
+# sweep_statistics.seeds (rule train; a seed the sweep also trains is the same job), the case-study
+# network's policies scored (rules policy_grid, policy_speed), then the verdicts and three figures.
+# runs_from: committed reads the shipped runs under docs/sweep/seeds instead of training.
+# Targets: sweep_statistics (not in `all`: 40 training jobs, about 410 core-minutes).
+
+STATISTICS = SETTINGS.sweep_statistics
+STATISTICS_RESULTS = RESULTS + "/sweep_statistics"
+STATISTICS_FIGURES = ("fig3_seeds", "fig4_seeds", "improvement")
+
+
+def statistics_runs():
+    """The folder of the jobs' outputs and the training log's name in it."""
+    if STATISTICS.runs_from == "committed":
+        return COMMITTED_SEEDS, "episodes.nc"
+    return SWEEP_RESULTS, "log.nc"
+
+
+def statistics_inputs(wildcards):
+    folder, log_name = statistics_runs()
+    case = f"{SWEEP_RESULTS}/{SWEEP.case_study}"
+    return {"logs": [f"{folder}/{run}/seed{seed}/{log_name}" for run in SWEEP.runs for seed in STATISTICS.seeds],
+            "grids": [f"{case}/seed{seed}/grid.nc" for seed in STATISTICS.seeds],
+            "speeds": [f"{case}/seed{seed}/speed.nc" for seed in STATISTICS.seeds],
+            "selection": rules.case_study_policy.output.selection}
+
+
+rule sweep_statistics_summary:
+    input:
+        unpack(statistics_inputs),
+    output:
+        dataset=STATISTICS_RESULTS + "/statistics.nc",
+        tables=[f"{STATISTICS_RESULTS}/{name}s.csv" for name in ("network", "comparison", "finding", "headline")],
+        markdown=STATISTICS_RESULTS + "/statistics.md",
+    log:
+        LOGS + "/sweep_statistics.log",
+    benchmark:
+        LOGS + "/sweep_statistics.benchmark.tsv"
+    threads: 1
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "randomization", "agent", "training", "figures",
+                            "sweep", "sweep_statistics"),
+        source=stage_source("sweep_statistics", "experiments.sweep_statistics"),
+        runs=lambda w: statistics_runs()[0],
+        log_name=lambda w: statistics_runs()[1],
+        scores=f"{SWEEP_RESULTS}/{SWEEP.case_study}",
+    shell:
+        "{BUBBLEREP} sweep-statistics summary --config-json {params.config:q} --runs {params.runs:q} "
+        "--log-name {params.log_name} --scores {params.scores} --selection {input.selection} "
+        "--out {output.dataset} > {log} 2>&1"
+
+
+rule sweep_statistics_figure:
+    input:
+        rules.sweep_statistics_summary.output.dataset,
+    output:
+        figure=[report(f"{FIGURES}/{{figure}}.png", caption=os.path.join(REPORT, "sweep_statistics.rst"),
+                       category="Training"), f"{FIGURES}/{{figure}}.pdf"],
+    log:
+        LOGS + "/{figure}.log",
+    benchmark:
+        LOGS + "/{figure}.benchmark.tsv"
+    wildcard_constraints:
+        figure="|".join(STATISTICS_FIGURES),
+    threads: 1
+    params:
+        config=stage_config("figures", "sweep_statistics"),
+        source=stage_source("sweep_statistics", "plots.sweep_statistics"),
+        stem=lambda wildcards, output: os.path.splitext(output.figure[0])[0],
+    shell:
+        "{BUBBLEREP} sweep-statistics plot {wildcards.figure} --config-json {params.config:q} --input {input} "
+        "--out {params.stem} > {log} 2>&1"
+
+
+rule sweep_statistics:
+    input:
+        rules.sweep_statistics_summary.output,
+        expand(rules.sweep_statistics_figure.output.figure, figure=STATISTICS_FIGURES),
