@@ -39,10 +39,11 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
                    "push_pa_steps": 2, "push_max_steps": 2, "search_candidates": 2, "search_map_points": 2,
                    "case_max_steps": 3},
     "velocity_map": {"pa0_points": 3, "pa1_points": 2, "backend": "cpu"},
+    "sweep_statistics": {"seeds": [1, 2], "bootstrap_resamples": 200, "curve_points": 11},
     "robustness": {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [0.05], "amplitude_error_levels": [0.1],
                    "position_noise_levels": [0.002], "noise_seeds": [1]},
 }
-TARGETS = ("all", "learning_ablation")
+TARGETS = ("all", "learning_ablation", "sweep_statistics")
 pytestmark = pytest.mark.slow  # every test here runs Snakemake; most need the tiny run (about 3 minutes)
 
 
@@ -209,6 +210,37 @@ def test_tiny_sweep_trains_every_run_renders_figs_3_4_and_picks_the_case_study(w
     assert selection["run"] == "tanh_16_16" and selection["seed"] in (1, 2)
     chosen = root / "tanh_16_16" / f"seed{selection['seed']}" / "policy.pt"
     assert (workdir / "results" / "tiny" / "case_study" / "policy.pt").read_bytes() == chosen.read_bytes()
+
+
+def test_tiny_sweep_statistics_and_the_same_numbers_from_the_shipped_runs(workdir, tmp_path):
+    """Every run on both seeds (the sweep's seed-1 jobs reused), the tables and figures; then the jobs shipped
+    as a committed folder give the same dataset (the committed path reads what the trained one read)."""
+    import xarray as xr
+
+    from bubblerep.experiments.sweep_statistics import NOT_COMPUTED, tables
+
+    root = workdir / "results" / "tiny"
+    ds = load_netcdf(root / "sweep_statistics" / "statistics.nc")
+    assert list(ds.seed.values) == [1, 2] and ds.final_ema_return.notnull().all()
+    frames = tables(ds)
+    assert (frames["finding"].verdict == NOT_COMPUTED).all()  # the tiny sweep trains none of the paper's networks
+    assert frames["headline"].seeds.tolist() == [2, 2]
+    for stem in ("fig3_seeds", "fig4_seeds", "improvement"):
+        assert (workdir / "figures" / "tiny" / f"{stem}.png").stat().st_size > 1000
+    config = tmp_path / "tiny.yaml"
+    config.write_text(yaml.safe_dump(TINY))
+    cli = [sys.executable, "-m", "bubblerep", "sweep-statistics"]
+    shipped = subprocess.run([*cli, "ship", "--config", str(config), "--runs", str(root / "train"),
+                              "--out", str(tmp_path / "seeds")], capture_output=True, text=True)
+    assert shipped.returncode == 0 and "6 finished jobs shipped" in shipped.stdout, shipped.stderr
+    assert (tmp_path / "seeds" / "tanh_16_16" / "seed2" / "policy.json").is_file()
+    again = subprocess.run([*cli, "summary", "--config", str(config), "--runs", str(tmp_path / "seeds"),
+                            "--log-name", "episodes.nc", "--scores", str(root / "train" / "tanh_16_16"),
+                            "--selection", str(root / "case_study" / "policy.json"),
+                            "--out", str(tmp_path / "statistics.nc")], capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr
+    committed = load_netcdf(tmp_path / "statistics.nc")
+    xr.testing.assert_identical(committed.drop_attrs(), ds.drop_attrs())
 
 
 def test_adding_a_sweep_run_trains_only_that_run(workdir):

@@ -77,10 +77,11 @@ def atomic_path(path: str | os.PathLike, suffix: str = ".tmp") -> Iterator[Path]
         raise
 
 
-def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> Path:
-    """Write ``ds`` to ``path`` atomically."""
+def write_netcdf(ds: xr.Dataset, path: str | os.PathLike, compress: bool = False) -> Path:
+    """Write ``ds`` to ``path`` atomically; ``compress``: zlib on every variable (files that are committed)."""
+    encoding = {name: {"zlib": True, "complevel": 4} for name in ds.variables} if compress else None
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
     return Path(path)
 
 

@@ -81,6 +81,34 @@ def _plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _ship(args: argparse.Namespace) -> int:
+    """Copy every finished job's per-episode log (and the case-study network's policies with their cards)."""
+    import shutil
+
+    from ..agents.policy_card import policy_card
+    from ..experiments.sweep_statistics import episode_log
+    from ..io import atomic_path, git_commit, load_netcdf, write_netcdf, write_text
+
+    raw, cfg = load_config(args)
+    shipped = 0
+    for run in cfg.sweep.runs:
+        for seed in cfg.sweep_statistics.seeds:
+            source, target = Path(args.runs) / run / f"seed{seed}", Path(args.out) / run / f"seed{seed}"
+            if not ((source / "log.nc").is_file() and (source / "policy.pt").is_file()):
+                continue
+            log = load_netcdf(source / "log.nc")
+            write_netcdf(episode_log(log), target / "episodes.nc", compress=True)
+            if run == cfg.sweep.case_study:
+                with atomic_path(target / "policy.pt", suffix=".pt") as tmp:
+                    shutil.copyfile(source / "policy.pt", tmp)
+                card = policy_card(target / "policy.pt", log, None, git_commit())
+                write_text(target / "policy.json", json.dumps(card, indent=1) + "\n")
+            shipped += 1
+            print(f"shipped {source} -> {target}")
+    print(f"{shipped} finished jobs shipped to {args.out}")
+    return 0
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     from ..plots.sweep_statistics import FIGURES
@@ -110,6 +138,18 @@ def register(stages) -> None:
                       help="the case-study policy's selection (which seed the later stages use)")
     summ.add_argument("--out", required=True, metavar="FILE.nc")
     summ.set_defaults(func=_summary)
+    ship = actions.add_parser(
+        "ship", help="copy the finished jobs' per-episode logs (and the case-study network's policies) to commit",
+        description="For every sweep run and statistics seed whose job finished under RUNS (log.nc and "
+                    "policy.pt there): OUT/{run}/seed{seed}/episodes.nc, the log's per-episode part "
+                    "(compressed); for the case-study network also policy.pt and its card policy.json. "
+                    "runs_from: committed reads them back.",
+        epilog="example: bubblerep sweep-statistics ship --config config/config.yaml --runs results/paper/train "
+               "--out docs/sweep/seeds")
+    add_config_args(ship)
+    ship.add_argument("--runs", required=True, metavar="DIR", help="the sweep's results folder")
+    ship.add_argument("--out", required=True, metavar="DIR", help="where the shipped runs go")
+    ship.set_defaults(func=_ship)
     plot = actions.add_parser("plot", help=f"a figure from the summary's dataset: {', '.join(FIGURES)}")
     plot.add_argument("figure", choices=tuple(FIGURES), help="; ".join(f"{k}: {v.__doc__.splitlines()[0]}"
                                                                      for k, v in FIGURES.items()))

@@ -94,37 +94,19 @@ def _policy_speed(args: argparse.Namespace) -> int:
 
 
 def _policy_card(args: argparse.Namespace) -> int:
-    import hashlib
     import shutil
 
-    import torch
-
+    from ..agents.policy_card import policy_card
     from ..io import git_commit, load_netcdf, write_text
 
-    spec = torch.load(args.policy, map_location="cpu", weights_only=True)
-    log, grid = load_netcdf(args.log), load_netcdf(args.grid)
-    seconds = {k.removeprefix("seconds_"): float(v) for k, v in log.attrs.items() if k.startswith("seconds_")}
-    card = {
-        "policy": Path(args.out).with_suffix(".pt").name,
-        "policy_sha256": hashlib.sha256(Path(args.policy).read_bytes()).hexdigest(),
-        "network": {"hidden_layers": spec["hidden_layers"], "activation": spec["activation"],
-                    "action_low_bar": spec["action_low"], "action_high_bar": spec["action_high"]},
-        "selection": spec["metadata"].get("selection"), "best_evaluation": spec["metadata"].get("best"),
-        "training": {"env_steps": int(log.step[-1]), "episodes": int(log.sizes["episode"]),
-                     "failed_simulations": int(log.failures[-1]), "seconds": seconds,
-                     "git_commit": log.attrs.get("git_commit"), "created": log.attrs.get("created")},
-        "grid_evaluation": {"points": int(grid.sizes["x0"]), "max_steps": int(grid.attrs["max_steps"]),
-                            "success_rate": float(grid.attrs["success_rate"]),
-                            "mean_steps_to_target": float(grid.attrs["mean_steps_to_target"])},
-        "config": json.loads(log.attrs["config"]),
-        "written_by": git_commit(),
-    }
+    card = policy_card(args.policy, load_netcdf(args.log), load_netcdf(args.grid), git_commit())
     out = Path(args.out)
+    card["policy"] = out.with_suffix(".pt").name
     if Path(args.policy).resolve() != out.with_suffix(".pt").resolve():
         out.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(args.policy, out.with_suffix(".pt"))
-    written = write_text(out, json.dumps(card, indent=1) + "\n")
-    print(f"wrote {written}")
+    text = json.dumps(card, indent=1) + "\n"
+    print(f"wrote {write_text(out, text)}")
     return 0
 
 

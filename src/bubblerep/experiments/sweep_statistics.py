@@ -38,6 +38,7 @@ from scipy import stats
 from .sweep import CONVERGED_SUCCESS, LATE_FRACTION, ema, network
 
 REPRODUCED, CONTRADICTED, UNRESOLVED = "reproduced", "contradicted", "unresolved"
+NOT_COMPUTED = "not computed"  # the sweep has no run of a network the finding names
 CHANCE = 0.5  # P(X > Y) of two networks that learn equally well
 METRICS = ("final_ema_return", "final_ema_length", "late_success_rate")
 
@@ -99,6 +100,17 @@ def label(net: Network) -> str:
     return f"{'-'.join(map(str, layers))} {'Tanh' if activation == 'tanh' else 'ReLU'}"
 
 
+def episode_log(log: xr.Dataset) -> xr.Dataset:
+    """The per-episode part of a training log (what the statistics read), its attributes kept: the per-step
+    series (losses, throughput) dropped, so that a shipped run is about a tenth of its log. The total steps
+    and failed simulations are kept as attributes ``env_steps`` and ``failed_simulations``."""
+    steps = log.sizes.get("step", 0)
+    out = log.drop_dims("step") if "step" in log.dims else log.copy()
+    out.attrs.update({"env_steps": int(log.step[-1]) if steps else 0,
+                      "failed_simulations": int(log.failures[-1]) if steps else 0})
+    return out
+
+
 def episode_metrics(log: xr.Dataset, alpha: float) -> dict[str, float]:
     """One training job's final EMA return and episode length and its late success (last 10 % of episodes)."""
     n = log.sizes["episode"]
@@ -155,9 +167,12 @@ def verdict(low: float, high: float, threshold: float, finding_above: bool) -> s
 
 
 def combined_verdict(verdicts: Sequence[str]) -> str:
-    """A finding of several comparisons: reproduced if every one is, contradicted if any is."""
+    """A finding of several comparisons: reproduced if every one is, contradicted if any is (and not computed
+    if it is not contradicted and a network it names was not trained)."""
     if any(v == CONTRADICTED for v in verdicts):
         return CONTRADICTED
+    if any(v == NOT_COMPUTED for v in verdicts):
+        return NOT_COMPUTED
     return REPRODUCED if all(v == REPRODUCED for v in verdicts) else UNRESOLVED
 
 
@@ -232,6 +247,9 @@ def comparison_table(jobs: xr.Dataset, findings: Sequence[Finding], confidence: 
     rows = []
     for finding in findings:
         for c in finding.comparisons:
+            if not has_networks(jobs, c.x, c.y):
+                rows.append(_missing(finding, f"P({label(c.x)} > {label(c.y)})", c.metric, CHANCE))
+                continue
             sign = -1.0 if c.lower_is_better else 1.0
             x, y = sign * _values(jobs, c.x, c.metric), sign * _values(jobs, c.y, c.metric)
             name = f"{label(c.x)} > {label(c.y)} on {c.metric}"
@@ -240,11 +258,28 @@ def comparison_table(jobs: xr.Dataset, findings: Sequence[Finding], confidence: 
                              min(x.size, y.size)))
         if finding.absolute is not None:
             net, metric, bound = finding.absolute
+            if not has_networks(jobs, net):
+                rows.append(_missing(finding, f"mean {metric} of {label(net)}", metric, bound))
+                continue
             values = _values(jobs, net, metric)
             point, low, high = mean_interval(values, confidence, resamples, generator(seed, f"{label(net)}/{metric}"))
             rows.append(_row(finding, f"mean {metric} of {label(net)}", metric, point, low, high, bound, False,
                              values.size))
     return pd.DataFrame(rows)
+
+
+def has_networks(jobs: xr.Dataset, *nets: Network) -> bool:
+    try:
+        for net in nets:
+            run_of(jobs, net)
+    except KeyError:
+        return False
+    return True
+
+
+def _missing(finding, quantity, metric, threshold):
+    return {"finding": finding.name, "quantity": quantity, "metric": metric, "estimate": np.nan, "low": np.nan,
+            "high": np.nan, "threshold": threshold, "seeds": 0, "verdict": NOT_COMPUTED, "seeds_to_resolve": np.nan}
 
 
 def _row(finding, quantity, metric, point, low, high, threshold, above, seeds):

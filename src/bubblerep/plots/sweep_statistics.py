@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 from ..experiments.sweep_statistics import (
     CHANCE,
     CONTRADICTED,
+    NOT_COMPUTED,
     REPRODUCED,
     UNRESOLVED,
     generator,
@@ -24,7 +25,7 @@ from ..experiments.sweep_statistics import (
 from .style import new_figure, styled
 
 PANELS = (("relu", "ReLU"), ("tanh", "Tanh"))
-VERDICT_COLORS = {REPRODUCED: "#1b7837", CONTRADICTED: "#b2182b", UNRESOLVED: "0.45"}
+VERDICT_COLORS = {REPRODUCED: "#1b7837", CONTRADICTED: "#b2182b", UNRESOLVED: "0.45", NOT_COMPUTED: "0.75"}
 
 
 def _banded(ds: xr.Dataset, variable: str, ylabel: str, confidence: float, resamples: int, seed: int) -> Figure:
@@ -100,7 +101,8 @@ def improvement(ds: xr.Dataset, *, confidence: float, resamples: int, seed: int)
     ax.set_xlim(-0.02, 1.02)
     ax.set_xlabel("P(X > Y), or the late success (its mean over seeds), with the interval over seeds")
     ax.grid(axis="x", alpha=0.3, lw=0.5)
-    handles = [ax.plot([], [], color=c, lw=2.4, label=v)[0] for v, c in VERDICT_COLORS.items()]
+    handles = [ax.plot([], [], color=c, lw=2.4, label=v)[0] for v, c in VERDICT_COLORS.items()
+               if v in set(rows.verdict)]
     ax.legend(handles=handles, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncols=3,
               title=f"{confidence:.0%} bootstrap interval; dashed: the threshold {CHANCE:g}")
     return fig

@@ -1,0 +1,42 @@
+# The documentation site: `mkdocs build --strict` writes site/ (static: open site/index.html), `mkdocs serve` to edit
+site_name: bubblerep
+site_description: Reproduction of "Position control of an acoustic cavitation bubble by reinforcement learning"
+docs_dir: docs
+site_dir: site
+use_directory_urls: false  # the built site opens from the file system, no server needed
+theme:
+  name: material
+  features: [navigation.sections, navigation.top, content.code.copy, search.highlight]
+  palette: {scheme: default, primary: indigo}
+plugins: [search]
+markdown_extensions:
+  - tables
+  - toc: {permalink: true}
+  - admonition
+  - pymdownx.superfences
+  - pymdownx.arithmatex: {generic: true}
+exclude_docs: |
+  sweep/seeds/
+  stage_times/
+nav:
+  - Home: index.md
+  - Getting started: getting-started.md
+  - The pipeline and its configs: pipeline.md
+  - Cluster and GPU: cluster-gpu.md
+  - The model: model.md
+  - Simulation and solvers: solvers.md
+  - "The control problem: env and DDPG": control.md
+  - Making the agent learn: learning.md
+  - Results:
+      - Training sweep: results/sweep.md
+      - Sweep on many seeds: results/sweep-statistics.md
+      - Evaluation: results/evaluation.md
+      - Velocity maps: results/velocity-maps.md
+      - Robust control: results/robustness.md
+      - Claims: results/claims.md
+      - The paper run and stage times: results/paper-run.md
+      - Benchmarks: results/benchmarks.md
+  - Reference:
+      - Configuration: reference/configuration.md
+      - Command line: reference/cli.md
+  - Development: development.md

@@ -1,0 +1,49 @@
+"""A shipped policy's card: what it is, how it was trained, how it scored, and the config it was trained on.
+
+The card is a JSON file beside the policy (``models/NAME.json`` beside ``models/NAME.pt``); its
+``config`` is the resolved config of the training job, from which the env the policy was trained
+on is built (docs, *Getting started*).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+import xarray as xr
+
+
+def policy_card(policy_path: str | Path, log: xr.Dataset, grid: xr.Dataset | None, written_by: str) -> dict[str, Any]:
+    """The card of the policy file ``policy_path`` trained by the job that wrote ``log``.
+
+    Args:
+        policy_path: the exported policy (``bubblerep train --policy-out``).
+        log: its training log (or its per-episode part): config, commit, seconds, episodes.
+        grid: its ``policy grid`` evaluation, or None (then the card has no ``grid_evaluation``).
+        written_by: the commit of the code writing the card.
+    """
+    import torch
+
+    spec = torch.load(policy_path, map_location="cpu", weights_only=True)
+    if "step" in log.dims:  # the whole log; its per-episode part carries the two as attributes
+        steps, failures = int(log.step[-1]), int(log.failures[-1])
+    else:
+        steps, failures = int(log.attrs["env_steps"]), int(log.attrs["failed_simulations"])
+    seconds = {k.removeprefix("seconds_"): float(v) for k, v in log.attrs.items() if k.startswith("seconds_")}
+    card = {
+        "policy": Path(policy_path).name,
+        "policy_sha256": hashlib.sha256(Path(policy_path).read_bytes()).hexdigest(),
+        "network": {"hidden_layers": spec["hidden_layers"], "activation": spec["activation"],
+                    "action_low_bar": spec["action_low"], "action_high_bar": spec["action_high"]},
+        "selection": spec["metadata"].get("selection"), "best_evaluation": spec["metadata"].get("best"),
+        "training": {"env_steps": steps, "episodes": int(log.sizes["episode"]), "failed_simulations": failures,
+                     "seconds": seconds, "git_commit": log.attrs.get("git_commit"),
+                     "created": log.attrs.get("created")},
+    }
+    if grid is not None:
+        card["grid_evaluation"] = {"points": int(grid.sizes["x0"]), "max_steps": int(grid.attrs["max_steps"]),
+                                   "success_rate": float(grid.attrs["success_rate"]),
+                                   "mean_steps_to_target": float(grid.attrs["mean_steps_to_target"])}
+    return {**card, "config": json.loads(log.attrs["config"]), "written_by": written_by}
