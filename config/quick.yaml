@@ -1,7 +1,8 @@
 # The same DAG as config/config.yaml in a few minutes (first contact, CI):
 #   snakemake --cores 2 all --configfile config/quick.yaml
-# Only the sizes shrink; the physics and the solver are the paper's. Keys not given here
-# take the defaults in src/bubblerep, which are the paper's values.
+# Only the sizes shrink: the physics, the solver, the reward and the optimizer are the paper
+# config's (set below where they are not the package defaults); other keys not given here take
+# the package defaults (docs/reference/configuration.md).
 
 run_name: quick                  # outputs under results/quick/ etc.: the paper run stays
 
@@ -16,6 +17,17 @@ bifurcation:
 
 figures:
   dpi: 150
+  fig4_best_by: return           # as the paper config
+
+solver:
+  method: dop853                 # as the paper config
+
+env:                             # the paper config's terminal reward
+  success_reward: 100.0
+  failure_penalty: -100.0
+
+agent:
+  fused_adam: true               # as the paper config
 
 training:
   total_env_steps: 2000          # paper-scale training takes hours: see README
@@ -23,6 +35,7 @@ training:
   learning_starts: 256
   eval_every_env_steps: 1000
   eval_grid_points: 3
+  policy_selection: best         # as the paper config
 
 # sweep: not given, so the paper's eight networks (one seed each), each trained as above
 
@@ -46,9 +59,11 @@ ablation:                        # snakemake learning_ablation --configfile conf
   eval_grid_points: 5
   eval_max_steps: 15
   runs:
-    table1:
+    table1:                      # the shaped reward alone, as the paper config's table1 row
+      env: {success_reward: 0.0, failure_penalty: -1.0}
       agent: {exploration_noise: 0.1, success_end: absorbing}
     noise_bootstrap:
+      env: {success_reward: 0.0, failure_penalty: -1.0}
       agent: {exploration_noise: 1.0, success_end: bootstrap}
 
 robustness:                      # paper: a 21 x 21 grid, 4 radius, 3 amplitude-error and 3 noise levels, 2 seeds

@@ -116,3 +116,31 @@ def test_the_figures_render(tmp_path):
     for name, plot in plots.FIGURES.items():
         written = save_figure(plot(ds, confidence=0.95, resamples=200, seed=0), tmp_path / name, dpi=60)
         assert all(p.stat().st_size > 0 for p in written)
+
+
+def test_every_shipped_run_is_the_job_todays_paper_config_would_run():
+    """The committed runs (docs/sweep/seeds, read by runs_from: committed) stay valid only while the paper
+    config trains them the same way; a policy shipped beside its log matches its card."""
+    import hashlib
+    from pathlib import Path
+
+    from bubblerep.config import read_config, validate_config
+    from bubblerep.io import load_netcdf
+    from bubblerep.params import results_only
+
+    root = Path(__file__).resolve().parents[1]
+    raw = read_config(root / "config" / "config.yaml")
+    cfg = validate_config(raw)
+    shipped = sorted((root / "docs" / "sweep" / "seeds").glob("*/seed*/episodes.nc"))
+    assert shipped, "no shipped runs"
+    for path in shipped:
+        run, seed = path.parent.parent.name, int(path.parent.name.removeprefix("seed"))
+        assert run in cfg.sweep.runs and seed in cfg.sweep_statistics.seeds, path
+        log = load_netcdf(path)
+        st.check_run_config(json.loads(log.attrs["config"]), cfg.sweep.run_config(results_only(raw), run, seed),
+                            str(path))
+        assert log.attrs["trained_on"] and log.sizes["episode"] > 0 and "step" not in log.dims
+        card = path.with_name("policy.json")
+        if card.is_file():
+            assert json.loads(card.read_text())["policy_sha256"] == hashlib.sha256(
+                path.with_name("policy.pt").read_bytes()).hexdigest()

@@ -1,9 +1,11 @@
 """The whole configuration: every section, validated before any work starts.
 
 A config is a mapping of sections (``config/config.yaml`` holds the paper's
-values, every key commented). Missing sections and keys take the defaults,
-which are the paper's; an unknown section or key, or a value out of range, is
-a :class:`~bubblerep.params.ParameterError` naming it.
+settings, every key commented). Missing sections and keys take the package
+defaults (Tables 1-2 as read, the shaped reward alone and the RKCK45 pair; the
+paper config differs where its comments say, listed in docs/reference/configuration.md);
+an unknown section or key, or a value out of range, is a
+:class:`~bubblerep.params.ParameterError` naming it.
 """
 
 from __future__ import annotations
@@ -104,9 +106,11 @@ def validate_config(config: Mapping[str, Any] | None) -> Config:
     for name, value in config.items():
         if value is not None and not isinstance(value, Mapping):
             raise ParameterError(f"config section {name} must be a mapping of keys, got {value!r}")
+    # the base sections first, so that an error in one is reported there, not in the first run that reads it
+    system = System.from_dict(config)
     stages = {name: cls.from_dict(config.get(name)) for name, cls in STAGE_SECTIONS.items()}
     run_sets = {name: cls.from_dict(name, config.get(name), config) for name, cls in RUN_SET_SECTIONS.items()}
-    return Config(run_name=run_name, system=System.from_dict(config), **stages, **run_sets)
+    return Config(run_name=run_name, system=system, **stages, **run_sets)
 
 
 def resolved_sections(cfg: Config) -> dict[str, Any]:

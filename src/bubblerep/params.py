@@ -192,8 +192,9 @@ class Solver(Section):
 
     SECTION: ClassVar[str] = "solver"
     method: str = choice("rkck45", ("rkck45", "dop853"),
-                         doc="rkck45: Cash-Karp 4(5), the paper's; dop853: Dormand-Prince 8(5,3), "
-                             "fewer steps at tight tolerances (README, Solver)")
+                         doc="rkck45: Cash-Karp 4(5), the pair of the paper's GPU direct search (its environment "
+                             "stepped with SciPy's LSODA, kept as the reference); dop853: Dormand-Prince 8(5,3), "
+                             "the paper config's, fewer steps at tight tolerances (docs: Simulation and solvers)")
     atol: float = bounded(1.0e-10, 0.0, 1.0, lo_open=True)
     rtol: float = bounded(1.0e-10, 0.0, 1.0, lo_open=True)
     h_init_cycles: float = bounded(1.0e-4, 0.0, 1.0, lo_open=True, unit="cycles")

@@ -98,8 +98,9 @@ properties:
         - rkck45
         - dop853
         default: rkck45
-        description: 'rkck45: Cash-Karp 4(5), the paper''s; dop853: Dormand-Prince 8(5,3), fewer steps
-          at tight tolerances (README, Solver)'
+        description: 'rkck45: Cash-Karp 4(5), the pair of the paper''s GPU direct search (its environment
+          stepped with SciPy''s LSODA, kept as the reference); dop853: Dormand-Prince 8(5,3), the paper
+          config''s, fewer steps at tight tolerances (docs: Simulation and solvers)'
       atol:
         type: number
         exclusiveMinimum: 0.0

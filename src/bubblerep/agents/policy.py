@@ -62,6 +62,21 @@ class Policy:
     def obs_dim(self) -> int:
         return self.spec["obs_dim"]
 
+    @property
+    def config(self) -> dict[str, Any]:
+        """The resolved config of the job that trained this policy (physics, solver, env, randomisation,
+        agent, training): the one source of the env it was trained on."""
+        config = self.spec["metadata"].get("config")
+        if not config:
+            raise PolicyFileError("this policy file records no training config (exported by hand?)")
+        return config
+
+    def make_env(self):
+        """``gymnasium.make`` of the environment this policy was trained on (its own config, its TimeLimit)."""
+        from ..envs import make_env
+
+        return make_env(self.config)
+
     def __call__(self, obs) -> np.ndarray:
         obs = np.asarray(obs, np.float32)
         if obs.shape[-1] != self.obs_dim:

@@ -75,13 +75,19 @@ def cli_markdown() -> str:
     return "\n".join(lines)
 
 
+def command_name(args: argparse.Namespace) -> str:
+    """The command as typed, stage and action: ``policy act``, ``plot fig2``, ``sweep summary``."""
+    actions = [str(v) for k, v in vars(args).items() if (k.endswith("_stage") or k == "figure") and v]
+    return " ".join([args.stage, *actions[:1]])
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return args.func(args)
     except (ParameterError, FileNotFoundError) as exc:
-        print(f"bubblerep {args.stage}: error: {exc}", file=sys.stderr)
+        print(f"bubblerep {command_name(args)}: error: {exc}", file=sys.stderr)
         return 2
 
 

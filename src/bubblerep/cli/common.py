@@ -13,16 +13,20 @@ from ..config import Config, read_config, validate_config
 
 
 class Parser(argparse.ArgumentParser):
-    """Bad arguments: one line on stderr, exit status 2."""
+    """Bad arguments: one line on stderr, exit status 2 (with the parser's ``hint``, where it has one)."""
+
+    hint = ""
 
     def error(self, message: str):
-        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+        hint = f"; {self.hint}" if self.hint else ""
+        self.exit(2, f"{self.prog}: error: {message}{hint} (see --help)\n")
 
 
 def add_config_args(parser: argparse.ArgumentParser) -> None:
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--config", metavar="FILE.yaml",
-                       help="config file (e.g. config/config.yaml); missing keys take the paper's values")
+                       help="config file (config/config.yaml: the paper's settings); missing keys take the package "
+                            "defaults (docs: Configuration reference)")
     group.add_argument("--config-json", metavar="JSON", help="the same as JSON text (what the Snakemake rules pass)")
 
 

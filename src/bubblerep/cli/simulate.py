@@ -77,9 +77,10 @@ def register(stages) -> None:
                      help="initial position x/lambda0, in [0, 0.5]")
     sim.add_argument("--cycles", type=int, required=True, metavar="N", help="acoustic cycles of f0 (>= 1)")
     sim.add_argument("--solver", choices=(*METHODS, "lsoda"),
-                     help="rkck45: compiled adaptive Cash-Karp 4(5), the paper's method; dop853: compiled "
-                          "Dormand-Prince 8(5,3); lsoda: SciPy solve_ivp, the paper's path (default: the "
-                          "config's solver.method, rkck45)")
+                     help="rkck45: compiled adaptive Cash-Karp 4(5), the pair of the paper's GPU direct search; "
+                          "dop853: compiled Dormand-Prince 8(5,3), the paper config's; lsoda: SciPy solve_ivp, "
+                          "the paper's environment solver (default: the config's solver.method; rkck45 "
+                          "without a config)")
     sim.add_argument("--atol", type=float, help="absolute tolerance (default 1e-10)")
     sim.add_argument("--rtol", type=float, help="relative tolerance (default 1e-10)")
     add_config_args(sim)

@@ -51,10 +51,18 @@ def _train(args: argparse.Namespace) -> int:
 
 def _policy_act(args: argparse.Namespace) -> int:
     from ..agents.policy import load_policy
+    from ..envs.bubble_env import spaces
+    from ..envs.settings import EnvSettings
 
     policy = load_policy(args.policy)
+    obs = np.array(args.obs, np.float32)
+    space = spaces(EnvSettings.from_dict(policy.config.get("env")))[0]
+    if obs.shape == space.shape and np.isfinite(obs).all() and not space.contains(obs):
+        raise ParameterError(f"observation {args.obs} is outside the policy's observation space [{space.low[0]:g}, "
+                             f"{space.high[0]:g}] (env.observation_scale x the window in lambda0): the policy "
+                             f"never saw such a state")
     try:
-        action = policy(np.array(args.obs, np.float32))
+        action = policy(obs)
     except ValueError as exc:
         raise ParameterError(str(exc)) from None
     print(json.dumps({"obs": args.obs, "action": action.tolist()}))
@@ -140,8 +148,10 @@ def register(stages) -> None:
                                 description="Observation [4 x_T, 4 x_t, 4 x_(t-1)] (x in lambda0) -> "
                                             "[PA0, PA1] in bar, as JSON.",
                                 epilog="example: bubblerep policy act --policy p.pt --obs 0.8 0.4 0.4")
-    act.add_argument("--policy", required=True, metavar="FILE.pt")
-    act.add_argument("--obs", required=True, type=float, nargs="+", metavar="X")
+    act.add_argument("--policy", required=True, metavar="FILE.pt", help="an exported policy (models/*.pt)")
+    act.add_argument("--obs", required=True, type=float, nargs="+", metavar="X",
+                     help="the observation: scale x target, scale x now, scale x one step before (scale "
+                          "env.observation_scale, 4 in the paper config; x in lambda0, within the env window)")
     act.set_defaults(func=_policy_act)
     grid = pol_stages.add_parser(
         "grid", help="play the policy deterministically from every (x0, x_T) of a grid",
@@ -149,12 +159,12 @@ def register(stages) -> None:
                     "writes success, steps and cycles to the target, final distance and failures (NetCDF).",
         epilog="example: bubblerep policy grid --policy p.pt --config config/config.yaml --points 21 "
                "--max-steps 15 --out grid.nc")
-    grid.add_argument("--policy", required=True, metavar="FILE.pt")
+    grid.add_argument("--policy", required=True, metavar="FILE.pt", help="an exported policy (models/*.pt)")
     add_config_args(grid)
     grid.add_argument("--points", type=int, default=21, metavar="N", help="grid points per axis (default 21)")
     grid.add_argument("--max-steps", type=int, default=15, metavar="M", help="actions per episode (default 15)")
     grid.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
-    grid.add_argument("--out", required=True, metavar="FILE.nc")
+    grid.add_argument("--out", required=True, metavar="FILE.nc", help="the grid's results (NetCDF)")
     grid.set_defaults(func=_policy_grid)
 
     speed = pol_stages.add_parser(
@@ -164,11 +174,11 @@ def register(stages) -> None:
                     "steps, its mean over the cells both reach, and the case study's cycles (NetCDF).",
         epilog="example: bubblerep policy speed --policy p.pt --reference results/paper/evaluate/"
                "map_direct_search.nc --config config/config.yaml --out speed.nc")
-    speed.add_argument("--policy", required=True, metavar="FILE.pt")
+    speed.add_argument("--policy", required=True, metavar="FILE.pt", help="an exported policy (models/*.pt)")
     speed.add_argument("--reference", required=True, metavar="MAP.nc", help="the direct search's evaluation map")
     add_config_args(speed)
     speed.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
-    speed.add_argument("--out", required=True, metavar="FILE.nc")
+    speed.add_argument("--out", required=True, metavar="FILE.nc", help="the speed of control (NetCDF)")
     speed.set_defaults(func=_policy_speed)
     card = pol_stages.add_parser(
         "card", help="ship a policy: copy it beside a JSON card of its settings, training and grid score",
@@ -176,9 +186,9 @@ def register(stages) -> None:
                     "(from the training log), grid score (from a policy-grid file) and the run's config.",
         epilog="example: bubblerep policy card --policy results/paper/ablation/RUN/seed1/policy.pt "
                "--log .../log.nc --grid .../grid.nc --out models/case_study_policy.json")
-    card.add_argument("--policy", required=True, metavar="FILE.pt")
+    card.add_argument("--policy", required=True, metavar="FILE.pt", help="the exported policy to ship")
     card.add_argument("--log", required=True, metavar="FILE.nc", help="its training log")
     card.add_argument("--grid", required=True, metavar="FILE.nc", help="its policy-grid evaluation")
-    card.add_argument("--out", required=True, metavar="FILE.json")
+    card.add_argument("--out", required=True, metavar="FILE.json", help="the card; the policy is copied to FILE.pt")
     card.set_defaults(func=_policy_card)
 

@@ -9,8 +9,13 @@ ENV_ID = "bubblerep/BubblePosition-v0"
 
 
 def _parts(config):
-    from ..config import validate_config
+    """The env's objects from a config mapping or the path of a config file (YAML)."""
+    import os
 
+    from ..config import read_config, validate_config
+
+    if isinstance(config, (str, os.PathLike)):
+        config = read_config(config)
     cfg = validate_config(config)
     return cfg.system, cfg.solver, cfg.env, cfg.randomization
 

@@ -1,4 +1,4 @@
-"""The Runge-Kutta-Cash-Karp 4(5) step (the paper's method), six stages, fifth order propagated.
+"""The Runge-Kutta-Cash-Karp 4(5) step (the pair of the paper's GPU direct search), six stages, fifth order propagated.
 
 Cash & Karp, ACM TOMS 16 (1990) 201. The step controller around it is in
 :mod:`bubblerep.solvers.core`.

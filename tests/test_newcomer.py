@@ -1,0 +1,141 @@
+"""The traps a new user hit in the first hour (issue: a house a newcomer can walk into), each mended."""
+
+import subprocess
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import bubblerep  # noqa: F401  (registers the env)
+from bubblerep.agents.policy import load_policy
+from bubblerep.config import read_config, validate_config
+from bubblerep.params import ParameterError
+
+ROOT = Path(__file__).resolve().parents[1]
+ENV_ID = "bubblerep/BubblePosition-v0"
+
+
+def cli(*args):
+    """``bubblerep ARGS`` in this process (as a CompletedProcess): exit status, stdout, stderr."""
+    import contextlib
+    import io
+    import os
+
+    from bubblerep.cli import main
+
+    out, err, cwd = io.StringIO(), io.StringIO(), os.getcwd()
+    os.chdir(ROOT)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                code = main(list(args))
+            except SystemExit as exit_:
+                code = exit_.code
+    finally:
+        os.chdir(cwd)
+    return subprocess.CompletedProcess(args, code, out.getvalue(), err.getvalue())
+
+
+def test_a_shipped_policy_gives_the_env_it_was_trained_on():
+    policy = load_policy(ROOT / "models" / "case_study_policy.pt")
+    env = policy.make_env()
+    paper = validate_config(read_config(ROOT / "config" / "config.yaml"))
+    assert env.unwrapped.solver == paper.solver and env.unwrapped.settings == paper.env
+    assert env.spec.max_episode_steps == paper.env.max_episode_steps
+    obs, _ = env.reset(seed=0, options={"x0": 0.06, "x_target": 0.22})
+    for _ in range(12):
+        obs, reward, terminated, truncated, info = env.step(policy(obs))
+        if terminated or truncated:
+            break
+    assert info["success"] and reward > 100  # the paper config's terminal reward, not the package default's
+
+
+def test_gym_make_takes_a_config_path():
+    env = gym.make(ENV_ID, config=str(ROOT / "config" / "config.yaml"))
+    assert env.unwrapped.solver.method == "dop853" and env.unwrapped.settings.success_reward == 100.0
+
+
+def test_the_config_help_says_what_missing_keys_take():
+    text = cli("simulate", "--help").stdout
+    assert "package defaults" in " ".join(text.split()) and "paper's values" not in text
+
+
+@pytest.mark.parametrize("section", [{"bubble": {"equilibrium_radiu_um": 60}},
+                                     {"bubble": {"equilibrium_radius_um": -1}}])
+def test_an_error_in_a_base_section_is_reported_there(section):
+    with pytest.raises(ParameterError) as err:
+        validate_config(section)
+    assert str(err.value).startswith("unknown key(s) bubble.") or str(err.value).startswith("bubble.")
+    assert "sweep" not in str(err.value) and "runs" not in str(err.value)
+    with pytest.raises(ParameterError, match=r"^(unknown key\(s\) )?bubble\."):
+        gym.make(ENV_ID, config=section)
+
+
+def test_policy_act_refuses_an_observation_outside_the_space():
+    proc = cli("policy", "act", "--policy", "models/case_study_policy.pt", "--obs", "8.8", "2.4", "-2.4")
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.startswith("bubblerep policy act: error: observation") and len(proc.stderr.splitlines()) == 1
+
+
+def test_plot_on_the_wrong_netcdf_is_one_line_naming_what_is_missing_and_who_writes_it(tmp_path):
+    linear = tmp_path / "linear_theory.nc"
+    assert cli("linear-theory", "--config", "config/quick.yaml", "--out", str(linear)).returncode == 0
+    for figure in ("fig2", "fig5", "fig6", "fig7", "push_scan", "robustness", "linear_vs_simulated"):
+        proc = cli("plot", figure, "--input", str(linear), "--out", str(tmp_path / figure))
+        assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1, (figure, proc.stderr)
+        assert f"bubblerep plot {figure}: error:" in proc.stderr and "lacks" in proc.stderr and "rule" in proc.stderr
+    text = tmp_path / "text.nc"
+    text.write_text("not NetCDF\n")
+    proc = cli("plot", "fig1", "--input", str(text), "--out", str(tmp_path / "x"))
+    assert proc.returncode == 2 and "is not a NetCDF file" in proc.stderr and len(proc.stderr.splitlines()) == 1
+
+
+def test_each_figure_has_its_own_help_and_the_figure_goes_first():
+    help_text = cli("plot", "fig2", "--help").stdout
+    assert "bifurcation" in help_text and "usage: bubblerep plot fig2" in help_text
+    proc = cli("plot", "--input", "f.nc", "fig1", "--out", "x")
+    assert proc.returncode == 2 and "the figure comes first" in proc.stderr
+
+
+def test_every_option_of_the_policy_commands_has_help():
+    import argparse
+
+    from bubblerep.cli.app import build_parser
+
+    def actions(parser):
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for name, sub in action.choices.items():
+                    yield from ((f"{name} {n}", a) for n, a in actions(sub))
+            elif action.option_strings and action.dest != "help":
+                yield "", action
+
+    missing = [f"{where} {a.option_strings[0]}" for where, a in actions(build_parser())
+               if where.startswith("policy") and not a.help]
+    assert not missing, missing
+
+
+def test_the_solver_is_named_alike_everywhere():
+    texts = [cli("simulate", "--help").stdout, (ROOT / "config" / "config.yaml").read_text(),
+             (ROOT / "docs" / "reference" / "configuration.md").read_text()]
+    for text in texts:
+        flat = " ".join(text.split())
+        assert "GPU direct search" in flat and "Cash-Karp 4(5), the paper's method" not in flat
+
+
+def test_license_and_citation_are_there():
+    import yaml
+
+    assert "MIT License" in (ROOT / "LICENSE").read_text()
+    citation = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    assert citation["cff-version"] and citation["preferred-citation"]["journal"] == "Ultrasonics Sonochemistry"
+    assert citation["version"] == bubblerep.__version__
+
+
+def test_the_quick_config_changes_only_sizes():
+    quick = validate_config(read_config(ROOT / "config" / "quick.yaml"))
+    paper = validate_config(read_config(ROOT / "config" / "config.yaml"))
+    for section in ("system", "solver", "env", "agent", "randomization"):
+        assert getattr(quick, section) == getattr(paper, section), section
+    assert np.isclose(quick.training.total_env_steps, 2000)
