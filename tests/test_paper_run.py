@@ -1,4 +1,4 @@
-"""docs/paper_run.json, the record of the committed paper run, and the README's account of it."""
+"""docs/paper_run.json, the record of the committed paper run, and the documentation's account of it."""
 
 import datetime as dt
 import json
@@ -27,9 +27,8 @@ def test_the_record_has_every_field_and_they_agree():
     assert len(read_benchmarks(ROOT / "docs" / "stage_times")) < RECORD["jobs"]
 
 
-def test_the_readme_states_the_records_numbers():
-    readme = (ROOT / "README.md").read_text()
-    section = readme.split("## The paper run, measured", 1)[1].split("\n## ", 1)[0]
+def test_the_paper_run_page_states_the_records_numbers():
+    section = (ROOT / "docs" / "results" / "paper-run.md").read_text()
     assert f"**{minutes_text(RECORD['wall_seconds'])}**" in section
     assert f"commit `{RECORD['commit'][:7]}`" in section
     assert f"{RECORD['jobs']} jobs" in section

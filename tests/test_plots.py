@@ -69,3 +69,80 @@ def test_ablation_figure_draws_a_mean_line_and_band_per_run():
     assert [line.get_label() for line in top.lines] == ["a (2 seeds)", "b"]
     np.testing.assert_allclose(top.lines[0].get_ydata(), [0.05, 0.45, 0.85])
     assert len(top.collections) == 1  # the band only where there are several seeds
+
+
+def _bbox(artist, fig):
+    """The artist's extent on the drawn figure, in pixels."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    return artist.get_window_extent(canvas.get_renderer())
+
+
+def test_fig1_keeps_its_legends_off_the_curves_and_frames_the_window_swatch():
+    ds = linear_theory_dataset(System(), LinearTheorySettings(points=61))
+    fig = fig1.plot(ds)
+    top = fig.axes[0]
+    legend = top.get_legend()
+    assert _bbox(legend, fig).y0 >= _bbox(top, fig).y1 - 1  # above the panel, not over the f1 antinode line
+    window = [h for h in legend.legend_handles if h.get_label() == "control window"][0]
+    assert window.get_edgecolor()[3] > 0 and window.get_edgecolor()[:3] != window.get_facecolor()[:3]
+
+
+def test_fig2_draws_every_start_where_starts_coincide():
+    ds = fake_bifurcation(0.1)  # both starts end on the same states
+    sizes = [c.get_sizes()[0] for c in fig2.plot([ds]).axes[0].collections]
+    assert sizes == sorted(sizes, reverse=True) and len(set(sizes)) == len(sizes)  # rings: later ones on top
+
+
+def fake_map(points, controller):
+    grid = np.linspace(0.05, 0.25, points)
+    steps = np.ones((points, points), np.int64)
+    return xr.Dataset({"steps": (("x0", "x_target"), steps)}, coords={"x0": grid, "x_target": grid},
+                      attrs={"max_steps": 20, "controller": controller, "success_rate": 1.0})
+
+
+def test_fig5_panels_share_the_window_and_the_colorbar_ticks_are_even():
+    from bubblerep.plots import fig5
+
+    fig = fig5.plot([fake_map(101, "policy"), fake_map(11, "direct_search")])
+    panels = [ax for ax in fig.axes if ax.get_title(loc="left")]
+    assert {ax.get_xlim() for ax in panels} == {(0.05, 0.25)} and {ax.get_ylim() for ax in panels} == {(0.05, 0.25)}
+    ticks = [ax for ax in fig.axes if not ax.get_title(loc="left")][0].get_yticks()
+    assert len(set(np.round(np.diff(ticks), 9))) == 1
+
+
+def fake_case_study():
+    cycles, steps = 300, 6
+    x = np.linspace(0.05, 0.25, cycles)
+    return xr.Dataset(
+        {"pa": (("controller", "step", "component"), np.full((2, steps, 2), 0.5)),
+         "x_mean": (("controller", "cycle"), np.stack([x, np.sqrt(np.linspace(0, 1, cycles)) * 0.2 + 0.05])),
+         "cycles_needed": ("controller", [cycles, cycles]),
+         "point_step": ("point", [1, 2, 3, 6]),
+         "point_state": (("point", "state"), np.tile([1, 0, 0.1, 0, 0, 0], (4, 1)))},
+        coords={"controller": ["policy", "direct_search"], "cycle": np.arange(1, cycles + 1)},
+        attrs={"x_target": 0.25, "tolerance": 0.01, "step_cycles": 50})
+
+
+def test_fig6_keeps_the_controllers_legend_off_the_target_band():
+    from bubblerep.plots import fig6
+
+    fig = fig6.plot([fake_case_study()])
+    bottom = fig.axes[-1]
+    band = [p for p in bottom.patches if p.get_label().startswith("target")][0]
+    assert not _bbox(bottom.get_legend(), fig).overlaps(_bbox(band, fig))
+
+
+def test_fig7_draws_the_optimum_whole_at_the_edge_and_gives_the_unit():
+    from bubblerep.plots import fig7
+
+    pa = np.linspace(0, 1, 5)
+    ds = xr.Dataset({"velocity": (("pa0", "pa1"), np.outer(pa, 1 - pa) * 1e-3)}, coords={"pa0": pa, "pa1": pa},
+                    attrs={"optimum_pa_bar": [1.0, 0.0], "agent_pa_bar": [0.5, 0.5], "optimum_velocity": 6e-4,
+                           "agent_velocity": 2e-4, "state": [1, 0, 0.05, 0, 0, 0], "x_target": 0.25})
+    ax = fig7.plot([ds]).axes[0]
+    markers = [line for line in ax.lines if line.get_label().startswith(("optimum", "agent"))]
+    assert len(markers) == 2 and not any(m.get_clip_on() for m in markers)
+    assert all("lambda_0$/cycle" in m.get_label() for m in markers)

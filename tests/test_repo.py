@@ -1,5 +1,7 @@
 """The repository's promises: CI runs the README's test command verbatim."""
 
+import os
+import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -31,7 +33,7 @@ def test_the_version_is_written_once():
     assert bubblerep.__version__
 
 
-# ARCHITECTURE's picture, bottom to top; io is a utility every layer may use
+# the layers of src/bubblerep, bottom to top (docs, Development: Layout); io is a utility every layer may use
 LAYERS = ["units", "params", "sources", "io", "progress", "stage_times", "run_record", "physics", "solvers", "envs",
           "agents", "controllers", "experiments", "plots", "config", "cli", "__main__"]
 # entry points that turn a config mapping into objects (the one permitted way up)
@@ -70,26 +72,79 @@ def test_no_import_goes_up_a_layer():
 
 
 
-def _readme_block(name: str) -> str:
-    text = (ROOT / "README.md").read_text()
+DOCS = ROOT / "docs"
+
+
+def _page_block(page: str, name: str) -> str:
+    """The text between ``<!-- name: begin -->`` and ``<!-- name: end -->`` of a documentation page."""
+    text = (DOCS / page).read_text()
     begin, end = f"<!-- {name}: begin -->\n", f"<!-- {name}: end -->"
-    assert begin in text and end in text, f"README lacks the {name} block"
+    assert begin in text and end in text, f"{page} lacks the {name} block"
     return text.split(begin, 1)[1].split(end, 1)[0]
 
 
-def test_the_readme_embeds_the_committed_claims_table():
-    assert _readme_block("claims") == (ROOT / "docs" / "claims.md").read_text()
+def test_the_claims_page_embeds_the_committed_claims_table():
+    assert _page_block("results/claims.md", "claims") == (DOCS / "claims.md").read_text()
 
 
-def test_the_readme_embeds_the_committed_sweep_table():
-    assert _readme_block("sweep") == (ROOT / "docs" / "sweep" / "summary.md").read_text()
+def test_the_sweep_page_embeds_the_committed_sweep_table():
+    assert _page_block("results/sweep.md", "sweep") == (DOCS / "sweep" / "summary.md").read_text()
 
 
-def test_the_readme_embeds_the_committed_controllers_table():
-    assert _readme_block("controllers") == (ROOT / "docs" / "evaluate" / "controllers.md").read_text()
+def test_the_evaluation_page_embeds_the_committed_controllers_table():
+    assert _page_block("results/evaluation.md", "controllers") == (DOCS / "evaluate" / "controllers.md").read_text()
 
 
-def test_the_readme_stage_times_are_generated_from_the_committed_benchmark_files():
+def test_the_paper_run_page_stage_times_are_generated_from_the_committed_benchmark_files():
     from bubblerep.stage_times import read_benchmarks, stage_table
 
-    assert _readme_block("stage-times") == stage_table(read_benchmarks(ROOT / "docs" / "stage_times"))
+    assert _page_block("results/paper-run.md", "stage-times") == stage_table(read_benchmarks(DOCS / "stage_times"))
+
+
+def test_the_readme_is_short_and_links_the_site():
+    readme = (ROOT / "README.md").read_text()
+    assert len(readme.splitlines()) <= 150
+    assert "mkdocs build --strict" in readme and "docs/getting-started.md" in readme
+    assert not re.search(r"\b[0-9a-f]{7}\b", readme), "the README carries no commit hashes"
+
+
+def test_the_readmes_example_runs_as_it_says(capsys):
+    block = (ROOT / "README.md").read_text().split("```python\n", 1)[1].split("```", 1)[0]
+    expected = block.rsplit("# ", 1)[1].strip().rstrip(".")
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        exec(compile(block, "README.md", "exec"), {})
+    finally:
+        os.chdir(cwd)
+    assert capsys.readouterr().out.startswith(expected)
+
+
+def test_the_documentation_site_builds_strictly(tmp_path):
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path)],
+                          cwd=ROOT, capture_output=True, text=True, env={**os.environ, "NO_MKDOCS_2_WARNING": "1"})
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert (tmp_path / "index.html").is_file() and (tmp_path / "results" / "claims.html").is_file()
+
+
+def test_the_generated_reference_pages_are_current():
+    from bubblerep.cli.app import cli_markdown
+    from bubblerep.config import read_config, schema_markdown
+
+    assert (DOCS / "reference" / "configuration.md").read_text() == schema_markdown(
+        read_config(ROOT / "config" / "config.yaml")), "run: bubblerep reference"
+    assert (DOCS / "reference" / "cli.md").read_text() == cli_markdown(), "run: bubblerep reference"
+
+
+def test_the_install_commands_take_the_lock_file_and_it_is_what_is_installed():
+    from importlib.metadata import version
+
+    readme = (ROOT / "README.md").read_text()
+    assert readme.count("pip install -q -c constraints.txt torch==2.13.0") == 2
+    pins = dict(line.split("==") for line in (ROOT / "constraints.txt").read_text().splitlines()
+                if line and not line.startswith("#"))
+    for name in ("torch", "numba", "numpy", "scipy", "gymnasium", "xarray", "snakemake"):
+        assert version(name).split("+")[0] == pins[name], name

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch
 
 from .style import COMPONENT_COLORS, new_figure, styled
 
@@ -50,10 +51,12 @@ def plot(ds: xr.Dataset) -> Figure:
                          arrowprops={"arrowstyle": "-|>", "color": COMPONENT_COLORS[comp], "lw": 1.6})
     top.set_ylim(0, 1.32)
     top.set_ylabel(r"amplitude / $P_{A,i}$ = $|\sin(k_i x)|$")
-    top.set_title(f"Linear theory, $R_0$ = {ds.attrs['equilibrium_radius_um']:g} µm "
+    fig.suptitle(f"Linear theory, $R_0$ = {ds.attrs['equilibrium_radius_um']:g} µm "
                   f"($R_{{res}}$ = {float(ds.resonance_radius[0]):.0f} µm at {float(ds.frequency[0]):g} kHz, "
                   f"{float(ds.resonance_radius[1]):.0f} µm at {float(ds.frequency[1]):g} kHz)", fontsize=9)
-    top.legend(loc="lower center")
+    # one legend below the axes, clear of the curves, the antinode lines and the window; the window's
+    # swatch framed, since its grey alone vanishes on the legend's white
+    window = Patch(facecolor="0.92", edgecolor="0.45", lw=0.8, label="control window")
 
     scale = 1e3  # mm/s
     for i, comp in enumerate(components):
@@ -67,5 +70,8 @@ def plot(ds: xr.Dataset) -> Figure:
     bottom.set_xlabel(r"$x/\lambda_0$")
     bottom.set_ylabel("linear drift velocity (mm/s)")
     bottom.set_xlim(0, float(x[-1]))
+    handles, labels = top.get_legend_handles_labels()
+    top.legend(handles=[h for h, lab in zip(handles, labels) if lab != "control window"] + [window],
+               loc="lower center", bbox_to_anchor=(0.5, 1.0), ncols=3, fontsize=7)
     fig.legend(*bottom.get_legend_handles_labels(), loc="outside lower center", ncols=4, fontsize=7)
     return fig

@@ -22,9 +22,12 @@ def _panel(ax, ds: xr.Dataset) -> None:
     pa0 = ds.pa0.values
     x0 = ds.x0.values
     colors = colormaps["viridis"](np.linspace(0.0, 0.9, x0.size))
+    # where the starts share an end state their points coincide: the first start draws the largest
+    # marker, each later one a smaller one on top, so every start stays visible as a ring
+    sizes = 2.0 + 3.0 * np.arange(x0.size)[::-1]
     for j, color in enumerate(colors):
         values = ds.x_mean.isel(x0=j).values  # (pa0, cycle)
-        ax.scatter(np.repeat(pa0, values.shape[1]), values.ravel(), s=2.0, color=color, lw=0,
+        ax.scatter(np.repeat(pa0, values.shape[1]), values.ravel(), s=sizes[j], color=color, lw=0,
                    rasterized=True, label=f"$x_0/\\lambda_0$ = {x0[j]:g}")
     finite = ds.x_mean.values[np.isfinite(ds.x_mean.values)]
     y_top = 0.3 if finite.size == 0 or finite.max() < 0.28 else 0.51
@@ -64,7 +67,7 @@ def plot(datasets: Sequence[xr.Dataset]) -> Figure:
         _panel(ax, ds)
     first = datasets[0]
     axes[-1].set_xlabel(r"$P_{A0}$ (bar)")
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", markerscale=3, fontsize=7,
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", markerscale=1, fontsize=7,
                ncols=min(5, first.x0.size))
     fig.suptitle(f"Mean position over the last {first.sizes['cycle']} of "
                  f"{first.attrs['transient_cycles'] + first.sizes['cycle']} cycles from rest "

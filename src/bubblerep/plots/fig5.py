@@ -26,6 +26,9 @@ def plot(maps: Sequence[xr.Dataset]) -> Figure:
     axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
     cmap = colormaps["viridis"].resampled(max_steps).with_extremes(bad="0.85")
     norm = BoundaryNorm(np.arange(0.5, max_steps + 1.5), cmap.N)
+    # every panel on the window itself: a coarse map's edge cells extend half a cell beyond it
+    lo = min(float(ds.x0.min()) for ds in maps)
+    hi = max(float(ds.x0.max()) for ds in maps)
     for ax, ds in zip(axes, maps):
         steps = np.where(ds.steps.values > 0, ds.steps.values, np.nan).T  # rows: x_T
         x0, xt = ds.x0.values, ds.x_target.values
@@ -34,10 +37,12 @@ def plot(maps: Sequence[xr.Dataset]) -> Figure:
         ax.set_title(f"{TITLES.get(name, name)}: {ds.attrs['success_rate']:.0%} reached", loc="left")
         ax.set_xlabel("$x_0/\\lambda_0$")
         ax.set_ylabel("$x_T/\\lambda_0$")
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(lo, hi)
         ax.set_aspect("equal")
     for ax in axes[len(maps):]:
         ax.set_visible(False)
-    bar = fig.colorbar(image, ax=axes[:len(maps)].tolist(), shrink=0.8,
-                       ticks=np.unique(np.linspace(1, max_steps, min(max_steps, 8)).round()))
+    every = -(-max_steps // 8)  # evenly spaced ticks, at most about eight
+    bar = fig.colorbar(image, ax=axes[:len(maps)].tolist(), shrink=0.8, ticks=np.arange(1, max_steps + 1, every))
     bar.set_label(f"steps to the target (grey: not within {max_steps})")
     return fig

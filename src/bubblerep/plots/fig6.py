@@ -64,5 +64,6 @@ def plot(datasets: Sequence[xr.Dataset]) -> Figure:
     _position(bottom, ds, ds.controller.values, target, tol)
     bottom.set_xscale("log")
     bottom.set_xlabel("acoustic cycle (log scale)")
-    bottom.legend(loc="upper left", fontsize=7, title="every controller")
+    # lower right: every controller starts low at the left and ends in the target band at the top
+    bottom.legend(loc="lower right", fontsize=7, title="every controller")
     return fig
