@@ -37,6 +37,7 @@ nav:
       - The paper run and stage times: results/paper-run.md
       - Benchmarks: results/benchmarks.md
   - Reference:
+      - "The environment: specification": reference/environment.md
       - Configuration: reference/configuration.md
       - Command line: reference/cli.md
   - Development: development.md

@@ -28,7 +28,7 @@ model:                           # choices where the paper is silent (docs/model
 
 solver:                          # adaptive Runge-Kutta; times in acoustic cycles of f0
   method: dop853                 # Dormand-Prince 8(5,3): the paper's physics to 1e-9 lambda0 on regular
-                                 # trajectories in 1.1-1.4x less time per stage (README "The model and the
+                                 # trajectories in 1.1-1.4x less time per stage (docs/solvers.md "The model and the
                                  # solver"); rkck45: Cash-Karp 4(5), the paper's GPU direct search's pair
   atol: 1.0e-10                  # absolute tolerance (paper)
   rtol: 1.0e-10                  # relative tolerance (paper)
@@ -72,15 +72,15 @@ env:                             # the control problem (paper Section 3, Table 2
   success_tolerance_over_lambda: 0.01  # |x - x_T| below this terminates the episode (success)
   success_reward: 100.0          # added on the step that reaches the target; with failure_penalty -100 the
   failure_penalty: -100.0        # reward of a step whose simulation failed: the authors' code's terminal
-                                 # reward (README "Environment"; not in the paper, whose shaped reward alone
+                                 # reward (docs/control.md; not in the paper, whose shaped reward alone
                                  # is success_reward 0, failure_penalty -1 here)
   window_exit: clip              # bubble outside [x_min, x_max]: clip (observe the edge, go on) or terminate
   observation_scale: 4.0         # observation = 4 x/lambda0 (paper: normalised by x_max)
   threads: 1                     # numba threads of the batched environment
 
-agent:                           # DDPG: paper Table 1 (README "Making the agent learn")
+agent:                           # DDPG: paper Table 1 (docs/learning.md)
   learning_rate: 2.5e-4          # Adam, actor and critic
-  fused_adam: true               # torch's fused Adam kernel: 1.10x per update (README "Learning"); other rounding
+  fused_adam: true               # torch's fused Adam kernel: 1.10x per update (docs/learning.md); other rounding
   gamma: 0.99                    # discount factor
   batch_size: 256
   buffer_size: 10000
@@ -96,7 +96,7 @@ agent:                           # DDPG: paper Table 1 (README "Making the agent
 
 training:
   total_env_steps: 60000         # environment steps (all environments together); not given in the paper:
-                                 # the recipe's curves still rise at 30k (README "Making the agent learn")
+                                 # the recipe's curves still rise at 30k (docs/learning.md)
   num_envs: 1                    # environments stepped together in one batched call
   seed: 1                        # seeds Python, NumPy, torch, the environments and the action space
   device: auto                   # auto (CUDA if available), cpu or cuda
@@ -120,7 +120,7 @@ sweep:                           # Figs. 3-4 (paper Section 3.1): Table 1 fixed,
     relu_128:         {agent: {hidden_layers: [128], activation: relu}}
     tanh_128_128:     {agent: {hidden_layers: [128, 128], activation: tanh}}
     tanh_256_256:                # the case-study network; two seeds, since one seed in three of the recipe is
-      agent: {hidden_layers: [256, 256], activation: tanh}  # slow (README "The paper run"): both slow 1 in 9
+      agent: {hidden_layers: [256, 256], activation: tanh}  # slow (docs/results/paper-run.md): both slow 1 in 9
       seeds: [1, 2]
   case_study: tanh_256_256       # the run whose policy Figs. 5-7 use (its seed: best evaluation during training)
   case_study_policy: trained     # trained: the sweep's; committed: models/case_study_policy.pt (no training)
@@ -137,10 +137,10 @@ evaluation:                      # Figs. 5-6 (paper Section 4): the controllers 
   map_points: 101                # the map: 101 x0 times 101 x_T over the window (paper)
   max_steps: 20                  # actions per map episode: training used 12; 20 shows the paper's "< 15 steps"
   push_pa_start_bar: 0.05        # constant push, the paper's "naive approach": the amplitudes scanned on
-  push_pa_stop_bar: 1.0          # the case study; it arrives only for about 0.135-0.145 bar (README),
+  push_pa_stop_bar: 1.0          # the case study; it arrives only for about 0.135-0.145 bar (docs/results/evaluation.md),
   push_pa_steps: 96              # hence the 0.01-bar grid; the map uses the fastest
   push_max_steps: 400            # give up after 20 000 cycles
-  linear_pa_max_bar: [0.2, 0.1]  # linear feedback: [PA0, PA1] where linear theory holds within 15 % (README)
+  linear_pa_max_bar: [0.2, 0.1]  # linear feedback: [PA0, PA1] where linear theory holds within 15 % (docs/results/evaluation.md)
   search_candidates: 11          # direct search: 11 x 11 candidate pairs simulated per decision
   search_map_points: 11          # ... on its own 11 x 11 map (121 one-step simulations per decision)
   case_x0_over_lambda: 0.05      # the case study (Fig. 6): 0.05 -> 0.25
@@ -148,7 +148,7 @@ evaluation:                      # Figs. 5-6 (paper Section 4): the controllers 
   case_max_steps: 400            # steps allowed to each controller on it (the constant push needs 367)
   case_points_at_steps: [1, 2, 3, -1]  # Fig. 7's points 1-4: starts of the first three steps and of the last
 
-constant_push:                   # the paper's naive approach, two readings (README "Evaluation"); the push scan runs both
+constant_push:                   # the paper's naive approach, two readings (docs/results/evaluation.md); the push scan runs both
   rule: single_component         # the map's and the case study's constant push: this component alone (the paper's
   component: f0                  # reading; f0: 25 kHz, antinode at the case study's target 0.25); faster_component:
                                  # each step the component whose linear drift points toward the target
@@ -160,7 +160,7 @@ velocity_map:                    # Fig. 7: one step at every (PA0, PA1) from eac
   backend: auto                  # cuda where a CUDA GPU is present, else the parallel CPU driver
   neighbourhood_bar: 0.05        # robustness: mean velocity within +-0.05 bar of the agent's action / the optimum
 
-ablation:                        # the learning study (README, "Learning"): snakemake learning_ablation
+ablation:                        # the learning study (docs/learning.md): snakemake learning_ablation
   seeds: [1]                     # one seed per single change; three where it matters (below)
   eval_grid_points: 21           # final score: the exported policy from 21 x 21 (x0, x_T) pairs...
   eval_max_steps: 15             # ...at most 15 actions each (the paper's "less than 15 steps")
@@ -208,7 +208,7 @@ ablation:                        # the learning study (README, "Learning"): snak
       agent: {exploration_noise: 1.0, success_end: bootstrap, gamma: 0.9}
       training: {total_env_steps: 90000}
       seeds: [1, 2]
-    bonus_60k:                   # the recipe: the authors' code's terminal reward (README "Environment"): +100
+    bonus_60k:                   # the recipe: the authors' code's terminal reward (docs/control.md): +100
       env: {success_reward: 100.0, failure_penalty: -100.0}   # on arrival, -100 on a failed simulation, absorbing
       agent: {exploration_noise: 0.1, success_end: absorbing, gamma: 0.99}
       training: {total_env_steps: 60000}

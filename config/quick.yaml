@@ -30,7 +30,7 @@ agent:
   fused_adam: true               # as the paper config
 
 training:
-  total_env_steps: 2000          # paper-scale training takes hours: see README
+  total_env_steps: 2000          # paper-scale training takes hours: docs/learning.md
   num_envs: 4
   learning_starts: 256
   eval_every_env_steps: 1000

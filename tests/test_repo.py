@@ -137,6 +137,9 @@ def test_the_generated_reference_pages_are_current():
     assert (DOCS / "reference" / "configuration.md").read_text() == schema_markdown(
         read_config(ROOT / "config" / "config.yaml")), "run: bubblerep reference"
     assert (DOCS / "reference" / "cli.md").read_text() == cli_markdown(), "run: bubblerep reference"
+    from bubblerep.cli.reference import env_markdown
+
+    assert (DOCS / "reference" / "environment.md").read_text() == env_markdown(), "run: bubblerep reference"
 
 
 def test_the_install_commands_take_the_lock_file_and_it_is_what_is_installed():

@@ -3,7 +3,7 @@
 Each file holds one job's wall time (``s``), peak memory (``max_rss``, MB) and CPU time; a job is
 named by its file's path under the folder (``train/relu_64_64/seed1``). Jobs are grouped by
 their first path part (a stage: ``train``, ``evaluate``, ...); the table lists every job and a
-total per group and overall; above it :func:`stage_table` gives the groups alone (the README's table).
+total per group and overall; above it :func:`stage_table` gives the groups alone (the paper-run page's table).
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ def _number(text):
 
 
 def minutes_text(seconds: float) -> str:
-    """``100 min 03 s`` (whole seconds), or ``12.3 s`` under a minute: how the README writes a duration."""
+    """``100 min 03 s`` (whole seconds), or ``12.3 s`` under a minute: how the documentation writes a duration."""
     if seconds < 60:
         return f"{seconds:.1f} s"
     whole = round(seconds)

@@ -1,4 +1,4 @@
-# The learning ablation (README "Making the agent learn"): its training jobs (rule train,
+# The learning ablation (docs/learning.md): its training jobs (rule train,
 # study "ablation"), the exported policy played on the final grid and its speed of control (rules
 # policy_grid, policy_speed), then the summary table and the learning-curve figure.
 # Target: learning_ablation (not in `all`: it is the evidence for the recipe in `agent`/`training`).

@@ -375,8 +375,8 @@ properties:
       fused_adam:
         type: boolean
         default: false
-        description: 'Adam''s fused kernel (torch''s fused=True): 1.10x per update on this CPU, other
-          float rounding (README, Learning)'
+        description: 'Adam''s fused kernel (torch''s fused=True): the same update rule, other float rounding;
+          its speed is measured in docs/learning.md'
       gamma:
         type: number
         minimum: 0.0
@@ -582,7 +582,7 @@ properties:
         default:
         - 0.2
         - 0.1
-        description: 'linear feedback: [PA0, PA1] limits where linear theory holds for this bubble (README)
+        description: 'linear feedback: [PA0, PA1] limits where linear theory holds for this bubble (docs/results/evaluation.md)
           bar'
       search_candidates:
         type: integer
@@ -625,8 +625,7 @@ properties:
           -1 = the last) step'
   constant_push:
     type: object
-    description: 'The ``constant_push`` config section: the paper''s naive approach, in two readings (README,
-      *Evaluation*).'
+    description: 'The ``constant_push`` config section: the paper''s naive approach, in two readings (docs/results/evaluation.md).'
     additionalProperties: false
     properties:
       rule:
@@ -848,8 +847,8 @@ properties:
                   description: Adam, actor and critic
                 fused_adam:
                   type: boolean
-                  description: 'Adam''s fused kernel (torch''s fused=True): 1.10x per update on this CPU,
-                    other float rounding (README, Learning)'
+                  description: 'Adam''s fused kernel (torch''s fused=True): the same update rule, other
+                    float rounding; its speed is measured in docs/learning.md'
                 gamma:
                   type: number
                   minimum: 0.0

@@ -15,8 +15,8 @@ class DDPGSettings(Section):
     SECTION: ClassVar[str] = "agent"
     learning_rate: float = bounded(2.5e-4, 0.0, lo_open=True, doc="Adam, actor and critic")
     fused_adam: bool = field(default=False, metadata={
-        "doc": "Adam's fused kernel (torch's fused=True): 1.10x per update on this CPU, other float rounding "
-               "(README, Learning)"})
+        "doc": "Adam's fused kernel (torch's fused=True): the same update rule, other float rounding; "
+               "its speed is measured in docs/learning.md"})
     gamma: float = bounded(0.99, 0.0, 1.0, hi_open=True, doc="discount factor")
     batch_size: int = bounded(256, 1)
     buffer_size: int = bounded(10_000, 1, unit="transitions")

@@ -1,8 +1,21 @@
-"""``bubblerep reference``: the documentation's generated pages, the configuration and the command line."""
+"""``bubblerep reference``: the documentation's generated pages: the configuration, the command line, the env."""
 
 from __future__ import annotations
 
 import argparse
+
+
+def env_markdown() -> str:
+    """The environment's specification page: the env class's docstring, which is the specification."""
+    import inspect
+
+    from ..envs.bubble_env import BubblePositionEnv
+
+    doc = inspect.getdoc(BubblePositionEnv)
+    summary, body = doc.split("\n", 1)
+    return (f"# The environment: `bubblerep/BubblePosition-v0`\n\n*{summary}*\n\nThe docstring of "
+            f"`bubblerep.envs.bubble_env.BubblePositionEnv`, written here by `bubblerep reference` (a test keeps "
+            f"it current).\n{body.replace(':class:', '').replace(':func:', '')}\n")
 
 
 def _reference(args: argparse.Namespace) -> int:
@@ -12,6 +25,7 @@ def _reference(args: argparse.Namespace) -> int:
 
     print(f"wrote {write_text(args.config_md, schema_markdown(read_config(args.paper_config)))}")
     print(f"wrote {write_text(args.cli_md, cli_markdown())}")
+    print(f"wrote {write_text(args.env_md, env_markdown())}")
     return 0
 
 
@@ -29,4 +43,6 @@ def register(stages) -> None:
                      help="the configuration page (default docs/reference/configuration.md)")
     ref.add_argument("--cli-md", default="docs/reference/cli.md", metavar="FILE.md",
                      help="the command-line page (default docs/reference/cli.md)")
+    ref.add_argument("--env-md", default="docs/reference/environment.md", metavar="FILE.md",
+                     help="the environment's specification page (default docs/reference/environment.md)")
     ref.set_defaults(func=_reference)

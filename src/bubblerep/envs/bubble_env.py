@@ -61,12 +61,72 @@ def step_outcome(settings: EnvSettings, x_new, x_target, status):
 
 
 class BubblePositionEnv(gym.Env):
-    """Move the bubble to the target: one bubble of ``system``, integrated with ``solver`` (default: the paper's).
+    """Move one acoustic cavitation bubble to a target position with two standing waves.
 
-    From a config mapping (sections liquid, bubble, drive, model, solver, env):
-    ``gymnasium.make("bubblerep/BubblePosition-v0", config=...)`` or
-    :func:`bubblerep.envs.make_env`. Truncation at ``settings.max_episode_steps``
-    comes from the TimeLimit wrapper that ``make`` adds.
+    A gas bubble of equilibrium radius R0 (``bubble.equilibrium_radius_um``, 60 µm) in water sits in
+    a dual-frequency standing wave, f0 = 25 kHz and f1 = 2 f0, both with a pressure node at x = 0. Every
+    step the agent sets the two pressure amplitudes, held for ``env.step_cycles`` (50) acoustic cycles
+    of f0, and the coupled radial (Keller-Miksis) and translational (primary Bjerknes force, Levich
+    drag) dynamics are integrated from the carried state, so the steps of an episode are one continuous
+    trajectory (docs/model.md). The paper's Section 3 and Table 2 are the defaults.
+
+    **Action space**: ``Box(pa_min_bar, pa_max_bar, (2,), float32)``, default [0, 1] bar; values
+    outside are clipped.
+
+    | index | action | unit |
+    |---|---|---|
+    | 0 | PA0, the amplitude of the f0 component | bar |
+    | 1 | PA1, the amplitude of the f1 component | bar |
+
+    **Observation space**: ``Box(s x_min, s x_max, (3,), float32)`` with s = ``env.observation_scale``
+    (4 = 1 / x_max: [0.2, 1]); every position in λ0 and clipped to the window [x_min, x_max] =
+    [``env.x_min_over_lambda``, ``env.x_max_over_lambda``] = [0.05, 0.25].
+
+    | index | observation |
+    |---|---|
+    | 0 | s x_T, the target |
+    | 1 | s x_t, the position now (at the end of the step) |
+    | 2 | s x_{t-1}, the position one step before (at reset: x_0) |
+
+    With ``randomization.position_noise_over_lambda`` / ``position_offset_over_lambda`` the observed
+    positions carry Gaussian noise and a per-episode offset; the reward uses the true ones.
+
+    **Reward**, with d = |x_T - x_t| and d_max = max(x_max - x_T, x_T - x_min):
+
+    * a step that simulated: r = 1 - (d / d_max)^k (k = ``env.reward_exponent``, 0.2), plus
+      ``env.success_reward`` on the step that reaches the target (package default 0: the paper's shaped
+      reward alone; the paper config: +100, the authors' code's terminal reward);
+    * a step whose simulation failed (a non-finite state, a step-size underflow, the step budget
+      spent): r = ``env.failure_penalty`` (package default -1; the paper config: -100);
+    * with ``env.window_exit: terminate``, a step that leaves the window: r = ``env.failure_penalty``.
+
+    **Starting state**: the bubble at rest (R = R0, dR/dt = 0, dx/dt = 0) at x_0, acoustic phase 0;
+    x_0 and x_T uniform in the window from the env's ``np_random`` (both always drawn, so fixing one
+    keeps the stream), or fixed by ``reset(options={"x0": ..., "x_target": ...})``. Under
+    randomisation R0 is drawn per episode (``randomization.radius_relative_spread``).
+
+    **Episode end**: *terminated* when |x_T - x_t| < ``env.success_tolerance_over_lambda`` (0.01 λ0),
+    when the simulation failed, or (``window_exit: terminate``) when the bubble left the window;
+    *truncated* after ``env.max_episode_steps`` (12) steps by the TimeLimit of ``gymnasium.make`` /
+    :func:`bubblerep.envs.make_env`.
+
+    **info**: ``x`` (true position, λ0), ``x_target``, ``radius_um`` (the episode's R0); after a step
+    also ``pa_bar`` (the clipped action), ``pa_applied_bar`` (with the amplitude error),
+    ``x_mean_cycles`` (the per-cycle mean positions of the step), ``r_min``, ``r_max`` (R/R0 over the
+    step), ``solver_steps``, ``status`` (the solver's), ``success``, ``failed``, ``left_window``.
+
+    **Arguments**: ``gymnasium.make("bubblerep/BubblePosition-v0", config=...)`` with a config mapping
+    or the path of a YAML file; the sections read are ``liquid``, ``bubble``, ``drive``, ``model``
+    (the physics), ``solver`` (``method``: rkck45 or dop853, tolerances), ``env`` (every key above) and
+    ``randomization``; missing keys take the package defaults (docs/reference/configuration.md).
+    ``Policy.make_env()`` builds the env a shipped policy was trained on. The class itself takes the
+    validated objects: ``BubblePositionEnv(system, solver, settings, randomization)``. The batched
+    twin is :class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` (``gymnasium.make_vec``).
+
+    **Version history**
+
+    * v0: the paper's problem (Table 2), the shaped reward with the optional terminal reward,
+      domain randomisation off by default.
     """
 
     metadata = {"render_modes": []}

@@ -65,7 +65,7 @@ class EvaluationSettings(Section):
     push_max_steps: int = bounded(400, 1, unit="actions", doc="constant-push scan: give up after this many steps")
     linear_pa_max_bar: tuple[float, ...] = bounded(
         (0.2, 0.1), 0.0, lo_open=True, unit="bar",
-        doc="linear feedback: [PA0, PA1] limits where linear theory holds for this bubble (README)")
+        doc="linear feedback: [PA0, PA1] limits where linear theory holds for this bubble (docs/results/evaluation.md)")
     search_candidates: int = bounded(11, 2, doc="direct search: candidates^2 amplitude pairs per decision")
     search_map_points: int = bounded(11, 2, doc="direct search: its own (smaller) map")
     case_x0_over_lambda: float = bounded(0.05, 0.0, 0.5, unit="lambda0", doc="case study start (paper 0.05)")
@@ -95,7 +95,7 @@ class EvaluationSettings(Section):
 
 @dataclass(frozen=True)
 class ConstantPushSettings(Section):
-    """The ``constant_push`` config section: the paper's naive approach, in two readings (README, *Evaluation*)."""
+    """The ``constant_push`` config section: the paper's naive approach, in two readings (docs/results/evaluation.md)."""
 
     SECTION: ClassVar[str] = "constant_push"
     rule: str = choice("faster_component", ("faster_component", "single_component"),

@@ -146,7 +146,7 @@ def pick_case_study_seed(logs: Mapping[int, xr.Dataset]) -> int:
 
 
 def markdown_table(table) -> str:
-    """The README's sweep table."""
+    """The sweep page's table (docs/results/sweep.md)."""
     lines = ["| run | network | seeds | final EMA return | final EMA episode length | late success "
              "| failed sims | wall min | env steps/s | paper's finding | verdict |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
