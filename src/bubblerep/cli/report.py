@@ -55,8 +55,8 @@ def register(stages) -> None:
     st = stages.add_parser("stage-times", help="the stage-time table (Markdown) from Snakemake's benchmark files",
                            description="Reads LOGS/**/*.benchmark.tsv (every rule's benchmark: file) and prints two "
                                        "Markdown tables: per stage (jobs, summed wall and CPU time, cores busy, "
-                                       "peak memory: the paper-run page's table), then per job with a subtotal per stage "
-                                       "and the total.",
+                                       "peak memory: the paper-run page's table), then per job with a subtotal "
+                                       "per stage and the total.",
                            epilog="example: bubblerep stage-times --logs logs/paper")
     st.add_argument("--logs", required=True, metavar="DIR", help="a run's log folder, e.g. logs/paper")
     st.add_argument("--out", metavar="FILE.md", help="write here instead of printing")

@@ -85,7 +85,8 @@ def summary_table(jobs: xr.Dataset):
 
 
 def markdown_table(summary, overrides) -> str:
-    """The learning page's ablation table (docs/learning.md): ``overrides`` maps a run to its overrides (as in the config)."""
+    """The learning page's ablation table (docs/learning.md): ``overrides`` maps a run to its overrides (as in
+    the config)."""
     def settings(run):
         spec = overrides.get(run, {})
         return ", ".join(f"{k}={v}" for section in ("env", "agent", "training")

@@ -95,7 +95,8 @@ class EvaluationSettings(Section):
 
 @dataclass(frozen=True)
 class ConstantPushSettings(Section):
-    """The ``constant_push`` config section: the paper's naive approach, in two readings (docs/results/evaluation.md)."""
+    """The ``constant_push`` config section: the paper's naive approach, in two readings (docs/results/evaluation.md).
+    """
 
     SECTION: ClassVar[str] = "constant_push"
     rule: str = choice("faster_component", ("faster_component", "single_component"),
