@@ -13,10 +13,10 @@ default-resources:
   runtime: 30                    # minutes
   mem_mb: 2000
 set-resources:
-  train:                         # one training run: ~15 min on a 2.6 GHz core (README, Training sweep)
+  train:                         # one training run: ~15 min on a 2.6 GHz core (docs: Training sweep)
     runtime: 90
     mem_mb: 3000
-  ablation_grid:
+  policy_grid:
     runtime: 30
   bifurcation:                   # 755 runs x 8448 cycles on the job's threads
     runtime: 60

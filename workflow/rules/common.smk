@@ -47,3 +47,28 @@ def figure_outputs(stem, caption, category):
     """The PNG (in the report, with its caption file and category) and the PDF of a figure."""
     png = report(f"{FIGURES}/{stem}.png", caption=os.path.join(REPORT, f"{caption}.rst"), category=category)
     return [png, f"{FIGURES}/{stem}.pdf"]
+
+
+def logs(name):
+    """A job's log, LOGS/NAME.log: its output, with its progress bar."""
+    return f"{LOGS}/{name}.log"
+
+
+def benchmarks(name):
+    """A job's benchmark record, LOGS/NAME.benchmark.tsv: wall and CPU time, peak memory (docs: stage times)."""
+    return f"{LOGS}/{name}.benchmark.tsv"
+
+
+def figure_stem(wildcards, output):
+    """A figure's path without its extension: the plot command writes STEM.png and STEM.pdf."""
+    return os.path.splitext(output[0])[0]
+
+
+def figure_params(figure, module):
+    """A figure rule's params: the plot command's figure, the figures section, the hash of its plot module."""
+    return {"figure": figure, "config": stage_config("figures"), "source": stage_source("figures", module),
+            "stem": figure_stem}
+
+
+# resources: mem_mb of each kind of job: the paper run's measured peak (docs/stage_times.md) plus a quarter
+MEM_MB = {"train": 700, "evaluate": 650, "robustness": 650, "velocity_map": 500, "bifurcation": 300, "small": 500}

@@ -1,31 +1,26 @@
 # Evaluation (paper Section 4): the controllers on the (x0, x_T) map (Fig. 5), the case study
-# 0.05 -> 0.25 (Fig. 6, and the states of Fig. 7's points), the constant-push scan, and the
-# comparison table. Every rule reads exactly the case-study policy file (rule case_study_policy),
-# so retraining another run of the sweep reruns nothing here.
+# 0.05 -> 0.25 (Fig. 6, and the states of Fig. 7's points), the constant-push scan, the comparison
+# table, linear theory against the simulation; and any training job's policy scored (policy_grid,
+# policy_speed). The controllers' rules read exactly the case-study policy file (rule
+# case_study_policy), so retraining another run of the sweep reruns nothing here.
 
-EVALUATE = RESULTS + "/evaluate"
+EVALUATE = f"{RESULTS}/evaluate"
 CASE_POLICY = rules.case_study_policy.output.policy
 CONTROLLERS = ("policy", "constant_push", "linear_feedback", "direct_search")
 
 
-def controller_inputs(controller):
-    """What a controller needs besides the config: the policy, or the push scan's fastest amplitude."""
-    return {"policy": [CASE_POLICY], "constant_push": [EVALUATE + "/push_scan.nc"]}.get(controller, [])
-
-
-def controller_args(inputs):
-    names = {str(f): ("--policy" if str(f).endswith(".pt") else "--push-scan") for f in inputs}
-    return " ".join(f"{flag} {path}" for path, flag in names.items())
-
-
 rule push_scan:
+    message:
+        "Constant push on the case study: cycles to the target at every amplitude, both readings"
     output:
-        EVALUATE + "/push_scan.nc",
+        f"{EVALUATE}/push_scan.nc",
     log:
-        LOGS + "/evaluate/push_scan.log",
+        logs("evaluate/push_scan"),
     benchmark:
-        LOGS + "/evaluate/push_scan.benchmark.tsv"
+        benchmarks("evaluate/push_scan")
     threads: 2
+    resources:
+        mem_mb=MEM_MB["evaluate"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "constant_push"),
         source=stage_source("evaluate", "experiments.evaluation"),
@@ -33,39 +28,58 @@ rule push_scan:
         "{BUBBLEREP} evaluate push-scan --config-json {params.config:q} --threads {threads} --out {output} > {log} 2>&1"
 
 
+def controller_inputs(w):
+    """What a controller reads besides the config, by its option's name: the policy, or the push scan."""
+    return {"policy": {"policy": CASE_POLICY}, "constant_push": {"push_scan": rules.push_scan.output[0]}}.get(
+        w.controller, {})
+
+
+def input_options(w, input):
+    """The named inputs as command-line options: ``push_scan`` -> ``--push-scan FILE``."""
+    return " ".join(f"--{name.replace('_', '-')} {path}" for name, path in input.items())
+
+
 rule evaluation_map:
+    message:
+        "Evaluation map of the {wildcards.controller} controller: one episode from every (x0, x_T)"
     input:
-        lambda w: controller_inputs(w.controller),
+        unpack(controller_inputs),
     output:
-        EVALUATE + "/map_{controller}.nc",
+        f"{EVALUATE}/map_{{controller}}.nc",
     log:
-        LOGS + "/evaluate/map_{controller}.log",
+        logs("evaluate/map_{controller}"),
     benchmark:
-        LOGS + "/evaluate/map_{controller}.benchmark.tsv"
+        benchmarks("evaluate/map_{controller}")
     wildcard_constraints:
         controller="|".join(CONTROLLERS),
     threads: 2
+    resources:
+        mem_mb=MEM_MB["evaluate"],
     params:
         config=lambda w: stage_config(*PHYSICS_SECTIONS, "solver", "env", "agent", "evaluation",
                                       *(["constant_push"] if w.controller == "constant_push" else [])),
         source=stage_source("evaluate", "experiments.evaluation", "experiments.evaluation_map"),
-        inputs=lambda w, input: controller_args(input),
+        inputs=input_options,
     shell:
         "{BUBBLEREP} evaluate map --controller {wildcards.controller} {params.inputs} --config-json "
         "{params.config:q} --threads {threads} --out {output} > {log} 2>&1"
 
 
 rule case_study:
+    message:
+        "The case study 0.05 -> 0.25: every controller, and Fig. 7's points"
     input:
         policy=CASE_POLICY,
         push=rules.push_scan.output,
     output:
-        EVALUATE + "/case_study.nc",
+        f"{EVALUATE}/case_study.nc",
     log:
-        LOGS + "/evaluate/case_study.log",
+        logs("evaluate/case_study"),
     benchmark:
-        LOGS + "/evaluate/case_study.benchmark.tsv"
+        benchmarks("evaluate/case_study")
     threads: 2
+    resources:
+        mem_mb=MEM_MB["evaluate"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "constant_push"),
         source=stage_source("evaluate", "experiments.evaluation"),
@@ -75,17 +89,21 @@ rule case_study:
 
 
 rule controllers_table:
+    message:
+        "The controllers compared: the maps, the case study, the speed of control"
     input:
         maps=expand(rules.evaluation_map.output, controller=CONTROLLERS),
         case=rules.case_study.output,
     output:
-        csv=EVALUATE + "/controllers.csv",
-        md=EVALUATE + "/controllers.md",
+        csv=f"{EVALUATE}/controllers.csv",
+        md=f"{EVALUATE}/controllers.md",
     log:
-        LOGS + "/evaluate/controllers_table.log",
+        logs("evaluate/controllers_table"),
     benchmark:
-        LOGS + "/evaluate/controllers_table.benchmark.tsv",
+        benchmarks("evaluate/controllers_table")
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         source=stage_source("evaluate", "experiments.comparison"),
     shell:
@@ -93,18 +111,22 @@ rule controllers_table:
 
 
 rule linear_comparison:
+    message:
+        "Linear theory against the simulation: the constant push's time, predicted and simulated"
     input:
         scan=rules.push_scan.output,
-        push_map=EVALUATE + "/map_constant_push.nc",
-        policy_map=EVALUATE + "/map_policy.nc",
+        push_map=expand(rules.evaluation_map.output, controller="constant_push"),
+        policy_map=expand(rules.evaluation_map.output, controller="policy"),
         case=rules.case_study.output,
     output:
-        EVALUATE + "/linear_vs_simulated.nc",
+        f"{EVALUATE}/linear_vs_simulated.nc",
     log:
-        LOGS + "/evaluate/linear_comparison.log",
+        logs("evaluate/linear_comparison"),
     benchmark:
-        LOGS + "/evaluate/linear_comparison.benchmark.tsv"
+        benchmarks("evaluate/linear_comparison")
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         config=stage_config(*PHYSICS_SECTIONS),
         source=stage_source("evaluate", "experiments.linear_comparison"),
@@ -114,74 +136,128 @@ rule linear_comparison:
         "--out {output} > {log} 2>&1"
 
 
-rule linear_vs_simulated:
+use rule fig1 as linear_vs_simulated with:
+    message:
+        "Figure: the constant push's time, linear theory against the simulation"
     input:
         rules.linear_comparison.output,
     output:
         figure_outputs("linear_vs_simulated", "linear_vs_simulated", "Evaluation"),
     log:
-        LOGS + "/linear_vs_simulated.log",
+        logs("linear_vs_simulated"),
     benchmark:
-        LOGS + "/linear_vs_simulated.benchmark.tsv",
-    threads: 1
+        benchmarks("linear_vs_simulated")
     params:
-        config=stage_config("figures"),
-        source=stage_source("figures", "plots.linear_vs_simulated"),
-        stem=lambda wildcards, output: os.path.splitext(output[0])[0],
-    shell:
-        "{BUBBLEREP} plot linear_vs_simulated --input {input} --out {params.stem} --config-json {params.config:q} "
-        "> {log} 2>&1"
+        **figure_params("linear_vs_simulated", "plots.linear_vs_simulated"),
 
 
-rule fig5:
+use rule fig1 as fig5 with:
+    message:
+        "Fig. 5: steps to the target over (x0, x_T), every controller"
     input:
         expand(rules.evaluation_map.output, controller=CONTROLLERS),
     output:
         figure_outputs("fig5_evaluation_map", "fig5", "Evaluation"),
     log:
-        LOGS + "/fig5.log",
+        logs("fig5"),
     benchmark:
-        LOGS + "/fig5.benchmark.tsv",
-    threads: 1
+        benchmarks("fig5")
     params:
-        config=stage_config("figures"),
-        source=stage_source("figures", "plots.fig5"),
-        stem=lambda wildcards, output: os.path.splitext(output[0])[0],
-    shell:
-        "{BUBBLEREP} plot fig5 --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"
+        **figure_params("fig5", "plots.fig5"),
 
 
-rule fig6:
+use rule fig1 as fig6 with:
+    message:
+        "Fig. 6: the case study"
     input:
         rules.case_study.output,
     output:
         figure_outputs("fig6_case_study", "fig6", "Evaluation"),
     log:
-        LOGS + "/fig6.log",
+        logs("fig6"),
     benchmark:
-        LOGS + "/fig6.benchmark.tsv",
-    threads: 1
+        benchmarks("fig6")
     params:
-        config=stage_config("figures"),
-        source=stage_source("figures", "plots.fig6"),
-        stem=lambda wildcards, output: os.path.splitext(output[0])[0],
-    shell:
-        "{BUBBLEREP} plot fig6 --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"
+        **figure_params("fig6", "plots.fig6"),
 
 
-rule push_scan_figure:
+use rule fig1 as push_scan_figure with:
+    message:
+        "Figure: the constant push, cycles against amplitude"
     input:
         rules.push_scan.output,
     output:
         figure_outputs("push_scan", "push_scan", "Evaluation"),
     log:
-        LOGS + "/push_scan_figure.log",
+        logs("push_scan_figure"),
     benchmark:
-        LOGS + "/push_scan_figure.benchmark.tsv",
-    threads: 1
+        benchmarks("push_scan_figure")
     params:
-        config=stage_config("figures"),
-        source=stage_source("figures", "plots.push_scan"),
-        stem=lambda wildcards, output: os.path.splitext(output[0])[0],
+        **figure_params("push_scan", "plots.push_scan"),
+
+
+def policy_file(w):
+    """The policy a score rule plays: the job's own, or for the sweep's shipped runs the shipped one."""
+    if w.study == "train" and SETTINGS.sweep_statistics.runs_from == "committed":
+        return f"{COMMITTED_SEEDS}/{w.run}/seed{w.seed}/policy.pt"
+    return f"{RESULTS}/{w.study}/{w.run}/seed{w.seed}/policy.pt"
+
+
+# a training job's exported policy, scored: the final grid (its run set's eval_grid_points, eval_max_steps)
+# and the speed of control (steps over the direct search's, the case study's cycles)
+rule policy_grid:
+    message:
+        "Final grid of {wildcards.study}/{wildcards.run}, seed {wildcards.seed}: the policy from every (x0, x_T)"
+    input:
+        policy_file,
+    output:
+        f"{RESULTS}/{{study}}/{{run}}/seed{{seed}}/grid.nc",
+    log:
+        logs("{study}/{run}/seed{seed}_grid"),
+    benchmark:
+        benchmarks("{study}/{run}/seed{seed}_grid")
+    wildcard_constraints:
+        study="ablation|train",
+        seed=r"\d+",
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["evaluate"],
+    params:
+        config=lambda w: run_config(w.study, w.run, w.seed),
+        source=stage_source("training", "experiments.evaluation_map", "controllers", "agents.policy"),
+        points=lambda w: STUDIES[w.study].eval_grid_points,
+        max_steps=lambda w: STUDIES[w.study].eval_max_steps,
     shell:
-        "{BUBBLEREP} plot push_scan --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"
+        "{BUBBLEREP} policy grid --policy {input} --config-json {params.config:q} --points {params.points} "
+        "--max-steps {params.max_steps} --threads {threads} --out {output} > {log} 2>&1"
+
+
+def speed_config(w):
+    """A job's resolved config with the evaluation section (the case study, the map's step limit)."""
+    return canonical_json({**json.loads(run_config(w.study, w.run, w.seed)), **json.loads(stage_config("evaluation"))})
+
+
+rule policy_speed:
+    message:
+        "Speed of control of {wildcards.study}/{wildcards.run}, seed {wildcards.seed}: against the direct search"
+    input:
+        policy=policy_file,
+        reference=expand(rules.evaluation_map.output, controller="direct_search"),
+    output:
+        f"{RESULTS}/{{study}}/{{run}}/seed{{seed}}/speed.nc",
+    log:
+        logs("{study}/{run}/seed{seed}_speed"),
+    benchmark:
+        benchmarks("{study}/{run}/seed{seed}_speed")
+    wildcard_constraints:
+        study="ablation|train",
+        seed=r"\d+",
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["evaluate"],
+    params:
+        config=speed_config,
+        source=stage_source("training", "experiments.control_speed", "agents.policy"),
+    shell:
+        "{BUBBLEREP} policy speed --policy {input.policy} --reference {input.reference} --config-json "
+        "{params.config:q} --threads {threads} --out {output} > {log} 2>&1"

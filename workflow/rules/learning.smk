@@ -7,21 +7,25 @@ ABLATION = SETTINGS.ablation
 
 
 rule learning_ablation:
+    message:
+        "The learning study: its table and learning-curve figure"
     input:
         study_files("ablation", "log.nc") + study_files("ablation", "grid.nc") + study_files("ablation", "speed.nc"),
     output:
-        csv=RESULTS + "/ablation/summary.csv",
+        csv=f"{RESULTS}/ablation/summary.csv",
         figure=figure_outputs("learning_ablation", "learning_ablation", "Training"),
     log:
-        LOGS + "/learning_ablation.log",
+        logs("learning_ablation"),
     benchmark:
-        LOGS + "/learning_ablation.benchmark.tsv",
+        benchmarks("learning_ablation")
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         config=stage_config("figures", "ablation"),
         source=stage_source("ablation", "experiments.ablation", "plots.learning_ablation"),
-        stem=lambda wildcards, output: os.path.splitext(output.figure[0])[0],
-        results=RESULTS + "/ablation",
+        stem=lambda wildcards, output: figure_stem(wildcards, output.figure),
+        results=f"{RESULTS}/ablation",
     shell:
         "{BUBBLEREP} ablation-summary --config-json {params.config:q} --results {params.results} "
         "--csv {output.csv} --figure {params.stem} > {log} 2>&1"

@@ -4,25 +4,28 @@
 
 from bubblerep.experiments.velocity_map import resolve_backend
 
-MAPS = RESULTS + "/velocity_maps"
+MAPS = f"{RESULTS}/velocity_maps"
 MAP_BACKEND = resolve_backend(SETTINGS.velocity_map.backend)
 N_POINTS = len(SETTINGS.evaluation.case_points_at_steps)
 
 
 rule velocity_map:
+    message:
+        "Velocity map from point {wildcards.point}: one step at every (PA0, PA1) ({MAP_BACKEND})"
     input:
         rules.case_study.output,
     output:
-        MAPS + "/point{point}.nc",
+        f"{MAPS}/point{{point}}.nc",
     log:
-        LOGS + "/velocity_maps/point{point}.log",
+        logs("velocity_maps/point{point}"),
     benchmark:
-        LOGS + "/velocity_maps/point{point}.benchmark.tsv"
+        benchmarks("velocity_maps/point{point}")
     wildcard_constraints:
         point=r"\d+",
     threads: 2
     resources:
         gpu=1 if MAP_BACKEND == "cuda" else 0,
+        mem_mb=MEM_MB["velocity_map"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "velocity_map"),
         source=stage_source("velocity_maps", "experiments.velocity_map", "solvers.cuda"),
@@ -33,34 +36,35 @@ rule velocity_map:
 
 
 rule velocity_summary:
+    message:
+        "The agent against the velocity maps' optimum, point by point"
     input:
         expand(rules.velocity_map.output, point=range(1, N_POINTS + 1)),
     output:
-        MAPS + "/summary.csv",
+        f"{MAPS}/summary.csv",
     log:
-        LOGS + "/velocity_maps/summary.log",
+        logs("velocity_maps/summary"),
     benchmark:
-        LOGS + "/velocity_maps/summary.benchmark.tsv",
+        benchmarks("velocity_maps/summary")
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         source=stage_source("velocity_maps", "experiments.velocity_map"),
     shell:
         "{BUBBLEREP} velocity-summary --maps {input} --csv {output} > {log} 2>&1"
 
 
-rule fig7:
+use rule fig1 as fig7 with:
+    message:
+        "Fig. 7: the velocity maps at the case study's points"
     input:
         expand(rules.velocity_map.output, point=range(1, N_POINTS + 1)),
     output:
         figure_outputs("fig7_velocity_maps", "fig7", "Velocity maps"),
     log:
-        LOGS + "/fig7.log",
+        logs("fig7"),
     benchmark:
-        LOGS + "/fig7.benchmark.tsv",
-    threads: 1
+        benchmarks("fig7")
     params:
-        config=stage_config("figures"),
-        source=stage_source("figures", "plots.fig7"),
-        stem=lambda wildcards, output: os.path.splitext(output[0])[0],
-    shell:
-        "{BUBBLEREP} plot fig7 --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"
+        **figure_params("fig7", "plots.fig7"),

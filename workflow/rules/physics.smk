@@ -2,13 +2,17 @@
 
 
 rule linear_theory:
+    message:
+        "Linear theory: the two standing waves' field and drift (Fig. 1's data)"
     output:
-        RESULTS + "/linear_theory.nc",
+        f"{RESULTS}/linear_theory.nc",
     log:
-        LOGS + "/linear_theory.log",
+        logs("linear_theory"),
     benchmark:
-        LOGS + "/linear_theory.benchmark.tsv",
+        benchmarks("linear_theory")
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "linear_theory"),
         source=stage_source("physics", "experiments.linear_theory"),
@@ -17,15 +21,19 @@ rule linear_theory:
 
 
 rule bifurcation:
+    message:
+        "Bifurcation diagram at PA1 = {wildcards.pa1} bar: every PA0 and start, transient then recorded cycles"
     output:
-        RESULTS + "/bifurcation/pa1_{pa1}bar.nc",
+        f"{RESULTS}/bifurcation/pa1_{{pa1}}bar.nc",
     log:
-        LOGS + "/bifurcation/pa1_{pa1}bar.log",
+        logs("bifurcation/pa1_{pa1}bar"),
     benchmark:
-        LOGS + "/bifurcation/pa1_{pa1}bar.benchmark.tsv",
+        benchmarks("bifurcation/pa1_{pa1}bar")
     wildcard_constraints:
         pa1=r"\d+\.\d{3}",
     threads: workflow.cores
+    resources:
+        mem_mb=MEM_MB["bifurcation"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "bifurcation"),
         source=stage_source("physics", "experiments.bifurcation"),

@@ -6,16 +6,20 @@ BENCHMARKS = os.path.join(workflow.basedir, "benchmarks", "results")
 
 
 rule claims:
+    message:
+        "The claims table: every claim of the paper against this run's results"
     input:
-        sorted({RESULTS + "/" + c.source for c in CLAIMS if not c.source.startswith("benchmarks/")}),
+        sorted({f"{RESULTS}/{c.source}" for c in CLAIMS if not c.source.startswith("benchmarks/")}),
     output:
-        csv=report(RESULTS + "/claims.csv", caption=os.path.join(REPORT, "claims.rst"), category="Claims"),
-        md=RESULTS + "/claims.md",
+        csv=report(f"{RESULTS}/claims.csv", caption=os.path.join(REPORT, "claims.rst"), category="Claims"),
+        md=f"{RESULTS}/claims.md",
     log:
-        LOGS + "/claims.log",
+        logs("claims"),
     benchmark:
-        LOGS + "/claims.benchmark.tsv"
+        benchmarks("claims")
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         source=stage_source("report", "experiments.claims"),
     shell:

@@ -8,17 +8,21 @@ ROBUST_POLICY = study_files("robustness", "policy.pt", [ROBUST_RUN])[0]
 
 
 rule robustness_stage:
+    message:
+        "Robustness: the nominal and the robust policy under every perturbation"
     input:
         nominal=rules.case_study_policy.output.policy,
         robust=ROBUST_POLICY,
     output:
-        nc=RESULTS + "/robustness/robustness.nc",
-        csv=RESULTS + "/robustness/summary.csv",
+        nc=f"{RESULTS}/robustness/robustness.nc",
+        csv=f"{RESULTS}/robustness/summary.csv",
     log:
-        LOGS + "/robustness/robustness.log",
+        logs("robustness/robustness"),
     benchmark:
-        LOGS + "/robustness/robustness.benchmark.tsv",
+        benchmarks("robustness/robustness")
     threads: 2
+    resources:
+        mem_mb=MEM_MB["robustness"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "robustness"),
         source=stage_source("robustness", "experiments.robustness", "agents.policy"),
@@ -27,19 +31,16 @@ rule robustness_stage:
         "--threads {threads} --out {output.nc} --csv {output.csv} > {log} 2>&1"
 
 
-rule robustness:
+use rule fig1 as robustness with:
+    message:
+        "Figure: success under each perturbation, both policies"
     input:
         rules.robustness_stage.output.nc,
     output:
         figure_outputs("robustness", "robustness", "Robustness"),
     log:
-        LOGS + "/robustness_figure.log",
+        logs("robustness_figure"),
     benchmark:
-        LOGS + "/robustness_figure.benchmark.tsv",
-    threads: 1
+        benchmarks("robustness_figure")
     params:
-        config=stage_config("figures"),
-        source=stage_source("figures", "plots.robustness"),
-        stem=lambda wildcards, output: os.path.splitext(output[0])[0],
-    shell:
-        "{BUBBLEREP} plot robustness --input {input} --out {params.stem} --config-json {params.config:q} > {log} 2>&1"
+        **figure_params("robustness", "plots.robustness"),

@@ -2,7 +2,7 @@
 # policy every later stage uses. Targets: fig3, fig4, sweep_summary, case_study_policy.
 
 SWEEP = SETTINGS.sweep
-SWEEP_RESULTS = RESULTS + "/train"
+SWEEP_RESULTS = f"{RESULTS}/train"
 COMMITTED_POLICY = os.path.join(workflow.basedir, "models", "case_study_policy.pt")
 SWEEP_FIGURES = {"fig3": "fig3_episodic_return", "fig4": "fig4_episode_length"}
 # the sweep section as far as the case-study policy depends on it: its own run, seeds, choice
@@ -12,44 +12,54 @@ CASE_STUDY_SECTION = canonical_json({"sweep": {
 
 
 rule sweep_summary:
+    message:
+        "The sweep's table: per network the final EMA return and length, late success, cost, the finding"
     input:
         study_files("train", "log.nc"),
     output:
-        csv=SWEEP_RESULTS + "/summary.csv",
-        md=SWEEP_RESULTS + "/summary.md",
+        csv=f"{SWEEP_RESULTS}/summary.csv",
+        md=f"{SWEEP_RESULTS}/summary.md",
     log:
-        LOGS + "/sweep_summary.log",
+        logs("sweep_summary"),
     benchmark:
-        LOGS + "/sweep_summary.benchmark.tsv"
+        benchmarks("sweep_summary")
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         config=stage_config("figures", "sweep"),
         source=stage_source("sweep", "experiments.sweep"),
+        results=SWEEP_RESULTS,
     shell:
-        "{BUBBLEREP} sweep summary --config-json {params.config:q} --results {SWEEP_RESULTS} --csv {output.csv} "
+        "{BUBBLEREP} sweep summary --config-json {params.config:q} --results {params.results} --csv {output.csv} "
         "> {log} 2>&1"
 
 
 rule sweep_figure:
+    message:
+        "Figure {wildcards.figure}: the sweep's learning curves, one seed per network as the paper drew them"
     input:
         study_files("train", "log.nc"),
     output:
         figure=[report(f"{FIGURES}/{{figure}}.png", caption=os.path.join(REPORT, "sweep_figure.rst"),
                        category="Training"), f"{FIGURES}/{{figure}}.pdf"],
     log:
-        LOGS + "/{figure}.log",
+        logs("{figure}"),
     benchmark:
-        LOGS + "/{figure}.benchmark.tsv"
+        benchmarks("{figure}")
     wildcard_constraints:
         figure="|".join(SWEEP_FIGURES.values()),
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         config=stage_config("figures", "sweep"),
-        source=lambda w: stage_source("sweep", "experiments.sweep", "plots." + w.figure.split("_")[0]),
-        stem=lambda wildcards, output: os.path.splitext(output.figure[0])[0],
+        source=lambda w: stage_source("sweep", "experiments.sweep", f"plots.{w.figure.split('_')[0]}"),
+        stem=figure_stem,
         name=lambda w: w.figure.split("_")[0],
+        results=SWEEP_RESULTS,
     shell:
-        "{BUBBLEREP} sweep plot {params.name} --config-json {params.config:q} --results {SWEEP_RESULTS} "
+        "{BUBBLEREP} sweep plot {params.name} --config-json {params.config:q} --results {params.results} "
         "--out {params.stem} > {log} 2>&1"
 
 
@@ -64,20 +74,25 @@ rule fig4:
 
 
 rule case_study_policy:
+    message:
+        "The case-study policy: the sweep's best-evaluated seed of {SWEEP.case_study}, or the shipped one"
     input:
         (study_files("train", "log.nc", [SWEEP.case_study]) + study_files("train", "policy.pt", [SWEEP.case_study])
          if SWEEP.case_study_policy == "trained" else COMMITTED_POLICY),
     output:
-        policy=RESULTS + "/case_study/policy.pt",
-        selection=RESULTS + "/case_study/policy.json",
+        policy=f"{RESULTS}/case_study/policy.pt",
+        selection=f"{RESULTS}/case_study/policy.json",
     log:
-        LOGS + "/case_study_policy.log",
+        logs("case_study_policy"),
     benchmark:
-        LOGS + "/case_study_policy.benchmark.tsv",
+        benchmarks("case_study_policy")
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         config=CASE_STUDY_SECTION,
         source=stage_source("sweep", "experiments.sweep"),
+        results=SWEEP_RESULTS,
     shell:
-        "{BUBBLEREP} sweep case-study --config-json {params.config:q} --results {SWEEP_RESULTS} "
+        "{BUBBLEREP} sweep case-study --config-json {params.config:q} --results {params.results} "
         "--committed {COMMITTED_POLICY:q} --out {output.policy} > {log} 2>&1"

@@ -5,7 +5,7 @@
 # Targets: sweep_statistics (not in `all`: 40 training jobs, about 410 core-minutes).
 
 STATISTICS = SETTINGS.sweep_statistics
-STATISTICS_RESULTS = RESULTS + "/sweep_statistics"
+STATISTICS_RESULTS = f"{RESULTS}/sweep_statistics"
 STATISTICS_FIGURES = ("fig3_seeds", "fig4_seeds", "improvement")
 
 
@@ -26,17 +26,21 @@ def statistics_inputs(wildcards):
 
 
 rule sweep_statistics_summary:
+    message:
+        "The sweep on many seeds: intervals, probabilities of improvement, verdicts"
     input:
         unpack(statistics_inputs),
     output:
-        dataset=STATISTICS_RESULTS + "/statistics.nc",
+        dataset=f"{STATISTICS_RESULTS}/statistics.nc",
         tables=[f"{STATISTICS_RESULTS}/{name}s.csv" for name in ("network", "comparison", "finding", "headline")],
-        markdown=STATISTICS_RESULTS + "/statistics.md",
+        markdown=f"{STATISTICS_RESULTS}/statistics.md",
     log:
-        LOGS + "/sweep_statistics.log",
+        logs("sweep_statistics"),
     benchmark:
-        LOGS + "/sweep_statistics.benchmark.tsv"
+        benchmarks("sweep_statistics")
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "randomization", "agent", "training", "figures",
                             "sweep", "sweep_statistics"),
@@ -51,22 +55,26 @@ rule sweep_statistics_summary:
 
 
 rule sweep_statistics_figure:
+    message:
+        "Figure {wildcards.figure}: the sweep on many seeds"
     input:
         rules.sweep_statistics_summary.output.dataset,
     output:
         figure=[report(f"{FIGURES}/{{figure}}.png", caption=os.path.join(REPORT, "sweep_statistics.rst"),
                        category="Training"), f"{FIGURES}/{{figure}}.pdf"],
     log:
-        LOGS + "/{figure}.log",
+        logs("{figure}"),
     benchmark:
-        LOGS + "/{figure}.benchmark.tsv"
+        benchmarks("{figure}")
     wildcard_constraints:
         figure="|".join(STATISTICS_FIGURES),
     threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
     params:
         config=stage_config("figures", "sweep_statistics"),
         source=stage_source("sweep_statistics", "plots.sweep_statistics"),
-        stem=lambda wildcards, output: os.path.splitext(output.figure[0])[0],
+        stem=figure_stem,
     shell:
         "{BUBBLEREP} sweep-statistics plot {wildcards.figure} --config-json {params.config:q} --input {input} "
         "--out {params.stem} > {log} 2>&1"

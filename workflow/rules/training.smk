@@ -27,17 +27,21 @@ def study_files(study, name, runs=None):
 
 
 rule train:
+    message:
+        "Training {wildcards.study}/{wildcards.run}, seed {wildcards.seed} (DDPG; resumes from its checkpoint)"
     output:
-        log=RESULTS + "/{study}/{run}/seed{seed}/log.nc",
-        policy=RESULTS + "/{study}/{run}/seed{seed}/policy.pt",
+        log=f"{RESULTS}/{{study}}/{{run}}/seed{{seed}}/log.nc",
+        policy=f"{RESULTS}/{{study}}/{{run}}/seed{{seed}}/policy.pt",
     log:
-        LOGS + "/{study}/{run}/seed{seed}.log",
+        logs("{study}/{run}/seed{seed}"),
     benchmark:
-        LOGS + "/{study}/{run}/seed{seed}.benchmark.tsv"
+        benchmarks("{study}/{run}/seed{seed}")
     wildcard_constraints:
         study="|".join(STUDIES),
         seed=r"\d+",
     threads: 1
+    resources:
+        mem_mb=MEM_MB["train"],
     priority: training_priority
     params:
         config=lambda w: run_config(w.study, w.run, w.seed),
@@ -48,61 +52,3 @@ rule train:
         "--checkpoint {params.checkpoint} --checkpoint-every {CHECKPOINT_EVERY} --resume-if-exists "
         "--threads {threads} > {log} 2>&1"
 
-
-def policy_file(w):
-    """The policy a score rule plays: the job's own, or for the sweep's committed runs the shipped one."""
-    if w.study == "train" and SETTINGS.sweep_statistics.runs_from == "committed":
-        return f"{COMMITTED_SEEDS}/{w.run}/seed{w.seed}/policy.pt"
-    return f"{RESULTS}/{w.study}/{w.run}/seed{w.seed}/policy.pt"
-
-
-# the exported policy of a job, scored: the final grid (the run set's eval_grid_points, eval_max_steps)
-# and the speed of control (steps over the direct search's, the case study's cycles)
-rule policy_grid:
-    input:
-        policy_file,
-    output:
-        RESULTS + "/{study}/{run}/seed{seed}/grid.nc",
-    log:
-        LOGS + "/{study}/{run}/seed{seed}_grid.log",
-    benchmark:
-        LOGS + "/{study}/{run}/seed{seed}_grid.benchmark.tsv",
-    wildcard_constraints:
-        study="ablation|train",
-        seed=r"\d+",
-    threads: 1
-    params:
-        config=lambda w: run_config(w.study, w.run, w.seed),
-        source=stage_source("training", "experiments.evaluation_map", "controllers", "agents.policy"),
-        points=lambda w: STUDIES[w.study].eval_grid_points,
-        max_steps=lambda w: STUDIES[w.study].eval_max_steps,
-    shell:
-        "{BUBBLEREP} policy grid --policy {input} --config-json {params.config:q} --points {params.points} "
-        "--max-steps {params.max_steps} --threads {threads} --out {output} > {log} 2>&1"
-
-
-def speed_config(w):
-    """A job's resolved config with the evaluation section (the case study, the map's step limit)."""
-    return canonical_json({**json.loads(run_config(w.study, w.run, w.seed)), **json.loads(stage_config("evaluation"))})
-
-
-rule policy_speed:
-    input:
-        policy=policy_file,
-        reference=RESULTS + "/evaluate/map_direct_search.nc",
-    output:
-        RESULTS + "/{study}/{run}/seed{seed}/speed.nc",
-    log:
-        LOGS + "/{study}/{run}/seed{seed}_speed.log",
-    benchmark:
-        LOGS + "/{study}/{run}/seed{seed}_speed.benchmark.tsv",
-    wildcard_constraints:
-        study="ablation|train",
-        seed=r"\d+",
-    threads: 1
-    params:
-        config=speed_config,
-        source=stage_source("training", "experiments.control_speed", "agents.policy"),
-    shell:
-        "{BUBBLEREP} policy speed --policy {input.policy} --reference {input.reference} --config-json "
-        "{params.config:q} --threads {threads} --out {output} > {log} 2>&1"

@@ -115,6 +115,20 @@ class DDPG:
             action = action + rng.normal(0.0, 1.0, action.shape) * std
         return np.clip(action, self.action_low, self.action_high).astype(np.float32)
 
+    def stored_transition(self, rewards: np.ndarray, terminated: np.ndarray,
+                          success: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(reward, absorbing) to store for a step, by what a reached target means (``success_end``).
+
+        ``absorbing``: the episode ended, nothing after it (the paper's termination read literally);
+        ``bootstrap``: a reached target is bootstrapped through like a truncation, so only a failure is
+        absorbing; ``hold``: absorbing, with the value of keeping the reward forever, r / (1 - gamma).
+        """
+        if self.settings.success_end == "bootstrap":
+            return rewards, terminated & ~success
+        if self.settings.success_end == "hold":
+            return np.where(success, rewards / (1.0 - self.settings.gamma), rewards), terminated
+        return rewards, terminated
+
     def _target_action(self, next_obs: torch.Tensor) -> torch.Tensor:
         action = self.actor_target(next_obs)
         if self.settings.algorithm != "td3":

@@ -32,6 +32,7 @@ from .settings import DDPGSettings, TrainingSettings
 
 
 def resolve_device(name: str) -> torch.device:
+    """``auto``: CUDA when torch sees a device, else the CPU; ``cuda`` without one is an error."""
     if name == "auto":
         return torch.device("cuda" if torch.cuda.is_available() else "cpu")
     if name == "cuda" and not torch.cuda.is_available():
@@ -39,29 +40,25 @@ def resolve_device(name: str) -> torch.device:
     return torch.device(name)
 
 
-@dataclass
-class _Log:
-    """What the loop records; becomes the training NetCDF (see :func:`log_dataset`)."""
-
-    episode_step: list[int] = field(default_factory=list)
-    episode_return: list[float] = field(default_factory=list)
-    episode_length: list[int] = field(default_factory=list)
-    episode_success: list[float] = field(default_factory=list)
-    episode_failed: list[float] = field(default_factory=list)
-    episode_final_distance: list[float] = field(default_factory=list)
-    step: list[int] = field(default_factory=list)
-    critic_loss: list[float] = field(default_factory=list)
-    actor_loss: list[float] = field(default_factory=list)
-    actor_grad_norm: list[float] = field(default_factory=list)
-    actor_saturation: list[float] = field(default_factory=list)
-    noise_std_bar: list[float] = field(default_factory=list)
-    failures: list[int] = field(default_factory=list)
-    steps_per_second: list[float] = field(default_factory=list)
-    evals: dict[str, list] = field(default_factory=lambda: {k: [] for k in _EVAL_FIELDS})
-    seconds: dict[str, float] = field(default_factory=lambda: {
-        "simulation": 0.0, "updates": 0.0, "evaluation": 0.0, "other": 0.0})
-
-
+# per episode and per global step: name -> (dim, dtype, units, long_name); the log's lists and the
+# NetCDF's variables are both made from this one table
+_LOG_FIELDS = {
+    "episode_return": ("episode", float, "1", "undiscounted episodic return"),
+    "episode_length": ("episode", np.int64, "1", "episode length in environment steps"),
+    "episode_success": ("episode", float, "1", "target reached (1), not (0), unknown (NaN)"),
+    "episode_failed": ("episode", float, "1", "simulation failed (1), not (0), unknown (NaN)"),
+    "episode_final_distance": ("episode", float, "lambda0", "|x - x_T| at the episode's end"),
+    "critic_loss": ("step", float, "1", "mean critic loss"),
+    "actor_loss": ("step", float, "1", "mean actor loss"),
+    "actor_grad_norm": ("step", float, "1", "mean actor gradient norm (before clipping)"),
+    "actor_saturation": ("step", float, "1", "fraction of actor pre-tanh outputs with |tanh| > 0.99"),
+    "noise_std_bar": ("step", float, "bar", "exploration noise std (first component)"),
+    "failures": ("step", np.int64, "1", "failed simulations so far"),
+    "steps_per_second": ("step", float, "s-1", "environment steps per second (iteration)"),
+}
+# the coordinates: the global step at each episode's end and at each iteration
+_COORDS = {"episode_end_step": ("episode", "global environment step at the episode's end"),
+           "step": ("step", "global environment step")}
 # per evaluation: name -> (long_name, units); eval_action_mean has a component axis
 _EVAL_FIELDS = {
     "eval_step": ("global environment step of the evaluation", "1"),
@@ -73,6 +70,22 @@ _EVAL_FIELDS = {
     "eval_action_mean": ("mean deterministic action over all steps taken", "bar"),
     "eval_action_at_bound": ("fraction of deterministic actions within 1% of a bound", "1"),
 }
+_UPDATE_FIELDS = ("critic_loss", "actor_loss", "actor_grad_norm", "actor_saturation")  # means over an iteration
+
+
+@dataclass
+class TrainingLog:
+    """What the loop records, one list per variable of :data:`_LOG_FIELDS`, :data:`_COORDS` and
+    :data:`_EVAL_FIELDS`, and the seconds spent per activity; :func:`log_dataset` makes the NetCDF."""
+
+    series: dict[str, list] = field(default_factory=lambda: {k: [] for k in (*_LOG_FIELDS, *_COORDS)})
+    evals: dict[str, list] = field(default_factory=lambda: {k: [] for k in _EVAL_FIELDS})
+    seconds: dict[str, float] = field(default_factory=lambda: {
+        "simulation": 0.0, "updates": 0.0, "evaluation": 0.0, "other": 0.0})
+
+    def add(self, **values) -> None:
+        for key, value in values.items():
+            self.series[key].append(value)
 
 
 @dataclass
@@ -90,47 +103,71 @@ class TrainResult:
         return self.agent.actor.state_dict()
 
 
-# per episode and per global step: name (a _Log list) -> (dim, dtype, units, long_name)
-_LOG_FIELDS = {
-    "episode_return": ("episode", float, "1", "undiscounted episodic return"),
-    "episode_length": ("episode", np.int64, "1", "episode length in environment steps"),
-    "episode_success": ("episode", float, "1", "target reached (1), not (0), unknown (NaN)"),
-    "episode_failed": ("episode", float, "1", "simulation failed (1), not (0), unknown (NaN)"),
-    "episode_final_distance": ("episode", float, "lambda0", "|x - x_T| at the episode's end"),
-    "critic_loss": ("step", float, "1", "mean critic loss"),
-    "actor_loss": ("step", float, "1", "mean actor loss"),
-    "actor_grad_norm": ("step", float, "1", "mean actor gradient norm (before clipping)"),
-    "actor_saturation": ("step", float, "1", "fraction of actor pre-tanh outputs with |tanh| > 0.99"),
-    "noise_std_bar": ("step", float, "bar", "exploration noise std (first component)"),
-    "failures": ("step", np.int64, "1", "failed simulations so far"),
-    "steps_per_second": ("step", float, "s-1", "environment steps per second (iteration)"),
-}
-
-
-def log_dataset(log: _Log) -> xr.Dataset:
+def log_dataset(log: TrainingLog) -> xr.Dataset:
+    """The training log as a Dataset: the per-episode and per-step series, the evaluations, the seconds."""
     total = sum(log.seconds.values()) or 1.0
-    data = {name: (dim, np.array(getattr(log, name), dtype), cf(units, long_name))
+    data = {name: (dim, np.array(log.series[name], dtype), cf(units, long_name))
             for name, (dim, dtype, units, long_name) in _LOG_FIELDS.items()}
     for name, (long_name, units) in _EVAL_FIELDS.items():
         if name != "eval_step":
             values = np.array(log.evals[name], float)
             dims = ("eval", "component") if name == "eval_action_mean" else ("eval",)
             data[name] = (dims, values.reshape(-1, 2) if len(dims) == 2 else values, cf(units, long_name))
+    coords = {name: (dim, np.array(log.series[name], np.int64), cf("1", long_name))
+              for name, (dim, long_name) in _COORDS.items()}
     return xr.Dataset(
         data,
-        coords={
-            "eval_step": ("eval", np.array(log.evals["eval_step"], np.int64), cf("1", _EVAL_FIELDS["eval_step"][0])),
-            "component": ("component", ["pa0", "pa1"], {"long_name": "pressure-amplitude component"}),
-            "episode_end_step": ("episode", np.array(log.episode_step, np.int64),
-                                 cf("1", "global environment step at the episode's end")),
-            "step": ("step", np.array(log.step, np.int64), cf("1", "global environment step")),
-        },
+        coords={"eval_step": ("eval", np.array(log.evals["eval_step"], np.int64),
+                              cf("1", _EVAL_FIELDS["eval_step"][0])),
+                "component": ("component", ["pa0", "pa1"], {"long_name": "pressure-amplitude component"}),
+                **coords},
         attrs={f"seconds_{k}": v for k, v in log.seconds.items()}
         | {f"fraction_{k}": v / total for k, v in log.seconds.items()},
     )
 
 
-def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: TrainingSettings):
+@dataclass
+class LoopState:
+    """What the loop carries from one iteration to the next (n environments)."""
+
+    obs: np.ndarray                 # (n, obs_dim) the observations the next actions answer
+    prev_done: np.ndarray           # (n,) the episode ended last step: the environment autoresets now
+    ep_return: np.ndarray           # (n,) the running episodes' undiscounted returns
+    ep_length: np.ndarray           # (n,) their lengths, in environment steps
+    global_step: int = 0            # environment steps so far, all environments together
+    failures: int = 0               # failed simulations so far
+    log: TrainingLog = field(default_factory=TrainingLog)
+    best_actor: dict | None = None  # the actor's weights at the best evaluation so far
+    best: dict | None = None        # that evaluation: step, success, mean steps
+
+    @classmethod
+    def start(cls, obs: np.ndarray) -> LoopState:
+        n = len(obs)
+        return cls(obs=obs, prev_done=np.zeros(n, bool), ep_return=np.zeros(n), ep_length=np.zeros(n, np.int64))
+
+
+@dataclass
+class Checkpoint:
+    """A run's whole state in one file, so that N steps, a resume and M more equal N + M straight through."""
+
+    agent: dict          # networks, targets, optimizers, update count
+    buffer: dict         # the replay buffer
+    rng: dict            # the generator of exploration, random actions and replay sampling
+    torch_rng: torch.Tensor
+    env: dict | None     # the environments' simulation state and generators
+    loop: LoopState
+    settings: dict       # the agent and training sections, for the record
+
+    def save(self, path: str | Path) -> None:
+        with atomic_path(path) as tmp:  # a job killed mid-write keeps its previous checkpoint, never a torn one
+            torch.save(vars(self), tmp)
+
+    @classmethod
+    def load(cls, path: str | Path, device: torch.device) -> Checkpoint:
+        return cls(**torch.load(path, map_location=device, weights_only=False))
+
+
+def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: TrainingSettings) -> dict[str, float]:
     """The deterministic policy on the eval grid, and the critic's view of its start states."""
     env_settings = env.settings
     x0, x_target = grid_pairs(env_settings.x_min_over_lambda, env_settings.x_max_over_lambda,
@@ -143,7 +180,7 @@ def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: Training
     taken = result.actions[np.isfinite(result.actions[..., 0])]
     span = agent.action_high - agent.action_low
     at_bound = (np.minimum(taken - agent.action_low, agent.action_high - taken) < 0.01 * span).mean()
-    return result, {
+    return {
         "eval_success": result.success_rate, "eval_mean_steps": result.mean_steps_to_target,
         "eval_final_distance": float(result.final_distance.mean()), "eval_q_initial": float(q0.mean()),
         "eval_mc_return": float(result.discounted_return.mean()),
@@ -151,147 +188,170 @@ def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: Training
     }
 
 
+def _evaluate_and_select(state: LoopState, agent: DDPG, env, agent_settings, settings) -> None:
+    """Evaluate now, log it, and keep the actor if it is the best so far (success, then fewer steps)."""
+    t = time.perf_counter()
+    row = _evaluate(agent, env, agent_settings, settings)
+    state.log.evals["eval_step"].append(state.global_step)
+    for key, value in row.items():
+        state.log.evals[key].append(value)
+    best = state.best
+    score = (row["eval_success"], -np.nan_to_num(row["eval_mean_steps"], nan=np.inf))
+    if best is None or score > (best["success"], -np.nan_to_num(best["mean_steps"], nan=np.inf)):
+        state.best_actor = {k: v.detach().clone() for k, v in agent.actor.state_dict().items()}
+        state.best = {"step": state.global_step, "success": row["eval_success"], "mean_steps": row["eval_mean_steps"]}
+    state.log.seconds["evaluation"] += time.perf_counter() - t
+
+
+def _seed(seed: int) -> None:
+    """Python's, NumPy's legacy and torch's global generators (for code that still draws from them)."""
+    random.seed(seed)
+    np.random.seed(seed)  # noqa: NPY002 (the legacy global RNG)
+    torch.manual_seed(seed)
+
+
+def _choose_actions(agent: DDPG, state: LoopState, rng: np.random.Generator, settings: TrainingSettings, low, high):
+    """(noise std in bar, actions): uniform random for ``learning_starts`` steps, then the actor plus noise."""
+    noise_std = agent.noise_std(state.global_step - settings.learning_starts)
+    if state.global_step < settings.learning_starts:
+        return noise_std, rng.uniform(low, high, (len(state.obs), low.size)).astype(np.float32)
+    return noise_std, agent.act(state.obs, rng, noise_std)
+
+
+def _record_transitions(state: LoopState, agent: DDPG, buffer: ReplayBuffer, actions, next_obs, rewards,
+                        terminated, truncated, info) -> None:
+    """Store the step's transitions (not those of autoresetting environments, whose action was ignored),
+    advance the episodes, log those that ended, and move on to ``next_obs``."""
+    n = len(rewards)
+    keep = ~state.prev_done
+    success = np.asarray(info.get("success", np.zeros(n, bool)))
+    stored, absorbing = agent.stored_transition(rewards, terminated, success)
+    buffer.add(state.obs[keep], actions[keep], stored[keep], next_obs[keep], absorbing[keep])
+    state.ep_return[keep] += rewards[keep]
+    state.ep_length[keep] += 1
+    failed = np.asarray(info.get("failed", np.zeros(n, bool))) & keep
+    state.failures += int(failed.sum())
+    done = (terminated | truncated) & keep
+    state.global_step += n
+    for i in np.flatnonzero(done):
+        state.log.add(
+            episode_end_step=state.global_step, episode_return=float(state.ep_return[i]),
+            episode_length=int(state.ep_length[i]),
+            episode_success=float(info["success"][i]) if "success" in info else np.nan,
+            episode_failed=float(info["failed"][i]) if "failed" in info else np.nan,
+            episode_final_distance=float(abs(info["x"][i] - info["x_target"][i])) if "x_target" in info else np.nan)
+        state.ep_return[i], state.ep_length[i] = 0.0, 0
+    state.prev_done = terminated | truncated
+    state.obs = next_obs
+
+
+def _learn(agent: DDPG, buffer: ReplayBuffer, rng, device, agent_settings, settings, state: LoopState) -> list:
+    """``n * updates_per_env_step`` gradient updates once past ``learning_starts`` (their metrics)."""
+    if state.global_step <= settings.learning_starts:
+        return []
+    return [agent.update(buffer.sample(agent_settings.batch_size, rng, device))
+            for _ in range(len(state.obs) * settings.updates_per_env_step)]
+
+
+def _log_iteration(log: TrainingLog, state: LoopState, updates: list, noise_std, times) -> None:
+    """One iteration's row: the updates' mean metrics, the noise, failures, speed, seconds per activity."""
+    t0, t1, t2, t3, t4 = times
+    row = {}
+    for key in _UPDATE_FIELDS:
+        values = [u[key] for u in updates if key in u]
+        row[key] = float(np.mean(values)) if values else np.nan
+    log.add(step=state.global_step, **row, noise_std_bar=float(noise_std[0]), failures=state.failures,
+            steps_per_second=len(state.obs) / max(t4 - t0, 1e-12))
+    log.seconds["simulation"] += t2 - t1
+    log.seconds["updates"] += t4 - t3
+    log.seconds["other"] += (t1 - t0) + (t3 - t2)
+
+
+def _show(bar, state: LoopState, n: int) -> None:
+    bar.update(n)
+    returns = state.log.series["episode_return"]
+    if returns:
+        postfix = {"ret": f"{np.mean(returns[-20:]):.2f}", "fail": state.failures}
+        if state.best is not None:
+            postfix["eval"] = f"{state.log.evals['eval_success'][-1]:.2f}"
+        bar.set_postfix(postfix, refresh=False)
+
+
 def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, checkpoint: str | Path | None = None,
           resume: str | Path | None = None, progress: bool = True) -> TrainResult:
-    """Train DDPG on ``env`` (a vector env of ``settings.num_envs`` environments) for ``total_env_steps``.
+    """Train DDPG on ``env`` for ``settings.total_env_steps`` environment steps.
 
-    Evaluation during training (``eval_every_env_steps``) needs bubblerep's vector env.
+    Args:
+        env: a Gymnasium 1.x vector env of ``settings.num_envs`` environments with NEXT_STEP autoreset
+            (evaluation during training and checkpoints need bubblerep's vector env).
+        agent_settings, settings: the ``agent`` and ``training`` config sections.
+        checkpoint: write the whole state here every ``checkpoint_every_env_steps`` and at the end.
+        resume: continue from this checkpoint.
+        progress: draw a progress bar.
+
+    Returns:
+        the agent, its buffer, the training log (:func:`log_dataset`) and the best evaluation's actor.
     """
     n = env.num_envs
     if n != settings.num_envs:
         raise ParameterError(f"the env has {n} environments, training.num_envs = {settings.num_envs}")
     torch.set_num_threads(settings.torch_threads)
     device = resolve_device(settings.device)
-    seed = settings.seed
-    random.seed(seed)
-    np.random.seed(seed)  # noqa: NPY002 (the legacy global RNG, for code that still draws from it)
-    torch.manual_seed(seed)
+    _seed(settings.seed)
     obs_dim = env.single_observation_space.shape[0]
     low, high = env.single_action_space.low, env.single_action_space.high
     agent = DDPG(agent_settings, obs_dim, low.size, low, high, device)
     buffer = ReplayBuffer(agent_settings.buffer_size, obs_dim, low.size)
-    rng = np.random.default_rng(seed)  # exploration, random actions, replay sampling
-    log = _Log()
-    best_actor, best = None, None
-
+    rng = np.random.default_rng(settings.seed)  # exploration, random actions, replay sampling
     if resume is None:
-        env.action_space.seed(seed)
-        obs, _ = env.reset(seed=seed)
-        global_step, failures = 0, 0
-        prev_done = np.zeros(n, bool)
-        ep_return, ep_length = np.zeros(n), np.zeros(n, np.int64)
+        env.action_space.seed(settings.seed)
+        state = LoopState.start(env.reset(seed=settings.seed)[0])
     else:
-        state = torch.load(resume, map_location=device, weights_only=False)
-        if not hasattr(env, "set_state"):
-            raise ParameterError("resume needs an environment with set_state (bubblerep's vector env)")
-        agent.load_state_dict(state["agent"])
-        buffer.load_state_dict(state["buffer"])
-        rng.bit_generator.state = state["rng"]
-        torch.set_rng_state(state["torch_rng"])
-        env.set_state(state["env"])
-        log = state["log"]
-        obs, prev_done = state["obs"], state["prev_done"]
-        ep_return, ep_length = state["ep_return"], state["ep_length"]
-        global_step, failures = state["global_step"], state["failures"]
-        best_actor, best = state["best_actor"], state["best"]
+        state = _restore(Checkpoint.load(resume, device), agent, buffer, rng, env)
 
     def save(path):
-        state = {"agent": agent.state_dict(), "buffer": buffer.state_dict(), "rng": rng.bit_generator.state,
-                 "torch_rng": torch.get_rng_state(), "env": env.get_state() if hasattr(env, "get_state") else None,
-                 "log": log, "obs": obs, "prev_done": prev_done, "ep_return": ep_return, "ep_length": ep_length,
-                 "global_step": global_step, "failures": failures, "best_actor": best_actor, "best": best,
-                 "settings": {"agent": agent_settings.to_dict(), "training": settings.to_dict()}}
-        with atomic_path(path) as tmp:  # a job killed mid-write keeps its previous checkpoint, never a torn one
-            torch.save(state, tmp)
-
-    def evaluate_now():
-        nonlocal best_actor, best
-        t = time.perf_counter()
-        _, row = _evaluate(agent, env, agent_settings, settings)
-        log.evals["eval_step"].append(global_step)
-        for key, value in row.items():
-            log.evals[key].append(value)
-        score = (row["eval_success"], -np.nan_to_num(row["eval_mean_steps"], nan=np.inf))
-        if best is None or score > (best["success"], -np.nan_to_num(best["mean_steps"], nan=np.inf)):
-            best_actor = {k: v.detach().clone() for k, v in agent.actor.state_dict().items()}
-            best = {"step": global_step, "success": row["eval_success"], "mean_steps": row["eval_mean_steps"]}
-        log.seconds["evaluation"] += time.perf_counter() - t
+        Checkpoint(agent=agent.state_dict(), buffer=buffer.state_dict(), rng=rng.bit_generator.state,
+                   torch_rng=torch.get_rng_state(), env=env.get_state() if hasattr(env, "get_state") else None,
+                   loop=state, settings={"agent": agent_settings.to_dict(), "training": settings.to_dict()}).save(path)
 
     every = settings.eval_every_env_steps
-    bar = progress_bar(total=settings.total_env_steps, initial=global_step, unit="step", desc="training",
-                       disable=not progress)
-    next_checkpoint = global_step + (settings.checkpoint_every_env_steps or settings.total_env_steps + 1)
-    with bar:
-        while global_step < settings.total_env_steps:
+    next_checkpoint = state.global_step + (settings.checkpoint_every_env_steps or settings.total_env_steps + 1)
+    with progress_bar(total=settings.total_env_steps, initial=state.global_step, unit="step", desc="training",
+                      disable=not progress) as bar:
+        while state.global_step < settings.total_env_steps:
             t0 = time.perf_counter()
-            noise_std = agent.noise_std(global_step - settings.learning_starts)
-            if global_step < settings.learning_starts:
-                actions = rng.uniform(low, high, (n, low.size)).astype(np.float32)
-            else:
-                actions = agent.act(obs, rng, noise_std)
+            noise_std, actions = _choose_actions(agent, state, rng, settings, low, high)
             t1 = time.perf_counter()
             next_obs, rewards, terminated, truncated, info = env.step(actions)
             t2 = time.perf_counter()
-
-            keep = ~prev_done  # an autoresetting environment ignored its action: no transition
-            absorbing, stored = terminated, rewards
-            success = np.asarray(info.get("success", np.zeros(n, bool)))
-            if agent_settings.success_end == "bootstrap":
-                absorbing = terminated & ~success
-            elif agent_settings.success_end == "hold":
-                stored = np.where(success, rewards / (1.0 - agent_settings.gamma), rewards)
-            buffer.add(obs[keep], actions[keep], stored[keep], next_obs[keep], absorbing[keep])
-            ep_return[keep] += rewards[keep]
-            ep_length[keep] += 1
-            failed = np.asarray(info.get("failed", np.zeros(n, bool))) & keep
-            failures += int(failed.sum())
-            done = (terminated | truncated) & keep
-            global_step += n
-            for i in np.flatnonzero(done):
-                log.episode_step.append(global_step)
-                log.episode_return.append(float(ep_return[i]))
-                log.episode_length.append(int(ep_length[i]))
-                log.episode_success.append(float(info["success"][i]) if "success" in info else np.nan)
-                log.episode_failed.append(float(info["failed"][i]) if "failed" in info else np.nan)
-                log.episode_final_distance.append(float(abs(info["x"][i] - info["x_target"][i]))
-                                                  if "x_target" in info else np.nan)
-                ep_return[i], ep_length[i] = 0.0, 0
-            prev_done = terminated | truncated
-            obs = next_obs
+            _record_transitions(state, agent, buffer, actions, next_obs, rewards, terminated, truncated, info)
             t3 = time.perf_counter()
-
-            updates = []
-            if global_step > settings.learning_starts:
-                updates = [agent.update(buffer.sample(agent_settings.batch_size, rng, device))
-                           for _ in range(n * settings.updates_per_env_step)]
-            t4 = time.perf_counter()
-
-            log.step.append(global_step)
-            for key in ("critic_loss", "actor_loss", "actor_grad_norm", "actor_saturation"):
-                values = [u[key] for u in updates if key in u]
-                getattr(log, key).append(float(np.mean(values)) if values else np.nan)
-            log.noise_std_bar.append(float(noise_std[0]))
-            log.failures.append(failures)
-            log.steps_per_second.append(n / max(t4 - t0, 1e-12))
-            log.seconds["simulation"] += t2 - t1
-            log.seconds["updates"] += t4 - t3
-            log.seconds["other"] += (t1 - t0) + (t3 - t2)
-            if every and global_step // every > (global_step - n) // every:
-                evaluate_now()
-            bar.update(n)
-            if log.episode_return:
-                postfix = {"ret": f"{np.mean(log.episode_return[-20:]):.2f}", "fail": failures}
-                if best is not None:
-                    postfix["eval"] = f"{log.evals['eval_success'][-1]:.2f}"
-                bar.set_postfix(postfix, refresh=False)
-            if checkpoint is not None and global_step >= next_checkpoint:
+            updates = _learn(agent, buffer, rng, device, agent_settings, settings, state)
+            _log_iteration(state.log, state, updates, noise_std, (t0, t1, t2, t3, time.perf_counter()))
+            if every and state.global_step // every > (state.global_step - n) // every:
+                _evaluate_and_select(state, agent, env, agent_settings, settings)
+            _show(bar, state, n)
+            if checkpoint is not None and state.global_step >= next_checkpoint:
                 save(checkpoint)
                 next_checkpoint += settings.checkpoint_every_env_steps
-    if every and (not log.evals["eval_step"] or log.evals["eval_step"][-1] != global_step):
-        evaluate_now()
+    if every and (not state.log.evals["eval_step"] or state.log.evals["eval_step"][-1] != state.global_step):
+        _evaluate_and_select(state, agent, env, agent_settings, settings)
     if checkpoint is not None:
         save(checkpoint)
-    result = TrainResult(agent=agent, buffer=buffer, log=log_dataset(log), best_actor=best_actor, best=best)
-    if best is not None:
-        result.log.attrs.update({f"best_{k}": v for k, v in best.items()})
+    result = TrainResult(agent=agent, buffer=buffer, log=log_dataset(state.log), best_actor=state.best_actor,
+                         best=state.best)
+    if state.best is not None:
+        result.log.attrs.update({f"best_{k}": v for k, v in state.best.items()})
     return result
+
+
+def _restore(saved: Checkpoint, agent: DDPG, buffer: ReplayBuffer, rng: np.random.Generator, env) -> LoopState:
+    """Put a checkpoint's state back into the agent, the buffer, the generators and the env."""
+    if not hasattr(env, "set_state"):
+        raise ParameterError("resume needs an environment with set_state (bubblerep's vector env)")
+    agent.load_state_dict(saved.agent)
+    buffer.load_state_dict(saved.buffer)
+    rng.bit_generator.state = saved.rng
+    torch.set_rng_state(saved.torch_rng)
+    env.set_state(saved.env)
+    return saved.loop

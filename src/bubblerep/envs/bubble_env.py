@@ -60,6 +60,19 @@ def step_outcome(settings: EnvSettings, x_new, x_target, status):
     return reward, success | failed | left, success, failed, left
 
 
+def reset_info(*, x, x_target, radius_um) -> dict[str, Any]:
+    """The ``info`` of a reset, single or batched alike: true position and target (λ0), the episode's R0 (µm)."""
+    return {"x": x, "x_target": x_target, "radius_um": radius_um}
+
+
+def step_info(*, x, x_target, pa_bar, pa_applied_bar, radius_um, x_mean_cycles, r_min, r_max, solver_steps, status,
+              success, failed, left_window) -> dict[str, Any]:
+    """The ``info`` of a step, single or batched alike (the env's docstring says what each holds)."""
+    return {"x": x, "x_target": x_target, "pa_bar": pa_bar, "pa_applied_bar": pa_applied_bar, "radius_um": radius_um,
+            "x_mean_cycles": x_mean_cycles, "r_min": r_min, "r_max": r_max, "solver_steps": solver_steps,
+            "status": status, "success": success, "failed": failed, "left_window": left_window}
+
+
 class BubblePositionEnv(gym.Env):
     """Move one acoustic cavitation bubble to a target position with two standing waves.
 
@@ -148,8 +161,8 @@ class BubblePositionEnv(gym.Env):
         self._tau = 0.0
         self._h = self.solver.h_init_cycles
         self._x_seen = self.randomization.observed(self.np_random, x0, self._offset)
-        return self.settings.observe(self._x_target, self._x_seen, self._x_seen), {
-            "x": x0, "x_target": self._x_target, "radius_um": self._radius_um}
+        return self.settings.observe(self._x_target, self._x_seen, self._x_seen), reset_info(
+            x=x0, x_target=self._x_target, radius_um=self._radius_um)
 
     def step(self, action):
         if self._y is None:
@@ -167,12 +180,10 @@ class BubblePositionEnv(gym.Env):
             self._y, self._tau, self._h = traj.state, traj.tau, traj.h_next_cycles
         seen_before, self._x_seen = self._x_seen, dr.observed(self.np_random, x_new, self._offset)
         obs = s.observe(self._x_target, self._x_seen, seen_before)
-        info = {
-            "x": x_new, "x_target": self._x_target, "pa_bar": pa, "pa_applied_bar": applied,
-            "radius_um": self._radius_um,
-            "x_mean_cycles": traj.x_mean, "r_min": float(np.nanmin(traj.r_min)) if traj.ok else np.nan,
-            "r_max": float(np.nanmax(traj.r_max)) if traj.ok else np.nan,
-            "solver_steps": traj.accepted_steps + traj.rejected_steps, "status": traj.status.name,
-            "success": bool(success), "failed": bool(failed), "left_window": bool(left),
-        }
+        info = step_info(
+            x=x_new, x_target=self._x_target, pa_bar=pa, pa_applied_bar=applied, radius_um=self._radius_um,
+            x_mean_cycles=traj.x_mean, r_min=float(np.nanmin(traj.r_min)) if traj.ok else np.nan,
+            r_max=float(np.nanmax(traj.r_max)) if traj.ok else np.nan,
+            solver_steps=traj.accepted_steps + traj.rejected_steps, status=traj.status.name,
+            success=bool(success), failed=bool(failed), left_window=bool(left))
         return obs, float(reward), bool(terminated), False, info

@@ -22,9 +22,13 @@ from gymnasium.vector.utils import batch_space
 from ..params import ParameterError, Solver, System
 from ..solvers.batch import solve_batch
 from ..solvers.status import Status
-from .bubble_env import draw_start, spaces, step_outcome
+from .bubble_env import draw_start, reset_info, spaces, step_info, step_outcome
 from .randomization import Randomization
 from .settings import EnvSettings
+
+# the simulation state of the n environments, one array each (attributes ``_<key>``): what a checkpoint holds
+# besides the generators
+STATE_KEYS = ("y", "tau", "h", "x_target", "elapsed", "autoreset", "radius_um", "offset", "x_seen")
 
 
 class BubblePositionVectorEnv(VectorEnv):
@@ -63,7 +67,7 @@ class BubblePositionVectorEnv(VectorEnv):
         self._elapsed = np.zeros(n, np.int64)
         self._autoreset = np.zeros(n, bool)
         # domain randomisation: the episode's radius and camera offset, the last observed position
-        self._radius = np.full(n, system.bubble.equilibrium_radius_um)
+        self._radius_um = np.full(n, system.bubble.equilibrium_radius_um)
         self._offset = np.zeros(n)
         self._x_seen = np.zeros(n)
 
@@ -72,7 +76,7 @@ class BubblePositionVectorEnv(VectorEnv):
         for i in rows:
             x0, self._x_target[i] = draw_start(self._rngs[i], self.settings, options and {
                 k: np.broadcast_to(v, (self.num_envs,))[i] for k, v in options.items()})
-            self._radius[i], self._offset[i] = dr.draw_episode(self._rngs[i], radius)
+            self._radius_um[i], self._offset[i] = dr.draw_episode(self._rngs[i], radius)
             self._y[i] = (1.0, 0.0, x0, 0.0)
             self._x_seen[i] = dr.observed(self._rngs[i], x0, self._offset[i])
         self._tau[rows] = 0.0
@@ -92,15 +96,15 @@ class BubblePositionVectorEnv(VectorEnv):
             self._rngs = [gym.utils.seeding.np_random(int(s))[0] for s in seeds]
         self._reset_rows(np.arange(self.num_envs), options)
         x, seen = self._y[:, 2].copy(), self._x_seen.copy()
-        return self.settings.observe(self._x_target, seen, seen), {"x": x, "x_target": self._x_target.copy(),
-                                                                   "radius_um": self._radius.copy()}
+        return self.settings.observe(self._x_target, seen, seen), reset_info(
+            x=x, x_target=self._x_target.copy(), radius_um=self._radius_um.copy())
 
     def step(self, actions):
         s, n = self.settings, self.num_envs
         pa = np.clip(np.asarray(actions, dtype=float).reshape(n, 2), s.pa_min_bar, s.pa_max_bar)
         holding = self.metadata["autoreset_mode"] == AutoresetMode.DISABLED
-        # rows whose episode ended last step: reset now (NEXT_STEP) or held (DISABLED), not simulated
-        idle = np.flatnonzero(self._autoreset)  # not simulated this step
+        # rows whose episode ended last step are not simulated: they reset now (NEXT_STEP) or hold (DISABLED)
+        idle = np.flatnonzero(self._autoreset)
         resetting = idle[:0] if holding else idle
         active = np.flatnonzero(~self._autoreset)
         dr = self.randomization
@@ -117,7 +121,7 @@ class BubblePositionVectorEnv(VectorEnv):
         if active.size:
             batch = solve_batch(self.system, self.solver, applied[active, 0], applied[active, 1], self._y[active],
                                 s.step_cycles, tau0=self._tau[active], h0_cycles=self._h[active],
-                                threads=s.threads, radius_um=self._radius[active])
+                                threads=s.threads, radius_um=self._radius_um[active])
             ok = batch.status == Status.OK
             good = active[ok]
             self._y[good], self._tau[good], self._h[good] = batch.state[ok], batch.tau[ok], batch.h_next_cycles[ok]
@@ -144,11 +148,10 @@ class BubblePositionVectorEnv(VectorEnv):
 
         obs = s.observe(self._x_target, self._x_seen, seen_before)
         self._autoreset[active] = terminated[active] | truncated[active]
-        info = {"x": x_new, "x_target": self._x_target.copy(), "pa_bar": pa, "pa_applied_bar": applied,
-                "radius_um": self._radius.copy(), "x_mean_cycles": x_mean,
-                "r_min": r_min, "r_max": r_max, "solver_steps": steps, "status": status,
-                "success": success, "failed": failed, "left_window": left,
-                "reset": np.isin(np.arange(n), resetting)}
+        info = step_info(x=x_new, x_target=self._x_target.copy(), pa_bar=pa, pa_applied_bar=applied,
+                         radius_um=self._radius_um.copy(), x_mean_cycles=x_mean, r_min=r_min, r_max=r_max,
+                         solver_steps=steps, status=status, success=success, failed=failed, left_window=left)
+        info["reset"] = np.isin(np.arange(n), resetting)  # the batched env's own: these rows started over
         return obs, reward.astype(np.float64), terminated, truncated, info
 
     def simulation_state(self) -> dict[str, np.ndarray]:
@@ -158,16 +161,11 @@ class BubblePositionVectorEnv(VectorEnv):
 
     # -- checkpointing: the whole simulation state, so a resumed run continues exactly
     def get_state(self) -> dict[str, Any]:
-        return {"y": self._y.copy(), "tau": self._tau.copy(), "h": self._h.copy(),
-                "x_target": self._x_target.copy(), "elapsed": self._elapsed.copy(), "autoreset": self._autoreset.copy(),
-                "radius": self._radius.copy(), "offset": self._offset.copy(), "x_seen": self._x_seen.copy(),
+        return {**{key: getattr(self, f"_{key}").copy() for key in STATE_KEYS},
                 "rngs": [rng.bit_generator.state for rng in self._rngs]}
 
     def set_state(self, state: Mapping[str, Any]) -> None:
-        # a checkpoint written before domain randomisation has no radius, offset or x_seen: the
-        # system's radius, no offset, and the true positions are what such an environment observed
-        state = {"radius": self._radius, "offset": np.zeros(self.num_envs), "x_seen": state["y"][:, 2], **state}
-        for key in ("y", "tau", "h", "x_target", "elapsed", "autoreset", "radius", "offset", "x_seen"):
+        for key in STATE_KEYS:
             getattr(self, f"_{key}")[...] = state[key]
         for rng, rng_state in zip(self._rngs, state["rngs"]):
             rng.bit_generator.state = rng_state

@@ -1,0 +1,123 @@
+"""Today's code computes what the code that trained the shipped runs computed, bit for bit (the slow tier).
+
+The many-seed sweep's shipped runs (docs/sweep/seeds) were trained at :data:`BASELINE`; they stay valid
+while training, evaluation and the physics compute the same bits. Both trees run the same short jobs on
+this machine (training rounds differently on another CPU, so the comparison is made here, not against
+stored digests): a training run (with evaluation, a checkpoint and a resume, and one under domain
+randomisation), a policy grid, the direct search's map, the push scan, the case study, a velocity map and a bifurcation
+diagram; every variable of every output must be equal, bit for bit, and so must the policies' weights.
+"""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from bubblerep.io import load_netcdf
+
+ROOT = Path(__file__).resolve().parents[1]
+BASELINE = "8b661817d9efc99609df247da706a3a4688bae20"  # trained docs/sweep/seeds
+pytestmark = pytest.mark.slow
+
+CONFIG = {"solver": {"method": "dop853"}, "env": {"success_reward": 100.0, "failure_penalty": -100.0},
+          "agent": {"hidden_layers": [16, 16], "batch_size": 32, "fused_adam": True},
+          "training": {"total_env_steps": 160, "num_envs": 2, "learning_starts": 48, "eval_every_env_steps": 64,
+                       "eval_grid_points": 2, "eval_max_steps": 3, "policy_selection": "best"},
+          "bifurcation": {"pa0_steps": 3, "x0_over_lambda": [0.1, 0.15], "transient_cycles": 4, "recorded_cycles": 2},
+          "evaluation": {"map_points": 3, "max_steps": 3, "search_candidates": 2, "search_map_points": 3,
+                         "case_max_steps": 3, "push_pa_start_bar": 0.14, "push_pa_stop_bar": 0.2, "push_pa_steps": 2,
+                         "push_max_steps": 2},
+          "velocity_map": {"pa0_points": 3, "pa1_points": 2}}
+RANDOMISED = {**CONFIG, "randomization": {"radius_relative_spread": 0.05, "amplitude_error": 0.1,
+                                          "position_noise_over_lambda": 0.002}}
+# what differs between two runs of the same code: the clock, the commit, the creation time, the paths in titles
+VOLATILE = ("seconds_", "fraction_", "git_commit", "created", "source", "steps_per_second", "seconds_per_decision",
+            "seconds", "title")
+
+
+def _baseline_tree(tmp: Path) -> Path:
+    if subprocess.run(["git", "cat-file", "-e", f"{BASELINE}^{{commit}}"], cwd=ROOT).returncode:
+        pytest.skip(f"the baseline commit {BASELINE[:7]} is not in this clone's history")
+    archive = subprocess.run(["git", "archive", BASELINE, "src"], cwd=ROOT, capture_output=True, check=True)
+    subprocess.run(["tar", "-x", "-C", str(tmp)], input=archive.stdout, check=True)
+    return tmp / "src"
+
+
+def _jobs(out: Path, config: Path, randomised: Path):
+    """The short jobs, as bubblerep arguments."""
+    common = ["--config", str(config)]
+    return [
+        ["train", *common, "--total-env-steps", "96", "--log-out", str(out / "half.nc"), "--checkpoint",
+         str(out / "ckpt.pt"), "--checkpoint-every", "64", "--no-progress"],
+        ["train", *common, "--log-out", str(out / "log.nc"), "--policy-out", str(out / "policy.pt"), "--resume",
+         str(out / "ckpt.pt"), "--checkpoint", str(out / "ckpt.pt"), "--no-progress"],
+        ["train", "--config", str(randomised), "--log-out", str(out / "robust.nc"), "--policy-out",
+         str(out / "robust.pt"), "--no-progress"],
+        ["policy", "grid", "--policy", str(out / "policy.pt"), *common, "--points", "3", "--max-steps", "3",
+         "--out", str(out / "grid.nc")],
+        ["evaluate", "map", "--controller", "direct_search", *common, "--out", str(out / "map_direct_search.nc")],
+        ["evaluate", "push-scan", *common, "--out", str(out / "push_scan.nc")],
+        ["evaluate", "case-study", "--policy", str(out / "policy.pt"), "--push-scan", str(out / "push_scan.nc"),
+         *common, "--out", str(out / "case_study.nc")],
+        ["velocity-map", *common, "--case-study", str(out / "case_study.nc"), "--point", "1", "--backend", "cpu",
+         "--no-progress", "--out", str(out / "velocity.nc")],
+        ["bifurcation", *common, "--pa1", "0.1", "--no-progress", "--out", str(out / "bifurcation.nc")],
+    ]
+
+
+def _run_all(src: Path, out: Path, config: Path, randomised: Path) -> None:
+    out.mkdir()
+    env = {**os.environ, "PYTHONPATH": str(src)}
+    where = subprocess.run([sys.executable, "-c", "import bubblerep; print(bubblerep.__file__)"], env=env,
+                           capture_output=True, text=True, check=True).stdout
+    assert Path(where.strip()).is_relative_to(src), where  # the tree under test, not the installed one
+    for args in _jobs(out, config, randomised):
+        proc = subprocess.run([sys.executable, "-m", "bubblerep", *args], capture_output=True, text=True, env=env,
+                              timeout=600)
+        assert proc.returncode == 0, (src, args[:2], proc.stderr[-2000:])
+
+
+def _same_netcdf(a: Path, b: Path) -> None:
+    da, db = load_netcdf(a), load_netcdf(b)
+    assert sorted(da.variables) == sorted(db.variables), a.name
+    for name in da.variables:
+        if name.startswith(VOLATILE):
+            continue
+        x, y = da[name].values, db[name].values
+        if x.dtype.kind in "fc":
+            assert np.array_equal(x, y, equal_nan=True), (a.name, name)
+        else:
+            assert np.array_equal(x, y), (a.name, name)
+    attrs = [k for k in da.attrs if not k.startswith(VOLATILE)]
+    assert sorted(attrs) == sorted(k for k in db.attrs if not k.startswith(VOLATILE)), a.name
+    for key in attrs:
+        assert str(da.attrs[key]) == str(db.attrs[key]), (a.name, key)
+
+
+def _same_policy(a: Path, b: Path) -> None:
+    pa, pb = (torch.load(p, map_location="cpu", weights_only=True) for p in (a, b))
+    assert pa["state_dict"].keys() == pb["state_dict"].keys()
+    for key, tensor in pa["state_dict"].items():
+        assert torch.equal(tensor, pb["state_dict"][key]), (a.name, key)
+    assert json.dumps(pa["metadata"], sort_keys=True, default=str) == json.dumps(pb["metadata"], sort_keys=True,
+                                                                                default=str)
+
+
+def test_todays_code_computes_what_the_baseline_computed(tmp_path):
+    import yaml
+
+    baseline = _baseline_tree(tmp_path)
+    config, randomised = tmp_path / "config.yaml", tmp_path / "randomised.yaml"
+    config.write_text(yaml.safe_dump(CONFIG))
+    randomised.write_text(yaml.safe_dump(RANDOMISED))
+    _run_all(baseline, tmp_path / "before", config, randomised)
+    _run_all(ROOT / "src", tmp_path / "after", config, randomised)
+    for path in sorted((tmp_path / "before").glob("*.nc")):
+        _same_netcdf(path, tmp_path / "after" / path.name)
+    for name in ("policy.pt", "robust.pt"):
+        _same_policy(tmp_path / "before" / name, tmp_path / "after" / name)
