@@ -232,7 +232,7 @@ def test_tiny_sweep_statistics_and_the_same_numbers_from_the_shipped_runs(workdi
     cli = [sys.executable, "-m", "bubblerep", "sweep-statistics"]
     shipped = subprocess.run([*cli, "ship", "--config", str(config), "--runs", str(root / "train"),
                               "--out", str(tmp_path / "seeds")], capture_output=True, text=True)
-    assert shipped.returncode == 0 and "6 finished jobs shipped" in shipped.stdout, shipped.stderr
+    assert shipped.returncode == 0 and "6 finished jobs newly shipped" in shipped.stdout, shipped.stderr
     assert (tmp_path / "seeds" / "tanh_16_16" / "seed2" / "policy.json").is_file()
     again = subprocess.run([*cli, "summary", "--config", str(config), "--runs", str(tmp_path / "seeds"),
                             "--log-name", "episodes.nc", "--scores", str(root / "train" / "tanh_16_16"),

@@ -101,7 +101,9 @@ def _ship(args: argparse.Namespace) -> int:
         for seed in cfg.sweep_statistics.seeds:
             source, target = Path(args.runs) / run / f"seed{seed}", Path(args.out) / run / f"seed{seed}"
             if not ((source / "log.nc").is_file() and (source / "policy.pt").is_file()):
-                continue
+                continue  # not finished
+            if (target / "episodes.nc").is_file():
+                continue  # shipped already: a finished job's log does not change
             log = load_netcdf(source / "log.nc")
             log.attrs["trained_on"] = trained_on
             write_netcdf(episode_log(log), target / "episodes.nc", compress=True)
@@ -112,7 +114,7 @@ def _ship(args: argparse.Namespace) -> int:
                 write_text(target / "policy.json", json.dumps(card, indent=1) + "\n")
             shipped += 1
             print(f"shipped {source} -> {target}")
-    print(f"{shipped} finished jobs shipped to {args.out}")
+    print(f"{shipped} finished jobs newly shipped to {args.out}")
     return 0
 
 
