@@ -19,11 +19,12 @@ def test_conditions_sweep_each_perturbation_alone_then_all_at_the_training_range
     training = settings.training_ranges({})
     assert training == Randomization(radius_relative_spread=0.05, amplitude_error=0.1, position_noise_over_lambda=0.002)
     conditions = settings.conditions(training)
-    assert [(c[0], c[1], c[2]) for c in conditions] == [
+    assert [(c.perturbation, c.level, c.noise_seed) for c in conditions] == [
         ("nominal", 0.0, 0), ("radius", -0.05, 0), ("radius", 0.05, 0), ("amplitude_error", 0.2, 1),
         ("amplitude_error", 0.2, 2), ("position_noise", 0.004, 1), ("position_noise", 0.004, 2),
         ("combined", 1.0, 1), ("combined", 1.0, 2)]
-    assert conditions[3][4] == Randomization(amplitude_error=0.2) and not conditions[1][4].enabled
+    assert conditions[3].randomization == Randomization(amplitude_error=0.2)
+    assert not conditions[1].randomization.enabled and conditions[1].radius_change == -0.05
 
 
 @pytest.mark.parametrize("bad, key", [({"radius_levels": [0.6]}, "radius_levels"),

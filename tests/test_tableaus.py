@@ -25,12 +25,12 @@ def dop853_tableau():
 
 def rkck_tableau():
     a = np.zeros((6, 6))
-    rows = [(rkck.A21,), (rkck.A31, rkck.A32), (rkck.A41, rkck.A42, rkck.A43),
-            (rkck.A51, rkck.A52, rkck.A53, rkck.A54), (rkck.A61, rkck.A62, rkck.A63, rkck.A64, rkck.A65)]
+    rows = [(rkck.A2_1,), (rkck.A3_1, rkck.A3_2), (rkck.A4_1, rkck.A4_2, rkck.A4_3),
+            (rkck.A5_1, rkck.A5_2, rkck.A5_3, rkck.A5_4), (rkck.A6_1, rkck.A6_2, rkck.A6_3, rkck.A6_4, rkck.A6_5)]
     for i, row in enumerate(rows, start=1):
         a[i, :i] = row
     b = np.array([rkck.B1, 0.0, rkck.B3, rkck.B4, 0.0, rkck.B6])
-    c = np.array([0.0, rkck.NODE2, rkck.NODE3, rkck.NODE4, rkck.NODE5, rkck.NODE6])
+    c = np.array([0.0, rkck.C2, rkck.C3, rkck.C4, rkck.C5, rkck.C6])
     return a, b, c
 
 

@@ -318,6 +318,16 @@ properties:
         exclusiveMinimum: 0.0
         default: 4.0
         description: 'observations are scale * x/lambda0 (paper: 4 = 1/x_max)'
+      observe_radius:
+        type: boolean
+        default: false
+        description: 'append the bubble''s equilibrium radius to the observation, as R0 / radius_observation_um
+          (the episode''s R0, with randomization.radius_measurement_error): the universal policy''s input'
+      radius_observation_um:
+        type: number
+        exclusiveMinimum: 0.0
+        default: 60.0
+        description: 'the observed radius is R0 / this: order 1 (54-66 um: 0.9-1.1) um'
       threads:
         type: integer
         minimum: 1
@@ -362,6 +372,13 @@ properties:
         default: 0.0
         description: per episode, a constant offset of the observed positions, uniform in [-offset, offset]
           (the camera's calibration against the standing wave's node) lambda0
+      radius_measurement_error:
+        type: number
+        minimum: 0.0
+        exclusiveMaximum: 0.5
+        default: 0.0
+        description: per episode, the observed R0 (env.observe_radius) is the true one times (1 + e),
+          e Gaussian with this std (an optical sizing's relative error)
   agent:
     type: object
     description: 'The ``agent`` config section: hyperparameters (paper Table 1) and the network.'
@@ -797,6 +814,15 @@ properties:
                   type: number
                   exclusiveMinimum: 0.0
                   description: 'observations are scale * x/lambda0 (paper: 4 = 1/x_max)'
+                observe_radius:
+                  type: boolean
+                  description: 'append the bubble''s equilibrium radius to the observation, as R0 / radius_observation_um
+                    (the episode''s R0, with randomization.radius_measurement_error): the universal policy''s
+                    input'
+                radius_observation_um:
+                  type: number
+                  exclusiveMinimum: 0.0
+                  description: 'the observed radius is R0 / this: order 1 (54-66 um: 0.9-1.1) um'
                 threads:
                   type: integer
                   minimum: 1
@@ -836,6 +862,12 @@ properties:
                   maximum: 0.1
                   description: per episode, a constant offset of the observed positions, uniform in [-offset,
                     offset] (the camera's calibration against the standing wave's node) lambda0
+                radius_measurement_error:
+                  type: number
+                  minimum: 0.0
+                  exclusiveMaximum: 0.5
+                  description: per episode, the observed R0 (env.observe_radius) is the true one times
+                    (1 + e), e Gaussian with this std (an optical sizing's relative error)
             agent:
               type: object
               description: 'The ``agent`` config section: hyperparameters (paper Table 1) and the network.'

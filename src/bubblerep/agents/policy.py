@@ -71,6 +71,13 @@ class Policy:
             raise PolicyFileError("this policy file records no training config (exported by hand?)")
         return config
 
+    @property
+    def observation_layout(self) -> tuple[str, ...]:
+        """What each value of the observation is, in order (from the env section it was trained on)."""
+        from ..envs.settings import EnvSettings
+
+        return EnvSettings.from_dict(self.config.get("env")).observation_layout
+
     def make_env(self):
         """``gymnasium.make`` of the environment this policy was trained on (its own config, its TimeLimit)."""
         from ..envs import make_env
@@ -80,7 +87,10 @@ class Policy:
     def __call__(self, obs) -> np.ndarray:
         obs = np.asarray(obs, np.float32)
         if obs.shape[-1] != self.obs_dim:
-            raise ValueError(f"observation has {obs.shape[-1]} values; the policy takes {self.obs_dim}")
+            layout = ""
+            if self.spec["metadata"].get("config"):
+                layout = f" ({', '.join(self.observation_layout)})"
+            raise ValueError(f"observation has {obs.shape[-1]} values; the policy takes {self.obs_dim}{layout}")
         if not np.isfinite(obs).all():
             shown = np.array2string(obs, precision=4, threshold=12)
             raise ValueError(f"observation {shown} is not finite: the policy takes finite positions")

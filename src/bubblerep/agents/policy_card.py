@@ -32,11 +32,15 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: xr.Dataset | Non
     else:
         steps, failures = int(log.attrs["env_steps"]), int(log.attrs["failed_simulations"])
     seconds = {k.removeprefix("seconds_"): float(v) for k, v in log.attrs.items() if k.startswith("seconds_")}
+    from ..envs.settings import EnvSettings
+
+    config = json.loads(log.attrs["config"])
     card = {
         "policy": Path(policy_path).name,
         "policy_sha256": hashlib.sha256(Path(policy_path).read_bytes()).hexdigest(),
         "network": {"hidden_layers": spec["hidden_layers"], "activation": spec["activation"],
                     "action_low_bar": spec["action_low"], "action_high_bar": spec["action_high"]},
+        "observation": list(EnvSettings.from_dict(config.get("env")).observation_layout),
         "selection": spec["metadata"].get("selection"), "best_evaluation": spec["metadata"].get("best"),
         "training": {"env_steps": steps, "episodes": int(log.sizes["episode"]), "failed_simulations": failures,
                      "seconds": seconds, "git_commit": log.attrs.get("git_commit"),
@@ -46,4 +50,4 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: xr.Dataset | Non
         card["grid_evaluation"] = {"points": int(grid.sizes["x0"]), "max_steps": int(grid.attrs["max_steps"]),
                                    "success_rate": float(grid.attrs["success_rate"]),
                                    "mean_steps_to_target": float(grid.attrs["mean_steps_to_target"])}
-    return {**card, "config": json.loads(log.attrs["config"]), "written_by": written_by}
+    return {**card, "config": config, "written_by": written_by}

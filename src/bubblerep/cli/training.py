@@ -1,4 +1,4 @@
-"""Training and the exported policy: ``train``, ``policy act``, ``policy grid``, ``policy card``."""
+"""Training and the exported policy: ``train``, ``policy act``, ``policy grid``, ``policy speed``, ``policy card``."""
 
 from __future__ import annotations
 

@@ -25,10 +25,15 @@ from .settings import EnvSettings
 def spaces(settings: EnvSettings) -> tuple[gym.spaces.Box, gym.spaces.Box]:
     """(observation space, action space) of one environment."""
     s = settings
-    obs = gym.spaces.Box(s.observation_scale * s.x_min_over_lambda, s.observation_scale * s.x_max_over_lambda,
-                         shape=(3,), dtype=np.float32)
+    low, high = [s.observation_scale * s.x_min_over_lambda] * 3, [s.observation_scale * s.x_max_over_lambda] * 3
+    if s.observe_radius:  # R0 / radius_observation_um: positive, bounded by the model's validity, say 10
+        low, high = [*low, 0.0], [*high, RADIUS_OBSERVATION_MAX]
+    obs = gym.spaces.Box(np.array(low, np.float32), np.array(high, np.float32), dtype=np.float32)
     act = gym.spaces.Box(s.pa_min_bar, s.pa_max_bar, shape=(2,), dtype=np.float32)
     return obs, act
+
+
+RADIUS_OBSERVATION_MAX = 10.0  # the observed R0 / radius_observation_um lies in [0, this]
 
 
 def draw_start(rng: np.random.Generator, settings: EnvSettings, options: Mapping[str, Any] | None):
@@ -100,9 +105,12 @@ class BubblePositionEnv(gym.Env):
     | 0 | s x_T, the target |
     | 1 | s x_t, the position now (at the end of the step) |
     | 2 | s x_{t-1}, the position one step before (at reset: x_0) |
+    | 3 | only with ``env.observe_radius``: R0 / ``env.radius_observation_um`` (60 µm), in [0, 10] |
 
     With ``randomization.position_noise_over_lambda`` / ``position_offset_over_lambda`` the observed
-    positions carry Gaussian noise and a per-episode offset; the reward uses the true ones.
+    positions carry Gaussian noise and a per-episode offset; the reward uses the true ones. The
+    observed radius is the episode's drawn R0 (``randomization.radius_relative_spread``), times a
+    sizing error 1 + e per episode with ``randomization.radius_measurement_error`` (e Gaussian).
 
     **Reward**, with d = |x_T - x_t| and d_max = max(x_max - x_T, x_T - x_min):
 
@@ -139,7 +147,8 @@ class BubblePositionEnv(gym.Env):
     **Version history**
 
     * v0: the paper's problem (Table 2), the shaped reward with the optional terminal reward,
-      domain randomisation off by default.
+      domain randomisation off by default; ``env.observe_radius`` (default off, so the default env
+      is unchanged) appends the bubble's size for a policy that serves every R0.
     """
 
     metadata = {"render_modes": []}
@@ -151,17 +160,18 @@ class BubblePositionEnv(gym.Env):
         self.observation_space, self.action_space = spaces(self.settings)
         self._y = self._tau = self._h = self._x_target = None
         self._radius_um, self._offset, self._x_seen = self.system.bubble.equilibrium_radius_um, 0.0, None
+        self._radius_seen_um = self._radius_um
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
         super().reset(seed=seed)
         x0, self._x_target = draw_start(self.np_random, self.settings, options)
-        self._radius_um, self._offset = self.randomization.draw_episode(self.np_random,
-                                                                        self.system.bubble.equilibrium_radius_um)
+        self._radius_um, self._offset, self._radius_seen_um = self.randomization.draw_episode(
+            self.np_random, self.system.bubble.equilibrium_radius_um)
         self._y = np.array([1.0, 0.0, x0, 0.0])  # at rest, R = R0
         self._tau = 0.0
         self._h = self.solver.h_init_cycles
         self._x_seen = self.randomization.observed(self.np_random, x0, self._offset)
-        return self.settings.observe(self._x_target, self._x_seen, self._x_seen), reset_info(
+        return self.settings.observe(self._x_target, self._x_seen, self._x_seen, self._radius_seen_um), reset_info(
             x=x0, x_target=self._x_target, radius_um=self._radius_um)
 
     def step(self, action):
@@ -179,7 +189,7 @@ class BubblePositionEnv(gym.Env):
         if traj.ok:
             self._y, self._tau, self._h = traj.state, traj.tau, traj.h_next_cycles
         seen_before, self._x_seen = self._x_seen, dr.observed(self.np_random, x_new, self._offset)
-        obs = s.observe(self._x_target, self._x_seen, seen_before)
+        obs = s.observe(self._x_target, self._x_seen, seen_before, self._radius_seen_um)
         info = step_info(
             x=x_new, x_target=self._x_target, pa_bar=pa, pa_applied_bar=applied, radius_um=self._radius_um,
             x_mean_cycles=traj.x_mean, r_min=float(np.nanmin(traj.r_min)) if traj.ok else np.nan,

@@ -1,11 +1,11 @@
 """Domain randomisation: what of a real experiment the environment draws at random (config ``randomization``).
 
 Everything is drawn from the environment's own generator (``np_random``, one per environment of
-a vector env), in a fixed order: at reset, after the start and the target, the radius and then
-the camera's offset; at each step, the two amplitude errors before the simulation and the
-position's measurement noise after it. A level of 0 draws nothing, so with every level at 0 (the
-default) the random streams, and every episode, are bit for bit those of an environment without
-randomisation.
+a vector env), in a fixed order: at reset, after the start and the target, the radius, the
+camera's offset and the sizing error of the observed radius; at each step, the two amplitude
+errors before the simulation and the position's measurement noise after it. A level of 0 draws
+nothing, so with every level at 0 (the default) the random streams, and every episode, are bit for
+bit those of an environment without randomisation.
 """
 
 from __future__ import annotations
@@ -40,16 +40,24 @@ class Randomization(Section):
                                            "[-offset, offset] (the camera's calibration against the standing "
                                            "wave's node)")
 
+    radius_measurement_error: float = bounded(
+        0.0, 0.0, 0.5, hi_open=True,
+        doc="per episode, the observed R0 (env.observe_radius) is the true one times (1 + e), e Gaussian with "
+            "this std (an optical sizing's relative error)")
+
     @property
     def enabled(self) -> bool:
         return any(getattr(self, name) > 0 for name in ("radius_relative_spread", "amplitude_error",
-                                                        "position_noise_over_lambda", "position_offset_over_lambda"))
+                                                        "position_noise_over_lambda", "position_offset_over_lambda",
+                                                        "radius_measurement_error"))
 
-    def draw_episode(self, rng: np.random.Generator, radius_um: float) -> tuple[float, float]:
-        """(the episode's equilibrium radius in um, its camera offset in lambda0)."""
+    def draw_episode(self, rng: np.random.Generator, radius_um: float) -> tuple[float, float, float]:
+        """(the episode's equilibrium radius in um, its camera offset in lambda0, its measured radius in um)."""
         spread, offset = self.radius_relative_spread, self.position_offset_over_lambda
+        sizing = self.radius_measurement_error
         radius = radius_um * (1.0 + rng.uniform(-spread, spread)) if spread > 0 else radius_um
-        return radius, (rng.uniform(-offset, offset) if offset > 0 else 0.0)
+        shift = rng.uniform(-offset, offset) if offset > 0 else 0.0
+        return radius, shift, radius * (1.0 + rng.normal(0.0, sizing)) if sizing > 0 else radius
 
     def amplitude_factors(self, rng: np.random.Generator) -> np.ndarray:
         """(2,) factors 1 + e of one step's applied amplitudes (ones when off)."""

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numba
@@ -32,6 +32,11 @@ class EnvSettings(Section):
                                   "or terminate with failure_penalty")
     observation_scale: float = bounded(4.0, 0.0, lo_open=True,
                                        doc="observations are scale * x/lambda0 (paper: 4 = 1/x_max)")
+    observe_radius: bool = field(default=False, metadata={
+        "doc": "append the bubble's equilibrium radius to the observation, as R0 / radius_observation_um (the "
+               "episode's R0, with randomization.radius_measurement_error): the universal policy's input"})
+    radius_observation_um: float = bounded(60.0, 0.0, lo_open=True, unit="um",
+                                           doc="the observed radius is R0 / this: order 1 (54-66 um: 0.9-1.1)")
     threads: int = bounded(1, 1, doc="numba threads of the batched environment")
 
     def __post_init__(self) -> None:
@@ -43,14 +48,43 @@ class EnvSettings(Section):
             raise ParameterError(f"env.pa_min_bar = {self.pa_min_bar} must be below env.pa_max_bar = {self.pa_max_bar}")
 
     def reward(self, x, x_target):
-        """r = 1 - (d/d_max)^k with d = |x_T - x|, d_max = max(x_max - x_T, x_T - x_min) (arrays welcome)."""
+        """The shaped reward of a step, r = 1 - (d / d_max)^k (arrays welcome).
+
+        d = |x_T - x| and d_max = max(x_max - x_T, x_T - x_min), in lambda0; k = ``reward_exponent``. The
+        step's full reward (:func:`~bubblerep.envs.bubble_env.step_outcome`) adds ``success_reward`` when
+        d < ``success_tolerance_over_lambda`` and is ``failure_penalty`` instead when the simulation failed
+        (or, with ``window_exit: terminate``, when the bubble left the window):
+
+            r_step = failure_penalty                     if failed (or left),
+                     1 - (d / d_max)^k + success_reward  if d < tolerance,
+                     1 - (d / d_max)^k                   otherwise.
+
+        Args:
+            x: the bubble's position(s) at the end of the step, lambda0.
+            x_target: the target(s), lambda0.
+
+        Returns:
+            the shaped reward(s), float64, in (-inf, 1].
+        """
         return _shaped_reward(x, x_target, self.x_min_over_lambda, self.x_max_over_lambda, self.reward_exponent)
 
-    def observe(self, x_target, x, x_prev) -> np.ndarray:
-        """[s x_T, s x_t, s x_{t-1}] as float32, positions clipped to the window (last axis: the three)."""
+    def observe(self, x_target, x, x_prev, radius_um=None) -> np.ndarray:
+        """[s x_T, s x_t, s x_{t-1}] as float32, positions clipped to the window (last axis: the three), and
+        with ``observe_radius`` a fourth value, ``radius_um / radius_observation_um`` (the observed R0)."""
         stacked = np.stack(np.broadcast_arrays(x_target, x, x_prev), axis=-1)
         clipped = np.clip(stacked, self.x_min_over_lambda, self.x_max_over_lambda)
-        return (self.observation_scale * clipped).astype(np.float32)
+        obs = (self.observation_scale * clipped).astype(np.float32)
+        if not self.observe_radius:
+            return obs
+        size = np.broadcast_to(np.asarray(radius_um, float) / self.radius_observation_um, obs.shape[:-1])
+        return np.concatenate([obs, size[..., None].astype(np.float32)], axis=-1)
+
+    @property
+    def observation_layout(self) -> tuple[str, ...]:
+        """What each observed value is, in order (a policy file and its card record it)."""
+        s = f"{self.observation_scale:g}"
+        layout = (f"{s} x_T/lambda0", f"{s} x_t/lambda0", f"{s} x_(t-1)/lambda0")
+        return (*layout, f"R0/{self.radius_observation_um:g}um") if self.observe_radius else layout
 
     def in_window(self, x) -> np.ndarray:
         return (np.asarray(x) >= self.x_min_over_lambda) & (np.asarray(x) <= self.x_max_over_lambda)

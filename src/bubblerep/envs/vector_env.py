@@ -28,7 +28,7 @@ from .settings import EnvSettings
 
 # the simulation state of the n environments, one array each (attributes ``_<key>``): what a checkpoint holds
 # besides the generators
-STATE_KEYS = ("y", "tau", "h", "x_target", "elapsed", "autoreset", "radius_um", "offset", "x_seen")
+STATE_KEYS = ("y", "tau", "h", "x_target", "elapsed", "autoreset", "radius_um", "offset", "x_seen", "radius_seen_um")
 
 
 class BubblePositionVectorEnv(VectorEnv):
@@ -70,13 +70,14 @@ class BubblePositionVectorEnv(VectorEnv):
         self._radius_um = np.full(n, system.bubble.equilibrium_radius_um)
         self._offset = np.zeros(n)
         self._x_seen = np.zeros(n)
+        self._radius_seen_um = self._radius_um.copy()  # the observed R0 (env.observe_radius)
 
     def _reset_rows(self, rows, options=None) -> None:
         dr, radius = self.randomization, self.system.bubble.equilibrium_radius_um
         for i in rows:
             x0, self._x_target[i] = draw_start(self._rngs[i], self.settings, options and {
                 k: np.broadcast_to(v, (self.num_envs,))[i] for k, v in options.items()})
-            self._radius_um[i], self._offset[i] = dr.draw_episode(self._rngs[i], radius)
+            self._radius_um[i], self._offset[i], self._radius_seen_um[i] = dr.draw_episode(self._rngs[i], radius)
             self._y[i] = (1.0, 0.0, x0, 0.0)
             self._x_seen[i] = dr.observed(self._rngs[i], x0, self._offset[i])
         self._tau[rows] = 0.0
@@ -96,7 +97,7 @@ class BubblePositionVectorEnv(VectorEnv):
             self._rngs = [gym.utils.seeding.np_random(int(s))[0] for s in seeds]
         self._reset_rows(np.arange(self.num_envs), options)
         x, seen = self._y[:, 2].copy(), self._x_seen.copy()
-        return self.settings.observe(self._x_target, seen, seen), reset_info(
+        return self.settings.observe(self._x_target, seen, seen, self._radius_seen_um), reset_info(
             x=x, x_target=self._x_target.copy(), radius_um=self._radius_um.copy())
 
     def step(self, actions):
@@ -146,7 +147,7 @@ class BubblePositionVectorEnv(VectorEnv):
         x_new[idle] = self._y[idle, 2]
         seen_before[idle] = self._x_seen[idle]
 
-        obs = s.observe(self._x_target, self._x_seen, seen_before)
+        obs = s.observe(self._x_target, self._x_seen, seen_before, self._radius_seen_um)
         self._autoreset[active] = terminated[active] | truncated[active]
         info = step_info(x=x_new, x_target=self._x_target.copy(), pa_bar=pa, pa_applied_bar=applied,
                          radius_um=self._radius_um.copy(), x_mean_cycles=x_mean, r_min=r_min, r_max=r_max,

@@ -40,22 +40,24 @@ def robustness(policies: Mapping[str, Any], system: System, solver, env_settings
     success = np.zeros((len(policies), len(conditions)))
     steps = np.full((len(policies), len(conditions)), np.nan)
     radius0 = system.bubble.equilibrium_radius_um
-    for j, (_, _, seed, change, randomization) in enumerate(conditions):
+    for j, condition in enumerate(conditions):
         perturbed = System.from_dict({**system.to_dict(), "bubble": {
-            **system.bubble.to_dict(), "equilibrium_radius_um": radius0 * (1.0 + change)}})
-        env = BubblePositionVectorEnv(1, perturbed, solver, env_settings, randomization=randomization)
+            **system.bubble.to_dict(), "equilibrium_radius_um": radius0 * (1.0 + condition.radius_change)}})
+        env = BubblePositionVectorEnv(1, perturbed, solver, env_settings, randomization=condition.randomization)
         for i, policy in enumerate(policies.values()):
-            res = evaluate_pairs(PolicyController(policy), env, x0, x_target, settings.eval_max_steps, seed=seed)
+            res = evaluate_pairs(PolicyController(policy), env, x0, x_target, settings.eval_max_steps,
+                                 seed=condition.noise_seed)
             success[i, j], steps[i, j] = res.success_rate, res.mean_steps_to_target
     dims = ("policy", "condition")
     return xr.Dataset(
         {"success": (dims, success, cf("1", "share of the grid's pairs reaching the target")),
          "mean_steps": (dims, steps, cf("1", "mean steps of the pairs reaching it"))},
         coords={"policy": ("policy", list(policies)),
-                "perturbation": ("condition", [c[0] for c in conditions]),
-                "level": ("condition", [c[1] for c in conditions]),
-                "noise_seed": ("condition", [c[2] for c in conditions]),
-                "radius_um": ("condition", [radius0 * (1.0 + c[3]) for c in conditions], cf("um", "bubble R0"))},
+                "perturbation": ("condition", [c.perturbation for c in conditions]),
+                "level": ("condition", [c.level for c in conditions]),
+                "noise_seed": ("condition", [c.noise_seed for c in conditions]),
+                "radius_um": ("condition", [radius0 * (1.0 + c.radius_change) for c in conditions],
+                              cf("um", "bubble R0"))},
         attrs={"grid_points": settings.eval_grid_points, "max_steps": settings.eval_max_steps,
                "training_ranges": canonical_json(training.to_dict())},
     )

@@ -12,7 +12,7 @@ from __future__ import annotations
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple
 
 from ..agents.settings import DDPGSettings, TrainingSettings
 from ..envs.randomization import Randomization
@@ -155,6 +155,16 @@ class Sweep(RunSet):
         return {"case_study": case_study, "case_study_policy": policy}
 
 
+class Condition(NamedTuple):
+    """One condition of the robustness stage: a perturbation at one level, with one noise seed."""
+
+    perturbation: str           # nominal, radius, amplitude_error, position_noise or combined
+    level: float                # the perturbation's level (radius: relative change; combined: 1)
+    noise_seed: int             # the seed of the evaluation's draws (0: nothing random)
+    radius_change: float        # relative change of the bubble's R0 (exact, not drawn)
+    randomization: Randomization
+
+
 @dataclass(frozen=True)
 class Robustness(RunSet):
     """The ``robustness`` section: the robust policy's training run, the perturbation levels, the noise seeds."""
@@ -196,15 +206,16 @@ class Robustness(RunSet):
         run = self.run_config(config, self.robust_run, self.seeds_of(self.robust_run)[0])
         return Randomization.from_dict(run["randomization"])
 
-    def conditions(self, training: Randomization) -> list[tuple[str, float, int, float, Randomization]]:
-        """(perturbation, level, noise seed, radius change, randomisation) of every condition, the nominal first."""
+    def conditions(self, training: Randomization) -> list[Condition]:
+        """Every condition, the nominal first: each perturbation's levels alone, then all at the training ranges."""
         off = Randomization()
-        out = [("nominal", 0.0, 0, 0.0, off)]
-        out += [("radius", level, 0, level, off) for level in self.radius_levels]
+        out = [Condition("nominal", 0.0, 0, 0.0, off)]
+        out += [Condition("radius", level, 0, level, off) for level in self.radius_levels]
         for level in self.amplitude_error_levels:
-            out += [("amplitude_error", level, s, 0.0, Randomization(amplitude_error=level)) for s in self.noise_seeds]
-        for level in self.position_noise_levels:
-            out += [("position_noise", level, s, 0.0, Randomization(position_noise_over_lambda=level))
+            out += [Condition("amplitude_error", level, s, 0.0, Randomization(amplitude_error=level))
                     for s in self.noise_seeds]
-        out += [("combined", 1.0, s, 0.0, training) for s in self.noise_seeds]
+        for level in self.position_noise_levels:
+            out += [Condition("position_noise", level, s, 0.0, Randomization(position_noise_over_lambda=level))
+                    for s in self.noise_seeds]
+        out += [Condition("combined", 1.0, s, 0.0, training) for s in self.noise_seeds]
         return out

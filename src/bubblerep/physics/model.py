@@ -114,7 +114,30 @@ def field_trig(tau, y3, c):
 
 @numba.njit(cache=True)
 def rhs(tau, y1, y2, y3, y4, c):
-    """Derivatives (y1', y2', y3', y4', z') with z' = y3; scalars in, a 5-tuple out."""
+    """Derivatives (y1', y2', y3', y4', z') with z' = y3; scalars in, a 5-tuple out.
+
+    With s_xi = sin(a_i y3), c_xi = cos(a_i y3), s_ti = sin(a_i tau), c_ti = cos(a_i tau) (i = 0, 1;
+    a_i = 2 pi f_i / f0) and the coefficients of :func:`coefficients` (``c[NAME]``, legend in
+    docs/model.md), the radial equation (Keller-Miksis) is y2' = N / D with
+
+        N = (C0 + C1 y2) y1^(-3n) - C2 (1 + C7 y2) - (C3 + C4 y2) / y1 - 1.5 (1 - C7/3 y2) y2^2
+            - (1 + C7 y2) sum_i Q_i s_xi s_ti - C7 y1 sum_i a_i Q_i s_xi c_ti
+            - C7 y1 y4 sum_i XQ_i c_xi s_ti + C11 y4^2,
+        D = y1 (1 - C7 y2) + C4 C7,
+
+    and the translational one (primary Bjerknes force, Levich drag on the velocity relative to the
+    liquid's acoustic velocity v_ex = sum_i V_i c_xi c_ti, added mass)
+
+        y4' = -sum_i B_i c_xi s_ti - DRAG (y4 - v_ex) / y1^2 - 3 y2 y4 / y1.
+
+    Args:
+        tau: time in acoustic cycles of f0.
+        y1, y2, y3, y4: R/R0, its tau-derivative, x/lambda0, its tau-derivative.
+        c: the coefficient vector (NCOEF float64).
+
+    Returns:
+        (y1', y2', y3', y4', z'), z the running integral of y3 (per-cycle mean positions).
+    """
     sx0, cx0, st0, ct0, sx1, cx1, st1, ct1 = field_trig(tau, y3, c)
     inv_y1 = 1.0 / y1
     c7y2 = c[C7] * y2

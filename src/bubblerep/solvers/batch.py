@@ -118,6 +118,9 @@ def solve_batch(
         state is dimensionless (R/R0), so each row is in units of its own radius.
 
     Rows identical in every input are integrated once and share the result.
+
+    This driver stays whole (longer than the house's 80 lines): it is the one entry to both backends,
+    and its steps (validate, deduplicate, chunk, launch, gather) share the per-run arrays they check.
     """
     y0 = np.array(y0, dtype=float, ndmin=2)
     if y0.ndim != 2 or y0.shape[1] != 4:

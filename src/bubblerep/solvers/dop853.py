@@ -137,8 +137,22 @@ def _order_factor(y, y_new, err5, err3, atol, rtol):
 def dop853_step(tau, y, k1, h, c, atol, rtol):
     """One DOP853 trial step from the 5-tuple ``y`` with ``k1 = f(tau, y)`` given.
 
-    Returns ``(y_new, ratio)``, ``ratio`` from :func:`~bubblerep.solvers.rk.tolerance_ratio`.
-    Each stage's argument ``y + h sum_j a_ij k_j`` is accumulated term by term.
+    Stages k_i = f(tau + c_i h, y + h sum_j a_ij k_j) (each argument accumulated term by term), the
+    eighth-order solution y_new = y + h sum_j b_j k_j, and Hairer's blended error estimate: with the
+    fifth- and third-order estimates err5 = h sum_j e5_j k_j and err3 = h sum_j e3_j k_j and the norms
+    over the tolerance-scaled components, ||e||^2 = sum_i (e_i / tol_i)^2 with
+    tol_i = max(rtol max(|y_new,i|, |y_i|), atol),
+
+        err = err5 * ||err5|| / sqrt(||err5||^2 + 0.01 ||err3||^2),
+
+    one factor per step (a per-component blend jumps wherever a component of err3 crosses zero).
+
+    This kernel stays whole (longer than the house's 80 lines): it is the innermost loop of every
+    integration, compiled as one function for the CPU and the GPU, and splitting it would pass the
+    twelve stages through calls the compilers do not always inline.
+
+    Returns:
+        ``(y_new, ratio)``, ``ratio`` from :func:`~bubblerep.solvers.rk.tolerance_ratio` (> 1 accepts).
     """
     s = axpy(y, k1, h * A2_1)
     k2 = rhs5(tau + C2 * h, s, c)

@@ -1,4 +1,4 @@
-"""The Runge-Kutta-Cash-Karp 4(5) step (the pair of the paper's GPU direct search), six stages, fifth order propagated.
+"""The Runge-Kutta-Cash-Karp 4(5) step, six stages, fifth order propagated (the paper's GPU direct search's pair).
 
 Cash & Karp, ACM TOMS 16 (1990) 201. The step controller around it is in
 :mod:`bubblerep.solvers.core`.
@@ -13,12 +13,14 @@ from .rk import axpy, rhs5, tolerance_ratio
 STAGES = 6
 ORDER = 5  # of the error estimate's leading term minus one: the controller uses 1/ORDER
 
-A21 = 1.0 / 5.0
-A31, A32 = 3.0 / 40.0, 9.0 / 40.0
-A41, A42, A43 = 3.0 / 10.0, -9.0 / 10.0, 6.0 / 5.0
-A51, A52, A53, A54 = -11.0 / 54.0, 5.0 / 2.0, -70.0 / 27.0, 35.0 / 27.0
-A61, A62, A63, A64, A65 = 1631.0 / 55296.0, 175.0 / 512.0, 575.0 / 13824.0, 44275.0 / 110592.0, 253.0 / 4096.0
-NODE2, NODE3, NODE4, NODE5, NODE6 = 1.0 / 5.0, 3.0 / 10.0, 3.0 / 5.0, 1.0, 7.0 / 8.0
+# the Butcher tableau, named as in dop853.py: Ai_j the weight of stage j in stage i, Ci the node of stage i,
+# Bi the propagated (fifth-order) weights, Ei the fifth minus fourth order weights (the error estimate)
+A2_1 = 1.0 / 5.0
+A3_1, A3_2 = 3.0 / 40.0, 9.0 / 40.0
+A4_1, A4_2, A4_3 = 3.0 / 10.0, -9.0 / 10.0, 6.0 / 5.0
+A5_1, A5_2, A5_3, A5_4 = -11.0 / 54.0, 5.0 / 2.0, -70.0 / 27.0, 35.0 / 27.0
+A6_1, A6_2, A6_3, A6_4, A6_5 = 1631.0 / 55296.0, 175.0 / 512.0, 575.0 / 13824.0, 44275.0 / 110592.0, 253.0 / 4096.0
+C2, C3, C4, C5, C6 = 1.0 / 5.0, 3.0 / 10.0, 3.0 / 5.0, 1.0, 7.0 / 8.0
 B1, B3, B4, B6 = 37.0 / 378.0, 250.0 / 621.0, 125.0 / 594.0, 512.0 / 1771.0  # fifth order (B2 = B5 = 0)
 E1 = B1 - 2825.0 / 27648.0  # fifth minus fourth order weights
 E3 = B3 - 18575.0 / 48384.0
@@ -33,13 +35,13 @@ def rkck_step(tau, y, k1, h, c, atol, rtol):
 
     Returns ``(y_new, ratio)``, ``ratio`` from :func:`~bubblerep.solvers.rk.tolerance_ratio`.
     """
-    k2 = rhs5(tau + NODE2 * h, axpy(y, k1, h * A21), c)
-    k3 = rhs5(tau + NODE3 * h, axpy(axpy(y, k1, h * A31), k2, h * A32), c)
-    k4 = rhs5(tau + NODE4 * h, axpy(axpy(axpy(y, k1, h * A41), k2, h * A42), k3, h * A43), c)
-    k5 = rhs5(tau + NODE5 * h, axpy(axpy(axpy(axpy(y, k1, h * A51), k2, h * A52), k3, h * A53),
-                                   k4, h * A54), c)
-    k6 = rhs5(tau + NODE6 * h, axpy(axpy(axpy(axpy(axpy(y, k1, h * A61), k2, h * A62), k3, h * A63),
-                                         k4, h * A64), k5, h * A65), c)
+    k2 = rhs5(tau + C2 * h, axpy(y, k1, h * A2_1), c)
+    k3 = rhs5(tau + C3 * h, axpy(axpy(y, k1, h * A3_1), k2, h * A3_2), c)
+    k4 = rhs5(tau + C4 * h, axpy(axpy(axpy(y, k1, h * A4_1), k2, h * A4_2), k3, h * A4_3), c)
+    k5 = rhs5(tau + C5 * h, axpy(axpy(axpy(axpy(y, k1, h * A5_1), k2, h * A5_2), k3, h * A5_3),
+                                   k4, h * A5_4), c)
+    k6 = rhs5(tau + C6 * h, axpy(axpy(axpy(axpy(axpy(y, k1, h * A6_1), k2, h * A6_2), k3, h * A6_3),
+                                         k4, h * A6_4), k5, h * A6_5), c)
     y_new = axpy(axpy(axpy(axpy(y, k1, h * B1), k3, h * B3), k4, h * B4), k6, h * B6)
     zero = (0.0, 0.0, 0.0, 0.0, 0.0)
     err = axpy(axpy(axpy(axpy(axpy(zero, k1, h * E1), k3, h * E3), k4, h * E4), k5, h * E5), k6, h * E6)
