@@ -139,3 +139,12 @@ def test_the_quick_config_changes_only_sizes():
     for section in ("system", "solver", "env", "agent", "randomization"):
         assert getattr(quick, section) == getattr(paper, section), section
     assert np.isclose(quick.training.total_env_steps, 2000)
+
+
+def test_the_pipeline_page_has_a_row_for_every_target():
+    import re
+
+    rows = set(re.findall(r"^\| `(\w+)`", (ROOT / "docs" / "pipeline.md").read_text(), flags=re.M))
+    targets = {"all", "fig1", "fig2", "fig5", "fig6", "fig7", "sweep_summary", "case_study_policy", "controllers_table",
+               "velocity_summary", "claims", "robustness", "sweep_statistics", "learning_ablation"}
+    assert targets <= rows, sorted(targets - rows)
