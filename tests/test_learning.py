@@ -146,7 +146,7 @@ def test_training_logs_the_evaluations_and_keeps_the_best_policy():
 
 def test_run_sets_resolve_and_name_bad_keys():
     config = {"agent": {"exploration_noise": 0.3}, "training": {"total_env_steps": 50}, "env": {"threads": 1}}
-    runs = RunSet.from_dict("ablation", {"seeds": [1, 2], "runs": {
+    runs = RunSet.from_config({"seeds": [1, 2], "runs": {
         "base": {}, "quiet": {"agent": {"exploration_noise": 0.1}, "seeds": [5]}}}, config)
     assert runs.jobs() == [("base", 1), ("base", 2), ("quiet", 5)]
     resolved = runs.run_config(config, "quiet", 5)
@@ -161,7 +161,7 @@ def test_run_sets_resolve_and_name_bad_keys():
                      ({"runs": {"a": {"agent": {"gamma": 2.0}}}}, "agent.gamma"),
                      ({"eval_grid_points": 0}, "ablation.eval_grid_points")):
         with pytest.raises(ParameterError, match=key):
-            RunSet.from_dict("ablation", bad, config)
+            RunSet.from_config(bad, config)
 
 
 def test_a_policy_card_describes_the_shipped_policy(tmp_path):

@@ -33,13 +33,13 @@ def test_conditions_sweep_each_perturbation_alone_then_all_at_the_training_range
                                       ({"robust_run": "other"}, "robust_run")])
 def test_bad_robustness_keys_are_errors(bad, key):
     with pytest.raises(ParameterError, match=key):
-        Robustness.from_dict("robustness", bad, {})
+        Robustness.from_config(bad, {})
 
 
 def test_a_policy_doing_nothing_succeeds_only_on_the_diagonal_and_its_perturbed_runs_are_seeded():
     """Zero amplitudes: the bubble stays; a pair succeeds only where it starts on its target, whatever
     the radius or the amplitude error, while position noise moves no bubble either."""
-    settings = Robustness.from_dict("robustness", SMALL, {})
+    settings = Robustness.from_config(SMALL, {})
     still = {"nominal": lambda obs: np.zeros((len(obs), 2)), "robust": lambda obs: np.zeros((len(obs), 2))}
     training = settings.training_ranges({})
     ds = robustness(still, System(), Solver(), EnvSettings(), settings, training, threads=1)

@@ -109,7 +109,7 @@ def validate_config(config: Mapping[str, Any] | None) -> Config:
     # the base sections first, so that an error in one is reported there, not in the first run that reads it
     system = System.from_dict(config)
     stages = {name: cls.from_dict(config.get(name)) for name, cls in STAGE_SECTIONS.items()}
-    run_sets = {name: cls.from_dict(name, config.get(name), config) for name, cls in RUN_SET_SECTIONS.items()}
+    run_sets = {name: cls.from_config(config.get(name), config) for name, cls in RUN_SET_SECTIONS.items()}
     return Config(run_name=run_name, system=system, **stages, **run_sets)
 
 
@@ -181,6 +181,14 @@ def _field_schema(field) -> dict[str, Any]:
     return schema
 
 
+def _free_schema(field, overrides: dict[str, Any]) -> dict[str, Any]:
+    """The schema of a run set's free field: the runs (name -> overrides) or a run's name."""
+    doc = field.metadata.get("doc", "")
+    if field.name == "runs":
+        return {"type": "object", "additionalProperties": overrides, "description": doc}
+    return {"type": "string", "default": field.default, "description": doc}
+
+
 def json_schema() -> dict[str, Any]:
     """JSON schema of the whole config, generated from the parameter dataclasses.
 
@@ -209,36 +217,11 @@ def json_schema() -> dict[str, Any]:
         **{key: without_defaults(properties[key]) for key in ("env", "randomization", "agent", "training")},
         "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1}}}
     for name, cls in RUN_SET_SECTIONS.items():
-        properties[name] = {
-            "type": "object",
-            "description": (cls.__doc__ or "").strip().splitlines()[0],
-            "additionalProperties": False,
-            "properties": {
-                "runs": {"type": "object", "additionalProperties": overrides,
-                         "description": "run name -> overrides of env / randomization / agent / training keys, "
-                                        "and its own seeds"},
-                "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1,
-                          "default": [1]},
-                "eval_grid_points": {"type": "integer", "minimum": 1, "default": RunSet.eval_grid_points},
-                "eval_max_steps": {"type": "integer", "minimum": 1, "default": RunSet.eval_max_steps},
-            },
-        }
-    properties["sweep"]["properties"].update({
-        "case_study": {"type": "string", "default": Sweep.case_study,
-                       "description": "the run whose policy the evaluation stages use"},
-        "case_study_policy": {"type": "string", "enum": list(Sweep.POLICY_SOURCES), "default": Sweep.case_study_policy,
-                              "description": "trained: the sweep's policy; committed: models/case_study_policy.pt"},
-    })
-    number_list = {"type": "array", "items": {"type": "number"}, "minItems": 1}
-    properties["robustness"]["properties"].update({
-        **{key: {**number_list, "default": list(getattr(Robustness, key)),
-                 "description": f"levels in ({lo}, {hi}], each swept alone"}
-           for key, (lo, hi) in Robustness.LEVELS.items()},
-        "noise_seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1,
-                        "default": list(Robustness.noise_seeds), "description": "seeds of each random level"},
-        "robust_run": {"type": "string", "default": Robustness.robust_run,
-                       "description": "the run whose policy is the robust one; its randomization: the combined level"},
-    })
+        # every key from its field; the run mapping's overrides and the run names by hand
+        fields = {f.name: (_free_schema(f, overrides) if "checked_by" in f.metadata else _field_schema(f))
+                  for f in dataclasses.fields(cls)}
+        properties[name] = {"type": "object", "description": (cls.__doc__ or "").strip().splitlines()[0],
+                            "additionalProperties": False, "properties": fields}
     properties = {"run_name": {"type": "string", "pattern": RUN_NAME.pattern, "default": DEFAULT_RUN_NAME,
                                "description": "output root: results/, figures/ and logs/<run_name>/"},
                   **properties}

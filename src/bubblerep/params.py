@@ -54,6 +54,12 @@ def bounded(default, lo=None, hi=None, *, lo_open=False, hi_open=False, unit="",
     )
 
 
+def free_field(default=dataclasses.MISSING, *, default_factory=dataclasses.MISSING, checked_by: str, doc: str = ""):
+    """A dataclass field that is not a number, a list of numbers or a choice (a mapping of runs, a run's name):
+    :class:`Section` leaves it to ``checked_by``, the section's own check, named for the reader."""
+    return field(default=default, default_factory=default_factory, metadata={"checked_by": checked_by, "doc": doc})
+
+
 def choice(default: str, options: tuple[str, ...], *, doc: str = ""):
     """A dataclass field taking one of ``options``."""
     return field(default=default, metadata={"choices": tuple(options), "doc": doc})
@@ -97,6 +103,8 @@ class Section:
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
             key = f"{self.SECTION}.{f.name}"
+            if "checked_by" in f.metadata:  # a mapping or a name: its section checks it (free_field)
+                continue
             if f.type in ("bool", bool):
                 if not isinstance(value, (bool, np.bool_)):
                     raise ParameterError(f"{key} = {value!r} must be true or false")

@@ -748,8 +748,7 @@ properties:
           shipped runs under docs/sweep/seeds (their configs checked against this one)'
   ablation:
     type: object
-    description: 'A config section of runs: ``runs`` (name -> overrides), default ``seeds``, and the final
-      evaluation.'
+    description: 'A config section of training runs (the ``ablation`` section: the learning study).'
     additionalProperties: false
     properties:
       runs:
@@ -1004,8 +1003,7 @@ properties:
                 type: integer
                 minimum: 0
               minItems: 1
-        description: run name -> overrides of env / randomization / agent / training keys, and its own
-          seeds
+        description: run name -> overrides (and its own seeds)
       seeds:
         type: array
         items:
@@ -1014,14 +1012,17 @@ properties:
         minItems: 1
         default:
         - 1
+        description: the seeds of every run without its own
       eval_grid_points:
         type: integer
         minimum: 1
         default: 21
+        description: 'the final grid: this many x0 times this many x_T'
       eval_max_steps:
         type: integer
         minimum: 1
         default: 15
+        description: actions per final-grid episode
   sweep:
     type: object
     description: 'The ``sweep`` section: network sizes and activations with Table 1 fixed (paper Section
@@ -1031,8 +1032,8 @@ properties:
       runs:
         type: object
         additionalProperties: *id010
-        description: run name -> overrides of env / randomization / agent / training keys, and its own
-          seeds
+        description: 'run name -> overrides (and its own seeds); default: the paper''s eight networks,
+          one seed each'
       seeds:
         type: array
         items:
@@ -1041,14 +1042,17 @@ properties:
         minItems: 1
         default:
         - 1
+        description: the seeds of every run without its own
       eval_grid_points:
         type: integer
         minimum: 1
         default: 21
+        description: 'the final grid: this many x0 times this many x_T'
       eval_max_steps:
         type: integer
         minimum: 1
         default: 15
+        description: actions per final-grid episode
       case_study:
         type: string
         default: tanh_256_256
@@ -1069,8 +1073,7 @@ properties:
       runs:
         type: object
         additionalProperties: *id010
-        description: run name -> overrides of env / randomization / agent / training keys, and its own
-          seeds
+        description: 'run name -> overrides (and its own seeds); default: the robust policy''s run'
       seeds:
         type: array
         items:
@@ -1079,43 +1082,54 @@ properties:
         minItems: 1
         default:
         - 1
+        description: the seeds of every run without its own
       eval_grid_points:
         type: integer
         minimum: 1
         default: 21
+        description: 'the final grid: this many x0 times this many x_T'
       eval_max_steps:
         type: integer
         minimum: 1
         default: 15
+        description: actions per final-grid episode
       radius_levels:
         type: array
-        items: &id011
+        items:
           type: number
+          exclusiveMinimum: -0.5
+          maximum: 0.5
         minItems: 1
         default:
         - -0.1
         - -0.05
         - 0.05
         - 0.1
-        description: levels in (-0.5, 0.5], each swept alone
+        description: relative changes of R0, each evaluated alone (non-zero)
       amplitude_error_levels:
         type: array
-        items: *id011
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 1.0
         minItems: 1
         default:
         - 0.05
         - 0.1
         - 0.2
-        description: levels in (0.0, 1.0], each swept alone
+        description: relative amplitude errors, each alone
       position_noise_levels:
         type: array
-        items: *id011
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 0.1
         minItems: 1
         default:
         - 0.001
         - 0.002
         - 0.005
-        description: levels in (0.0, 0.1], each swept alone
+        description: stds of the observed positions' noise, each alone lambda0
       noise_seeds:
         type: array
         items:

@@ -17,73 +17,64 @@ from typing import Any, ClassVar, NamedTuple
 from ..agents.settings import DDPGSettings, TrainingSettings
 from ..envs.randomization import Randomization
 from ..envs.settings import EnvSettings
-from ..params import ParameterError, Solver, System
+from ..params import ParameterError, Section, Solver, System, bounded, choice, free_field
 
 RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
 OVERRIDDEN = ("env", "randomization", "agent", "training")  # the sections a run may override
 
 
 @dataclass(frozen=True)
-class RunSet:
-    """A config section of runs: ``runs`` (name -> overrides), default ``seeds``, and the final evaluation.
+class RunSet(Section):
+    """A config section of training runs (the ``ablation`` section: the learning study).
 
-    A run's overrides hold ``env``, ``randomization``, ``agent`` and/or ``training`` key overrides and
-    optionally its own ``seeds``. The final evaluation plays the exported policy deterministically from every
-    pair of an ``eval_grid_points`` x ``eval_grid_points`` grid of (x0, x_T) for at most
-    ``eval_max_steps`` steps.
+    ``runs`` maps a run's name to its overrides of ``env``, ``randomization``, ``agent`` and/or
+    ``training`` keys and optionally its own ``seeds``. The final evaluation plays the exported policy
+    deterministically from every pair of an ``eval_grid_points`` x ``eval_grid_points`` grid of
+    (x0, x_T) for at most ``eval_max_steps`` steps. Build it with :meth:`from_config`, which checks
+    every run against the sections it overrides.
     """
 
-    section: str
-    runs: Mapping[str, Mapping[str, Any]]
-    seeds: tuple[int, ...] = (1,)
-    eval_grid_points: int = 21
-    eval_max_steps: int = 15
-
-    KEYS: ClassVar[tuple[str, ...]] = ("runs", "seeds", "eval_grid_points", "eval_max_steps")
-    DEFAULT_RUNS: ClassVar[Mapping[str, Mapping[str, Any]]] = {}
+    SECTION: ClassVar[str] = "ablation"
+    runs: Mapping[str, Mapping[str, Any]] = free_field(default_factory=dict, checked_by="RunSet.from_config",
+                                                       doc="run name -> overrides (and its own seeds)")
+    seeds: tuple[int, ...] = bounded((1,), 0, doc="the seeds of every run without its own")
+    eval_grid_points: int = bounded(21, 1, doc="the final grid: this many x0 times this many x_T")
+    eval_max_steps: int = bounded(15, 1, unit="actions per final-grid episode")
 
     @classmethod
-    def from_dict(cls, section: str, values: Mapping[str, Any] | None,
-                  config: Mapping[str, Any]) -> RunSet:
-        """Validate every run against the agent and training sections it overrides."""
+    def from_config(cls, values: Mapping[str, Any] | None, config: Mapping[str, Any]) -> RunSet:
+        """The section from its config mapping, every run validated against the sections it overrides."""
         values = dict(values or {})
-        unknown = sorted(set(values) - set(cls.KEYS))
-        if unknown:
-            raise ParameterError(f"unknown key(s) {', '.join(f'{section}.{k}' for k in unknown)}; "
-                                 f"allowed: {', '.join(cls.KEYS)}")
-        seeds = _seeds(f"{section}.seeds", values.get("seeds", [1]))
-        for key in ("eval_grid_points", "eval_max_steps"):
-            value = values.get(key, getattr(cls, key))
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ParameterError(f"{section}.{key} = {value!r} must be an integer >= 1")
-        runs = values.get("runs", cls.DEFAULT_RUNS) or {}
+        runs = values.get("runs", cls.default_runs())
+        if runs is None:
+            runs = {}
         if not isinstance(runs, Mapping):
-            raise ParameterError(f"{section}.runs must map run names to overrides, got {runs!r}")
+            raise ParameterError(f"{cls.SECTION}.runs must map run names to overrides, got {runs!r}")
         for name, spec in runs.items():
-            where = f"{section}.runs.{name}"
+            where = f"{cls.SECTION}.runs.{name}"
             if not RUN_NAME.match(str(name)):
                 raise ParameterError(f"{where}: a run name takes letters, digits, '_' and '-'")
             spec = spec or {}
             if not isinstance(spec, Mapping) or set(spec) - {*OVERRIDDEN, "seeds"}:
                 raise ParameterError(f"{where} may hold {', '.join(OVERRIDDEN)} and seeds, got {spec!r}")
             if "seeds" in spec:
-                _seeds(f"{where}.seeds", spec["seeds"])
+                _distinct(f"{where}.seeds", _seeds(f"{where}.seeds", spec["seeds"]))
             try:
                 _merged(config, spec, seed=1)
             except ParameterError as err:
                 raise ParameterError(f"{where}: {err}") from None
-        runs = {k: dict(v or {}) for k, v in runs.items()}
-        return cls(section=section, runs=runs, seeds=seeds,
-                   eval_grid_points=values.get("eval_grid_points", cls.eval_grid_points),
-                   eval_max_steps=values.get("eval_max_steps", cls.eval_max_steps),
-                   **cls._extra_keys(section, values, runs))
+        return cls.from_dict({**values, "runs": {k: dict(v or {}) for k, v in runs.items()}})
 
     @classmethod
-    def _extra_keys(cls, section: str, values: Mapping[str, Any], runs: Mapping[str, Any]) -> dict[str, Any]:
-        """The keys a subclass adds to ``KEYS``, validated."""
+    def default_runs(cls) -> dict[str, dict[str, Any]]:
         return {}
 
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _distinct(f"{self.SECTION}.seeds", self.seeds)
+
     def seeds_of(self, name: str) -> tuple[int, ...]:
+        """The seeds of run ``name``: its own, or the section's."""
         return tuple(self.runs[name].get("seeds", self.seeds))
 
     def jobs(self) -> list[tuple[str, int]]:
@@ -91,19 +82,37 @@ class RunSet:
         return [(name, seed) for name in self.runs for seed in self.seeds_of(name)]
 
     def run_config(self, config: Mapping[str, Any], name: str, seed: int) -> dict[str, Any]:
-        """The resolved config of one training job: every section it reads, overrides applied, defaults filled in."""
+        """The resolved config of one training job: every section it reads, overrides applied, defaults filled in.
+
+        Args:
+            config: the whole config mapping (the base sections the run overrides).
+            name: the run.
+            seed: its ``training.seed``.
+        """
         if name not in self.runs:
-            raise ParameterError(f"{self.section}.runs has no run {name!r}; runs: {', '.join(self.runs)}")
+            raise ParameterError(f"{self.SECTION}.runs has no run {name!r}; runs: {', '.join(self.runs)}")
         return _merged(config, self.runs[name], seed)
 
 
+def _distinct(key: str, seeds) -> None:
+    if len(set(seeds)) != len(seeds):
+        raise ParameterError(f"{key} = {list(seeds)} must be distinct")
+
+
 def _seeds(key: str, value) -> tuple[int, ...]:
+    """A run's own seeds: a non-empty list of integers >= 0."""
     if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__") or not list(value):
         raise ParameterError(f"{key} = {value!r} must be a non-empty list of integers >= 0")
     seeds = list(value)
-    if any(isinstance(s, bool) or not isinstance(s, int) or s < 0 for s in seeds) or len(set(seeds)) != len(seeds):
-        raise ParameterError(f"{key} = {value!r} must be distinct integers >= 0")
+    if any(isinstance(s, bool) or not isinstance(s, int) or s < 0 for s in seeds):
+        raise ParameterError(f"{key} = {value!r} must be integers >= 0")
     return tuple(seeds)
+
+
+def resolved_job_config(config: Mapping[str, Any]) -> dict[str, Any]:
+    """A training job's config with every section resolved by today's code (defaults filled in): a job
+    recorded before a key existed compares equal to today's when the key is at its default."""
+    return _merged(config, {}, int((config.get("training") or {}).get("seed", 1)))
 
 
 def _merged(config: Mapping[str, Any], spec: Mapping[str, Any], seed: int) -> dict[str, Any]:
@@ -131,28 +140,27 @@ class Sweep(RunSet):
     makes those stages use the shipped ``models/case_study_policy.pt`` instead of training.
     """
 
-    case_study: str = "tanh_256_256"
-    case_study_policy: str = "trained"
-
-    KEYS: ClassVar[tuple[str, ...]] = (*RunSet.KEYS, "case_study", "case_study_policy")
-    POLICY_SOURCES: ClassVar[tuple[str, ...]] = ("trained", "committed")
-    # the paper's eight networks, one seed each (Section 3.1)
-    DEFAULT_RUNS: ClassVar[Mapping[str, Mapping[str, Any]]] = dict(
-        [_network_run("relu", *layers) for layers in ((64, 64), (128, 128), (256, 256), (128, 128, 128),
-                                                       (256, 256, 256), (128,))]
-        + [_network_run("tanh", *layers) for layers in ((128, 128), (256, 256))])
+    SECTION: ClassVar[str] = "sweep"
+    runs: Mapping[str, Mapping[str, Any]] = free_field(
+        default_factory=lambda: Sweep.default_runs(), checked_by="RunSet.from_config",
+        doc="run name -> overrides (and its own seeds); default: the paper's eight networks, one seed each")
+    case_study: str = free_field("tanh_256_256", checked_by="Sweep.__post_init__",
+                                 doc="the run whose policy the evaluation stages use")
+    case_study_policy: str = choice("trained", ("trained", "committed"),
+                                    doc="trained: the sweep's policy; committed: models/case_study_policy.pt")
 
     @classmethod
-    def _extra_keys(cls, section, values, runs):
-        case_study = values.get("case_study", cls.case_study)
-        if case_study not in runs:
-            raise ParameterError(f"{section}.case_study = {case_study!r} is not one of its runs: "
-                                 f"{', '.join(runs) or '(none)'}")
-        policy = values.get("case_study_policy", cls.case_study_policy)
-        if policy not in cls.POLICY_SOURCES:
-            raise ParameterError(f"{section}.case_study_policy = {policy!r} must be one of "
-                                 f"{', '.join(cls.POLICY_SOURCES)}")
-        return {"case_study": case_study, "case_study_policy": policy}
+    def default_runs(cls) -> dict[str, dict[str, Any]]:
+        """The paper's eight networks (Section 3.1)."""
+        return dict([_network_run("relu", *layers) for layers in ((64, 64), (128, 128), (256, 256), (128, 128, 128),
+                                                                   (256, 256, 256), (128,))]
+                    + [_network_run("tanh", *layers) for layers in ((128, 128), (256, 256))])
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.case_study not in self.runs:
+            raise ParameterError(f"sweep.case_study = {self.case_study!r} is not one of its runs: "
+                                 f"{', '.join(self.runs) or '(none)'}")
 
 
 class Condition(NamedTuple):
@@ -169,37 +177,33 @@ class Condition(NamedTuple):
 class Robustness(RunSet):
     """The ``robustness`` section: the robust policy's training run, the perturbation levels, the noise seeds."""
 
-    radius_levels: tuple[float, ...] = (-0.1, -0.05, 0.05, 0.1)
-    amplitude_error_levels: tuple[float, ...] = (0.05, 0.1, 0.2)
-    position_noise_levels: tuple[float, ...] = (0.001, 0.002, 0.005)
-    noise_seeds: tuple[int, ...] = (1, 2)
-    robust_run: str = "robust"
-
-    KEYS: ClassVar[tuple[str, ...]] = (*RunSet.KEYS, "radius_levels", "amplitude_error_levels",
-                                       "position_noise_levels", "noise_seeds", "robust_run")
-    DEFAULT_RUNS: ClassVar[Mapping[str, Mapping[str, Any]]] = {
-        "robust": {"randomization": {"radius_relative_spread": 0.05, "amplitude_error": 0.1,
-                                     "position_noise_over_lambda": 0.002}}}
-
-    LEVELS: ClassVar[Mapping[str, tuple[float, float]]] = {  # (lo, hi] of each level list
-        "radius_levels": (-0.5, 0.5), "amplitude_error_levels": (0.0, 1.0), "position_noise_levels": (0.0, 0.1)}
+    SECTION: ClassVar[str] = "robustness"
+    runs: Mapping[str, Mapping[str, Any]] = free_field(
+        default_factory=lambda: Robustness.default_runs(), checked_by="RunSet.from_config",
+        doc="run name -> overrides (and its own seeds); default: the robust policy's run")
+    radius_levels: tuple[float, ...] = bounded((-0.1, -0.05, 0.05, 0.1), -0.5, 0.5, lo_open=True,
+                                               doc="relative changes of R0, each evaluated alone (non-zero)")
+    amplitude_error_levels: tuple[float, ...] = bounded((0.05, 0.1, 0.2), 0.0, 1.0, lo_open=True,
+                                                        doc="relative amplitude errors, each alone")
+    position_noise_levels: tuple[float, ...] = bounded((0.001, 0.002, 0.005), 0.0, 0.1, lo_open=True, unit="lambda0",
+                                                       doc="stds of the observed positions' noise, each alone")
+    noise_seeds: tuple[int, ...] = bounded((1, 2), 0, doc="seeds of each random level")
+    robust_run: str = free_field("robust", checked_by="Robustness.__post_init__",
+                                 doc="the run whose policy is the robust one; its randomization: the combined level")
 
     @classmethod
-    def _extra_keys(cls, section, values, runs):
-        out = {}
-        for key, (lo, hi) in cls.LEVELS.items():
-            levels = values.get(key, getattr(cls, key))
-            numbers = isinstance(levels, (list, tuple)) and levels and all(
-                isinstance(v, (int, float)) and not isinstance(v, bool) and lo < v <= hi and v != 0 for v in levels)
-            if not numbers:
-                raise ParameterError(f"{section}.{key} = {levels!r} must be a non-empty list of non-zero numbers "
-                                     f"in ({lo}, {hi}]")
-            out[key] = tuple(float(v) for v in levels)
-        out["noise_seeds"] = _seeds(f"{section}.noise_seeds", values.get("noise_seeds", cls.noise_seeds))
-        robust_run = values.get("robust_run", cls.robust_run)
-        if robust_run not in runs:
-            raise ParameterError(f"{section}.robust_run = {robust_run!r} is not one of its runs: {', '.join(runs)}")
-        return {**out, "robust_run": robust_run}
+    def default_runs(cls) -> dict[str, dict[str, Any]]:
+        return {"robust": {"randomization": {"radius_relative_spread": 0.05, "amplitude_error": 0.1,
+                                             "position_noise_over_lambda": 0.002}}}
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if 0.0 in self.radius_levels:
+            raise ParameterError(f"robustness.radius_levels = {list(self.radius_levels)}: 0 is the nominal condition")
+        _distinct("robustness.noise_seeds", self.noise_seeds)
+        if self.robust_run not in self.runs:
+            raise ParameterError(f"robustness.robust_run = {self.robust_run!r} is not one of its runs: "
+                                 f"{', '.join(self.runs)}")
 
     def training_ranges(self, config: Mapping[str, Any]) -> Randomization:
         """The robust run's randomisation: the combined condition."""

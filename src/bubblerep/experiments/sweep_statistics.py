@@ -407,9 +407,12 @@ def tables(ds: xr.Dataset) -> dict:
 
 
 def check_run_config(stored: Mapping, expected: Mapping, where: str) -> None:
-    """A run trained elsewhere is the same job only if its config equals today's (execution keys aside)."""
+    """A run trained elsewhere is the same job only if its config equals today's (execution keys aside), both
+    resolved by today's code (a key added since, at its default, changes nothing a run computes)."""
     from ..params import ParameterError, canonical_json, results_only
+    from .runs import resolved_job_config
 
+    stored, expected = resolved_job_config(stored), resolved_job_config(expected)
     if canonical_json(results_only(stored)) != canonical_json(results_only(expected)):
         differ = sorted(k for k in set(stored) | set(expected)
                         if canonical_json(results_only({k: stored.get(k)})) != canonical_json(
