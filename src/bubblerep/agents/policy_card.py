@@ -15,13 +15,15 @@ from typing import Any
 import xarray as xr
 
 
-def policy_card(policy_path: str | Path, log: xr.Dataset, grid: xr.Dataset | None, written_by: str) -> dict[str, Any]:
+def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] | None,
+                written_by: str) -> dict[str, Any]:
     """The card of the policy file ``policy_path`` trained by the job that wrote ``log``.
 
     Args:
         policy_path: the exported policy (``bubblerep train --policy-out``).
         log: its training log (or its per-episode part): config, commit, seconds, episodes.
-        grid: its ``policy grid`` evaluation, or None (then the card has no ``grid_evaluation``).
+        grid: its ``policy grid`` evaluation's points, max_steps, success_rate and mean_steps_to_target
+            (the grid's summary), or None (then the card has no ``grid_evaluation``).
         written_by: the commit of the code writing the card.
     """
     import torch
@@ -47,7 +49,6 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: xr.Dataset | Non
                      "created": log.attrs.get("created")},
     }
     if grid is not None:
-        card["grid_evaluation"] = {"points": int(grid.sizes["x0"]), "max_steps": int(grid.attrs["max_steps"]),
-                                   "success_rate": float(grid.attrs["success_rate"]),
-                                   "mean_steps_to_target": float(grid.attrs["mean_steps_to_target"])}
+        card["grid_evaluation"] = {key: grid[key] for key in ("points", "max_steps", "success_rate",
+                                                              "mean_steps_to_target")}
     return {**card, "config": config, "written_by": written_by}

@@ -6,8 +6,6 @@ import argparse
 import json
 from pathlib import Path
 
-import numpy as np
-
 from ..params import ParameterError
 from .common import Parser, add_config_args, load_config, write_dataset
 
@@ -31,14 +29,15 @@ def _logs(raw, cfg, runs_dir: Path, name: str) -> dict:
 
 def _scores(cfg, scores_dir: Path) -> dict[int, tuple[float, float]]:
     """seed -> (final-grid success, case-study cycles or NaN) of the case-study network's policies."""
+    from ..experiments.control_speed import speed_summary
+    from ..experiments.evaluation_map import map_summary
     from ..io import load_netcdf
 
     out = {}
     for seed in cfg.sweep_statistics.seeds:
-        grid = load_netcdf(scores_dir / f"seed{seed}" / "grid.nc")
-        speed = load_netcdf(scores_dir / f"seed{seed}" / "speed.nc")
-        cycles = float(speed.attrs["case_cycles"])
-        out[seed] = (float(grid.attrs["success_rate"]), cycles if cycles > 0 else np.nan)
+        grid = map_summary(load_netcdf(scores_dir / f"seed{seed}" / "grid.nc"))
+        speed = speed_summary(load_netcdf(scores_dir / f"seed{seed}" / "speed.nc"))
+        out[seed] = (grid.success_rate, speed.case_cycles)
     return out
 
 

@@ -102,12 +102,15 @@ def _policy_speed(args: argparse.Namespace) -> int:
 
 
 def _policy_card(args: argparse.Namespace) -> int:
+    import dataclasses
     import shutil
 
     from ..agents.policy_card import policy_card
+    from ..experiments.evaluation_map import map_summary
     from ..io import git_commit, load_netcdf, write_text
 
-    card = policy_card(args.policy, load_netcdf(args.log), load_netcdf(args.grid), git_commit())
+    grid = dataclasses.asdict(map_summary(load_netcdf(args.grid)))
+    card = policy_card(args.policy, load_netcdf(args.log), grid, git_commit())
     out = Path(args.out)
     card["policy"] = out.with_suffix(".pt").name
     if Path(args.policy).resolve() != out.with_suffix(".pt").resolve():

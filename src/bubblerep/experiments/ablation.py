@@ -28,17 +28,21 @@ def _late_mean(log: xr.Dataset):
 
 def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset, xr.Dataset]]) -> xr.Dataset:
     """One row (dim ``job``) per (run, seed, training log, grid evaluation, speed of control)."""
+    from .control_speed import speed_summary
+    from .evaluation_map import map_summary
+
     rows = []
-    for run, seed, log, grid, speed in entries:
+    for run, seed, log, grid_ds, speed_ds in entries:
+        grid, speed = map_summary(grid_ds), speed_summary(speed_ds)
         seconds = sum(float(log.attrs[k]) for k in log.attrs if k.startswith("seconds_"))
         last_eval, late_mean = _last_eval(log), _late_mean(log)
         rows.append({
             "run": run, "seed": int(seed),
-            "grid_success": float(grid.attrs["success_rate"]),
-            "grid_mean_steps": float(grid.attrs["mean_steps_to_target"]),
-            "grid_points": int(grid.sizes["x0"]),
-            "steps_over_direct_search": float(speed.attrs["mean_steps_over_reference"]),
-            "case_cycles": float(speed.attrs["case_cycles"]) if speed.attrs["case_cycles"] > 0 else np.nan,
+            "grid_success": grid.success_rate,
+            "grid_mean_steps": grid.mean_steps_to_target,
+            "grid_points": grid.points,
+            "steps_over_direct_search": speed.mean_steps_over_reference,
+            "case_cycles": speed.case_cycles,
             "best_eval_step": float(log.attrs.get("best_step", np.nan)),
             "best_eval_success": float(log.attrs.get("best_success", np.nan)),
             "last_eval_success": last_eval("eval_success"),

@@ -7,6 +7,8 @@ success on the grid; the evaluation stage's table does the same for the case-stu
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import xarray as xr
 
@@ -49,3 +51,22 @@ def control_speed(policy, system, solver, env_settings, evaluation: EvaluationSe
                "case_max_steps": evaluation.case_max_steps, "x0": evaluation.case_x0_over_lambda,
                "x_target": evaluation.case_x_target_over_lambda},
     )
+
+
+@dataclass(frozen=True)
+class SpeedSummary:
+    """What a speed-of-control dataset's attributes say (written by :func:`control_speed`)."""
+
+    mean_steps_over_reference: float  # mean over the cells both reach of the policy's steps / the reference's
+    cells_both_reach: int
+    case_cycles: float                # the case study's acoustic cycles; NaN: not reached
+    grid_success: float               # the policy's success on the reference's cells
+
+
+def speed_summary(ds: xr.Dataset) -> SpeedSummary:
+    """The summary of a :func:`control_speed` (``policy speed``) dataset."""
+    a = ds.attrs
+    cycles = float(a["case_cycles"])
+    return SpeedSummary(mean_steps_over_reference=float(a["mean_steps_over_reference"]),
+                        cells_both_reach=int(a["cells_both_reach"]), case_cycles=cycles if cycles > 0 else np.nan,
+                        grid_success=float(a["grid_success"]))

@@ -10,6 +10,7 @@ so ``seconds_per_decision`` here is the map's average, not the online cost of a 
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -71,3 +72,25 @@ def evaluation_map(controller, system, solver, env_settings, points: int, max_st
                "failed_simulations": int(res.failed.sum())},
     )
     return ds
+
+
+@dataclass(frozen=True)
+class MapSummary:
+    """What an evaluation map's attributes say about it (written by :func:`evaluation_map`)."""
+
+    controller: str
+    points: int                     # cells per axis
+    max_steps: int                  # actions allowed per episode
+    success_rate: float             # share of the cells that reach the target
+    mean_steps_to_target: float     # over the cells that reach it (NaN if none)
+    success_within_15_steps: float  # share reaching it within 15 actions (the paper's "under 15 steps")
+    failed_simulations: int
+
+
+def map_summary(ds: xr.Dataset) -> MapSummary:
+    """The summary of an :func:`evaluation_map` (or ``policy grid``) dataset."""
+    a = ds.attrs
+    return MapSummary(controller=str(a["controller"]), points=int(ds.sizes["x0"]), max_steps=int(a["max_steps"]),
+                      success_rate=float(a["success_rate"]), mean_steps_to_target=float(a["mean_steps_to_target"]),
+                      success_within_15_steps=float(a["success_within_15_steps"]),
+                      failed_simulations=int(a["failed_simulations"]))
