@@ -37,7 +37,7 @@ RANDOMISED = {**CONFIG, "randomization": {"radius_relative_spread": 0.05, "ampli
                                           "position_noise_over_lambda": 0.002}}
 # what differs between two runs of the same code: the clock, the commit, the creation time, the paths in titles
 VOLATILE = ("seconds_", "fraction_", "git_commit", "created", "source", "steps_per_second", "seconds_per_decision",
-            "seconds", "title")
+            "seconds", "title", "compute_seconds")
 
 
 def _baseline_tree(tmp: Path) -> Path:
