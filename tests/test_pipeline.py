@@ -57,6 +57,15 @@ def snakemake(workdir: Path, config: dict, *args: str, package: Path | None = No
     return subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env)
 
 
+def planned(workdir: Path, config: dict, *targets: str, package: Path | None = None) -> list[tuple[str, str, str]]:
+    """(output file, rule, status) of every output Snakemake would make (``--summary``: the dry run's job
+    listing shows the rules' messages, not their names and outputs)."""
+    proc = snakemake(workdir, config, "--summary", *targets, package=package)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    rows = [line.split("\t") for line in proc.stdout.splitlines()[1:] if line.count("\t") >= 3]
+    return [(row[0], row[2], row[-2]) for row in rows if row[-1] != "no update"]
+
+
 def jobs_to_run(proc: subprocess.CompletedProcess) -> set[str]:
     """Rule names of the dry run's job-stats table."""
     table = proc.stdout.split("Job stats:", 1)[1].split("total", 1)[0]
@@ -126,9 +135,9 @@ def test_execution_keys_rerun_nothing(workdir):
 @pytest.mark.parametrize("command, stages, untouched", [
     # (the learning study's speed reruns too: it is measured against the direct search's map)
     ("evaluate", {"push_scan", "evaluation_map", "case_study", "controllers_table", "linear_comparison"},
-     {"train", "ablation_grid", "sweep_summary", "sweep_figure", "bifurcation", "linear_theory"}),
+     {"train", "policy_grid", "sweep_summary", "sweep_figure", "bifurcation", "linear_theory"}),
     ("physics", {"linear_theory", "bifurcation"},
-     {"train", "ablation_grid", "evaluation_map", "case_study", "push_scan", "velocity_map", "robustness_stage"}),
+     {"train", "policy_grid", "evaluation_map", "case_study", "push_scan", "velocity_map", "robustness_stage"}),
 ])
 def test_an_edit_of_one_command_module_reruns_only_its_stages(workdir, tmp_path, command, stages, untouched):
     """The rules hash their own command module (bubblerep/cli/COMMAND.py), not the others'."""
@@ -139,8 +148,8 @@ def test_an_edit_of_one_command_module_reruns_only_its_stages(workdir, tmp_path,
     proc = snakemake(workdir, TINY, "-n", *TARGETS, package=tmp_path)
     assert proc.returncode == 0, proc.stderr[-2000:]
     # the rules whose own params (the code hash) changed; their consumers rerun for their new inputs
-    changed = set(re.findall(r"^rule (\w+):\n(?:    .*\n)*?    reason: [^\n]*Params have changed", proc.stdout,
-                             flags=re.M))
+    changed = {rule for _, rule, status in planned(workdir, TINY, *TARGETS, package=tmp_path)
+               if status == "params changed"}
     assert changed and changed <= stages
     assert not jobs_to_run(proc) & untouched
 
@@ -173,8 +182,10 @@ def test_adding_an_ablation_run_trains_only_that_run(workdir):
     runs = {**TINY["ablation"]["runs"], "c": {"agent": {"exploration_noise": 0.5}}}
     proc = snakemake(workdir, {**TINY, "ablation": {**TINY["ablation"], "runs": runs}}, "-n", "learning_ablation")
     assert proc.returncode == 0, proc.stderr[-2000:]
-    trained = re.findall(r"output: results/tiny/ablation/(\w+)/seed1/log.nc", proc.stdout)
-    assert trained == ["c"] and jobs_to_run(proc) == {"train", "ablation_grid", "ablation_speed", "learning_ablation"}
+    trained = [re.match(r"results/tiny/ablation/(\w+)/seed1/log.nc", out)[1] for out, rule, _ in
+               planned(workdir, {**TINY, "ablation": {**TINY["ablation"], "runs": runs}}, "learning_ablation")
+               if rule == "train" and out.endswith("log.nc")]
+    assert trained == ["c"] and jobs_to_run(proc) == {"train", "policy_grid", "policy_speed", "learning_ablation"}
 
 
 def test_each_run_name_has_its_own_outputs(workdir):
@@ -247,7 +258,9 @@ def test_adding_a_sweep_run_trains_only_that_run(workdir):
     runs = {**TINY["sweep"]["runs"], "relu_4_4": {"agent": {"hidden_layers": [4, 4], "activation": "relu"}}}
     proc = snakemake(workdir, {**TINY, "sweep": {**TINY["sweep"], "runs": runs}}, "-n", "fig3", "fig4")
     assert proc.returncode == 0, proc.stderr[-2000:]
-    trained = re.findall(r"output: results/tiny/train/(\w+)/seed1/log.nc", proc.stdout)
+    trained = [re.match(r"results/tiny/train/(\w+)/seed1/log.nc", out)[1] for out, rule, _ in
+               planned(workdir, {**TINY, "sweep": {**TINY["sweep"], "runs": runs}}, "fig3", "fig4")
+               if rule == "train" and out.endswith("log.nc")]
     assert trained == ["relu_4_4"] and jobs_to_run(proc) == {"train", "sweep_figure", "fig3", "fig4"}
 
 
