@@ -253,8 +253,9 @@ def _learn(agent: DDPG, buffer: ReplayBuffer, rng, device, agent_settings, setti
             for _ in range(len(state.obs) * settings.updates_per_env_step)]
 
 
-def _log_iteration(log: TrainingLog, state: LoopState, updates: list, noise_std, times) -> None:
+def _log_iteration(state: LoopState, updates: list, noise_std, times) -> None:
     """One iteration's row: the updates' mean metrics, the noise, failures, speed, seconds per activity."""
+    log = state.log
     t0, t1, t2, t3, t4 = times
     row = {}
     for key in _UPDATE_FIELDS:
@@ -327,7 +328,7 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
             _record_transitions(state, agent, buffer, actions, next_obs, rewards, terminated, truncated, info)
             t3 = time.perf_counter()
             updates = _learn(agent, buffer, rng, device, agent_settings, settings, state)
-            _log_iteration(state.log, state, updates, noise_std, (t0, t1, t2, t3, time.perf_counter()))
+            _log_iteration(state, updates, noise_std, (t0, t1, t2, t3, time.perf_counter()))
             if every and state.global_step // every > (state.global_step - n) // every:
                 _evaluate_and_select(state, agent, env, agent_settings, settings)
             _show(bar, state, n)
