@@ -12,6 +12,11 @@ from bubblerep.experiments.settings import LinearTheorySettings
 from bubblerep.io import write_netcdf
 from bubblerep.params import System
 
+# a linear comparison's attributes (what linear_summary reads); the claims read the agent's cycles
+LINEAR_SUMMARY = {"x0": 0.05, "x_target": 0.25, "case_policy_cycles": 250.0, "case_max_cycles": 20000,
+                  "map_rule": "single_component", "map_amplitude_bar": 0.5, "map_max_cycles": 750,
+                  "map_cells_compared": 10, "map_median_simulated_over_linear": 1.2}
+
 
 def constructed(tmp_path):
     results, bench = tmp_path / "results", tmp_path / "benchmarks" / "results"
@@ -34,7 +39,7 @@ def constructed(tmp_path):
     write_netcdf(xr.Dataset({"fastest_cycles": ("rule", [17000, 2400]), "fastest_amplitude_bar": ("rule", [0.14, 0.5])},
                             coords={"rule": rules}), results / "evaluate" / "push_scan.nc")
     write_netcdf(xr.Dataset({"case_simulated_cycles": (("rule", "amplitude"), [[np.nan, 17000.0], [2400.0, 5000.0]])},
-                            coords={"rule": rules, "amplitude": [0.5, 0.14]}, attrs={"case_policy_cycles": 250.0}),
+                            coords={"rule": rules, "amplitude": [0.5, 0.14]}, attrs=LINEAR_SUMMARY),
                  results / "evaluate" / "linear_vs_simulated.nc")
     (results / "velocity_maps").mkdir()
     pd.DataFrame({"agent_pa0_bar": [0.95, 0.6], "agent_pa1_bar": [0.0, 0.1], "optimum_pa0_bar": [1.0, 1.0],

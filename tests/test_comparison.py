@@ -14,7 +14,8 @@ def constructed_map(name, points, steps):
                       coords={"x0": axis, "x_target": axis},
                       attrs={"controller": name, "max_steps": 20, "success_rate": float((steps > 0).mean()),
                              "success_within_15_steps": float(((steps > 0) & (steps <= 15)).mean()),
-                             "failed_simulations": 0})
+                             "mean_steps_to_target": float(steps[steps > 0].mean()), "failed_simulations": 0,
+                             "seconds": 1.0, "seconds_per_decision": 1e-3})
 
 
 def test_the_ratio_is_taken_on_the_reference_cells_that_both_reach():
@@ -37,7 +38,8 @@ def test_the_controllers_table_has_the_speed_column():
     policy = constructed_map("policy", 5, np.full((5, 5), 2))
     case = xr.Dataset({"cycles_needed": ("controller", [300, 200]),
                        "seconds_per_decision": ("controller", [1e-4, 0.5])},
-                      coords={"controller": ["policy", "direct_search"]}, attrs={"step_cycles": 50})
+                      coords={"controller": ["policy", "direct_search"]},
+                      attrs={"x0": 0.05, "x_target": 0.25, "tolerance": 0.01, "step_cycles": 50, "max_steps": 60})
     table = comparison_table([policy, search], case).set_index("controller")
     assert table.loc["direct_search", "steps_over_direct_search"] == 1.0
     assert table.loc["policy", "steps_over_direct_search"] == pytest.approx(np.mean(2 / np.array([1, 2, 3, 4, 2, 2,

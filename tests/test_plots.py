@@ -100,7 +100,9 @@ def fake_map(points, controller):
     grid = np.linspace(0.05, 0.25, points)
     steps = np.ones((points, points), np.int64)
     return xr.Dataset({"steps": (("x0", "x_target"), steps)}, coords={"x0": grid, "x_target": grid},
-                      attrs={"max_steps": 20, "controller": controller, "success_rate": 1.0})
+                      attrs={"max_steps": 20, "controller": controller, "success_rate": 1.0,
+                             "mean_steps_to_target": 1.0, "success_within_15_steps": 1.0, "failed_simulations": 0,
+                             "seconds": 1.0, "seconds_per_decision": 1e-3})
 
 
 def test_fig5_panels_share_the_window_and_the_colorbar_ticks_are_even():
@@ -123,7 +125,7 @@ def fake_case_study():
          "point_step": ("point", [1, 2, 3, 6]),
          "point_state": (("point", "state"), np.tile([1, 0, 0.1, 0, 0, 0], (4, 1)))},
         coords={"controller": ["policy", "direct_search"], "cycle": np.arange(1, cycles + 1)},
-        attrs={"x_target": 0.25, "tolerance": 0.01, "step_cycles": 50})
+        attrs={"x0": 0.05, "x_target": 0.25, "tolerance": 0.01, "step_cycles": 50, "max_steps": 60})
 
 
 def test_fig6_keeps_the_controllers_legend_off_the_target_band():
@@ -141,7 +143,9 @@ def test_fig7_draws_the_optimum_whole_at_the_edge_and_gives_the_unit():
     pa = np.linspace(0, 1, 5)
     ds = xr.Dataset({"velocity": (("pa0", "pa1"), np.outer(pa, 1 - pa) * 1e-3)}, coords={"pa0": pa, "pa1": pa},
                     attrs={"optimum_pa_bar": [1.0, 0.0], "agent_pa_bar": [0.5, 0.5], "optimum_velocity": 6e-4,
-                           "agent_velocity": 2e-4, "state": [1, 0, 0.05, 0, 0, 0], "x_target": 0.25})
+                           "agent_velocity": 2e-4, "state": [1, 0, 0.05, 0, 0, 0], "x_target": 0.25,
+                           "agent_neighbourhood_velocity": 2e-4, "optimum_neighbourhood_velocity": 5e-4,
+                           "backend": "cpu", "device": "cpu", "cells": 25, "compute_seconds": 1.0, "failed": 0})
     ax = fig7.plot([ds]).axes[0]
     markers = [line for line in ax.lines if line.get_label().startswith(("optimum", "agent"))]
     assert len(markers) == 2 and not any(m.get_clip_on() for m in markers)

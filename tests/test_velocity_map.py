@@ -96,7 +96,8 @@ def test_the_map_starts_from_the_state_in_the_evaluation_output(tmp_path):
     states = np.array([[1.0, 0.0, 0.05, 0.0, 0.0, 1e-4], [1.01, 0.02, 0.07, 1e-5, 50.0, 3e-3]])
     case = xr.Dataset({"point_state": (("point", "state"), states),
                        "point_action": (("point", "component"), np.array([[0.5, 0.0], [0.3, 0.2]]))},
-                      coords={"point": [1, 2]}, attrs={"x_target": 0.25, "step_cycles": 3})
+                      coords={"point": [1, 2]},
+                      attrs={"x0": 0.05, "x_target": 0.25, "tolerance": 0.01, "step_cycles": 3, "max_steps": 60})
     write_netcdf(case, tmp_path / "case.nc")
     config = '{"velocity_map": {"pa0_points": 2, "pa1_points": 2, "backend": "cpu"}}'
     assert main(["velocity-map", "--case-study", str(tmp_path / "case.nc"), "--point", "2", "--config-json", config,

@@ -25,6 +25,13 @@ class ReplayBuffer:
     """Fixed-size ring buffer of transitions (obs, action, reward, next_obs, terminated), float32."""
 
     def __init__(self, capacity: int, obs_dim: int, act_dim: int):
+        """An empty buffer.
+
+        Args:
+            capacity: how many transitions it holds before overwriting the oldest.
+            obs_dim: the observation's length.
+            act_dim: the action's length.
+        """
         self.capacity = int(capacity)
         self.obs = np.zeros((capacity, obs_dim), np.float32)
         self.actions = np.zeros((capacity, act_dim), np.float32)
@@ -35,7 +42,14 @@ class ReplayBuffer:
         self.size = 0
 
     def add(self, obs, actions, rewards, next_obs, terminated) -> None:
-        """Add a batch of transitions (first axis); the oldest are overwritten when full."""
+        """Add a batch of transitions (first axis); the oldest are overwritten when full.
+
+        Args:
+            obs, next_obs: (n, obs_dim) observations before and after the step.
+            actions: (n, act_dim) actions taken, bar.
+            rewards: (n,) rewards to store (see :meth:`DDPG.stored_transition`).
+            terminated: (n,) whether the step is absorbing (no bootstrap through it).
+        """
         n = len(rewards)
         idx = (self.pos + np.arange(n)) % self.capacity
         self.obs[idx], self.actions[idx], self.rewards[idx] = obs, actions, rewards
@@ -44,20 +58,46 @@ class ReplayBuffer:
         self.size = min(self.size + n, self.capacity)
 
     def sample(self, batch_size: int, rng: np.random.Generator, device) -> tuple[torch.Tensor, ...]:
+        """A minibatch drawn uniformly with replacement from what is stored.
+
+        Args:
+            batch_size: how many transitions.
+            rng: the training loop's generator (the draw is part of the reproducible stream).
+            device: where the tensors go.
+
+        Returns:
+            (obs, actions, rewards, next_obs, terminated) as float32 tensors, first axis ``batch_size``.
+        """
         idx = rng.integers(0, self.size, batch_size)
         return tuple(torch.as_tensor(a[idx], device=device)
                      for a in (self.obs, self.actions, self.rewards, self.next_obs, self.terminated))
 
     def state_dict(self) -> dict[str, Any]:
+        """The buffer's arrays and ring position, for a checkpoint.
+
+        Returns:
+            ``{"obs", "actions", "rewards", "next_obs", "terminated", "pos", "size"}`` (the arrays themselves).
+        """
         return {k: getattr(self, k) for k in ("obs", "actions", "rewards", "next_obs", "terminated", "pos", "size")}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore what :meth:`state_dict` returned (copies the arrays).
+
+        Args:
+            state: a mapping of :meth:`state_dict`'s keys.
+        """
         for k, v in state.items():
             setattr(self, k, v.copy() if isinstance(v, np.ndarray) else v)
 
 
 def soft_update(target: torch.nn.Module, source: torch.nn.Module, tau: float) -> None:
-    """target <- tau * source + (1 - tau) * target."""
+    """Polyak averaging of a target network: θ' ← τ θ + (1 - τ) θ', in place.
+
+    Args:
+        target: the target network θ'.
+        source: the learned network θ.
+        tau: the weight τ of the learned network, in (0, 1].
+    """
     with torch.no_grad():
         for t, s in zip(target.parameters(), source.parameters()):
             t.mul_(1.0 - tau).add_(s, alpha=tau)
@@ -75,6 +115,15 @@ class DDPG:
 
     def __init__(self, settings: DDPGSettings, obs_dim: int, act_dim: int, action_low, action_high,
                  device: torch.device):
+        """Fresh networks, their target copies and two Adam optimizers.
+
+        Args:
+            settings: the ``agent`` section (layers, activation, learning rate, tau, gamma, ...).
+            obs_dim: the observation's length (3, or 4 with ``env.observe_radius``).
+            act_dim: the action's length (2).
+            action_low, action_high: the action bounds, bar (the actor's tanh is scaled onto them).
+            device: where the networks live.
+        """
         self.settings, self.device = settings, device
         hidden, act = settings.hidden_layers, settings.activation
         self.actor = Actor(obs_dim, act_dim, hidden, act, action_low, action_high).to(device)
@@ -97,7 +146,17 @@ class DDPG:
         return self.critics[0]
 
     def noise_std(self, env_steps_learning: int) -> np.ndarray:
-        """Exploration std per action component in bar, after ``env_steps_learning`` steps of learning."""
+        """The exploration noise's standard deviation per action component.
+
+        σ = σ0 + min(n / n_decay, 1) (σ_final - σ0) (constant σ0 without ``noise_decay_env_steps``), times half
+        the action range with ``noise_space: normalized``.
+
+        Args:
+            env_steps_learning: environment steps taken since learning started.
+
+        Returns:
+            (act_dim,) standard deviations, bar.
+        """
         s = self.settings
         std = s.exploration_noise
         if s.noise_decay_env_steps:
@@ -107,7 +166,16 @@ class DDPG:
 
     def act(self, obs: np.ndarray, rng: np.random.Generator | None = None,
             noise_std: np.ndarray | None = None) -> np.ndarray:
-        """Deterministic action, plus Gaussian noise of ``noise_std`` (bar) if ``rng`` is given; clipped."""
+        """The actor's action, plus Gaussian exploration noise if ``rng`` is given; clipped to the bounds.
+
+        Args:
+            obs: (n, obs_dim) or (obs_dim,) observations.
+            rng: the generator of the noise; None for the deterministic action.
+            noise_std: the noise's std per component, bar (default: :meth:`noise_std` at 0 steps).
+
+        Returns:
+            float32 actions in bar, the shape of the actor's output.
+        """
         with torch.no_grad():
             action = self.actor(torch.as_tensor(obs, dtype=torch.float32, device=self.device)).cpu().numpy()
         if rng is not None:
@@ -119,9 +187,18 @@ class DDPG:
                           success: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(reward, absorbing) to store for a step, by what a reached target means (``success_end``).
 
-        ``absorbing``: the episode ended, nothing after it (the paper's termination read literally);
-        ``bootstrap``: a reached target is bootstrapped through like a truncation, so only a failure is
-        absorbing; ``hold``: absorbing, with the value of keeping the reward forever, r / (1 - gamma).
+        * ``absorbing``: the episode ended, nothing after it (the paper's termination read literally);
+        * ``bootstrap``: a reached target is bootstrapped through like a truncation, so only a failure is
+          absorbing;
+        * ``hold``: absorbing, with the value of keeping the reward forever, r / (1 - γ).
+
+        Args:
+            rewards: (n,) the steps' rewards.
+            terminated: (n,) the env's terminated flags.
+            success: (n,) whether the step reached the target.
+
+        Returns:
+            (rewards to store, absorbing flags), each (n,).
         """
         if self.settings.success_end == "bootstrap":
             return rewards, terminated & ~success
@@ -151,8 +228,19 @@ class DDPG:
     def update(self, batch: tuple[torch.Tensor, ...]) -> dict[str, float]:
         """One critic step (and, every ``policy_delay``, one actor step and soft target updates).
 
-        Returns ``critic_loss`` and, on actor steps, ``actor_loss``, ``actor_grad_norm`` and
-        ``actor_saturation`` (the fraction of pre-tanh outputs beyond |u| > 2.65, i.e. |tanh| > 0.99).
+        With target networks μ', Q' and a minibatch (s, a, r, s', d):
+
+            y = r + γ (1 - d) Q'(s', μ'(s'))         (TD3: min over two Q', μ'(s') plus clipped noise)
+            L_Q = mean (Q(s, a) - y)^2                (summed over the critics)
+            L_μ = -mean Q(s, μ(s))                    (every ``policy_delay`` critic steps, then the
+                                                       targets' Polyak update with ``tau``)
+
+        Args:
+            batch: (obs, actions, rewards, next_obs, terminated) tensors from :meth:`ReplayBuffer.sample`.
+
+        Returns:
+            ``critic_loss`` (per critic) and, on actor steps, ``actor_loss``, ``actor_grad_norm`` and
+            ``actor_saturation`` (the fraction of pre-tanh outputs beyond |u| > 2.65, i.e. |tanh| > 0.99).
         """
         obs, actions, rewards, next_obs, terminated = batch
         s = self.settings
@@ -178,9 +266,19 @@ class DDPG:
     _MODULES = ("actor", "critics", "actor_target", "critics_target", "actor_opt", "critic_opt")
 
     def state_dict(self) -> dict[str, Any]:
+        """Every network's and optimizer's state and the update count, for a checkpoint.
+
+        Returns:
+            one ``state_dict`` per module of ``_MODULES``, and ``updates``.
+        """
         return {name: getattr(self, name).state_dict() for name in self._MODULES} | {"updates": self.updates}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore what :meth:`state_dict` returned.
+
+        Args:
+            state: a mapping of :meth:`state_dict`'s keys.
+        """
         for name in self._MODULES:
             getattr(self, name).load_state_dict(state[name])
         self.updates = state["updates"]

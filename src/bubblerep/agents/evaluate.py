@@ -41,7 +41,15 @@ class PairEvaluation:
 
 
 def grid_pairs(lo: float, hi: float, points: int) -> tuple[np.ndarray, np.ndarray]:
-    """Every (x0, x_T) of a ``points`` x ``points`` grid over [lo, hi], x0 the slow index."""
+    """Every (x0, x_T) of a ``points`` x ``points`` grid over [lo, hi], x0 the slow index.
+
+    Args:
+        lo, hi: the grid's ends, λ0.
+        points: points per axis.
+
+    Returns:
+        (x0, x_target), each of ``points**2`` positions in λ0.
+    """
     axis = np.linspace(lo, hi, points)
     x0, x_target = np.meshgrid(axis, axis, indexing="ij")
     return x0.ravel(), x_target.ravel()
@@ -49,15 +57,25 @@ def grid_pairs(lo: float, hi: float, points: int) -> tuple[np.ndarray, np.ndarra
 
 def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, x_target, max_steps: int, *,
                    gamma: float = 0.99, success_absorbing: bool = True, seed: int = 0) -> PairEvaluation:
-    """Run ``act`` (batched obs, simulation state -> actions in bar; a :mod:`bubblerep.controllers`
-    controller) from each (x0, x_T) for at most ``max_steps`` steps.
+    """Run ``act`` from each (x0, x_T) for at most ``max_steps`` steps, all pairs in one batched env.
 
-    ``env_like`` is a :class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` whose system,
-    solver, env settings (and numba threads) and domain randomisation are used; pair i's
-    environment is seeded with ``seed + i`` (what the randomisation draws). The discounted return adds, for an
-    episode whose end is not absorbing (the step limit, or a reached target when
-    ``success_absorbing`` is false), the tail ``gamma^T r_T / (1 - gamma)`` of holding the
-    last reward forever, so it is comparable with a critic trained to bootstrap there.
+    The discounted return adds, for an episode whose end is not absorbing (the step limit, or a reached
+    target when ``success_absorbing`` is false), the tail γ^T r_T / (1 - γ) of holding the last reward
+    forever, so it is comparable with a critic trained to bootstrap there.
+
+    Args:
+        act: batched observations and simulation state -> actions in bar (a :mod:`bubblerep.controllers`
+            controller, or a policy); the state holds ``rows``, which pairs are asked.
+        env_like: a :class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` whose system, solver, env
+            settings (and numba threads) and domain randomisation are used.
+        x0, x_target: the pairs' start and target positions, λ0.
+        max_steps: the step limit.
+        gamma: the discount of the returned return.
+        success_absorbing: whether a reached target ends the return (no tail).
+        seed: pair i's environment is seeded with ``seed + i`` (what the randomisation draws).
+
+    Returns:
+        the per-pair outcome.
     """
     x0, x_target = np.asarray(x0, float), np.asarray(x_target, float)
     n = x0.size
@@ -98,7 +116,18 @@ def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, 
 
 def evaluate(act: Callable[[np.ndarray], np.ndarray], env_id: str, episodes: int, seed: int,
              **make_kwargs) -> np.ndarray:
-    """Undiscounted return of each of ``episodes`` episodes; episode i is reset with ``seed + i``."""
+    """Undiscounted returns of fresh episodes of a registered Gymnasium env; episode i is reset with ``seed + i``.
+
+    Args:
+        act: batched observations (1, obs_dim) -> actions (1, act_dim).
+        env_id: the Gymnasium id, e.g. ``bubblerep/BubblePosition-v0``.
+        episodes: how many episodes.
+        seed: the first episode's reset seed.
+        **make_kwargs: passed to ``gymnasium.make`` (``config=``, ``max_episode_steps=``).
+
+    Returns:
+        (episodes,) returns.
+    """
     env = gym.make(env_id, **make_kwargs)
     returns = np.zeros(episodes)
     for i in range(episodes):

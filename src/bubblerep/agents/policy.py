@@ -19,9 +19,16 @@ POLICY_FORMAT = "bubblerep-policy-1"
 
 def export_policy(agent, path: str | Path, metadata: dict[str, Any] | None = None,
                   state_dict: dict[str, Any] | None = None) -> Path:
-    """Write the actor of a :class:`~bubblerep.agents.ddpg.DDPG` agent to ``path``.
+    """Write the actor of a :class:`~bubblerep.agents.ddpg.DDPG` agent to ``path`` (a torch file, weights only).
 
-    ``state_dict`` replaces the actor's current weights (e.g. the best ones seen in training).
+    Args:
+        agent: the trained agent (its settings give the architecture, its bounds the action scaling).
+        path: the policy file to write; parent folders are made.
+        metadata: stored with it (the training config, the selection, the best evaluation).
+        state_dict: actor weights to write instead of the current ones (e.g. the best seen in training).
+
+    Returns:
+        ``path``.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -49,6 +56,14 @@ class Policy:
     """obs (…, obs_dim) -> action (…, act_dim), deterministic, on the CPU."""
 
     def __init__(self, spec: dict[str, Any]):
+        """The actor rebuilt from a loaded policy file's contents.
+
+        Args:
+            spec: what :func:`export_policy` wrote.
+
+        Raises:
+            PolicyFileError: ``spec`` is not of :data:`POLICY_FORMAT`.
+        """
         if not isinstance(spec, dict) or spec.get("format") != POLICY_FORMAT:
             found = spec.get("format") if isinstance(spec, dict) else type(spec).__name__
             raise PolicyFileError(f"not a bubblerep policy (format {found!r}, expected {POLICY_FORMAT!r})")
@@ -85,6 +100,17 @@ class Policy:
         return make_env(self.config)
 
     def __call__(self, obs) -> np.ndarray:
+        """The deterministic action of each observation.
+
+        Args:
+            obs: (..., obs_dim) observations, as the policy's env builds them (:attr:`observation_layout`).
+
+        Returns:
+            (..., act_dim) float32 actions, bar.
+
+        Raises:
+            ValueError: an observation of the wrong length (naming the layout) or not finite.
+        """
         obs = np.asarray(obs, np.float32)
         if obs.shape[-1] != self.obs_dim:
             layout = ""
@@ -99,7 +125,18 @@ class Policy:
 
 
 def load_policy(path: str | Path) -> Policy:
-    """The policy in ``path``; :class:`PolicyFileError` (a ``ValueError``) naming the file if it holds none."""
+    """The policy in a file written by :func:`export_policy`.
+
+    Args:
+        path: the policy file (``models/*.pt``, ``results/*/policy.pt``).
+
+    Returns:
+        the policy, on the CPU.
+
+    Raises:
+        FileNotFoundError: no such file.
+        PolicyFileError: a ``ValueError`` naming the file, if it holds no bubblerep policy.
+    """
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"no such policy file: {path}")

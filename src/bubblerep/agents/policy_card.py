@@ -25,6 +25,10 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
         grid: its ``policy grid`` evaluation's points, max_steps, success_rate and mean_steps_to_target
             (the grid's summary), or None (then the card has no ``grid_evaluation``).
         written_by: the commit of the code writing the card.
+
+    Returns:
+        the card: policy file and digest, network, observation layout, selection, training (steps,
+        episodes, failures, seconds per phase, commit), the grid evaluation, the config, ``written_by``.
     """
     import torch
 

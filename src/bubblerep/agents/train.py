@@ -32,7 +32,17 @@ from .settings import DDPGSettings, TrainingSettings
 
 
 def resolve_device(name: str) -> torch.device:
-    """``auto``: CUDA when torch sees a device, else the CPU; ``cuda`` without one is an error."""
+    """The torch device of ``training.device``.
+
+    Args:
+        name: ``auto`` (CUDA when torch sees a device, else the CPU), ``cpu`` or ``cuda``.
+
+    Returns:
+        the device.
+
+    Raises:
+        ParameterError: ``cuda`` where torch sees no CUDA device.
+    """
     if name == "auto":
         return torch.device("cuda" if torch.cuda.is_available() else "cpu")
     if name == "cuda" and not torch.cuda.is_available():
@@ -97,14 +107,29 @@ class TrainResult:
     best: dict | None = None        # that evaluation: step, success, mean steps
 
     def export_state(self, selection: str) -> dict:
-        """The actor weights to export: ``last`` or ``best`` (the last when nothing was evaluated)."""
+        """The actor weights to export.
+
+        Args:
+            selection: ``last`` or ``best`` (``best`` falls back to the last when nothing was evaluated).
+
+        Returns:
+            the actor's ``state_dict``.
+        """
         if selection == "best" and self.best_actor is not None:
             return self.best_actor
         return self.agent.actor.state_dict()
 
 
 def log_dataset(log: TrainingLog) -> xr.Dataset:
-    """The training log as a Dataset: the per-episode and per-step series, the evaluations, the seconds."""
+    """The training log as a Dataset: the per-episode and per-step series, the evaluations, the seconds.
+
+    Args:
+        log: what the loop recorded.
+
+    Returns:
+        dims ``episode``, ``step``, ``eval`` and ``component``, one variable per ``_LOG_FIELDS`` and
+        ``_EVAL_FIELDS`` entry with CF units; attributes ``seconds_<phase>`` (s) and ``fraction_<phase>``.
+    """
     total = sum(log.seconds.values()) or 1.0
     data = {name: (dim, np.array(log.series[name], dtype), cf(units, long_name))
             for name, (dim, dtype, units, long_name) in _LOG_FIELDS.items()}
@@ -142,6 +167,14 @@ class LoopState:
 
     @classmethod
     def start(cls, obs: np.ndarray) -> LoopState:
+        """The state before the first iteration.
+
+        Args:
+            obs: (n, obs_dim) the observations of the first reset.
+
+        Returns:
+            the state with zero returns, lengths and counters and an empty log.
+        """
         n = len(obs)
         return cls(obs=obs, prev_done=np.zeros(n, bool), ep_return=np.zeros(n), ep_length=np.zeros(n, np.int64))
 
@@ -159,11 +192,25 @@ class Checkpoint:
     settings: dict       # the agent and training sections, for the record
 
     def save(self, path: str | Path) -> None:
-        with atomic_path(path) as tmp:  # a job killed mid-write keeps its previous checkpoint, never a torn one
+        """Write the checkpoint atomically (a job killed mid-write keeps its previous checkpoint, never a torn one).
+
+        Args:
+            path: the checkpoint file.
+        """
+        with atomic_path(path) as tmp:
             torch.save(vars(self), tmp)
 
     @classmethod
     def load(cls, path: str | Path, device: torch.device) -> Checkpoint:
+        """Read a checkpoint written by :meth:`save`.
+
+        Args:
+            path: the checkpoint file.
+            device: where the networks' tensors go.
+
+        Returns:
+            the checkpoint.
+        """
         return cls(**torch.load(path, map_location=device, weights_only=False))
 
 

@@ -12,7 +12,7 @@ from .common import Parser, add_config_args, controller_map, env_settings, load_
 
 def _evaluation_controller(args: argparse.Namespace, cfg: Config, name: str):
     from ..agents.policy import load_policy
-    from ..experiments.evaluation import make_controller
+    from ..experiments.evaluation import make_controller, push_scan_summary
     from ..io import load_netcdf
 
     policy = load_policy(args.policy) if name == "policy" else None
@@ -21,23 +21,25 @@ def _evaluation_controller(args: argparse.Namespace, cfg: Config, name: str):
         if not args.push_scan:
             raise ParameterError("the constant push takes its amplitude from --push-scan "
                                  "(see bubblerep evaluate push-scan)")
-        scan = load_netcdf(args.push_scan)
-        if scan.attrs["configured_rule"] != cfg.constant_push.rule:
+        scan = push_scan_summary(load_netcdf(args.push_scan))
+        if scan.configured_rule != cfg.constant_push.rule:
             raise ParameterError(f"{args.push_scan} chose its amplitude for constant_push.rule = "
-                                 f"{scan.attrs['configured_rule']}, the config asks {cfg.constant_push.rule}")
-        push = float(scan.attrs["push_amplitude_bar"])
+                                 f"{scan.configured_rule}, the config asks {cfg.constant_push.rule}")
+        push = scan.push_amplitude_bar
     return make_controller(name, cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation,
                            policy=policy, push_amplitude_bar=push, push=cfg.constant_push, threads=args.threads)
 
 
 def _evaluate_map(args: argparse.Namespace) -> int:
+    from ..experiments.evaluation_map import map_summary
+
     raw, cfg = load_config(args)
     ev = cfg.evaluation
     points = ev.search_map_points if args.controller == "direct_search" else ev.map_points
     ds = controller_map(cfg, _evaluation_controller(args, cfg, args.controller), points, ev.max_steps, args.threads)
-    print(f"{args.controller}: {points}x{points} map, success {ds.attrs['success_rate']:.3f}, within 15 steps "
-          f"{ds.attrs['success_within_15_steps']:.3f}, {ds.attrs['seconds']:.0f} s, "
-          f"{1e3 * ds.attrs['seconds_per_decision']:.3f} ms per decision")
+    s = map_summary(ds)
+    print(f"{args.controller}: {points}x{points} map, success {s.success_rate:.3f}, within 15 steps "
+          f"{s.success_within_15_steps:.3f}, {s.seconds:.0f} s, {1e3 * s.seconds_per_decision:.3f} ms per decision")
     print(f"wrote {write_dataset(ds, args.out, f'Evaluation map of the {args.controller} controller (Fig. 5)', raw)}")
     return 0
 
@@ -69,7 +71,7 @@ def _evaluate_case_study(args: argparse.Namespace) -> int:
 def _evaluate_linear_comparison(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ..experiments.linear_comparison import linear_comparison
+    from ..experiments.linear_comparison import linear_comparison, linear_summary
     from ..io import load_netcdf
 
     raw, cfg = load_config(args)
@@ -84,8 +86,9 @@ def _evaluate_linear_comparison(args: argparse.Namespace) -> int:
                   f"{float(fastest.amplitude):g} bar, linear theory {float(fastest.case_linear_cycles):.0f}")
         else:
             print(f"case study, {rule}: no simulated push arrives")
-    print(f"map ({ds.attrs['map_rule']}, {ds.attrs['map_amplitude_bar']:g} bar): {ds.attrs['map_cells_compared']} "
-          f"cells both arrive, median simulated / linear {ds.attrs['map_median_simulated_over_linear']:.2f}")
+    s = linear_summary(ds)
+    print(f"map ({s.map_rule}, {s.map_amplitude_bar:g} bar): {s.map_cells_compared} cells both arrive, median "
+          f"simulated / linear {s.map_median_simulated_over_linear:.2f}")
     print(f"wrote {write_dataset(ds, args.out, 'Linear theory against the simulated constant push', raw)}")
     return 0
 

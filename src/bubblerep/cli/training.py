@@ -72,31 +72,32 @@ def _policy_act(args: argparse.Namespace) -> int:
 def _policy_grid(args: argparse.Namespace) -> int:
     from ..agents.policy import load_policy
     from ..controllers import PolicyController
+    from ..experiments.evaluation_map import map_summary
 
     raw, cfg = load_config(args)
     for name in ("points", "max_steps"):
         if getattr(args, name) < 1:
             raise ParameterError(f"--{name.replace('_', '-')} = {getattr(args, name)} must be >= 1")
     ds = controller_map(cfg, PolicyController(load_policy(args.policy)), args.points, args.max_steps, args.threads)
-    print(f"{args.points}x{args.points} pairs in {ds.attrs['seconds']:.1f} s: success "
-          f"{ds.attrs['success_rate']:.3f}, mean steps to target {ds.attrs['mean_steps_to_target']:.2f}, "
-          f"{ds.attrs['failed_simulations']} failed simulations")
+    s = map_summary(ds)
+    print(f"{args.points}x{args.points} pairs in {s.seconds:.1f} s: success {s.success_rate:.3f}, mean steps to "
+          f"target {s.mean_steps_to_target:.2f}, {s.failed_simulations} failed simulations")
     print(f"wrote {write_dataset(ds, args.out, f'Policy {args.policy} on an x0 x x_T grid', raw)}")
     return 0
 
 
 def _policy_speed(args: argparse.Namespace) -> int:
     from ..agents.policy import load_policy
-    from ..experiments.control_speed import control_speed
+    from ..experiments.control_speed import control_speed, speed_summary
     from ..io import load_netcdf
 
     raw, cfg = load_config(args)
     ds = control_speed(load_policy(args.policy), cfg.system, cfg.solver, env_settings(cfg, args.threads),
                        cfg.evaluation, load_netcdf(args.reference))
-    case = f"{ds.attrs['case_cycles']} cycles" if ds.attrs["case_cycles"] > 0 else "not reached"
-    print(f"steps over the {ds.attrs['reference']}'s: {ds.attrs['mean_steps_over_reference']:.2f} on the "
-          f"{ds.attrs['cells_both_reach']} cells both reach; case study {ds.attrs['x0']:g} -> "
-          f"{ds.attrs['x_target']:g}: {case}")
+    s = speed_summary(ds)
+    case = f"{s.case_cycles:.0f} cycles" if np.isfinite(s.case_cycles) else "not reached"
+    print(f"steps over the {s.reference}'s: {s.mean_steps_over_reference:.2f} on the {s.cells_both_reach} cells "
+          f"both reach; case study {s.x0:g} -> {s.x_target:g}: {case}")
     print(f"wrote {write_dataset(ds, args.out, f'Speed of control of {args.policy}', raw)}")
     return 0
 

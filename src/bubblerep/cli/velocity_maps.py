@@ -9,7 +9,8 @@ from .common import add_config_args, load_config, write_dataset
 
 
 def _velocity_map(args: argparse.Namespace) -> int:
-    from ..experiments.velocity_map import velocity_map
+    from ..experiments.evaluation import case_episode
+    from ..experiments.velocity_map import velocity_map, velocity_summary
     from ..io import load_netcdf
 
     raw, cfg = load_config(args)
@@ -18,14 +19,14 @@ def _velocity_map(args: argparse.Namespace) -> int:
     case = load_netcdf(args.case_study)
     if not 1 <= args.point <= case.sizes["point"]:
         raise ParameterError(f"--point = {args.point} must be in [1, {case.sizes['point']}] (the case study's points)")
-    point = case.sel(point=args.point)
+    point, episode = case.sel(point=args.point), case_episode(case)
     ds = velocity_map(cfg.system, cfg.solver, point.point_state.values, point.point_action.values,
-                      float(case.attrs["x_target"]), int(case.attrs["step_cycles"]), settings,
+                      episode.x_target, episode.step_cycles, settings,
                       threads=args.threads, progress=not args.no_progress)
-    print(f"point {args.point}: {ds.attrs['cells']} cells on {ds.attrs['backend']} ({ds.attrs['device']}) in "
-          f"{ds.attrs['compute_seconds']:.1f} s; optimum {ds.attrs['optimum_pa_bar']} bar, agent "
-          f"{ds.attrs['agent_pa_bar']} bar; velocity {ds.attrs['optimum_velocity']:.3e} vs "
-          f"{ds.attrs['agent_velocity']:.3e} lambda0/cycle; {ds.attrs['failed']} failed")
+    s = velocity_summary(ds)
+    print(f"point {args.point}: {s.cells} cells on {s.backend} ({s.device}) in {s.compute_seconds:.1f} s; optimum "
+          f"{list(s.optimum_pa_bar)} bar, agent {list(s.agent_pa_bar)} bar; velocity {s.optimum_velocity:.3e} vs "
+          f"{s.agent_velocity:.3e} lambda0/cycle; {s.failed} failed")
     print(f"wrote {write_dataset(ds, args.out, f'Velocity map at case-study point {args.point} (Fig. 7)', raw)}")
     return 0
 

@@ -21,14 +21,30 @@ def _parts(config):
 
 
 def single_from_config(config=None):
-    """:class:`~bubblerep.envs.bubble_env.BubblePositionEnv` of a config mapping (no TimeLimit)."""
+    """:class:`~bubblerep.envs.bubble_env.BubblePositionEnv` of a config (no TimeLimit: :func:`make_env` adds it).
+
+    Args:
+        config: a config mapping, the path of a YAML config file, or None for the package defaults.
+
+    Returns:
+        the environment, built from the config's physics, ``solver``, ``env`` and ``randomization`` sections.
+    """
     from .bubble_env import BubblePositionEnv
 
     return BubblePositionEnv(*_parts(config))
 
 
 def vector_from_config(num_envs: int = 1, config=None, **kwargs):
-    """:class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` of a config mapping."""
+    """:class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` of a config (``gymnasium.make_vec``'s entry).
+
+    Args:
+        num_envs: how many environments step together.
+        config: a config mapping, the path of a YAML config file, or None for the package defaults.
+        **kwargs: passed to the class (``max_episode_steps``, ``autoreset_mode``).
+
+    Returns:
+        the batched environment.
+    """
     from .vector_env import BubblePositionVectorEnv
 
     system, solver, settings, randomization = _parts(config)
@@ -55,6 +71,12 @@ def make_env(config=None):
 
     (A plain ``gymnasium.make(ENV_ID, config=...)`` truncates at the registered default, 12,
     unless ``max_episode_steps=`` is passed as well.)
+
+    Args:
+        config: a config mapping, the path of a YAML config file, or None for the package defaults.
+
+    Returns:
+        the wrapped environment (``TimeLimit`` and Gymnasium's checkers).
     """
     import gymnasium
 

@@ -23,7 +23,15 @@ from .settings import EnvSettings
 
 
 def spaces(settings: EnvSettings) -> tuple[gym.spaces.Box, gym.spaces.Box]:
-    """(observation space, action space) of one environment."""
+    """The observation and action spaces of one environment.
+
+    Args:
+        settings: the ``env`` section.
+
+    Returns:
+        (observation space: positions times ``observation_scale``, plus R0 / ``radius_observation_um`` with
+        ``observe_radius``; action space: the two amplitudes in bar, ``[pa_min_bar, pa_max_bar]``).
+    """
     s = settings
     low, high = [s.observation_scale * s.x_min_over_lambda] * 3, [s.observation_scale * s.x_max_over_lambda] * 3
     if s.observe_radius:  # R0 / radius_observation_um: positive, bounded by the model's validity, say 10
@@ -40,6 +48,17 @@ def draw_start(rng: np.random.Generator, settings: EnvSettings, options: Mapping
     """Initial and target position: uniform in the window, or fixed by ``options`` x0 / x_target.
 
     Both are always drawn, so fixing one does not shift the random stream.
+
+    Args:
+        rng: the environment's generator.
+        settings: the ``env`` section (its window).
+        options: ``reset``'s options: at most ``x0`` and ``x_target``, each in the window (λ0).
+
+    Returns:
+        (x0, x_target), both in λ0.
+
+    Raises:
+        ParameterError: an unknown option, or a position outside the window.
     """
     lo, hi = settings.x_min_over_lambda, settings.x_max_over_lambda
     x0, x_target = rng.uniform(lo, hi), rng.uniform(lo, hi)
@@ -56,7 +75,17 @@ def draw_start(rng: np.random.Generator, settings: EnvSettings, options: Mapping
 
 
 def step_outcome(settings: EnvSettings, x_new, x_target, status):
-    """(reward, terminated, success, failed, left_window) of a step, for arrays of environments."""
+    """The reward and end flags of a step (the env's docstring states the reward), for arrays of environments.
+
+    Args:
+        settings: the ``env`` section.
+        x_new: the true position(s) at the end of the step, λ0.
+        x_target: the target(s), λ0.
+        status: the solver's :class:`~bubblerep.solvers.status.Status` (per environment).
+
+    Returns:
+        (reward, terminated, success, failed, left_window): the reward as float64, the rest boolean arrays.
+    """
     failed = np.asarray(status) != Status.OK
     success = ~failed & (np.abs(np.asarray(x_new) - x_target) < settings.success_tolerance_over_lambda)
     left = ~failed & ~settings.in_window(x_new) if settings.window_exit == "terminate" else np.zeros_like(failed)
@@ -66,13 +95,36 @@ def step_outcome(settings: EnvSettings, x_new, x_target, status):
 
 
 def reset_info(*, x, x_target, radius_um) -> dict[str, Any]:
-    """The ``info`` of a reset, single or batched alike: true position and target (λ0), the episode's R0 (µm)."""
+    """The ``info`` of a reset, single or batched alike.
+
+    Args:
+        x: the true start position(s), λ0.
+        x_target: the target(s), λ0.
+        radius_um: the episode's equilibrium radius R0, µm.
+
+    Returns:
+        ``{"x", "x_target", "radius_um"}``.
+    """
     return {"x": x, "x_target": x_target, "radius_um": radius_um}
 
 
 def step_info(*, x, x_target, pa_bar, pa_applied_bar, radius_um, x_mean_cycles, r_min, r_max, solver_steps, status,
               success, failed, left_window) -> dict[str, Any]:
-    """The ``info`` of a step, single or batched alike (the env's docstring says what each holds)."""
+    """The ``info`` of a step, single or batched alike (the env's docstring says what each key holds).
+
+    Args:
+        x, x_target: true position and target, λ0.
+        pa_bar, pa_applied_bar: the clipped action and the amplitudes applied (with the amplitude error), bar.
+        radius_um: the episode's R0, µm.
+        x_mean_cycles: the per-cycle mean positions of the step, λ0.
+        r_min, r_max: the smallest and largest R/R0 over the step.
+        solver_steps: accepted plus rejected integrator steps.
+        status: the solver's status name(s).
+        success, failed, left_window: the step's outcome flags.
+
+    Returns:
+        the ``info`` mapping, one key per argument.
+    """
     return {"x": x, "x_target": x_target, "pa_bar": pa_bar, "pa_applied_bar": pa_applied_bar, "radius_um": radius_um,
             "x_mean_cycles": x_mean_cycles, "r_min": r_min, "r_max": r_max, "solver_steps": solver_steps,
             "status": status, "success": success, "failed": failed, "left_window": left_window}
@@ -155,6 +207,14 @@ class BubblePositionEnv(gym.Env):
 
     def __init__(self, system: System | None = None, solver: Solver | None = None,
                  settings: EnvSettings | None = None, randomization: Randomization | None = None):
+        """One environment of one physics, solver and env settings.
+
+        Args:
+            system: the physics (default: the paper's, :class:`~bubblerep.params.System`).
+            solver: the integrator and its tolerances (default: :class:`~bubblerep.params.Solver`).
+            settings: the ``env`` section (default: the package defaults).
+            randomization: domain randomisation (default: off).
+        """
         self.system, self.solver, self.settings = system or System(), solver or Solver(), settings or EnvSettings()
         self.randomization = randomization or Randomization()
         self.observation_space, self.action_space = spaces(self.settings)
@@ -163,6 +223,15 @@ class BubblePositionEnv(gym.Env):
         self._radius_seen_um = self._radius_um
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
+        """Start an episode: the bubble at rest at x0, a target, and the episode's draws of the randomisation.
+
+        Args:
+            seed: seeds the environment's generator (Gymnasium's contract).
+            options: ``x0`` and/or ``x_target`` (λ0) to fix instead of drawing.
+
+        Returns:
+            (observation, info): the observation (float32, see the class docstring) and :func:`reset_info`.
+        """
         super().reset(seed=seed)
         x0, self._x_target = draw_start(self.np_random, self.settings, options)
         self._radius_um, self._offset, self._radius_seen_um = self.randomization.draw_episode(
@@ -175,6 +244,18 @@ class BubblePositionEnv(gym.Env):
             x=x0, x_target=self._x_target, radius_um=self._radius_um)
 
     def step(self, action):
+        """Hold the two amplitudes for ``env.step_cycles`` acoustic cycles, from the carried state.
+
+        Args:
+            action: (PA0, PA1) in bar; clipped to the action space.
+
+        Returns:
+            (observation, reward, terminated, truncated, info): truncated is always False here (the TimeLimit
+            wrapper truncates); info as :func:`step_info`.
+
+        Raises:
+            RuntimeError: ``step`` before ``reset``.
+        """
         if self._y is None:
             raise RuntimeError("call reset() before step()")
         s, dr = self.settings, self.randomization

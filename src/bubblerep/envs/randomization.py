@@ -52,7 +52,15 @@ class Randomization(Section):
                                                         "radius_measurement_error"))
 
     def draw_episode(self, rng: np.random.Generator, radius_um: float) -> tuple[float, float, float]:
-        """(the episode's equilibrium radius in um, its camera offset in lambda0, its measured radius in um)."""
+        """The per-episode draws: the bubble's size, the camera offset and the measured size.
+
+        Args:
+            rng: the environment's generator (drawn from only for the levels that are on, in this order).
+            radius_um: the nominal equilibrium radius, µm.
+
+        Returns:
+            (the episode's R0 in µm, its camera offset in λ0, its measured R0 in µm).
+        """
         spread, offset = self.radius_relative_spread, self.position_offset_over_lambda
         sizing = self.radius_measurement_error
         radius = radius_um * (1.0 + rng.uniform(-spread, spread)) if spread > 0 else radius_um
@@ -60,7 +68,14 @@ class Randomization(Section):
         return radius, shift, radius * (1.0 + rng.normal(0.0, sizing)) if sizing > 0 else radius
 
     def amplitude_factors(self, rng: np.random.Generator) -> np.ndarray:
-        """(2,) factors 1 + e of one step's applied amplitudes (ones when off)."""
+        """The factors 1 + e of one step's applied amplitudes.
+
+        Args:
+            rng: the environment's generator (not drawn from when ``amplitude_error`` is 0).
+
+        Returns:
+            (2,) factors for (PA0, PA1); ones when off.
+        """
         e = self.amplitude_error
         if e == 0:
             return np.ones(2)
@@ -68,6 +83,15 @@ class Randomization(Section):
         return 1.0 + draw
 
     def observed(self, rng: np.random.Generator, x_over_lambda: float, offset: float) -> float:
-        """What the camera reports for a true position."""
+        """What the camera reports for a true position.
+
+        Args:
+            rng: the environment's generator (not drawn from without position noise).
+            x_over_lambda: the true position, λ0.
+            offset: the episode's camera offset, λ0.
+
+        Returns:
+            the observed position, λ0 (not clipped: :meth:`EnvSettings.observe` clips).
+        """
         sigma = self.position_noise_over_lambda
         return x_over_lambda + offset + (rng.normal(0.0, sigma) if sigma > 0 else 0.0)

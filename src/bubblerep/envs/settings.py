@@ -69,8 +69,18 @@ class EnvSettings(Section):
         return _shaped_reward(x, x_target, self.x_min_over_lambda, self.x_max_over_lambda, self.reward_exponent)
 
     def observe(self, x_target, x, x_prev, radius_um=None) -> np.ndarray:
-        """[s x_T, s x_t, s x_{t-1}] as float32, positions clipped to the window (last axis: the three), and
-        with ``observe_radius`` a fourth value, ``radius_um / radius_observation_um`` (the observed R0)."""
+        """The observation of positions (and with ``observe_radius`` the size), any leading batch shape.
+
+        Args:
+            x_target: the target(s), λ0.
+            x: the observed position(s) now, λ0.
+            x_prev: the observed position(s) one step before, λ0.
+            radius_um: the observed R0, µm (read only with ``observe_radius``).
+
+        Returns:
+            float32 array, last axis [s x_T, s x_t, s x_{t-1}] with s = ``observation_scale`` and positions
+            clipped to the window, and with ``observe_radius`` a fourth value ``radius_um / radius_observation_um``.
+        """
         stacked = np.stack(np.broadcast_arrays(x_target, x, x_prev), axis=-1)
         clipped = np.clip(stacked, self.x_min_over_lambda, self.x_max_over_lambda)
         obs = (self.observation_scale * clipped).astype(np.float32)
@@ -87,6 +97,14 @@ class EnvSettings(Section):
         return (*layout, f"R0/{self.radius_observation_um:g}um") if self.observe_radius else layout
 
     def in_window(self, x) -> np.ndarray:
+        """Whether positions lie in the window [x_min_over_lambda, x_max_over_lambda].
+
+        Args:
+            x: position(s), λ0.
+
+        Returns:
+            boolean array of the shape of ``x``.
+        """
         return (np.asarray(x) >= self.x_min_over_lambda) & (np.asarray(x) <= self.x_max_over_lambda)
 
 

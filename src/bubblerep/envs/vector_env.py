@@ -44,6 +44,17 @@ class BubblePositionVectorEnv(VectorEnv):
     def __init__(self, num_envs: int = 1, system: System | None = None, solver: Solver | None = None,
                  settings: EnvSettings | None = None, max_episode_steps: int | None = None,
                  autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP, randomization: Randomization | None = None):
+        """N environments of one physics, solver and env settings.
+
+        Args:
+            num_envs: how many environments step together (>= 1).
+            system: the physics (default: the paper's).
+            solver: the integrator and its tolerances (default: :class:`~bubblerep.params.Solver`).
+            settings: the ``env`` section (default: the package defaults).
+            max_episode_steps: truncate after this many steps (default: ``settings.max_episode_steps``).
+            autoreset_mode: NEXT_STEP (training) or DISABLED (evaluation: an ended row holds).
+            randomization: domain randomisation (default: off).
+        """
         self._setup(system or System(), solver or Solver(), settings or EnvSettings(), num_envs,
                     max_episode_steps, autoreset_mode, randomization or Randomization())
 
@@ -88,7 +99,12 @@ class BubblePositionVectorEnv(VectorEnv):
     def reset(self, *, seed: int | list[int] | None = None, options: Mapping[str, Any] | None = None):
         """Reset all environments; ``seed`` int seeds env i with ``seed + i`` (as Gymnasium's SyncVectorEnv).
 
-        ``options`` may hold ``x0`` and ``x_target``, scalars or one value per environment.
+        Args:
+            seed: an int, or one seed per environment, or None to keep the generators.
+            options: ``x0`` and/or ``x_target`` (λ0), scalars or one value per environment.
+
+        Returns:
+            (observations (n, obs_dim) float32, info of :func:`~bubblerep.envs.bubble_env.reset_info`, batched).
         """
         if seed is not None:
             seeds = [seed + i for i in range(self.num_envs)] if np.isscalar(seed) else list(seed)
@@ -101,6 +117,16 @@ class BubblePositionVectorEnv(VectorEnv):
             x=x, x_target=self._x_target.copy(), radius_um=self._radius_um.copy())
 
     def step(self, actions):
+        """Step every environment once: one call of the parallel batch driver for the rows that simulate.
+
+        Args:
+            actions: (n, 2) amplitudes (PA0, PA1) in bar; clipped to the action space; ignored for rows
+                that reset (NEXT_STEP) or hold (DISABLED) this step.
+
+        Returns:
+            (observations, rewards float64, terminated, truncated, info): info as
+            :func:`~bubblerep.envs.bubble_env.step_info`, batched, plus ``reset`` (the rows that started over).
+        """
         s, n = self.settings, self.num_envs
         pa = np.clip(np.asarray(actions, dtype=float).reshape(n, 2), s.pa_min_bar, s.pa_max_bar)
         holding = self.metadata["autoreset_mode"] == AutoresetMode.DISABLED
@@ -156,16 +182,29 @@ class BubblePositionVectorEnv(VectorEnv):
         return obs, reward.astype(np.float64), terminated, truncated, info
 
     def simulation_state(self) -> dict[str, np.ndarray]:
-        """What a controller may read besides the observation: state ``y`` (n, 4), time ``tau``
-        (cycles), step proposal ``h`` (cycles) and target ``x_target`` (copies)."""
+        """What a controller may read besides the observation (copies).
+
+        Returns:
+            ``{"y": (n, 4) dimensionless state, "tau": time in cycles, "h": step proposal in cycles,
+            "x_target": targets in λ0}``.
+        """
         return {"y": self._y.copy(), "tau": self._tau.copy(), "h": self._h.copy(), "x_target": self._x_target.copy()}
 
-    # -- checkpointing: the whole simulation state, so a resumed run continues exactly
     def get_state(self) -> dict[str, Any]:
+        """The whole simulation state, so that a resumed run continues exactly.
+
+        Returns:
+            a copy of every :data:`STATE_KEYS` array and the generators' states (``rngs``).
+        """
         return {**{key: getattr(self, f"_{key}").copy() for key in STATE_KEYS},
                 "rngs": [rng.bit_generator.state for rng in self._rngs]}
 
     def set_state(self, state: Mapping[str, Any]) -> None:
+        """Restore a state written by :meth:`get_state` (the same number of environments).
+
+        Args:
+            state: the mapping :meth:`get_state` returned.
+        """
         for key in STATE_KEYS:
             getattr(self, f"_{key}")[...] = state[key]
         for rng, rng_state in zip(self._rngs, state["rngs"]):

@@ -27,7 +27,18 @@ def _late_mean(log: xr.Dataset):
 
 
 def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset, xr.Dataset]]) -> xr.Dataset:
-    """One row (dim ``job``) per (run, seed, training log, grid evaluation, speed of control)."""
+    """One row (dim ``job``) per training job of the learning study.
+
+    Args:
+        entries: (run, seed, training log, ``policy grid`` dataset, ``policy speed`` dataset) per job.
+
+    Returns:
+        per job: grid success and mean steps, steps over the direct search's, case-study cycles, the
+        training-time evaluations, late actor diagnostics, env steps, minutes and failed simulations.
+
+    Raises:
+        ValueError: no entries.
+    """
     from .control_speed import speed_summary
     from .evaluation_map import map_summary
 
@@ -60,7 +71,15 @@ def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset, xr.Datas
 
 
 def summary_table(jobs: xr.Dataset):
-    """Per run (in first-seen order): seeds, final grid success mean/min/max, mean steps, minutes."""
+    """Per run (in first-seen order), over its seeds: grid success mean/min/max, mean steps, case-study cycles,
+    diagnostics, minutes.
+
+    Args:
+        jobs: :func:`job_table`'s dataset.
+
+    Returns:
+        a pandas DataFrame, one row per run.
+    """
     import pandas as pd
 
     df = jobs.to_dataframe()
@@ -89,8 +108,15 @@ def summary_table(jobs: xr.Dataset):
 
 
 def markdown_table(summary, overrides) -> str:
-    """The learning page's ablation table (docs/learning.md): ``overrides`` maps a run to its overrides (as in
-    the config)."""
+    """The learning page's ablation table (docs/learning.md).
+
+    Args:
+        summary: :func:`summary_table`'s DataFrame.
+        overrides: run -> its config overrides (as in the config), shown as the run's settings.
+
+    Returns:
+        the Markdown table.
+    """
     def settings(run):
         spec = overrides.get(run, {})
         return ", ".join(f"{k}={v}" for section in ("env", "agent", "training")

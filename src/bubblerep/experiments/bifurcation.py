@@ -20,7 +20,20 @@ from .settings import BifurcationSettings
 
 def run_bifurcation(system: System, solver: Solver, settings: BifurcationSettings, pa1_bar: float,
                     threads: int | None = None, progress: bool = True) -> xr.Dataset:
-    """All (PA0, x0) runs at one PA1 in one batch; the Dataset has dims (pa0, x0, cycle)."""
+    """All (PA0, x0) runs at one PA1 in one batch: the transient, then the recorded cycles (Fig. 2's data).
+
+    Args:
+        system: the physics.
+        solver: the method and tolerances.
+        settings: the ``bifurcation`` section (PA0 grid in bar, start positions in λ0, cycles).
+        pa1_bar: the f1 component's amplitude, bar.
+        threads: numba threads (default: numba's setting).
+        progress: show a progress bar.
+
+    Returns:
+        dims (pa0, x0, cycle): the per-cycle mean position x/λ0 and R/R0 extrema of the recorded cycles,
+        and the statuses.
+    """
     pa0 = settings.pa0_grid_bar
     x0 = np.asarray(settings.x0_over_lambda)
     grid_pa0, grid_x0 = np.meshgrid(pa0, x0, indexing="ij")

@@ -103,10 +103,12 @@ def _push(rule):
 
 
 def _push_over_agent(rule):
+    from .linear_comparison import linear_summary
+
     def check(ds):
         if rule not in ds.rule.values:
             raise KeyError(rule)
-        pushes, agent = ds.case_simulated_cycles.sel(rule=rule).values, ds.attrs["case_policy_cycles"]
+        pushes, agent = ds.case_simulated_cycles.sel(rule=rule).values, linear_summary(ds).case_policy_cycles
         if not (np.isfinite(pushes).any() and np.isfinite(agent)):
             return "the push or the agent never arrives", False
         ratio = np.nanmin(pushes) / agent
@@ -211,7 +213,15 @@ CLAIMS = [
 
 
 def evaluate_claims(results: str | Path, benchmarks: str | Path):
-    """The claims table (pandas): claim, paper, ours, criterion, verdict, source."""
+    """The claims table: every quantitative claim of the paper against what the committed results give.
+
+    Args:
+        results: the results folder of one config (``results/paper``).
+        benchmarks: the folder of the benchmark records (``benchmarks``).
+
+    Returns:
+        a pandas DataFrame with columns claim, paper, ours, criterion, verdict, source.
+    """
     import pandas as pd
 
     rows, cache = [], {}
@@ -231,6 +241,14 @@ def evaluate_claims(results: str | Path, benchmarks: str | Path):
 
 
 def markdown_table(table) -> str:
+    """The claims page's table (docs/results/claims.md).
+
+    Args:
+        table: :func:`evaluate_claims`'s DataFrame.
+
+    Returns:
+        the Markdown table.
+    """
     lines = ["| claim | paper | ours | criterion | verdict | from |", "|---|---|---|---|---|---|"]
     for r in table.itertuples():
         lines.append(f"| {r.claim} | {r.paper} | {r.ours} | {r.criterion} | **{r.verdict}** | `{r.source}` |")

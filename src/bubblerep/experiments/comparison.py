@@ -13,11 +13,21 @@ from collections.abc import Sequence
 import numpy as np
 import xarray as xr
 
+from .evaluation import case_episode
+from .evaluation_map import map_summary
+
 
 def steps_over_reference(ds: xr.Dataset, reference: xr.Dataset) -> xr.DataArray:
-    """Per cell of ``reference``'s map: ``ds``'s steps to the target over ``reference``'s, NaN where either
-    does not arrive. ``ds``'s map must hold ``reference``'s cells (the 11 x 11 direct-search map is every
-    tenth cell of the 101 x 101 map)."""
+    """Per cell of ``reference``'s map: ``ds``'s steps to the target over ``reference``'s.
+
+    Args:
+        ds: an evaluation map holding ``reference``'s cells (the 11 x 11 direct-search map is every tenth
+            cell of the 101 x 101 map).
+        reference: the reference's evaluation map (the direct search's).
+
+    Returns:
+        the ratio on the reference's (x0, x_target) cells; NaN where either does not arrive.
+    """
     try:
         steps = ds.steps.sel(x0=reference.x0, x_target=reference.x_target, method="nearest", tolerance=1e-9)
     except KeyError:
@@ -28,17 +38,36 @@ def steps_over_reference(ds: xr.Dataset, reference: xr.Dataset) -> xr.DataArray:
 
 
 def mean_steps_over_reference(ds: xr.Dataset, reference: xr.Dataset) -> tuple[float, int]:
-    """(mean of :func:`steps_over_reference` over the cells both reach, how many cells that is)."""
+    """The mean of :func:`steps_over_reference` over the cells both reach.
+
+    Args:
+        ds: an evaluation map holding ``reference``'s cells.
+        reference: the reference's evaluation map.
+
+    Returns:
+        (the mean ratio, how many cells both reach).
+    """
     ratio = steps_over_reference(ds, reference).values
     both = np.isfinite(ratio)
     return (float(ratio[both].mean()) if both.any() else np.nan), int(both.sum())
 
 
 def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
-    """One row per map (its ``controller`` attribute), with the controller's case-study cycles beside."""
+    """The evaluation stage's table: one row per map (its ``controller`` attribute), with the controller's
+    case-study cycles beside.
+
+    Args:
+        maps: the controllers' evaluation maps (the direct search's, if present, is the speed reference).
+        case: the case-study dataset.
+
+    Returns:
+        a pandas DataFrame: success, within 15 steps, steps to target, failures, ms per decision, case-study
+        cycles and their ratio to the policy's, steps over the direct search's.
+    """
     import pandas as pd
 
-    search = next((ds for ds in maps if ds.attrs["controller"] == "direct_search"), None)
+    search = next((ds for ds in maps if map_summary(ds).controller == "direct_search"), None)
+    step_cycles = case_episode(case).step_cycles
 
     case_cycles = dict(zip(case.controller.values.tolist(), case.cycles_needed.values.tolist()))
     # the online cost: one environment (a map shares the simulations its cells have in common)
@@ -46,18 +75,18 @@ def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
     policy_cycles = case_cycles.get("policy", -1)
     rows = []
     for ds in maps:
-        name = ds.attrs["controller"]
+        summary = map_summary(ds)
+        name = summary.controller
         reached = ds.steps.values[ds.success.values == 1]
         cycles = case_cycles.get(name, -1)
         speed, cells = mean_steps_over_reference(ds, search) if search is not None else (np.nan, 0)
         rows.append({
-            "controller": name, "map_points": int(ds.sizes["x0"]), "max_steps": int(ds.attrs["max_steps"]),
-            "success": float(ds.attrs["success_rate"]),
-            "success_within_15_steps": float(ds.attrs["success_within_15_steps"]),
+            "controller": name, "map_points": int(ds.sizes["x0"]), "max_steps": summary.max_steps,
+            "success": summary.success_rate, "success_within_15_steps": summary.success_within_15_steps,
             "mean_steps_to_target": float(reached.mean()) if reached.size else np.nan,
             "median_steps_to_target": float(np.median(reached)) if reached.size else np.nan,
-            "mean_cycles_to_target": float(reached.mean() * case.attrs["step_cycles"]) if reached.size else np.nan,
-            "failed_simulations": int(ds.attrs["failed_simulations"]),
+            "mean_cycles_to_target": float(reached.mean() * step_cycles) if reached.size else np.nan,
+            "failed_simulations": summary.failed_simulations,
             "ms_per_decision": 1e3 * case_seconds.get(name, np.nan),
             "case_cycles": int(cycles),
             "case_ratio_to_policy": cycles / policy_cycles if cycles > 0 and policy_cycles > 0 else np.nan,
@@ -67,6 +96,14 @@ def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
 
 
 def markdown_table(table) -> str:
+    """The evaluation page's comparison table (docs/results/evaluation.md).
+
+    Args:
+        table: :func:`comparison_table`'s DataFrame.
+
+    Returns:
+        the Markdown table.
+    """
     lines = ["| controller | map | success | within 15 steps | mean (median) steps to target | mean cycles "
              "| failed sims | ms per decision (one env.) | case study 0.05 → 0.25: cycles (× policy) "
              "| steps / direct search's (cells both reach) |",

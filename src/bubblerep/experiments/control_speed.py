@@ -16,7 +16,7 @@ from ..controllers import PolicyController
 from ..io import cf
 from .comparison import mean_steps_over_reference, steps_over_reference
 from .evaluation import run_episode
-from .evaluation_map import evaluation_map
+from .evaluation_map import evaluation_map, map_summary
 from .settings import EvaluationSettings
 
 
@@ -24,12 +24,19 @@ def control_speed(policy, system, solver, env_settings, evaluation: EvaluationSe
                   reference: xr.Dataset) -> xr.Dataset:
     """The policy on ``reference``'s map (its cells and step limit) and on the case study.
 
-    ``reference``: the direct search's evaluation map. Returns the policy's steps and their ratio
-    to the reference's per cell, and as attributes the mean ratio over the cells both reach, the
-    case study's cycles (-1: not reached within ``evaluation.case_max_steps``) and the grid success.
+    Args:
+        policy: the policy (observation -> action in bar).
+        system, solver, env_settings: the physics, the integrator, the ``env`` section.
+        evaluation: the ``evaluation`` section (the case study's start, target and step limit).
+        reference: the direct search's evaluation map.
+
+    Returns:
+        the policy's steps and their ratio to the reference's per cell; as attributes (read by
+        :func:`speed_summary`) the mean ratio over the cells both reach, the case study's cycles (-1: not
+        reached within ``evaluation.case_max_steps``) and the grid success.
     """
     controller = PolicyController(policy)
-    points, max_steps = int(reference.sizes["x0"]), int(reference.attrs["max_steps"])
+    points, max_steps = int(reference.sizes["x0"]), map_summary(reference).max_steps
     grid = evaluation_map(controller, system, solver, env_settings, points, max_steps)
     if not (np.allclose(grid.x0, reference.x0) and np.allclose(grid.x_target, reference.x_target)):
         raise ValueError("the reference map's cells are not the env window's grid: another env section?")
@@ -45,8 +52,8 @@ def control_speed(policy, system, solver, env_settings, evaluation: EvaluationSe
          "steps_over_reference": (dims, ratio.values, cf("1", "policy steps / reference steps; NaN: one of "
                                                               "them does not arrive"))},
         coords={"x0": reference.x0, "x_target": reference.x_target},
-        attrs={"reference": str(reference.attrs.get("controller")), "max_steps": max_steps,
-               "grid_success": float(grid.attrs["success_rate"]), "mean_steps_over_reference": mean,
+        attrs={"reference": map_summary(reference).controller, "max_steps": max_steps,
+               "grid_success": map_summary(grid).success_rate, "mean_steps_over_reference": mean,
                "cells_both_reach": cells, "case_cycles": int(case_cycles), "case_steps": int(case["steps"]),
                "case_max_steps": evaluation.case_max_steps, "x0": evaluation.case_x0_over_lambda,
                "x_target": evaluation.case_x_target_over_lambda},
@@ -61,12 +68,24 @@ class SpeedSummary:
     cells_both_reach: int
     case_cycles: float                # the case study's acoustic cycles; NaN: not reached
     grid_success: float               # the policy's success on the reference's cells
+    reference: str                    # the reference map's controller
+    x0: float                         # the case study's start, lambda0
+    x_target: float                   # its target, lambda0
 
 
 def speed_summary(ds: xr.Dataset) -> SpeedSummary:
-    """The summary of a :func:`control_speed` (``policy speed``) dataset."""
+    """The summary of a :func:`control_speed` (``policy speed``) dataset.
+
+    Args:
+        ds: what :func:`control_speed` returned (or its NetCDF file, opened).
+
+    Returns:
+        the mean steps over the reference's, the cells both reach, the case-study cycles (NaN: not
+        reached) and the grid success.
+    """
     a = ds.attrs
     cycles = float(a["case_cycles"])
     return SpeedSummary(mean_steps_over_reference=float(a["mean_steps_over_reference"]),
                         cells_both_reach=int(a["cells_both_reach"]), case_cycles=cycles if cycles > 0 else np.nan,
-                        grid_success=float(a["grid_success"]))
+                        grid_success=float(a["grid_success"]), reference=str(a["reference"]), x0=float(a["x0"]),
+                        x_target=float(a["x_target"]))

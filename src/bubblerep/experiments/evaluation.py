@@ -6,6 +6,8 @@ Each function returns an xarray Dataset; the evaluation map itself is
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import xarray as xr
 from gymnasium.vector import AutoresetMode
@@ -23,7 +25,20 @@ CONTROLLERS = ("policy", "constant_push", "linear_feedback", "direct_search")
 def make_controller(name: str, system, solver, env_settings, evaluation: EvaluationSettings, *, policy=None,
                     push_amplitude_bar: float | None = None, push: ConstantPushSettings | None = None,
                     threads: int | None = None):
-    """The controller ``name`` (one of :data:`CONTROLLERS`) with the config's settings."""
+    """The controller ``name`` (one of :data:`CONTROLLERS`) with the config's settings.
+
+    Args:
+        name: ``policy``, ``direct_search``, ``constant_push`` or ``linear_feedback``.
+        system, solver, env_settings: the physics, the integrator, the ``env`` section.
+        evaluation: the ``evaluation`` section.
+        policy: the loaded policy (for ``policy``).
+        push_amplitude_bar: the constant push's amplitude, bar (from the push scan).
+        push: the ``constant_push`` section.
+        threads: numba threads of the controllers that simulate (the direct search).
+
+    Returns:
+        a callable (batched observations, simulation state) -> actions in bar.
+    """
     if name == "policy":
         if policy is None:
             raise ValueError("the policy controller needs a policy")
@@ -46,9 +61,18 @@ def push_scan(system, solver, env_settings, evaluation: EvaluationSettings,
               push: ConstantPushSettings | None = None) -> xr.Dataset:
     """Cycles from the case study's start to its target under a constant push, per rule and amplitude.
 
-    Both rules of :mod:`bubblerep.controllers.constant_push` run over the same amplitudes (one batch
-    each); ``push_amplitude_bar`` is the amplitude the configured rule's controller then uses: its
-    fastest, or (none arriving) the closest.
+    Both rules of :mod:`bubblerep.controllers.constant_push` run over the same amplitudes (one batch each);
+    ``push_amplitude_bar`` is the amplitude the configured rule's controller then uses: its fastest, or
+    (none arriving) the closest.
+
+    Args:
+        system, solver, env_settings: the physics, the integrator, the ``env`` section.
+        evaluation: the ``evaluation`` section (the case study's start, target and step limit).
+        push: the ``constant_push`` section (rule and amplitudes).
+
+    Returns:
+        dims (rule, amplitude): cycles to the target and final distance; attributes ``configured_rule``,
+        ``push_amplitude_bar`` and the case's start, target, tolerance and step limit.
     """
     push = push or ConstantPushSettings()
     amps = evaluation.push_grid_bar
@@ -82,8 +106,19 @@ def push_scan(system, solver, env_settings, evaluation: EvaluationSettings,
 
 
 def run_episode(controller, system, solver, env_settings, x0: float, x_target: float, max_steps: int) -> dict:
-    """One episode with one controller, recorded per step: the state at its start, the action,
-    the per-cycle mean positions. Ends at success, failure or ``max_steps``."""
+    """One episode with one controller, recorded per step. Ends at success, failure or ``max_steps``.
+
+    Args:
+        controller: (batched observations, simulation state) -> actions in bar.
+        system, solver, env_settings: the physics, the integrator, the ``env`` section.
+        x0, x_target: start and target, λ0.
+        max_steps: the step limit.
+
+    Returns:
+        ``start`` (steps, 6) the state and time at each step's start (:data:`STATE_COMPONENTS`), ``action``
+        (steps, 2) bar, ``x_cycles`` the per-cycle mean positions (λ0), ``success``, ``failed``, ``steps``
+        and ``seconds_per_decision`` (the controller's own time).
+    """
     env = BubblePositionVectorEnv(1, system, solver, env_settings, max_episode_steps=max_steps,
                                   autoreset_mode=AutoresetMode.DISABLED)
     obs, _ = env.reset(seed=0, options={"x0": x0, "x_target": x_target})
@@ -111,7 +146,14 @@ STATE_COMPONENTS = ["R/R0", "d(R/R0)/dtau", "x/lambda0", "d(x/lambda0)/dtau", "t
 def case_study(controllers, system, solver, env_settings, evaluation: EvaluationSettings) -> xr.Dataset:
     """Every controller from the case study's start to its target; the points (Fig. 7's states) on the first.
 
-    ``controllers``: name -> controller, the trained policy first (the points are taken on it).
+    Args:
+        controllers: name -> controller, the trained policy first (the points are taken on it).
+        system, solver, env_settings: the physics, the integrator, the ``env`` section.
+        evaluation: the ``evaluation`` section (start, target, step limit, the points' steps).
+
+    Returns:
+        per controller the amplitudes per step (bar), the per-cycle mean positions (λ0), the steps and
+        cycles needed (-1: not reached), failures and seconds per decision; the points' states.
     """
     runs = {name: run_episode(c, system, solver, env_settings, evaluation.case_x0_over_lambda,
                               evaluation.case_x_target_over_lambda, evaluation.case_max_steps)
@@ -154,3 +196,52 @@ def case_study(controllers, system, solver, env_settings, evaluation: Evaluation
                "tolerance": env_settings.success_tolerance_over_lambda, "step_cycles": cycles,
                "max_steps": evaluation.case_max_steps},
     )
+
+
+@dataclass(frozen=True)
+class CaseEpisode:
+    """The case study's episode as a push scan's or a case study's attributes record it."""
+
+    x0: float          # start, lambda0
+    x_target: float    # target, lambda0
+    tolerance: float   # success tolerance, lambda0
+    step_cycles: int   # acoustic cycles per step
+    max_steps: int     # the step limit
+
+
+def case_episode(ds: xr.Dataset) -> CaseEpisode:
+    """The episode of a :func:`push_scan` or :func:`case_study` dataset.
+
+    Args:
+        ds: either dataset (or its NetCDF file, opened).
+
+    Returns:
+        its start, target, tolerance, cycles per step and step limit.
+    """
+    a = ds.attrs
+    return CaseEpisode(x0=float(a["x0"]), x_target=float(a["x_target"]), tolerance=float(a["tolerance"]),
+                       step_cycles=int(a["step_cycles"]), max_steps=int(a["max_steps"]))
+
+
+@dataclass(frozen=True)
+class PushScanSummary:
+    """What a push scan's attributes say beside its episode (written by :func:`push_scan`)."""
+
+    episode: CaseEpisode
+    component: str             # the component a rule drives when it drives one
+    configured_rule: str       # the config's constant_push.rule
+    push_amplitude_bar: float  # the amplitude the configured rule's controller uses, bar
+
+
+def push_scan_summary(ds: xr.Dataset) -> PushScanSummary:
+    """The summary of a :func:`push_scan` dataset.
+
+    Args:
+        ds: what :func:`push_scan` returned (or its NetCDF file, opened).
+
+    Returns:
+        its episode, component, configured rule and chosen amplitude.
+    """
+    a = ds.attrs
+    return PushScanSummary(episode=case_episode(ds), component=str(a["component"]),
+                           configured_rule=str(a["configured_rule"]), push_amplitude_bar=float(a["push_amplitude_bar"]))

@@ -23,9 +23,20 @@ from ..io import cf
 
 def evaluation_map(controller, system, solver, env_settings, points: int, max_steps: int, *, gamma: float = 0.99,
                    success_absorbing: bool = True, chunk: int = 16384) -> xr.Dataset:
-    """Dataset over (x0, x_target) of success, steps, final distance, failures and return.
+    """A deterministic controller from rest at every (x0, x_target) of a grid (Fig. 5's data).
 
-    ``controller``: ``(obs, simulation state) -> amplitudes`` (see :mod:`bubblerep.controllers`).
+    Args:
+        controller: ``(obs, simulation state) -> amplitudes`` in bar (see :mod:`bubblerep.controllers`).
+        system, solver, env_settings: the physics, the integrator, the ``env`` section (its window).
+        points: grid points per axis.
+        max_steps: the step limit of every episode.
+        gamma: the discount of the recorded return.
+        success_absorbing: whether a reached target ends the return.
+        chunk: at most this many pairs step together.
+
+    Returns:
+        dims (x0, x_target): success, steps, final distance (λ0), failures and return; the summary as
+        attributes (read by :func:`map_summary`).
     """
     lo, hi = env_settings.x_min_over_lambda, env_settings.x_max_over_lambda
     x0, x_target = grid_pairs(lo, hi, points)
@@ -85,12 +96,23 @@ class MapSummary:
     mean_steps_to_target: float     # over the cells that reach it (NaN if none)
     success_within_15_steps: float  # share reaching it within 15 actions (the paper's "under 15 steps")
     failed_simulations: int
+    seconds: float                  # the map's wall time
+    seconds_per_decision: float     # the map's average (shared simulations make it less than one decision's)
 
 
 def map_summary(ds: xr.Dataset) -> MapSummary:
-    """The summary of an :func:`evaluation_map` (or ``policy grid``) dataset."""
+    """The summary of an :func:`evaluation_map` (or ``policy grid``) dataset.
+
+    Args:
+        ds: what :func:`evaluation_map` returned (or its NetCDF file, opened).
+
+    Returns:
+        controller, points, step limit, success rate, mean steps to the target, success within 15 steps,
+        failed simulations, seconds.
+    """
     a = ds.attrs
     return MapSummary(controller=str(a["controller"]), points=int(ds.sizes["x0"]), max_steps=int(a["max_steps"]),
                       success_rate=float(a["success_rate"]), mean_steps_to_target=float(a["mean_steps_to_target"]),
                       success_within_15_steps=float(a["success_within_15_steps"]),
-                      failed_simulations=int(a["failed_simulations"]))
+                      failed_simulations=int(a["failed_simulations"]), seconds=float(a["seconds"]),
+                      seconds_per_decision=float(a["seconds_per_decision"]))

@@ -11,21 +11,36 @@ linear theory holds; where they part, the radial dynamics are nonlinear.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import xarray as xr
 
 from ..controllers import ConstantPush
 from ..io import cf
 from ..physics.linear import drift_lambda_per_cycle, travel_cycles
+from .evaluation import push_scan_summary
+from .evaluation_map import map_summary
 
 
 def linear_push_cycles(system, x0, x_target, tolerance: float, rule: str, component: str) -> np.ndarray:
-    """Linear-theory cycles of the push ``rule`` at 1 bar from each x0 to within ``tolerance`` of its x_T
-    (inf: the push never gets there; 0: it starts there). Divide by A^2 for amplitude A (bar).
+    """Linear-theory cycles of the push ``rule`` at 1 bar from each x0 to within ``tolerance`` of its x_T.
 
-    The rule picks its component from the position and the direction to the target only, so the
-    drift is one function per direction: the travel time between neighbouring start and end points
-    is integrated once (one :func:`travel_cycles` per interval and direction) and summed along the way.
+    Divide by A^2 for amplitude A (bar): the linear drift velocity is quadratic in the amplitude.
+
+    The rule picks its component from the position and the direction to the target only, so the drift is
+    one function per direction: the travel time between neighbouring start and end points is integrated
+    once (one :func:`travel_cycles` per interval and direction) and summed along the way.
+
+    Args:
+        system: the physics.
+        x0, x_target: arrays of starts and targets, λ0.
+        tolerance: the success tolerance, λ0.
+        rule: the push rule (:mod:`bubblerep.controllers.constant_push`).
+        component: the component the rule drives when it drives one, ``pa0`` or ``pa1``.
+
+    Returns:
+        cycles per pair (inf: the push never gets there; 0: it starts there).
     """
     x0, x_target = (np.asarray(a, float) for a in np.broadcast_arrays(x0, x_target))
     direction = np.sign(x_target - x0)
@@ -66,13 +81,26 @@ def _reached(cycles) -> np.ndarray:
 
 def linear_comparison(system, scan: xr.Dataset, push_map: xr.Dataset, policy_map: xr.Dataset,
                       case: xr.Dataset) -> xr.Dataset:
-    """The comparison Dataset from the push scan, the constant-push and policy maps and the case study."""
-    tol, component = float(scan.attrs["tolerance"]), str(scan.attrs["component"])
-    x0, x_target = float(scan.attrs["x0"]), float(scan.attrs["x_target"])
+    """The linear theory's push times against the simulated ones, on the case study and on the push map.
+
+    Args:
+        system: the physics.
+        scan: the push scan (:func:`~bubblerep.experiments.evaluation.push_scan`).
+        push_map: the constant push's evaluation map.
+        policy_map: the policy's evaluation map.
+        case: the case-study dataset.
+
+    Returns:
+        simulated and linear cycles per amplitude and per map cell; the summary as attributes (read by
+        :func:`linear_summary`).
+    """
+    summary = push_scan_summary(scan)
+    episode, component = summary.episode, summary.component
+    tol, x0, x_target = episode.tolerance, episode.x0, episode.x_target
     amplitudes = scan.amplitude.values
     case_unit = np.array([linear_push_cycles(system, x0, x_target, tol, str(rule), component)
                           for rule in scan.rule.values])
-    map_rule, map_amplitude = str(scan.attrs["configured_rule"]), float(scan.attrs["push_amplitude_bar"])
+    map_rule, map_amplitude = summary.configured_rule, summary.push_amplitude_bar
     gx0, gxt = np.meshgrid(push_map.x0.values, push_map.x_target.values, indexing="ij")
     map_linear = linear_push_cycles(system, gx0, gxt, tol, map_rule, component) / map_amplitude**2
     map_push = _reached(push_map.cycles.values)
@@ -95,9 +123,41 @@ def linear_comparison(system, scan: xr.Dataset, push_map: xr.Dataset, policy_map
                 "x0": push_map.x0, "x_target": push_map.x_target},
         attrs={"x0": x0, "x_target": x_target, "tolerance": tol, "component": component,
                "case_policy_cycles": policy_cycles if policy_cycles > 0 else np.nan,
-               "case_max_cycles": int(scan.attrs["max_steps"]) * int(scan.attrs["step_cycles"]),
+               "case_max_cycles": episode.max_steps * episode.step_cycles,
                "map_rule": map_rule, "map_amplitude_bar": map_amplitude,
-               "map_max_cycles": int(push_map.attrs["max_steps"]) * int(scan.attrs["step_cycles"]),
+               "map_max_cycles": map_summary(push_map).max_steps * episode.step_cycles,
                "map_cells_compared": int(both.sum()),
                "map_median_simulated_over_linear": float(np.median(ratio)) if ratio.size else np.nan},
     )
+
+
+@dataclass(frozen=True)
+class LinearSummary:
+    """What a linear comparison's attributes say (written by :func:`linear_comparison`)."""
+
+    x0: float                 # the case study's start, lambda0
+    x_target: float           # its target, lambda0
+    case_policy_cycles: float  # the trained agent's case-study cycles (NaN: not reached)
+    case_max_cycles: int      # the push scan's limit, acoustic cycles
+    map_rule: str             # the map's push rule
+    map_amplitude_bar: float  # the map's push amplitude, bar
+    map_max_cycles: int       # the map's step limit, acoustic cycles
+    map_cells_compared: int   # cells where both the simulated and the linear push arrive
+    map_median_simulated_over_linear: float
+
+
+def linear_summary(ds: xr.Dataset) -> LinearSummary:
+    """The summary of a :func:`linear_comparison` dataset.
+
+    Args:
+        ds: what :func:`linear_comparison` returned (or its NetCDF file, opened).
+
+    Returns:
+        the case study's ends, the agent's cycles, the limits, the map's push and the median ratio.
+    """
+    a = ds.attrs
+    return LinearSummary(x0=float(a["x0"]), x_target=float(a["x_target"]),
+                         case_policy_cycles=float(a["case_policy_cycles"]), case_max_cycles=int(a["case_max_cycles"]),
+                         map_rule=str(a["map_rule"]), map_amplitude_bar=float(a["map_amplitude_bar"]),
+                         map_max_cycles=int(a["map_max_cycles"]), map_cells_compared=int(a["map_cells_compared"]),
+                         map_median_simulated_over_linear=float(a["map_median_simulated_over_linear"]))

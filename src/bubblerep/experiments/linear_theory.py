@@ -18,6 +18,16 @@ from .settings import LinearTheorySettings
 
 
 def linear_theory_dataset(system: System, settings: LinearTheorySettings) -> xr.Dataset:
+    """Fig. 1's data: the linear theory's pressure profile and drift over position for the configured drive.
+
+    Args:
+        system: the physics.
+        settings: the ``linear_theory`` section (the amplitudes in bar, the positions).
+
+    Returns:
+        over position x/λ0 per component: the local pressure amplitude (bar) and the linear drift
+        velocity (m/s); the antinodes, resonance radii (µm) and linear equilibria.
+    """
     x = np.linspace(0.0, settings.x_max_over_lambda, settings.points)
     pa = (settings.pa0_bar, settings.pa1_bar)
     profile = linear.pressure_amplitude_profile_bar(system, x, *pa)

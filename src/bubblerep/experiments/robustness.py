@@ -29,7 +29,19 @@ PERTURBATIONS = ("radius", "amplitude_error", "position_noise", "combined")
 
 def robustness(policies: Mapping[str, Any], system: System, solver, env_settings, settings: Robustness,
                training: Randomization, threads: int | None = None) -> xr.Dataset:
-    """Success and mean steps of each policy (name -> callable obs -> action) under every condition."""
+    """Success and mean steps of each policy under every condition of the robustness stage.
+
+    Args:
+        policies: name -> callable observation -> action (bar).
+        system, solver, env_settings: the physics, the integrator, the ``env`` section.
+        settings: the ``robustness`` section (perturbations, levels, noise seeds, grid).
+        training: the robust run's training ranges (the combined condition).
+        threads: numba threads.
+
+    Returns:
+        dims (policy, condition): success rate and mean steps on the grid; per condition its
+        perturbation, level, noise seed and R0 (µm).
+    """
     from dataclasses import replace
 
     conditions = settings.conditions(training)
@@ -64,7 +76,14 @@ def robustness(policies: Mapping[str, Any], system: System, solver, env_settings
 
 
 def summary_table(ds: xr.Dataset):
-    """Per policy, perturbation and level: success mean, min and max over the noise seeds, mean steps."""
+    """Per policy, perturbation and level: success mean, min and max over the noise seeds, mean steps.
+
+    Args:
+        ds: :func:`robustness`'s dataset.
+
+    Returns:
+        a pandas DataFrame.
+    """
     import pandas as pd
 
     df = ds.to_dataframe().reset_index()

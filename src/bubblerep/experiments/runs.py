@@ -43,7 +43,18 @@ class RunSet(Section):
 
     @classmethod
     def from_config(cls, values: Mapping[str, Any] | None, config: Mapping[str, Any]) -> RunSet:
-        """The section from its config mapping, every run validated against the sections it overrides."""
+        """The section from its config mapping, every run validated against the sections it overrides.
+
+        Args:
+            values: the section's mapping (None: the defaults).
+            config: the whole config (the base sections the runs override).
+
+        Returns:
+            the validated section.
+
+        Raises:
+            ParameterError: an unknown key, a bad value, or a run overriding a key its sections lack.
+        """
         values = dict(values or {})
         runs = values.get("runs", cls.default_runs())
         if runs is None:
@@ -67,6 +78,11 @@ class RunSet(Section):
 
     @classmethod
     def default_runs(cls) -> dict[str, dict[str, Any]]:
+        """The section's runs when the config names none.
+
+        Returns:
+            run name -> its overrides.
+        """
         return {}
 
     def __post_init__(self) -> None:
@@ -74,11 +90,22 @@ class RunSet(Section):
         _distinct(f"{self.SECTION}.seeds", self.seeds)
 
     def seeds_of(self, name: str) -> tuple[int, ...]:
-        """The seeds of run ``name``: its own, or the section's."""
+        """The seeds of one run.
+
+        Args:
+            name: the run.
+
+        Returns:
+            its own seeds, or the section's.
+        """
         return tuple(self.runs[name].get("seeds", self.seeds))
 
     def jobs(self) -> list[tuple[str, int]]:
-        """Every (run, seed), in the config's order."""
+        """Every training job of the section.
+
+        Returns:
+            (run, seed) pairs, in the config's order.
+        """
         return [(name, seed) for name in self.runs for seed in self.seeds_of(name)]
 
     def run_config(self, config: Mapping[str, Any], name: str, seed: int) -> dict[str, Any]:
@@ -88,6 +115,9 @@ class RunSet(Section):
             config: the whole config mapping (the base sections the run overrides).
             name: the run.
             seed: its ``training.seed``.
+
+        Returns:
+            the job's config, as ``bubblerep train --config-json`` takes it.
         """
         if name not in self.runs:
             raise ParameterError(f"{self.SECTION}.runs has no run {name!r}; runs: {', '.join(self.runs)}")
@@ -110,8 +140,16 @@ def _seeds(key: str, value) -> tuple[int, ...]:
 
 
 def resolved_job_config(config: Mapping[str, Any]) -> dict[str, Any]:
-    """A training job's config with every section resolved by today's code (defaults filled in): a job
-    recorded before a key existed compares equal to today's when the key is at its default."""
+    """A training job's config with every section resolved by today's code (defaults filled in).
+
+    A job recorded before a key existed compares equal to today's when the key is at its default.
+
+    Args:
+        config: a job's config (as a training log records it).
+
+    Returns:
+        the resolved config.
+    """
     return _merged(config, {}, int((config.get("training") or {}).get("seed", 1)))
 
 
@@ -151,7 +189,11 @@ class Sweep(RunSet):
 
     @classmethod
     def default_runs(cls) -> dict[str, dict[str, Any]]:
-        """The paper's eight networks (Section 3.1)."""
+        """The paper's eight networks (Section 3.1).
+
+        Returns:
+            run name -> its ``agent`` overrides (hidden layers, activation).
+        """
         return dict([_network_run("relu", *layers) for layers in ((64, 64), (128, 128), (256, 256), (128, 128, 128),
                                                                    (256, 256, 256), (128,))]
                     + [_network_run("tanh", *layers) for layers in ((128, 128), (256, 256))])
@@ -193,6 +235,11 @@ class Robustness(RunSet):
 
     @classmethod
     def default_runs(cls) -> dict[str, dict[str, Any]]:
+        """The robust policy's run: the case-study recipe trained under the combined perturbation.
+
+        Returns:
+            run name -> its overrides.
+        """
         return {"robust": {"randomization": {"radius_relative_spread": 0.05, "amplitude_error": 0.1,
                                              "position_noise_over_lambda": 0.002}}}
 
@@ -206,12 +253,26 @@ class Robustness(RunSet):
                                  f"{', '.join(self.runs)}")
 
     def training_ranges(self, config: Mapping[str, Any]) -> Randomization:
-        """The robust run's randomisation: the combined condition."""
+        """The robust run's randomisation: the combined condition.
+
+        Args:
+            config: the whole config (the ``randomization`` section it starts from).
+
+        Returns:
+            the randomisation the robust policy trains under.
+        """
         run = self.run_config(config, self.robust_run, self.seeds_of(self.robust_run)[0])
         return Randomization.from_dict(run["randomization"])
 
     def conditions(self, training: Randomization) -> list[Condition]:
-        """Every condition, the nominal first: each perturbation's levels alone, then all at the training ranges."""
+        """Every condition, the nominal first: each perturbation's levels alone, then all at the training ranges.
+
+        Args:
+            training: the robust run's training ranges.
+
+        Returns:
+            the conditions (perturbation, level, noise seed, exact R0 change, randomisation).
+        """
         off = Randomization()
         out = [Condition("nominal", 0.0, 0, 0.0, off)]
         out += [Condition("radius", level, 0, level, off) for level in self.radius_levels]

@@ -21,7 +21,15 @@ LATE_FRACTION = 0.1  # "the last 10 % of episodes"
 
 
 def ema(values, alpha: float) -> np.ndarray:
-    """Exponential moving average y_i = alpha x_i + (1 - alpha) y_(i-1), started at y_0 = x_0."""
+    """Exponential moving average y_i = α x_i + (1 - α) y_(i-1), started at y_0 = x_0.
+
+    Args:
+        values: the series x.
+        alpha: the weight α of the newest value, in (0, 1].
+
+    Returns:
+        y, float64, the length of ``values``.
+    """
     x = np.asarray(values, float)
     if x.size == 0:
         return x
@@ -29,13 +37,27 @@ def ema(values, alpha: float) -> np.ndarray:
 
 
 def network(log: xr.Dataset) -> tuple[str, tuple[int, ...]]:
-    """(activation, hidden layers) of the run that wrote ``log``."""
+    """The network of the run that wrote ``log``.
+
+    Args:
+        log: a training log.
+
+    Returns:
+        (activation, hidden layers).
+    """
     agent = json.loads(log.attrs["config"])["agent"]
     return agent["activation"], tuple(agent["hidden_layers"])
 
 
 def by_network(logs: Mapping[str, Sequence[xr.Dataset]]) -> dict[str, Sequence[xr.Dataset]]:
-    """The runs ordered by activation, then depth, then width (the config's order is not kept by its JSON)."""
+    """The runs ordered by activation, then depth, then width (the config's order is not kept by its JSON).
+
+    Args:
+        logs: run -> its seeds' training logs.
+
+    Returns:
+        the same mapping, reordered.
+    """
     def key(run):
         activation, layers = network(logs[run][0])
         return activation, len(layers), layers, run
@@ -44,12 +66,29 @@ def by_network(logs: Mapping[str, Sequence[xr.Dataset]]) -> dict[str, Sequence[x
 
 
 def network_label(log: xr.Dataset) -> str:
+    """A run's network as the figures name it.
+
+    Args:
+        log: a training log.
+
+    Returns:
+        e.g. ``ReLU 128-128``.
+    """
     activation, layers = network(log)
     return f"{'-'.join(map(str, layers))} {activation.capitalize() if activation == 'tanh' else 'ReLU'}"
 
 
 def job_metrics(log: xr.Dataset, alpha: float) -> dict[str, float]:
-    """One training job: final EMA return and length, late success, failures, wall time, speed."""
+    """One training job's summary.
+
+    Args:
+        log: its training log.
+        alpha: the EMA weight (the paper's curves).
+
+    Returns:
+        final EMA return and episode length, late success rate, episodes, failed simulations, wall
+        seconds, environment steps and their rate, and the best evaluation's success and mean steps.
+    """
     n_late = max(1, int(np.ceil(LATE_FRACTION * log.sizes["episode"])))
     seconds = sum(float(v) for k, v in log.attrs.items() if k.startswith("seconds_"))
     steps = int(log.step[-1]) if log.sizes["step"] else 0
@@ -69,7 +108,15 @@ def job_metrics(log: xr.Dataset, alpha: float) -> dict[str, float]:
 
 
 def summary_table(logs: Mapping[str, Sequence[xr.Dataset]], alpha: float):
-    """Per run (:func:`by_network` order): network, seeds, mean over seeds of :func:`job_metrics`, findings."""
+    """Per run (:func:`by_network` order): network, seeds, mean over seeds of :func:`job_metrics`, findings.
+
+    Args:
+        logs: run -> its seeds' training logs.
+        alpha: the EMA weight.
+
+    Returns:
+        a pandas DataFrame, one row per run.
+    """
     import pandas as pd
 
     rows = []
@@ -91,8 +138,17 @@ BEST_BY = {"success": "late_success_rate", "return": "final_ema_return"}
 
 
 def best_runs(table, by: str = "success", k: int = 3) -> list[str]:
-    """Fig. 4's rule: the ``k`` runs of highest late success or final EMA return (see :data:`BEST_BY`),
-    ties broken by the shorter final EMA episode length."""
+    """Fig. 4's rule: the ``k`` runs of highest late success or final EMA return (see :data:`BEST_BY`), ties
+    broken by the shorter final EMA episode length.
+
+    Args:
+        table: :func:`summary_table`'s DataFrame.
+        by: ``success`` or ``return``.
+        k: how many.
+
+    Returns:
+        the runs' names, best first.
+    """
     ranked = table.sort_values([BEST_BY[by], "final_ema_length"], ascending=[False, True], kind="stable")
     return ranked["run"].head(k).tolist()
 
@@ -102,12 +158,17 @@ def _verdict(ok: bool) -> str:
 
 
 def paper_findings(table) -> dict[str, tuple[str, str]]:
-    """run -> (the paper's finding that applies to it, agrees / differs with our summary).
+    """run -> (the paper's finding that applies to it, agrees / differs with our summary), on one seed.
 
-    The paper (Section 3.1): 128-128 is the best ReLU network, larger ones did worse, one
-    hidden layer did not converge, Tanh converged slightly better and gave the shortest
-    episodes. "Better" is the final EMA return; "converged" is a late training success of
-    at least :data:`CONVERGED_SUCCESS`.
+    The paper (Section 3.1): 128-128 is the best ReLU network, larger ones did worse, one hidden layer did
+    not converge, Tanh converged slightly better and gave the shortest episodes. "Better" is the final EMA
+    return; "converged" is a late training success of at least :data:`CONVERGED_SUCCESS`.
+
+    Args:
+        table: :func:`summary_table`'s DataFrame.
+
+    Returns:
+        run -> (finding, verdict).
     """
     relu = table[table.activation == "relu"]
     tanh = table[table.activation == "tanh"]
@@ -137,6 +198,12 @@ def pick_case_study_seed(logs: Mapping[int, xr.Dataset]) -> int:
     """The seed whose best evaluation during training was best: highest success, then fewest steps.
 
     Only the training-time evaluation grid is used, never the later evaluation map.
+
+    Args:
+        logs: seed -> the case-study network's training log.
+
+    Returns:
+        the chosen seed.
     """
     def key(seed):
         attrs = logs[seed].attrs
@@ -146,7 +213,14 @@ def pick_case_study_seed(logs: Mapping[int, xr.Dataset]) -> int:
 
 
 def markdown_table(table) -> str:
-    """The sweep page's table (docs/results/sweep.md)."""
+    """The sweep page's table (docs/results/sweep.md).
+
+    Args:
+        table: :func:`summary_table`'s DataFrame.
+
+    Returns:
+        the Markdown table.
+    """
     lines = ["| run | network | seeds | final EMA return | final EMA episode length | late success "
              "| failed sims | wall min | env steps/s | paper's finding | verdict |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]

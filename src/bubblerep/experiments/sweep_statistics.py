@@ -75,7 +75,11 @@ BEST_RELU, TANH_BEST = _relu(128, 128), ("tanh", (256, 256))
 
 
 def paper_findings() -> tuple[Finding, ...]:
-    """The six training findings of the paper (Section 3.1), as comparisons between networks."""
+    """The six training findings of the paper (Section 3.1), as comparisons between networks.
+
+    Returns:
+        the findings, each with its criterion in words.
+    """
     others = [n for n in RELU_NETWORKS if n != BEST_RELU]
     larger = [_relu(256, 256), _relu(128, 128, 128), _relu(256, 256, 256)]
     return (
@@ -96,14 +100,30 @@ def paper_findings() -> tuple[Finding, ...]:
 
 
 def label(net: Network) -> str:
+    """A network as the tables name it.
+
+    Args:
+        net: (activation, hidden layers).
+
+    Returns:
+        e.g. ``128-128 ReLU``.
+    """
     activation, layers = net
     return f"{'-'.join(map(str, layers))} {'Tanh' if activation == 'tanh' else 'ReLU'}"
 
 
 def episode_log(log: xr.Dataset) -> xr.Dataset:
-    """The per-episode part of a training log (what the statistics read), its attributes kept: the per-step
-    series (losses, throughput) dropped, so that a shipped run is about a tenth of its log. The total steps
-    and failed simulations are kept as attributes ``env_steps`` and ``failed_simulations``."""
+    """The per-episode part of a training log (what the statistics read), its attributes kept.
+
+    The per-step series (losses, throughput) are dropped, so that a shipped run is about a tenth of its log.
+
+    Args:
+        log: a whole training log.
+
+    Returns:
+        the ``episode`` variables, with the total steps and failed simulations kept as attributes
+        ``env_steps`` and ``failed_simulations``.
+    """
     steps = log.sizes.get("step", 0)
     out = log.drop_dims("step") if "step" in log.dims else log.copy()
     out.attrs.update({"env_steps": int(log.step[-1]) if steps else 0,
@@ -112,7 +132,15 @@ def episode_log(log: xr.Dataset) -> xr.Dataset:
 
 
 def episode_metrics(log: xr.Dataset, alpha: float) -> dict[str, float]:
-    """One training job's final EMA return and episode length and its late success (last 10 % of episodes)."""
+    """One training job's three metrics.
+
+    Args:
+        log: its training log (whole, or :func:`episode_log`).
+        alpha: the EMA weight of the paper's curves.
+
+    Returns:
+        final EMA return, final EMA episode length (steps) and late success (the last 10 % of episodes).
+    """
     n = log.sizes["episode"]
     if n == 0:
         return dict.fromkeys(METRICS, np.nan)
@@ -123,13 +151,31 @@ def episode_metrics(log: xr.Dataset, alpha: float) -> dict[str, float]:
 
 
 def generator(seed: int, name: str) -> np.random.Generator:
-    """The generator of one resampling: the configured seed and a stable hash of what is resampled."""
+    """The generator of one resampling: the configured seed and a stable hash (CRC-32) of what is resampled.
+
+    Args:
+        seed: ``sweep_statistics.bootstrap_seed``.
+        name: what is resampled (a run and metric, or a comparison).
+
+    Returns:
+        a fresh generator, the same for the same arguments on every machine.
+    """
     return np.random.default_rng([seed, zlib.crc32(name.encode())])
 
 
 def mean_interval(values: Sequence[float], confidence: float, resamples: int,
                   rng: np.random.Generator) -> tuple[float, float, float]:
-    """(mean, low, high): the mean over seeds and its percentile bootstrap interval (one seed: the value)."""
+    """The mean over seeds and its percentile bootstrap interval.
+
+    Args:
+        values: one value per seed.
+        confidence: the interval's level, e.g. 0.95.
+        resamples: bootstrap resamples.
+        rng: the resampling's generator (:func:`generator`).
+
+    Returns:
+        (mean, low, high); one seed (or equal values) gives the value three times.
+    """
     x = np.asarray(values, float)
     if x.size == 1 or np.all(x == x[0]):
         return float(x.mean()), float(x.mean()), float(x.mean())
@@ -139,7 +185,15 @@ def mean_interval(values: Sequence[float], confidence: float, resamples: int,
 
 
 def probability_of_improvement(x, y, axis: int = -1) -> np.ndarray:
-    """P(X > Y) = (U of Mann-Whitney) / (n_x n_y): ties count one half. Batched along leading axes."""
+    """P(X > Y) = U / (n_x n_y), U the Mann-Whitney statistic of X against Y: ties count one half.
+
+    Args:
+        x, y: samples along ``axis``, any leading (batch) axes broadcast.
+        axis: the axis of the samples.
+
+    Returns:
+        P(X > Y), the shape of the leading axes.
+    """
     x, y = np.moveaxis(np.asarray(x, float), axis, -1), np.moveaxis(np.asarray(y, float), axis, -1)
     greater = x[..., :, None] > y[..., None, :]
     ties = x[..., :, None] == y[..., None, :]
@@ -148,7 +202,17 @@ def probability_of_improvement(x, y, axis: int = -1) -> np.ndarray:
 
 def improvement_interval(x: Sequence[float], y: Sequence[float], confidence: float, resamples: int,
                          rng: np.random.Generator) -> tuple[float, float, float]:
-    """(P(X > Y), low, high) with a stratified percentile bootstrap: X's and Y's seeds resampled apart."""
+    """P(X > Y) with a stratified percentile bootstrap: X's and Y's seeds resampled apart.
+
+    Args:
+        x, y: one value per seed of each network.
+        confidence: the interval's level.
+        resamples: bootstrap resamples.
+        rng: the resampling's generator.
+
+    Returns:
+        (P(X > Y), low, high).
+    """
     x, y = np.asarray(x, float), np.asarray(y, float)
     point = float(probability_of_improvement(x, y))
     if x.size == 1 and y.size == 1:
@@ -159,7 +223,17 @@ def improvement_interval(x: Sequence[float], y: Sequence[float], confidence: flo
 
 
 def verdict(low: float, high: float, threshold: float, finding_above: bool) -> str:
-    """The criterion: the interval on the finding's side of ``threshold``, on the other side, or across it."""
+    """The criterion of a finding on its interval.
+
+    Args:
+        low, high: the interval.
+        threshold: 0.5 for P(X > Y), the bound for an absolute finding.
+        finding_above: whether the finding says the quantity lies above the threshold.
+
+    Returns:
+        reproduced (the interval on the finding's side), contradicted (on the other side) or unresolved
+        (across it, or touching it).
+    """
     above, below = low > threshold, high < threshold
     if above or below:
         return REPRODUCED if above == finding_above else CONTRADICTED
@@ -167,8 +241,15 @@ def verdict(low: float, high: float, threshold: float, finding_above: bool) -> s
 
 
 def combined_verdict(verdicts: Sequence[str]) -> str:
-    """A finding of several comparisons: reproduced if every one is, contradicted if any is (and not computed
-    if it is not contradicted and a network it names was not trained)."""
+    """The verdict of a finding made of several comparisons.
+
+    Args:
+        verdicts: its comparisons' verdicts.
+
+    Returns:
+        reproduced if every one is, contradicted if any is, not computed if none is contradicted and a
+        network it names was not trained, else unresolved.
+    """
     if any(v == CONTRADICTED for v in verdicts):
         return CONTRADICTED
     if any(v == NOT_COMPUTED for v in verdicts):
@@ -179,8 +260,16 @@ def combined_verdict(verdicts: Sequence[str]) -> str:
 def seeds_to_resolve(point: float, low: float, high: float, threshold: float, seeds: int) -> float:
     """Seeds per network that would resolve an unresolved interval at the observed effect.
 
-    The interval's half-width toward the threshold shrinks as 1/sqrt(n): it clears the threshold
-    once n > seeds * (half-width / |point - threshold|)^2. Infinite when no effect is observed.
+    The interval's half-width toward the threshold shrinks as 1/sqrt(n): it clears the threshold once
+    n > seeds (half-width / |point - threshold|)^2.
+
+    Args:
+        point, low, high: the estimate and its interval.
+        threshold: the finding's threshold.
+        seeds: the seeds per network behind the interval.
+
+    Returns:
+        the seeds per network (rounded up, at least one more than now); infinite when no effect is observed.
     """
     effect = abs(point - threshold)
     if effect == 0:
@@ -191,7 +280,15 @@ def seeds_to_resolve(point: float, low: float, high: float, threshold: float, se
 
 
 def job_table(logs: Mapping[str, Mapping[int, xr.Dataset]], alpha: float) -> xr.Dataset:
-    """Per (run, seed): the network and the three metrics. ``logs``: run -> seed -> training log."""
+    """Per (run, seed): the network and the three metrics of :func:`episode_metrics`.
+
+    Args:
+        logs: run -> seed -> training log.
+        alpha: the EMA weight.
+
+    Returns:
+        dims (run, seed); NaN where a run lacks a seed.
+    """
     runs = list(logs)
     seeds = sorted({s for by_seed in logs.values() for s in by_seed})
     data = {m: np.full((len(runs), len(seeds)), np.nan) for m in METRICS}
@@ -213,7 +310,18 @@ def _values(jobs: xr.Dataset, net: Network, metric: str) -> np.ndarray:
 
 
 def run_of(jobs: xr.Dataset, net: Network) -> str:
-    """The run of ``jobs`` that trained network ``net`` (KeyError when the sweep has none)."""
+    """The run that trained a network.
+
+    Args:
+        jobs: :func:`job_table`'s dataset.
+        net: (activation, hidden layers).
+
+    Returns:
+        the run's name.
+
+    Raises:
+        KeyError: the sweep has no run of that network.
+    """
     layers = "-".join(map(str, net[1]))
     match = [r for r, a, h in zip(jobs.run.values, jobs.activation.values, jobs.hidden_layers.values)
              if a == net[0] and h == layers]
@@ -223,7 +331,15 @@ def run_of(jobs: xr.Dataset, net: Network) -> str:
 
 
 def network_table(jobs: xr.Dataset, confidence: float, resamples: int, seed: int):
-    """Per run: seeds, and per metric the mean over seeds with its bootstrap interval."""
+    """Per run: seeds, and per metric the mean over seeds with its bootstrap interval.
+
+    Args:
+        jobs: :func:`job_table`'s dataset.
+        confidence, resamples, seed: the interval's level, resamples and bootstrap seed.
+
+    Returns:
+        a pandas DataFrame, one row per run.
+    """
     import pandas as pd
 
     rows = []
@@ -241,7 +357,16 @@ def network_table(jobs: xr.Dataset, confidence: float, resamples: int, seed: int
 
 
 def comparison_table(jobs: xr.Dataset, findings: Sequence[Finding], confidence: float, resamples: int, seed: int):
-    """Per comparison (and per absolute bound): the point estimate, its interval, verdict, seeds to resolve."""
+    """Per comparison (and per absolute bound): the point estimate, its interval, verdict, seeds to resolve.
+
+    Args:
+        jobs: :func:`job_table`'s dataset.
+        findings: the findings (:func:`paper_findings`).
+        confidence, resamples, seed: the interval's level, resamples and bootstrap seed.
+
+    Returns:
+        a pandas DataFrame, one row per comparison.
+    """
     import pandas as pd
 
     rows = []
@@ -269,6 +394,15 @@ def comparison_table(jobs: xr.Dataset, findings: Sequence[Finding], confidence: 
 
 
 def has_networks(jobs: xr.Dataset, *nets: Network) -> bool:
+    """Whether the sweep trained every network named.
+
+    Args:
+        jobs: :func:`job_table`'s dataset.
+        *nets: (activation, hidden layers) each.
+
+    Returns:
+        True if each has a run.
+    """
     try:
         for net in nets:
             run_of(jobs, net)
@@ -291,8 +425,17 @@ def _row(finding, quantity, metric, point, low, high, threshold, above, seeds):
 
 
 def finding_table(jobs: xr.Dataset, findings: Sequence[Finding], confidence: float, resamples: int, seed: int):
-    """Per finding: the verdict on every seed together, the verdict each single seed would give (the
-    paper's design), and, when unresolved, the seeds per network its unresolved comparisons need."""
+    """Per finding: the verdict on every seed together, the verdict each single seed would give (the paper's
+    design), and, when unresolved, the seeds per network its unresolved comparisons need.
+
+    Args:
+        jobs: :func:`job_table`'s dataset.
+        findings: the findings.
+        confidence, resamples, seed: the interval's level, resamples and bootstrap seed.
+
+    Returns:
+        a pandas DataFrame, one row per finding.
+    """
     import pandas as pd
 
     many = comparison_table(jobs, findings, confidence, resamples, seed)
@@ -314,8 +457,16 @@ def finding_table(jobs: xr.Dataset, findings: Sequence[Finding], confidence: flo
 
 
 def curves(logs: Mapping[str, Mapping[int, xr.Dataset]], alpha: float, points: int) -> xr.Dataset:
-    """EMA return and episode length of every job on a common grid of global steps (NaN before a job's
-    first episode and after its last)."""
+    """EMA return and episode length of every job on a common grid of global steps.
+
+    Args:
+        logs: run -> seed -> training log.
+        alpha: the EMA weight.
+        points: grid points from 0 to the longest job's last step.
+
+    Returns:
+        dims (run, seed, global_step); NaN before a job's first episode and after its last.
+    """
     runs = list(logs)
     seeds = sorted({s for by_seed in logs.values() for s in by_seed})
     last = max(int(log.episode_end_step.values[-1]) for by_seed in logs.values() for log in by_seed.values()
@@ -335,7 +486,17 @@ def curves(logs: Mapping[str, Mapping[int, xr.Dataset]], alpha: float, points: i
 
 
 def pointwise_band(values: np.ndarray, confidence: float, resamples: int, rng: np.random.Generator):
-    """Mean over seeds (axis 0) at every point, and its pointwise percentile bootstrap interval."""
+    """Mean over seeds (axis 0) at every point, and its pointwise percentile bootstrap interval.
+
+    Args:
+        values: (seeds, points); NaN where a seed has no value.
+        confidence: the interval's level.
+        resamples: bootstrap resamples.
+        rng: the resampling's generator.
+
+    Returns:
+        (mean, low, high), each (points,).
+    """
     values = np.asarray(values, float)
     with warnings.catch_warnings():  # a point where every seed is NaN (before the first episode)
         warnings.simplefilter("ignore", RuntimeWarning)
@@ -353,8 +514,14 @@ def headline_table(scores: Mapping[int, tuple[float, float]], selected_seed: int
                    resamples: int, seed: int):
     """The agent's headline results over the case-study network's seeds beside the selected policy's.
 
-    ``scores``: seed -> (success on the final grid, case-study cycles; NaN when it never arrives). The
-    cycles' mean is over the seeds that arrive.
+    Args:
+        scores: seed -> (success on the final grid, case-study cycles; NaN when it never arrives).
+        selected_seed: the seed whose policy Figs. 5–7 use.
+        confidence, resamples, seed: the interval's level, resamples and bootstrap seed.
+
+    Returns:
+        a pandas DataFrame, one row per score: the selected policy's value, the mean over seeds (the
+        cycles' over the seeds that arrive) and its interval, and how many seeds arrive.
     """
     import pandas as pd
 
@@ -378,9 +545,21 @@ TABLES = ("network", "comparison", "finding", "headline")  # each a dimension of
 def statistics_dataset(logs: Mapping[str, Mapping[int, xr.Dataset]], scores: Mapping[int, tuple[float, float]],
                        selected_seed: int, *, alpha: float, confidence: float, resamples: int, seed: int,
                        curve_points: int) -> xr.Dataset:
-    """Everything the stage computes, in one dataset: the jobs' metrics (run, seed), their EMA curves
-    (run, seed, global_step), and the tables of :data:`TABLES`, each along its own dimension with its
-    columns prefixed by the table's name (read them back with :func:`tables`)."""
+    """Everything the stage computes, in one dataset.
+
+    Args:
+        logs: run -> seed -> training log.
+        scores: seed -> the case-study network's (grid success, case-study cycles).
+        selected_seed: the seed of the case-study policy.
+        alpha: the EMA weight.
+        confidence, resamples, seed: the interval's level, resamples and bootstrap seed.
+        curve_points: points of the common step grid of the curves.
+
+    Returns:
+        the jobs' metrics (run, seed), their EMA curves (run, seed, global_step), and the tables of
+        :data:`TABLES`, each along its own dimension with its columns prefixed by the table's name (read
+        them back with :func:`tables`).
+    """
     jobs = job_table(logs, alpha)
     findings = paper_findings()
     comparisons, verdicts = finding_table(jobs, findings, confidence, resamples, seed)
@@ -396,7 +575,14 @@ def statistics_dataset(logs: Mapping[str, Mapping[int, xr.Dataset]], scores: Map
 
 
 def tables(ds: xr.Dataset) -> dict:
-    """The tables :func:`statistics_dataset` wrote, as pandas frames (name -> frame)."""
+    """The tables :func:`statistics_dataset` wrote.
+
+    Args:
+        ds: the statistics dataset (or its NetCDF file, opened).
+
+    Returns:
+        name -> pandas DataFrame.
+    """
     import pandas as pd
 
     out = {}
@@ -407,8 +593,19 @@ def tables(ds: xr.Dataset) -> dict:
 
 
 def check_run_config(stored: Mapping, expected: Mapping, where: str) -> None:
-    """A run trained elsewhere is the same job only if its config equals today's (execution keys aside), both
-    resolved by today's code (a key added since, at its default, changes nothing a run computes)."""
+    """Refuse a run trained elsewhere unless it is the same job.
+
+    It is the same job only if its config equals today's (execution keys aside), both resolved by today's
+    code (a key added since, at its default, changes nothing a run computes).
+
+    Args:
+        stored: the run's recorded config.
+        expected: the config today's pipeline would give the job.
+        where: the run's file, named in the error.
+
+    Raises:
+        ParameterError: the configs differ (the differing keys named).
+    """
     from ..params import ParameterError, canonical_json, results_only
     from .runs import resolved_job_config
 
@@ -432,7 +629,14 @@ def _seeds_needed(value) -> str:
 
 
 def markdown_tables(frames: Mapping[str, object]) -> str:
-    """The documentation's tables: findings, comparisons, networks, the headline results."""
+    """The documentation's tables: findings, comparisons, networks, the headline results.
+
+    Args:
+        frames: :func:`tables`'s frames.
+
+    Returns:
+        the Markdown, one table per frame with a heading.
+    """
     pct = "{:.0%}"
     findings, comparisons, networks, headline = (frames[k] for k in ("finding", "comparison", "network", "headline"))
     lines = ["| finding | criterion | seeds | verdict | comparisons reproduced / contradicted | one seed each "

@@ -9,6 +9,7 @@ source). The agent's own action is simulated exactly too, as one more trajectory
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -20,7 +21,14 @@ from .settings import VelocityMapSettings
 
 
 def resolve_backend(name: str) -> str:
-    """``auto`` -> ``cuda`` where a CUDA GPU (or the simulator) is present, else ``cpu``."""
+    """The backend of ``velocity_map.backend``.
+
+    Args:
+        name: ``auto`` (``cuda`` where a CUDA GPU or the simulator is present, else ``cpu``), ``cpu`` or ``cuda``.
+
+    Returns:
+        ``cpu`` or ``cuda``.
+    """
     if name == "auto":
         return "cuda" if cuda_available() else "cpu"
     return name
@@ -28,10 +36,22 @@ def resolve_backend(name: str) -> str:
 
 def velocity_map(system, solver, state: np.ndarray, action_bar: np.ndarray, x_target: float, step_cycles: int,
                  settings: VelocityMapSettings, *, threads: int | None = None, progress: bool = False) -> xr.Dataset:
-    """Dataset over (``pa0``, ``pa1``): mean translational velocity over one step, end position, R range, status.
+    """One step from a case-study point at every (PA0, PA1) of a grid (Fig. 7's data).
 
-    ``state``: [R/R0, d(R/R0)/dtau, x/lambda0, d(x/lambda0)/dtau, tau, h] (a case-study point);
-    ``action_bar``: the agent's [PA0, PA1] there.
+    Args:
+        system, solver: the physics and the integrator.
+        state: [R/R0, d(R/R0)/dτ, x/λ0, d(x/λ0)/dτ, τ (cycles), h (cycles)], a case-study point.
+        action_bar: the agent's [PA0, PA1] there, bar.
+        x_target: the target, λ0 (the velocity's sign is toward it).
+        step_cycles: cycles of one step.
+        settings: the ``velocity_map`` section (grid, backend).
+        threads: numba threads of the CPU backend.
+        progress: show a progress bar.
+
+    Returns:
+        dims (pa0, pa1): mean translational velocity over the step (λ0 per cycle), end position, R range,
+        status; the agent's and the optimum's actions and velocities as attributes (read by
+        :func:`point_summary`).
     """
     backend = resolve_backend(settings.backend)
     pa0_axis = np.linspace(0.0, settings.pa_max_bar, settings.pa0_points)
@@ -80,19 +100,66 @@ def velocity_map(system, solver, state: np.ndarray, action_bar: np.ndarray, x_ta
 
 
 def point_summary(maps):
-    """Per map (point), a pandas DataFrame: the agent's action and velocity against the optimum, and the
-    neighbourhood means (robustness)."""
+    """The velocity maps' table: per point the agent's action and velocity against the optimum, and the
+    neighbourhood means (robustness).
+
+    Args:
+        maps: the points' velocity maps, in order.
+
+    Returns:
+        a pandas DataFrame, one row per point.
+    """
     import pandas as pd
 
     rows = []
     for k, ds in enumerate(maps, start=1):
-        a, o = ds.attrs["agent_pa_bar"], ds.attrs["optimum_pa_bar"]
-        rows.append({"point": k, "x": float(ds.attrs["state"][2]), "agent_pa0_bar": float(a[0]),
-                     "agent_pa1_bar": float(a[1]), "agent_velocity": ds.attrs["agent_velocity"],
-                     "optimum_pa0_bar": float(o[0]), "optimum_pa1_bar": float(o[1]),
-                     "optimum_velocity": ds.attrs["optimum_velocity"],
-                     "agent_over_optimum": ds.attrs["agent_velocity"] / ds.attrs["optimum_velocity"],
-                     "agent_neighbourhood_velocity": ds.attrs["agent_neighbourhood_velocity"],
-                     "optimum_neighbourhood_velocity": ds.attrs["optimum_neighbourhood_velocity"],
-                     "backend": ds.attrs["backend"], "compute_seconds": ds.attrs["compute_seconds"]})
+        s = velocity_summary(ds)
+        rows.append({"point": k, "x": s.x_over_lambda, "agent_pa0_bar": s.agent_pa_bar[0],
+                     "agent_pa1_bar": s.agent_pa_bar[1], "agent_velocity": s.agent_velocity,
+                     "optimum_pa0_bar": s.optimum_pa_bar[0], "optimum_pa1_bar": s.optimum_pa_bar[1],
+                     "optimum_velocity": s.optimum_velocity,
+                     "agent_over_optimum": s.agent_velocity / s.optimum_velocity,
+                     "agent_neighbourhood_velocity": s.agent_neighbourhood_velocity,
+                     "optimum_neighbourhood_velocity": s.optimum_neighbourhood_velocity,
+                     "backend": s.backend, "compute_seconds": s.compute_seconds})
     return pd.DataFrame(rows)
+
+
+@dataclass(frozen=True)
+class VelocityMapSummary:
+    """What a velocity map's attributes say (written by :func:`velocity_map`); velocities in lambda0 per cycle."""
+
+    x_over_lambda: float                   # the point's position
+    x_target: float                        # the target, lambda0
+    agent_pa_bar: tuple[float, float]      # the agent's action there
+    agent_velocity: float
+    optimum_pa_bar: tuple[float, float]    # the grid's fastest action toward the target
+    optimum_velocity: float
+    agent_neighbourhood_velocity: float    # mean over the cells within velocity_map.neighbourhood_bar
+    optimum_neighbourhood_velocity: float
+    backend: str                           # cpu or cuda
+    device: str
+    cells: int
+    compute_seconds: float
+    failed: int                            # cells whose simulation failed
+
+
+def velocity_summary(ds: xr.Dataset) -> VelocityMapSummary:
+    """The summary of a :func:`velocity_map` dataset.
+
+    Args:
+        ds: what :func:`velocity_map` returned (or its NetCDF file, opened).
+
+    Returns:
+        the point, the agent's and the optimum's actions and velocities, and how it was computed.
+    """
+    a = ds.attrs
+    agent, optimum = np.asarray(a["agent_pa_bar"], float), np.asarray(a["optimum_pa_bar"], float)
+    return VelocityMapSummary(
+        x_over_lambda=float(np.asarray(a["state"])[2]), x_target=float(a["x_target"]),
+        agent_pa_bar=(float(agent[0]), float(agent[1])), agent_velocity=float(a["agent_velocity"]),
+        optimum_pa_bar=(float(optimum[0]), float(optimum[1])), optimum_velocity=float(a["optimum_velocity"]),
+        agent_neighbourhood_velocity=float(a["agent_neighbourhood_velocity"]),
+        optimum_neighbourhood_velocity=float(a["optimum_neighbourhood_velocity"]),
+        backend=str(a["backend"]), device=str(a["device"]), cells=int(a["cells"]),
+        compute_seconds=float(a["compute_seconds"]), failed=int(a["failed"]))

@@ -10,6 +10,7 @@ from matplotlib import colormaps
 from matplotlib.colors import BoundaryNorm
 from matplotlib.figure import Figure
 
+from ..experiments.evaluation_map import map_summary
 from .style import new_figure, styled
 
 TITLES = {"policy": "trained policy (RL)", "constant_push": "constant push", "linear_feedback": "linear feedback",
@@ -19,7 +20,7 @@ TITLES = {"policy": "trained policy (RL)", "constant_push": "constant push", "li
 @styled
 def plot(maps: Sequence[xr.Dataset]) -> Figure:
     """``maps``: one evaluation map per controller (``evaluation_map`` Datasets)."""
-    max_steps = max(int(ds.attrs["max_steps"]) for ds in maps)
+    max_steps = max(map_summary(ds).max_steps for ds in maps)
     cols = min(2, len(maps))
     rows = -(-len(maps) // cols)
     fig = new_figure(3.4 * cols + 0.8, 3.2 * rows)
@@ -33,8 +34,9 @@ def plot(maps: Sequence[xr.Dataset]) -> Figure:
         steps = np.where(ds.steps.values > 0, ds.steps.values, np.nan).T  # rows: x_T
         x0, xt = ds.x0.values, ds.x_target.values
         image = ax.pcolormesh(x0, xt, steps, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
-        name = ds.attrs["controller"]
-        ax.set_title(f"{TITLES.get(name, name)}: {ds.attrs['success_rate']:.0%} reached", loc="left")
+        summary = map_summary(ds)
+        name = summary.controller
+        ax.set_title(f"{TITLES.get(name, name)}: {summary.success_rate:.0%} reached", loc="left")
         ax.set_xlabel("$x_0/\\lambda_0$")
         ax.set_ylabel("$x_T/\\lambda_0$")
         ax.set_xlim(lo, hi)

@@ -8,6 +8,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from ..experiments.evaluation import case_episode
 from .fig5 import TITLES
 from .style import COMPONENT_COLORS, new_figure, styled
 
@@ -38,7 +39,8 @@ def plot(datasets: Sequence[xr.Dataset]) -> Figure:
     ds = datasets[0]
     fig = new_figure(7.0, 8.0)
     top, middle, bottom = fig.subplots(3, 1, height_ratios=[3, 2, 3])
-    target, tol, cycles = ds.attrs["x_target"], ds.attrs["tolerance"], int(ds.attrs["step_cycles"])
+    episode = case_episode(ds)
+    target, tol, cycles = episode.x_target, episode.tolerance, episode.step_cycles
     first = str(ds.controller.values[0])
     run = ds.sel(controller=first)
     steps = int(np.isfinite(run.pa.values[:, 0]).sum())

@@ -9,6 +9,7 @@ import xarray as xr
 from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 
+from ..experiments.velocity_map import velocity_summary
 from .style import new_figure, styled
 
 
@@ -28,14 +29,15 @@ def plot(maps: Sequence[xr.Dataset]) -> Figure:
                               rasterized=True)
         bar = fig.colorbar(image, ax=ax, shrink=0.85)
         bar.set_label("velocity, $10^{-3}\\,\\lambda_0$/cycle")
-        opt, agent = ds.attrs["optimum_pa_bar"], ds.attrs["agent_pa_bar"]
+        summary = velocity_summary(ds)
+        opt, agent = summary.optimum_pa_bar, summary.agent_pa_bar
         unit = "$10^{-3}\\,\\lambda_0$/cycle"
         # the optimum often lies on the square's edge (1 bar, 0 bar): drawn over the axes, not clipped by them
         ax.plot(*opt, "o", color="k", ms=6, clip_on=False, zorder=5,
-                label=f"optimum: {1e3 * ds.attrs['optimum_velocity']:.2f} {unit}")
+                label=f"optimum: {1e3 * summary.optimum_velocity:.2f} {unit}")
         ax.plot(*agent, "o", color="#2ecc71", mec="k", mew=0.5, ms=6, clip_on=False, zorder=5,
-                label=f"agent: {1e3 * ds.attrs['agent_velocity']:.2f} {unit}")
-        x, target = ds.attrs["state"][2], ds.attrs["x_target"]
+                label=f"agent: {1e3 * summary.agent_velocity:.2f} {unit}")
+        x, target = summary.x_over_lambda, summary.x_target
         ax.set_title(f"point {k}: $x/\\lambda_0$ = {x:.3f} → {target:g}", loc="left")
         ax.set_xlabel("$P_{A0}$, bar")
         ax.set_ylabel("$P_{A1}$, bar")

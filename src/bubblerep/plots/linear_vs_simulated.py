@@ -7,6 +7,7 @@ import xarray as xr
 from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 
+from ..experiments.linear_comparison import linear_summary
 from .style import new_figure, styled
 
 RULE_STYLES = {"single_component": ("#c0392b", "25 kHz alone (the paper's)"),
@@ -19,23 +20,25 @@ def _legend_below(ax, **kwargs):
 
 
 def _case(ax, ds):
+    summary = linear_summary(ds)
     for rule in ds.rule.values:
         color, label = RULE_STYLES.get(str(rule), ("0.3", str(rule)))
         run = ds.sel(rule=rule)
         ax.plot(ds.amplitude, run.case_linear_cycles, color=color, lw=1.2, label=f"{label}: linear theory")
         ax.plot(ds.amplitude, run.case_simulated_cycles, "o", color=color, ms=2.5, mfc="none",
                 label=f"{label}: simulated")
-    if np.isfinite(ds.attrs["case_policy_cycles"]):
-        ax.axhline(ds.attrs["case_policy_cycles"], color="k", lw=1.0, label="trained agent")
+    if np.isfinite(summary.case_policy_cycles):
+        ax.axhline(summary.case_policy_cycles, color="k", lw=1.0, label="trained agent")
     ax.axhline(2150, color="0.5", ls="--", lw=0.8, label="paper's naive push (2150)")
-    ax.axhline(ds.attrs["case_max_cycles"], color="0.75", ls=":", lw=0.8, label="scan's limit")
+    ax.axhline(summary.case_max_cycles, color="0.75", ls=":", lw=0.8, label="scan's limit")
     ax.set(yscale="log", xlabel="push amplitude, bar",
-           ylabel=f"cycles, {ds.attrs['x0']:g} → {ds.attrs['x_target']:g} $\\lambda_0$", title="case study")
+           ylabel=f"cycles, {summary.x0:g} → {summary.x_target:g} $\\lambda_0$", title="case study")
     _legend_below(ax)
     ax.grid(alpha=0.3, lw=0.5, which="both")
 
 
 def _cells(ax, ds):
+    summary = linear_summary(ds)
     linear, push, policy = (ds[name].values.ravel() for name in ("map_linear_cycles", "map_push_cycles",
                                                                    "map_policy_cycles"))
     both = np.isfinite(linear) & np.isfinite(push) & (linear > 0)
@@ -45,9 +48,9 @@ def _cells(ax, ds):
     ax.scatter(linear[agent], policy[agent], s=2, color="k", alpha=0.25, lw=0, label="trained agent")
     span = [np.nanmin(linear[linear > 0]), np.nanmax(linear[np.isfinite(linear)])]
     ax.plot(span, span, color="0.4", lw=0.8, ls="--", label="simulated = linear theory")
-    ax.axhline(ds.attrs["map_max_cycles"], color="0.75", ls=":", lw=0.8, label="map's step limit")
+    ax.axhline(summary.map_max_cycles, color="0.75", ls=":", lw=0.8, label="map's step limit")
     ax.set(xscale="log", yscale="log", xlabel="linear-theory cycles of the push", ylabel="simulated cycles",
-           title=f"map cells ({ds.attrs['map_rule'].replace('_', ' ')}, {ds.attrs['map_amplitude_bar']:g} bar)")
+           title=f"map cells ({summary.map_rule.replace('_', ' ')}, {summary.map_amplitude_bar:g} bar)")
     _legend_below(ax, markerscale=3)
     ax.grid(alpha=0.3, lw=0.5, which="both")
 

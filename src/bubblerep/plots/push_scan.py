@@ -7,6 +7,7 @@ from collections.abc import Sequence
 import xarray as xr
 from matplotlib.figure import Figure
 
+from ..experiments.evaluation import case_episode
 from .linear_vs_simulated import RULE_STYLES
 from .style import new_figure, styled
 
@@ -28,9 +29,10 @@ def plot(datasets: Sequence[xr.Dataset]) -> Figure:
             ax.axvline(fast, color=color, lw=0.7, ls="--")
     ax.axhline(2150, color="0.5", lw=0.8, ls=":", label="paper: 2150 cycles")
     ax.set_xlabel("amplitude of the pushing component, bar")
-    ax.set_ylabel(f"cycles, {ds.attrs['x0']:g} → {ds.attrs['x_target']:g} $\\lambda_0$")
+    episode = case_episode(ds)
+    ax.set_ylabel(f"cycles, {episode.x0:g} → {episode.x_target:g} $\\lambda_0$")
     ax.set_yscale("log")
-    ax.set_title(f"amplitudes not plotted: not reached in {ds.attrs['max_steps']} steps", loc="left", fontsize=8)
+    ax.set_title(f"amplitudes not plotted: not reached in {episode.max_steps} steps", loc="left", fontsize=8)
     ax.legend(fontsize=7, loc="best")
     ax.grid(alpha=0.3, lw=0.5, which="both")
     return fig

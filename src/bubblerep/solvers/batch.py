@@ -37,8 +37,14 @@ if "NUMBA_THREADING_LAYER" not in os.environ:
 def numba_threads(threads: int | None):
     """Run numba parallel regions on ``threads`` threads with dynamic scheduling, then restore.
 
-    Trajectories differ in cost (strong driving takes many more steps), so
-    rows are handed out one at a time rather than in equal static blocks.
+    Trajectories differ in cost (strong driving takes many more steps), so rows are handed out one at a
+    time rather than in equal static blocks.
+
+    Args:
+        threads: numba threads, in [1, NUMBA_NUM_THREADS]; None keeps the current number.
+
+    Raises:
+        ParameterError: ``threads`` out of range.
     """
     previous_threads = numba.get_num_threads()
     if threads is not None:
@@ -104,23 +110,33 @@ def solve_batch(
 ) -> BatchResult:
     """Integrate ``n`` independent trajectories for ``n_cycles`` acoustic cycles each.
 
-    Parameters
-    ----------
-    pa0_bar, pa1_bar : scalar or (n,) pressure amplitudes in bar.
-    y0 : (n, 4) dimensionless initial states (see :meth:`InitialState.dimensionless`).
-    n_record : record per-cycle data for the last ``n_record`` cycles (default: all).
-    tau0 : start time(s) in cycles; integers are at acoustic phase 0.
-    h0_cycles : first step proposal(s), e.g. ``h_next_cycles`` of a previous call.
-    threads : numba threads for the CPU backend (default: numba's current setting).
-    chunk_cycles : integrate in chunks of this many cycles (progress and GPU launch size).
-    progress : show a tqdm bar (a string is used as its description).
-    radius_um : scalar or (n,) equilibrium radius per trajectory, um (default: the system's); the
-        state is dimensionless (R/R0), so each row is in units of its own radius.
-
     Rows identical in every input are integrated once and share the result.
 
     This driver stays whole (longer than the house's 80 lines): it is the one entry to both backends,
     and its steps (validate, deduplicate, chunk, launch, gather) share the per-run arrays they check.
+
+    Args:
+        system: the physics (liquid, bubble, drive, model switches).
+        solver: the method (rkck45 or dop853), tolerances and step limits (cycles).
+        pa0_bar, pa1_bar: scalar or (n,) pressure amplitudes of the f0 and f1 components, bar.
+        y0: (n, 4) dimensionless initial states (see :meth:`InitialState.dimensionless`).
+        n_cycles: cycles of f0 to integrate.
+        n_record: record per-cycle data for the last ``n_record`` cycles (default: all).
+        tau0: scalar or (n,) start times in cycles; integers are at acoustic phase 0.
+        h0_cycles: scalar or (n,) first step proposals, e.g. ``h_next_cycles`` of a previous call
+            (default: ``solver.h_init_cycles``).
+        threads: numba threads for the CPU backend (default: numba's current setting).
+        backend: ``cpu`` (numba's thread pool) or ``cuda`` (one GPU thread per row).
+        chunk_cycles: integrate in chunks of this many cycles (progress and GPU launch size).
+        progress: show a tqdm bar (a string is used as its description).
+        radius_um: scalar or (n,) equilibrium radius per trajectory, µm (default: the system's); the
+            state is dimensionless (R/R0), so each row is in units of its own radius.
+
+    Returns:
+        the batch's final states, times, step proposals, per-cycle records, step counts and statuses.
+
+    Raises:
+        ParameterError: inputs of the wrong shape or range.
     """
     y0 = np.array(y0, dtype=float, ndmin=2)
     if y0.ndim != 2 or y0.shape[1] != 4:
@@ -198,8 +214,19 @@ def solve_trajectory(
 ) -> Trajectory:
     """One trajectory: :func:`solve_batch` with a batch of one, on one thread.
 
-    ``initial`` is an :class:`InitialState` or a dimensionless state vector of 4; ``radius_um``
-    the bubble's equilibrium radius if not the system's.
+    Args:
+        system: the physics.
+        solver: the method and tolerances.
+        initial: an :class:`InitialState` or a dimensionless state vector of 4.
+        n_cycles: cycles of f0 to integrate.
+        pa0_bar, pa1_bar: the two pressure amplitudes, bar.
+        n_record: record the last ``n_record`` cycles (default: all).
+        tau0: start time, cycles.
+        h0_cycles: the first step proposal, cycles (default: ``solver.h_init_cycles``).
+        radius_um: the bubble's equilibrium radius, µm, if not the system's.
+
+    Returns:
+        the trajectory.
     """
     y0 = state_vector(system, initial)
     return solve_batch(system, solver, pa0_bar, pa1_bar, y0[None], n_cycles, n_record, tau0, h0_cycles,

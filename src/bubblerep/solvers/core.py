@@ -53,13 +53,19 @@ DOP_EXPONENT = 1.0 / dop853.ORDER
 def advance_cycle(tau, y1, y2, y3, y4, h, c, settings, steps_left):
     """Integrate one acoustic cycle, from ``tau`` to exactly ``tau + 1``.
 
-    ``h`` is the proposed first step (cycles), e.g. the one returned by the
-    previous cycle; ``settings`` is ``(atol, rtol, h_min, h_max, method)`` (see
-    :func:`step_settings`). Returns ``(tau, y1, y2, y3, y4, h_next, accepted,
-    rejected, status, x_mean, r_min, r_max)``: time and state at the cycle end
-    (or at the failure point), the step proposal for the next cycle, the step counts,
-    a :class:`Status` code, the cycle-mean of x/lambda0 (NaN on failure) and
-    the min/max of R/R0 over the accepted step points.
+    Args:
+        tau: the start time, cycles.
+        y1, y2, y3, y4: the dimensionless state R/R0, d(R/R0)/dτ, x/λ0, d(x/λ0)/dτ.
+        h: the proposed first step, cycles (e.g. the one returned by the previous cycle).
+        c: the trajectory's coefficient vector (:func:`~bubblerep.physics.model.coefficients`).
+        settings: ``(atol, rtol, h_min, h_max, method)`` (:func:`step_settings`).
+        steps_left: the steps (accepted + rejected) this cycle may take.
+
+    Returns:
+        ``(tau, y1, y2, y3, y4, h_next, accepted, rejected, status, x_mean, r_min, r_max)``: time and state
+        at the cycle end (or at the failure point), the step proposal for the next cycle, the step counts,
+        a :class:`Status` code, the cycle-mean of x/λ0 (NaN on failure) and the min/max of R/R0 over the
+        accepted step points.
     """
     atol, rtol, h_min, h_max, method = settings
     tau_end = tau + 1.0
@@ -112,7 +118,14 @@ def advance_cycle(tau, y1, y2, y3, y4, h, c, settings, steps_left):
 
 
 def step_settings(solver) -> tuple[float, float, float, float, int]:
-    """The solver settings the core reads, as one tuple: ``(atol, rtol, h_min, h_max, method code)``."""
+    """The solver settings the core reads, as one tuple.
+
+    Args:
+        solver: the ``solver`` section.
+
+    Returns:
+        ``(atol, rtol, h_min, h_max, method code)``, step sizes in cycles.
+    """
     return (float(solver.atol), float(solver.rtol), float(solver.h_min_cycles), float(solver.h_max_cycles),
             METHODS[solver.method])
 
@@ -120,12 +133,18 @@ def step_settings(solver) -> tuple[float, float, float, float, int]:
 def integrate_one(i, y0, tau0, h0, c, n_cycles, n_record, settings, step_budget, out):
     """Integrate trajectory ``i`` over ``n_cycles`` cycles; record the last ``n_record``.
 
-    Plain Python, compiled twice: for the CPU (:data:`integrate_one_cpu`) and as
-    a CUDA device function. Inputs are row ``i`` of ``y0 (n, 4)``, ``tau0 (n,)``,
-    ``h0 (n,)``, ``step_budget (n,)`` (steps allowed, accepted + rejected), ``c``
-    (this trajectory's coefficient vector) and ``settings`` (:func:`step_settings`).
-    ``out`` is the tuple ``(y, tau, h, accepted, rejected, status, x_mean, r_min, r_max)``
-    of output arrays: row ``i`` is written; recorded cycles not reached stay as preset.
+    Plain Python, compiled twice: for the CPU (:data:`integrate_one_cpu`) and as a CUDA device function.
+
+    Args:
+        i: the row.
+        y0: (n, 4) dimensionless initial states.
+        tau0, h0: (n,) start times and first step proposals, cycles.
+        c: this trajectory's coefficient vector.
+        n_cycles, n_record: cycles to integrate and to record.
+        settings: :func:`step_settings`.
+        step_budget: (n,) steps allowed, accepted + rejected.
+        out: the tuple ``(y, tau, h, accepted, rejected, status, x_mean, r_min, r_max)`` of output arrays:
+            row ``i`` is written; recorded cycles not reached stay as preset.
     """
     y_out, tau_out, h_out, accepted_out, rejected_out, status_out, x_mean, r_min, r_max = out
     y1, y2, y3, y4 = y0[i, 0], y0[i, 1], y0[i, 2], y0[i, 3]
@@ -170,6 +189,12 @@ integrate_one_cpu = numba.njit(cache=True)(integrate_one)
 
 @numba.njit(cache=True, parallel=True)
 def integrate_rows_parallel(y0, tau0, h0, coef, n_cycles, n_record, settings, step_budget, out):
-    """All rows of a batch on numba's thread pool (dynamic scheduling set by the caller)."""
+    """All rows of a batch on numba's thread pool (dynamic scheduling set by the caller).
+
+    Args:
+        y0, tau0, h0, coef: per-row initial states, times (cycles), step proposals (cycles), coefficients.
+        n_cycles, n_record, settings, step_budget: as :func:`integrate_one`.
+        out: the output arrays of :func:`integrate_one`, written row by row.
+    """
     for i in numba.prange(y0.shape[0]):
         integrate_one_cpu(i, y0, tau0, h0, coef[i], n_cycles, n_record, settings, step_budget, out)

@@ -24,7 +24,11 @@ THREADS_PER_BLOCK = 64  # float64 RK state in registers: small blocks keep occup
 
 
 def cuda_available() -> bool:
-    """True if a CUDA GPU (or the simulator) can run the kernel."""
+    """Whether a CUDA GPU (or the simulator) can run the kernel.
+
+    Returns:
+        True with numba-cuda and a device (or ``NUMBA_ENABLE_CUDASIM=1``).
+    """
     return cuda is not None and bool(cuda.is_available())
 
 
@@ -50,7 +54,18 @@ def _kernel():
 
 
 def run_rows_cuda(y0, tau0, h0, coef, n_cycles, n_record, settings, step_budget, outputs) -> None:
-    """Same contract as :func:`bubblerep.solvers.core.integrate_rows_parallel`, on the GPU."""
+    """:func:`bubblerep.solvers.core.integrate_rows_parallel` on the GPU: one thread per row.
+
+    Args:
+        y0, tau0, h0, coef: per-row initial states, times (cycles), step proposals (cycles), coefficients.
+        n_cycles, n_record: cycles to integrate and to record.
+        settings: ``(atol, rtol, h_min, h_max, method)``.
+        step_budget: (n,) steps allowed per row.
+        outputs: the host output arrays, overwritten with the device's results.
+
+    Raises:
+        RuntimeError: no CUDA device (nor the simulator).
+    """
     if not cuda_available():
         raise RuntimeError("backend 'cuda' needs a CUDA GPU and the numba-cuda package "
                            "(pip install 'bubblerep[gpu]'), or NUMBA_ENABLE_CUDASIM=1")
@@ -70,7 +85,11 @@ def run_rows_cuda(y0, tau0, h0, coef, n_cycles, n_record, settings, step_budget,
 
 
 def device_name() -> str | None:
-    """The CUDA device the kernel runs on (the simulator says so), or None without one."""
+    """The CUDA device the kernel runs on.
+
+    Returns:
+        its name (``CUDA simulator`` under the simulator), or None without one.
+    """
     if not cuda_available():
         return None
     try:

@@ -151,6 +151,14 @@ def dop853_step(tau, y, k1, h, c, atol, rtol):
     integration, compiled as one function for the CPU and the GPU, and splitting it would pass the
     twelve stages through calls the compilers do not always inline.
 
+    Args:
+        tau: the time, cycles.
+        y: the 5-tuple state.
+        k1: f(tau, y), kept from the previous accepted step.
+        h: the trial step, cycles.
+        c: the coefficient vector.
+        atol, rtol: the tolerances.
+
     Returns:
         ``(y_new, ratio)``, ``ratio`` from :func:`~bubblerep.solvers.rk.tolerance_ratio` (> 1 accepts).
     """

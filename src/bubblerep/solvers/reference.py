@@ -30,10 +30,21 @@ def solve_trajectory_lsoda(
     pa1_bar: float,
     tau0: float = 0.0,
 ) -> Trajectory:
-    """One trajectory with ``solve_ivp(method="LSODA")``; all cycles recorded.
+    """One trajectory with ``solve_ivp(method="LSODA")``, the independent reference; all cycles recorded.
 
-    Per-cycle mean positions come from the integral component evaluated with
-    LSODA's dense output at the cycle ends; radius extrema from its step points.
+    Per-cycle mean positions come from the integral component evaluated with LSODA's dense output at the
+    cycle ends; radius extrema from its step points.
+
+    Args:
+        system: the physics.
+        solver: tolerances and step limits (its method is not read).
+        initial: an :class:`InitialState` or a dimensionless state vector of 4.
+        n_cycles: cycles of f0 to integrate.
+        pa0_bar, pa1_bar: the two pressure amplitudes, bar.
+        tau0: the start time, cycles.
+
+    Returns:
+        the trajectory (``rejected_steps`` None: LSODA does not report it).
     """
     coef = coefficients(system, pa0_bar, pa1_bar)
     y0 = _initial_vector(system, initial)
@@ -71,6 +82,16 @@ def final_state_odeint(
     """Final state and RHS evaluations with ``scipy.integrate.odeint`` (ODEPACK LSODA, Fortran loop).
 
     Used by the benchmark as a third, compiled-loop baseline.
+
+    Args:
+        system: the physics.
+        solver: tolerances and step limits.
+        initial: an :class:`InitialState` or a dimensionless state vector of 4.
+        n_cycles: cycles of f0 to integrate.
+        pa0_bar, pa1_bar: the two pressure amplitudes, bar.
+
+    Returns:
+        (the final dimensionless state (4,), RHS evaluations).
     """
     coef = coefficients(system, pa0_bar, pa1_bar)
     y0 = _initial_vector(system, initial)

@@ -43,7 +43,12 @@ class Trajectory:
         return self.status == Status.OK
 
     def summary(self) -> dict:
-        """Plain-type summary (JSON-ready); NaN-only records give None for the extrema."""
+        """Plain-type summary (JSON-ready).
+
+        Returns:
+            final position (λ0) and radius (R/R0), radius extrema (None for NaN-only records), final time
+            (cycles), step counts, RHS evaluations and the status name.
+        """
         def extreme(fn, values):
             values = values[np.isfinite(values)]
             return float(fn(values)) if values.size else None
@@ -61,7 +66,15 @@ class Trajectory:
         }
 
     def to_dataset(self, first_cycle: int) -> xr.Dataset:
-        """Per-cycle record as a Dataset (dim ``cycle``: index of the recorded cycle)."""
+        """Per-cycle record as a Dataset.
+
+        Args:
+            first_cycle: the index of the first recorded cycle (0 = the start).
+
+        Returns:
+            ``x_mean``, ``r_min``, ``r_max`` on dim ``cycle``, ``final_state`` and ``status``; step counts,
+            RHS evaluations and the final time as attributes.
+        """
         cycle = np.arange(first_cycle, first_cycle + self.x_mean.size)
         ds = xr.Dataset(
             {
@@ -105,7 +118,14 @@ class BatchResult:
         return self.tau.shape[0]
 
     def take(self, rows: np.ndarray) -> BatchResult:
-        """The runs ``rows`` (indices, repeats allowed), as a new batch."""
+        """Some runs as a new batch.
+
+        Args:
+            rows: indices (repeats allowed).
+
+        Returns:
+            the batch of those runs, in that order.
+        """
         return replace(self, **{f.name: getattr(self, f.name)[rows] for f in fields(self) if f.name != "stages"})
 
     @property
@@ -113,6 +133,14 @@ class BatchResult:
         return int(np.count_nonzero(self.status != Status.OK))
 
     def trajectory(self, i: int) -> Trajectory:
+        """One run as a :class:`Trajectory`.
+
+        Args:
+            i: the run's index.
+
+        Returns:
+            its trajectory (copies), RHS evaluations counted from the method's stages.
+        """
         return Trajectory(
             state=self.state[i].copy(), tau=float(self.tau[i]), h_next_cycles=float(self.h_next_cycles[i]),
             x_mean=self.x_mean[i].copy(), r_min=self.r_min[i].copy(), r_max=self.r_max[i].copy(),

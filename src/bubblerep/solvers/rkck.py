@@ -33,7 +33,19 @@ E6 = B6 - 1.0 / 4.0
 def rkck_step(tau, y, k1, h, c, atol, rtol):
     """One Cash-Karp trial step from the 5-tuple ``y`` with ``k1 = f(tau, y)`` given.
 
-    Returns ``(y_new, ratio)``, ``ratio`` from :func:`~bubblerep.solvers.rk.tolerance_ratio`.
+    Stages k_i = f(τ + C_i h, y + h Σ_j A_ij k_j), the fifth-order solution y_new = y + h Σ_i B_i k_i and
+    the error y_new - y_4th = h Σ_i E_i k_i (E_i: fifth- minus fourth-order weights).
+
+    Args:
+        tau: the time, cycles.
+        y: the 5-tuple state.
+        k1: f(tau, y), kept from the previous accepted step.
+        h: the trial step, cycles.
+        c: the coefficient vector.
+        atol, rtol: the tolerances.
+
+    Returns:
+        ``(y_new, ratio)``, ``ratio`` from :func:`~bubblerep.solvers.rk.tolerance_ratio` (> 1 accepts).
     """
     k2 = rhs5(tau + C2 * h, axpy(y, k1, h * A2_1), c)
     k3 = rhs5(tau + C3 * h, axpy(axpy(y, k1, h * A3_1), k2, h * A3_2), c)
