@@ -31,6 +31,15 @@ def test_the_criteria_on_constructed_scores(x, y, expected):
     assert st.verdict(low, high, st.CHANCE, finding_above=True) == expected
 
 
+def test_a_network_of_one_seed_against_several_resamples_the_other_alone():
+    # one seed at 1.0 against (0, 2, 0.5): P = 2/3; a resample of the three is all below (P = 1) or all above (0)
+    point, low, high = st.improvement_interval([1.0], [0.0, 2.0, 0.5], 0.95, RESAMPLES, st.generator(0, "one"))
+    assert (point, low, high) == (pytest.approx(2 / 3), 0.0, 1.0)
+    flipped = st.improvement_interval([0.0, 2.0, 0.5], [1.0], 0.95, RESAMPLES, st.generator(0, "one"))
+    assert flipped == (pytest.approx(1 / 3), 0.0, 1.0)
+    assert st.improvement_interval([3.0], [0.0, 2.0, 0.5], 0.95, RESAMPLES, st.generator(0, "one")) == (1.0, 1.0, 1.0)
+
+
 def test_an_absolute_bound_below_a_threshold():
     assert st.verdict(0.2, 0.4, 0.5, finding_above=False) == st.REPRODUCED
     assert st.verdict(0.6, 0.9, 0.5, finding_above=False) == st.CONTRADICTED

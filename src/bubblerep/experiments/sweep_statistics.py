@@ -211,14 +211,26 @@ def improvement_interval(x: Sequence[float], y: Sequence[float], confidence: flo
         rng: the resampling's generator.
 
     Returns:
-        (P(X > Y), low, high).
+        (P(X > Y), low, high); a network of one seed has nothing to resample, so only the other's seeds are.
     """
     x, y = np.asarray(x, float), np.asarray(y, float)
     point = float(probability_of_improvement(x, y))
     if x.size == 1 and y.size == 1:
         return point, point, point
-    res = stats.bootstrap((x, y), probability_of_improvement, confidence_level=confidence, n_resamples=resamples,
-                          method="percentile", rng=rng, vectorized=True, paired=False)
+    if x.size == 1 or y.size == 1:  # scipy resamples only samples of two or more: resample the other alone
+        one, many = (x, y) if x.size == 1 else (y, x)
+
+        def statistic(resampled, axis=-1):
+            resampled = np.moveaxis(resampled, axis, -1)
+            fixed = np.broadcast_to(one, resampled.shape[:-1] + (1,))
+            pair = (fixed, resampled) if x.size == 1 else (resampled, fixed)
+            return probability_of_improvement(*pair)
+
+        data = (many,)
+    else:
+        data, statistic = (x, y), probability_of_improvement
+    res = stats.bootstrap(data, statistic, confidence_level=confidence, n_resamples=resamples, method="percentile",
+                          rng=rng, vectorized=True, paired=False)
     return point, float(res.confidence_interval.low), float(res.confidence_interval.high)
 
 
@@ -372,7 +384,7 @@ def comparison_table(jobs: xr.Dataset, findings: Sequence[Finding], confidence: 
     rows = []
     for finding in findings:
         for c in finding.comparisons:
-            if not has_networks(jobs, c.x, c.y):
+            if not has_values(jobs, c.metric, c.x, c.y):
                 rows.append(_missing(finding, f"P({label(c.x)} > {label(c.y)})", c.metric, CHANCE))
                 continue
             sign = -1.0 if c.lower_is_better else 1.0
@@ -383,7 +395,7 @@ def comparison_table(jobs: xr.Dataset, findings: Sequence[Finding], confidence: 
                              min(x.size, y.size)))
         if finding.absolute is not None:
             net, metric, bound = finding.absolute
-            if not has_networks(jobs, net):
+            if not has_values(jobs, metric, net):
                 rows.append(_missing(finding, f"mean {metric} of {label(net)}", metric, bound))
                 continue
             values = _values(jobs, net, metric)
@@ -393,22 +405,21 @@ def comparison_table(jobs: xr.Dataset, findings: Sequence[Finding], confidence: 
     return pd.DataFrame(rows)
 
 
-def has_networks(jobs: xr.Dataset, *nets: Network) -> bool:
-    """Whether the sweep trained every network named.
+def has_values(jobs: xr.Dataset, metric: str, *nets: Network) -> bool:
+    """Whether every network named was trained, with a value of ``metric`` on at least one seed.
 
     Args:
-        jobs: :func:`job_table`'s dataset.
+        jobs: :func:`job_table`'s dataset (or a selection of its seeds).
+        metric: one of :data:`METRICS`.
         *nets: (activation, hidden layers) each.
 
     Returns:
-        True if each has a run.
+        True if each has a run and a finite value.
     """
     try:
-        for net in nets:
-            run_of(jobs, net)
+        return all(_values(jobs, net, metric).size for net in nets)
     except KeyError:
         return False
-    return True
 
 
 def _missing(finding, quantity, metric, threshold):
@@ -434,7 +445,7 @@ def finding_table(jobs: xr.Dataset, findings: Sequence[Finding], confidence: flo
         confidence, resamples, seed: the interval's level, resamples and bootstrap seed.
 
     Returns:
-        a pandas DataFrame, one row per finding.
+        (:func:`comparison_table` on every seed, a pandas DataFrame with one row per finding).
     """
     import pandas as pd
 
