@@ -6,7 +6,15 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from bubblerep.experiments.claims import CLAIMS, DIFFERS, NOT_COMPUTED, REPRODUCED, evaluate_claims, markdown_table
+from bubblerep.experiments.claims import (
+    CLAIMS,
+    DIFFERS,
+    NOT_COMPUTED,
+    REPRODUCED,
+    UNRESOLVED,
+    evaluate_claims,
+    markdown_table,
+)
 from bubblerep.experiments.linear_theory import linear_theory_dataset
 from bubblerep.experiments.settings import LinearTheorySettings
 from bubblerep.io import write_netcdf
@@ -22,14 +30,20 @@ def constructed(tmp_path):
     results, bench = tmp_path / "results", tmp_path / "benchmarks" / "results"
     write_netcdf(linear_theory_dataset(System(), LinearTheorySettings(points=41)), results / "linear_theory.nc")
     # no bifurcation file: its claims are not computed
-    (results / "train").mkdir(parents=True)
-    pd.DataFrame({"run": ["relu_128_128", "relu_256_256", "relu_128_128_128", "relu_256_256_256", "relu_128",
-                          "tanh_256_256"],
-                  "final_ema_return": [1.5, 1.2, 1.1, 1.0, 0.4, 1.3],
-                  "late_success_rate": [0.9, 0.9, 0.9, 0.9, 0.1, 0.95],
-                  "verdict": ["agrees", "agrees", "agrees", "differs", "agrees", "differs"]}).to_csv(
-        results / "train" / "summary.csv", index=False)
-    (results / "evaluate").mkdir()
+    # the committed sweep on many seeds: one finding of each verdict, the Tanh finding not in the table
+    statistics = tmp_path / "repo" / "docs" / "sweep" / "statistics"
+    statistics.mkdir(parents=True)
+    pd.DataFrame({"finding": ["two hidden layers of 128 is the best ReLU network",
+                              *(f"larger ReLU networks did worse ({net})" for net in ("256-256", "128-128-128",
+                                                                                       "256-256-256")),
+                              "one hidden layer does not converge"],
+                  "seeds": [5] * 5,
+                  "verdict": ["unresolved", "contradicted", "reproduced", "not computed", "reproduced"],
+                  "comparisons": [5, 1, 1, 1, 1], "comparisons_reproduced": [3, 0, 1, 0, 1],
+                  "comparisons_contradicted": [0, 1, 0, 0, 0],
+                  "one_seed_verdicts": ["1:reproduced 2:contradicted"] * 5}).to_csv(statistics / "findings.csv",
+                                                                                   index=False)
+    (results / "evaluate").mkdir(parents=True)
     pd.DataFrame({"controller": ["policy", "constant_push"], "success": [0.98, 0.2], "map_points": [101, 101],
                   "success_within_15_steps": [0.97, 0.2], "mean_steps_to_target": [4.0, 9.0],
                   "case_cycles": [300, 2200], "case_ratio_to_policy": [1.0, 2200 / 300],
@@ -53,20 +67,26 @@ def constructed(tmp_path):
     bench.mkdir(parents=True)
     (bench / "policy_inference.json").write_text(json.dumps({"single_obs_ms": 0.05}))
     (bench / "velocity_map.json").write_text(json.dumps({"cuda_s": None, "cuda_device": None, "cpu_2threads_s": 200.0}))
-    return results, bench
+    return results, bench, tmp_path / "repo"
 
 
 def test_every_verdict_path(tmp_path):
-    results, bench = constructed(tmp_path)
-    table = evaluate_claims(results, bench).set_index("claim")
+    results, bench, repo = constructed(tmp_path)
+    table = evaluate_claims(results, bench, repo).set_index("claim")
     assert len(table) == len(CLAIMS)
     verdict = table["verdict"]
     assert verdict["resonance radius at f0 = 25 kHz"] == REPRODUCED
     assert table.loc["resonance radius at f0 = 25 kHz", "ours"] == "131.1 µm"
     assert (verdict[[c.claim for c in CLAIMS if c.source.startswith("bifurcation")]] == NOT_COMPUTED).all()
     assert verdict["from 0.05, high PA0 and zero PA1 push the bubble 'rapidly around 0.082'"] == NOT_COMPUTED
-    assert verdict["two hidden layers of 128 is the best ReLU network"] == REPRODUCED
-    assert verdict["larger ReLU networks did worse (256-256-256)"] == DIFFERS
+    # the training findings: the many-seed verdicts, the one-seed ones beside
+    assert verdict["two hidden layers of 128 is the best ReLU network"] == UNRESOLVED
+    assert table.loc["two hidden layers of 128 is the best ReLU network", "ours"] == (
+        "unresolved on 5 seeds (3 of 5 reproduced, 0 contradicted); one seed each: 1:reproduced 2:contradicted")
+    assert verdict["larger ReLU networks did worse (256-256)"] == DIFFERS
+    assert verdict["larger ReLU networks did worse (128-128-128)"] == REPRODUCED
+    assert verdict["larger ReLU networks did worse (256-256-256)"] == NOT_COMPUTED
+    assert verdict["Tanh converges slightly better, with the shortest episodes (256-256)"] == NOT_COMPUTED
     assert verdict["the RL agent reaches the target from 97 % of the (x0, x_T) map"] == REPRODUCED
     assert verdict["the RL agent does the case study 0.05 → 0.25 in about 300 cycles (2150 / 7.2)"] == REPRODUCED
     assert verdict["the RL agent moves the bubble within the shortest time"] == DIFFERS  # 1.4 > 1.25
@@ -84,15 +104,15 @@ def test_every_verdict_path(tmp_path):
         "robust policy 93.0% (seeds 90.0%-95.0%); the nominal policy 70.0%"
     assert verdict["policy inference: 1.2 ms per decision (GPU, with transfer)"] == REPRODUCED
     assert verdict["a 256 × 256 direct-search map takes 4-5 s (GTX 1070)"] == DIFFERS
-    md = markdown_table(evaluate_claims(results, bench)).splitlines()
+    md = markdown_table(evaluate_claims(results, bench, repo)).splitlines()
     assert len(md) == len(CLAIMS) + 2 and md[2].startswith("| resonance radius at f0 = 25 kHz | 131 µm | 131.1 µm |")
 
 
 def test_command_writes_csv_and_markdown(tmp_path, capsys):
     from bubblerep.cli import main
 
-    results, bench = constructed(tmp_path)
-    assert main(["claims", "--results", str(results), "--benchmarks", str(bench), "--csv",
+    results, bench, repo = constructed(tmp_path)
+    assert main(["claims", "--results", str(results), "--benchmarks", str(bench), "--repository", str(repo), "--csv",
                  str(results / "claims.csv")]) == 0
     assert pd.read_csv(results / "claims.csv").shape[0] == len(CLAIMS)
     assert (results / "claims.md").read_text().startswith("| claim |")

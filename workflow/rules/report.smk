@@ -3,13 +3,14 @@
 from bubblerep.experiments.claims import CLAIMS
 
 BENCHMARKS = os.path.join(workflow.basedir, "benchmarks", "results")
+REPOSITORY = workflow.basedir  # its docs/ holds the committed studies the claims read (the sweep on many seeds)
 
 
 rule claims:
     message:
         "The claims table: every claim of the paper against this run's results"
     input:
-        sorted({f"{RESULTS}/{c.source}" for c in CLAIMS if not c.source.startswith("benchmarks/")}),
+        sorted({f"{RESULTS}/{c.source}" for c in CLAIMS if not c.source.startswith(("benchmarks/", "docs/"))}),
     output:
         csv=report(f"{RESULTS}/claims.csv", caption=os.path.join(REPORT, "claims.rst"), category="Claims"),
         md=f"{RESULTS}/claims.md",
@@ -23,4 +24,5 @@ rule claims:
     params:
         source=stage_source("report", "experiments.claims"),
     shell:
-        "{BUBBLEREP} claims --results {RESULTS} --benchmarks {BENCHMARKS:q} --csv {output.csv} > {log} 2>&1"
+        "{BUBBLEREP} claims --results {RESULTS} --benchmarks {BENCHMARKS:q} --repository {REPOSITORY:q} "
+        "--csv {output.csv} > {log} 2>&1"

@@ -1,8 +1,10 @@
 """The paper's claims against ours: one row per claim, with its criterion and a verdict.
 
-Each check reads the pipeline's results (NetCDF and CSV files under a run's results folder) and
-the committed benchmark records; a file that is not there makes its claims ``not computed``.
-Verdicts: ``reproduced`` (the criterion holds), ``differs`` (it does not), ``not computed``.
+Each check reads the pipeline's results (NetCDF and CSV files under a run's results folder), the
+committed benchmark records (sources ``benchmarks/...``) and the committed studies that are not part
+of ``all`` (sources ``docs/...``: the sweep on many seeds); a file that is not there makes its claims
+``not computed``. Verdicts: ``reproduced`` (the criterion holds), ``differs`` (it does not),
+``unresolved`` (a finding judged on many seeds whose interval spans its threshold), ``not computed``.
 """
 
 from __future__ import annotations
@@ -14,7 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-REPRODUCED, DIFFERS, NOT_COMPUTED = "reproduced", "differs", "not computed"
+REPRODUCED, DIFFERS, UNRESOLVED, NOT_COMPUTED = "reproduced", "differs", "unresolved", "not computed"
+# the sweep on many seeds' verdicts (experiments.sweep_statistics) as claims' verdicts
+MANY_SEEDS_VERDICTS = {"reproduced": REPRODUCED, "contradicted": DIFFERS, "unresolved": UNRESOLVED,
+                       "not computed": NOT_COMPUTED}
 
 
 @dataclass(frozen=True)
@@ -22,8 +27,9 @@ class Claim:
     claim: str
     paper: str
     criterion: str
-    source: str                                   # the file it is read from, relative to the results folder
-    check: Callable[[object], tuple[str, bool]]   # loaded file -> (our value as text, criterion holds)
+    source: str        # the file it is read from: under the results folder, or benchmarks/..., docs/...
+    check: Callable[[object], tuple[str, bool | str]]  # loaded file -> (our value as text, criterion holds
+    #                                                    or a verdict)
 
 
 def _nc(path):
@@ -69,13 +75,19 @@ def _row(table, column, value):
     return rows.iloc[0] if len(rows) else None
 
 
-def _finding(run):
+# the committed result of `snakemake sweep_statistics` (not in `all`: 40 training jobs)
+MANY_SEEDS = "docs/sweep/statistics/findings.csv"
+
+
+def _many_seeds(finding):
+    """A training finding judged on every seed, with what one seed each would have concluded beside it."""
     def check(table):
-        row = _row(table, "run", run)
+        row = _row(table, "finding", finding)
         if row is None:
-            raise KeyError(run)
-        return (f"{run}: final EMA return {row.final_ema_return:.2f}, late success {row.late_success_rate:.0%} "
-                f"({row.verdict})", row.verdict == "agrees")
+            raise KeyError(finding)
+        ours = (f"{row.verdict} on {row.seeds} seeds ({row.comparisons_reproduced} of {row.comparisons} "
+                f"reproduced, {row.comparisons_contradicted} contradicted); one seed each: {row.one_seed_verdicts}")
+        return ours, MANY_SEEDS_VERDICTS[row.verdict]
     return check
 
 
@@ -148,19 +160,19 @@ CLAIMS = [
           "one step at (1, 0) bar ends within 0.002 λ0 of 0.082", "velocity_maps/point1.nc",
           lambda d: (f"{float(d.x_final.sel(pa0=1.0, pa1=0.0, method='nearest')):.4f} λ0",
                      abs(float(d.x_final.sel(pa0=1.0, pa1=0.0, method="nearest")) - 0.082) <= 0.002)),
-    Claim("two hidden layers of 128 is the best ReLU network", "yes", "highest final EMA return of the ReLU runs",
-          "train/summary.csv", _finding("relu_128_128")),
-    Claim("larger ReLU networks did worse (256-256)", "yes", "final EMA return below 128-128",
-          "train/summary.csv", _finding("relu_256_256")),
-    Claim("larger ReLU networks did worse (128-128-128)", "yes", "final EMA return below 128-128",
-          "train/summary.csv", _finding("relu_128_128_128")),
-    Claim("larger ReLU networks did worse (256-256-256)", "yes", "final EMA return below 128-128",
-          "train/summary.csv", _finding("relu_256_256_256")),
-    Claim("one hidden layer does not converge", "yes", "late training success below 50 %",
-          "train/summary.csv", _finding("relu_128")),
+    Claim("two hidden layers of 128 is the best ReLU network", "yes",
+          "P(128-128 > Y) above 0.5 on the final EMA return, 95 % CI over seeds, for every other ReLU network Y",
+          MANY_SEEDS, _many_seeds("two hidden layers of 128 is the best ReLU network")),
+    *(Claim(f"larger ReLU networks did worse ({net})", "yes",
+            f"P(128-128 > {net}) above 0.5 on the final EMA return, 95 % CI over seeds", MANY_SEEDS,
+            _many_seeds(f"larger ReLU networks did worse ({net})"))
+      for net in ("256-256", "128-128-128", "256-256-256")),
+    Claim("one hidden layer does not converge", "yes", "mean late training success below 50 %, 95 % CI over seeds",
+          MANY_SEEDS, _many_seeds("one hidden layer does not converge")),
     Claim("Tanh converges slightly better, with the shortest episodes (256-256)", "yes",
-          "final EMA return above every ReLU run and the shortest final EMA episodes", "train/summary.csv",
-          _finding("tanh_256_256")),
+          "P(256-256 Tanh > Y) above 0.5 on the final EMA return and episode length, 95 % CI over seeds, "
+          "for every ReLU network Y", MANY_SEEDS,
+          _many_seeds("Tanh converges slightly better, with the shortest episodes (256-256)")),
     Claim("the RL agent reaches the target from 97 % of the (x0, x_T) map", "97 %", "success >= 95 %",
           "evaluate/controllers.csv",
           lambda t: (f"{_controller(t, 'policy').success:.1%} of {_controller(t, 'policy').map_points}²",
@@ -212,12 +224,13 @@ CLAIMS = [
 ]
 
 
-def evaluate_claims(results: str | Path, benchmarks: str | Path):
+def evaluate_claims(results: str | Path, benchmarks: str | Path, repository: str | Path = "."):
     """The claims table: every quantitative claim of the paper against what the committed results give.
 
     Args:
         results: the results folder of one config (``results/paper``).
-        benchmarks: the folder of the benchmark records (``benchmarks``).
+        benchmarks: the folder of the benchmark records (``benchmarks/results``).
+        repository: the checkout whose ``docs/`` holds the committed studies.
 
     Returns:
         a pandas DataFrame with columns claim, paper, ours, criterion, verdict, source.
@@ -226,13 +239,15 @@ def evaluate_claims(results: str | Path, benchmarks: str | Path):
 
     rows, cache = [], {}
     for c in CLAIMS:
-        path = (Path(benchmarks) / Path(c.source).name if c.source.startswith("benchmarks/")
-                else Path(results) / c.source)
+        if c.source.startswith("benchmarks/"):
+            path = Path(benchmarks) / Path(c.source).name
+        else:
+            path = (Path(repository) if c.source.startswith("docs/") else Path(results)) / c.source
         try:
             if path not in cache:
                 cache[path] = LOADERS[path.suffix](path)
             ours, ok = c.check(cache[path])
-            verdict = REPRODUCED if ok else DIFFERS
+            verdict = ok if isinstance(ok, str) else (REPRODUCED if ok else DIFFERS)
         except (FileNotFoundError, KeyError) as err:
             ours, verdict = f"({type(err).__name__}: {err})", NOT_COMPUTED
         rows.append({"claim": c.claim, "paper": c.paper, "ours": ours, "criterion": c.criterion,
