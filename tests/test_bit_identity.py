@@ -82,6 +82,16 @@ def _run_all(src: Path, out: Path, config: Path, randomised: Path) -> None:
         assert proc.returncode == 0, (src, args[:2], proc.stderr[-2000:])
 
 
+def _recorded_config(config) -> str:
+    """A recorded job config as today's code resolves it: a key added since, at its default, changes nothing a run
+    computes (the rule the shipped runs are checked by, ``check_run_config``)."""
+    from bubblerep.experiments.runs import resolved_job_config
+    from bubblerep.params import canonical_json
+
+    config = json.loads(config) if isinstance(config, str) else config
+    return canonical_json(resolved_job_config(config) if "training" in config else config)
+
+
 def _same_netcdf(a: Path, b: Path) -> None:
     da, db = load_netcdf(a), load_netcdf(b)
     assert sorted(da.variables) == sorted(db.variables), a.name
@@ -96,7 +106,10 @@ def _same_netcdf(a: Path, b: Path) -> None:
     attrs = [k for k in da.attrs if not k.startswith(VOLATILE)]
     assert sorted(attrs) == sorted(k for k in db.attrs if not k.startswith(VOLATILE)), a.name
     for key in attrs:
-        assert str(da.attrs[key]) == str(db.attrs[key]), (a.name, key)
+        if key == "config":
+            assert _recorded_config(da.attrs[key]) == _recorded_config(db.attrs[key]), a.name
+        elif key != "config_hash":  # the recorded config's text's hash: compared as the config, resolved
+            assert str(da.attrs[key]) == str(db.attrs[key]), (a.name, key)
 
 
 def _same_policy(a: Path, b: Path) -> None:
@@ -104,8 +117,8 @@ def _same_policy(a: Path, b: Path) -> None:
     assert pa["state_dict"].keys() == pb["state_dict"].keys()
     for key, tensor in pa["state_dict"].items():
         assert torch.equal(tensor, pb["state_dict"][key]), (a.name, key)
-    assert json.dumps(pa["metadata"], sort_keys=True, default=str) == json.dumps(pb["metadata"], sort_keys=True,
-                                                                                default=str)
+    ma, mb = ({**p["metadata"], "config": _recorded_config(p["metadata"]["config"])} for p in (pa, pb))
+    assert json.dumps(ma, sort_keys=True, default=str) == json.dumps(mb, sort_keys=True, default=str)
 
 
 def test_todays_code_computes_what_the_baseline_computed(tmp_path):

@@ -63,3 +63,27 @@ def test_a_universal_policy_refuses_an_observation_of_the_wrong_length(tmp_path)
     with pytest.raises(ValueError, match=r"observation has 3 values; the policy takes 4 \(.*R0/60um\)$"):
         policy(np.array([0.8, 0.4, 0.4]))
     assert json.dumps(policy.config) == json.dumps(ON)
+
+
+def test_training_can_evaluate_at_several_exact_radii_and_select_on_their_pooled_pairs():
+    from bubblerep.agents.settings import DDPGSettings, TrainingSettings
+    from bubblerep.agents.train import train
+
+    env = vector_from_config(1, {**ON, "randomization": {"radius_relative_spread": 0.1}})
+    settings = TrainingSettings(total_env_steps=24, learning_starts=8, eval_every_env_steps=12, eval_grid_points=2,
+                                eval_max_steps=2, eval_radii_um=(54.0, 66.0), policy_selection="best")
+    log = train(env, DDPGSettings(hidden_layers=(8,), batch_size=4), settings, progress=False).log
+    by_radius = log.eval_success_by_radius
+    assert by_radius.dims == ("eval", "eval_radius_um") and list(log.eval_radius_um.values) == [54.0, 66.0]
+    np.testing.assert_allclose(log.eval_success.values, by_radius.mean("eval_radius_um").values)  # equal grids
+    assert log.sizes["eval"] == 2 and log.attrs["best_success"] in log.eval_success.values
+
+
+def test_without_eval_radii_the_log_has_no_per_radius_variable():
+    from bubblerep.agents.settings import DDPGSettings, TrainingSettings
+    from bubblerep.agents.train import train
+
+    settings = TrainingSettings(total_env_steps=12, learning_starts=8, eval_every_env_steps=12, eval_grid_points=2,
+                                eval_max_steps=2)
+    log = train(vector_from_config(1), DDPGSettings(hidden_layers=(8,), batch_size=4), settings, progress=False).log
+    assert "eval_success_by_radius" not in log and "eval_radius_um" not in log.coords

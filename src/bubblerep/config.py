@@ -172,7 +172,8 @@ def _field_schema(field) -> dict[str, Any]:
             number["exclusiveMinimum" if meta["lo_open"] else "minimum"] = meta["lo"]
         if meta.get("hi") is not None:
             number["exclusiveMaximum" if meta["hi_open"] else "maximum"] = meta["hi"]
-        schema = {"type": "array", "items": number, "minItems": 1} if kind.startswith("tuple") else number
+        schema = ({"type": "array", "items": number, "minItems": 0 if meta.get("may_be_empty") else 1}
+                  if kind.startswith("tuple") else number)
     default = field.default
     schema["default"] = list(default) if isinstance(default, tuple) else default
     description = " ".join(part for part in (meta.get("doc", ""), meta.get("unit", "")) if part)

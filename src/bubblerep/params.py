@@ -45,12 +45,13 @@ class ParameterError(ValueError):
     """A parameter is missing, unknown or out of its allowed range."""
 
 
-def bounded(default, lo=None, hi=None, *, lo_open=False, hi_open=False, unit="", doc=""):
-    """A dataclass field with an allowed range ``[lo, hi]`` (open ends as flagged)."""
+def bounded(default, lo=None, hi=None, *, lo_open=False, hi_open=False, unit="", doc="", may_be_empty=False):
+    """A dataclass field with an allowed range ``[lo, hi]`` (open ends as flagged); a list field is non-empty
+    unless ``may_be_empty``."""
     return field(
         default=default,
         metadata={"lo": lo, "hi": hi, "lo_open": lo_open, "hi_open": hi_open,
-                  "unit": unit, "doc": doc},
+                  "unit": unit, "doc": doc, "may_be_empty": may_be_empty},
     )
 
 
@@ -112,8 +113,10 @@ class Section:
                 if value not in f.metadata["choices"]:
                     raise ParameterError(f"{key} = {value!r} must be one of {', '.join(f.metadata['choices'])}")
             elif str(f.type).startswith("tuple"):
-                if isinstance(value, (str, bytes)) or not np.iterable(value) or len(value) == 0:
-                    raise ParameterError(f"{key} = {value!r} must be a non-empty list, each {_range_text(f.metadata)}")
+                if isinstance(value, (str, bytes)) or not np.iterable(value) or (
+                        len(value) == 0 and not f.metadata["may_be_empty"]):
+                    kind = "a list" if f.metadata["may_be_empty"] else "a non-empty list"
+                    raise ParameterError(f"{key} = {value!r} must be {kind}, each {_range_text(f.metadata)}")
                 integer = "int" in str(f.type)
                 for item in value:
                     _check_number(f"{key}[]", item, f.metadata, integer=integer)

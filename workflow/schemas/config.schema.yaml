@@ -545,9 +545,19 @@ properties:
         minimum: 1
         default: 15
         description: actions per evaluation episode
+      eval_radii_um:
+        type: array
+        items: &id009
+          type: number
+          exclusiveMinimum: 0.0
+        minItems: 0
+        default: []
+        description: 'empty: evaluate on the training env; else the eval grid at each of these exact R0
+          (the other randomisation kept), logged per radius, the policy selected on their pooled pairs
+          um'
       policy_selection:
         type: string
-        enum: &id009
+        enum: &id010
         - last
         - best
         default: last
@@ -753,7 +763,7 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: &id010
+        additionalProperties: &id011
           type: object
           additionalProperties: false
           properties:
@@ -992,9 +1002,16 @@ properties:
                   type: integer
                   minimum: 1
                   description: actions per evaluation episode
+                eval_radii_um:
+                  type: array
+                  items: *id009
+                  minItems: 0
+                  description: 'empty: evaluate on the training env; else the eval grid at each of these
+                    exact R0 (the other randomisation kept), logged per radius, the policy selected on
+                    their pooled pairs um'
                 policy_selection:
                   type: string
-                  enum: *id009
+                  enum: *id010
                   description: 'the exported policy: the last, or the best on the eval grid (highest success,
                     then fewest steps)'
             seeds:
@@ -1031,7 +1048,7 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: *id010
+        additionalProperties: *id011
         description: 'run name -> overrides (and its own seeds); default: the paper''s eight networks,
           one seed each'
       seeds:
@@ -1072,7 +1089,7 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: *id010
+        additionalProperties: *id011
         description: 'run name -> overrides (and its own seeds); default: the robust policy''s run'
       seeds:
         type: array

@@ -9,7 +9,7 @@ grid, the evaluation map on a large one.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import gymnasium as gym
 import numpy as np
@@ -38,6 +38,20 @@ class PairEvaluation:
     def mean_steps_to_target(self) -> float:
         """Mean steps over the successful pairs (NaN if none)."""
         return float(self.steps[self.success].mean()) if self.success.any() else float("nan")
+
+    @classmethod
+    def pooled(cls, parts: list[PairEvaluation]) -> PairEvaluation:
+        """Several evaluations as one, their pairs in order (one part: itself).
+
+        Args:
+            parts: evaluations with the same step limit.
+
+        Returns:
+            every pair of every part.
+        """
+        if len(parts) == 1:
+            return parts[0]
+        return cls(**{f.name: np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(cls)})
 
 
 def grid_pairs(lo: float, hi: float, points: int) -> tuple[np.ndarray, np.ndarray]:

@@ -63,6 +63,11 @@ class TrainingSettings(Section):
     eval_grid_points: int = bounded(7, 1, doc="the eval grid: this many x0 times this many x_T, evenly "
                                               "spaced over the env window")
     eval_max_steps: int = bounded(15, 1, unit="actions per evaluation episode")
+    eval_radii_um: tuple[float, ...] = bounded((), 0.0, lo_open=True, unit="um",
+                                               doc="empty: evaluate on the training env; else the eval grid at "
+                                                   "each of these exact R0 (the other randomisation kept), "
+                                                   "logged per radius, the policy selected on their pooled pairs",
+                                               may_be_empty=True)
     policy_selection: str = choice("last", ("last", "best"),
                                    doc="the exported policy: the last, or the best on the eval grid "
                                        "(highest success, then fewest steps)")

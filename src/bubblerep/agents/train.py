@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import random
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +27,7 @@ from ..io import atomic_path, cf
 from ..params import ParameterError
 from ..progress import progress_bar
 from .ddpg import DDPG, ReplayBuffer
-from .evaluate import evaluate_pairs, grid_pairs
+from .evaluate import PairEvaluation, evaluate_pairs, grid_pairs
 from .settings import DDPGSettings, TrainingSettings
 
 
@@ -81,6 +81,8 @@ _EVAL_FIELDS = {
     "eval_action_at_bound": ("fraction of deterministic actions within 1% of a bound", "1"),
 }
 _UPDATE_FIELDS = ("critic_loss", "actor_loss", "actor_grad_norm", "actor_saturation")  # means over an iteration
+# with training.eval_radii_um: the eval grid's success at each radius (dims eval, eval_radius_um)
+_BY_RADIUS = ("eval_success_by_radius", "fraction of the eval grid's pairs that reach the target, at each R0")
 
 
 @dataclass
@@ -92,6 +94,7 @@ class TrainingLog:
     evals: dict[str, list] = field(default_factory=lambda: {k: [] for k in _EVAL_FIELDS})
     seconds: dict[str, float] = field(default_factory=lambda: {
         "simulation": 0.0, "updates": 0.0, "evaluation": 0.0, "other": 0.0})
+    eval_radii_um: tuple[float, ...] = ()  # training.eval_radii_um: then evals also holds _BY_RADIUS's name
 
     def add(self, **values) -> None:
         for key, value in values.items():
@@ -140,6 +143,11 @@ def log_dataset(log: TrainingLog) -> xr.Dataset:
             data[name] = (dims, values.reshape(-1, 2) if len(dims) == 2 else values, cf(units, long_name))
     coords = {name: (dim, np.array(log.series[name], np.int64), cf("1", long_name))
               for name, (dim, long_name) in _COORDS.items()}
+    if log.eval_radii_um:
+        name, long_name = _BY_RADIUS
+        data[name] = (("eval", "eval_radius_um"), np.array(log.evals[name], float).reshape(-1, len(log.eval_radii_um)),
+                      cf("1", long_name))
+        coords["eval_radius_um"] = ("eval_radius_um", np.array(log.eval_radii_um, float), cf("um", "R0 of the eval"))
     return xr.Dataset(
         data,
         coords={"eval_step": ("eval", np.array(log.evals["eval_step"], np.int64),
@@ -214,25 +222,40 @@ class Checkpoint:
         return cls(**torch.load(path, map_location=device, weights_only=False))
 
 
+def _evaluation_envs(env, radii_um: tuple[float, ...]) -> list:
+    """The envs an evaluation plays: the training env, or one per R0 of ``training.eval_radii_um`` (that exact
+    radius, the training env's other randomisation kept)."""
+    if not radii_um:
+        return [env]
+    randomization = replace(env.randomization, radius_relative_spread=0.0)
+    return [type(env)(1, replace(env.system, bubble=replace(env.system.bubble, equilibrium_radius_um=r)), env.solver,
+                      env.settings, randomization=randomization) for r in radii_um]
+
+
 def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: TrainingSettings) -> dict[str, float]:
-    """The deterministic policy on the eval grid, and the critic's view of its start states."""
+    """The deterministic policy on the eval grid (at each eval radius), and the critic's view of its start states."""
     env_settings = env.settings
     x0, x_target = grid_pairs(env_settings.x_min_over_lambda, env_settings.x_max_over_lambda,
                               settings.eval_grid_points)
-    result = evaluate_pairs(lambda obs, state: agent.act(obs), env, x0, x_target, settings.eval_max_steps,
+    parts = [evaluate_pairs(lambda obs, state: agent.act(obs), e, x0, x_target, settings.eval_max_steps,
                             gamma=agent_settings.gamma, success_absorbing=agent_settings.success_end == "absorbing")
+             for e in _evaluation_envs(env, settings.eval_radii_um)]
+    result = PairEvaluation.pooled(parts)
     with torch.no_grad():
         obs = torch.as_tensor(result.first_obs, device=agent.device)
         q0 = agent.critic(obs, agent.actor(obs)).cpu().numpy()
     taken = result.actions[np.isfinite(result.actions[..., 0])]
     span = agent.action_high - agent.action_low
     at_bound = (np.minimum(taken - agent.action_low, agent.action_high - taken) < 0.01 * span).mean()
-    return {
+    row = {
         "eval_success": result.success_rate, "eval_mean_steps": result.mean_steps_to_target,
         "eval_final_distance": float(result.final_distance.mean()), "eval_q_initial": float(q0.mean()),
         "eval_mc_return": float(result.discounted_return.mean()),
         "eval_action_mean": taken.mean(axis=0).tolist(), "eval_action_at_bound": float(at_bound),
     }
+    if settings.eval_radii_um:
+        row[_BY_RADIUS[0]] = [part.success_rate for part in parts]
+    return row
 
 
 def _evaluate_and_select(state: LoopState, agent: DDPG, env, agent_settings, settings) -> None:
@@ -241,7 +264,7 @@ def _evaluate_and_select(state: LoopState, agent: DDPG, env, agent_settings, set
     row = _evaluate(agent, env, agent_settings, settings)
     state.log.evals["eval_step"].append(state.global_step)
     for key, value in row.items():
-        state.log.evals[key].append(value)
+        state.log.evals.setdefault(key, []).append(value)
     best = state.best
     score = (row["eval_success"], -np.nan_to_num(row["eval_mean_steps"], nan=np.inf))
     if best is None or score > (best["success"], -np.nan_to_num(best["mean_steps"], nan=np.inf)):
@@ -354,6 +377,7 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
     if resume is None:
         env.action_space.seed(settings.seed)
         state = LoopState.start(env.reset(seed=settings.seed)[0])
+        state.log.eval_radii_um = tuple(settings.eval_radii_um)
     else:
         state = _restore(Checkpoint.load(resume, device), agent, buffer, rng, env)
 
