@@ -226,3 +226,17 @@ ablation:                        # the learning study (docs/learning.md): snakem
       env: *shaped
       agent: {exploration_noise: 1.0, success_end: bootstrap, algorithm: td3, gamma: 0.99}
       training: {total_env_steps: 30000}
+
+robustness:                      # robust and universal control (docs "Robustness", "Universal control"): in all
+  runs:                          # each: overrides of the recipe (the sweep's case-study run)
+    robust:                      # the journal version's domain randomisation
+      randomization: {radius_relative_spread: 0.05, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
+    universal:                   # the paper's outlook: the bubble's size in the observation, R0 over 54-66 um
+      env: {observe_radius: true}
+      randomization: {radius_relative_spread: 0.1, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
+      training: {total_env_steps: 120000, eval_radii_um: [54.0, 60.0, 66.0]}  # twice the recipe's budget
+      seeds: [1, 2]
+  universal_policy: trained      # trained: the universal run's best-evaluated seed; committed: models/universal_policy.pt
+  search_radii_um: [54.0, 57.0, 60.0, 63.0, 66.0]  # the direct search's map at each R0, every policy on its cells
+  wide_radii_um: [45.0, 50.0, 70.0, 75.0, 80.0]    # ... the universal policy and the direct search only (snakemake universal)
+  search_max_steps: 15           # the policies' grid's step limit

@@ -41,9 +41,10 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
     "velocity_map": {"pa0_points": 3, "pa1_points": 2, "backend": "cpu"},
     "sweep_statistics": {"seeds": [1, 2], "bootstrap_resamples": 200, "curve_points": 11},
     "robustness": {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [0.05], "amplitude_error_levels": [0.1],
-                   "position_noise_levels": [0.002], "noise_seeds": [1]},
+                   "position_noise_levels": [0.002], "noise_seeds": [1], "search_radii_um": [57.0, 60.0],
+                   "wide_radii_um": [70.0], "search_max_steps": 2},
 }
-TARGETS = ("all", "learning_ablation", "sweep_statistics")
+TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal")
 pytestmark = pytest.mark.slow  # every test here runs Snakemake; most need the tiny run (about 3 minutes)
 
 
@@ -294,18 +295,35 @@ def test_tiny_evaluation_maps_every_controller_and_renders_figs_5_6(workdir):
     assert (workdir / "results" / "tiny" / "velocity_maps" / "summary.csv").is_file()
 
 
-def test_the_robustness_stage_compares_both_policies_under_every_perturbation(workdir):
+def test_the_robustness_stage_compares_the_three_policies_under_every_perturbation(workdir):
     import pandas as pd
 
     ds = load_netcdf(workdir / "results" / "tiny" / "robustness" / "robustness.nc")
-    assert ds.policy.values.tolist() == ["nominal", "robust"]
+    assert ds.policy.values.tolist() == ["nominal", "robust", "universal"]
     assert ds.perturbation.values.tolist() == ["nominal", "radius", "amplitude_error", "position_noise", "combined"]
     assert ds.success.notnull().all() and float(ds.radius_um[1]) == 63.0
     summary = pd.read_csv(workdir / "results" / "tiny" / "robustness" / "summary.csv")
-    assert len(summary) == 10 and summary["success_mean"].between(0, 1).all()
+    assert len(summary) == 15 and summary["success_mean"].between(0, 1).all()
     assert (workdir / "figures" / "tiny" / "robustness.png").stat().st_size > 1000
     robust = load_netcdf(workdir / "results" / "tiny" / "robustness" / "robust" / "seed1" / "log.nc")
     assert '"amplitude_error":0.1' in robust.attrs["config"]
+
+
+def test_universal_control_trains_its_seeds_picks_one_and_maps_every_radius(workdir):
+    import pandas as pd
+
+    results = workdir / "results" / "tiny"
+    log = load_netcdf(results / "robustness" / "universal" / "seed2" / "log.nc")
+    assert list(log.eval_radius_um.values) == [54.0, 60.0, 66.0] and '"observe_radius":true' in log.attrs["config"]
+    assert json.loads((results / "universal" / "policy.json").read_text())["seed"] in (1, 2)
+    table = pd.read_csv(results / "universal" / "radius_study.csv")
+    assert table.groupby("radius_um").controller.apply(list).to_dict() == {
+        57.0: ["direct_search", "nominal", "robust", "universal"], 60.0: ["direct_search", "nominal", "robust",
+                                                                          "universal"],
+        70.0: ["direct_search", "universal"]}  # beyond the training range: the universal policy only
+    ds = load_netcdf(results / "universal" / "universal.nc")
+    assert ds.grid_success.dims == ("policy", "grid_radius_um") and ds.sizes["map_radius_um"] == 3
+    assert (workdir / "figures" / "tiny" / "universal.png").stat().st_size > 1000
 
 
 def test_retraining_another_sweep_run_reruns_no_evaluation(workdir):

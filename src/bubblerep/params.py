@@ -276,6 +276,17 @@ class System:
         return {"liquid": self.liquid.to_dict(), "bubble": self.bubble.to_dict(),
                 "drive": self.drive.to_dict(), "model": self.model.to_dict()}
 
+    def with_radius(self, radius_um: float) -> System:
+        """The same system with another bubble.
+
+        Args:
+            radius_um: the equilibrium radius R0, µm.
+
+        Returns:
+            the system, its ``bubble.equilibrium_radius_um`` replaced (validated).
+        """
+        return dataclasses.replace(self, bubble=dataclasses.replace(self.bubble, equilibrium_radius_um=radius_um))
+
     @property
     def wavelength_m(self) -> float:
         """lambda0 = c / f0."""

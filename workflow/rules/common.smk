@@ -1,6 +1,7 @@
 # Helpers shared by the rules: the command, the config sections a rule depends on, source hashes.
 import json
 import os
+import re
 import sys
 
 from bubblerep import sources

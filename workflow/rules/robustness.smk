@@ -1,18 +1,49 @@
-# Robust control (the journal version's domain randomisation): the robust policy's training job
-# (rule train, study "robustness"), then the nominal (case-study) and the robust policy under each
-# perturbation of the robustness section, its table and figure. Target: robustness (in all).
+# Robust control (the journal version's domain randomisation) and universal control (the paper's
+# outlook): the robust and the universal policy's training jobs (rule train, study "robustness"; the
+# universal one observes R0, its best-evaluated seed chosen), then the nominal (case-study), the robust
+# and the universal policy under each perturbation of the robustness section, its table and figure.
+# Target: robustness (in all). Then, per R0, the direct search on its own map and the policies on its
+# cells, their table and the universal figure. Target: universal (not in all: docs "Universal control").
 
 ROBUSTNESS = SETTINGS.robustness
-ROBUST_RUN = ROBUSTNESS.robust_run
+ROBUST_RUN, UNIVERSAL_RUN = ROBUSTNESS.robust_run, ROBUSTNESS.universal_run
 ROBUST_POLICY = study_files("robustness", "policy.pt", [ROBUST_RUN])[0]
+COMMITTED_UNIVERSAL = os.path.join(workflow.basedir, "models", "universal_policy.pt")
+UNIVERSAL_RESULTS = f"{RESULTS}/universal"
+UNIVERSAL_LOGS = study_files("robustness", "log.nc", [UNIVERSAL_RUN])
+
+
+rule universal_policy:
+    message:
+        "The universal policy: the best-evaluated seed of {UNIVERSAL_RUN}, or the shipped one"
+    input:
+        (UNIVERSAL_LOGS + study_files("robustness", "policy.pt", [UNIVERSAL_RUN])
+         if ROBUSTNESS.universal_policy == "trained" else COMMITTED_UNIVERSAL),
+    output:
+        policy=f"{UNIVERSAL_RESULTS}/policy.pt",
+        selection=f"{UNIVERSAL_RESULTS}/policy.json",
+    log:
+        logs("universal/policy"),
+    benchmark:
+        benchmarks("universal/policy")
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
+    params:
+        source=("--log " + " ".join(UNIVERSAL_LOGS) if ROBUSTNESS.universal_policy == "trained"
+                else f"--committed {COMMITTED_UNIVERSAL}"),
+        code=stage_source("training", "experiments.sweep"),
+    shell:
+        "{BUBBLEREP} policy select --run {UNIVERSAL_RUN} {params.source} --out {output.policy} > {log} 2>&1"
 
 
 rule robustness_stage:
     message:
-        "Robustness: the nominal and the robust policy under every perturbation"
+        "Robustness: the nominal, the robust and the universal policy under every perturbation"
     input:
         nominal=rules.case_study_policy.output.policy,
         robust=ROBUST_POLICY,
+        universal=rules.universal_policy.output.policy,
     output:
         nc=f"{RESULTS}/robustness/robustness.nc",
         csv=f"{RESULTS}/robustness/summary.csv",
@@ -27,13 +58,14 @@ rule robustness_stage:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "robustness"),
         source=stage_source("robustness", "experiments.robustness", "agents.policy"),
     shell:
-        "{BUBBLEREP} robustness --nominal {input.nominal} --robust {input.robust} --config-json {params.config:q} "
+        "{BUBBLEREP} robustness --nominal {input.nominal} --robust {input.robust} --universal {input.universal} "
+        "--config-json {params.config:q} "
         "--threads {threads} --out {output.nc} --csv {output.csv} > {log} 2>&1"
 
 
 use rule fig1 as robustness with:
     message:
-        "Figure: success under each perturbation, both policies"
+        "Figure: success under each perturbation, the three policies"
     input:
         rules.robustness_stage.output.nc,
     output:
@@ -44,3 +76,85 @@ use rule fig1 as robustness with:
         benchmarks("robustness_figure")
     params:
         **figure_params("robustness", "plots.robustness"),
+
+
+# the radius study: R0 as the figures name it (54, 57.5) -> the policies that play there
+RADII = {f"{r:g}": r for r in sorted({*ROBUSTNESS.search_radii_um, *ROBUSTNESS.wide_radii_um})}
+
+
+def radius_policies(w):
+    """The policies on the direct search's map at R0: all three in the training range, the universal one beyond."""
+    names = ("nominal", "robust", "universal") if RADII[w.radius] in ROBUSTNESS.search_radii_um else ("universal",)
+    files = {"nominal": rules.case_study_policy.output.policy, "robust": ROBUST_POLICY,
+             "universal": rules.universal_policy.output.policy}
+    return {name: files[name] for name in names}
+
+
+rule radius_map:
+    message:
+        "Universal control at R0 = {wildcards.radius} um: the direct search on its map, the policies on its cells"
+    input:
+        unpack(radius_policies),
+    output:
+        f"{UNIVERSAL_RESULTS}/radius_{{radius}}um.nc",
+    log:
+        logs("universal/radius_{radius}um"),
+    benchmark:
+        benchmarks("universal/radius_{radius}um")
+    wildcard_constraints:
+        radius="|".join(map(re.escape, RADII)),
+    threads: 2
+    resources:
+        mem_mb=MEM_MB["evaluate"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "robustness"),
+        source=stage_source("robustness", "experiments.radius_study", "agents.policy"),
+        policies=lambda w, input: " ".join(f"--policy {name}={path}" for name, path in input.items()),
+    shell:
+        "{BUBBLEREP} radius-study map --radius {wildcards.radius} {params.policies} --config-json {params.config:q} "
+        "--threads {threads} --out {output} > {log} 2>&1"
+
+
+rule radius_study:
+    message:
+        "Universal control: the table per R0 and the figure's dataset"
+    input:
+        maps=expand(rules.radius_map.output, radius=RADII),
+        robustness=rules.robustness_stage.output.nc,
+    output:
+        nc=f"{UNIVERSAL_RESULTS}/universal.nc",
+        csv=f"{UNIVERSAL_RESULTS}/radius_study.csv",
+    log:
+        logs("universal/radius_study"),
+    benchmark:
+        benchmarks("universal/radius_study")
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
+    params:
+        config=stage_config("robustness"),
+        source=stage_source("robustness", "experiments.radius_study"),
+    shell:
+        "{BUBBLEREP} radius-study summary --maps {input.maps} --robustness {input.robustness} "
+        "--config-json {params.config:q} --csv {output.csv} --out {output.nc} > {log} 2>&1"
+
+
+use rule fig1 as universal_figure with:
+    message:
+        "Figure: universal control, success against R0, the policies and the direct search"
+    input:
+        rules.radius_study.output.nc,
+    output:
+        figure_outputs("universal", "universal", "Robustness"),
+    log:
+        logs("universal_figure"),
+    benchmark:
+        benchmarks("universal_figure")
+    params:
+        **figure_params("universal", "plots.universal"),
+
+
+rule universal:
+    input:
+        rules.radius_study.output,
+        rules.universal_figure.output,

@@ -1083,8 +1083,8 @@ properties:
         description: 'trained: the sweep''s policy; committed: models/case_study_policy.pt'
   robustness:
     type: object
-    description: 'The ``robustness`` section: the robust policy''s training run, the perturbation levels,
-      the noise seeds.'
+    description: 'The ``robustness`` section: the robust and the universal policy''s training runs, the
+      perturbation levels,'
     additionalProperties: false
     properties:
       runs:
@@ -1119,10 +1119,14 @@ properties:
         minItems: 1
         default:
         - -0.1
+        - -0.075
         - -0.05
+        - -0.025
+        - 0.025
         - 0.05
+        - 0.075
         - 0.1
-        description: relative changes of R0, each evaluated alone (non-zero)
+        description: 'relative changes of R0, each evaluated alone (non-zero; 0.025 of 60 um: 1.5 um)'
       amplitude_error_levels:
         type: array
         items:
@@ -1161,3 +1165,46 @@ properties:
         type: string
         default: robust
         description: 'the run whose policy is the robust one; its randomization: the combined level'
+      universal_run:
+        type: string
+        default: universal
+        description: the run whose policy is the universal one (it observes R0)
+      universal_policy:
+        type: string
+        enum:
+        - trained
+        - committed
+        default: trained
+        description: 'trained: the universal run''s best-evaluated seed; committed: models/universal_policy.pt'
+      search_radii_um:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+        minItems: 1
+        default:
+        - 54.0
+        - 57.0
+        - 60.0
+        - 63.0
+        - 66.0
+        description: 'at each R0: the direct search on its own map, every policy on its cells um'
+      wide_radii_um:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+        minItems: 0
+        default:
+        - 45.0
+        - 50.0
+        - 70.0
+        - 75.0
+        - 80.0
+        description: more R0 for the universal policy and the direct search only (where one frequency
+          pair stops serving) um
+      search_max_steps:
+        type: integer
+        minimum: 1
+        default: 15
+        description: the step limit on the maps at each R0 actions

@@ -15,6 +15,7 @@ from ..params import ParameterError
 from .networks import Actor
 
 POLICY_FORMAT = "bubblerep-policy-1"
+OBSERVATION_KEYS = ("observation_scale", "observe_radius", "radius_observation_um")  # env keys the observation reads
 
 
 def export_policy(agent, path: str | Path, metadata: dict[str, Any] | None = None,
@@ -92,6 +93,25 @@ class Policy:
         from ..envs.settings import EnvSettings
 
         return EnvSettings.from_dict(self.config.get("env")).observation_layout
+
+    def observation_settings(self, env_settings):
+        """An env section that builds the observation this policy was trained on.
+
+        Args:
+            env_settings: the env section to play it in (window, steps, reward).
+
+        Returns:
+            ``env_settings`` with the policy's observation keys (``observation_scale``, ``observe_radius``,
+            ``radius_observation_um``); unchanged for a policy that records no config (exported by hand).
+        """
+        from dataclasses import replace
+
+        from ..envs.settings import EnvSettings
+
+        if not self.spec["metadata"].get("config"):
+            return env_settings
+        own = EnvSettings.from_dict(self.config.get("env"))
+        return replace(env_settings, **{key: getattr(own, key) for key in OBSERVATION_KEYS})
 
     def make_env(self):
         """``gymnasium.make`` of the environment this policy was trained on (its own config, its TimeLimit)."""

@@ -228,8 +228,8 @@ def _evaluation_envs(env, radii_um: tuple[float, ...]) -> list:
     if not radii_um:
         return [env]
     randomization = replace(env.randomization, radius_relative_spread=0.0)
-    return [type(env)(1, replace(env.system, bubble=replace(env.system.bubble, equilibrium_radius_um=r)), env.solver,
-                      env.settings, randomization=randomization) for r in radii_um]
+    return [type(env)(1, env.system.with_radius(r), env.solver, env.settings, randomization=randomization)
+            for r in radii_um]
 
 
 def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: TrainingSettings) -> dict[str, float]:

@@ -56,3 +56,31 @@ def controller_map(cfg: Config, controller, points: int, max_steps: int, threads
 
     return evaluation_map(controller, cfg.system, cfg.solver, env_settings(cfg, threads), points, max_steps,
                           gamma=cfg.agent.gamma, success_absorbing=cfg.agent.success_end == "absorbing")
+
+
+def install_policy(source: Path, selection: dict[str, Any], out: str) -> None:
+    """Copy the chosen policy file to ``out`` and write how it was chosen beside it (``out`` with .json)."""
+    import json
+    import shutil
+
+    from ..io import atomic_path, write_text
+    from ..params import ParameterError
+
+    if not source.is_file():
+        raise ParameterError(f"policy not found: {source}")
+    with atomic_path(out, suffix=".pt") as tmp:
+        shutil.copyfile(source, tmp)
+    write_text(Path(out).with_suffix(".json"), json.dumps(selection, indent=1) + "\n")
+    print(f"policy: {source} -> {out}")
+
+
+def best_evaluated(logs: dict[int, Any], policies: dict[int, Path], run: str) -> tuple[Path, dict[str, Any]]:
+    """The policy of the seed whose best evaluation during training was best, and the record of that choice."""
+    from ..experiments.sweep import pick_case_study_seed
+
+    seed = pick_case_study_seed(logs)
+    return policies[seed], {
+        "source": "trained", "run": run, "seed": seed, "policy": str(policies[seed]),
+        "rule": "the seed with the best evaluation during training (success, then fewer steps)",
+        "best_evaluation": {s: {k.removeprefix("best_"): float(v) for k, v in log.attrs.items()
+                                if k.startswith("best_")} for s, log in logs.items()}}

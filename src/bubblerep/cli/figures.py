@@ -42,6 +42,10 @@ FIGURES = {
                                                                                "policy"),
                              "bubblerep robustness (rule robustness: results/RUN/robustness/robustness.nc)",
                              single=True),
+    "universal": FigureSpec("universal control: success against R0, the policies and the direct search",
+                            ("grid_success", "map_success", "grid_radius_um", "map_radius_um", "policy", "controller"),
+                            "bubblerep radius-study summary (rule radius_study: results/RUN/universal/universal.nc)",
+                            single=True),
     "fig7": FigureSpec("velocity maps at the case study's points, one input per point", ("velocity", "pa0", "pa1"),
                        "bubblerep velocity-map (rule velocity_map: results/RUN/velocity_maps/point*.nc)"),
 }

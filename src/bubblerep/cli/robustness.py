@@ -1,11 +1,12 @@
-"""``bubblerep robustness``: the nominal and the robust policy under each perturbation (NetCDF, CSV)."""
+"""``bubblerep robustness``: the policies under each perturbation (NetCDF, CSV); ``bubblerep radius-study``:
+the direct search and the policies at each bubble size (universal control)."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
-from .common import add_config_args, env_settings, load_config, write_dataset
+from .common import Parser, add_config_args, env_settings, load_config, write_dataset
 
 
 def _robustness(args: argparse.Namespace) -> int:
@@ -15,14 +16,85 @@ def _robustness(args: argparse.Namespace) -> int:
 
     raw, cfg = load_config(args)
     policies = {"nominal": load_policy(args.nominal), "robust": load_policy(args.robust)}
+    if args.universal:
+        policies["universal"] = load_policy(args.universal)
     training = cfg.robustness.training_ranges(raw)
     ds = robustness(policies, cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.robustness, training,
                     threads=args.threads)
     table = summary_table(ds)
     write_text(args.csv, table.to_csv(index=False, float_format="%.4g"))
     print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
-    print(f"wrote {write_dataset(ds, args.out, 'Robustness of the nominal and the robust policy', raw)}")
+    print(f"wrote {write_dataset(ds, args.out, 'Robustness of the policies', raw)}")
     return 0
+
+
+def _named_policies(specs) -> dict:
+    """NAME=FILE.pt arguments -> name -> policy."""
+    from ..agents.policy import load_policy
+    from ..params import ParameterError
+
+    out = {}
+    for spec in specs or ():
+        name, sep, path = spec.partition("=")
+        if not sep or not name or not path:
+            raise ParameterError(f"--policy {spec!r}: expected NAME=FILE.pt, e.g. universal=models/universal_policy.pt")
+        out[name] = load_policy(path)
+    return out
+
+
+def _radius_map(args: argparse.Namespace) -> int:
+    from ..experiments.radius_study import radius_maps
+
+    raw, cfg = load_config(args)
+    ds = radius_maps(_named_policies(args.policy), cfg.system, cfg.solver, env_settings(cfg, args.threads),
+                     cfg.evaluation, args.radius, cfg.robustness.search_max_steps, threads=args.threads)
+    for name in ds.controller.values:
+        one = ds.sel(controller=name)
+        print(f"R0 = {args.radius:g} um, {name}: success {float(one.success_rate):.3f}, "
+              f"mean steps {float(one.mean_steps):.2f}")
+    print(f"wrote {write_dataset(ds, args.out, f'The direct search and the policies at R0 = {args.radius:g} um', raw)}")
+    return 0
+
+
+def _radius_summary(args: argparse.Namespace) -> int:
+    from ..experiments.radius_study import radius_table, universal_dataset
+    from ..io import load_netcdf, write_text
+
+    raw, cfg = load_config(args)
+    maps = [load_netcdf(path) for path in args.maps]
+    table = radius_table(maps)
+    write_text(args.csv, table.to_csv(index=False, float_format="%.4g"))
+    print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+    ds = universal_dataset(load_netcdf(args.robustness), maps)
+    print(f"wrote {write_dataset(ds, args.out, 'Universal control: the policies and the direct search per R0', raw)}")
+    return 0
+
+
+def _register_radius_study(stages) -> None:
+    study = stages.add_parser("radius-study", help="the direct search and the policies at each bubble size",
+                              description="Universal control (the paper's outlook): at each R0 the direct search "
+                                          "on its own map and every policy on the same cells (map), then the "
+                                          "table and the figure's dataset with the robustness stage (summary).")
+    actions = study.add_subparsers(dest="radius_action", required=True, metavar="ACTION", parser_class=Parser)
+    one = actions.add_parser("map", help="the direct search's map at one R0, every policy on its cells",
+                             epilog="example: bubblerep radius-study map --radius 66 --policy "
+                                    "universal=models/universal_policy.pt --config config/config.yaml --out r66.nc")
+    one.add_argument("--radius", required=True, type=float, metavar="UM", help="the bubble's R0, um")
+    one.add_argument("--policy", action="append", metavar="NAME=FILE.pt",
+                     help="a policy to play on the same cells (repeatable); none: the direct search alone")
+    add_config_args(one)
+    one.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
+    one.add_argument("--out", required=True, metavar="FILE.nc")
+    one.set_defaults(func=_radius_map)
+    summary = actions.add_parser("summary", help="the maps' table, and the figure's dataset",
+                                 epilog="example: bubblerep radius-study summary --maps r*.nc --robustness rob.nc "
+                                        "--config config/config.yaml --csv radius.csv --out universal.nc")
+    summary.add_argument("--maps", required=True, nargs="+", metavar="FILE.nc", help="radius-study map outputs")
+    summary.add_argument("--robustness", required=True, metavar="FILE.nc", help="the robustness stage's dataset")
+    add_config_args(summary)
+    summary.add_argument("--csv", required=True, metavar="FILE.csv", type=Path)
+    summary.add_argument("--out", required=True, metavar="FILE.nc")
+    summary.set_defaults(func=_radius_summary)
 
 
 def register(stages) -> None:
@@ -37,8 +109,10 @@ def register(stages) -> None:
                "models/robust_policy.pt --config config/config.yaml --threads 2 --out rob.nc --csv rob.csv")
     rob.add_argument("--nominal", required=True, metavar="FILE.pt", help="the policy trained on the exact model")
     rob.add_argument("--robust", required=True, metavar="FILE.pt", help="the policy trained with randomisation")
+    rob.add_argument("--universal", metavar="FILE.pt", help="the policy that observes R0 (optional)")
     add_config_args(rob)
     rob.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
     rob.add_argument("--out", required=True, metavar="FILE.nc")
     rob.add_argument("--csv", required=True, metavar="FILE.csv", type=Path)
     rob.set_defaults(func=_robustness)
+    _register_radius_study(stages)

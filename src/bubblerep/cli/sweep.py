@@ -7,8 +7,7 @@ import json
 from pathlib import Path
 
 from ..config import Config
-from ..params import ParameterError
-from .common import Parser, add_config_args, load_config
+from .common import Parser, add_config_args, best_evaluated, install_policy, load_config
 
 
 def _sweep_logs(cfg: Config, results: str, runs=None) -> dict[str, list]:
@@ -54,30 +53,16 @@ def _sweep_figure(args: argparse.Namespace) -> int:
 
 
 def _sweep_case_study(args: argparse.Namespace) -> int:
-    import shutil
-
-    from ..experiments.sweep import pick_case_study_seed
-    from ..io import atomic_path, write_text
-
     raw, cfg = load_config(args)
     sweep = cfg.sweep
     if sweep.case_study_policy == "committed":
         source, selection = Path(args.committed), {"source": "committed", "policy": args.committed}
     else:
-        logs = dict(zip(sweep.seeds_of(sweep.case_study), _sweep_logs(cfg, args.results, [sweep.case_study])[
-            sweep.case_study]))
-        seed = pick_case_study_seed(logs)
-        source = Path(args.results) / sweep.case_study / f"seed{seed}" / "policy.pt"
-        selection = {"source": "trained", "run": sweep.case_study, "seed": seed, "policy": str(source),
-                     "rule": "the seed with the best evaluation during training (success, then fewer steps)",
-                     "best_evaluation": {s: {k.removeprefix("best_"): float(v) for k, v in log.attrs.items()
-                                             if k.startswith("best_")} for s, log in logs.items()}}
-    if not source.is_file():
-        raise ParameterError(f"case-study policy not found: {source}")
-    with atomic_path(args.out, suffix=".pt") as tmp:
-        shutil.copyfile(source, tmp)
-    write_text(Path(args.out).with_suffix(".json"), json.dumps(selection, indent=1) + "\n")
-    print(f"case-study policy: {source} -> {args.out}")
+        seeds = sweep.seeds_of(sweep.case_study)
+        logs = dict(zip(seeds, _sweep_logs(cfg, args.results, [sweep.case_study])[sweep.case_study]))
+        policies = {s: Path(args.results) / sweep.case_study / f"seed{s}" / "policy.pt" for s in seeds}
+        source, selection = best_evaluated(logs, policies, sweep.case_study)
+    install_policy(source, selection, args.out)
     return 0
 
 

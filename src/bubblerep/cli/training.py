@@ -1,4 +1,5 @@
-"""Training and the exported policy: ``train``, ``policy act``, ``policy grid``, ``policy speed``, ``policy card``."""
+"""Training and the exported policy: ``train``, ``policy act``, ``policy grid``, ``policy speed``, ``policy card``,
+``policy select``."""
 
 from __future__ import annotations
 
@@ -10,7 +11,16 @@ from pathlib import Path
 import numpy as np
 
 from ..params import ParameterError
-from .common import Parser, add_config_args, controller_map, env_settings, load_config, write_dataset
+from .common import (
+    Parser,
+    add_config_args,
+    best_evaluated,
+    controller_map,
+    env_settings,
+    install_policy,
+    load_config,
+    write_dataset,
+)
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -122,6 +132,35 @@ def _policy_card(args: argparse.Namespace) -> int:
     return 0
 
 
+def _policy_select(args: argparse.Namespace) -> int:
+    from ..io import load_netcdf
+
+    if args.committed:
+        source, selection = Path(args.committed), {"source": "committed", "policy": args.committed}
+    else:
+        logs = {json.loads(log.attrs["config"])["training"]["seed"]: log for log in map(load_netcdf, args.log)}
+        policies = {seed: Path(path).with_name("policy.pt") for seed, path in zip(logs, args.log)}
+        source, selection = best_evaluated(logs, policies, args.run)
+    install_policy(source, selection, args.out)
+    return 0
+
+
+def _register_select(pol_stages) -> None:
+    select = pol_stages.add_parser(
+        "select", help="choose a run's policy among its seeds: the best evaluation during training, or a shipped one",
+        description="Copies the policy of the seed whose best evaluation during training was best (highest success, "
+                    "then fewest steps; each seed's policy.pt beside its log), or --committed, to OUT; writes "
+                    "OUT.json (what was chosen, why).",
+        epilog="example: bubblerep policy select --run universal --log results/paper/robustness/universal/seed1/"
+               "log.nc results/paper/robustness/universal/seed2/log.nc --out results/paper/universal/policy.pt")
+    source = select.add_mutually_exclusive_group(required=True)
+    source.add_argument("--log", nargs="+", metavar="FILE.nc", help="the seeds' training logs")
+    source.add_argument("--committed", metavar="FILE.pt", help="a shipped policy instead (models/*.pt)")
+    select.add_argument("--run", default="", metavar="NAME", help="the run's name, for the record")
+    select.add_argument("--out", required=True, metavar="FILE.pt", help="the chosen policy; the record: FILE.json")
+    select.set_defaults(func=_policy_select)
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     tr = stages.add_parser(
@@ -195,4 +234,5 @@ def register(stages) -> None:
     card.add_argument("--grid", required=True, metavar="FILE.nc", help="its policy-grid evaluation")
     card.add_argument("--out", required=True, metavar="FILE.json", help="the card; the policy is copied to FILE.pt")
     card.set_defaults(func=_policy_card)
+    _register_select(pol_stages)
 

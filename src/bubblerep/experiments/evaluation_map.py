@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..agents.evaluate import evaluate_pairs, grid_pairs
+from ..agents.evaluate import PairEvaluation, evaluate_pairs, grid_pairs
 from ..controllers import TimedController
 from ..envs.vector_env import BubblePositionVectorEnv
 from ..io import cf
@@ -46,8 +46,7 @@ def evaluation_map(controller, system, solver, env_settings, points: int, max_st
     parts = [evaluate_pairs(timed, env, x0[i:i + chunk], x_target[i:i + chunk], max_steps, gamma=gamma,
                             success_absorbing=success_absorbing) for i in range(0, x0.size, chunk)]
     seconds = time.perf_counter() - start
-    res = type(parts[0])(**{k: np.concatenate([getattr(p, k) for p in parts])
-                            for k in parts[0].__dataclass_fields__})
+    res = PairEvaluation.pooled(parts)
     axis = np.linspace(lo, hi, points)
     shape = (points, points)
     dims = ("x0", "x_target")

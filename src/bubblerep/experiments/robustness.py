@@ -27,12 +27,27 @@ from .runs import Robustness
 PERTURBATIONS = ("radius", "amplitude_error", "position_noise", "combined")
 
 
+def observed_by(policy, env_settings):
+    """The env section a policy is played in: a :class:`~bubblerep.agents.policy.Policy`'s own observation keys.
+
+    Args:
+        policy: a policy file's policy, or any callable observation -> action.
+        env_settings: the ``env`` section.
+
+    Returns:
+        :meth:`Policy.observation_settings` of ``env_settings``, or ``env_settings`` for another callable.
+    """
+    own = getattr(policy, "observation_settings", None)
+    return own(env_settings) if own is not None else env_settings
+
+
 def robustness(policies: Mapping[str, Any], system: System, solver, env_settings, settings: Robustness,
                training: Randomization, threads: int | None = None) -> xr.Dataset:
     """Success and mean steps of each policy under every condition of the robustness stage.
 
     Args:
-        policies: name -> callable observation -> action (bar).
+        policies: name -> callable observation -> action (bar); a :class:`~bubblerep.agents.policy.Policy` is
+            played in an env that builds the observation it was trained on (a universal policy observes R0).
         system, solver, env_settings: the physics, the integrator, the ``env`` section.
         settings: the ``robustness`` section (perturbations, levels, noise seeds, grid).
         training: the robust run's training ranges (the combined condition).
@@ -52,11 +67,11 @@ def robustness(policies: Mapping[str, Any], system: System, solver, env_settings
     success = np.zeros((len(policies), len(conditions)))
     steps = np.full((len(policies), len(conditions)), np.nan)
     radius0 = system.bubble.equilibrium_radius_um
+    observing = [observed_by(policy, env_settings) for policy in policies.values()]
     for j, condition in enumerate(conditions):
-        perturbed = System.from_dict({**system.to_dict(), "bubble": {
-            **system.bubble.to_dict(), "equilibrium_radius_um": radius0 * (1.0 + condition.radius_change)}})
-        env = BubblePositionVectorEnv(1, perturbed, solver, env_settings, randomization=condition.randomization)
+        perturbed = system.with_radius(radius0 * (1.0 + condition.radius_change))
         for i, policy in enumerate(policies.values()):
+            env = BubblePositionVectorEnv(1, perturbed, solver, observing[i], randomization=condition.randomization)
             res = evaluate_pairs(PolicyController(policy), env, x0, x_target, settings.eval_max_steps,
                                  seed=condition.noise_seed)
             success[i, j], steps[i, j] = res.success_rate, res.mean_steps_to_target

@@ -217,14 +217,16 @@ class Condition(NamedTuple):
 
 @dataclass(frozen=True)
 class Robustness(RunSet):
-    """The ``robustness`` section: the robust policy's training run, the perturbation levels, the noise seeds."""
+    """The ``robustness`` section: the robust and the universal policy's training runs, the perturbation levels,
+    the noise seeds, and the radii of the universal control (the direct search's maps, the velocity maps)."""
 
     SECTION: ClassVar[str] = "robustness"
     runs: Mapping[str, Mapping[str, Any]] = free_field(
         default_factory=lambda: Robustness.default_runs(), checked_by="RunSet.from_config",
         doc="run name -> overrides (and its own seeds); default: the robust policy's run")
-    radius_levels: tuple[float, ...] = bounded((-0.1, -0.05, 0.05, 0.1), -0.5, 0.5, lo_open=True,
-                                               doc="relative changes of R0, each evaluated alone (non-zero)")
+    radius_levels: tuple[float, ...] = bounded((-0.1, -0.075, -0.05, -0.025, 0.025, 0.05, 0.075, 0.1), -0.5, 0.5,
+                                               lo_open=True, doc="relative changes of R0, each evaluated alone "
+                                                                 "(non-zero; 0.025 of 60 um: 1.5 um)")
     amplitude_error_levels: tuple[float, ...] = bounded((0.05, 0.1, 0.2), 0.0, 1.0, lo_open=True,
                                                         doc="relative amplitude errors, each alone")
     position_noise_levels: tuple[float, ...] = bounded((0.001, 0.002, 0.005), 0.0, 0.1, lo_open=True, unit="lambda0",
@@ -232,25 +234,45 @@ class Robustness(RunSet):
     noise_seeds: tuple[int, ...] = bounded((1, 2), 0, doc="seeds of each random level")
     robust_run: str = free_field("robust", checked_by="Robustness.__post_init__",
                                  doc="the run whose policy is the robust one; its randomization: the combined level")
+    universal_run: str = free_field("universal", checked_by="Robustness.__post_init__",
+                                    doc="the run whose policy is the universal one (it observes R0)")
+    universal_policy: str = choice("trained", ("trained", "committed"),
+                                   doc="trained: the universal run's best-evaluated seed; committed: "
+                                       "models/universal_policy.pt")
+    search_radii_um: tuple[float, ...] = bounded((54.0, 57.0, 60.0, 63.0, 66.0), 0.0, lo_open=True, unit="um",
+                                                 doc="at each R0: the direct search on its own map, every policy on "
+                                                     "its cells")
+    wide_radii_um: tuple[float, ...] = bounded((45.0, 50.0, 70.0, 75.0, 80.0), 0.0, lo_open=True, unit="um",
+                                               may_be_empty=True,
+                                               doc="more R0 for the universal policy and the direct search only "
+                                                   "(where one frequency pair stops serving)")
+    search_max_steps: int = bounded(15, 1, unit="actions", doc="the step limit on the maps at each R0")
 
     @classmethod
     def default_runs(cls) -> dict[str, dict[str, Any]]:
-        """The robust policy's run: the case-study recipe trained under the combined perturbation.
+        """The robust policy's run (the case-study recipe under the combined perturbation) and the universal
+        policy's (the bubble's size observed, R0 over +-10 %, evaluated at three exact sizes).
 
         Returns:
             run name -> its overrides.
         """
         return {"robust": {"randomization": {"radius_relative_spread": 0.05, "amplitude_error": 0.1,
-                                             "position_noise_over_lambda": 0.002}}}
+                                             "position_noise_over_lambda": 0.002}},
+                "universal": {"env": {"observe_radius": True},
+                              "randomization": {"radius_relative_spread": 0.1, "amplitude_error": 0.1,
+                                                "position_noise_over_lambda": 0.002},
+                              "training": {"eval_radii_um": [54.0, 60.0, 66.0]},
+                              "seeds": [1, 2]}}
 
     def __post_init__(self) -> None:
         super().__post_init__()
         if 0.0 in self.radius_levels:
             raise ParameterError(f"robustness.radius_levels = {list(self.radius_levels)}: 0 is the nominal condition")
         _distinct("robustness.noise_seeds", self.noise_seeds)
-        if self.robust_run not in self.runs:
-            raise ParameterError(f"robustness.robust_run = {self.robust_run!r} is not one of its runs: "
-                                 f"{', '.join(self.runs)}")
+        for key in ("robust_run", "universal_run"):
+            if getattr(self, key) not in self.runs:
+                raise ParameterError(f"robustness.{key} = {getattr(self, key)!r} is not one of its runs: "
+                                     f"{', '.join(self.runs)}")
 
     def training_ranges(self, config: Mapping[str, Any]) -> Randomization:
         """The robust run's randomisation: the combined condition.

@@ -1,4 +1,4 @@
-"""Robustness: success against the level of each perturbation, the nominal and the robust policy."""
+"""Robustness: success against the level of each perturbation, per policy (nominal, robust, universal)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,8 @@ from .style import new_figure, styled
 PANELS = (("radius", "bubble radius R0: relative change"), ("amplitude_error", "amplitude error (half-width)"),
           ("position_noise", "position noise, std ($\\lambda_0$)"), ("combined", "all at the training ranges"))
 POLICY_STYLES = {"nominal": ("0.35", "o", "nominal policy (exact model)"),
-                 "robust": ("#c0392b", "s", "robust policy (randomised training)")}
+                 "robust": ("#c0392b", "s", "robust policy (randomised training)"),
+                 "universal": ("#2471a3", "D", "universal policy (observes R0)")}
 
 
 def _levels(ds, policy, perturbation):

@@ -1,0 +1,101 @@
+"""Universal control: the radius study (the direct search and the policies per R0), its dataset and figure,
+the universal policy in the robustness stage, and the choice among its seeds."""
+
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from bubblerep.agents.ddpg import DDPG
+from bubblerep.agents.policy import export_policy, load_policy
+from bubblerep.agents.settings import DDPGSettings
+from bubblerep.envs.settings import EnvSettings
+from bubblerep.experiments.radius_study import radius_maps, radius_table, universal_dataset
+from bubblerep.experiments.robustness import robustness
+from bubblerep.experiments.runs import Robustness
+from bubblerep.experiments.settings import EvaluationSettings
+from bubblerep.params import ParameterError, Solver, System
+
+SEARCH = EvaluationSettings(search_candidates=2, search_map_points=3)
+SMALL = {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [-0.05, 0.05], "amplitude_error_levels": [0.2],
+         "position_noise_levels": [0.004], "noise_seeds": [1]}
+
+
+def _policy(tmp_path, name, observe_radius):
+    """An untrained policy file with the config of its env (what the pipeline's policies record)."""
+    agent = DDPG(DDPGSettings(hidden_layers=(4,)), 4 if observe_radius else 3, 2, [0.0, 0.0], [1.0, 1.0],
+                 torch.device("cpu"))
+    return load_policy(export_policy(agent, tmp_path / f"{name}.pt", {"config": {"env": {
+        "observe_radius": observe_radius}}}))
+
+
+def test_the_universal_policy_sees_r0_where_the_nominal_one_sees_positions_only(tmp_path):
+    nominal, universal = _policy(tmp_path, "nominal", False), _policy(tmp_path, "universal", True)
+    paper = EnvSettings()
+    assert not nominal.observation_settings(paper).observe_radius
+    assert universal.observation_settings(paper).observe_radius
+    assert universal.observation_settings(paper).x_max_over_lambda == paper.x_max_over_lambda  # the window kept
+    ds = robustness({"nominal": nominal, "universal": universal}, System(), Solver(), EnvSettings(),
+                    Robustness.from_config(SMALL, {}), Robustness.from_config(SMALL, {}).training_ranges({}),
+                    threads=1)
+    assert list(ds.policy.values) == ["nominal", "universal"] and np.isfinite(ds.success.values).all()
+
+
+def test_each_radius_map_holds_the_direct_search_first_and_the_policies_on_its_cells(tmp_path):
+    policies = {"universal": _policy(tmp_path, "universal", True)}
+    maps = [radius_maps(policies, System(), Solver(), EnvSettings(), SEARCH, r, 2, threads=1) for r in (66.0, 54.0)]
+    assert list(maps[0].controller.values) == ["direct_search", "universal"]
+    assert maps[0].steps.shape == (2, 3, 3) and maps[0].attrs == {"radius_um": 66.0, "max_steps": 2}
+    # the diagonal starts on its target: the direct search holds it there in one step
+    assert (maps[0].success.sel(controller="direct_search").values[[0, 1, 2], [0, 1, 2]] == 1).all()
+    table = radius_table(maps)
+    assert list(table.radius_um) == [54.0, 54.0, 66.0, 66.0]  # sorted by R0, the direct search first
+    search = table[table.controller == "direct_search"]
+    assert (search.steps_over_direct_search == 1.0).all()
+    assert table.success.between(0, 1).all()
+
+
+def test_the_universal_dataset_and_its_figure(tmp_path):
+    from bubblerep.plots import universal
+
+    nominal, universal_policy = _policy(tmp_path, "nominal", False), _policy(tmp_path, "universal", True)
+    settings = Robustness.from_config(SMALL, {})
+    rob = robustness({"nominal": nominal, "universal": universal_policy}, System(), Solver(), EnvSettings(), settings,
+                     settings.training_ranges({}), threads=1)
+    maps = [radius_maps({"universal": universal_policy, **({"nominal": nominal} if r == 60.0 else {})}, System(),
+                        Solver(), EnvSettings(), SEARCH, r, 2, threads=1) for r in (57.0, 60.0, 80.0)]
+    ds = universal_dataset(rob, maps)
+    np.testing.assert_allclose(ds.grid_radius_um.values, [57.0, 60.0, 63.0])  # 60 (1 -/+ 0.05)
+    assert list(ds.controller.values) == ["direct_search", "universal", "nominal"]
+    assert np.isnan(ds.map_success.sel(controller="nominal", map_radius_um=80.0))  # it did not play there
+    fig = universal.plot(ds)
+    assert len(fig.axes) == 2 and fig.axes[1].get_xlim()[1] >= 80.0
+
+
+def test_policy_select_takes_the_best_evaluated_seed_or_the_committed_one(tmp_path, capsys):
+    import xarray as xr
+
+    from bubblerep.cli import main
+
+    logs = []
+    for seed, success in ((1, 0.8), (2, 0.9)):
+        folder = tmp_path / f"seed{seed}"
+        folder.mkdir()
+        export_policy(DDPG(DDPGSettings(hidden_layers=(4,)), 3, 2, [0, 0], [1, 1], torch.device("cpu")),
+                      folder / "policy.pt", {"seed": seed})
+        xr.Dataset(attrs={"config": json.dumps({"training": {"seed": seed}}), "best_success": success,
+                          "best_mean_steps": 5.0}).to_netcdf(folder / "log.nc")
+        logs.append(str(folder / "log.nc"))
+    assert main(["policy", "select", "--run", "universal", "--log", *logs, "--out", str(tmp_path / "u.pt")]) == 0
+    selection = json.loads((tmp_path / "u.json").read_text())
+    assert selection["seed"] == 2 and load_policy(tmp_path / "u.pt").spec["metadata"] == {"seed": 2}
+    assert main(["policy", "select", "--committed", str(tmp_path / "seed1" / "policy.pt"), "--out",
+                 str(tmp_path / "c.pt")]) == 0
+    assert json.loads((tmp_path / "c.json").read_text())["source"] == "committed"
+
+
+def test_the_universal_run_must_be_a_run_of_the_section():
+    with pytest.raises(ParameterError, match="universal_run"):
+        Robustness.from_config({"universal_run": "other"}, {})
+    assert Robustness.from_config({}, {}).runs["universal"]["env"] == {"observe_radius": True}
