@@ -33,6 +33,7 @@ nav:
       - Evaluation: results/evaluation.md
       - Velocity maps: results/velocity-maps.md
       - Robust control: results/robustness.md
+      - Universal control: results/universal.md
       - Claims: results/claims.md
       - The paper run and stage times: results/paper-run.md
       - Benchmarks: results/benchmarks.md

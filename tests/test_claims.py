@@ -60,9 +60,11 @@ def constructed(tmp_path):
                   "optimum_pa1_bar": [0.0, 0.8], "agent_over_optimum": [0.97, 0.5]}).to_csv(
         results / "velocity_maps" / "summary.csv", index=False)
     (results / "robustness").mkdir()
-    pd.DataFrame({"policy": ["nominal", "nominal", "robust", "robust"], "perturbation": ["nominal", "combined"] * 2,
-                  "level": [0.0, 1.0] * 2, "success_mean": [0.98, 0.7, 0.97, 0.93],
-                  "success_min": [0.98, 0.68, 0.97, 0.9], "success_max": [0.98, 0.72, 0.97, 0.95]}).to_csv(
+    pd.DataFrame({"policy": ["nominal", "nominal", "robust", "robust", "universal", "universal", "universal"],
+                  "perturbation": ["nominal", "combined"] * 2 + ["nominal", "radius", "radius"],
+                  "level": [0.0, 1.0] * 2 + [0.0, -0.1, 0.1], "success_mean": [0.98, 0.7, 0.97, 0.93, 0.99, 0.96, 0.94],
+                  "success_min": [0.98, 0.68, 0.97, 0.9, 0.99, 0.96, 0.94],
+                  "success_max": [0.98, 0.72, 0.97, 0.95, 0.99, 0.96, 0.94]}).to_csv(
         results / "robustness" / "summary.csv", index=False)
     bench.mkdir(parents=True)
     (bench / "policy_inference.json").write_text(json.dumps({"single_obs_ms": 0.05}))
@@ -102,6 +104,9 @@ def test_every_verdict_path(tmp_path):
     assert verdict["journal version: the RL agent performs well under domain randomisation"] == REPRODUCED
     assert table.loc["journal version: the RL agent performs well under domain randomisation", "ours"] == \
         "robust policy 93.0% (seeds 90.0%-95.0%); the nominal policy 70.0%"
+    outlook = [c.claim for c in CLAIMS if c.claim.startswith("outlook")][0]
+    assert verdict[outlook] == DIFFERS  # 94 % at +10 %: below 95 %
+    assert table.loc[outlook, "ours"] == "universal policy 94.0%-99.0% over 3 sizes (worst at R0 x 1.1)"
     assert verdict["policy inference: 1.2 ms per decision (GPU, with transfer)"] == REPRODUCED
     assert verdict["a 256 × 256 direct-search map takes 4-5 s (GTX 1070)"] == DIFFERS
     md = markdown_table(evaluate_claims(results, bench, repo)).splitlines()

@@ -146,5 +146,5 @@ def test_the_pipeline_page_has_a_row_for_every_target():
 
     rows = set(re.findall(r"^\| `(\w+)`", (ROOT / "docs" / "pipeline.md").read_text(), flags=re.M))
     targets = {"all", "fig1", "fig2", "fig5", "fig6", "fig7", "sweep_summary", "case_study_policy", "controllers_table",
-               "velocity_summary", "claims", "robustness", "sweep_statistics", "learning_ablation"}
+               "velocity_summary", "claims", "robustness", "universal", "sweep_statistics", "learning_ablation"}
     assert targets <= rows, sorted(targets - rows)

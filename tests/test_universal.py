@@ -99,3 +99,30 @@ def test_the_universal_run_must_be_a_run_of_the_section():
     with pytest.raises(ParameterError, match="universal_run"):
         Robustness.from_config({"universal_run": "other"}, {})
     assert Robustness.from_config({}, {}).runs["universal"]["env"] == {"observe_radius": True}
+
+
+def test_a_velocity_map_from_rest_at_another_radius_and_its_figure(tmp_path):
+    from bubblerep.cli import main
+    from bubblerep.io import load_netcdf
+    from bubblerep.plots import universal_velocity
+
+    _policy(tmp_path, "universal", True)
+    config = '{"velocity_map": {"pa0_points": 2, "pa1_points": 2, "backend": "cpu"}}'
+    outs = []
+    for radius in (66.0, 54.0):
+        outs.append(tmp_path / f"v{radius:g}.nc")
+        assert main(["velocity-map", "--from-rest", "0.05", "--policy", str(tmp_path / "universal.pt"), "--radius",
+                     str(radius), "--config-json", config, "--threads", "1", "--no-progress", "--out",
+                     str(outs[-1])]) == 0
+    maps = [load_netcdf(p) for p in outs]
+    assert [ds.attrs["radius_um"] for ds in maps] == [66.0, 54.0]
+    np.testing.assert_array_equal(maps[0].attrs["state"], [1.0, 0.0, 0.05, 0.0, 0.0, Solver().h_init_cycles])
+    assert not np.array_equal(maps[0].velocity.values, maps[1].velocity.values)  # another bubble, other physics
+    titles = [ax.get_title(loc="left") for ax in universal_velocity.plot(maps).axes if ax.get_title(loc="left")]
+    assert titles[0].startswith("$R_0$ = 54 µm") and titles[1].startswith("$R_0$ = 66 µm")
+
+
+def test_from_rest_needs_the_policy_whose_action_is_drawn(tmp_path):
+    from bubblerep.cli import main
+
+    assert main(["velocity-map", "--from-rest", "0.05", "--out", str(tmp_path / "v.nc")]) == 2

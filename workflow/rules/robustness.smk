@@ -154,7 +154,52 @@ use rule fig1 as universal_figure with:
         **figure_params("universal", "plots.universal"),
 
 
+# the one-step velocity maps from rest at the case study's start, at each R0 of the training range
+SEARCH_RADII = [f"{r:g}" for r in ROBUSTNESS.search_radii_um]
+
+
+rule radius_velocity_map:
+    message:
+        "Universal control at R0 = {wildcards.radius} um: one step from rest at every (PA0, PA1)"
+    input:
+        rules.universal_policy.output.policy,
+    output:
+        f"{UNIVERSAL_RESULTS}/velocity_{{radius}}um.nc",
+    log:
+        logs("universal/velocity_{radius}um"),
+    benchmark:
+        benchmarks("universal/velocity_{radius}um")
+    wildcard_constraints:
+        radius="|".join(map(re.escape, SEARCH_RADII)),
+    threads: 2
+    resources:
+        mem_mb=MEM_MB["velocity_map"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "velocity_map"),
+        source=stage_source("velocity_maps", "experiments.velocity_map", "agents.policy"),
+        x0=SETTINGS.evaluation.case_x0_over_lambda,
+    shell:
+        "{BUBBLEREP} velocity-map --from-rest {params.x0} --policy {input} --radius {wildcards.radius} "
+        "--config-json {params.config:q} --threads {threads} --no-progress --out {output} > {log} 2>&1"
+
+
+use rule fig1 as universal_velocity_figure with:
+    message:
+        "Figure: universal control, the one-step velocity maps from rest at each R0"
+    input:
+        expand(rules.radius_velocity_map.output, radius=SEARCH_RADII),
+    output:
+        figure_outputs("universal_velocity", "universal_velocity", "Robustness"),
+    log:
+        logs("universal_velocity_figure"),
+    benchmark:
+        benchmarks("universal_velocity_figure")
+    params:
+        **figure_params("universal_velocity", "plots.universal_velocity"),
+
+
 rule universal:
     input:
         rules.radius_study.output,
         rules.universal_figure.output,
+        rules.universal_velocity_figure.output,

@@ -46,6 +46,9 @@ FIGURES = {
                             ("grid_success", "map_success", "grid_radius_um", "map_radius_um", "policy", "controller"),
                             "bubblerep radius-study summary (rule radius_study: results/RUN/universal/universal.nc)",
                             single=True),
+    "universal_velocity": FigureSpec(
+        "universal control: one-step velocity maps from rest, one input per R0", ("velocity", "pa0", "pa1"),
+        "bubblerep velocity-map --from-rest (rule radius_velocity_map: results/RUN/universal/velocity_*um.nc)"),
     "fig7": FigureSpec("velocity maps at the case study's points, one input per point", ("velocity", "pa0", "pa1"),
                        "bubblerep velocity-map (rule velocity_map: results/RUN/velocity_maps/point*.nc)"),
 }

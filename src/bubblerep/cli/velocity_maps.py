@@ -1,4 +1,5 @@
-"""The velocity maps (Fig. 7): ``velocity-map`` per case-study point, ``velocity-summary``."""
+"""The velocity maps (Fig. 7): ``velocity-map`` per case-study point (or from rest at one R0, universal
+control), ``velocity-summary``."""
 
 from __future__ import annotations
 
@@ -8,26 +9,56 @@ from ..params import ParameterError
 from .common import add_config_args, load_config, write_dataset
 
 
-def _velocity_map(args: argparse.Namespace) -> int:
+def _case_point(args, cfg):
+    """(state, the agent's action, target, cycles per step, title) at a case-study point."""
     from ..experiments.evaluation import case_episode
-    from ..experiments.velocity_map import velocity_map, velocity_summary
     from ..io import load_netcdf
 
-    raw, cfg = load_config(args)
-    settings = cfg.velocity_map if args.backend is None else type(cfg.velocity_map).from_dict(
-        {**cfg.velocity_map.to_dict(), "backend": args.backend})
     case = load_netcdf(args.case_study)
-    if not 1 <= args.point <= case.sizes["point"]:
+    if args.point is None or not 1 <= args.point <= case.sizes["point"]:
         raise ParameterError(f"--point = {args.point} must be in [1, {case.sizes['point']}] (the case study's points)")
     point, episode = case.sel(point=args.point), case_episode(case)
-    ds = velocity_map(cfg.system, cfg.solver, point.point_state.values, point.point_action.values,
-                      episode.x_target, episode.step_cycles, settings,
-                      threads=args.threads, progress=not args.no_progress)
+    return (point.point_state.values, point.point_action.values, episode.x_target, episode.step_cycles,
+            f"point {args.point}", f"Velocity map at case-study point {args.point} (Fig. 7)")
+
+
+def _from_rest(args, cfg):
+    """(state, the policy's action, target, cycles per step, title) from rest at --from-rest, toward the case
+    study's target."""
+    import numpy as np
+
+    from ..agents.policy import load_policy
+
+    if not args.policy:
+        raise ParameterError("--from-rest needs --policy: the policy whose action at rest is the agent's")
+    policy, x0 = load_policy(args.policy), args.from_rest
+    target, radius = cfg.evaluation.case_x_target_over_lambda, cfg.system.bubble.equilibrium_radius_um
+    obs = policy.observation_settings(cfg.env).observe(target, x0, x0, radius)
+    state = np.array([1.0, 0.0, x0, 0.0, 0.0, cfg.solver.h_init_cycles])
+    return (state, policy(obs), target, cfg.env.step_cycles, f"R0 = {radius:g} um from rest",
+            f"Velocity map from rest at {x0:g} lambda0, R0 = {radius:g} um")
+
+
+def _velocity_map(args: argparse.Namespace) -> int:
+    from ..config import validate_config
+    from ..experiments.velocity_map import velocity_map, velocity_summary
+
+    raw, cfg = load_config(args)
+    if args.radius is not None:
+        raw = {**raw, "bubble": {**(raw.get("bubble") or {}), "equilibrium_radius_um": args.radius}}
+        cfg = validate_config(raw)
+    settings = cfg.velocity_map if args.backend is None else type(cfg.velocity_map).from_dict(
+        {**cfg.velocity_map.to_dict(), "backend": args.backend})
+    state, action, target, cycles, where, title = (_case_point if args.case_study else _from_rest)(args, cfg)
+    ds = velocity_map(cfg.system, cfg.solver, state, action, target, cycles, settings, threads=args.threads,
+                      progress=not args.no_progress)
+    if not args.case_study:
+        ds.attrs["radius_um"] = cfg.system.bubble.equilibrium_radius_um
     s = velocity_summary(ds)
-    print(f"point {args.point}: {s.cells} cells on {s.backend} ({s.device}) in {s.compute_seconds:.1f} s; optimum "
+    print(f"{where}: {s.cells} cells on {s.backend} ({s.device}) in {s.compute_seconds:.1f} s; optimum "
           f"{list(s.optimum_pa_bar)} bar, agent {list(s.agent_pa_bar)} bar; velocity {s.optimum_velocity:.3e} vs "
           f"{s.agent_velocity:.3e} lambda0/cycle; {s.failed} failed")
-    print(f"wrote {write_dataset(ds, args.out, f'Velocity map at case-study point {args.point} (Fig. 7)', raw)}")
+    print(f"wrote {write_dataset(ds, args.out, title, raw)}")
     return 0
 
 
@@ -45,13 +76,19 @@ def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     vm = stages.add_parser(
         "velocity-map", help="Fig. 7 data: one-step velocity over a PA0 x PA1 grid from a case-study point",
-        description="From the state of a case-study point (bubblerep evaluate case-study), integrate one "
-                    "environment step at every (PA0, PA1) of the velocity_map grid, on the CPU threads or on a "
-                    "CUDA GPU (velocity_map.backend); the agent's own action is simulated too.",
-        epilog="example: bubblerep velocity-map --case-study case.nc --point 1 --threads 2 --out point1.nc")
+        description="From the state of a case-study point (bubblerep evaluate case-study), or from rest at a "
+                    "position with a policy's action there (--from-rest, --policy), integrate one environment "
+                    "step at every (PA0, PA1) of the velocity_map grid, on the CPU threads or on a CUDA GPU "
+                    "(velocity_map.backend); the agent's own action is simulated too.",
+        epilog="example: bubblerep velocity-map --case-study case.nc --point 1 --threads 2 --out point1.nc; "
+               "bubblerep velocity-map --from-rest 0.05 --policy models/universal_policy.pt --radius 66 --out r66.nc")
     add_config_args(vm)
-    vm.add_argument("--case-study", required=True, metavar="CASE.nc")
-    vm.add_argument("--point", type=int, required=True, metavar="K", help="the point, 1-4")
+    start = vm.add_mutually_exclusive_group(required=True)
+    start.add_argument("--case-study", metavar="CASE.nc", help="the case study's output (with --point)")
+    start.add_argument("--from-rest", type=float, metavar="X0", help="start at rest at x0/lambda0 (with --policy)")
+    vm.add_argument("--point", type=int, metavar="K", help="the case-study point, 1-4")
+    vm.add_argument("--policy", metavar="FILE.pt", help="with --from-rest: the policy whose action is the agent's")
+    vm.add_argument("--radius", type=float, metavar="UM", help="the bubble's R0, um (default: the config's)")
     vm.add_argument("--threads", type=int, metavar="N", help="CPU threads (cpu backend)")
     vm.add_argument("--backend", choices=("auto", "cpu", "cuda"), help="override velocity_map.backend")
     vm.add_argument("--no-progress", action="store_true", help="no progress bar")

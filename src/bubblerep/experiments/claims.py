@@ -138,6 +138,16 @@ def _robust(table):
             f"{beside}", robust.success_mean >= 0.9)
 
 
+def _universal(table):
+    """The universal policy at every exact R0 of the robustness stage (its training range, R0 (1 +- 10 %))."""
+    rows = table[(table.policy == "universal") & table.perturbation.isin(["nominal", "radius"])]
+    if rows.empty:
+        raise KeyError("universal")
+    worst = rows.loc[rows.success_mean.idxmin()]
+    return (f"universal policy {rows.success_mean.min():.1%}-{rows.success_mean.max():.1%} over {len(rows)} sizes "
+            f"(worst at R0 x {1 + worst.level:g})", bool(rows.success_mean.min() >= 0.95))
+
+
 CLAIMS = [
     Claim("resonance radius at f0 = 25 kHz", "131 µm", "within 1 µm", "linear_theory.nc",
           lambda d: (f"{d.resonance_radius.values[0]:.1f} µm", abs(d.resonance_radius.values[0] - 131) <= 1)),
@@ -213,6 +223,9 @@ CLAIMS = [
     Claim("journal version: the RL agent performs well under domain randomisation", "robust",
           "the robust policy's success under all perturbations at its training ranges >= 90 %",
           "robustness/summary.csv", _robust),
+    Claim("outlook: 'to develop universal control one can extend the observation vector with an equilibrium "
+          "bubble size'", "proposed, not done", "the universal policy (R0 observed) >= 95 % of the grid at every "
+          "R0 of its training range", "robustness/summary.csv", _universal),
     Claim("policy inference: 1.2 ms per decision (GPU, with transfer)", "1.2 ms", "ours at most 1.2 ms (CPU)",
           "benchmarks/policy_inference.json",
           lambda r: (f"{r['single_obs_ms']:.3f} ms (one observation, one CPU thread)", r["single_obs_ms"] <= 1.2)),

@@ -16,11 +16,29 @@ from .style import new_figure, styled
 @styled
 def plot(maps: Sequence[xr.Dataset]) -> Figure:
     """``maps``: the velocity maps of points 1, 2, ... (``velocity_map`` Datasets), in order."""
+    titles = []
+    for k, ds in enumerate(maps, start=1):
+        summary = velocity_summary(ds)
+        titles.append(f"point {k}: $x/\\lambda_0$ = {summary.x_over_lambda:.3f} → {summary.x_target:g}")
+    return velocity_maps_figure(maps, titles, agent="agent")
+
+
+def velocity_maps_figure(maps: Sequence[xr.Dataset], titles: Sequence[str], agent: str) -> Figure:
+    """Velocity maps side by side, two to a row: the optimum in black, the policy's action in green.
+
+    Args:
+        maps: ``velocity_map`` Datasets.
+        titles: one per map.
+        agent: the policy's name in the legends.
+
+    Returns:
+        the figure.
+    """
     cols = min(2, len(maps))
     rows = -(-len(maps) // cols)
     fig = new_figure(3.6 * cols + 0.6, 3.3 * rows)
     axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
-    for k, (ax, ds) in enumerate(zip(axes, maps), start=1):
+    for ax, ds, title in zip(axes, maps, titles):
         v = 1e3 * ds.velocity.values.T  # rows: pa1; in 1e-3 lambda0 per cycle
         finite = v[np.isfinite(v)]
         lo, hi = (finite.min(), finite.max()) if finite.size else (-1.0, 1.0)
@@ -30,15 +48,13 @@ def plot(maps: Sequence[xr.Dataset]) -> Figure:
         bar = fig.colorbar(image, ax=ax, shrink=0.85)
         bar.set_label("velocity, $10^{-3}\\,\\lambda_0$/cycle")
         summary = velocity_summary(ds)
-        opt, agent = summary.optimum_pa_bar, summary.agent_pa_bar
         unit = "$10^{-3}\\,\\lambda_0$/cycle"
         # the optimum often lies on the square's edge (1 bar, 0 bar): drawn over the axes, not clipped by them
-        ax.plot(*opt, "o", color="k", ms=6, clip_on=False, zorder=5,
+        ax.plot(*summary.optimum_pa_bar, "o", color="k", ms=6, clip_on=False, zorder=5,
                 label=f"optimum: {1e3 * summary.optimum_velocity:.2f} {unit}")
-        ax.plot(*agent, "o", color="#2ecc71", mec="k", mew=0.5, ms=6, clip_on=False, zorder=5,
-                label=f"agent: {1e3 * summary.agent_velocity:.2f} {unit}")
-        x, target = summary.x_over_lambda, summary.x_target
-        ax.set_title(f"point {k}: $x/\\lambda_0$ = {x:.3f} → {target:g}", loc="left")
+        ax.plot(*summary.agent_pa_bar, "o", color="#2ecc71", mec="k", mew=0.5, ms=6, clip_on=False, zorder=5,
+                label=f"{agent}: {1e3 * summary.agent_velocity:.2f} {unit}")
+        ax.set_title(title, loc="left")
         ax.set_xlabel("$P_{A0}$, bar")
         ax.set_ylabel("$P_{A1}$, bar")
         ax.legend(loc="upper left", fontsize=6, framealpha=0.7, frameon=True)
