@@ -327,6 +327,7 @@ def test_universal_control_trains_its_seeds_picks_one_and_maps_every_radius(work
     rest = load_netcdf(results / "universal" / "velocity_57um.nc")
     assert rest.attrs["radius_um"] == 57.0 and rest.velocity.shape == (3, 2)
     assert (workdir / "figures" / "tiny" / "universal_velocity.png").stat().st_size > 1000
+    assert (workdir / "figures" / "tiny" / "universal_budget.png").stat().st_size > 1000
 
 
 def test_retraining_another_sweep_run_reruns_no_evaluation(workdir):

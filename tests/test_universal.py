@@ -126,3 +126,22 @@ def test_from_rest_needs_the_policy_whose_action_is_drawn(tmp_path):
     from bubblerep.cli import main
 
     assert main(["velocity-map", "--from-rest", "0.05", "--out", str(tmp_path / "v.nc")]) == 2
+
+
+def test_the_budget_figure_draws_each_radius_of_each_seed():
+    from bubblerep.agents.settings import TrainingSettings
+    from bubblerep.agents.train import train
+    from bubblerep.envs import vector_from_config
+    from bubblerep.plots import universal_budget
+
+    logs = []
+    for seed in (1, 2):
+        env = vector_from_config(1, {"env": {"observe_radius": True}, "randomization": {"radius_relative_spread": 0.1}})
+        settings = TrainingSettings(total_env_steps=16, learning_starts=8, eval_every_env_steps=8, eval_grid_points=2,
+                                    eval_max_steps=1, eval_radii_um=(54.0, 66.0), seed=seed)
+        log = train(env, DDPGSettings(hidden_layers=(4,), batch_size=4), settings, progress=False).log
+        log.attrs["config"] = json.dumps({"training": {"seed": seed}})  # what the train command records
+        logs.append(log)
+    labels = [line.get_label() for line in universal_budget.plot(logs).axes[0].lines if "seed" in line.get_label()]
+    assert labels == ["$R_0$ = 54 µm, seed 1", "$R_0$ = 66 µm, seed 1", "$R_0$ = 54 µm, seed 2",
+                      "$R_0$ = 66 µm, seed 2"]

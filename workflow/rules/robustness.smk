@@ -198,8 +198,24 @@ use rule fig1 as universal_velocity_figure with:
         **figure_params("universal_velocity", "plots.universal_velocity"),
 
 
+use rule fig1 as universal_budget_figure with:
+    message:
+        "Figure: universal control's budget, success at each R0 against training steps"
+    input:
+        UNIVERSAL_LOGS,
+    output:
+        figure_outputs("universal_budget", "universal_budget", "Robustness"),
+    log:
+        logs("universal_budget_figure"),
+    benchmark:
+        benchmarks("universal_budget_figure")
+    params:
+        **figure_params("universal_budget", "plots.universal_budget"),
+
+
 rule universal:
     input:
         rules.radius_study.output,
         rules.universal_figure.output,
         rules.universal_velocity_figure.output,
+        rules.universal_budget_figure.output,

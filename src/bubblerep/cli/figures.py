@@ -46,6 +46,10 @@ FIGURES = {
                             ("grid_success", "map_success", "grid_radius_um", "map_radius_um", "policy", "controller"),
                             "bubblerep radius-study summary (rule radius_study: results/RUN/universal/universal.nc)",
                             single=True),
+    "universal_budget": FigureSpec(
+        "universal control's budget: eval success at each R0 against training steps, one input per seed",
+        ("eval_success_by_radius", "eval_step", "eval_radius_um"),
+        "bubblerep train with training.eval_radii_um (rule train: results/RUN/robustness/universal/seed*/log.nc)"),
     "universal_velocity": FigureSpec(
         "universal control: one-step velocity maps from rest, one input per R0", ("velocity", "pa0", "pa1"),
         "bubblerep velocity-map --from-rest (rule radius_velocity_map: results/RUN/universal/velocity_*um.nc)"),
