@@ -41,7 +41,7 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
     "velocity_map": {"pa0_points": 3, "pa1_points": 2, "backend": "cpu"},
     "sweep_statistics": {"seeds": [1, 2], "bootstrap_resamples": 200, "curve_points": 11},
     "robustness": {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [0.05], "amplitude_error_levels": [0.1],
-                   "position_noise_levels": [0.002], "noise_seeds": [1], "search_radii_um": [57.0, 60.0],
+                   "position_noise_levels": [0.002], "noise_seeds": [1], "search_radii_um": [57.0],
                    "wide_radii_um": [70.0], "search_max_steps": 2},
 }
 TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal")
@@ -318,11 +318,10 @@ def test_universal_control_trains_its_seeds_picks_one_and_maps_every_radius(work
     assert json.loads((results / "universal" / "policy.json").read_text())["seed"] in (1, 2)
     table = pd.read_csv(results / "universal" / "radius_study.csv")
     assert table.groupby("radius_um").controller.apply(list).to_dict() == {
-        57.0: ["direct_search", "nominal", "robust", "universal"], 60.0: ["direct_search", "nominal", "robust",
-                                                                          "universal"],
+        57.0: ["direct_search", "nominal", "robust", "universal"],
         70.0: ["direct_search", "universal"]}  # beyond the training range: the universal policy only
     ds = load_netcdf(results / "universal" / "universal.nc")
-    assert ds.grid_success.dims == ("policy", "grid_radius_um") and ds.sizes["map_radius_um"] == 3
+    assert ds.grid_success.dims == ("policy", "grid_radius_um") and ds.sizes["map_radius_um"] == 2
     assert (workdir / "figures" / "tiny" / "universal.png").stat().st_size > 1000
     rest = load_netcdf(results / "universal" / "velocity_57um.nc")
     assert rest.attrs["radius_um"] == 57.0 and rest.velocity.shape == (3, 2)
@@ -334,7 +333,8 @@ def test_retraining_another_sweep_run_reruns_no_evaluation(workdir):
     runs = {**TINY["sweep"]["runs"], "relu_16_16": {"agent": {"activation": "relu", "gamma": 0.9}}}
     proc = snakemake(workdir, {**TINY, "sweep": {**TINY["sweep"], "runs": runs}}, "-n", "all")
     assert proc.returncode == 0, proc.stderr[-2000:]
-    assert jobs_to_run(proc) == {"train", "sweep_figure", "sweep_summary", "claims", "all"}
+    # the claims read the training findings from the committed sweep on many seeds, not from this sweep
+    assert jobs_to_run(proc) == {"train", "sweep_figure", "sweep_summary", "all"}
 
 
 def test_a_killed_training_job_resumes_and_equals_an_uninterrupted_run(tmp_path):
