@@ -34,7 +34,7 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
     "sweep": {"runs": {"relu_8": {"agent": {"hidden_layers": [8], "activation": "relu"}},
                        "relu_16_16": {"agent": {"activation": "relu"}},
                        "tanh_16_16": {"agent": {"activation": "tanh"}, "seeds": [1, 2]}},
-              "case_study": "tanh_16_16"},
+              "case_study": "tanh_16_16", "eval_grid_points": 2, "eval_max_steps": 2},
     "evaluation": {"map_points": 2, "max_steps": 2, "push_pa_start_bar": 0.14, "push_pa_stop_bar": 0.2,
                    "push_pa_steps": 2, "push_max_steps": 2, "search_candidates": 2, "search_map_points": 2,
                    "case_max_steps": 3},
