@@ -6,7 +6,8 @@ then makes ``N * updates_per_env_step`` gradient updates once ``learning_starts`
 environment steps of uniform random actions are collected. With
 ``eval_every_env_steps`` the deterministic policy is evaluated on a fixed grid of
 (x0, x_T) pairs (success, steps, critic estimate against the Monte-Carlo return,
-the actions it picks) and the best policy so far is kept. Everything random
+the actions it picks; with ``eval_radii_um`` at each of those exact bubble sizes) and the
+best policy so far is kept. Everything random
 draws from one seed; a checkpoint holds all state (networks, optimizers,
 buffer, random generators, the environments' simulation state, the log), so
 that N steps, a resume and M more steps equal N + M steps straight through.
