@@ -47,3 +47,20 @@ def test_a_policy_doing_nothing_succeeds_only_on_the_diagonal_and_its_perturbed_
     np.testing.assert_allclose(ds.radius_um.values[:3], [60.0, 57.0, 63.0])
     table = summary_table(ds)
     assert len(table) == 2 * 6 and (table.loc[table.perturbation == "combined", "noise_seeds"] == 2).all()
+
+
+def test_the_packing_model_ranks_the_paper_configs_jobs_as_the_paper_run_measured_them():
+    from bubblerep.config import read_config
+    from bubblerep.experiments.runs import expected_core_minutes
+    from bubblerep.params import results_only
+
+    raw = results_only(read_config("config/config.yaml"))
+    cfg = validate_config(raw)
+    sweep = {run: expected_core_minutes(cfg.sweep.run_config(raw, run, 1)) for run in cfg.sweep.runs}
+    # measured (docs/stage_times.md): 8.0, 8.0, 9.0, 9.5, 13.4, 15.4 core-minutes
+    order = ["relu_128", "relu_64_64", "relu_128_128", "relu_128_128_128", "relu_256_256", "relu_256_256_256"]
+    assert sorted(order, key=sweep.get) == order
+    assert sweep["relu_64_64"] == pytest.approx(8.0, rel=0.1)
+    assert sweep["relu_256_256_256"] == pytest.approx(15.4, rel=0.1)
+    universal = expected_core_minutes(cfg.robustness.run_config(raw, "universal", 1))
+    assert universal > max(sweep.values())  # twice the steps, three eval sizes: the longest job, started first

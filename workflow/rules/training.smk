@@ -2,17 +2,26 @@
 # ablation (results/.../ablation/) and the robust policy (results/.../robustness/). A job's params hold its own resolved config, so editing or
 # adding one run retrains that run only; a killed job resumes from its last checkpoint.
 
+from bubblerep.experiments.runs import expected_core_minutes
+
 # the sweep's runs trained once and shipped (sweep_statistics.runs_from: committed; docs "Sweep on many seeds")
 COMMITTED_SEEDS = os.path.join(workflow.basedir, "docs", "sweep", "seeds")
 STUDIES = {"train": SETTINGS.sweep, "ablation": SETTINGS.ablation, "robustness": SETTINGS.robustness}
 
 
+# minutes of the stages that wait on a study's jobs (the paper run's stage times): the case-study seeds feed
+# the evaluation maps, the case study, the four velocity maps and the robustness stage; the robust and the
+# universal policy, the robustness stage
+WAITING_MINUTES = {"case_study": 20, "robustness": 4}
+
+
 def training_priority(w):
-    """The case-study seeds first (every evaluation and velocity-map stage waits on them), then the robust
-    policy (the robustness stage waits on it), then the rest of the sweep."""
-    if w.study == "train" and w.run == SETTINGS.sweep.case_study:
-        return 3
-    return 2 if w.study == "robustness" else 1
+    """Longest path first: the job's expected core-minutes and the stages that wait on it, so that the largest
+    jobs do not start last (the paper run at 81a3cc6 lost about 14 minutes so)."""
+    job = STUDIES[w.study].run_config(results_only(config), w.run, int(w.seed))
+    case_study = w.study == "train" and w.run == SETTINGS.sweep.case_study
+    waiting = WAITING_MINUTES["case_study"] if case_study else WAITING_MINUTES.get(w.study, 0)
+    return round(expected_core_minutes(job) + waiting)
 
 
 def run_config(study, run, seed):

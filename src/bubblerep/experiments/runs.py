@@ -153,6 +153,28 @@ def resolved_job_config(config: Mapping[str, Any]) -> dict[str, Any]:
     return _merged(config, {}, int((config.get("training") or {}).get("seed", 1)))
 
 
+def expected_core_minutes(job: Mapping[str, Any]) -> float:
+    """A training job's expected cost, the pipeline's packing model (longest jobs first).
+
+    Fitted to the paper run's stage times (docs/stage_times.md, one job per core on its Intel Xeon): at
+    60 000 steps about 8 core-minutes for the simulation and a small network, plus the updates, which grow
+    with the hidden layers' weights (64-64: 8.0, 128-128: 9.0, 256-256-256: 15.4 measured); an evaluation
+    at several exact sizes (``training.eval_radii_um``) adds about a tenth of a run per extra size (the
+    evaluation is 4-14 % of a run).
+
+    Args:
+        job: a resolved job config (:meth:`RunSet.run_config`).
+
+    Returns:
+        the expected core-minutes.
+    """
+    layers = job["agent"]["hidden_layers"]
+    weights = sum(a * b for a, b in zip(layers, layers[1:]))
+    extra_sizes = max(len(job["training"]["eval_radii_um"]) - 1, 0)
+    per_60k_steps = 8.0 + 6e-5 * weights
+    return job["training"]["total_env_steps"] / 60_000 * per_60k_steps * (1.0 + 0.1 * extra_sizes)
+
+
 def _merged(config: Mapping[str, Any], spec: Mapping[str, Any], seed: int) -> dict[str, Any]:
     env, randomization, agent = ({**(config.get(key) or {}), **(spec.get(key) or {})} for key in OVERRIDDEN[:3])
     training = {**(config.get("training") or {}), **(spec.get("training") or {}), "seed": int(seed)}
