@@ -74,6 +74,11 @@ def install_policy(source: Path, selection: dict[str, Any], out: str) -> None:
     print(f"policy: {source} -> {out}")
 
 
+def committed_policy(path: str) -> tuple[Path, dict[str, Any]]:
+    """A shipped policy file, and the record of that choice."""
+    return Path(path), {"source": "committed", "policy": path}
+
+
 def best_evaluated(logs: dict[int, Any], policies: dict[int, Path], run: str) -> tuple[Path, dict[str, Any]]:
     """The policy of the seed whose best evaluation during training was best, and the record of that choice."""
     from ..experiments.sweep import pick_case_study_seed

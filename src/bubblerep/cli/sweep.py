@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 
 from ..config import Config
-from .common import Parser, add_config_args, best_evaluated, install_policy, load_config
+from .common import Parser, add_config_args, best_evaluated, committed_policy, install_policy, load_config
 
 
 def _sweep_logs(cfg: Config, results: str, runs=None) -> dict[str, list]:
@@ -56,7 +56,7 @@ def _sweep_case_study(args: argparse.Namespace) -> int:
     raw, cfg = load_config(args)
     sweep = cfg.sweep
     if sweep.case_study_policy == "committed":
-        source, selection = Path(args.committed), {"source": "committed", "policy": args.committed}
+        source, selection = committed_policy(args.committed)
     else:
         seeds = sweep.seeds_of(sweep.case_study)
         logs = dict(zip(seeds, _sweep_logs(cfg, args.results, [sweep.case_study])[sweep.case_study]))

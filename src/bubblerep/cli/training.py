@@ -15,6 +15,7 @@ from .common import (
     Parser,
     add_config_args,
     best_evaluated,
+    committed_policy,
     controller_map,
     env_settings,
     install_policy,
@@ -136,7 +137,7 @@ def _policy_select(args: argparse.Namespace) -> int:
     from ..io import load_netcdf
 
     if args.committed:
-        source, selection = Path(args.committed), {"source": "committed", "policy": args.committed}
+        source, selection = committed_policy(args.committed)
     else:
         logs = {json.loads(log.attrs["config"])["training"]["seed"]: log for log in map(load_netcdf, args.log)}
         policies = {seed: Path(path).with_name("policy.pt") for seed, path in zip(logs, args.log)}
