@@ -125,6 +125,18 @@ def test_changed_bifurcation_key_reruns_only_bifurcation_and_fig2(workdir):
     assert jobs_to_run(proc) == {"bifurcation", "fig2"}
 
 
+@pytest.mark.parametrize("cores, threads", [(2, "1"), (4, "2")])
+def test_parallel_stages_run_on_one_thread_on_two_cores(tmp_path, cores, threads):
+    configfile = tmp_path / "config.yaml"
+    configfile.write_text(yaml.safe_dump(TINY))
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"), "--directory",
+                           str(tmp_path), "--configfile", str(configfile), "--cores", str(cores), "-n", "-p", "fig7"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    velocity = [line for line in proc.stdout.splitlines() if " velocity-map " in line]
+    assert velocity and all(line.split("--threads ")[1].split()[0] == threads for line in velocity)
+
+
 def test_execution_keys_rerun_nothing(workdir):
     changed = {**TINY, "env": {"threads": 2}, "training": {**TINY["training"], "checkpoint_every_env_steps": 8},
                "velocity_map": {**TINY["velocity_map"], "backend": "auto"}}

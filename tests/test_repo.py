@@ -34,8 +34,8 @@ def test_the_version_is_written_once():
 
 
 # the layers of src/bubblerep, bottom to top (docs, Development: Layout); io is a utility every layer may use
-LAYERS = ["units", "params", "sources", "io", "progress", "stage_times", "run_record", "physics", "solvers", "envs",
-          "agents", "controllers", "experiments", "plots", "config", "cli", "__main__"]
+LAYERS = ["units", "params", "sources", "io", "progress", "stage_times", "packing", "run_record", "physics", "solvers",
+          "envs", "agents", "controllers", "experiments", "plots", "config", "cli", "__main__"]
 # entry points that turn a config mapping into objects (the one permitted way up)
 ENTRY_POINTS = {("envs", "config")}
 
@@ -99,6 +99,14 @@ def test_the_paper_run_page_stage_times_are_generated_from_the_committed_benchma
     from bubblerep.stage_times import read_benchmarks, stage_table
 
     assert _page_block("results/paper-run.md", "stage-times") == stage_table(read_benchmarks(DOCS / "stage_times"))
+
+
+def test_the_paper_run_page_packing_is_generated_from_the_committed_log_and_benchmark_files():
+    from bubblerep.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+    from bubblerep.stage_times import read_benchmarks
+
+    jobs = attach_cpu_times(read_schedule(DOCS / "paper_run.log"), read_benchmarks(DOCS / "stage_times"))
+    assert _page_block("results/paper-run.md", "packing") == packing_table(packing_summary(jobs, cores=2))
 
 
 def test_the_readme_is_short_and_links_the_site():

@@ -71,5 +71,17 @@ def figure_params(figure, module):
             "stem": figure_stem}
 
 
+def stage_threads(wanted=None):
+    """A parallel stage's threads: ``wanted`` (None: all the run's cores), but one where the run has two
+    cores or fewer. There a two-thread job cannot start beside a one-thread training job (the last paper
+    run: 11 core-minutes with no job) and keeps 1.4-1.7 of its two cores busy (16.6 core-minutes held
+    idle); one-thread stages run two at a time and every core computes (docs/pipeline.md: Packing).
+    The numbers do not depend on the threads: each trajectory is integrated by one thread."""
+    cores = workflow.resource_settings.cores  # None under a cluster executor without --cores
+    if cores is not None and cores <= 2:
+        return 1
+    return wanted or cores or 1
+
+
 # resources: mem_mb of each kind of job: the paper run's measured peak (docs/stage_times.md) plus a quarter
 MEM_MB = {"train": 700, "evaluate": 650, "robustness": 650, "velocity_map": 500, "bifurcation": 300, "small": 500}

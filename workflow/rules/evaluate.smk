@@ -18,7 +18,7 @@ rule push_scan:
         logs("evaluate/push_scan"),
     benchmark:
         benchmarks("evaluate/push_scan")
-    threads: 2
+    threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["evaluate"],
     params:
@@ -52,7 +52,7 @@ rule evaluation_map:
         benchmarks("evaluate/map_{controller}")
     wildcard_constraints:
         controller="|".join(CONTROLLERS),
-    threads: 2
+    threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["evaluate"],
     params:
@@ -77,7 +77,7 @@ rule case_study:
         logs("evaluate/case_study"),
     benchmark:
         benchmarks("evaluate/case_study")
-    threads: 2
+    threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["evaluate"],
     params:

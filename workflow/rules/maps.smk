@@ -22,7 +22,7 @@ rule velocity_map:
         benchmarks("velocity_maps/point{point}")
     wildcard_constraints:
         point=r"\d+",
-    threads: 2
+    threads: stage_threads(2)
     resources:
         gpu=1 if MAP_BACKEND == "cuda" else 0,
         mem_mb=MEM_MB["velocity_map"],

@@ -31,7 +31,7 @@ rule bifurcation:
         benchmarks("bifurcation/pa1_{pa1}bar")
     wildcard_constraints:
         pa1=r"\d+\.\d{3}",
-    threads: workflow.cores
+    threads: stage_threads()
     resources:
         mem_mb=MEM_MB["bifurcation"],
     params:

@@ -51,7 +51,7 @@ rule robustness_stage:
         logs("robustness/robustness"),
     benchmark:
         benchmarks("robustness/robustness")
-    threads: 2
+    threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["robustness"],
     params:
@@ -103,7 +103,7 @@ rule radius_map:
         benchmarks("universal/radius_{radius}um")
     wildcard_constraints:
         radius="|".join(map(re.escape, RADII)),
-    threads: 2
+    threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["evaluate"],
     params:
@@ -171,7 +171,7 @@ rule radius_velocity_map:
         benchmarks("universal/velocity_{radius}um")
     wildcard_constraints:
         radius="|".join(map(re.escape, SEARCH_RADII)),
-    threads: 2
+    threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["velocity_map"],
     params:

@@ -16,6 +16,14 @@ def _stage_times(args: argparse.Namespace) -> int:
     if not rows:
         raise ParameterError(f"no *.benchmark.tsv under {args.logs}")
     table = markdown_table(rows)
+    if args.schedule:
+        from ..packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+
+        try:
+            jobs = attach_cpu_times(read_schedule(args.schedule), rows)
+            table += "\nPacking:\n\n" + packing_table(packing_summary(jobs, args.cores))
+        except ValueError as error:
+            raise ParameterError(f"--schedule {args.schedule}: {error}") from None
     if args.out:
         print(f"wrote {write_text(args.out, table)}")
     else:
@@ -56,9 +64,14 @@ def register(stages) -> None:
                            description="Reads LOGS/**/*.benchmark.tsv (every rule's benchmark: file) and prints two "
                                        "Markdown tables: per stage (jobs, summed wall and CPU time, cores busy, "
                                        "peak memory: the paper-run page's table), then per job with a subtotal "
-                                       "per stage and the total.",
-                           epilog="example: bubblerep stage-times --logs logs/paper")
+                                       "per stage and the total. With --schedule (the run's Snakemake log), a third: "
+                                       "the packing (wall time against core-minutes / cores, the idle core-minutes "
+                                       "with no job and held by a job, the tail), from that run alone.",
+                           epilog="example: bubblerep stage-times --logs logs/paper --schedule logs/paper_run.log")
     st.add_argument("--logs", required=True, metavar="DIR", help="a run's log folder, e.g. logs/paper")
+    st.add_argument("--schedule", metavar="FILE.log",
+                    help="the same run's Snakemake log (run-record --log): add the packing table")
+    st.add_argument("--cores", type=int, default=2, metavar="N", help="the run's --cores (default 2)")
     st.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
     st.set_defaults(func=_stage_times)
 

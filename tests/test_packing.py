@@ -1,0 +1,77 @@
+"""The packing of a run's cores, read from its Snakemake log and benchmark files."""
+
+import pytest
+from test_stage_times import write
+
+from bubblerep.cli import main
+from bubblerep.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+from bubblerep.stage_times import read_benchmarks
+
+
+def start(stamp, rule, jobid, benchmark=None, threads=1):
+    lines = [f"[Thu Dec 17 10:{stamp} 2026]", f"localrule {rule}:", f"    output: results/{rule}.nc",
+             f"    jobid: {jobid}"]
+    lines += [f"    benchmark: logs/run/{benchmark}.benchmark.tsv"] if benchmark else []
+    lines += [f"    threads: {threads}"] if threads > 1 else []
+    return lines + ["    resources: tmpdir=/tmp", f'Shell command: "python" -m bubblerep {rule} > log 2>&1']
+
+
+def finish(stamp, rule, jobid):
+    return [f"[Thu Dec 17 10:{stamp} 2026]", f"Finished jobid: {jobid} (Rule: {rule})", "1 of 4 steps (25%) done"]
+
+
+@pytest.fixture
+def run(tmp_path):
+    """Two one-thread jobs from 00:00; the short one ends at 00:40, the long one at 01:40; a
+    two-thread job waits for both (a core free for 60 s), 01:40 to 02:30; then the target."""
+    log = ["Building DAG of jobs...", "Execute 2 jobs...", "",
+           *start("00:00", "train", 1, "train/a"), *start("00:00", "train", 2, "train/b"),
+           *finish("00:40", "train", 2), *finish("01:40", "train", 1),
+           *start("01:40", "velocity_map", 3, "maps/p1", threads=2), *finish("02:30", "velocity_map", 3),
+           *start("02:30", "all", 0), *finish("02:30", "all", 0)]
+    (tmp_path / "run.log").write_text("\n".join(log) + "\n")
+    logs = tmp_path / "logs"
+    write(logs / "train" / "a.benchmark.tsv", 100.0, 500, 95.0)
+    write(logs / "train" / "b.benchmark.tsv", 40.0, 500, 38.0)
+    write(logs / "maps" / "p1.benchmark.tsv", 50.0, 300, 80.0)
+    return tmp_path
+
+
+def test_schedule_reads_starts_finishes_threads_and_cpu(run):
+    jobs = attach_cpu_times(read_schedule(run / "run.log"), read_benchmarks(run / "logs"))
+    assert [(j.jobid, j.rule, j.threads, j.start_s, j.end_s, j.cpu_seconds) for j in jobs] == [
+        (1, "train", 1, 0.0, 100.0, 95.0), (2, "train", 1, 0.0, 40.0, 38.0),
+        (3, "velocity_map", 2, 100.0, 150.0, 80.0), (0, "all", 1, 150.0, 150.0, 0.0)]
+
+
+def test_summary_splits_the_idle_core_time(run):
+    jobs = attach_cpu_times(read_schedule(run / "run.log"), read_benchmarks(run / "logs"))
+    s = packing_summary(jobs, cores=2)
+    assert s["wall_s"] == 150.0 and s["core_s"] == 213.0 and s["floor_s"] == 106.5
+    assert s["ratio"] == pytest.approx(300 / 213)
+    assert s["idle_core_s"] == pytest.approx(87.0)
+    assert s["no_job_core_s"] == 60.0  # 00:40 to 01:40, one core free
+    assert s["held_idle_core_s"] == pytest.approx(27.0)  # (100 + 40 + 2 x 50) core-seconds held, 213 computed
+    assert (s["gap_s"], s["gap_start_s"]) == (60.0, 40.0)
+    assert "| packing ratio (wall time / floor; 1 is perfect) | 1.41 |" in packing_table(s)
+
+
+def test_wrong_benchmarks_a_cut_run_and_no_log_are_refused(run, tmp_path):
+    with pytest.raises(ValueError, match="not among the 2 benchmark files"):
+        attach_cpu_times(read_schedule(run / "run.log"), read_benchmarks(run / "logs")[:2])
+    cut = run / "cut.log"
+    cut.write_text("\n".join(start("00:00", "train", 1, "train/a")) + "\n")
+    with pytest.raises(ValueError, match="1 jobs never finished"):
+        packing_summary(read_schedule(cut), cores=2)
+    (tmp_path / "empty.log").write_text("Building DAG of jobs...\n")
+    with pytest.raises(ValueError, match="no job start"):
+        read_schedule(tmp_path / "empty.log")
+
+
+def test_command_appends_the_packing_and_refuses_a_bad_log(run, capsys):
+    assert main(["stage-times", "--logs", str(run / "logs"), "--schedule", str(run / "run.log")]) == 0
+    out = capsys.readouterr().out
+    assert "\nPacking:\n\n| packing | measured |" in out
+    assert "| … with no job on the core (the order of jobs) | 1.0 |" in out
+    not_a_log = run / "logs" / "train" / "a.benchmark.tsv"
+    assert main(["stage-times", "--logs", str(run / "logs"), "--schedule", str(not_a_log)]) == 2
