@@ -121,6 +121,11 @@ def test_every_controller_on_a_3x3_map(name, tiny_policy):
     assert ((ds.steps.values > 0) == (ds.success.values == 1)).all() and ds.attrs["seconds_per_decision"] > 0
     if name == "direct_search":
         assert ds.attrs["success_rate"] > 1 / 3  # the one-step search reaches some off-diagonal targets
+        # the pipeline runs its stages on one thread on 2 cores (stage_threads): the same numbers
+        one = evaluation_map(make_controller(name, system, solver, env, SMALL, threads=1), system, solver, env,
+                             points, SMALL.max_steps)
+        for var in ds.data_vars:
+            np.testing.assert_array_equal(one[var].values, ds[var].values, err_msg=var)
 
 
 def test_direct_search_picks_the_candidate_landing_closest():
