@@ -6,6 +6,7 @@ import json
 import numpy as np
 import pytest
 import torch
+import xarray as xr
 
 from bubblerep.agents.ddpg import DDPG
 from bubblerep.agents.policy import export_policy, load_policy
@@ -128,7 +129,7 @@ def test_from_rest_needs_the_policy_whose_action_is_drawn(tmp_path):
     assert main(["velocity-map", "--from-rest", "0.05", "--out", str(tmp_path / "v.nc")]) == 2
 
 
-def test_the_budget_figure_draws_each_radius_of_each_seed():
+def test_the_budget_figure_draws_each_radius_of_each_seed(tmp_path):
     from bubblerep.agents.settings import TrainingSettings
     from bubblerep.agents.train import train
     from bubblerep.envs import vector_from_config
@@ -145,3 +146,12 @@ def test_the_budget_figure_draws_each_radius_of_each_seed():
     labels = [line.get_label() for line in universal_budget.plot(logs).axes[0].lines if "seed" in line.get_label()]
     assert labels == ["$R_0$ = 54 µm, seed 1", "$R_0$ = 66 µm, seed 1", "$R_0$ = 54 µm, seed 2",
                       "$R_0$ = 66 µm, seed 2"]
+    # what ships beside the committed policy (policy episodes) draws the same figure: no per-step series
+    from bubblerep.cli import main
+    from bubblerep.io import load_netcdf, write_netcdf
+
+    write_netcdf(logs[0], tmp_path / "log.nc")
+    assert main(["policy", "episodes", "--log", str(tmp_path / "log.nc"), "--out", str(tmp_path / "seed1.nc")]) == 0
+    shipped = load_netcdf(tmp_path / "seed1.nc")
+    assert "step" not in shipped.dims
+    xr.testing.assert_equal(shipped.eval_success_by_radius, logs[0].eval_success_by_radius)

@@ -11,6 +11,11 @@ ROBUST_POLICY = study_files("robustness", "policy.pt", [ROBUST_RUN])[0]
 COMMITTED_UNIVERSAL = os.path.join(workflow.basedir, "models", "universal_policy.pt")
 UNIVERSAL_RESULTS = f"{RESULTS}/universal"
 UNIVERSAL_LOGS = study_files("robustness", "log.nc", [UNIVERSAL_RUN])
+# the budget figure's logs: the universal run's, or with the shipped policy the seeds' per-episode parts shipped
+# beside it (bubblerep policy episodes), so that the committed policy's figures need no training
+UNIVERSAL_BUDGET_LOGS = (UNIVERSAL_LOGS if ROBUSTNESS.universal_policy == "trained" else
+                         [os.path.join(workflow.basedir, "models", "universal_training", os.path.basename(
+                             os.path.dirname(log)) + ".nc") for log in UNIVERSAL_LOGS])
 
 
 rule universal_policy:
@@ -202,7 +207,7 @@ use rule fig1 as universal_budget_figure with:
     message:
         "Figure: universal control's budget, success at each R0 against training steps"
     input:
-        UNIVERSAL_LOGS,
+        UNIVERSAL_BUDGET_LOGS,
     output:
         figure_outputs("universal_budget", "universal_budget", "Robustness"),
     log:

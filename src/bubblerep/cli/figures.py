@@ -49,7 +49,8 @@ FIGURES = {
     "universal_budget": FigureSpec(
         "universal control's budget: eval success at each R0 against training steps, one input per seed",
         ("eval_success_by_radius", "eval_step", "eval_radius_um"),
-        "bubblerep train with training.eval_radii_um (rule train: results/RUN/robustness/universal/seed*/log.nc)"),
+        "bubblerep train with training.eval_radii_um (rule train: results/RUN/robustness/universal/seed*/log.nc; "
+        "shipped: models/universal_training/seed*.nc, bubblerep policy episodes)"),
     "universal_velocity": FigureSpec(
         "universal control: one-step velocity maps from rest, one input per R0", ("velocity", "pa0", "pa1"),
         "bubblerep velocity-map --from-rest (rule radius_velocity_map: results/RUN/universal/velocity_*um.nc)"),

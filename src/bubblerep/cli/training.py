@@ -133,6 +133,14 @@ def _policy_card(args: argparse.Namespace) -> int:
     return 0
 
 
+def _policy_episodes(args: argparse.Namespace) -> int:
+    from ..experiments.sweep_statistics import episode_log
+    from ..io import load_netcdf, write_netcdf
+
+    print(f"wrote {write_netcdf(episode_log(load_netcdf(args.log)), args.out, compress=True)}")
+    return 0
+
+
 def _policy_select(args: argparse.Namespace) -> int:
     from ..io import load_netcdf
 
@@ -236,4 +244,14 @@ def register(stages) -> None:
     card.add_argument("--out", required=True, metavar="FILE.json", help="the card; the policy is copied to FILE.pt")
     card.set_defaults(func=_policy_card)
     _register_select(pol_stages)
+    episodes = pol_stages.add_parser(
+        "episodes", help="a training log's per-episode and evaluation part, to commit beside a shipped policy",
+        description="Writes the training log without its per-step series (losses, throughput), compressed: the "
+                    "episodes and the evaluations during training (at each exact R0 where the run had "
+                    "training.eval_radii_um), about a tenth of the log; what a shipped policy's figures read.",
+        epilog="example: bubblerep policy episodes --log results/paper/robustness/universal/seed1/log.nc "
+               "--out models/universal_training/seed1.nc")
+    episodes.add_argument("--log", required=True, metavar="FILE.nc", help="a training log")
+    episodes.add_argument("--out", required=True, metavar="FILE.nc", help="its per-episode part")
+    episodes.set_defaults(func=_policy_episodes)
 
