@@ -170,6 +170,19 @@ def _register_select(pol_stages) -> None:
     select.set_defaults(func=_policy_select)
 
 
+def _register_episodes(pol_stages) -> None:
+    episodes = pol_stages.add_parser(
+        "episodes", help="a training log's per-episode and evaluation part, to commit beside a shipped policy",
+        description="Writes the training log without its per-step series (losses, throughput), compressed: the "
+                    "episodes and the evaluations during training (at each exact R0 where the run had "
+                    "training.eval_radii_um), about a tenth of the log; what a shipped policy's figures read.",
+        epilog="example: bubblerep policy episodes --log results/paper/robustness/universal/seed1/log.nc "
+               "--out models/universal_training/seed1.nc")
+    episodes.add_argument("--log", required=True, metavar="FILE.nc", help="a training log")
+    episodes.add_argument("--out", required=True, metavar="FILE.nc", help="its per-episode part")
+    episodes.set_defaults(func=_policy_episodes)
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     tr = stages.add_parser(
@@ -244,14 +257,5 @@ def register(stages) -> None:
     card.add_argument("--out", required=True, metavar="FILE.json", help="the card; the policy is copied to FILE.pt")
     card.set_defaults(func=_policy_card)
     _register_select(pol_stages)
-    episodes = pol_stages.add_parser(
-        "episodes", help="a training log's per-episode and evaluation part, to commit beside a shipped policy",
-        description="Writes the training log without its per-step series (losses, throughput), compressed: the "
-                    "episodes and the evaluations during training (at each exact R0 where the run had "
-                    "training.eval_radii_um), about a tenth of the log; what a shipped policy's figures read.",
-        epilog="example: bubblerep policy episodes --log results/paper/robustness/universal/seed1/log.nc "
-               "--out models/universal_training/seed1.nc")
-    episodes.add_argument("--log", required=True, metavar="FILE.nc", help="a training log")
-    episodes.add_argument("--out", required=True, metavar="FILE.nc", help="its per-episode part")
-    episodes.set_defaults(func=_policy_episodes)
+    _register_episodes(pol_stages)
 
