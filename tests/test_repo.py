@@ -95,6 +95,18 @@ def test_the_evaluation_page_embeds_the_committed_controllers_table():
     assert _page_block("results/evaluation.md", "controllers") == (DOCS / "evaluate" / "controllers.md").read_text()
 
 
+def test_the_robustness_page_embeds_the_table_of_the_committed_summary():
+    import pandas as pd
+    import yaml
+
+    from bubblerep.experiments.robustness import summary_markdown
+
+    committed = (DOCS / "robustness" / "summary.md").read_text()
+    assert _page_block("results/robustness.md", "robustness") == committed
+    radius0_um = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["bubble"]["equilibrium_radius_um"]
+    assert committed == summary_markdown(pd.read_csv(DOCS / "robustness" / "summary.csv"), radius0_um)
+
+
 def test_the_paper_run_page_stage_times_are_generated_from_the_committed_benchmark_files():
     from bubblerep.stage_times import read_benchmarks, stage_table
 

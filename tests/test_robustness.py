@@ -64,3 +64,20 @@ def test_the_packing_model_ranks_the_paper_configs_jobs_as_the_paper_run_measure
     assert sweep["relu_256_256_256"] == pytest.approx(15.4, rel=0.1)
     universal = expected_core_minutes(cfg.robustness.run_config(raw, "universal", 1))
     assert universal > max(sweep.values())  # twice the steps, three eval sizes: the longest job, started first
+
+
+def test_the_pages_table_names_each_condition_and_shows_the_seed_range():
+    import pandas as pd
+
+    from bubblerep.experiments.robustness import condition_label, summary_markdown
+
+    assert condition_label("radius", -0.025, 60.0) == "R0 −2.5 % (58.5 µm)"
+    assert condition_label("position_noise", 0.002, 60.0) == "position noise 0.002 λ0"
+    table = pd.DataFrame({"policy": ["a", "b", "a", "b"],
+                          "perturbation": ["nominal", "nominal", "combined", "combined"],
+                          "level": [0.0, 0.0, 1.0, 1.0], "success_mean": [0.99, 0.98, 0.914, 0.917],
+                          "success_min": [0.99, 0.98, 0.912, 0.917], "success_max": [0.99, 0.98, 0.916, 0.917],
+                          "mean_steps": [3.5] * 4, "noise_seeds": [1, 1, 2, 2]})
+    assert summary_markdown(table, 60.0).splitlines() == [
+        "| condition | a policy | b policy |", "|---|---|---|", "| the exact model | 99.0 % | 98.0 % |",
+        "| all at the training ranges | 91.4 % (91.2–91.6) | 91.7 % |"]

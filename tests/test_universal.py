@@ -12,7 +12,7 @@ from bubblerep.agents.ddpg import DDPG
 from bubblerep.agents.policy import export_policy, load_policy
 from bubblerep.agents.settings import DDPGSettings
 from bubblerep.envs.settings import EnvSettings
-from bubblerep.experiments.radius_study import radius_maps, radius_table, universal_dataset
+from bubblerep.experiments.radius_study import radius_maps, radius_table, universal_dataset, universal_markdown
 from bubblerep.experiments.robustness import robustness
 from bubblerep.experiments.runs import Robustness
 from bubblerep.experiments.settings import EvaluationSettings
@@ -72,6 +72,14 @@ def test_the_universal_dataset_and_its_figure(tmp_path):
     assert np.isnan(ds.map_success.sel(controller="nominal", map_radius_um=80.0))  # it did not play there
     fig = universal.plot(ds)
     assert len(fig.axes) == 2 and fig.axes[1].get_xlim()[1] >= 80.0
+    # the page's tables: one column per R0, a dash where a controller did not play
+    lines = universal_markdown(ds).splitlines()
+    assert lines[2] == "| R0 (µm) | 57 | 60 | 63 |"
+    grid_row = next(line for line in lines if line.startswith("| universal policy |"))
+    assert grid_row == "| universal policy | " + " | ".join(
+        f"{100 * v:.1f} %" for v in ds.grid_success.sel(policy="universal").values) + " |"
+    nominal_row = [line for line in lines if line.startswith("| nominal policy |")][-1]
+    assert nominal_row.endswith(" | – |") and nominal_row.count(" – ") == 2  # at 60 um only
 
 
 def test_policy_select_takes_the_best_evaluated_seed_or_the_committed_one(tmp_path, capsys):

@@ -52,6 +52,7 @@ rule robustness_stage:
     output:
         nc=f"{RESULTS}/robustness/robustness.nc",
         csv=f"{RESULTS}/robustness/summary.csv",
+        md=f"{RESULTS}/robustness/summary.md",
     log:
         logs("robustness/robustness"),
     benchmark:
@@ -129,6 +130,7 @@ rule radius_study:
     output:
         nc=f"{UNIVERSAL_RESULTS}/universal.nc",
         csv=f"{UNIVERSAL_RESULTS}/radius_study.csv",
+        md=f"{UNIVERSAL_RESULTS}/radius_study.md",
     log:
         logs("universal/radius_study"),
     benchmark:

@@ -10,8 +10,10 @@ from .common import Parser, add_config_args, env_settings, load_config, write_da
 
 
 def _robustness(args: argparse.Namespace) -> int:
+    import pandas as pd
+
     from ..agents.policy import load_policy
-    from ..experiments.robustness import robustness, summary_table
+    from ..experiments.robustness import robustness, summary_markdown, summary_table
     from ..io import write_text
 
     raw, cfg = load_config(args)
@@ -23,6 +25,9 @@ def _robustness(args: argparse.Namespace) -> int:
                     threads=args.threads)
     table = summary_table(ds)
     write_text(args.csv, table.to_csv(index=False, float_format="%.4g"))
+    # the page's table from the CSV as written, so that the committed summary.md is the committed CSV's
+    write_text(Path(args.csv).with_suffix(".md"), summary_markdown(pd.read_csv(args.csv),
+                                                                   cfg.system.bubble.equilibrium_radius_um))
     print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
     print(f"wrote {write_dataset(ds, args.out, 'Robustness of the policies', raw)}")
     return 0
@@ -57,7 +62,7 @@ def _radius_map(args: argparse.Namespace) -> int:
 
 
 def _radius_summary(args: argparse.Namespace) -> int:
-    from ..experiments.radius_study import radius_table, universal_dataset
+    from ..experiments.radius_study import radius_table, universal_dataset, universal_markdown
     from ..io import load_netcdf, write_text
 
     raw, cfg = load_config(args)
@@ -67,6 +72,8 @@ def _radius_summary(args: argparse.Namespace) -> int:
     print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
     ds = universal_dataset(load_netcdf(args.robustness), maps)
     print(f"wrote {write_dataset(ds, args.out, 'Universal control: the policies and the direct search per R0', raw)}")
+    # the page's tables from the dataset as written, so that the committed .md is the committed file's
+    print(f"wrote {write_text(Path(args.csv).with_suffix('.md'), universal_markdown(load_netcdf(args.out)))}")
     return 0
 
 
@@ -92,7 +99,8 @@ def _register_radius_study(stages) -> None:
     summary.add_argument("--maps", required=True, nargs="+", metavar="FILE.nc", help="radius-study map outputs")
     summary.add_argument("--robustness", required=True, metavar="FILE.nc", help="the robustness stage's dataset")
     add_config_args(summary)
-    summary.add_argument("--csv", required=True, metavar="FILE.csv", type=Path)
+    summary.add_argument("--csv", required=True, metavar="FILE.csv", type=Path,
+                         help="per R0 and controller: success, steps; the page's tables: FILE.md")
     summary.add_argument("--out", required=True, metavar="FILE.nc")
     summary.set_defaults(func=_radius_summary)
 
@@ -100,11 +108,12 @@ def _register_radius_study(stages) -> None:
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     rob = stages.add_parser(
-        "robustness", help="the nominal and the robust policy under each perturbation of the robustness section",
-        description="Plays both policies deterministically on the robustness section's grid of (x0, x_T) under "
+        "robustness", help="the nominal, the robust (and the universal) policy under each perturbation",
+        description="Plays the policies deterministically on the robustness section's grid of (x0, x_T) under "
                     "every condition: the bubble's radius per level, the amplitude error and the position noise "
                     "per level and noise seed, all together at the robust run's training ranges; writes success "
-                    "and mean steps per condition (NetCDF) and their summary per level (CSV).",
+                    "and mean steps per condition (NetCDF), their summary per level (CSV) and the documentation's "
+                    "table of it (the CSV's name with .md).",
         epilog="example: bubblerep robustness --nominal models/case_study_policy.pt --robust "
                "models/robust_policy.pt --config config/config.yaml --threads 2 --out rob.nc --csv rob.csv")
     rob.add_argument("--nominal", required=True, metavar="FILE.pt", help="the policy trained on the exact model")
@@ -113,6 +122,7 @@ def register(stages) -> None:
     add_config_args(rob)
     rob.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
     rob.add_argument("--out", required=True, metavar="FILE.nc")
-    rob.add_argument("--csv", required=True, metavar="FILE.csv", type=Path)
+    rob.add_argument("--csv", required=True, metavar="FILE.csv", type=Path,
+                     help="the summary per level; its table: FILE.md")
     rob.set_defaults(func=_robustness)
     _register_radius_study(stages)

@@ -128,3 +128,35 @@ def universal_dataset(robustness: xr.Dataset, maps: Sequence[xr.Dataset]) -> xr.
                "grid_max_steps": int(robustness.attrs["max_steps"]), "map_points": int(maps[0].sizes["x0"]),
                "map_max_steps": int(maps[0].attrs["max_steps"])},
     )
+
+
+def universal_markdown(ds: xr.Dataset) -> str:
+    """The universal-control page's two tables: success on the grid at each R0 (the policies, from the
+    robustness stage), then on the direct search's own map at each R0 (every controller that played there,
+    the mean steps over the direct search's beside the universal policy's success).
+
+    Args:
+        ds: :func:`universal_dataset`'s dataset (or ``universal.nc`` read back).
+
+    Returns:
+        the Markdown, each table under a line naming its grid.
+    """
+    def row(name, values, fmt="{:.1f} %", scale=100.0):
+        return f"| {name} | " + " | ".join("–" if np.isnan(v) else fmt.format(scale * v) for v in values) + " |"
+
+    def header(radii):
+        return ["| R0 (µm) | " + " | ".join(f"{r:g}" for r in radii) + " |", "|---" * (len(radii) + 1) + "|"]
+
+    grid_radii, map_radii = ds.grid_radius_um.values, ds.map_radius_um.values
+    lines = [f"On the {ds.attrs['grid_points']} × {ds.attrs['grid_points']} grid ({ds.attrs['grid_max_steps']} "
+             "steps), success:", "", *header(grid_radii)]
+    lines += [row(f"{p} policy", ds.grid_success.sel(policy=p).values) for p in ds.policy.values]
+    lines += ["", f"On the direct search's {ds.attrs['map_points']} × {ds.attrs['map_points']} map at each R0 "
+              f"({ds.attrs['map_max_steps']} steps), success, and the mean steps over the direct search's on the "
+              "cells both reach:", "", *header(map_radii)]
+    for c in ds.controller.values:
+        lines.append(row("direct search" if c == REFERENCE else f"{c} policy", ds.map_success.sel(controller=c).values))
+        if c != REFERENCE:
+            ratio = ds.steps_over_direct_search.sel(controller=c).values
+            lines.append(row("… its steps over the direct search's", ratio, "{:.2f}", 1.0))
+    return "\n".join(lines) + "\n"

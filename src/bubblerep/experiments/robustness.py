@@ -106,3 +106,46 @@ def summary_table(ds: xr.Dataset):
     return pd.DataFrame({"success_mean": grouped["success"].mean(), "success_min": grouped["success"].min(),
                          "success_max": grouped["success"].max(), "mean_steps": grouped["mean_steps"].mean(),
                          "noise_seeds": grouped["success"].count()}).reset_index()
+
+
+def condition_label(perturbation: str, level: float, radius0_um: float) -> str:
+    """How the documentation names a condition: ``R0 -10 % (54 µm)``, ``amplitude error 5 %``, ...
+
+    Args:
+        perturbation: the condition's perturbation (``nominal``, ``radius``, ... ``combined``).
+        level: its level (radius: relative change of R0; amplitude error: relative; noise: λ0).
+        radius0_um: the nominal R0, µm.
+
+    Returns:
+        the label.
+    """
+    if perturbation == "radius":
+        return f"R0 {100 * level:+g} % ({radius0_um * (1 + level):.1f} µm)".replace("-", "−")
+    return {"nominal": "the exact model", "amplitude_error": f"amplitude error {100 * level:g} %",
+            "position_noise": f"position noise {level:g} λ0",
+            "combined": "all at the training ranges"}.get(perturbation, f"{perturbation} {level:g}")
+
+
+def summary_markdown(table, radius0_um: float) -> str:
+    """The robustness page's table: one row per condition, one column per policy, the success in
+    per cent with its range over the noise seeds where they differ.
+
+    Args:
+        table: :func:`summary_table`'s frame (or the ``summary.csv`` read back).
+        radius0_um: the nominal R0, µm.
+
+    Returns:
+        the Markdown table.
+    """
+    policies = list(dict.fromkeys(table["policy"]))
+    lines = ["| condition | " + " | ".join(f"{p} policy" for p in policies) + " |",
+             "|---" * (len(policies) + 1) + "|"]
+    for (perturbation, level), rows in table.groupby(["perturbation", "level"], sort=False):
+        cells = []
+        for policy in policies:
+            r = rows[rows["policy"] == policy].iloc[0]
+            spread = (f" ({100 * r.success_min:.1f}–{100 * r.success_max:.1f})"
+                      if r.success_max > r.success_min else "")
+            cells.append(f"{100 * r.success_mean:.1f} %{spread}")
+        lines.append(f"| {condition_label(perturbation, level, radius0_um)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
