@@ -107,6 +107,18 @@ def test_the_robustness_page_embeds_the_table_of_the_committed_summary():
     assert committed == summary_markdown(pd.read_csv(DOCS / "robustness" / "summary.csv"), radius0_um)
 
 
+def test_the_velocity_maps_page_embeds_the_table_of_the_committed_summary():
+    import pandas as pd
+    import yaml
+
+    from bubblerep.experiments.velocity_map import point_markdown
+
+    committed = (DOCS / "velocity_maps" / "summary.md").read_text()
+    assert _page_block("results/velocity-maps.md", "velocity-maps") == committed
+    bar = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["velocity_map"]["neighbourhood_bar"]
+    assert committed == point_markdown(pd.read_csv(DOCS / "velocity_maps" / "summary.csv"), bar)
+
+
 def test_the_paper_run_page_stage_times_are_generated_from_the_committed_benchmark_files():
     from bubblerep.stage_times import read_benchmarks, stage_table
 

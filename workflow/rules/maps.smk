@@ -41,7 +41,8 @@ rule velocity_summary:
     input:
         expand(rules.velocity_map.output, point=range(1, N_POINTS + 1)),
     output:
-        f"{MAPS}/summary.csv",
+        csv=f"{MAPS}/summary.csv",
+        md=f"{MAPS}/summary.md",
     log:
         logs("velocity_maps/summary"),
     benchmark:
@@ -52,7 +53,7 @@ rule velocity_summary:
     params:
         source=stage_source("velocity_maps", "experiments.velocity_map"),
     shell:
-        "{BUBBLEREP} velocity-summary --maps {input} --csv {output} > {log} 2>&1"
+        "{BUBBLEREP} velocity-summary --maps {input} --csv {output.csv} > {log} 2>&1"
 
 
 use rule fig1 as fig7 with:

@@ -4,6 +4,7 @@ control), ``velocity-summary``."""
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from ..params import ParameterError
 from .common import add_config_args, load_config, write_dataset
@@ -63,12 +64,21 @@ def _velocity_map(args: argparse.Namespace) -> int:
 
 
 def _velocity_summary(args: argparse.Namespace) -> int:
-    from ..experiments.velocity_map import point_summary
+    import json
+
+    import pandas as pd
+
+    from ..experiments.velocity_map import point_markdown, point_summary
     from ..io import load_netcdf, write_text
 
-    table = point_summary([load_netcdf(path) for path in args.maps])
+    maps = [load_netcdf(path) for path in args.maps]
+    table = point_summary(maps)
     write_text(args.csv, table.to_csv(index=False, float_format="%.5g"))
     print(table.to_string(index=False))
+    # the page's table from the CSV as written, with the neighbourhood the maps were computed with
+    neighbourhood_bar = json.loads(maps[0].attrs["config"])["velocity_map"]["neighbourhood_bar"]
+    md = write_text(Path(args.csv).with_suffix(".md"), point_markdown(pd.read_csv(args.csv), neighbourhood_bar))
+    print(f"wrote {md}")
     return 0
 
 
@@ -94,8 +104,9 @@ def register(stages) -> None:
     vm.add_argument("--no-progress", action="store_true", help="no progress bar")
     vm.add_argument("--out", required=True, metavar="FILE.nc")
     vm.set_defaults(func=_velocity_map)
-    vms = stages.add_parser("velocity-summary", help="per point: the agent against the optimum, robustness (CSV)")
+    vms = stages.add_parser("velocity-summary",
+                            help="per point: the agent against the optimum, robustness (CSV, and its table: .md)")
     vms.add_argument("--maps", nargs="+", required=True, metavar="POINT.nc", help="the maps, point 1 first")
-    vms.add_argument("--csv", required=True, metavar="FILE.csv")
+    vms.add_argument("--csv", required=True, metavar="FILE.csv", help="the table; the page's Markdown: FILE.md")
     vms.set_defaults(func=_velocity_summary)
 

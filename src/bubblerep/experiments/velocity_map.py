@@ -125,6 +125,27 @@ def point_summary(maps):
     return pd.DataFrame(rows)
 
 
+def point_markdown(table, neighbourhood_bar: float) -> str:
+    """The velocity-map page's table: per point the agent's action and velocity against the optimum, in
+    10^-3 lambda0 per cycle, and the neighbourhood means.
+
+    Args:
+        table: :func:`point_summary`'s frame (or ``summary.csv`` read back).
+        neighbourhood_bar: ``velocity_map.neighbourhood_bar``, the neighbourhood's half-width, bar.
+
+    Returns:
+        the Markdown table.
+    """
+    lines = ["| point | x/λ0 | agent (PA0, PA1) bar | its velocity | optimum (PA0, PA1) bar | its velocity | agent / "
+             f"optimum | mean ±{neighbourhood_bar:g} bar around the agent | … around the optimum |", "|---" * 9 + "|"]
+    for r in table.itertuples():
+        lines.append(f"| {r.point} | {r.x:.4f} | ({r.agent_pa0_bar:.2f}, {r.agent_pa1_bar:.2f}) | "
+                     f"{1e3 * r.agent_velocity:.3f} | ({r.optimum_pa0_bar:.2f}, {r.optimum_pa1_bar:.2f}) | "
+                     f"{1e3 * r.optimum_velocity:.3f} | {r.agent_over_optimum:.0%} | "
+                     f"{1e3 * r.agent_neighbourhood_velocity:.3f} | {1e3 * r.optimum_neighbourhood_velocity:.3f} |")
+    return "\n".join(lines) + "\n"
+
+
 @dataclass(frozen=True)
 class VelocityMapSummary:
     """What a velocity map's attributes say (written by :func:`velocity_map`); velocities in lambda0 per cycle."""
