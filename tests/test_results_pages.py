@@ -1,0 +1,52 @@
+"""The headline numbers the README, the site's front page and the results pages state in prose are the
+committed results' (docs/): a remade paper run that changes one fails here until the prose follows."""
+
+import csv
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+
+
+def _rows(path: Path) -> list[dict]:
+    with path.open() as f:
+        return list(csv.DictReader(f))
+
+
+def _pct(value: str) -> str:
+    return f"{100 * float(value):.1f} %"
+
+
+@pytest.fixture(scope="module")
+def controllers() -> dict:
+    return {row["controller"]: row for row in _rows(DOCS / "evaluate" / "controllers.csv")}
+
+
+@pytest.fixture(scope="module")
+def combined() -> dict:
+    return {row["policy"]: row for row in _rows(DOCS / "robustness" / "summary.csv")
+            if row["perturbation"] == "combined"}
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/index.md", "docs/results/evaluation.md"])
+def test_the_policys_map_success_and_case_study(page, controllers):
+    text = (ROOT / page).read_text()
+    policy, push = controllers["policy"], controllers["constant_push"]
+    assert _pct(policy["success"]) in text and f"{_pct(policy['success_within_15_steps'])} within 15 steps" in text
+    assert f"{int(float(policy['case_cycles']))} cycles" in text
+    assert f"{int(float(push['case_cycles']))}" in text and f"{float(push['case_ratio_to_policy']):.1f} ×" in text
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/index.md", "docs/results/robustness.md"])
+def test_the_robust_policys_success_under_every_perturbation(page, combined):
+    assert _pct(combined["robust"]["success_mean"]) in (ROOT / page).read_text()
+
+
+def test_the_claims_count():
+    verdicts = Counter(row["verdict"] for row in _rows(DOCS / "claims.csv"))
+    total = sum(verdicts.values())
+    assert f"{verdicts['reproduced']} of the paper's {total} claims are reproduced" in (ROOT / "README.md").read_text()
+    assert f"{total} claims with their criteria" in (DOCS / "index.md").read_text()
