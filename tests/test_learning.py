@@ -191,6 +191,17 @@ def test_a_policy_card_describes_the_shipped_policy(tmp_path):
     assert card["best_evaluation"]["step"] == result.best["step"] and (tmp_path / "models" / "case.pt").is_file()
     import hashlib
     assert card["policy_sha256"] == hashlib.sha256((tmp_path / "models" / "case.pt").read_bytes()).hexdigest()
+    # with the robustness stage's summary, the policy's own rows (a universal policy's scores per R0)
+    (tmp_path / "summary.csv").write_text("policy,perturbation,level,success_mean,success_min,success_max,mean_steps,"
+                                          "noise_seeds\nnominal,radius,0.1,0.5,0.5,0.5,4,1\n"
+                                          "universal,radius,0.1,0.97,0.97,0.97,3.5,1\n")
+    args = ["policy", "card", "--policy", str(tmp_path / "p.pt"), "--log", str(tmp_path / "log.nc"), "--grid",
+            str(tmp_path / "grid.nc"), "--out", str(out), "--robustness", str(tmp_path / "summary.csv")]
+    assert main(args) == 0
+    assert json.loads(out.read_text())["robustness_evaluation"] == [
+        {"perturbation": "radius", "level": 0.1, "success_mean": 0.97, "success_min": 0.97, "success_max": 0.97,
+         "mean_steps": 3.5}]
+    assert main([*args, "--robustness-policy", "robust"]) == 2
 
 
 

@@ -56,3 +56,30 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
         card["grid_evaluation"] = {key: grid[key] for key in ("points", "max_steps", "success_rate",
                                                               "mean_steps_to_target")}
     return {**card, "config": config, "written_by": written_by}
+
+
+def robustness_scores(summary_csv: str | Path, policy: str) -> list[dict[str, Any]]:
+    """One policy's rows of the robustness stage's summary, for its card.
+
+    Args:
+        summary_csv: the stage's ``summary.csv`` (policy, perturbation, level, success mean, min and max over
+            the noise seeds, mean steps, noise seeds).
+        policy: the policy's name there (``nominal``, ``robust``, ``universal``).
+
+    Returns:
+        one record per condition: perturbation, level, success_mean, success_min, success_max, mean_steps.
+
+    Raises:
+        ParameterError: the summary has no row of that policy.
+    """
+    import csv
+
+    from ..params import ParameterError
+
+    with Path(summary_csv).open() as f:
+        rows = [r for r in csv.DictReader(f) if r["policy"] == policy]
+    if not rows:
+        raise ParameterError(f"{summary_csv} has no row of policy {policy!r}")
+    keys = ("success_mean", "success_min", "success_max", "mean_steps")
+    return [{"perturbation": r["perturbation"], "level": float(r["level"]), **{k: float(r[k]) for k in keys}}
+            for r in rows]

@@ -117,12 +117,14 @@ def _policy_card(args: argparse.Namespace) -> int:
     import dataclasses
     import shutil
 
-    from ..agents.policy_card import policy_card
+    from ..agents.policy_card import policy_card, robustness_scores
     from ..experiments.evaluation_map import map_summary
     from ..io import git_commit, load_netcdf, write_text
 
     grid = dataclasses.asdict(map_summary(load_netcdf(args.grid)))
     card = policy_card(args.policy, load_netcdf(args.log), grid, git_commit())
+    if args.robustness:
+        card["robustness_evaluation"] = robustness_scores(args.robustness, args.robustness_policy)
     out = Path(args.out)
     card["policy"] = out.with_suffix(".pt").name
     if Path(args.policy).resolve() != out.with_suffix(".pt").resolve():
@@ -254,6 +256,10 @@ def register(stages) -> None:
     card.add_argument("--policy", required=True, metavar="FILE.pt", help="the exported policy to ship")
     card.add_argument("--log", required=True, metavar="FILE.nc", help="its training log")
     card.add_argument("--grid", required=True, metavar="FILE.nc", help="its policy-grid evaluation")
+    card.add_argument("--robustness", metavar="SUMMARY.csv",
+                      help="the robustness stage's summary: the card gets the policy's success under every condition")
+    card.add_argument("--robustness-policy", default="universal", metavar="NAME",
+                      help="the policy's name in that summary (default universal)")
     card.add_argument("--out", required=True, metavar="FILE.json", help="the card; the policy is copied to FILE.pt")
     card.set_defaults(func=_policy_card)
     _register_select(pol_stages)
