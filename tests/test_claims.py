@@ -40,7 +40,7 @@ def constructed(tmp_path):
                   "seeds": [5] * 5,
                   "verdict": ["unresolved", "contradicted", "reproduced", "not computed", "reproduced"],
                   "comparisons": [5, 1, 1, 1, 1], "comparisons_reproduced": [3, 0, 1, 0, 1],
-                  "comparisons_contradicted": [0, 1, 0, 0, 0],
+                  "comparisons_contradicted": [0, 1, 0, 0, 0], "seeds_to_resolve": [14, None, None, None, None],
                   "one_seed_verdicts": ["1:reproduced 2:contradicted"] * 5}).to_csv(statistics / "findings.csv",
                                                                                    index=False)
     (results / "evaluate").mkdir(parents=True)
@@ -84,7 +84,8 @@ def test_every_verdict_path(tmp_path):
     # the training findings: the many-seed verdicts, the one-seed ones beside
     assert verdict["two hidden layers of 128 is the best ReLU network"] == UNRESOLVED
     assert table.loc["two hidden layers of 128 is the best ReLU network", "ours"] == (
-        "unresolved on 5 seeds (3 of 5 reproduced, 0 contradicted); one seed each: 1:reproduced 2:contradicted")
+        "unresolved on 5 seeds (3 of 5 reproduced, 0 contradicted); one seed each: 1:reproduced 2:contradicted; "
+        "about 14 seeds per network would resolve it")
     assert verdict["larger ReLU networks did worse (256-256)"] == DIFFERS
     assert verdict["larger ReLU networks did worse (128-128-128)"] == REPRODUCED
     assert verdict["larger ReLU networks did worse (256-256-256)"] == NOT_COMPUTED

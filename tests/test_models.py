@@ -42,3 +42,14 @@ def test_the_robust_policy_was_trained_with_randomisation():
     randomization = json.loads((MODELS / "robust_policy.json").read_text())["config"]["randomization"]
     assert randomization["radius_relative_spread"] > 0 and randomization["amplitude_error"] > 0
     assert randomization["position_noise_over_lambda"] > 0
+
+
+def test_a_committed_policy_is_recorded_with_the_seed_its_card_names(tmp_path):
+    from bubblerep.cli.common import committed_policy
+
+    _, selection = committed_policy(str(MODELS / "case_study_policy.pt"))
+    card = json.loads((MODELS / "case_study_policy.json").read_text())
+    assert selection["source"] == "committed" and selection["seed"] == card["config"]["training"]["seed"]
+    bare = tmp_path / "bare.pt"  # no card beside it: no seed to record
+    bare.write_bytes((MODELS / "case_study_policy.pt").read_bytes())
+    assert "seed" not in committed_policy(str(bare))[1]

@@ -119,6 +119,15 @@ def test_the_velocity_maps_page_embeds_the_table_of_the_committed_summary():
     assert committed == point_markdown(pd.read_csv(DOCS / "velocity_maps" / "summary.csv"), bar)
 
 
+def test_the_sweep_statistics_page_embeds_the_tables_of_the_committed_dataset():
+    from bubblerep.experiments.sweep_statistics import markdown_tables, tables
+    from bubblerep.io import load_netcdf
+
+    committed = (DOCS / "sweep" / "statistics" / "statistics.md").read_text()
+    assert _page_block("results/sweep-statistics.md", "sweep-statistics") == committed
+    assert committed == markdown_tables(tables(load_netcdf(DOCS / "sweep" / "statistics" / "statistics.nc")))
+
+
 def test_the_paper_run_page_stage_times_are_generated_from_the_committed_benchmark_files():
     from bubblerep.stage_times import read_benchmarks, stage_table
 

@@ -50,3 +50,17 @@ def test_the_claims_count():
     total = sum(verdicts.values())
     assert f"{verdicts['reproduced']} of the paper's {total} claims are reproduced" in (ROOT / "README.md").read_text()
     assert f"{total} claims with their criteria" in (DOCS / "index.md").read_text()
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/index.md"])
+def test_the_training_findings_on_many_seeds(page):
+    findings = _rows(DOCS / "sweep" / "statistics" / "findings.csv")
+    verdicts = Counter(row["verdict"] for row in findings)
+    one_seed = Counter()  # seed -> findings reproduced on that seed alone
+    for row in findings:
+        for item in row["one_seed_verdicts"].split():
+            seed, verdict = item.split(":")
+            one_seed[seed] += verdict == "reproduced"
+    text = (ROOT / page).read_text()
+    assert f"{verdicts['contradicted']} contradicted" in text and f"{verdicts['unresolved']} unresolved" in text
+    assert f"{min(one_seed.values())} to {max(one_seed.values())} of {len(findings)}" in text

@@ -105,6 +105,14 @@ def test_the_stage_on_a_constructed_sweep_gives_each_finding_its_verdict():
     assert "**reproduced**" in markdown and "| grid_success | 5 (5) |" in markdown
 
 
+def test_the_runs_come_in_the_sweeps_order_and_every_seed_reaches_the_curves_last_point():
+    ds = statistics(constructed_sweep())  # the runs' episodes differ in length, so their last steps differ
+    assert list(ds.run.values) == ["relu_128", "relu_64_64", "relu_128_128", "relu_256_256", "relu_128_128_128",
+                                   "relu_256_256_256", "tanh_128_128", "tanh_256_256"]
+    assert list(ds.network_run.values) == list(ds.run.values)
+    assert np.isfinite(ds.ema_return.isel(global_step=-1)).all()
+
+
 def test_two_runs_of_the_stage_give_identical_numbers():
     a, b = statistics(constructed_sweep()), statistics(constructed_sweep())
     xr.testing.assert_identical(a, b)
@@ -153,3 +161,25 @@ def test_every_shipped_run_is_the_job_todays_paper_config_would_run():
         if card.is_file():
             assert json.loads(card.read_text())["policy_sha256"] == hashlib.sha256(
                 path.with_name("policy.pt").read_bytes()).hexdigest()
+
+
+def test_the_committed_statistics_are_those_of_the_shipped_runs():
+    """docs/sweep/statistics/statistics.nc: its per-job metrics and curves recomputed from docs/sweep/seeds."""
+    from pathlib import Path
+
+    import yaml
+
+    from bubblerep.io import load_netcdf
+
+    root = Path(__file__).resolve().parents[1]
+    committed = load_netcdf(root / "docs" / "sweep" / "statistics" / "statistics.nc")
+    logs = {}
+    for path in sorted((root / "docs" / "sweep" / "seeds").glob("*/seed*/episodes.nc")):
+        logs.setdefault(path.parent.parent.name, {})[int(path.parent.name.removeprefix("seed"))] = load_netcdf(path)
+    alpha = committed.attrs["ema_alpha"]
+    assert alpha == yaml.safe_load((root / "config" / "config.yaml").read_text())["figures"]["ema_alpha"]
+    jobs = st.job_table(logs, alpha).sel(run=committed.run.values)
+    for metric in st.METRICS:
+        np.testing.assert_array_equal(jobs[metric].values, committed[metric].values)
+    curves = st.curves(logs, alpha, committed.sizes["global_step"]).sel(run=committed.run.values)
+    np.testing.assert_array_equal(curves.ema_return.values, committed.ema_return.values)

@@ -6,6 +6,7 @@ The pipeline hashes this module (its module-level imports) into every rule.
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 from typing import Any
 
@@ -75,8 +76,15 @@ def install_policy(source: Path, selection: dict[str, Any], out: str) -> None:
 
 
 def committed_policy(path: str) -> tuple[Path, dict[str, Any]]:
-    """A shipped policy file, and the record of that choice."""
-    return Path(path), {"source": "committed", "policy": path}
+    """A shipped policy file, and the record of that choice (with the seed it was trained on, read from its
+    card FILE.json where it has one)."""
+    selection: dict[str, Any] = {"source": "committed", "policy": path}
+    card = Path(path).with_suffix(".json")
+    if card.is_file():
+        seed = json.loads(card.read_text()).get("config", {}).get("training", {}).get("seed")
+        if seed is not None:
+            selection["seed"] = int(seed)
+    return Path(path), selection
 
 
 def best_evaluated(logs: dict[int, Any], policies: dict[int, Path], run: str) -> tuple[Path, dict[str, Any]]:

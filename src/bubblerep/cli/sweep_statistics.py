@@ -48,7 +48,10 @@ def _summary(args: argparse.Namespace) -> int:
     raw, cfg = load_config(args)
     st = cfg.sweep_statistics
     selection = json.loads(Path(args.selection).read_text())
-    selected = int(selection.get("seed", st.seeds[0]))
+    if "seed" not in selection:
+        raise ParameterError(f"{args.selection} names no seed: the case-study policy's card (FILE.json beside "
+                             "a committed policy) must state the seed it was trained on")
+    selected = int(selection["seed"])
     if selected not in st.seeds:
         raise ParameterError(f"the case-study policy's seed {selected} is not among sweep_statistics.seeds "
                              f"{list(st.seeds)}")

@@ -87,6 +87,8 @@ def _many_seeds(finding):
             raise KeyError(finding)
         ours = (f"{row.verdict} on {row.seeds} seeds ({row.comparisons_reproduced} of {row.comparisons} "
                 f"reproduced, {row.comparisons_contradicted} contradicted); one seed each: {row.one_seed_verdicts}")
+        if row.verdict == "unresolved":
+            ours += f"; about {int(row.seeds_to_resolve)} seeds per network would resolve it"
         return ours, MANY_SEEDS_VERDICTS[row.verdict]
     return check
 

@@ -35,7 +35,7 @@ import numpy as np
 import xarray as xr
 from scipy import stats
 
-from .sweep import CONVERGED_SUCCESS, LATE_FRACTION, ema, network
+from .sweep import CONVERGED_SUCCESS, LATE_FRACTION, by_network, ema, network
 
 REPRODUCED, CONTRADICTED, UNRESOLVED = "reproduced", "contradicted", "unresolved"
 NOT_COMPUTED = "not computed"  # the sweep has no run of a network the finding names
@@ -473,14 +473,15 @@ def curves(logs: Mapping[str, Mapping[int, xr.Dataset]], alpha: float, points: i
     Args:
         logs: run -> seed -> training log.
         alpha: the EMA weight.
-        points: grid points from 0 to the longest job's last step.
+        points: grid points from 0 to the earliest last episode's end over the jobs, so that every seed
+            has a value at the last point (one seed alone there would make the mean jump).
 
     Returns:
-        dims (run, seed, global_step); NaN before a job's first episode and after its last.
+        dims (run, seed, global_step); NaN before a job's first episode.
     """
     runs = list(logs)
     seeds = sorted({s for by_seed in logs.values() for s in by_seed})
-    last = max(int(log.episode_end_step.values[-1]) for by_seed in logs.values() for log in by_seed.values()
+    last = min(int(log.episode_end_step.values[-1]) for by_seed in logs.values() for log in by_seed.values()
                if log.sizes["episode"])
     grid = np.linspace(0, last, points)
     out = {name: np.full((len(runs), len(seeds), points), np.nan) for name in ("ema_return", "ema_length")}
@@ -571,6 +572,8 @@ def statistics_dataset(logs: Mapping[str, Mapping[int, xr.Dataset]], scores: Map
         :data:`TABLES`, each along its own dimension with its columns prefixed by the table's name (read
         them back with :func:`tables`).
     """
+    ordered = by_network({run: list(by_seed.values()) for run, by_seed in logs.items()})
+    logs = {run: logs[run] for run in ordered}  # the sweep's order (activation, depth, width) in every table
     jobs = job_table(logs, alpha)
     findings = paper_findings()
     comparisons, verdicts = finding_table(jobs, findings, confidence, resamples, seed)
