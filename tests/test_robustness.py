@@ -14,15 +14,19 @@ SMALL = {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [-0.05, 0.
          "position_noise_levels": [0.004], "noise_seeds": [1, 2]}
 
 
-def test_conditions_sweep_each_perturbation_alone_then_all_at_the_training_ranges():
+def test_conditions_sweep_each_perturbation_alone_then_all_at_each_training_runs_ranges():
     settings = validate_config({"robustness": SMALL}).robustness
     training = settings.training_ranges({})
-    assert training == Randomization(radius_relative_spread=0.05, amplitude_error=0.1, position_noise_over_lambda=0.002)
+    assert training == {
+        "combined": Randomization(radius_relative_spread=0.05, amplitude_error=0.1, position_noise_over_lambda=0.002),
+        "combined_universal": Randomization(radius_relative_spread=0.1, amplitude_error=0.1,
+                                            position_noise_over_lambda=0.002)}
     conditions = settings.conditions(training)
     assert [(c.perturbation, c.level, c.noise_seed) for c in conditions] == [
         ("nominal", 0.0, 0), ("radius", -0.05, 0), ("radius", 0.05, 0), ("amplitude_error", 0.2, 1),
         ("amplitude_error", 0.2, 2), ("position_noise", 0.004, 1), ("position_noise", 0.004, 2),
-        ("combined", 1.0, 1), ("combined", 1.0, 2)]
+        ("combined", 1.0, 1), ("combined", 1.0, 2), ("combined_universal", 1.0, 1), ("combined_universal", 1.0, 2)]
+    assert conditions[-1].randomization == training["combined_universal"]
     assert conditions[3].randomization == Randomization(amplitude_error=0.2)
     assert not conditions[1].randomization.enabled and conditions[1].radius_change == -0.05
 
@@ -46,7 +50,7 @@ def test_a_policy_doing_nothing_succeeds_only_on_the_diagonal_and_its_perturbed_
     np.testing.assert_array_equal(ds.success.values, 0.5)  # 2 of the 2 x 2 pairs start on their target
     np.testing.assert_allclose(ds.radius_um.values[:3], [60.0, 57.0, 63.0])
     table = summary_table(ds)
-    assert len(table) == 2 * 6 and (table.loc[table.perturbation == "combined", "noise_seeds"] == 2).all()
+    assert len(table) == 2 * 7 and (table.loc[table.perturbation.str.startswith("combined"), "noise_seeds"] == 2).all()
 
 
 def test_the_packing_model_ranks_the_paper_configs_jobs_as_the_paper_run_measured_them():
@@ -80,4 +84,4 @@ def test_the_pages_table_names_each_condition_and_shows_the_seed_range():
                           "mean_steps": [3.5] * 4, "noise_seeds": [1, 1, 2, 2]})
     assert summary_markdown(table, 60.0).splitlines() == [
         "| condition | a policy | b policy |", "|---|---|---|", "| the exact model | 99.0 % | 98.0 % |",
-        "| all at the training ranges | 91.4 % (91.2–91.6) | 91.7 % |"]
+        "| all at the robust run's ranges | 91.4 % (91.2–91.6) | 91.7 % |"]

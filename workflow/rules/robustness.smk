@@ -1,16 +1,17 @@
 # Robust control (the journal version's domain randomisation) and universal control (the paper's
 # outlook): the robust and the universal policy's training jobs (rule train, study "robustness"; the
-# universal one observes R0, its best-evaluated seed chosen), then the nominal (case-study), the robust
+# universal one observes R0), each run's best-evaluated seed chosen or the shipped policy taken (rule
+# randomised_policy, robustness.{robust,universal}_policy), then the nominal (case-study), the robust
 # and the universal policy under each perturbation of the robustness section, its table and figure.
 # Target: robustness (in all). Then, per R0, the direct search on its own map and the policies on its
 # cells, their table and the universal figure. Target: universal (not in all: docs "Universal control").
 
 ROBUSTNESS = SETTINGS.robustness
-ROBUST_RUN, UNIVERSAL_RUN = ROBUSTNESS.robust_run, ROBUSTNESS.universal_run
-ROBUST_POLICY = study_files("robustness", "policy.pt", [ROBUST_RUN])[0]
-COMMITTED_UNIVERSAL = os.path.join(workflow.basedir, "models", "universal_policy.pt")
 UNIVERSAL_RESULTS = f"{RESULTS}/universal"
-UNIVERSAL_LOGS = study_files("robustness", "log.nc", [UNIVERSAL_RUN])
+# the policies trained under randomisation: name -> (its run, trained or committed: models/{name}_policy.pt)
+RANDOMISED = {"robust": (ROBUSTNESS.robust_run, ROBUSTNESS.robust_policy),
+              "universal": (ROBUSTNESS.universal_run, ROBUSTNESS.universal_policy)}
+UNIVERSAL_LOGS = study_files("robustness", "log.nc", [ROBUSTNESS.universal_run])
 # the budget figure's logs: the universal run's, or with the shipped policy the seeds' per-episode parts shipped
 # beside it (bubblerep policy episodes), so that the committed policy's figures need no training
 UNIVERSAL_BUDGET_LOGS = (UNIVERSAL_LOGS if ROBUSTNESS.universal_policy == "trained" else
@@ -18,28 +19,51 @@ UNIVERSAL_BUDGET_LOGS = (UNIVERSAL_LOGS if ROBUSTNESS.universal_policy == "train
                              os.path.dirname(log)) + ".nc") for log in UNIVERSAL_LOGS])
 
 
-rule universal_policy:
+def committed_model(name):
+    return os.path.join(workflow.basedir, "models", f"{name}_policy.pt")
+
+
+def randomised_policy_inputs(w):
+    run, source = RANDOMISED[w.name]
+    if source == "committed":
+        return [committed_model(w.name)]
+    return study_files("robustness", "log.nc", [run]) + study_files("robustness", "policy.pt", [run])
+
+
+def randomised_policy_source(w):
+    run, source = RANDOMISED[w.name]
+    if source == "committed":
+        return f"--committed {committed_model(w.name)}"
+    return "--log " + " ".join(study_files("robustness", "log.nc", [run]))
+
+
+rule randomised_policy:
     message:
-        "The universal policy: the best-evaluated seed of {UNIVERSAL_RUN}, or the shipped one"
+        "The {wildcards.name} policy: the best-evaluated seed of its run, or the shipped one"
     input:
-        (UNIVERSAL_LOGS + study_files("robustness", "policy.pt", [UNIVERSAL_RUN])
-         if ROBUSTNESS.universal_policy == "trained" else COMMITTED_UNIVERSAL),
+        randomised_policy_inputs,
     output:
-        policy=f"{UNIVERSAL_RESULTS}/policy.pt",
-        selection=f"{UNIVERSAL_RESULTS}/policy.json",
+        policy=f"{RESULTS}/{{name}}/policy.pt",
+        selection=f"{RESULTS}/{{name}}/policy.json",
     log:
-        logs("universal/policy"),
+        logs("{name}/policy"),
     benchmark:
-        benchmarks("universal/policy")
+        benchmarks("{name}/policy")
+    wildcard_constraints:
+        name="|".join(RANDOMISED),
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
     params:
-        source=("--log " + " ".join(UNIVERSAL_LOGS) if ROBUSTNESS.universal_policy == "trained"
-                else f"--committed {COMMITTED_UNIVERSAL}"),
+        run=lambda w: RANDOMISED[w.name][0],
+        source=randomised_policy_source,
         code=stage_source("training", "experiments.sweep"),
     shell:
-        "{BUBBLEREP} policy select --run {UNIVERSAL_RUN} {params.source} --out {output.policy} > {log} 2>&1"
+        "{BUBBLEREP} policy select --run {params.run} {params.source} --out {output.policy} > {log} 2>&1"
+
+
+ROBUST_POLICY = expand(rules.randomised_policy.output.policy, name="robust")[0]
+UNIVERSAL_POLICY = expand(rules.randomised_policy.output.policy, name="universal")[0]
 
 
 rule robustness_stage:
@@ -48,7 +72,7 @@ rule robustness_stage:
     input:
         nominal=rules.case_study_policy.output.policy,
         robust=ROBUST_POLICY,
-        universal=rules.universal_policy.output.policy,
+        universal=UNIVERSAL_POLICY,
     output:
         nc=f"{RESULTS}/robustness/robustness.nc",
         csv=f"{RESULTS}/robustness/summary.csv",
@@ -92,7 +116,7 @@ def radius_policies(w):
     """The policies on the direct search's map at R0: all three in the training range, the universal one beyond."""
     names = ("nominal", "robust", "universal") if RADII[w.radius] in ROBUSTNESS.search_radii_um else ("universal",)
     files = {"nominal": rules.case_study_policy.output.policy, "robust": ROBUST_POLICY,
-             "universal": rules.universal_policy.output.policy}
+             "universal": UNIVERSAL_POLICY}
     return {name: files[name] for name in names}
 
 
@@ -169,7 +193,7 @@ rule radius_velocity_map:
     message:
         "Universal control at R0 = {wildcards.radius} um: one step from rest at every (PA0, PA1)"
     input:
-        rules.universal_policy.output.policy,
+        UNIVERSAL_POLICY,
     output:
         f"{UNIVERSAL_RESULTS}/velocity_{{radius}}um.nc",
     log:

@@ -1169,6 +1169,13 @@ properties:
         type: string
         default: universal
         description: the run whose policy is the universal one (it observes R0)
+      robust_policy:
+        type: string
+        enum:
+        - trained
+        - committed
+        default: trained
+        description: 'trained: the robust run''s best-evaluated seed; committed: models/robust_policy.pt'
       universal_policy:
         type: string
         enum:

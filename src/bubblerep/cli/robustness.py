@@ -111,7 +111,8 @@ def register(stages) -> None:
         "robustness", help="the nominal, the robust (and the universal) policy under each perturbation",
         description="Plays the policies deterministically on the robustness section's grid of (x0, x_T) under "
                     "every condition: the bubble's radius per level, the amplitude error and the position noise "
-                    "per level and noise seed, all together at the robust run's training ranges; writes success "
+                    "per level and noise seed, all together at the robust and at the universal run's training "
+                    "ranges; writes success "
                     "and mean steps per condition (NetCDF), their summary per level (CSV) and the documentation's "
                     "table of it (the CSV's name with .md).",
         epilog="example: bubblerep robustness --nominal models/case_study_policy.pt --robust "

@@ -1,11 +1,12 @@
 """Robust control (the journal version's domain randomisation): policies under the uncertainty of an experiment.
 
 Each perturbation is swept alone over its levels, then all of them together at the robust
-policy's training ranges: the bubble's radius (fixed per level: R0 (1 + level)), a relative
-amplitude error per step, Gaussian noise on the observed positions. Every condition plays each
-policy deterministically from the pairs of a grid of (x0, x_T), several noise seeds per random
-level (the radius levels are exact, one run each). The ``robustness`` config section is a run
-set too: its one run is the robust policy's training (the recipe with ``randomization`` on).
+policy's training ranges and at the universal policy's (R0 over a wider range): the bubble's
+radius (fixed per level: R0 (1 + level)), a relative amplitude error per step, Gaussian noise on
+the observed positions. Every condition plays each policy deterministically from the pairs of a
+grid of (x0, x_T), several noise seeds per random level (the radius levels are exact, one run
+each). The ``robustness`` config section is a run set too: its runs are the robust and the
+universal policy's trainings (the recipe with ``randomization`` on).
 """
 
 from __future__ import annotations
@@ -24,8 +25,6 @@ from ..io import cf
 from ..params import System, canonical_json
 from .runs import Robustness
 
-PERTURBATIONS = ("radius", "amplitude_error", "position_noise", "combined")
-
 
 def observed_by(policy, env_settings):
     """The env section a policy is played in: a :class:`~bubblerep.agents.policy.Policy`'s own observation keys.
@@ -42,7 +41,7 @@ def observed_by(policy, env_settings):
 
 
 def robustness(policies: Mapping[str, Any], system: System, solver, env_settings, settings: Robustness,
-               training: Randomization, threads: int | None = None) -> xr.Dataset:
+               training: Mapping[str, Randomization], threads: int | None = None) -> xr.Dataset:
     """Success and mean steps of each policy under every condition of the robustness stage.
 
     Args:
@@ -50,7 +49,7 @@ def robustness(policies: Mapping[str, Any], system: System, solver, env_settings
             played in an env that builds the observation it was trained on (a universal policy observes R0).
         system, solver, env_settings: the physics, the integrator, the ``env`` section.
         settings: the ``robustness`` section (perturbations, levels, noise seeds, grid).
-        training: the robust run's training ranges (the combined condition).
+        training: combined condition -> its training ranges (:meth:`Robustness.training_ranges`).
         threads: numba threads.
 
     Returns:
@@ -86,7 +85,7 @@ def robustness(policies: Mapping[str, Any], system: System, solver, env_settings
                 "radius_um": ("condition", [radius0 * (1.0 + c.radius_change) for c in conditions],
                               cf("um", "bubble R0"))},
         attrs={"grid_points": settings.eval_grid_points, "max_steps": settings.eval_max_steps,
-               "training_ranges": canonical_json(training.to_dict())},
+               "training_ranges": canonical_json({name: r.to_dict() for name, r in training.items()})},
     )
 
 
@@ -112,7 +111,7 @@ def condition_label(perturbation: str, level: float, radius0_um: float) -> str:
     """How the documentation names a condition: ``R0 -10 % (54 µm)``, ``amplitude error 5 %``, ...
 
     Args:
-        perturbation: the condition's perturbation (``nominal``, ``radius``, ... ``combined``).
+        perturbation: the condition's perturbation (``nominal``, ``radius``, ... ``combined_universal``).
         level: its level (radius: relative change of R0; amplitude error: relative; noise: λ0).
         radius0_um: the nominal R0, µm.
 
@@ -123,7 +122,8 @@ def condition_label(perturbation: str, level: float, radius0_um: float) -> str:
         return f"R0 {100 * level:+g} % ({radius0_um * (1 + level):.1f} µm)".replace("-", "−")
     return {"nominal": "the exact model", "amplitude_error": f"amplitude error {100 * level:g} %",
             "position_noise": f"position noise {level:g} λ0",
-            "combined": "all at the training ranges"}.get(perturbation, f"{perturbation} {level:g}")
+            "combined": "all at the robust run's ranges",
+            "combined_universal": "all at the universal run's ranges"}.get(perturbation, f"{perturbation} {level:g}")
 
 
 def summary_markdown(table, radius0_um: float) -> str:

@@ -230,7 +230,8 @@ class Sweep(RunSet):
 class Condition(NamedTuple):
     """One condition of the robustness stage: a perturbation at one level, with one noise seed."""
 
-    perturbation: str           # nominal, radius, amplitude_error, position_noise or combined
+    perturbation: str           # nominal, radius, amplitude_error, position_noise, combined (the robust run's
+                                # ranges) or combined_universal (the universal run's)
     level: float                # the perturbation's level (radius: relative change; combined: 1)
     noise_seed: int             # the seed of the evaluation's draws (0: nothing random)
     radius_change: float        # relative change of the bubble's R0 (exact, not drawn)
@@ -258,6 +259,8 @@ class Robustness(RunSet):
                                  doc="the run whose policy is the robust one; its randomization: the combined level")
     universal_run: str = free_field("universal", checked_by="Robustness.__post_init__",
                                     doc="the run whose policy is the universal one (it observes R0)")
+    robust_policy: str = choice("trained", ("trained", "committed"),
+                                doc="trained: the robust run's best-evaluated seed; committed: models/robust_policy.pt")
     universal_policy: str = choice("trained", ("trained", "committed"),
                                    doc="trained: the universal run's best-evaluated seed; committed: "
                                        "models/universal_policy.pt")
@@ -296,23 +299,27 @@ class Robustness(RunSet):
                 raise ParameterError(f"robustness.{key} = {getattr(self, key)!r} is not one of its runs: "
                                      f"{', '.join(self.runs)}")
 
-    def training_ranges(self, config: Mapping[str, Any]) -> Randomization:
-        """The robust run's randomisation: the combined condition.
+    def training_ranges(self, config: Mapping[str, Any]) -> dict[str, Randomization]:
+        """The combined conditions' randomisations: the robust run's (``combined``, the journal version's
+        perturbation) and the universal run's (``combined_universal``, R0 over the wider range).
 
         Args:
             config: the whole config (the ``randomization`` section it starts from).
 
         Returns:
-            the randomisation the robust policy trains under.
+            combined condition -> the randomisation its run trains under.
         """
-        run = self.run_config(config, self.robust_run, self.seeds_of(self.robust_run)[0])
-        return Randomization.from_dict(run["randomization"])
+        def ranges(run):
+            return Randomization.from_dict(self.run_config(config, run, self.seeds_of(run)[0])["randomization"])
 
-    def conditions(self, training: Randomization) -> list[Condition]:
-        """Every condition, the nominal first: each perturbation's levels alone, then all at the training ranges.
+        return {"combined": ranges(self.robust_run), "combined_universal": ranges(self.universal_run)}
+
+    def conditions(self, training: Mapping[str, Randomization]) -> list[Condition]:
+        """Every condition, the nominal first: each perturbation's levels alone, then all at each training run's
+        ranges.
 
         Args:
-            training: the robust run's training ranges.
+            training: :meth:`training_ranges`.
 
         Returns:
             the conditions (perturbation, level, noise seed, exact R0 change, randomisation).
@@ -326,5 +333,5 @@ class Robustness(RunSet):
         for level in self.position_noise_levels:
             out += [Condition("position_noise", level, s, 0.0, Randomization(position_noise_over_lambda=level))
                     for s in self.noise_seeds]
-        out += [Condition("combined", 1.0, s, 0.0, training) for s in self.noise_seeds]
+        out += [Condition(name, 1.0, s, 0.0, ranges) for name, ranges in training.items() for s in self.noise_seeds]
         return out

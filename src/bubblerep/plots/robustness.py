@@ -9,14 +9,25 @@ from matplotlib.figure import Figure
 from .style import new_figure, styled
 
 PANELS = (("radius", "bubble radius R0: relative change"), ("amplitude_error", "amplitude error (half-width)"),
-          ("position_noise", "position noise, std ($\\lambda_0$)"), ("combined", "all at the training ranges"))
+          ("position_noise", "position noise, std ($\\lambda_0$)"), ("combined", "all at once, at a run's ranges"))
+# the combined panel's conditions, in order: the exact model, then all perturbations at each training run's ranges
+COMBINED = {"nominal": "exact\nmodel", "combined": "robust\nrun's", "combined_universal": "universal\nrun's"}
 POLICY_STYLES = {"nominal": ("0.35", "o", "nominal policy (exact model)"),
                  "robust": ("#c0392b", "s", "robust policy (randomised training)"),
                  "universal": ("#2471a3", "D", "universal policy (observes R0)")}
 
 
+def _combined(ds, policy):
+    """(condition labels, mean, min, max) of the success in the combined panel's conditions present."""
+    run = ds.sel(policy=policy)
+    names = [name for name in COMBINED if (run.perturbation == name).any()]
+    values = [run.success.values[(run.perturbation == name).values] for name in names]
+    return np.array([COMBINED[name] for name in names]), np.array([v.mean() for v in values]), \
+        np.array([v.min() for v in values]), np.array([v.max() for v in values])
+
+
 def _levels(ds, policy, perturbation):
-    """(levels, mean, min, max) of the success, the nominal condition as level 0 (for the combined panel, at 0)."""
+    """(levels, mean, min, max) of the success, the nominal condition as level 0."""
     run = ds.sel(policy=policy)
     rows = [(0.0, float(run.success.values[(run.perturbation == "nominal").values][0]))]
     mask = (run.perturbation == perturbation).values
@@ -35,9 +46,8 @@ def plot(ds: xr.Dataset) -> Figure:
     for ax, (perturbation, label) in zip(axes, PANELS):
         for policy in ds.policy.values:
             color, marker, name = POLICY_STYLES.get(str(policy), ("0.5", "^", str(policy)))
-            levels, mean, lo, hi = _levels(ds, policy, perturbation)
-            if perturbation == "combined":
-                levels = np.array(["exact model", "training ranges"])[:levels.size]
+            levels, mean, lo, hi = (_combined(ds, policy) if perturbation == "combined"
+                                    else _levels(ds, policy, perturbation))
             ax.errorbar(levels, mean, yerr=[mean - lo, hi - mean], color=color, marker=marker, ms=4, lw=1.2,
                         capsize=2, label=name)
         ax.axhline(0.9, color="0.6", ls="--", lw=0.8)
