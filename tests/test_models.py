@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "models"
 _SWEEP = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["sweep"]
 SEEDS = _SWEEP["runs"][_SWEEP["case_study"]]["seeds"]  # every seed of the case-study network is shipped
-SHIPPED = ["case_study_policy", *(f"case_study_seed{s}" for s in SEEDS), "robust_policy"]
+SHIPPED = ["case_study_policy", *(f"case_study_seed{s}" for s in SEEDS), "robust_policy", "universal_policy"]
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -27,7 +27,8 @@ def test_a_committed_policy_loads_and_matches_its_card(name):
     assert card["policy_sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
     assert card["network"]["hidden_layers"] == spec["hidden_layers"] == list(card["config"]["agent"]["hidden_layers"])
     assert card["network"]["activation"] == spec["activation"] == card["config"]["agent"]["activation"]
-    action = policy(np.array([0.8, 0.4, 0.4], np.float32))
+    observation = np.full(policy.obs_dim, 0.4, np.float32)  # positions (and for the universal policy R0 / 60 um)
+    action = policy(observation)
     assert action.shape == (2,) and np.all((action >= 0) & (action <= 1))
 
 
@@ -53,3 +54,20 @@ def test_a_committed_policy_is_recorded_with_the_seed_its_card_names(tmp_path):
     bare = tmp_path / "bare.pt"  # no card beside it: no seed to record
     bare.write_bytes((MODELS / "case_study_policy.pt").read_bytes())
     assert "seed" not in committed_policy(str(bare))[1]
+
+
+def test_the_universal_policy_observes_r0_and_ships_its_training_budget():
+    card = json.loads((MODELS / "universal_policy.json").read_text())
+    policy = load_policy(MODELS / "universal_policy.pt")
+    assert policy.observation_layout[-1] == "R0/60um" and policy.obs_dim == 4
+    config = card["config"]
+    assert config["env"]["observe_radius"] and config["randomization"]["radius_relative_spread"] == 0.1
+    assert config["training"]["total_env_steps"] == 120000
+    assert {r["perturbation"] for r in card["robustness_evaluation"]} >= {"nominal", "radius", "combined_universal"}
+    from bubblerep.io import load_netcdf
+
+    budget = sorted((MODELS / "universal_training").glob("seed*.nc"))
+    assert len(budget) >= 2  # the "at least 2 seeds", each one's per-episode log shipped
+    for path in budget:
+        log = load_netcdf(path)
+        assert "eval_success_by_radius" in log and log.sizes["episode"] > 0

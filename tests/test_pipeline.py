@@ -286,6 +286,23 @@ def test_committed_case_study_policy_needs_no_training(tmp_path):
     assert not (tmp_path / "results" / "tiny" / "train").exists()
 
 
+def test_committed_randomised_policies_need_no_training(tmp_path):
+    """robust_policy / universal_policy: committed: the shipped policies, and the universal budget figure from
+    the shipped per-episode logs, with no training job."""
+    robustness = {**TINY["robustness"], "robust_policy": "committed", "universal_policy": "committed"}
+    proc = snakemake(tmp_path, {**TINY, "robustness": robustness}, "results/tiny/robust/policy.pt",
+                     "results/tiny/universal/policy.pt", "figures/tiny/universal_budget.png")
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    for name in ("robust", "universal"):
+        shipped = (ROOT / "models" / f"{name}_policy.pt").read_bytes()
+        assert (tmp_path / "results" / "tiny" / name / "policy.pt").read_bytes() == shipped
+        card = json.loads((ROOT / "models" / f"{name}_policy.json").read_text())
+        selection = json.loads((tmp_path / "results" / "tiny" / name / "policy.json").read_text())
+        assert selection["source"] == "committed" and selection["seed"] == card["config"]["training"]["seed"]
+    assert (tmp_path / "figures" / "tiny" / "universal_budget.png").stat().st_size > 1000
+    assert not (tmp_path / "results" / "tiny" / "robustness").exists()
+
+
 def test_tiny_evaluation_maps_every_controller_and_renders_figs_5_6(workdir):
     import pandas as pd
 

@@ -163,3 +163,15 @@ def test_the_budget_figure_draws_each_radius_of_each_seed(tmp_path):
     shipped = load_netcdf(tmp_path / "seed1.nc")
     assert "step" not in shipped.dims
     xr.testing.assert_equal(shipped.eval_success_by_radius, logs[0].eval_success_by_radius)
+
+
+def test_policy_grid_plays_a_universal_policy_in_the_env_of_its_own_observation(tmp_path, capsys):
+    """`bubblerep policy grid` on the paper config (R0 not observed) builds the observation the policy takes."""
+    from bubblerep.cli import main
+    from bubblerep.io import load_netcdf
+
+    _policy(tmp_path, "universal", True)
+    out = tmp_path / "grid.nc"
+    assert main(["policy", "grid", "--policy", str(tmp_path / "universal.pt"), "--points", "2", "--max-steps", "1",
+                 "--threads", "1", "--out", str(out)]) == 0
+    assert dict(load_netcdf(out).sizes) == {"x0": 2, "x_target": 2}

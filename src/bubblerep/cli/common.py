@@ -51,17 +51,17 @@ def env_settings(cfg: Config, threads: int | None):
     return type(cfg.env).from_dict({**cfg.env.to_dict(), "threads": threads})
 
 
-def controller_map(cfg: Config, controller, points: int, max_steps: int, threads: int | None):
-    """One controller from every (x0, x_T) of a points x points map, with the config's physics and agent."""
+def controller_map(cfg: Config, controller, points: int, max_steps: int, threads: int | None, env=None):
+    """One controller from every (x0, x_T) of a points x points map, with the config's physics and agent, in the
+    config's env section or ``env``."""
     from ..experiments.evaluation_map import evaluation_map
 
-    return evaluation_map(controller, cfg.system, cfg.solver, env_settings(cfg, threads), points, max_steps,
+    return evaluation_map(controller, cfg.system, cfg.solver, env or env_settings(cfg, threads), points, max_steps,
                           gamma=cfg.agent.gamma, success_absorbing=cfg.agent.success_end == "absorbing")
 
 
 def install_policy(source: Path, selection: dict[str, Any], out: str) -> None:
     """Copy the chosen policy file to ``out`` and write how it was chosen beside it (``out`` with .json)."""
-    import json
     import shutil
 
     from ..io import atomic_path, write_text

@@ -89,7 +89,9 @@ def _policy_grid(args: argparse.Namespace) -> int:
     for name in ("points", "max_steps"):
         if getattr(args, name) < 1:
             raise ParameterError(f"--{name.replace('_', '-')} = {getattr(args, name)} must be >= 1")
-    ds = controller_map(cfg, PolicyController(load_policy(args.policy)), args.points, args.max_steps, args.threads)
+    policy = load_policy(args.policy)  # played in the env that builds its own observation (a universal one: R0)
+    ds = controller_map(cfg, PolicyController(policy), args.points, args.max_steps, args.threads,
+                        env=policy.observation_settings(env_settings(cfg, args.threads)))
     s = map_summary(ds)
     print(f"{args.points}x{args.points} pairs in {s.seconds:.1f} s: success {s.success_rate:.3f}, mean steps to "
           f"target {s.mean_steps_to_target:.2f}, {s.failed_simulations} failed simulations")
@@ -103,7 +105,8 @@ def _policy_speed(args: argparse.Namespace) -> int:
     from ..io import load_netcdf
 
     raw, cfg = load_config(args)
-    ds = control_speed(load_policy(args.policy), cfg.system, cfg.solver, env_settings(cfg, args.threads),
+    policy = load_policy(args.policy)
+    ds = control_speed(policy, cfg.system, cfg.solver, policy.observation_settings(env_settings(cfg, args.threads)),
                        cfg.evaluation, load_netcdf(args.reference))
     s = speed_summary(ds)
     case = f"{s.case_cycles:.0f} cycles" if np.isfinite(s.case_cycles) else "not reached"
