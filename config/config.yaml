@@ -237,7 +237,7 @@ robustness:                      # robust and universal control (docs "Robustnes
       training: {total_env_steps: 120000, eval_radii_um: [54.0, 60.0, 66.0]}  # twice the recipe's budget
       seeds: [1, 2]
   robust_policy: trained         # trained: the robust run's best-evaluated seed; committed: models/robust_policy.pt
-  universal_policy: trained      # trained: the universal run's best-evaluated seed; committed: models/universal_policy.pt
+  universal_policy: committed    # trained: the universal run's best-evaluated seed; committed: models/universal_policy.pt
   search_radii_um: [54.0, 57.0, 60.0, 63.0, 66.0]  # the direct search's map at each R0, every policy on its cells
   wide_radii_um: [45.0, 50.0, 70.0, 75.0, 80.0]    # ... the universal policy and the direct search only (snakemake universal)
   search_max_steps: 15           # the policies' grid's step limit

@@ -329,7 +329,8 @@ def test_the_robustness_stage_compares_the_three_policies_under_every_perturbati
 
     ds = load_netcdf(workdir / "results" / "tiny" / "robustness" / "robustness.nc")
     assert ds.policy.values.tolist() == ["nominal", "robust", "universal"]
-    assert ds.perturbation.values.tolist() == ["nominal", "radius", "amplitude_error", "position_noise", "combined"]
+    assert ds.perturbation.values.tolist() == ["nominal", "radius", "amplitude_error", "position_noise", "combined",
+                                              "combined_universal"]
     assert ds.success.notnull().all() and float(ds.radius_um[1]) == 63.0
     summary = pd.read_csv(workdir / "results" / "tiny" / "robustness" / "summary.csv")
     assert len(summary) == 15 and summary["success_mean"].between(0, 1).all()

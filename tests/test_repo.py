@@ -128,6 +128,15 @@ def test_the_sweep_statistics_page_embeds_the_tables_of_the_committed_dataset():
     assert committed == markdown_tables(tables(load_netcdf(DOCS / "sweep" / "statistics" / "statistics.nc")))
 
 
+def test_the_universal_page_embeds_the_tables_of_the_committed_radius_study():
+    from bubblerep.experiments.radius_study import universal_markdown
+    from bubblerep.io import load_netcdf
+
+    committed = (DOCS / "universal" / "radius_study.md").read_text()
+    assert _page_block("results/universal.md", "universal") == committed
+    assert committed == universal_markdown(load_netcdf(DOCS / "universal" / "universal.nc"))
+
+
 def test_the_paper_run_page_stage_times_are_generated_from_the_committed_benchmark_files():
     from bubblerep.stage_times import read_benchmarks, stage_table
 

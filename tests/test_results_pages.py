@@ -64,3 +64,13 @@ def test_the_training_findings_on_many_seeds(page):
     text = (ROOT / page).read_text()
     assert f"{verdicts['contradicted']} contradicted" in text and f"{verdicts['unresolved']} unresolved" in text
     assert f"{min(one_seed.values())} to {max(one_seed.values())} of {len(findings)}" in text
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/index.md"])
+def test_the_universal_policys_success_over_its_training_range(page):
+    rows = {float(row["level"]): row for row in _rows(DOCS / "robustness" / "summary.csv")
+            if row["policy"] == "universal" and row["perturbation"] in ("nominal", "radius")}
+    inner = [float(rows[level]["success_mean"]) for level in rows if -0.1 <= level <= 0.05 + 1e-9]  # 54-63 um
+    text = (ROOT / page).read_text()
+    assert f"{100 * min(inner):.1f}–{100 * max(inner):.1f} %" in text
+    assert f"{_pct(rows[0.1]['success_mean'])} at 66 µm" in text

@@ -1208,8 +1208,8 @@ properties:
         - 70.0
         - 75.0
         - 80.0
-        description: more R0 for the universal policy and the direct search only (where one frequency
-          pair stops serving) um
+        description: more R0 for the universal policy and the direct search only (does one frequency pair
+          serve every size?) um
       search_max_steps:
         type: integer
         minimum: 1

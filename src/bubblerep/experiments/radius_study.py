@@ -3,9 +3,9 @@
 At each R0 of ``robustness.search_radii_um`` the direct search plays its own map (``evaluation.search_map_points``
 squared cells, ``robustness.search_max_steps`` actions): it simulates the true bubble, so it is the reference at
 every size. Every policy plays the same cells with the same step limit, so the comparison is cell by cell. At
-the radii of ``robustness.wide_radii_um`` only the universal policy and the direct search play: where one
-frequency pair stops serving (the paper: "the size of the bubble R0 determines the proper choice of the f0 and
-f1 frequency components").
+the radii of ``robustness.wide_radii_um`` only the universal policy and the direct search play: whether one
+frequency pair serves every size (the paper: "the size of the bubble R0 determines the proper choice of the f0
+and f1 frequency components").
 """
 
 from __future__ import annotations

@@ -270,7 +270,7 @@ class Robustness(RunSet):
     wide_radii_um: tuple[float, ...] = bounded((45.0, 50.0, 70.0, 75.0, 80.0), 0.0, lo_open=True, unit="um",
                                                may_be_empty=True,
                                                doc="more R0 for the universal policy and the direct search only "
-                                                   "(where one frequency pair stops serving)")
+                                                   "(does one frequency pair serve every size?)")
     search_max_steps: int = bounded(15, 1, unit="actions", doc="the step limit on the maps at each R0")
 
     @classmethod

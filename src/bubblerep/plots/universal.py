@@ -45,7 +45,7 @@ def plot(ds: xr.Dataset) -> Figure:
         ax.grid(alpha=0.3, lw=0.5)
     wide.axvspan(lo, hi, color="0.9", zorder=0, label="the universal policy's training range")
     near.set_title("the training range", loc="left", fontsize=9)
-    wide.set_title("wider: where one frequency pair stops serving", loc="left", fontsize=9)
+    wide.set_title("wider: beyond the training range, does one frequency pair still serve?", loc="left", fontsize=9)
     near.set_ylabel(f"success ({ds.attrs['grid_max_steps']} / {ds.attrs['map_max_steps']} steps)")
     near.legend(fontsize=6.5, loc="lower left")
     wide.legend(fontsize=6.5, loc="lower left")
