@@ -22,7 +22,7 @@ def _robustness(args: argparse.Namespace) -> int:
         policies["universal"] = load_policy(args.universal)
     training = cfg.robustness.training_ranges(raw)
     ds = robustness(policies, cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.robustness, training,
-                    threads=args.threads)
+                    threads=args.threads, progress=not args.no_progress)
     table = summary_table(ds)
     write_text(args.csv, table.to_csv(index=False, float_format="%.4g"))
     # the page's table from the CSV as written, so that the committed summary.md is the committed CSV's
@@ -117,6 +117,7 @@ def register(stages) -> None:
                     "table of it (the CSV's name with .md).",
         epilog="example: bubblerep robustness --nominal models/case_study_policy.pt --robust "
                "models/robust_policy.pt --config config/config.yaml --threads 2 --out rob.nc --csv rob.csv")
+    rob.add_argument("--no-progress", action="store_true", help="no progress bar")
     rob.add_argument("--nominal", required=True, metavar="FILE.pt", help="the policy trained on the exact model")
     rob.add_argument("--robust", required=True, metavar="FILE.pt", help="the policy trained with randomisation")
     rob.add_argument("--universal", metavar="FILE.pt", help="the policy that observes R0 (optional)")

@@ -23,6 +23,7 @@ from ..envs.randomization import Randomization
 from ..envs.vector_env import BubblePositionVectorEnv
 from ..io import cf
 from ..params import System, canonical_json
+from ..progress import progress_bar
 from .runs import Robustness
 
 
@@ -41,7 +42,7 @@ def observed_by(policy, env_settings):
 
 
 def robustness(policies: Mapping[str, Any], system: System, solver, env_settings, settings: Robustness,
-               training: Mapping[str, Randomization], threads: int | None = None) -> xr.Dataset:
+               training: Mapping[str, Randomization], threads: int | None = None, progress: bool = False) -> xr.Dataset:
     """Success and mean steps of each policy under every condition of the robustness stage.
 
     Args:
@@ -51,6 +52,7 @@ def robustness(policies: Mapping[str, Any], system: System, solver, env_settings
         settings: the ``robustness`` section (perturbations, levels, noise seeds, grid).
         training: combined condition -> its training ranges (:meth:`Robustness.training_ranges`).
         threads: numba threads.
+        progress: draw a progress bar (one tick per policy and condition).
 
     Returns:
         dims (policy, condition): success rate and mean steps on the grid; per condition its
@@ -67,13 +69,16 @@ def robustness(policies: Mapping[str, Any], system: System, solver, env_settings
     steps = np.full((len(policies), len(conditions)), np.nan)
     radius0 = system.bubble.equilibrium_radius_um
     observing = [observed_by(policy, env_settings) for policy in policies.values()]
-    for j, condition in enumerate(conditions):
-        perturbed = system.with_radius(radius0 * (1.0 + condition.radius_change))
-        for i, policy in enumerate(policies.values()):
-            env = BubblePositionVectorEnv(1, perturbed, solver, observing[i], randomization=condition.randomization)
-            res = evaluate_pairs(PolicyController(policy), env, x0, x_target, settings.eval_max_steps,
-                                 seed=condition.noise_seed)
-            success[i, j], steps[i, j] = res.success_rate, res.mean_steps_to_target
+    with progress_bar(total=len(conditions) * len(policies), desc="robustness", unit="grid",
+                      disable=not progress) as bar:
+        for j, condition in enumerate(conditions):
+            perturbed = system.with_radius(radius0 * (1.0 + condition.radius_change))
+            for i, policy in enumerate(policies.values()):
+                env = BubblePositionVectorEnv(1, perturbed, solver, observing[i], randomization=condition.randomization)
+                res = evaluate_pairs(PolicyController(policy), env, x0, x_target, settings.eval_max_steps,
+                                     seed=condition.noise_seed)
+                success[i, j], steps[i, j] = res.success_rate, res.mean_steps_to_target
+                bar.update()
     dims = ("policy", "condition")
     return xr.Dataset(
         {"success": (dims, success, cf("1", "share of the grid's pairs reaching the target")),
