@@ -333,7 +333,7 @@ def test_the_robustness_stage_compares_the_three_policies_under_every_perturbati
                                               "combined_universal"]
     assert ds.success.notnull().all() and float(ds.radius_um[1]) == 63.0
     summary = pd.read_csv(workdir / "results" / "tiny" / "robustness" / "summary.csv")
-    assert len(summary) == 15 and summary["success_mean"].between(0, 1).all()
+    assert len(summary) == 3 * 6 and summary["success_mean"].between(0, 1).all()  # 3 policies, 6 conditions
     assert (workdir / "figures" / "tiny" / "robustness.png").stat().st_size > 1000
     robust = load_netcdf(workdir / "results" / "tiny" / "robustness" / "robust" / "seed1" / "log.nc")
     assert '"amplitude_error":0.1' in robust.attrs["config"]
