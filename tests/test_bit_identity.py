@@ -12,6 +12,7 @@ import json
 import os
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -128,8 +129,11 @@ def test_todays_code_computes_what_the_baseline_computed(tmp_path):
     config, randomised = tmp_path / "config.yaml", tmp_path / "randomised.yaml"
     config.write_text(yaml.safe_dump(CONFIG))
     randomised.write_text(yaml.safe_dump(RANDOMISED))
-    _run_all(baseline, tmp_path / "before", config, randomised)
-    _run_all(ROOT / "src", tmp_path / "after", config, randomised)
+    with ThreadPoolExecutor(2) as pool:  # the two trees side by side, one core each: their jobs are independent
+        runs = [pool.submit(_run_all, src, tmp_path / name, config, randomised)
+                for src, name in ((baseline, "before"), (ROOT / "src", "after"))]
+        for run in runs:
+            run.result()
     for path in sorted((tmp_path / "before").glob("*.nc")):
         _same_netcdf(path, tmp_path / "after" / path.name)
     for name in ("policy.pt", "robust.pt"):

@@ -78,6 +78,23 @@ def test_console_script_rejects_bad_arguments():
     assert proc.returncode == 0 and "--cycles" in proc.stdout and "example" in proc.stdout
 
 
+def test_building_the_parser_imports_no_plotting_statistics_or_torch():
+    """Every bubblerep command (each Snakemake job) builds the whole parser first: what a stage needs it imports
+    itself, so a job pays only for its own libraries (scipy.stats and matplotlib cost ~3 s a start)."""
+    code = ("import sys; from bubblerep.cli.app import build_parser; build_parser(); "
+            "print(' '.join(m for m in ('torch', 'matplotlib', 'scipy.stats', 'xarray') if m in sys.modules))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert proc.stdout.split() == []
+
+
+def test_the_sweep_statistics_figures_are_named_alike_in_the_parser_and_the_plots():
+    from bubblerep.cli import sweep_statistics as cli
+    from bubblerep.plots import sweep_statistics as plots
+
+    assert list(cli.FIGURES) == list(plots.FIGURES)
+
+
 def test_bifurcation_stage_needs_its_amplitude(capsys):
     assert main(["bifurcation", "--out", "x.nc"]) == 2
     assert "--pa1" in capsys.readouterr().err

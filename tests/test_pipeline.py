@@ -395,12 +395,15 @@ def test_a_killed_training_job_resumes_and_equals_an_uninterrupted_run(tmp_path)
     assert checkpoint.exists() and proc.poll() is None, "the job ended before its first checkpoint"
     os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C: Snakemake stops the job and marks its output incomplete
     proc.wait(timeout=120)
-    assert not (killed / target).exists()
-    for folder in (killed, straight):
-        done = subprocess.run(cmd, cwd=folder, capture_output=True, text=True, timeout=600)
-        assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
-    log = (killed / "logs/tiny/train/relu_16_16/seed1.log").read_text()
-    assert "resum" in log.lower()
+    job_log = killed / "logs/tiny/train/relu_16_16/seed1.log"
+    assert not (killed / target).exists(), "the job was not stopped:\n" + job_log.read_text()[-2000:]
+    # the resumed and the uninterrupted run side by side, one core each
+    runs = [subprocess.Popen(cmd, cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            for folder in (killed, straight)]
+    for run in runs:
+        output = run.communicate(timeout=600)[0]
+        assert run.returncode == 0, output[-4000:]
+    assert "resum" in job_log.read_text().lower()
     a, b = load_netcdf(killed / target), load_netcdf(straight / target)
     for name in ("episode_return", "episode_length", "critic_loss", "actor_loss", "eval_success"):
         np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)

@@ -11,7 +11,14 @@ UNIVERSAL_RESULTS = f"{RESULTS}/universal"
 # the policies trained under randomisation: name -> (its run, trained or committed: models/{name}_policy.pt)
 RANDOMISED = {"robust": (ROBUSTNESS.robust_run, ROBUSTNESS.robust_policy),
               "universal": (ROBUSTNESS.universal_run, ROBUSTNESS.universal_policy)}
-UNIVERSAL_LOGS = study_files("robustness", "log.nc", [ROBUSTNESS.universal_run])
+
+
+def randomised_run_logs(name):
+    """The training logs of the run behind the robust or the universal policy (one per seed)."""
+    return study_files("robustness", "log.nc", [RANDOMISED[name][0]])
+
+
+UNIVERSAL_LOGS = randomised_run_logs("universal")
 # the budget figure's logs: the universal run's, or with the shipped policy the seeds' per-episode parts shipped
 # beside it (bubblerep policy episodes), so that the committed policy's figures need no training
 UNIVERSAL_BUDGET_LOGS = (UNIVERSAL_LOGS if ROBUSTNESS.universal_policy == "trained" else
@@ -27,14 +34,13 @@ def randomised_policy_inputs(w):
     run, source = RANDOMISED[w.name]
     if source == "committed":
         return [committed_model(w.name)]
-    return study_files("robustness", "log.nc", [run]) + study_files("robustness", "policy.pt", [run])
+    return randomised_run_logs(w.name) + study_files("robustness", "policy.pt", [run])
 
 
 def randomised_policy_source(w):
-    run, source = RANDOMISED[w.name]
-    if source == "committed":
+    if RANDOMISED[w.name][1] == "committed":
         return f"--committed {committed_model(w.name)}"
-    return "--log " + " ".join(study_files("robustness", "log.nc", [run]))
+    return "--log " + " ".join(randomised_run_logs(w.name))
 
 
 rule randomised_policy:

@@ -9,6 +9,12 @@ from pathlib import Path
 from ..params import ParameterError
 from .common import Parser, add_config_args, load_config, write_dataset
 
+# the figures of `sweep-statistics plot`, named here so that building the parser imports no plotting (every
+# bubblerep command builds it); plots.sweep_statistics.FIGURES holds their functions under the same names
+FIGURES = {"fig3_seeds": "Fig. 3 on every seed: EMA episodic return, mean and interval per network",
+           "fig4_seeds": "Fig. 4 on every seed: EMA episode length, mean and interval per network",
+           "improvement": "the findings' comparisons: P(X > Y) with its interval, one row each, coloured by verdict"}
+
 
 def _logs(raw, cfg, runs_dir: Path, name: str) -> dict:
     """run -> seed -> the job's training log (or its per-episode part), checked against today's config."""
@@ -122,8 +128,6 @@ def _ship(args: argparse.Namespace) -> int:
 
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
-    from ..plots.sweep_statistics import FIGURES
-
     stat = stages.add_parser(
         "sweep-statistics", help="the sweep's findings on many seeds: intervals, P(X > Y), verdicts, banded figures",
         description="Every sweep network on every seed of sweep_statistics.seeds: per network the mean over seeds "
@@ -162,8 +166,7 @@ def register(stages) -> None:
     ship.add_argument("--out", required=True, metavar="DIR", help="where the shipped runs go")
     ship.set_defaults(func=_ship)
     plot = actions.add_parser("plot", help=f"a figure from the summary's dataset: {', '.join(FIGURES)}")
-    plot.add_argument("figure", choices=tuple(FIGURES), help="; ".join(f"{k}: {v.__doc__.splitlines()[0]}"
-                                                                     for k, v in FIGURES.items()))
+    plot.add_argument("figure", choices=tuple(FIGURES), help="; ".join(f"{k}: {v}" for k, v in FIGURES.items()))
     add_config_args(plot)
     plot.add_argument("--input", required=True, metavar="FILE.nc", help="the summary's dataset")
     plot.add_argument("--out", required=True, metavar="STEM", help="output path without extension")

@@ -17,13 +17,18 @@ POLICY_STYLES = {"nominal": ("0.35", "o", "nominal policy (exact model)"),
                  "universal": ("#2471a3", "D", "universal policy (observes R0)")}
 
 
+def _spread(groups):
+    """(mean, min, max) of each group of success values."""
+    return (np.array([np.mean(g) for g in groups]), np.array([np.min(g) for g in groups]),
+            np.array([np.max(g) for g in groups]))
+
+
 def _combined(ds, policy):
     """(condition labels, mean, min, max) of the success in the combined panel's conditions present."""
     run = ds.sel(policy=policy)
     names = [name for name in COMBINED if (run.perturbation == name).any()]
     values = [run.success.values[(run.perturbation == name).values] for name in names]
-    return np.array([COMBINED[name] for name in names]), np.array([v.mean() for v in values]), \
-        np.array([v.min() for v in values]), np.array([v.max() for v in values])
+    return (np.array([COMBINED[name] for name in names]), *_spread(values))
 
 
 def _levels(ds, policy, perturbation):
@@ -34,8 +39,7 @@ def _levels(ds, policy, perturbation):
     rows += list(zip(run.level.values[mask], run.success.values[mask]))
     levels = np.array(sorted({lvl for lvl, _ in rows}))
     values = [[s for lvl, s in rows if lvl == level] for level in levels]
-    return levels, np.array([np.mean(v) for v in values]), np.array([min(v) for v in values]), \
-        np.array([max(v) for v in values])
+    return (levels, *_spread(values))
 
 
 @styled
