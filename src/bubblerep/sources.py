@@ -12,6 +12,7 @@ Standard library only: Snakemake imports this while parsing the workflow.
 from __future__ import annotations
 
 import ast
+import functools
 import hashlib
 from pathlib import Path
 
@@ -38,25 +39,37 @@ def _module_name(file: Path, root: Path) -> str:
     return ".".join([PACKAGE, *parts])
 
 
+@functools.cache
+def _import_statements(source: str, filename: str,
+                       top_level_only: bool) -> tuple[tuple[int | None, str, tuple[str, ...]], ...]:
+    """(level, module, names) of each import of ``source``, level None for ``import m``: parsed once per text,
+    since every rule's closure reads the same files (36 closures: 7 s of a dry run otherwise)."""
+    tree = ast.parse(source, filename=filename)
+    statements = []
+    for node in tree.body if top_level_only else ast.walk(tree):
+        if isinstance(node, ast.Import):
+            statements.append((None, "", tuple(alias.name for alias in node.names)))
+        elif isinstance(node, ast.ImportFrom):
+            statements.append((node.level, node.module or "", tuple(alias.name for alias in node.names)))
+    return tuple(statements)
+
+
 def _imports(file: Path, top_level_only: bool, root: Path) -> set[str]:
     """Package modules imported by ``file`` (a ``from m import x`` also counts ``m.x`` if that is a module)."""
-    tree = ast.parse(file.read_text(), filename=str(file))
     name = _module_name(file, root)
     package = name if file.name == "__init__.py" else name.rpartition(".")[0]
-    nodes = tree.body if top_level_only else ast.walk(tree)
     found = set()
-    for node in nodes:
-        if isinstance(node, ast.Import):
-            found.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")
-                base = base[: len(base) - node.level + 1]
-                origin = ".".join(base + ([node.module] if node.module else []))
-            else:
-                origin = node.module or ""
-            found.add(origin)
-            found.update(f"{origin}.{alias.name}" for alias in node.names)
+    for level, module, names in _import_statements(file.read_text(), str(file), top_level_only):
+        if level is None:
+            found.update(names)
+            continue
+        if level:
+            base = package.split(".")
+            origin = ".".join(base[: len(base) - level + 1] + ([module] if module else []))
+        else:
+            origin = module
+        found.add(origin)
+        found.update(f"{origin}.{alias}" for alias in names)
     return {m for m in found if module_file(m, root) is not None}
 
 
