@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import ClassVar
 
-import numba
 import numpy as np
 
 from ..params import ParameterError, Section, bounded, choice
@@ -66,7 +66,8 @@ class EnvSettings(Section):
         Returns:
             the shaped reward(s), float64, in (-inf, 1].
         """
-        return _shaped_reward(x, x_target, self.x_min_over_lambda, self.x_max_over_lambda, self.reward_exponent)
+        return _shaped_reward_ufunc()(x, x_target, self.x_min_over_lambda, self.x_max_over_lambda,
+                                      self.reward_exponent)
 
     def observe(self, x_target, x, x_prev, radius_um=None) -> np.ndarray:
         """The observation of positions (and with ``observe_radius`` the size), any leading batch shape.
@@ -108,7 +109,15 @@ class EnvSettings(Section):
         return (np.asarray(x) >= self.x_min_over_lambda) & (np.asarray(x) <= self.x_max_over_lambda)
 
 
-@numba.vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)
+@functools.cache
+def _shaped_reward_ufunc():
+    """:func:`_shaped_reward` as a float64 ufunc, compiled (or read from numba's cache) on the first reward: every
+    command reads the env section of the config, most never compute a reward (1.2 s of numba's start-up)."""
+    import numba
+
+    return numba.vectorize(["float64(float64, float64, float64, float64, float64)"], cache=True)(_shaped_reward)
+
+
 def _shaped_reward(x, x_target, x_min, x_max, k):
     # element by element with the scalar pow: a batch of any size gives the single env's bits
     d_max = max(x_max - x_target, x_target - x_min)
