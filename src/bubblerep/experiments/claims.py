@@ -117,9 +117,9 @@ def _push(rule):
 
 
 def _push_over_agent(rule):
-    from .linear_comparison import linear_summary
-
     def check(ds):
+        from .linear_comparison import linear_summary  # at the check: Snakemake imports CLAIMS for the sources
+
         if rule not in ds.rule.values:
             raise KeyError(rule)
         pushes, agent = ds.case_simulated_cycles.sel(rule=rule).values, linear_summary(ds).case_policy_cycles
