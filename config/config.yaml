@@ -236,6 +236,24 @@ robustness:                      # robust and universal control (docs "Robustnes
       randomization: {radius_relative_spread: 0.1, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
       training: {total_env_steps: 120000, eval_radii_um: [54.0, 60.0, 66.0]}  # twice the recipe's budget
       seeds: [1, 2]
+    # the universal study's screening variants (docs "Universal control", The study): 60 000 steps, 2 seeds each
+    universal_centred:           # R0 observed as (R0 - 60 um) / 6 um: -1 to 1 over 54-66 um, the positions' spread
+      env: {observe_radius: true, radius_observation_center_um: 60.0, radius_observation_um: 6.0}
+      randomization: {radius_relative_spread: 0.1, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
+      training: {total_env_steps: 60000, eval_radii_um: [54.0, 60.0, 66.0]}
+      seeds: [1, 2]
+    universal_relu3:             # the five-seed study's best network, 256-256-256 ReLU
+      env: {observe_radius: true}
+      agent: {hidden_layers: [256, 256, 256], activation: relu}
+      randomization: {radius_relative_spread: 0.1, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
+      training: {total_env_steps: 60000, eval_radii_um: [54.0, 60.0, 66.0]}
+      seeds: [1, 2]
+    universal_relu3_centred:     # both
+      env: {observe_radius: true, radius_observation_center_um: 60.0, radius_observation_um: 6.0}
+      agent: {hidden_layers: [256, 256, 256], activation: relu}
+      randomization: {radius_relative_spread: 0.1, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
+      training: {total_env_steps: 60000, eval_radii_um: [54.0, 60.0, 66.0]}
+      seeds: [1, 2]
   robust_policy: trained         # trained: the robust run's best-evaluated seed; committed: models/robust_policy.pt
   universal_policy: committed    # trained: the universal run's best-evaluated seed; committed: models/universal_policy.pt
   search_radii_um: [54.0, 57.0, 60.0, 63.0, 66.0]  # the direct search's map at each R0, every policy on its cells

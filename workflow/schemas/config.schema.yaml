@@ -321,13 +321,21 @@ properties:
       observe_radius:
         type: boolean
         default: false
-        description: 'append the bubble''s equilibrium radius to the observation, as R0 / radius_observation_um
-          (the episode''s R0, with randomization.radius_measurement_error): the universal policy''s input'
+        description: 'append the bubble''s equilibrium radius to the observation, as (R0 - radius_observation_center_um)
+          / radius_observation_um (the episode''s R0, with randomization.radius_measurement_error): the
+          universal policy''s input'
       radius_observation_um:
         type: number
         exclusiveMinimum: 0.0
         default: 60.0
-        description: 'the observed radius is R0 / this: order 1 (54-66 um: 0.9-1.1) um'
+        description: 'the observed radius is (R0 - centre) / this: order 1 (centre 0: 54-66 um read 0.9-1.1)
+          um'
+      radius_observation_center_um:
+        type: number
+        minimum: 0.0
+        default: 0.0
+        description: 'subtracted from R0 before the scaling (0: R0 / scale; 60 with scale 6: 54-66 um
+          read -1 to 1, the positions'' spread) um'
       threads:
         type: integer
         minimum: 1
@@ -825,13 +833,19 @@ properties:
                   description: 'observations are scale * x/lambda0 (paper: 4 = 1/x_max)'
                 observe_radius:
                   type: boolean
-                  description: 'append the bubble''s equilibrium radius to the observation, as R0 / radius_observation_um
-                    (the episode''s R0, with randomization.radius_measurement_error): the universal policy''s
-                    input'
+                  description: 'append the bubble''s equilibrium radius to the observation, as (R0 - radius_observation_center_um)
+                    / radius_observation_um (the episode''s R0, with randomization.radius_measurement_error):
+                    the universal policy''s input'
                 radius_observation_um:
                   type: number
                   exclusiveMinimum: 0.0
-                  description: 'the observed radius is R0 / this: order 1 (54-66 um: 0.9-1.1) um'
+                  description: 'the observed radius is (R0 - centre) / this: order 1 (centre 0: 54-66
+                    um read 0.9-1.1) um'
+                radius_observation_center_um:
+                  type: number
+                  minimum: 0.0
+                  description: 'subtracted from R0 before the scaling (0: R0 / scale; 60 with scale 6:
+                    54-66 um read -1 to 1, the positions'' spread) um'
                 threads:
                   type: integer
                   minimum: 1

@@ -15,7 +15,8 @@ from ..params import ParameterError
 from .networks import Actor
 
 POLICY_FORMAT = "bubblerep-policy-1"
-OBSERVATION_KEYS = ("observation_scale", "observe_radius", "radius_observation_um")  # env keys the observation reads
+# the env keys the observation reads
+OBSERVATION_KEYS = ("observation_scale", "observe_radius", "radius_observation_um", "radius_observation_center_um")
 
 
 def export_policy(agent, path: str | Path, metadata: dict[str, Any] | None = None,
@@ -101,8 +102,7 @@ class Policy:
             env_settings: the env section to play it in (window, steps, reward).
 
         Returns:
-            ``env_settings`` with the policy's observation keys (``observation_scale``, ``observe_radius``,
-            ``radius_observation_um``); unchanged for a policy that records no config (exported by hand).
+            ``env_settings`` with the policy's observation keys (:data:`OBSERVATION_KEYS`); unchanged for a policy that records no config (exported by hand).
         """
         from dataclasses import replace
 

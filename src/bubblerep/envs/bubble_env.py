@@ -29,19 +29,20 @@ def spaces(settings: EnvSettings) -> tuple[gym.spaces.Box, gym.spaces.Box]:
         settings: the ``env`` section.
 
     Returns:
-        (observation space: positions times ``observation_scale``, plus R0 / ``radius_observation_um`` with
+        (observation space: positions times ``observation_scale``, plus (R0 - centre) / ``radius_observation_um`` with
         ``observe_radius``; action space: the two amplitudes in bar, ``[pa_min_bar, pa_max_bar]``).
     """
     s = settings
     low, high = [s.observation_scale * s.x_min_over_lambda] * 3, [s.observation_scale * s.x_max_over_lambda] * 3
-    if s.observe_radius:  # R0 / radius_observation_um: positive, bounded by the model's validity, say 10
-        low, high = [*low, 0.0], [*high, RADIUS_OBSERVATION_MAX]
+    if s.observe_radius:  # (R0 - centre) / scale: from R0 = 0 up to a bound of the model's validity, say 10
+        low, high = [*low, min(0.0, -s.radius_observation_center_um / s.radius_observation_um)], \
+            [*high, RADIUS_OBSERVATION_MAX]
     obs = gym.spaces.Box(np.array(low, np.float32), np.array(high, np.float32), dtype=np.float32)
     act = gym.spaces.Box(s.pa_min_bar, s.pa_max_bar, shape=(2,), dtype=np.float32)
     return obs, act
 
 
-RADIUS_OBSERVATION_MAX = 10.0  # the observed R0 / radius_observation_um lies in [0, this]
+RADIUS_OBSERVATION_MAX = 10.0  # the observed (R0 - centre) / radius_observation_um lies below this
 
 
 def draw_start(rng: np.random.Generator, settings: EnvSettings, options: Mapping[str, Any] | None):

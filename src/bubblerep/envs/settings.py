@@ -33,10 +33,15 @@ class EnvSettings(Section):
     observation_scale: float = bounded(4.0, 0.0, lo_open=True,
                                        doc="observations are scale * x/lambda0 (paper: 4 = 1/x_max)")
     observe_radius: bool = field(default=False, metadata={
-        "doc": "append the bubble's equilibrium radius to the observation, as R0 / radius_observation_um (the "
-               "episode's R0, with randomization.radius_measurement_error): the universal policy's input"})
+        "doc": "append the bubble's equilibrium radius to the observation, as (R0 - radius_observation_center_um) "
+               "/ radius_observation_um (the episode's R0, with randomization.radius_measurement_error): the "
+               "universal policy's input"})
     radius_observation_um: float = bounded(60.0, 0.0, lo_open=True, unit="um",
-                                           doc="the observed radius is R0 / this: order 1 (54-66 um: 0.9-1.1)")
+                                           doc="the observed radius is (R0 - centre) / this: order 1 (centre 0: "
+                                               "54-66 um read 0.9-1.1)")
+    radius_observation_center_um: float = bounded(
+        0.0, 0.0, unit="um", doc="subtracted from R0 before the scaling (0: R0 / scale; 60 with scale 6: 54-66 um "
+                                 "read -1 to 1, the positions' spread)")
     threads: int = bounded(1, 1, doc="numba threads of the batched environment")
 
     def __post_init__(self) -> None:
@@ -80,14 +85,16 @@ class EnvSettings(Section):
 
         Returns:
             float32 array, last axis [s x_T, s x_t, s x_{t-1}] with s = ``observation_scale`` and positions
-            clipped to the window, and with ``observe_radius`` a fourth value ``radius_um / radius_observation_um``.
+            clipped to the window, and with ``observe_radius`` a fourth value
+            ``(radius_um - radius_observation_center_um) / radius_observation_um``.
         """
         stacked = np.stack(np.broadcast_arrays(x_target, x, x_prev), axis=-1)
         clipped = np.clip(stacked, self.x_min_over_lambda, self.x_max_over_lambda)
         obs = (self.observation_scale * clipped).astype(np.float32)
         if not self.observe_radius:
             return obs
-        size = np.broadcast_to(np.asarray(radius_um, float) / self.radius_observation_um, obs.shape[:-1])
+        centred = np.asarray(radius_um, float) - self.radius_observation_center_um  # exact for the centre 0
+        size = np.broadcast_to(centred / self.radius_observation_um, obs.shape[:-1])
         return np.concatenate([obs, size[..., None].astype(np.float32)], axis=-1)
 
     @property
@@ -95,7 +102,11 @@ class EnvSettings(Section):
         """What each observed value is, in order (a policy file and its card record it)."""
         s = f"{self.observation_scale:g}"
         layout = (f"{s} x_T/lambda0", f"{s} x_t/lambda0", f"{s} x_(t-1)/lambda0")
-        return (*layout, f"R0/{self.radius_observation_um:g}um") if self.observe_radius else layout
+        if not self.observe_radius:
+            return layout
+        centre = self.radius_observation_center_um
+        radius = f"(R0-{centre:g}um)" if centre else "R0"
+        return (*layout, f"{radius}/{self.radius_observation_um:g}um")
 
     def in_window(self, x) -> np.ndarray:
         """Whether positions lie in the window [x_min_over_lambda, x_max_over_lambda].
