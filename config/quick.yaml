@@ -53,6 +53,8 @@ evaluation:
 velocity_map:
   pa0_points: 32                 # paper: 256
   pa1_points: 32
+  ensemble_members: 8            # paper: 16 members' states at points 2-4...
+  ensemble_points: 16            # ... a 64 x 64 map at each
 
 ablation:                        # snakemake learning_ablation --configfile config/quick.yaml: a few minutes
   seeds: [1]

@@ -35,6 +35,29 @@ rule velocity_map:
         "--threads {threads} --out {output} > {log} 2>&1"
 
 
+rule velocity_ensemble:
+    message:
+        "Velocity maps at points 2 onward of the case-study ensemble's members: the optimum as a distribution"
+    input:
+        rules.case_study.output,
+    output:
+        f"{MAPS}/ensemble.nc",
+    log:
+        logs("velocity_maps/ensemble"),
+    benchmark:
+        benchmarks("velocity_maps/ensemble")
+    threads: stage_threads(2)
+    resources:
+        gpu=1 if MAP_BACKEND == "cuda" else 0,
+        mem_mb=MEM_MB["velocity_map"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "velocity_map"),
+        source=stage_source("velocity_maps", "experiments.velocity_map", "solvers.cuda"),
+    shell:
+        "{BUBBLEREP} velocity-ensemble --case-study {input} --config-json {params.config:q} --threads {threads} "
+        "--no-progress --out {output} > {log} 2>&1"
+
+
 rule velocity_summary:
     message:
         "The agent against the velocity maps' optimum, point by point"

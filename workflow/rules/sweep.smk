@@ -1,6 +1,8 @@
 # The training sweep (paper Section 3.1): summary table, Fig. 3, Fig. 4, and the case-study
 # policy every later stage uses. Targets: fig3, fig4, sweep_summary, case_study_policy.
 
+from snakemake.exceptions import WorkflowError
+
 SWEEP = SETTINGS.sweep
 SWEEP_RESULTS = f"{RESULTS}/train"
 COMMITTED_POLICY = os.path.join(workflow.basedir, "models", "case_study_policy.pt")
@@ -73,12 +75,47 @@ rule fig4:
         expand(rules.sweep_figure.output.figure, figure=SWEEP_FIGURES["fig4"]),
 
 
+def seed_policies():
+    """The case-study network's policy of every seed: the sweep's, or with the shipped policy the shipped seeds'."""
+    if SWEEP.case_study_policy == "trained":
+        return study_files("train", "policy.pt", [SWEEP.case_study])
+    shipped = [os.path.join(workflow.basedir, "models", f"case_study_seed{seed}.pt")
+               for seed in SWEEP.seeds_of(SWEEP.case_study)]
+    missing = [path for path in shipped if not os.path.isfile(path)]
+    if missing:
+        raise WorkflowError(f"sweep.case_study_policy: committed needs each seed's shipped policy; missing {missing}")
+    return shipped
+
+
+rule case_study_seeds:
+    message:
+        "Every seed of {SWEEP.case_study} as an ensemble: on the selection episode and on the case study"
+    input:
+        seed_policies(),
+    output:
+        f"{RESULTS}/evaluate/case_study_seeds.nc",
+    log:
+        logs("evaluate/case_study_seeds"),
+    benchmark:
+        benchmarks("evaluate/case_study_seeds")
+    threads: stage_threads(2)
+    resources:
+        mem_mb=MEM_MB["evaluate"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation"),
+        source=stage_source("evaluate", "experiments.ensemble"),
+        seeds=" ".join(str(seed) for seed in SWEEP.seeds_of(SWEEP.case_study)),
+    shell:
+        "{BUBBLEREP} evaluate seeds --policies {input} --seeds {params.seeds} --config-json {params.config:q} "
+        "--threads {threads} --out {output} > {log} 2>&1"
+
+
 rule case_study_policy:
     message:
-        "The case-study policy: the sweep's best-evaluated seed of {SWEEP.case_study}, or the shipped one"
+        "The case-study policy: the seed of {SWEEP.case_study} whose selection ensemble does best, or the shipped one"
     input:
         (study_files("train", "log.nc", [SWEEP.case_study]) + study_files("train", "policy.pt", [SWEEP.case_study])
-         if SWEEP.case_study_policy == "trained" else COMMITTED_POLICY),
+         + rules.case_study_seeds.output if SWEEP.case_study_policy == "trained" else COMMITTED_POLICY),
     output:
         policy=f"{RESULTS}/case_study/policy.pt",
         selection=f"{RESULTS}/case_study/policy.json",
@@ -95,4 +132,4 @@ rule case_study_policy:
         results=SWEEP_RESULTS,
     shell:
         "{BUBBLEREP} sweep case-study --config-json {params.config:q} --results {params.results} "
-        "--committed {COMMITTED_POLICY:q} --out {output.policy} > {log} 2>&1"
+        "--committed {COMMITTED_POLICY:q} --seeds {rules.case_study_seeds.output} --out {output.policy} > {log} 2>&1"

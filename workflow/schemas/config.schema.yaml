@@ -658,6 +658,32 @@ properties:
         - -1
         description: 'Fig. 7''s points 1-4: the starts of these steps of the RL trajectory (1 = the first;
           -1 = the last) step'
+      case_ensemble_members:
+        type: integer
+        minimum: 1
+        default: 40
+        description: 'the case study as an ensemble: every controller from this many starts x0 + k spacing,
+          k = 0 (the unperturbed start) ... members - 1 (docs: Chaos and reproducibility)'
+      case_ensemble_spacing_over_lambda:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.001
+        default: 1.0e-09
+        description: 'the ensemble''s spacing of starts: below what the solver resolves (atol = rtol =
+          1e-10) lambda0'
+      selection_x0_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        default: 0.06
+        description: 'the case-study policy''s choice among its run''s seeds: an ensemble from here (not
+          the case study it is judged by; the README''s example) lambda0'
+      selection_x_target_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        default: 0.22
+        description: '... to here, within max_steps lambda0'
   constant_push:
     type: object
     description: 'The ``constant_push`` config section: the paper''s naive approach, in two readings (docs/results/evaluation.md).'
@@ -715,6 +741,17 @@ properties:
         default: 0.05
         description: 'robustness: velocities averaged over the cells within this distance (in each amplitude)
           of the agent''s action and of the optimum bar'
+      ensemble_members:
+        type: integer
+        minimum: 1
+        default: 16
+        description: 'points 2-4 on the case-study ensemble: at the states of its first this many members
+          (at most evaluation.case_ensemble_members)'
+      ensemble_points:
+        type: integer
+        minimum: 2
+        default: 64
+        description: '... a map of this many points per axis at each'
   sweep_statistics:
     type: object
     description: 'The ``sweep_statistics`` config section: the sweep''s findings judged on many seeds

@@ -29,6 +29,10 @@ class PairEvaluation:
     discounted_return: np.ndarray  # sum gamma^k r_k, plus the hold tail (see evaluate_pairs)
     first_obs: np.ndarray          # (n, obs_dim) observation at reset
     actions: np.ndarray            # (n, max_steps, 2) bar; NaN after the episode's end
+    # with record_trajectories (else empty): each step's start state [R/R0, its tau-derivative, x/lambda0, its
+    # tau-derivative, tau (cycles), h (cycles)] and the per-cycle mean positions (lambda0); NaN after the end
+    start_states: np.ndarray       # (n, max_steps, 6), or (n, 0, 6)
+    x_cycles: np.ndarray           # (n, max_steps * step_cycles), or (n, 0)
 
     @property
     def success_rate(self) -> float:
@@ -70,7 +74,8 @@ def grid_pairs(lo: float, hi: float, points: int) -> tuple[np.ndarray, np.ndarra
 
 
 def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, x_target, max_steps: int, *,
-                   gamma: float = 0.99, success_absorbing: bool = True, seed: int = 0) -> PairEvaluation:
+                   gamma: float = 0.99, success_absorbing: bool = True, seed: int = 0,
+                   record_trajectories: bool = False) -> PairEvaluation:
     """Run ``act`` from each (x0, x_T) for at most ``max_steps`` steps, all pairs in one batched env.
 
     The discounted return adds, for an episode whose end is not absorbing (the step limit, or a reached
@@ -87,6 +92,8 @@ def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, 
         gamma: the discount of the returned return.
         success_absorbing: whether a reached target ends the return (no tail).
         seed: pair i's environment is seeded with ``seed + i`` (what the randomisation draws).
+        record_trajectories: keep each step's start state and the per-cycle mean positions (an ensemble's
+            trajectories; a map does without).
 
     Returns:
         the per-pair outcome.
@@ -103,9 +110,15 @@ def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, 
     last_reward, absorbing = np.zeros(n), np.zeros(n, bool)
     x_final = x0.copy()
     actions = np.full((n, max_steps, 2), np.nan)
+    cycles = env.settings.step_cycles
+    recorded = max_steps if record_trajectories else 0
+    start_states, x_cycles = np.full((n, recorded, 6), np.nan), np.full((n, recorded * cycles), np.nan)
     for k in range(max_steps):
         # only the running episodes are asked (a finished one is held by the env, its action ignored)
-        state = {key: value[running] for key, value in env.simulation_state().items()}
+        now = env.simulation_state()
+        if record_trajectories:
+            start_states[running, k] = np.column_stack([now["y"], now["tau"], now["h"]])[running]
+        state = {key: value[running] for key, value in now.items()}
         state["rows"] = np.flatnonzero(running)  # which environments these are (for stateful controllers)
         a = np.zeros((n, 2), np.float32)
         a[running] = np.asarray(act(obs[running], state), np.float32)
@@ -115,6 +128,8 @@ def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, 
         last_reward[running] = reward[running]
         steps[running] += 1
         x_final[running] = info["x"][running]
+        if record_trajectories:
+            x_cycles[running, k * cycles:(k + 1) * cycles] = info["x_mean_cycles"][running]
         for key in out:
             out[key] |= info[key] & running
         ended = running & (terminated | truncated)
@@ -125,7 +140,7 @@ def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, 
     tail = np.where(absorbing, 0.0, gamma ** steps * last_reward / (1.0 - gamma))
     return PairEvaluation(x0=x0, x_target=x_target, success=out["success"], failed=out["failed"], steps=steps,
                           final_distance=np.abs(x_final - x_target), discounted_return=ret + tail,
-                          first_obs=first_obs, actions=actions)
+                          first_obs=first_obs, actions=actions, start_states=start_states, x_cycles=x_cycles)
 
 
 def evaluate(act: Callable[[np.ndarray], np.ndarray], env_id: str, episodes: int, seed: int,

@@ -1,6 +1,8 @@
 """A trained actor as a standalone file: architecture, action scaling and weights.
 
-Loading needs torch and :mod:`bubblerep.agents.networks` only, not the training code.
+Loading needs torch and :mod:`bubblerep.agents.networks` only, not the training code. A loaded policy acts
+through :class:`~bubblerep.agents.inference.PortableActor` (the same bits for every batch, torch kernel and
+CPU); the torch network it was trained as stays at hand (:meth:`Policy.torch_actions`).
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import numpy as np
 import torch
 
 from ..params import ParameterError
+from .inference import PortableActor
 from .networks import Actor
 
 POLICY_FORMAT = "bubblerep-policy-1"
@@ -55,7 +58,7 @@ class PolicyFileError(ParameterError):
 
 
 class Policy:
-    """obs (…, obs_dim) -> action (…, act_dim), deterministic, on the CPU."""
+    """obs (…, obs_dim) -> action (…, act_dim), deterministic, on the CPU, each observation computed alone."""
 
     def __init__(self, spec: dict[str, Any]):
         """The actor rebuilt from a loaded policy file's contents.
@@ -74,6 +77,8 @@ class Policy:
                            spec["action_low"], spec["action_high"])
         self.actor.load_state_dict(spec["state_dict"])
         self.actor.eval()
+        self.portable = PortableActor(spec["state_dict"], spec["activation"], spec["action_low"],
+                                      spec["action_high"])
 
     @property
     def obs_dim(self) -> int:
@@ -120,7 +125,8 @@ class Policy:
         return make_env(self.config)
 
     def __call__(self, obs) -> np.ndarray:
-        """The deterministic action of each observation.
+        """The deterministic action of each observation (the portable forward pass: an observation's action
+        is the same bits alone, anywhere in any batch, under any torch kernel choice and CPU).
 
         Args:
             obs: (..., obs_dim) observations, as the policy's env builds them (:attr:`observation_layout`).
@@ -131,6 +137,23 @@ class Policy:
         Raises:
             ValueError: an observation of the wrong length (naming the layout) or not finite.
         """
+        obs = self._checked(obs)
+        return self.portable(obs.reshape(-1, self.obs_dim)).reshape(*obs.shape[:-1], self.spec["act_dim"])
+
+    def torch_actions(self, obs) -> np.ndarray:
+        """The same actions from the torch network the policy was trained as (batch- and kernel-dependent in its
+        last bits: the training's path, kept for comparison).
+
+        Args:
+            obs: (..., obs_dim) observations.
+
+        Returns:
+            (..., act_dim) float32 actions, bar.
+        """
+        with torch.no_grad():
+            return self.actor(torch.as_tensor(self._checked(obs))).numpy()
+
+    def _checked(self, obs) -> np.ndarray:
         obs = np.asarray(obs, np.float32)
         if obs.shape[-1] != self.obs_dim:
             layout = ""
@@ -140,8 +163,7 @@ class Policy:
         if not np.isfinite(obs).all():
             shown = np.array2string(obs, precision=4, threshold=12)
             raise ValueError(f"observation {shown} is not finite: the policy takes finite positions")
-        with torch.no_grad():
-            return self.actor(torch.as_tensor(obs)).numpy()
+        return obs
 
 
 def load_policy(path: str | Path) -> Policy:

@@ -97,3 +97,23 @@ def best_evaluated(logs: dict[int, Any], policies: dict[int, Path], run: str) ->
         "rule": "the seed with the best evaluation during training (success, then fewer steps)",
         "best_evaluation": {s: {k.removeprefix("best_"): float(v) for k, v in log.attrs.items()
                                 if k.startswith("best_")} for s, log in logs.items()}}
+
+
+def ensemble_chosen(logs: dict[int, Any], policies: dict[int, Path], run: str, seeds) -> tuple[Path, dict[str, Any]]:
+    """The case-study policy by its seeds' selection ensembles (:func:`~bubblerep.experiments.sweep.pick_by_ensemble`),
+    and the record of that choice, with what the earlier rule (the best evaluation during training) would have
+    chosen beside it."""
+    from ..experiments.ensemble import summarise
+    from ..experiments.sweep import pick_by_ensemble
+
+    seed = pick_by_ensemble(logs, seeds)
+    _, earlier = best_evaluated(logs, policies, run)
+    ensembles = {int(s): summarise(seeds.selection_cycles.sel(seed=s).values) for s in seeds.seed.values}
+    return policies[seed], {
+        **earlier, "seed": seed, "policy": str(policies[seed]),
+        "rule": (f"the seed whose ensemble ({seeds.sizes['member']} starts {seeds.attrs['ensemble_spacing_over_lambda']:g}"
+                 f" lambda0 apart) from {seeds.attrs['selection_x0']:g} to {seeds.attrs['selection_x_target']:g} "
+                 f"lambda0 reaches most often, then the lowest median cycles, then the best evaluation during training"),
+        "selection_ensemble": {s: {"reached": e.reached, "median_cycles": e.median, "q1": e.q1, "q3": e.q3}
+                               for s, e in ensembles.items()},
+        "earlier_rule": {"rule": earlier["rule"], "seed": earlier["seed"]}}

@@ -68,6 +68,23 @@ def _evaluate_case_study(args: argparse.Namespace) -> int:
     return 0
 
 
+def _evaluate_seeds(args: argparse.Namespace) -> int:
+    from ..agents.policy import load_policy
+    from ..experiments.ensemble import seed_ensembles, summarise
+
+    raw, cfg = load_config(args)
+    if len(args.policies) != len(args.seeds):
+        raise ParameterError(f"--policies gives {len(args.policies)} files, --seeds {len(args.seeds)} seeds")
+    policies = {seed: load_policy(path) for seed, path in zip(args.seeds, args.policies)}
+    ds = seed_ensembles(policies, cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation)
+    for seed in ds.seed.values:
+        at = ds.sel(seed=seed)
+        print(f"seed {seed}: selection {summarise(at.selection_cycles.values).text()}; case study "
+              f"{summarise(at.ensemble_cycles.values).text()}")
+    print(f"wrote {write_dataset(ds, args.out, 'The case-study network, every seed as an ensemble', raw)}")
+    return 0
+
+
 def _evaluate_linear_comparison(args: argparse.Namespace) -> int:
     import numpy as np
 
@@ -132,6 +149,19 @@ def register(stages) -> None:
         sub.add_argument("--policy", metavar="FILE.pt", help="the trained policy (controller policy)")
         sub.add_argument("--push-scan", metavar="FILE.nc", help="the push scan (its fastest amplitude)")
         sub.add_argument("--threads", type=int, metavar="N", help="numba threads")
+    ev_seeds = ev_stages.add_parser(
+        "seeds", help="each seed's policy as an ensemble: on the selection episode and on the case study",
+        description="Plays each policy from evaluation.case_ensemble_members starts "
+                    "(evaluation.case_ensemble_spacing_over_lambda apart) on the selection episode "
+                    "(evaluation.selection_*, the case-study policy's choice) and on the case study (the claims).",
+        epilog="example: bubblerep evaluate seeds --policies models/case_study_seed1.pt models/case_study_seed2.pt "
+               "--seeds 1 2 --config config/config.yaml --out seeds.nc")
+    ev_seeds.add_argument("--policies", nargs="+", required=True, metavar="FILE.pt")
+    ev_seeds.add_argument("--seeds", nargs="+", required=True, type=int, metavar="K", help="each policy's seed")
+    ev_seeds.add_argument("--threads", type=int, metavar="N", help="numba threads")
+    ev_seeds.add_argument("--out", required=True, metavar="FILE.nc")
+    add_config_args(ev_seeds)
+    ev_seeds.set_defaults(func=_evaluate_seeds)
     ev_lin = ev_stages.add_parser(
         "linear-comparison", help="the constant push's time by linear theory beside the simulated one and the agent's",
         description="Integrates dx/dt = u(x), the linear drift (Fig. 1) at the push's amplitudes, for the case "

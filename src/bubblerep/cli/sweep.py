@@ -7,7 +7,8 @@ import json
 from pathlib import Path
 
 from ..config import Config
-from .common import Parser, add_config_args, best_evaluated, committed_policy, install_policy, load_config
+from ..params import ParameterError
+from .common import Parser, add_config_args, committed_policy, ensemble_chosen, install_policy, load_config
 
 
 def _sweep_logs(cfg: Config, results: str, runs=None) -> dict[str, list]:
@@ -61,7 +62,12 @@ def _sweep_case_study(args: argparse.Namespace) -> int:
         seeds = sweep.seeds_of(sweep.case_study)
         logs = dict(zip(seeds, _sweep_logs(cfg, args.results, [sweep.case_study])[sweep.case_study]))
         policies = {s: Path(args.results) / sweep.case_study / f"seed{s}" / "policy.pt" for s in seeds}
-        source, selection = best_evaluated(logs, policies, sweep.case_study)
+        if not args.seeds:
+            raise ParameterError("a trained case-study policy is chosen on its seeds' ensembles: give --seeds "
+                                 "(bubblerep evaluate seeds)")
+        from ..io import load_netcdf
+
+        source, selection = ensemble_chosen(logs, policies, sweep.case_study, load_netcdf(args.seeds))
     install_policy(source, selection, args.out)
     return 0
 
@@ -85,10 +91,13 @@ def register(stages) -> None:
     figs.set_defaults(func=_sweep_figure)
     case = sweep_stages.add_parser(
         "case-study", help="the policy every later stage uses (sweep.case_study, sweep.case_study_policy)",
-        description="trained: copies the case-study run's policy from the seed with the best evaluation during "
-                    "training; committed: copies --committed. Writes OUT and OUT.json (what was chosen, why).")
+        description="trained: copies the case-study run's policy from the seed whose ensemble on the selection "
+                    "episode (evaluation.selection_*; --seeds, from bubblerep evaluate seeds) reaches most often, "
+                    "then fastest, then by the best evaluation during training; committed: copies --committed. "
+                    "Writes OUT and OUT.json (what was chosen, why, and what the earlier rule would have chosen).")
     case.add_argument("--committed", default="models/case_study_policy.pt", metavar="FILE.pt",
                       help="the shipped policy (default models/case_study_policy.pt)")
+    case.add_argument("--seeds", metavar="SEEDS.nc", help="the seeds' ensembles (trained)")
     case.add_argument("--out", required=True, metavar="FILE.pt")
     case.set_defaults(func=_sweep_case_study)
     for sub in (summ, figs, case):

@@ -63,6 +63,26 @@ def _velocity_map(args: argparse.Namespace) -> int:
     return 0
 
 
+def _velocity_ensemble(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from ..experiments.ensemble import summarise
+    from ..experiments.velocity_map import ensemble_velocity_maps
+    from ..io import load_netcdf
+
+    raw, cfg = load_config(args)
+    ds = ensemble_velocity_maps(cfg.system, cfg.solver, load_netcdf(args.case_study), cfg.velocity_map,
+                                threads=args.threads, progress=not args.no_progress)
+    for point in ds.point.values:
+        at = ds.sel(point=point)
+        optimum = np.median(at.optimum_pa_bar.values, axis=0)
+        ratio = summarise(100 * at.agent_over_optimum.values)
+        print(f"point {point}, {at.sizes['member']} members: median optimum ({optimum[0]:.2f}, {optimum[1]:.2f}) bar, "
+              f"agent / optimum median {ratio.median:.0f} % (quartiles {ratio.q1:.0f}-{ratio.q3:.0f})")
+    print(f"wrote {write_dataset(ds, args.out, 'Velocity maps at the case-study ensemble members points', raw)}")
+    return 0
+
+
 def _velocity_summary(args: argparse.Namespace) -> int:
     import json
 
@@ -104,6 +124,19 @@ def register(stages) -> None:
     vm.add_argument("--no-progress", action="store_true", help="no progress bar")
     vm.add_argument("--out", required=True, metavar="FILE.nc")
     vm.set_defaults(func=_velocity_map)
+    vme = stages.add_parser(
+        "velocity-ensemble", help="Fig. 7's points 2 onward at each case-study ensemble member's state: coarse maps",
+        description="At the states of the first velocity_map.ensemble_members members of the case-study ensemble, "
+                    "at every point after the first (the common start), one velocity map of "
+                    "velocity_map.ensemble_points per axis: its optimum and the agent's action against it (NetCDF).",
+        epilog="example: bubblerep velocity-ensemble --case-study case.nc --config config/quick.yaml --threads 2 "
+               "--out ensemble.nc")
+    add_config_args(vme)
+    vme.add_argument("--case-study", required=True, metavar="CASE.nc", help="the case study's output")
+    vme.add_argument("--threads", type=int, metavar="N", help="CPU threads (cpu backend)")
+    vme.add_argument("--no-progress", action="store_true", help="no progress bar")
+    vme.add_argument("--out", required=True, metavar="FILE.nc")
+    vme.set_defaults(func=_velocity_ensemble)
     vms = stages.add_parser("velocity-summary",
                             help="per point: the agent against the optimum, robustness (CSV, and its table: .md)")
     vms.add_argument("--maps", nargs="+", required=True, metavar="POINT.nc", help="the maps, point 1 first")

@@ -108,26 +108,62 @@ def _fastest_push(ds, rule):
     return int(run.fastest_cycles), float(run.fastest_amplitude_bar)
 
 
+def _ensemble(cycles):
+    from .ensemble import summarise  # at the check: Snakemake imports CLAIMS for the sources
+
+    return summarise(cycles)
+
+
 def _push(rule):
+    """The fastest constant push of ``rule``, judged on its ensemble's median (40 starts 1e-9 λ0 apart)."""
     def check(ds):
         cycles, amplitude = _fastest_push(ds, rule)
-        return (f"{cycles} cycles at {amplitude:g} bar" if cycles > 0 else "no constant amplitude arrives",
-                cycles > 0 and abs(cycles / 2150 - 1) <= 0.2)
+        if cycles <= 0:
+            return "no constant amplitude arrives", False
+        e = _ensemble(ds.fastest_ensemble_cycles.sel(rule=rule).values)
+        return f"at {amplitude:g} bar: {e.text()}", bool(np.isfinite(e.median) and abs(e.median / 2150 - 1) <= 0.2)
     return check
 
 
-def _push_over_agent(rule):
-    def check(ds):
-        from .linear_comparison import linear_summary  # at the check: Snakemake imports CLAIMS for the sources
+def _case_cycles(ds, controller):
+    if controller not in ds.controller.values:
+        raise KeyError(controller)
+    return _ensemble(ds.ensemble_cycles.sel(controller=controller).values)
 
-        if rule not in ds.rule.values:
-            raise KeyError(rule)
-        pushes, agent = ds.case_simulated_cycles.sel(rule=rule).values, linear_summary(ds).case_policy_cycles
-        if not (np.isfinite(pushes).any() and np.isfinite(agent)):
-            return "the push or the agent never arrives", False
-        ratio = np.nanmin(pushes) / agent
-        return f"{ratio:.1f}× ({np.nanmin(pushes):.0f} / {agent:.0f} cycles)", abs(ratio / 7.2 - 1) <= 0.2
-    return check
+
+def _case_study(ds):
+    e = _case_cycles(ds, "policy")
+    return e.text(), bool(0 < e.median <= 1.2 * 2150 / 7.2)
+
+
+def _case_study_seeds(ds):
+    """The case-study network's every seed, each as an ensemble: judged on all their members together."""
+    pooled = _ensemble(ds.ensemble_cycles.values.ravel())
+    per_seed = "; ".join(f"seed {seed}: median " + (f"{_ensemble(ds.ensemble_cycles.sel(seed=seed).values).median:.0f}")
+                         for seed in ds.seed.values)
+    return (f"{len(ds.seed)} seeds x {ds.sizes['member']} members: {pooled.text()} ({per_seed})",
+            bool(0 < pooled.median <= 1.2 * 2150 / 7.2))
+
+
+def _push_over_agent(ds):
+    push, agent = _case_cycles(ds, "constant_push"), _case_cycles(ds, "policy")
+    if not (np.isfinite(push.median) and np.isfinite(agent.median)):
+        return "the push's or the agent's ensemble median never arrives", False
+    ratio = push.median / agent.median
+    return (f"{ratio:.1f}× on the ensembles' medians ({push.median:.0f} / {agent.median:.0f} cycles; unperturbed "
+            f"{push.unperturbed:.0f} / {agent.unperturbed:.0f})"), abs(ratio / 7.2 - 1) <= 0.2
+
+
+def _point2_optimum(ds, paper=(1.0, 0.8)):
+    """Fig. 7's point 2 on the ensemble: the median distance of the members' optima from the paper's."""
+    at = ds.sel(point=2)
+    optima = at.optimum_pa_bar.values
+    distance = np.hypot(optima[:, 0] - paper[0], optima[:, 1] - paper[1])
+    near = int((distance <= 0.1).sum())
+    median = np.median(optima, axis=0)
+    return (f"median optimum ({median[0]:.2f}, {median[1]:.2f}) bar over {distance.size} members, {near} of them "
+            f"within 0.1 bar of ({paper[0]:g}, {paper[1]:g}); member 0 ({optima[0, 0]:.2f}, {optima[0, 1]:.2f})",
+            bool(np.median(distance) <= 0.1))
 
 
 def _robust(table):
@@ -195,9 +231,11 @@ CLAIMS = [
                      f"{_controller(t, 'policy').mean_steps_to_target:.2f}",
                      _controller(t, "policy").success_within_15_steps >= 0.95)),
     Claim("the RL agent does the case study 0.05 → 0.25 in about 300 cycles (2150 / 7.2)", "≈ 300 cycles",
-          "at most 20 % above 2150 / 7.2 = 299 cycles", "evaluate/controllers.csv",
-          lambda t: (f"{_controller(t, 'policy').case_cycles} cycles" if _controller(t, "policy").case_cycles > 0
-                     else "not reached", 0 < _controller(t, "policy").case_cycles <= 1.2 * 2150 / 7.2)),
+          "the ensemble's median (starts 1e-9 λ0 apart) at most 20 % above 2150 / 7.2 = 299 cycles",
+          "evaluate/case_study.nc", _case_study),
+    Claim("... on every seed of the case-study network", "≈ 300 cycles",
+          "the median over every seed's ensemble together at most 20 % above 299 cycles",
+          "evaluate/case_study_seeds.nc", _case_study_seeds),
     Claim("the RL agent moves the bubble within the shortest time", "shortest time",
           "mean steps at most 1.25 × the one-step direct search's, on the cells both reach",
           "evaluate/controllers.csv",
@@ -205,13 +243,14 @@ CLAIMS = [
                      f"({_controller(t, 'policy').cells_both_reach} cells)",
                      _controller(t, "policy").steps_over_direct_search <= 1.25)),
     Claim("the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25", "2150 cycles",
-          "the fastest push of the 25 kHz component alone (the paper's reading) within 20 % of 2150",
-          "evaluate/push_scan.nc", _push("single_component")),
+          "the fastest push of the 25 kHz component alone (the paper's reading), its ensemble's median within 20 % "
+          "of 2150", "evaluate/push_scan.nc", _push("single_component")),
     Claim("... read as: each step the component pushing toward the target, the faster one", "2150 cycles",
-          "the fastest such push within 20 % of 2150", "evaluate/push_scan.nc", _push("faster_component")),
+          "the fastest such push, its ensemble's median within 20 % of 2150", "evaluate/push_scan.nc",
+          _push("faster_component")),
     Claim("... 7.2 times the RL agent's time", "7.2×",
-          "the 25 kHz push's fastest over the agent's case-study cycles within 20 % of 7.2",
-          "evaluate/linear_vs_simulated.nc", _push_over_agent("single_component")),
+          "the 25 kHz push's fastest over the agent's case-study cycles, the ensembles' medians, within 20 % of 7.2",
+          "evaluate/case_study.nc", _push_over_agent),
     Claim("Fig. 7, point 1: the direct search and the agent agree", "same action",
           "the agent within 0.1 bar of the optimum, at >= 90 % of its velocity", "velocity_maps/summary.csv",
           lambda t: (f"agent ({t.agent_pa0_bar[0]:.2f}, {t.agent_pa1_bar[0]:.2f}) vs optimum "
@@ -219,9 +258,8 @@ CLAIMS = [
                      bool(np.hypot(t.agent_pa0_bar[0] - t.optimum_pa0_bar[0], t.agent_pa1_bar[0] - t.optimum_pa1_bar[0])
                           <= 0.1 and t.agent_over_optimum[0] >= 0.9))),
     Claim("Fig. 7, point 2: the direct search's optimum at (1.0, 0.8) bar", "(1.0, 0.8) bar",
-          "the optimum within 0.1 bar of (1.0, 0.8)", "velocity_maps/summary.csv",
-          lambda t: (f"({t.optimum_pa0_bar[1]:.2f}, {t.optimum_pa1_bar[1]:.2f}) bar",
-                     bool(np.hypot(t.optimum_pa0_bar[1] - 1.0, t.optimum_pa1_bar[1] - 0.8) <= 0.1))),
+          "the members' optima (point 2 of the case-study ensemble, a coarse map each) a median 0.1 bar or less "
+          "from (1.0, 0.8)", "velocity_maps/ensemble.nc", _point2_optimum),
     Claim("journal version: the RL agent performs well under domain randomisation", "robust",
           "the robust policy's success under all perturbations at its training ranges >= 90 %",
           "robustness/summary.csv", _robust),

@@ -1,4 +1,5 @@
-"""The controllers side by side: map success, steps and cycles, failures, decision cost, case-study cycles.
+"""The controllers side by side: map success, steps and cycles, failures, decision cost, case-study cycles (the
+median of the case study's ensemble of starts, with its quartiles and the share of members that reach).
 
 The decision cost is the case study's (one environment, what a controller costs online). The speed
 of control is each controller's steps over the direct search's on the direct search's own (smaller)
@@ -13,6 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 import xarray as xr
 
+from .ensemble import summarise
 from .evaluation import case_episode
 from .evaluation_map import map_summary
 
@@ -69,7 +71,9 @@ def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
     search = next((ds for ds in maps if map_summary(ds).controller == "direct_search"), None)
     step_cycles = case_episode(case).step_cycles
 
-    case_cycles = dict(zip(case.controller.values.tolist(), case.cycles_needed.values.tolist()))
+    # the case study's time is an ensemble's (one trajectory is one draw): its median, quartiles, share reached
+    ensembles = {name: summarise(case.ensemble_cycles.sel(controller=name).values) for name in case.controller.values}
+    case_cycles = {name: e.median if np.isfinite(e.median) else -1 for name, e in ensembles.items()}
     # the online cost: one environment (a map shares the simulations its cells have in common)
     case_seconds = dict(zip(case.controller.values.tolist(), case.seconds_per_decision.values.tolist()))
     policy_cycles = case_cycles.get("policy", -1)
@@ -89,6 +93,10 @@ def comparison_table(maps: Sequence[xr.Dataset], case: xr.Dataset):
             "failed_simulations": summary.failed_simulations,
             "ms_per_decision": 1e3 * case_seconds.get(name, np.nan),
             "case_cycles": int(cycles),
+            "case_cycles_q1": ensembles[name].q1 if name in ensembles else np.nan,
+            "case_cycles_q3": ensembles[name].q3 if name in ensembles else np.nan,
+            "case_reached": ensembles[name].reached if name in ensembles else np.nan,
+            "case_cycles_unperturbed": ensembles[name].unperturbed if name in ensembles else np.nan,
             "case_ratio_to_policy": cycles / policy_cycles if cycles > 0 and policy_cycles > 0 else np.nan,
             "steps_over_direct_search": speed, "cells_both_reach": cells,
         })
@@ -105,11 +113,17 @@ def markdown_table(table) -> str:
         the Markdown table.
     """
     lines = ["| controller | map | success | within 15 steps | mean (median) steps to target | mean cycles "
-             "| failed sims | ms per decision (one env.) | case study 0.05 → 0.25: cycles (× policy) "
+             "| failed sims | ms per decision (one env.) | case study 0.05 → 0.25, ensemble: median cycles "
+             "(quartiles; reached; × policy) "
              "| steps / direct search's (cells both reach) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in table.itertuples():
-        case = f"{r.case_cycles} ({r.case_ratio_to_policy:.1f}×)" if r.case_cycles > 0 else "not reached"
+        def show(value):
+            return f"{value:.0f}" if np.isfinite(value) else "∞"
+
+        reached = f"{show(r.case_cycles_q1)}–{show(r.case_cycles_q3)}; {r.case_reached:.0%}"
+        case = (f"{r.case_cycles} ({reached}; {r.case_ratio_to_policy:.1f}×)" if r.case_cycles > 0
+                else f"not reached ({reached})")
         lines.append(f"| {r.controller} | {r.map_points}² | {r.success:.1%} | {r.success_within_15_steps:.1%} "
                      f"| {r.mean_steps_to_target:.2f} ({r.median_steps_to_target:.0f}) | {r.mean_cycles_to_target:.0f} "
                      f"| {r.failed_simulations} | {r.ms_per_decision:.3g} | {case} "

@@ -17,6 +17,7 @@ from ..controllers import ConstantPush, DirectSearch, LinearFeedback, PolicyCont
 from ..controllers.constant_push import RULES
 from ..envs.vector_env import BubblePositionVectorEnv
 from ..io import cf
+from .ensemble import ensemble_starts, play_ensemble
 from .settings import ConstantPushSettings, EvaluationSettings
 
 CONTROLLERS = ("policy", "constant_push", "linear_feedback", "direct_search")
@@ -86,6 +87,14 @@ def push_scan(system, solver, env_settings, evaluation: EvaluationSettings,
     fastest = np.where(success.any(axis=1), np.where(success, cycles, np.iinfo(cycles.dtype).max).argmin(axis=1), -1)
     configured = RULES.index(push.rule)
     chosen = fastest[configured] if fastest[configured] >= 0 else int(np.argmin(final_distance[configured]))
+    # each rule's fastest push again as an ensemble of starts (one trajectory is one draw where the drive is chaotic)
+    members, spacing = evaluation.case_ensemble_members, evaluation.case_ensemble_spacing_over_lambda
+    ensemble_cycles = np.full((len(RULES), members), -1)
+    for r, rule in enumerate(RULES):
+        if fastest[r] >= 0:
+            e = play_ensemble(ConstantPush(system, amps[fastest[r]], rule, push.component), env, x0, x_target,
+                              evaluation.push_max_steps, members, spacing)
+            ensemble_cycles[r] = np.where(e.success, e.steps * env_settings.step_cycles, -1)
     dims = ("rule", "amplitude")
     return xr.Dataset(
         {"success": (dims, success.astype(np.int8), cf("1", "target reached (1) or not (0)")),
@@ -95,13 +104,16 @@ def push_scan(system, solver, env_settings, evaluation: EvaluationSettings,
          "fastest_amplitude_bar": ("rule", np.where(fastest >= 0, amps[fastest], np.nan),
                                    cf("bar", "the amplitude that arrives first; NaN: none arrives")),
          "fastest_cycles": ("rule", np.where(fastest >= 0, cycles[np.arange(len(RULES)), fastest], -1),
-                            cf("acoustic cycles", "cycles of the fastest push; -1: none arrives"))},
-        coords={"rule": ("rule", list(RULES)),
+                            cf("acoustic cycles", "cycles of the fastest push; -1: none arrives")),
+         "fastest_ensemble_cycles": (("rule", "member"), ensemble_cycles,
+                                     cf("acoustic cycles", "the fastest push from each ensemble member's start "
+                                                           "(x0 + member spacing); -1: not reached or none arrives"))},
+        coords={"rule": ("rule", list(RULES)), "member": ("member", np.arange(members)),
                 "amplitude": ("amplitude", amps, cf("bar", "constant amplitude of the pushing component"))},
         attrs={"x0": x0, "x_target": x_target, "max_steps": evaluation.push_max_steps,
                "step_cycles": env_settings.step_cycles, "tolerance": env_settings.success_tolerance_over_lambda,
                "component": push.component, "configured_rule": push.rule,
-               "push_amplitude_bar": float(amps[chosen])},
+               "push_amplitude_bar": float(amps[chosen]), "ensemble_spacing_over_lambda": spacing},
     )
 
 
@@ -143,21 +155,35 @@ def run_episode(controller, system, solver, env_settings, x0: float, x_target: f
 STATE_COMPONENTS = ["R/R0", "d(R/R0)/dtau", "x/lambda0", "d(x/lambda0)/dtau", "tau", "h"]
 
 
+def point_steps(points_at_steps, n_steps: int) -> list[int]:
+    """The steps (from 1) whose starts are Fig. 7's points on a run of ``n_steps`` steps: negative counts from the
+    end (-1: the last step's start); a point past the run's end falls on its last step's start."""
+    return [min(max(s if s > 0 else n_steps + 1 + s, 1), n_steps) for s in points_at_steps]
+
+
 def case_study(controllers, system, solver, env_settings, evaluation: EvaluationSettings) -> xr.Dataset:
-    """Every controller from the case study's start to its target; the points (Fig. 7's states) on the first.
+    """Every controller from the case study's start to its target, alone and as an ensemble; the points (Fig. 7's
+    states) on the first.
 
     Args:
         controllers: name -> controller, the trained policy first (the points are taken on it).
         system, solver, env_settings: the physics, the integrator, the ``env`` section.
-        evaluation: the ``evaluation`` section (start, target, step limit, the points' steps).
+        evaluation: the ``evaluation`` section (start, target, step limit, the points' steps, the ensemble).
 
     Returns:
         per controller the amplitudes per step (bar), the per-cycle mean positions (λ0), the steps and
-        cycles needed (-1: not reached), failures and seconds per decision; the points' states.
+        cycles needed (-1: not reached), failures and seconds per decision; the points' states; per controller
+        and ensemble member (starts ``case_ensemble_spacing_over_lambda`` apart, member 0 the unperturbed
+        start) the cycles needed and the positions, and on the first controller each member's points.
     """
-    runs = {name: run_episode(c, system, solver, env_settings, evaluation.case_x0_over_lambda,
-                              evaluation.case_x_target_over_lambda, evaluation.case_max_steps)
+    x0, x_target, max_steps = (evaluation.case_x0_over_lambda, evaluation.case_x_target_over_lambda,
+                               evaluation.case_max_steps)
+    runs = {name: run_episode(c, system, solver, env_settings, x0, x_target, max_steps)
             for name, c in controllers.items()}
+    env = BubblePositionVectorEnv(1, system, solver, env_settings)
+    members, spacing = evaluation.case_ensemble_members, evaluation.case_ensemble_spacing_over_lambda
+    ensembles = {name: play_ensemble(c, env, x0, x_target, max_steps, members, spacing)
+                 for name, c in controllers.items()}
     names = list(runs)
     n_steps = max(r["steps"] for r in runs.values())
     cycles = env_settings.step_cycles
@@ -167,11 +193,16 @@ def case_study(controllers, system, solver, env_settings, evaluation: Evaluation
         pa[i, :r["steps"]] = r["action"]
         x[i, :r["x_cycles"].size] = r["x_cycles"]
     first = runs[names[0]]
-    # a point past the trajectory's end (a run of fewer steps) falls on its last step start
-    steps = [min(max(s if s > 0 else first["steps"] + 1 + s, 1), first["steps"])
-             for s in evaluation.case_points_at_steps]
+    steps = point_steps(evaluation.case_points_at_steps, first["steps"])
     point_state = first["start"][[s - 1 for s in steps]]
     needed = np.array([r["steps"] if r["success"] else -1 for r in runs.values()])
+    ensemble_steps = max(int(e.steps.max()) for e in ensembles.values())
+    ensemble_x = np.stack([e.x_cycles[:, :ensemble_steps * cycles] for e in ensembles.values()]).astype(np.float32)
+    ensemble_cycles = np.stack([np.where(e.success, e.steps * cycles, -1) for e in ensembles.values()])
+    lead = ensembles[names[0]]
+    member_steps = np.array([point_steps(evaluation.case_points_at_steps, int(n)) for n in lead.steps]) - 1
+    rows = np.arange(members)[:, None]
+    ens = ("controller", "member")
     return xr.Dataset(
         {"pa": (("controller", "step", "component"), pa, cf("bar", "amplitudes chosen at each step")),
          "x_mean": (("controller", "cycle"), x, cf("lambda0", "per-cycle mean position")),
@@ -187,14 +218,26 @@ def case_study(controllers, system, solver, env_settings, evaluation: Evaluation
                          cf("1", "state at the point: R/R0, its tau-derivative, x/lambda0, its tau-derivative, "
                                  "tau (cycles; the acoustic phase is its fraction), the step proposal h (cycles)")),
          "point_action": (("point", "component"), first["action"][[s - 1 for s in steps]],
-                          cf("bar", f"the {names[0]}'s action at the point"))},
+                          cf("bar", f"the {names[0]}'s action at the point")),
+         "member_start": ("member", ensemble_starts(x0, members, spacing), cf("lambda0", "the member's start")),
+         "ensemble_cycles": (ens, ensemble_cycles, cf("acoustic cycles", "cycles to the target; -1: not reached")),
+         "ensemble_failed": (ens, np.stack([e.failed for e in ensembles.values()]).astype(np.int8),
+                             cf("1", "a simulation failed")),
+         "ensemble_x_mean": ((*ens, "ensemble_cycle"), ensemble_x,
+                             cf("lambda0", "per-cycle mean position of each member (NaN after its end)")),
+         "member_point_state": (("member", "point", "state"), lead.start_states[rows, member_steps],
+                                cf("1", f"each member's state at the points, on the {names[0]}'s ensemble")),
+         "member_point_action": (("member", "point", "component"), lead.actions[rows, member_steps],
+                                 cf("bar", f"the {names[0]}'s action there"))},
         coords={"controller": ("controller", names), "step": ("step", np.arange(1, n_steps + 1)),
                 "cycle": ("cycle", np.arange(1, n_steps * cycles + 1), cf("1", "acoustic cycle (end)")),
                 "component": ("component", ["pa0", "pa1"]), "point": ("point", np.arange(1, len(steps) + 1)),
-                "state": ("state", STATE_COMPONENTS)},
-        attrs={"x0": evaluation.case_x0_over_lambda, "x_target": evaluation.case_x_target_over_lambda,
-               "tolerance": env_settings.success_tolerance_over_lambda, "step_cycles": cycles,
-               "max_steps": evaluation.case_max_steps},
+                "state": ("state", STATE_COMPONENTS), "member": ("member", np.arange(members)),
+                "ensemble_cycle": ("ensemble_cycle", np.arange(1, ensemble_steps * cycles + 1),
+                                   cf("1", "acoustic cycle (end)"))},
+        attrs={"x0": x0, "x_target": x_target, "tolerance": env_settings.success_tolerance_over_lambda,
+               "step_cycles": cycles, "max_steps": max_steps, "ensemble_members": members,
+               "ensemble_spacing_over_lambda": spacing},
     )
 
 

@@ -19,6 +19,7 @@ import xarray as xr
 from ..controllers import ConstantPush
 from ..io import cf
 from ..physics.linear import drift_lambda_per_cycle, travel_cycles
+from .ensemble import summarise
 from .evaluation import push_scan_summary
 from .evaluation_map import map_summary
 
@@ -106,7 +107,7 @@ def linear_comparison(system, scan: xr.Dataset, push_map: xr.Dataset, policy_map
     map_push = _reached(push_map.cycles.values)
     both = np.isfinite(map_push) & np.isfinite(map_linear) & (map_linear > 0)
     ratio = map_push[both] / map_linear[both]
-    policy_cycles = float(case.cycles_needed.sel(controller="policy"))
+    policy_cycles = summarise(case.ensemble_cycles.sel(controller="policy").values).median  # the ensemble's
     dims, case_dims = ("x0", "x_target"), ("rule", "amplitude")
     return xr.Dataset(
         {"case_linear_cycles": (case_dims, case_unit[:, None] / amplitudes[None, :] ** 2,
@@ -122,7 +123,7 @@ def linear_comparison(system, scan: xr.Dataset, push_map: xr.Dataset, policy_map
         coords={"rule": ("rule", scan.rule.values), "amplitude": scan.amplitude,
                 "x0": push_map.x0, "x_target": push_map.x_target},
         attrs={"x0": x0, "x_target": x_target, "tolerance": tol, "component": component,
-               "case_policy_cycles": policy_cycles if policy_cycles > 0 else np.nan,
+               "case_policy_cycles": policy_cycles if np.isfinite(policy_cycles) else np.nan,
                "case_max_cycles": episode.max_steps * episode.step_cycles,
                "map_rule": map_rule, "map_amplitude_bar": map_amplitude,
                "map_max_cycles": map_summary(push_map).max_steps * episode.step_cycles,
@@ -137,7 +138,7 @@ class LinearSummary:
 
     x0: float                 # the case study's start, lambda0
     x_target: float           # its target, lambda0
-    case_policy_cycles: float  # the trained agent's case-study cycles (NaN: not reached)
+    case_policy_cycles: float  # the trained agent's case-study cycles, its ensemble's median (NaN: not reached)
     case_max_cycles: int      # the push scan's limit, acoustic cycles
     map_rule: str             # the map's push rule
     map_amplitude_bar: float  # the map's push amplitude, bar

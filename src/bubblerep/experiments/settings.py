@@ -74,6 +74,17 @@ class EvaluationSettings(Section):
     case_points_at_steps: tuple[int, ...] = bounded(
         (1, 2, 3, -1), unit="step", doc="Fig. 7's points 1-4: the starts of these steps of the RL trajectory "
                                         "(1 = the first; -1 = the last)")
+    case_ensemble_members: int = bounded(
+        40, 1, doc="the case study as an ensemble: every controller from this many starts x0 + k spacing, k = 0 "
+                   "(the unperturbed start) ... members - 1 (docs: Chaos and reproducibility)")
+    case_ensemble_spacing_over_lambda: float = bounded(
+        1e-9, 0.0, 1e-3, lo_open=True, unit="lambda0",
+        doc="the ensemble's spacing of starts: below what the solver resolves (atol = rtol = 1e-10)")
+    selection_x0_over_lambda: float = bounded(
+        0.06, 0.0, 0.5, unit="lambda0", doc="the case-study policy's choice among its run's seeds: an ensemble from "
+                                            "here (not the case study it is judged by; the README's example)")
+    selection_x_target_over_lambda: float = bounded(0.22, 0.0, 0.5, unit="lambda0",
+                                                    doc="... to here, within max_steps")
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -120,6 +131,9 @@ class VelocityMapSettings(Section):
     neighbourhood_bar: float = bounded(0.05, 0.0, unit="bar",
                                        doc="robustness: velocities averaged over the cells within this distance "
                                            "(in each amplitude) of the agent's action and of the optimum")
+    ensemble_members: int = bounded(16, 1, doc="points 2-4 on the case-study ensemble: at the states of its first "
+                                               "this many members (at most evaluation.case_ensemble_members)")
+    ensemble_points: int = bounded(64, 2, doc="... a map of this many points per axis at each")
 
 
 @dataclass(frozen=True)

@@ -212,6 +212,28 @@ def pick_case_study_seed(logs: Mapping[int, xr.Dataset]) -> int:
     return min(logs, key=key)
 
 
+def pick_by_ensemble(logs: Mapping[int, xr.Dataset], seeds: xr.Dataset) -> int:
+    """The case-study policy's seed, by the rule fixed before the paper run: on the selection episode's ensemble
+    (:func:`~bubblerep.experiments.ensemble.seed_ensembles`, not the case study it is judged by) the largest share
+    of members reaching the target, then the lowest median cycles, then :func:`pick_case_study_seed`'s order.
+
+    Args:
+        logs: seed -> the case-study network's training log.
+        seeds: the seeds' ensembles (``selection_cycles`` per seed and member).
+
+    Returns:
+        the chosen seed.
+    """
+    from .ensemble import summarise
+
+    def key(seed):
+        e, attrs = summarise(seeds.selection_cycles.sel(seed=seed).values), logs[seed].attrs
+        return (-e.reached, e.median, -float(attrs.get("best_success", -np.inf)),
+                float(attrs.get("best_mean_steps", np.inf)), seed)
+
+    return min(logs, key=key)
+
+
 def markdown_table(table) -> str:
     """The sweep page's table (docs/results/sweep.md).
 

@@ -184,3 +184,62 @@ def velocity_summary(ds: xr.Dataset) -> VelocityMapSummary:
         optimum_neighbourhood_velocity=float(a["optimum_neighbourhood_velocity"]),
         backend=str(a["backend"]), device=str(a["device"]), cells=int(a["cells"]),
         compute_seconds=float(a["compute_seconds"]), failed=int(a["failed"]))
+
+
+def ensemble_velocity_maps(system, solver, case, settings: VelocityMapSettings, *, threads: int | None = None,
+                           progress: bool = False) -> xr.Dataset:
+    """Fig. 7's points 2 onward on the case-study ensemble: a coarse map at each of the first members' states.
+
+    Point 1 is the common start (the members differ there by 1e-9 λ0 and nothing else); at the later points
+    the members' states have drifted apart, and the optimum of one map is one draw.
+
+    Args:
+        system, solver: the physics and the integrator.
+        case: the case study (:func:`~bubblerep.experiments.evaluation.case_study`): its members' states and the
+            policy's actions at each point.
+        settings: the ``velocity_map`` section (``ensemble_members``, ``ensemble_points``, the backend).
+        threads: numba threads of the CPU backend.
+        progress: show a progress bar (one tick per map).
+
+    Returns:
+        dims (point, member): the member's position, the agent's action and velocity, the optimum's, their ratio.
+    """
+    from dataclasses import replace
+
+    from ..progress import progress_bar
+
+    members = min(settings.ensemble_members, case.sizes["member"])
+    points = case.point.values[1:]
+    coarse = replace(settings, pa0_points=settings.ensemble_points, pa1_points=settings.ensemble_points)
+    x_target, step_cycles = float(case.attrs["x_target"]), int(case.attrs["step_cycles"])
+    shape = (points.size, members)
+    out = {key: np.full(shape, np.nan) for key in ("x", "agent_velocity", "optimum_velocity")}
+    agent, optimum = np.full((*shape, 2), np.nan), np.full((*shape, 2), np.nan)
+    seconds = 0.0
+    with progress_bar(total=points.size * members, desc="ensemble velocity maps", unit="map",
+                      disable=not progress) as bar:
+        for i, point in enumerate(points):
+            for m in range(members):
+                member = case.sel(point=point, member=m)
+                s = velocity_summary(velocity_map(system, solver, member.member_point_state.values,
+                                                  member.member_point_action.values, x_target, step_cycles,
+                                                  coarse, threads=threads))
+                out["x"][i, m], out["agent_velocity"][i, m] = s.x_over_lambda, s.agent_velocity
+                out["optimum_velocity"][i, m] = s.optimum_velocity
+                agent[i, m], optimum[i, m] = s.agent_pa_bar, s.optimum_pa_bar
+                seconds += s.compute_seconds
+                bar.update()
+    dims = ("point", "member")
+    return xr.Dataset(
+        {"x": (dims, out["x"], cf("lambda0", "the member's position at the point")),
+         "agent_pa_bar": ((*dims, "component"), agent, cf("bar", "the agent's action there")),
+         "agent_velocity": (dims, out["agent_velocity"], cf("lambda0 per cycle", "the agent's one-step velocity")),
+         "optimum_pa_bar": ((*dims, "component"), optimum, cf("bar", "the map's fastest action toward the target")),
+         "optimum_velocity": (dims, out["optimum_velocity"], cf("lambda0 per cycle", "its velocity")),
+         "agent_over_optimum": (dims, out["agent_velocity"] / out["optimum_velocity"],
+                                cf("1", "the agent's velocity over the optimum's"))},
+        coords={"point": ("point", points), "member": ("member", np.arange(members)),
+                "component": ("component", ["pa0", "pa1"])},
+        attrs={"map_points": settings.ensemble_points, "compute_seconds": seconds, "x_target": x_target,
+               "backend": resolve_backend(settings.backend)},
+    )
