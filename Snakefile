@@ -4,6 +4,7 @@
 #   snakemake --cores 2 case_study_policy            the policy the evaluation stages use
 #   snakemake --cores 2 learning_ablation            the learning study (README, Learning)
 #   snakemake --cores 2 robustness                   the policies under domain randomisation
+#   snakemake --cores 2 chaos_figure                 the predictability horizon (docs: Chaos and reproducibility)
 #   snakemake --cores 2 all --configfile config/quick.yaml   the same DAG in minutes
 from snakemake.utils import min_version, validate
 
@@ -45,5 +46,6 @@ rule all:
         rules.controllers_table.output,
         rules.fig7.output,
         rules.velocity_summary.output,
+        rules.chaos_figure.output,
         rules.robustness.output,
         rules.claims.output,

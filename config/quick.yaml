@@ -74,3 +74,6 @@ robustness:                      # paper: a 21 x 21 grid, 4 radius, 3 amplitude-
   amplitude_error_levels: [0.1]
   position_noise_levels: [0.002]
   noise_seeds: [1]
+
+chaos:                           # paper: 64 x 64 amplitude pairs from rest at 0.05, 0.125, 0.2
+  pa_points: 16

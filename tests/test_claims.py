@@ -20,11 +20,6 @@ from bubblerep.experiments.settings import LinearTheorySettings
 from bubblerep.io import write_netcdf
 from bubblerep.params import System
 
-# a linear comparison's attributes (what linear_summary reads); the claims read the agent's cycles
-LINEAR_SUMMARY = {"x0": 0.05, "x_target": 0.25, "case_policy_cycles": 250.0, "case_max_cycles": 20000,
-                  "map_rule": "single_component", "map_amplitude_bar": 0.5, "map_max_cycles": 750,
-                  "map_cells_compared": 10, "map_median_simulated_over_linear": 1.2}
-
 
 def constructed(tmp_path):
     results, bench = tmp_path / "results", tmp_path / "benchmarks" / "results"
@@ -50,15 +45,26 @@ def constructed(tmp_path):
                   "steps_over_direct_search": [1.4, 3.0], "cells_both_reach": [120, 40]}).to_csv(
         results / "evaluate" / "controllers.csv", index=False)
     rules = ["faster_component", "single_component"]
-    write_netcdf(xr.Dataset({"fastest_cycles": ("rule", [17000, 2400]), "fastest_amplitude_bar": ("rule", [0.14, 0.5])},
-                            coords={"rule": rules}), results / "evaluate" / "push_scan.nc")
-    write_netcdf(xr.Dataset({"case_simulated_cycles": (("rule", "amplitude"), [[np.nan, 17000.0], [2400.0, 5000.0]])},
-                            coords={"rule": rules, "amplitude": [0.5, 0.14]}, attrs=LINEAR_SUMMARY),
-                 results / "evaluate" / "linear_vs_simulated.nc")
+    members = np.arange(40)
+    write_netcdf(xr.Dataset({"fastest_cycles": ("rule", [17000, 2400]), "fastest_amplitude_bar": ("rule", [0.14, 0.5]),
+                             "fastest_ensemble_cycles": (("rule", "member"), [[17000] * 40, [2400] * 40])},
+                            coords={"rule": rules, "member": members}), results / "evaluate" / "push_scan.nc")
+    # the case study's ensembles: the agent 300 x 10, 350 x 20, not reached x 10 (median 350); the push 3500
+    agent = [300] * 10 + [350] * 20 + [-1] * 10
+    write_netcdf(xr.Dataset({"ensemble_cycles": (("controller", "member"), [agent, [3500] * 40])},
+                            coords={"controller": ["policy", "constant_push"], "member": members}),
+                 results / "evaluate" / "case_study.nc")
+    write_netcdf(xr.Dataset({"ensemble_cycles": (("seed", "member"), [agent, [450] * 40])},
+                            coords={"seed": [1, 2], "member": members}), results / "evaluate" / "case_study_seeds.nc")
     (results / "velocity_maps").mkdir()
     pd.DataFrame({"agent_pa0_bar": [0.95, 0.6], "agent_pa1_bar": [0.0, 0.1], "optimum_pa0_bar": [1.0, 1.0],
                   "optimum_pa1_bar": [0.0, 0.8], "agent_over_optimum": [0.97, 0.5]}).to_csv(
         results / "velocity_maps" / "summary.csv", index=False)
+    # point 2's optimum on 16 members: 12 at the paper's (1.0, 0.8), 4 elsewhere
+    optima = np.array([[1.0, 0.8]] * 12 + [[0.87, 0.0]] * 4)
+    optimum = (("point", "member", "component"), np.stack([optima, optima[::-1]]))
+    write_netcdf(xr.Dataset({"optimum_pa_bar": optimum}, coords={"point": [2, 3], "member": np.arange(16)}),
+                 results / "velocity_maps" / "ensemble.nc")
     (results / "robustness").mkdir()
     pd.DataFrame({"policy": ["nominal", "nominal", "robust", "robust", "universal", "universal", "universal"],
                   "perturbation": ["nominal", "combined"] * 2 + ["nominal", "radius", "radius"],
@@ -91,17 +97,26 @@ def test_every_verdict_path(tmp_path):
     assert verdict["larger ReLU networks did worse (256-256-256)"] == NOT_COMPUTED
     assert verdict["Tanh converges slightly better, with the shortest episodes (256-256)"] == NOT_COMPUTED
     assert verdict["the RL agent reaches the target from 97 % of the (x0, x_T) map"] == REPRODUCED
-    assert verdict["the RL agent does the case study 0.05 → 0.25 in about 300 cycles (2150 / 7.2)"] == REPRODUCED
+    case = "the RL agent does the case study 0.05 → 0.25 in about 300 cycles (2150 / 7.2)"
+    assert verdict[case] == REPRODUCED  # the ensemble's median 350 <= 1.2 x 299
+    assert table.loc[case, "ours"] == "median 350 cycles (quartiles 300-350), 30 of 40 reached; unperturbed 300"
+    # every seed's members together: the second seed's 450s make the median 450
+    assert verdict["... on every seed of the case-study network"] == DIFFERS
+    assert table.loc["... on every seed of the case-study network", "ours"].startswith(
+        "2 seeds x 40 members: median 450 cycles")
     assert verdict["the RL agent moves the bubble within the shortest time"] == DIFFERS  # 1.4 > 1.25
     # the paper's reading is the single 25 kHz component's scan (2400 cycles: within 20 %), the other its own row
     assert verdict["the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25"] == REPRODUCED
-    assert table.loc["the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25",
-                     "ours"] == "2400 cycles at 0.5 bar"
+    assert table.loc["the naive approach (a constant push) needs 2150 cycles from 0.05 to 0.25", "ours"] == (
+        "at 0.5 bar: median 2400 cycles (quartiles 2400-2400), 40 of 40 reached; unperturbed 2400")
     assert verdict["... read as: each step the component pushing toward the target, the faster one"] == DIFFERS
-    assert verdict["... 7.2 times the RL agent's time"] == DIFFERS  # 2400 / 250 = 9.6: more than 20 % off
-    assert table.loc["... 7.2 times the RL agent's time", "ours"] == "9.6× (2400 / 250 cycles)"
+    assert verdict["... 7.2 times the RL agent's time"] == DIFFERS  # 3500 / 350 = 10: more than 20 % off
+    assert table.loc["... 7.2 times the RL agent's time", "ours"] == (
+        "10.0× on the ensembles' medians (3500 / 350 cycles; unperturbed 3500 / 300)")
     assert verdict["Fig. 7, point 1: the direct search and the agent agree"] == REPRODUCED
-    assert verdict["Fig. 7, point 2: the direct search's optimum at (1.0, 0.8) bar"] == REPRODUCED
+    assert verdict["Fig. 7, point 2: the direct search's optimum at (1.0, 0.8) bar"] == REPRODUCED  # median 0 bar off
+    assert "12 of them within 0.1 bar" in table.loc["Fig. 7, point 2: the direct search's optimum at (1.0, 0.8) bar",
+                                                   "ours"]
     assert verdict["journal version: the RL agent performs well under domain randomisation"] == REPRODUCED
     assert table.loc["journal version: the RL agent performs well under domain randomisation", "ours"] == \
         "robust policy 93.0% (seeds 90.0%-95.0%); the nominal policy 70.0%"

@@ -123,8 +123,14 @@ def fake_case_study():
          "x_mean": (("controller", "cycle"), np.stack([x, np.sqrt(np.linspace(0, 1, cycles)) * 0.2 + 0.05])),
          "cycles_needed": ("controller", [cycles, cycles]),
          "point_step": ("point", [1, 2, 3, 6]),
-         "point_state": (("point", "state"), np.tile([1, 0, 0.1, 0, 0, 0], (4, 1)))},
-        coords={"controller": ["policy", "direct_search"], "cycle": np.arange(1, cycles + 1)},
+         "point_state": (("point", "state"), np.tile([1, 0, 0.1, 0, 0, 0], (4, 1))),
+         # three members each, the last one a cycle later and off by 0.01
+         "ensemble_x_mean": (("controller", "member", "ensemble_cycle"),
+                             np.stack([np.stack([np.append(v, np.nan), np.append(v, np.nan), np.append(v + 0.01, 0.26)])
+                                       for v in (x, x)])),
+         "ensemble_cycles": (("controller", "member"), [[cycles, cycles, cycles + 50], [cycles, cycles, -1]])},
+        coords={"controller": ["policy", "direct_search"], "cycle": np.arange(1, cycles + 1),
+                "ensemble_cycle": np.arange(1, cycles + 2), "member": np.arange(3)},
         attrs={"x0": 0.05, "x_target": 0.25, "tolerance": 0.01, "step_cycles": 50, "max_steps": 60})
 
 
@@ -135,6 +141,17 @@ def test_fig6_keeps_the_controllers_legend_off_the_target_band():
     bottom = fig.axes[-1]
     band = [p for p in bottom.patches if p.get_label().startswith("target")][0]
     assert not _bbox(bottom.get_legend(), fig).overlaps(_bbox(band, fig))
+
+
+def test_fig6_draws_every_ensemble_member_faint_and_says_the_spread():
+    from bubblerep.plots import fig6
+
+    top = fig6.plot([fake_case_study()]).axes[0]
+    faint = [line for line in top.lines if line.get_alpha() is not None and line.get_alpha() < 0.5]
+    assert len(faint) == 6  # three members each of the policy and the direct search
+    labels = [t.get_text() for t in top.get_legend().get_texts()]
+    assert any("median 300 (300–350), 100% of 3 reach" in label for label in labels)
+    assert any("direct search: median 300" in label and "67% of 3 reach" in label for label in labels)
 
 
 def test_fig7_draws_the_optimum_whole_at_the_edge_and_gives_the_unit():

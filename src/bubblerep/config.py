@@ -23,6 +23,7 @@ from .envs.settings import EnvSettings
 from .experiments.runs import Robustness, RunSet, Sweep
 from .experiments.settings import (
     BifurcationSettings,
+    ChaosSettings,
     ConstantPushSettings,
     EvaluationSettings,
     LinearTheorySettings,
@@ -68,6 +69,7 @@ class Config:
     evaluation: EvaluationSettings
     constant_push: ConstantPushSettings
     velocity_map: VelocityMapSettings
+    chaos: ChaosSettings
     sweep_statistics: SweepStatisticsSettings
     ablation: RunSet
     sweep: Sweep
@@ -86,6 +88,7 @@ STAGE_SECTIONS = {
     "evaluation": EvaluationSettings,
     "constant_push": ConstantPushSettings,
     "velocity_map": VelocityMapSettings,
+    "chaos": ChaosSettings,
     "sweep_statistics": SweepStatisticsSettings,
 }
 RUN_SET_SECTIONS = {"ablation": RunSet, "sweep": Sweep, "robustness": Robustness}

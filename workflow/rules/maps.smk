@@ -92,3 +92,43 @@ use rule fig1 as fig7 with:
         benchmarks("fig7")
     params:
         **figure_params("fig7", "plots.fig7"),
+
+
+# The predictability horizon (docs "Chaos and reproducibility"): how one step grows a 1e-9 lambda0 shift,
+# over the action box from rest and along the case study, and the two integrators from point 2.
+rule chaos:
+    message:
+        "The predictability horizon: the growth of a tiny shift over one step, and the two integrators"
+    input:
+        rules.case_study.output,
+    output:
+        f"{RESULTS}/chaos/chaos.nc",
+    log:
+        logs("chaos/chaos"),
+    benchmark:
+        benchmarks("chaos/chaos")
+    threads: stage_threads(2)
+    resources:
+        gpu=1 if MAP_BACKEND == "cuda" else 0,
+        mem_mb=MEM_MB["velocity_map"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "velocity_map", "chaos"),
+        source=stage_source("chaos", "experiments.chaos", "solvers.cuda"),
+    shell:
+        "{BUBBLEREP} chaos --case-study {input} --config-json {params.config:q} --backend {MAP_BACKEND} "
+        "--threads {threads} --no-progress --out {output} > {log} 2>&1"
+
+
+use rule fig1 as chaos_figure with:
+    message:
+        "Figure: the predictability horizon"
+    input:
+        rules.chaos.output,
+    output:
+        figure_outputs("chaos", "chaos", "Velocity maps"),
+    log:
+        logs("chaos_figure"),
+    benchmark:
+        benchmarks("chaos_figure")
+    params:
+        **figure_params("chaos", "plots.chaos"),

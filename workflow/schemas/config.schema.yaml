@@ -752,6 +752,51 @@ properties:
         minimum: 2
         default: 64
         description: '... a map of this many points per axis at each'
+  chaos:
+    type: object
+    description: 'The ``chaos`` config section: the predictability horizon (docs: Chaos and reproducibility).'
+    additionalProperties: false
+    properties:
+      x0_over_lambda:
+        type: array
+        items:
+          type: number
+          minimum: 0.0
+          maximum: 0.5
+        minItems: 1
+        default:
+        - 0.05
+        - 0.125
+        - 0.2
+        description: the growth map from rest at each of these positions lambda0
+      pa_points:
+        type: integer
+        minimum: 2
+        default: 64
+        description: the map's points per amplitude axis, over [0, pa_max_bar]
+      pa_max_bar:
+        type: number
+        exclusiveMinimum: 0.0
+        default: 1.0
+        description: bar
+      shift_over_lambda:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.001
+        default: 1.0e-09
+        description: the position shift whose growth over one step is measured lambda0
+      chaotic_growth:
+        type: number
+        minimum: 1.0
+        default: 1000.0
+        description: 'a cell is chaotic where one step grows the shift by this factor or more (1e-9 to
+          1e-6 lambda0: ten thousand times the solver''s tolerance)'
+      disagreement_over_lambda:
+        type: number
+        exclusiveMinimum: 0.0
+        default: 1.0e-06
+        description: the two integrators' maps disagree in a cell where their end positions differ by
+          more than this lambda0
   sweep_statistics:
     type: object
     description: 'The ``sweep_statistics`` config section: the sweep''s findings judged on many seeds

@@ -107,7 +107,8 @@ class Policy:
             env_settings: the env section to play it in (window, steps, reward).
 
         Returns:
-            ``env_settings`` with the policy's observation keys (:data:`OBSERVATION_KEYS`); unchanged for a policy that records no config (exported by hand).
+            ``env_settings`` with the policy's observation keys (:data:`OBSERVATION_KEYS`); unchanged for a policy
+            that records no config (exported by hand).
         """
         from dataclasses import replace
 

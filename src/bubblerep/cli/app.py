@@ -15,6 +15,8 @@ from .. import __version__
 from ..params import ParameterError
 from . import (
     ablation,
+    chaos,
+    digests,
     evaluate,
     figures,
     physics,
@@ -31,8 +33,8 @@ from . import (
 from .common import Parser
 
 # the order of `bubblerep --help`: the pipeline's stages as they run
-COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, velocity_maps, sweep, sweep_statistics,
-                   robustness, report, schema, reference)
+COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, velocity_maps, chaos, sweep,
+                   sweep_statistics, robustness, report, digests, schema, reference)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -111,9 +111,10 @@ def ensemble_chosen(logs: dict[int, Any], policies: dict[int, Path], run: str, s
     ensembles = {int(s): summarise(seeds.selection_cycles.sel(seed=s).values) for s in seeds.seed.values}
     return policies[seed], {
         **earlier, "seed": seed, "policy": str(policies[seed]),
-        "rule": (f"the seed whose ensemble ({seeds.sizes['member']} starts {seeds.attrs['ensemble_spacing_over_lambda']:g}"
-                 f" lambda0 apart) from {seeds.attrs['selection_x0']:g} to {seeds.attrs['selection_x_target']:g} "
-                 f"lambda0 reaches most often, then the lowest median cycles, then the best evaluation during training"),
+        "rule": (f"the seed whose ensemble ({seeds.sizes['member']} starts "
+                 f"{seeds.attrs['ensemble_spacing_over_lambda']:g} lambda0 apart) from {seeds.attrs['selection_x0']:g} "
+                 f"to {seeds.attrs['selection_x_target']:g} lambda0 reaches most often, then the lowest median "
+                 f"cycles, then the best evaluation during training"),
         "selection_ensemble": {s: {"reached": e.reached, "median_cycles": e.median, "q1": e.q1, "q3": e.q3}
                                for s, e in ensembles.items()},
         "earlier_rule": {"rule": earlier["rule"], "seed": earlier["seed"]}}

@@ -56,6 +56,9 @@ FIGURES = {
         "bubblerep velocity-map --from-rest (rule radius_velocity_map: results/RUN/universal/velocity_*um.nc)"),
     "fig7": FigureSpec("velocity maps at the case study's points, one input per point", ("velocity", "pa0", "pa1"),
                        "bubblerep velocity-map (rule velocity_map: results/RUN/velocity_maps/point*.nc)"),
+    "chaos": FigureSpec("the predictability horizon: growth of a 1e-9 shift over one step, and along the case study",
+                        ("growth", "trajectory_growth", "x0", "pa0", "pa1", "controller"),
+                        "bubblerep chaos (rule chaos: results/RUN/chaos/chaos.nc)", single=True),
 }
 
 

@@ -18,7 +18,16 @@ from ..agents.evaluate import PairEvaluation, evaluate_pairs
 
 
 def ensemble_starts(x0: float, members: int, spacing: float) -> np.ndarray:
-    """The members' starts, λ0: x0 + k spacing for k = 0, ..., members - 1 (member 0 unperturbed)."""
+    """The members' starts.
+
+    Args:
+        x0: the unperturbed start, λ0.
+        members: the ensemble's size.
+        spacing: the starts' spacing, λ0.
+
+    Returns:
+        (members,) x0 + k spacing for k = 0, ..., members - 1 (member 0 unperturbed), λ0.
+    """
     return x0 + spacing * np.arange(members)
 
 
@@ -54,7 +63,14 @@ class EnsembleSummary:
     unperturbed: float    # member 0's cycles (inf: not reached)
 
     def text(self, unit: str = "cycles") -> str:
-        """``median 350 cycles (quartiles 300-400), 36 of 40 reached; unperturbed 300``."""
+        """The summary in words.
+
+        Args:
+            unit: the times' unit.
+
+        Returns:
+            ``median 350 cycles (quartiles 300-400), 36 of 40 reached; unperturbed 300``.
+        """
         def show(value):
             return f"{value:.0f}" if np.isfinite(value) else "not reached"
 

@@ -17,7 +17,7 @@ from ..controllers import ConstantPush, DirectSearch, LinearFeedback, PolicyCont
 from ..controllers.constant_push import RULES
 from ..envs.vector_env import BubblePositionVectorEnv
 from ..io import cf
-from .ensemble import ensemble_starts, play_ensemble
+from .ensemble import play_ensemble
 from .settings import ConstantPushSettings, EvaluationSettings
 
 CONTROLLERS = ("policy", "constant_push", "linear_feedback", "direct_search")
@@ -156,9 +156,77 @@ STATE_COMPONENTS = ["R/R0", "d(R/R0)/dtau", "x/lambda0", "d(x/lambda0)/dtau", "t
 
 
 def point_steps(points_at_steps, n_steps: int) -> list[int]:
-    """The steps (from 1) whose starts are Fig. 7's points on a run of ``n_steps`` steps: negative counts from the
-    end (-1: the last step's start); a point past the run's end falls on its last step's start."""
+    """The steps whose starts are Fig. 7's points on one run.
+
+    Args:
+        points_at_steps: ``evaluation.case_points_at_steps``: from 1, or negative from the end (-1: the last step).
+        n_steps: the run's steps.
+
+    Returns:
+        the steps, from 1; a point past the run's end falls on its last step's start.
+    """
     return [min(max(s if s > 0 else n_steps + 1 + s, 1), n_steps) for s in points_at_steps]
+
+
+def _ensemble_steps(ensembles) -> int:
+    return max(int(e.steps.max()) for e in ensembles.values())
+
+
+def ensemble_coords(ensembles, cycles: int) -> dict:
+    """The case study's ensemble coordinates.
+
+    Args:
+        ensembles: controller name -> :func:`~bubblerep.experiments.ensemble.play_ensemble`'s outcome.
+        cycles: cycles per step.
+
+    Returns:
+        ``member``, and the per-cycle and per-step axes of the longest member.
+    """
+    steps = _ensemble_steps(ensembles)
+    members = next(iter(ensembles.values())).x0.size
+    return {"member": ("member", np.arange(members)),
+            "ensemble_cycle": ("ensemble_cycle", np.arange(1, steps * cycles + 1), cf("1", "acoustic cycle (end)")),
+            "case_step": ("case_step", np.arange(1, steps + 1))}
+
+
+def ensemble_variables(ensembles, evaluation: EvaluationSettings, cycles: int) -> dict:
+    """The case study's ensemble variables: per controller and member the cycles needed and the positions, each
+    controller's unperturbed member step by step, and on the first controller each member's points.
+
+    Args:
+        ensembles: controller name -> :func:`~bubblerep.experiments.ensemble.play_ensemble`'s outcome, the trained
+            policy first.
+        evaluation: the ``evaluation`` section (the points' steps).
+        cycles: cycles per step.
+
+    Returns:
+        the Dataset's data variables.
+    """
+    steps = _ensemble_steps(ensembles)
+    first = next(iter(ensembles))
+    lead = ensembles[first]
+    members = lead.x0.size
+    member_steps = np.array([point_steps(evaluation.case_points_at_steps, int(n)) for n in lead.steps]) - 1
+    rows = np.arange(members)[:, None]
+    ens = ("controller", "member")
+    runs = ensembles.values()
+    return {
+        "member_start": ("member", lead.x0, cf("lambda0", "the member's start")),
+        "ensemble_cycles": (ens, np.stack([np.where(e.success, e.steps * cycles, -1) for e in runs]),
+                            cf("acoustic cycles", "cycles to the target; -1: not reached")),
+        "ensemble_failed": (ens, np.stack([e.failed for e in runs]).astype(np.int8), cf("1", "a simulation failed")),
+        "ensemble_x_mean": ((*ens, "ensemble_cycle"),
+                            np.stack([e.x_cycles[:, :steps * cycles] for e in runs]).astype(np.float32),
+                            cf("lambda0", "per-cycle mean position of each member (NaN after its end)")),
+        "step_state": (("controller", "case_step", "state"), np.stack([e.start_states[0, :steps] for e in runs]),
+                       cf("1", "the unperturbed member's state at each step's start (NaN after its end)")),
+        "step_action": (("controller", "case_step", "component"), np.stack([e.actions[0, :steps] for e in runs]),
+                        cf("bar", "the unperturbed member's action at each step")),
+        "member_point_state": (("member", "point", "state"), lead.start_states[rows, member_steps],
+                               cf("1", f"each member's state at the points, on the {first}'s ensemble")),
+        "member_point_action": (("member", "point", "component"), lead.actions[rows, member_steps],
+                                cf("bar", f"the {first}'s action there")),
+    }
 
 
 def case_study(controllers, system, solver, env_settings, evaluation: EvaluationSettings) -> xr.Dataset:
@@ -196,13 +264,6 @@ def case_study(controllers, system, solver, env_settings, evaluation: Evaluation
     steps = point_steps(evaluation.case_points_at_steps, first["steps"])
     point_state = first["start"][[s - 1 for s in steps]]
     needed = np.array([r["steps"] if r["success"] else -1 for r in runs.values()])
-    ensemble_steps = max(int(e.steps.max()) for e in ensembles.values())
-    ensemble_x = np.stack([e.x_cycles[:, :ensemble_steps * cycles] for e in ensembles.values()]).astype(np.float32)
-    ensemble_cycles = np.stack([np.where(e.success, e.steps * cycles, -1) for e in ensembles.values()])
-    lead = ensembles[names[0]]
-    member_steps = np.array([point_steps(evaluation.case_points_at_steps, int(n)) for n in lead.steps]) - 1
-    rows = np.arange(members)[:, None]
-    ens = ("controller", "member")
     return xr.Dataset(
         {"pa": (("controller", "step", "component"), pa, cf("bar", "amplitudes chosen at each step")),
          "x_mean": (("controller", "cycle"), x, cf("lambda0", "per-cycle mean position")),
@@ -219,22 +280,11 @@ def case_study(controllers, system, solver, env_settings, evaluation: Evaluation
                                  "tau (cycles; the acoustic phase is its fraction), the step proposal h (cycles)")),
          "point_action": (("point", "component"), first["action"][[s - 1 for s in steps]],
                           cf("bar", f"the {names[0]}'s action at the point")),
-         "member_start": ("member", ensemble_starts(x0, members, spacing), cf("lambda0", "the member's start")),
-         "ensemble_cycles": (ens, ensemble_cycles, cf("acoustic cycles", "cycles to the target; -1: not reached")),
-         "ensemble_failed": (ens, np.stack([e.failed for e in ensembles.values()]).astype(np.int8),
-                             cf("1", "a simulation failed")),
-         "ensemble_x_mean": ((*ens, "ensemble_cycle"), ensemble_x,
-                             cf("lambda0", "per-cycle mean position of each member (NaN after its end)")),
-         "member_point_state": (("member", "point", "state"), lead.start_states[rows, member_steps],
-                                cf("1", f"each member's state at the points, on the {names[0]}'s ensemble")),
-         "member_point_action": (("member", "point", "component"), lead.actions[rows, member_steps],
-                                 cf("bar", f"the {names[0]}'s action there"))},
+         **ensemble_variables(ensembles, evaluation, cycles)},
         coords={"controller": ("controller", names), "step": ("step", np.arange(1, n_steps + 1)),
                 "cycle": ("cycle", np.arange(1, n_steps * cycles + 1), cf("1", "acoustic cycle (end)")),
                 "component": ("component", ["pa0", "pa1"]), "point": ("point", np.arange(1, len(steps) + 1)),
-                "state": ("state", STATE_COMPONENTS), "member": ("member", np.arange(members)),
-                "ensemble_cycle": ("ensemble_cycle", np.arange(1, ensemble_steps * cycles + 1),
-                                   cf("1", "acoustic cycle (end)"))},
+                "state": ("state", STATE_COMPONENTS), **ensemble_coords(ensembles, cycles)},
         attrs={"x0": x0, "x_target": x_target, "tolerance": env_settings.success_tolerance_over_lambda,
                "step_cycles": cycles, "max_steps": max_steps, "ensemble_members": members,
                "ensemble_spacing_over_lambda": spacing},

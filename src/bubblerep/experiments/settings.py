@@ -137,6 +137,25 @@ class VelocityMapSettings(Section):
 
 
 @dataclass(frozen=True)
+class ChaosSettings(Section):
+    """The ``chaos`` config section: the predictability horizon (docs: Chaos and reproducibility)."""
+
+    SECTION: ClassVar[str] = "chaos"
+    x0_over_lambda: tuple[float, ...] = bounded((0.05, 0.125, 0.2), 0.0, 0.5, unit="lambda0",
+                                                doc="the growth map from rest at each of these positions")
+    pa_points: int = bounded(64, 2, doc="the map's points per amplitude axis, over [0, pa_max_bar]")
+    pa_max_bar: float = bounded(1.0, 0.0, lo_open=True, unit="bar")
+    shift_over_lambda: float = bounded(1e-9, 0.0, 1e-3, lo_open=True, unit="lambda0",
+                                       doc="the position shift whose growth over one step is measured")
+    chaotic_growth: float = bounded(1e3, 1.0, doc="a cell is chaotic where one step grows the shift by this "
+                                                 "factor or more (1e-9 to 1e-6 lambda0: ten thousand times the "
+                                                 "solver's tolerance)")
+    disagreement_over_lambda: float = bounded(1e-6, 0.0, lo_open=True, unit="lambda0",
+                                              doc="the two integrators' maps disagree in a cell where their "
+                                                  "end positions differ by more than this")
+
+
+@dataclass(frozen=True)
 class SweepStatisticsSettings(Section):
     """The ``sweep_statistics`` config section: the sweep's findings judged on many seeds (Figs. 3-4 with bands)."""
 
