@@ -25,6 +25,7 @@ nav:
   - Cluster and GPU: cluster-gpu.md
   - The model: model.md
   - Simulation and solvers: solvers.md
+  - Chaos and reproducibility: chaos.md
   - "The control problem: env and DDPG": control.md
   - Making the agent learn: learning.md
   - Results:

@@ -6,6 +6,12 @@ this machine (training rounds differently on another CPU, so the comparison is m
 stored digests): a training run (with evaluation, a checkpoint and a resume, and one under domain
 randomisation), a policy grid, the direct search's map, the push scan, the case study, a velocity map and a bifurcation
 diagram; every variable of every output must be equal, bit for bit, and so must the policies' weights.
+
+Except where the policy's forward pass computes a variable: since the baseline, a finished policy acts through
+the portable pass (numba, one observation at a time, float64 in a fixed order) instead of torch's batched float32
+kernels, so its actions are torch's to within 1e-6 bar, not torch's bits (the training, its periodic evaluation
+included, still runs torch: its variables stay bit-equal). Those outputs are compared within 1e-6 instead, and
+the new path is checked on its own terms: the same job under other torch kernels gives its bits again.
 """
 
 import json
@@ -36,6 +42,17 @@ CONFIG = {"solver": {"method": "dop853"}, "env": {"success_reward": 100.0, "fail
           "velocity_map": {"pa0_points": 3, "pa1_points": 2}}
 RANDOMISED = {**CONFIG, "randomization": {"radius_relative_spread": 0.05, "amplitude_error": 0.1,
                                           "position_noise_over_lambda": 0.002}}
+# outputs the policy's forward pass computes (the policy grid, the case study, the velocity map at the agent's action)
+FORWARD_PASS = ("grid.nc", "case_study.nc", "velocity.nc")
+FORWARD_PASS_TOLERANCE = 1e-6  # bar, and lambda0 for the positions that follow within this tiny config's 3 steps
+# what the baseline did not write: the case study's ensembles (member 0 is checked against the single run elsewhere)
+NEW_VARIABLES = {"case_study.nc": {"member", "member_start", "ensemble_cycle", "ensemble_cycles", "ensemble_failed",
+                                   "ensemble_x_mean", "case_step", "step_state", "step_action", "member_point_state",
+                                   "member_point_action"}}
+NEW_ATTRS = {"case_study.nc": {"ensemble_members", "ensemble_spacing_over_lambda"},
+             "push_scan.nc": {"ensemble_spacing_over_lambda"}}
+# the push scan's new variable: its fastest pushes' ensembles (ODE only, exact; the baseline has no such variable)
+NEW_VARIABLES["push_scan.nc"] = {"member", "fastest_ensemble_cycles"}
 # what differs between two runs of the same code: the clock, the commit, the creation time, the paths in titles
 VOLATILE = ("seconds_", "fraction_", "git_commit", "created", "source", "steps_per_second", "seconds_per_decision",
             "seconds", "title", "compute_seconds")
@@ -93,23 +110,36 @@ def _recorded_config(config) -> str:
     return canonical_json(resolved_job_config(config) if "training" in config else config)
 
 
+def _same_values(file: str, name: str, x, y) -> None:
+    if x.dtype.kind not in "fc":
+        assert np.array_equal(x, y), (file, name)
+    elif file in FORWARD_PASS:
+        assert np.array_equal(np.isnan(x), np.isnan(y)), (file, name)
+        assert np.allclose(x, y, rtol=0, atol=FORWARD_PASS_TOLERANCE, equal_nan=True), (
+            file, name, float(np.nanmax(np.abs(x - y))))
+    else:
+        assert np.array_equal(x, y, equal_nan=True), (file, name)
+
+
 def _same_netcdf(a: Path, b: Path) -> None:
     da, db = load_netcdf(a), load_netcdf(b)
-    assert sorted(da.variables) == sorted(db.variables), a.name
+    new = NEW_VARIABLES.get(a.name, set())
+    assert sorted(da.variables) == sorted(set(db.variables) - new), a.name
     for name in da.variables:
         if name.startswith(VOLATILE):
             continue
-        x, y = da[name].values, db[name].values
-        if x.dtype.kind in "fc":
-            assert np.array_equal(x, y, equal_nan=True), (a.name, name)
-        else:
-            assert np.array_equal(x, y), (a.name, name)
+        _same_values(a.name, name, da[name].values, db[name].values)
     attrs = [k for k in da.attrs if not k.startswith(VOLATILE)]
-    assert sorted(attrs) == sorted(k for k in db.attrs if not k.startswith(VOLATILE)), a.name
+    assert sorted(attrs) == sorted(k for k in db.attrs if not k.startswith(VOLATILE)
+                                   and k not in NEW_ATTRS.get(a.name, set())), a.name
     for key in attrs:
         if key == "config":
             assert _recorded_config(da.attrs[key]) == _recorded_config(db.attrs[key]), a.name
-        elif key != "config_hash":  # the recorded config's text's hash: compared as the config, resolved
+        elif key == "config_hash":  # the recorded config's text's hash: compared as the config, resolved
+            continue
+        elif a.name in FORWARD_PASS and np.asarray(da.attrs[key]).dtype.kind == "f":
+            _same_values(a.name, key, np.asarray(da.attrs[key]), np.asarray(db.attrs[key]))
+        else:
             assert str(da.attrs[key]) == str(db.attrs[key]), (a.name, key)
 
 
@@ -138,3 +168,16 @@ def test_todays_code_computes_what_the_baseline_computed(tmp_path):
         _same_netcdf(path, tmp_path / "after" / path.name)
     for name in ("policy.pt", "robust.pt"):
         _same_policy(tmp_path / "before" / name, tmp_path / "after" / name)
+    # the forward pass's own bits: the policy grid again under torch's plainest kernels and MKL's compatible branch
+    again = tmp_path / "again"
+    again.mkdir()
+    grid = next(args for args in _jobs(tmp_path / "after", config, randomised) if args[:2] == ["policy", "grid"])
+    grid[grid.index("--out") + 1] = str(again / "grid.nc")
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "ATEN_CPU_CAPABILITY": "default", "MKL_CBWR": "COMPATIBLE"}
+    proc = subprocess.run([sys.executable, "-m", "bubblerep", *grid], capture_output=True, text=True, env=env,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    mine, other = load_netcdf(tmp_path / "after" / "grid.nc"), load_netcdf(again / "grid.nc")
+    for name in mine.data_vars:
+        if not name.startswith(VOLATILE):
+            assert np.array_equal(mine[name].values, other[name].values, equal_nan=True), name

@@ -37,8 +37,9 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
               "case_study": "tanh_16_16", "eval_grid_points": 2, "eval_max_steps": 2},
     "evaluation": {"map_points": 2, "max_steps": 2, "push_pa_start_bar": 0.14, "push_pa_stop_bar": 0.2,
                    "push_pa_steps": 2, "push_max_steps": 2, "search_candidates": 2, "search_map_points": 2,
-                   "case_max_steps": 3},
-    "velocity_map": {"pa0_points": 3, "pa1_points": 2, "backend": "cpu"},
+                   "case_max_steps": 3, "case_ensemble_members": 3},
+    "velocity_map": {"pa0_points": 3, "pa1_points": 2, "backend": "cpu", "ensemble_members": 2, "ensemble_points": 2},
+    "chaos": {"pa_points": 2},
     "sweep_statistics": {"seeds": [1, 2], "bootstrap_resamples": 200, "curve_points": 11},
     "robustness": {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [0.05], "amplitude_error_levels": [0.1],
                    "position_noise_levels": [0.002], "noise_seeds": [1], "search_radii_um": [57.0],
@@ -147,7 +148,8 @@ def test_execution_keys_rerun_nothing(workdir):
 
 @pytest.mark.parametrize("command, stages, untouched", [
     # (the learning study's speed reruns too: it is measured against the direct search's map)
-    ("evaluate", {"push_scan", "evaluation_map", "case_study", "controllers_table", "linear_comparison"},
+    ("evaluate", {"push_scan", "evaluation_map", "case_study", "case_study_seeds", "controllers_table",
+                  "linear_comparison"},
      {"train", "policy_grid", "sweep_summary", "sweep_figure", "bifurcation", "linear_theory"}),
     ("physics", {"linear_theory", "bifurcation"},
      {"train", "policy_grid", "evaluation_map", "case_study", "push_scan", "velocity_map", "robustness_stage"}),
@@ -314,6 +316,16 @@ def test_tiny_evaluation_maps_every_controller_and_renders_figs_5_6(workdir):
     assert table["controller"].tolist() == ["policy", "constant_push", "linear_feedback", "direct_search"]
     case = load_netcdf(root / "case_study.nc")
     assert case.point_state.shape == (4, 6) and list(case.controller.values)[0] == "policy"
+    # every controller as an ensemble of 3 starts 1e-9 apart; member 0 is the unperturbed run, bit for bit
+    assert case.ensemble_cycles.shape == (4, 3) and np.array_equal(case.ensemble_cycles[:, 0], case.cycles_needed)
+    assert np.allclose(np.diff(case.member_start.values), 1e-9, rtol=1e-6)
+    seeds = load_netcdf(root / "case_study_seeds.nc")
+    assert seeds.seed.values.tolist() == [1, 2] and seeds.selection_cycles.shape == (2, 3)
+    ensemble = load_netcdf(workdir / "results" / "tiny" / "velocity_maps" / "ensemble.nc")
+    assert ensemble.point.values.tolist() == [2, 3, 4] and ensemble.sizes["member"] == 2
+    chaos = load_netcdf(workdir / "results" / "tiny" / "chaos" / "chaos.nc")
+    assert dict(chaos.growth.sizes) == {"x0": 3, "pa0": 2, "pa1": 2}
+    assert (workdir / "figures" / "tiny" / "chaos.png").stat().st_size > 1000
     lin = load_netcdf(root / "linear_vs_simulated.nc")
     assert lin.rule.values.tolist() == ["faster_component", "single_component"]
     assert dict(lin.map_linear_cycles.sizes) == {"x0": 2, "x_target": 2} and (lin.map_linear_cycles.values >= 0).all()

@@ -103,6 +103,8 @@ def ensemble_chosen(logs: dict[int, Any], policies: dict[int, Path], run: str, s
     """The case-study policy by its seeds' selection ensembles (:func:`~bubblerep.experiments.sweep.pick_by_ensemble`),
     and the record of that choice, with what the earlier rule (the best evaluation during training) would have
     chosen beside it."""
+    import numpy as np
+
     from ..experiments.ensemble import summarise
     from ..experiments.sweep import pick_by_ensemble
 
@@ -115,6 +117,39 @@ def ensemble_chosen(logs: dict[int, Any], policies: dict[int, Path], run: str, s
                  f"{seeds.attrs['ensemble_spacing_over_lambda']:g} lambda0 apart) from {seeds.attrs['selection_x0']:g} "
                  f"to {seeds.attrs['selection_x_target']:g} lambda0 reaches most often, then the lowest median "
                  f"cycles, then the best evaluation during training"),
-        "selection_ensemble": {s: {"reached": e.reached, "median_cycles": e.median, "q1": e.q1, "q3": e.q3}
+        # cycles: null where the quantile's member did not reach (JSON has no infinity)
+        "selection_ensemble": {s: {"reached": e.reached, **{key: value if np.isfinite(value) else None for key, value
+                                                            in (("median_cycles", e.median), ("q1", e.q1),
+                                                                ("q3", e.q3))}}
                                for s, e in ensembles.items()},
         "earlier_rule": {"rule": earlier["rule"], "seed": earlier["seed"]}}
+
+
+def trained_here() -> str:
+    """What a run trained on this machine is a draw of: training rounds differently on another CPU's kernels
+    (torch dispatches by instruction set), so the shipped files say which (the machine that ships is the one
+    that trained)."""
+    import torch
+
+    from ..run_record import machine
+
+    return f"{machine()['cpu']}; torch CPU capability {torch.backends.cpu.get_cpu_capability()}"
+
+
+def ship_job(source: Path, target: Path, trained_on: str, with_policy: bool = True) -> None:
+    """Ship a finished training job to commit: its per-episode log (``episodes.nc``, with ``trained_on``) and, with
+    ``with_policy``, its policy and card."""
+    import shutil
+
+    from ..agents.policy_card import policy_card
+    from ..experiments.sweep_statistics import episode_log
+    from ..io import atomic_path, git_commit, load_netcdf, write_netcdf, write_text
+
+    log = load_netcdf(source / "log.nc")
+    log.attrs["trained_on"] = trained_on
+    write_netcdf(episode_log(log), target / "episodes.nc", compress=True)
+    if with_policy:
+        with atomic_path(target / "policy.pt", suffix=".pt") as tmp:
+            shutil.copyfile(source / "policy.pt", tmp)
+        card = {**policy_card(target / "policy.pt", log, None, git_commit()), "trained_on": trained_on}
+        write_text(target / "policy.json", json.dumps(card, indent=1) + "\n")

@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 
 from ..params import ParameterError
-from .common import Parser, add_config_args, load_config, write_dataset
+from .common import Parser, add_config_args, load_config, ship_job, trained_here, write_dataset
 
 # the figures of `sweep-statistics plot`, named here so that building the parser imports no plotting (every
 # bubblerep command builds it); plots.sweep_statistics.FIGURES holds their functions under the same names
@@ -91,19 +91,8 @@ def _plot(args: argparse.Namespace) -> int:
 
 def _ship(args: argparse.Namespace) -> int:
     """Copy every finished job's per-episode log (and the case-study network's policies with their cards)."""
-    import shutil
-
-    import torch
-
-    from ..agents.policy_card import policy_card
-    from ..experiments.sweep_statistics import episode_log
-    from ..io import atomic_path, git_commit, load_netcdf, write_netcdf, write_text
-    from ..run_record import machine
-
     raw, cfg = load_config(args)
-    # training rounds differently on another CPU's kernels (torch dispatches by instruction set): a run is a
-    # draw of its machine, so the shipped files say which (the machine that ships is the one that trained)
-    trained_on = f"{machine()['cpu']}; torch CPU capability {torch.backends.cpu.get_cpu_capability()}"
+    trained_on = trained_here()
     shipped = 0
     for run in cfg.sweep.runs:
         for seed in cfg.sweep_statistics.seeds:
@@ -112,14 +101,7 @@ def _ship(args: argparse.Namespace) -> int:
                 continue  # not finished
             if (target / "episodes.nc").is_file():
                 continue  # shipped already: a finished job's log does not change
-            log = load_netcdf(source / "log.nc")
-            log.attrs["trained_on"] = trained_on
-            write_netcdf(episode_log(log), target / "episodes.nc", compress=True)
-            if run == cfg.sweep.case_study:
-                with atomic_path(target / "policy.pt", suffix=".pt") as tmp:
-                    shutil.copyfile(source / "policy.pt", tmp)
-                card = {**policy_card(target / "policy.pt", log, None, git_commit()), "trained_on": trained_on}
-                write_text(target / "policy.json", json.dumps(card, indent=1) + "\n")
+            ship_job(source, target, trained_on, with_policy=run == cfg.sweep.case_study)
             shipped += 1
             print(f"shipped {source} -> {target}")
     print(f"{shipped} finished jobs newly shipped to {args.out}")

@@ -20,6 +20,8 @@ from .common import (
     env_settings,
     install_policy,
     load_config,
+    ship_job,
+    trained_here,
     write_dataset,
 )
 
@@ -175,6 +177,36 @@ def _register_select(pol_stages) -> None:
     select.set_defaults(func=_policy_select)
 
 
+def _policy_ship(args: argparse.Namespace) -> int:
+    runs, out = Path(args.runs), Path(args.out)
+    trained_on = trained_here()
+    shipped = 0
+    for source in sorted(runs.glob("*/seed*")):
+        target = out / source.relative_to(runs)
+        if not ((source / "log.nc").is_file() and (source / "policy.pt").is_file()):
+            continue  # not finished
+        if (target / "episodes.nc").is_file():
+            continue  # shipped already: a finished job's log does not change
+        ship_job(source, target, trained_on)
+        shipped += 1
+        print(f"shipped {source} -> {target}")
+    print(f"{shipped} finished jobs newly shipped to {out}")
+    return 0
+
+
+def _register_ship(pol_stages) -> None:
+    ship = pol_stages.add_parser(
+        "ship", help="copy a study's finished training jobs to commit: per-episode logs, policies, cards",
+        description="For every RUN/seedK under --runs whose job finished (log.nc and policy.pt), writes "
+                    "OUT/RUN/seedK/episodes.nc (the log's per-episode part, with trained_on: this machine's CPU "
+                    "and torch capability), policy.pt and its card policy.json; a job shipped already is left as "
+                    "it is.",
+        epilog="example: bubblerep policy ship --runs results/paper/robustness --out docs/universal/study")
+    ship.add_argument("--runs", required=True, metavar="DIR", help="the study's results folder (RUN/seedK/)")
+    ship.add_argument("--out", required=True, metavar="DIR", help="where to ship them")
+    ship.set_defaults(func=_policy_ship)
+
+
 def _register_episodes(pol_stages) -> None:
     episodes = pol_stages.add_parser(
         "episodes", help="a training log's per-episode and evaluation part, to commit beside a shipped policy",
@@ -267,4 +299,5 @@ def register(stages) -> None:
     card.set_defaults(func=_policy_card)
     _register_select(pol_stages)
     _register_episodes(pol_stages)
+    _register_ship(pol_stages)
 

@@ -139,7 +139,7 @@ def _case_study(ds):
 def _case_study_seeds(ds):
     """The case-study network's every seed, each as an ensemble: judged on all their members together."""
     pooled = _ensemble(ds.ensemble_cycles.values.ravel())
-    per_seed = "; ".join(f"seed {seed}: median " + (f"{_ensemble(ds.ensemble_cycles.sel(seed=seed).values).median:.0f}")
+    per_seed = "; ".join(f"seed {seed}: {_ensemble(ds.ensemble_cycles.sel(seed=seed).values).text()}"
                          for seed in ds.seed.values)
     return (f"{len(ds.seed)} seeds x {ds.sizes['member']} members: {pooled.text()} ({per_seed})",
             bool(0 < pooled.median <= 1.2 * 2150 / 7.2))

@@ -74,6 +74,8 @@ class EnsembleSummary:
         def show(value):
             return f"{value:.0f}" if np.isfinite(value) else "not reached"
 
+        if self.reached == 0:
+            return f"none of {self.members} members reached"
         return (f"median {show(self.median)}{f' {unit}' if np.isfinite(self.median) else ''} (quartiles "
                 f"{show(self.q1)}-{show(self.q3)}), {round(self.reached * self.members)} of {self.members} reached; "
                 f"unperturbed {show(self.unperturbed)}")
