@@ -17,6 +17,7 @@ markdown_extensions:
   - pymdownx.arithmatex: {generic: true}
 exclude_docs: |
   sweep/seeds/
+  universal/study/
   stage_times/
 nav:
   - Home: index.md

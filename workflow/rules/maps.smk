@@ -100,7 +100,8 @@ rule chaos:
     message:
         "The predictability horizon: the growth of a tiny shift over one step, and the two integrators"
     input:
-        rules.case_study.output,
+        case=rules.case_study.output,
+        policy=CASE_POLICY,
     output:
         f"{RESULTS}/chaos/chaos.nc",
     log:
@@ -113,9 +114,10 @@ rule chaos:
         mem_mb=MEM_MB["velocity_map"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "velocity_map", "chaos"),
-        source=stage_source("chaos", "experiments.chaos", "solvers.cuda"),
+        source=stage_source("chaos", "experiments.chaos", "solvers.cuda", "agents.policy"),
     shell:
-        "{BUBBLEREP} chaos --case-study {input} --config-json {params.config:q} --backend {MAP_BACKEND} "
+        "{BUBBLEREP} chaos --case-study {input.case} --policy {input.policy} --config-json {params.config:q} "
+        "--backend {MAP_BACKEND} "
         "--threads {threads} --no-progress --out {output} > {log} 2>&1"
 
 

@@ -797,6 +797,17 @@ properties:
         default: 1.0e-06
         description: the two integrators' maps disagree in a cell where their end positions differ by
           more than this lambda0
+      grid_points:
+        type: integer
+        minimum: 2
+        default: 21
+        description: 'how often the agent plays where it is chaotic: the growth at every step of the case-study
+          policy on this many x0 times x_T'
+      grid_max_steps:
+        type: integer
+        minimum: 1
+        default: 15
+        description: '... within this many steps actions'
   sweep_statistics:
     type: object
     description: 'The ``sweep_statistics`` config section: the sweep''s findings judged on many seeds

@@ -10,14 +10,22 @@ from .common import add_config_args, load_config, write_dataset
 def _chaos(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ..experiments.chaos import chaos_study, other_integrator
+    from ..experiments.chaos import chaos_study, grid_growth, other_integrator
     from ..experiments.velocity_map import resolve_backend
     from ..io import load_netcdf
 
     raw, cfg = load_config(args)
     backend = resolve_backend(args.backend or cfg.velocity_map.backend)
+    grid = None
+    if args.policy:
+        from ..agents.policy import load_policy
+        from ..controllers import PolicyController
+
+        grid = grid_growth(PolicyController(load_policy(args.policy)), cfg.system, cfg.solver, cfg.env, cfg.chaos,
+                           threads=args.threads)
     ds = chaos_study(cfg.system, other_integrator(cfg.solver), load_netcdf(args.case_study), cfg.chaos,
-                     cfg.env.step_cycles, threads=args.threads, backend=backend, progress=not args.no_progress)
+                     cfg.env.step_cycles, grid=grid, threads=args.threads, backend=backend,
+                     progress=not args.no_progress)
     for x0 in ds.x0.values:
         share = float(ds.chaotic.sel(x0=x0).mean())
         print(f"from rest at {x0:g} lambda0: growth median {float(ds.growth.sel(x0=x0).median()):.3g}, max "
@@ -28,6 +36,11 @@ def _chaos(args: argparse.Namespace) -> int:
         along = along[np.isfinite(along)]
         print(f"{name}, along the case study: {np.mean(along >= cfg.chaos.chaotic_growth):.0%} of {along.size} steps "
               f"chaotic, growth up to {along.max():.3g}")
+    if grid is not None:
+        taken = grid[np.isfinite(grid)]
+        episodes = np.mean((grid >= cfg.chaos.chaotic_growth).any(axis=1))
+        print(f"the policy on the {cfg.chaos.grid_points}^2 grid: {np.mean(taken >= cfg.chaos.chaotic_growth):.1%} of "
+              f"its {taken.size} steps chaotic, {episodes:.1%} of its episodes have one")
     print(f"the integrators at point {ds.attrs['integrator_point']}: {ds.attrs['integrators_disagree_share']:.1%} of "
           f"the cells end more than {cfg.chaos.disagreement_over_lambda:g} lambda0 apart")
     title = "Predictability horizon: growth of a position shift over one step"
@@ -46,6 +59,8 @@ def register(stages) -> None:
         epilog="example: bubblerep chaos --case-study case.nc --config config/quick.yaml --threads 2 --out chaos.nc")
     add_config_args(ch)
     ch.add_argument("--case-study", required=True, metavar="CASE.nc", help="the case study's output")
+    ch.add_argument("--policy", metavar="FILE.pt", help="the case-study policy: the growth at its every step on the "
+                                                        "chaos.grid_points grid")
     ch.add_argument("--threads", type=int, metavar="N", help="CPU threads")
     ch.add_argument("--backend", choices=("auto", "cpu", "cuda"), help="override velocity_map.backend")
     ch.add_argument("--no-progress", action="store_true", help="no progress bar")

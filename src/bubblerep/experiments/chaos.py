@@ -63,8 +63,36 @@ def rest_state(x0: float, h_init_cycles: float) -> np.ndarray:
     return np.array([1.0, 0.0, x0, 0.0, 0.0, h_init_cycles])
 
 
+def grid_growth(policy, system, solver, env_settings, settings: ChaosSettings, *,
+                threads: int | None = None) -> np.ndarray:
+    """How often the agent plays where it is chaotic: the growth at every step it takes on a grid of episodes.
+
+    Args:
+        policy: the case-study policy (a controller: observations, state -> actions).
+        system, solver, env_settings: the physics, the integrator, the ``env`` section.
+        settings: the ``chaos`` section (``grid_points``, ``grid_max_steps``, the shift).
+        threads: numba threads.
+
+    Returns:
+        (pairs, grid_max_steps) growth of each step taken from rest at every (x0, x_T); NaN after an episode's end.
+    """
+    from ..agents.evaluate import evaluate_pairs, grid_pairs
+    from ..envs.vector_env import BubblePositionVectorEnv
+
+    env = BubblePositionVectorEnv(1, system, solver, env_settings)
+    x0, x_target = grid_pairs(env_settings.x_min_over_lambda, env_settings.x_max_over_lambda, settings.grid_points)
+    played = evaluate_pairs(policy, env, x0, x_target, settings.grid_max_steps, record_trajectories=True)
+    taken = np.isfinite(played.actions[..., 0])
+    growth = np.full(taken.shape, np.nan)
+    growth[taken] = step_growth(system, solver, played.start_states[taken], played.actions[taken][:, 0],
+                                played.actions[taken][:, 1], env_settings.step_cycles, settings.shift_over_lambda,
+                                threads=threads)
+    return growth
+
+
 def chaos_study(system, solvers: dict, case: xr.Dataset, settings: ChaosSettings, step_cycles: int, *,
-                threads: int | None = None, backend: str = "cpu", progress: bool = False) -> xr.Dataset:
+                grid: np.ndarray | None = None, threads: int | None = None, backend: str = "cpu",
+                progress: bool = False) -> xr.Dataset:
     """The growth map from rest at each position, the growth along the case study, and both integrators' maps.
 
     Args:
@@ -74,6 +102,7 @@ def chaos_study(system, solvers: dict, case: xr.Dataset, settings: ChaosSettings
             states and actions, and its point 2 (the integrators' comparison).
         settings: the ``chaos`` section.
         step_cycles: cycles of one step.
+        grid: :func:`grid_growth` of the case-study policy (optional).
         threads, backend: as :func:`~bubblerep.solvers.batch.solve_batch`.
         progress: show a progress bar per batch.
 
@@ -105,6 +134,8 @@ def chaos_study(system, solvers: dict, case: xr.Dataset, settings: ChaosSettings
                                  backend=backend).state[:, 2].reshape(shape) for s in solvers.values()])
     apart = np.abs(ends[0] - ends[1])
     chaotic = growth >= settings.chaotic_growth
+    extra = {} if grid is None else {"grid_growth": (("pair", "grid_step"), grid, cf(
+        "1", f"the growth at each step of the case-study policy from every pair of a {settings.grid_points}^2 grid"))}
     return xr.Dataset(
         {"growth": (("x0", "pa0", "pa1"), growth, cf("1", "|x_end(x0 + shift) - x_end(x0)| / shift over one step "
                                                           "from rest")),
@@ -113,7 +144,8 @@ def chaos_study(system, solvers: dict, case: xr.Dataset, settings: ChaosSettings
                                cf("1", "the same growth at each step's state and action of the unperturbed member")),
          "integrator_x_final": (("integrator", "pa0", "pa1"), ends,
                                 cf("lambda0", "position after one step from point 2, each integrator")),
-         "integrator_apart": (("pa0", "pa1"), apart, cf("lambda0", "|dop853 - rkck45| at the step's end"))},
+         "integrator_apart": (("pa0", "pa1"), apart, cf("lambda0", "|dop853 - rkck45| at the step's end")),
+         **extra},
         coords={"x0": ("x0", np.asarray(settings.x0_over_lambda), cf("lambda0", "start, at rest")),
                 "pa0": ("pa0", axis, cf("bar", "pressure amplitude at f0")),
                 "pa1": ("pa1", axis, cf("bar", "pressure amplitude at f1")),

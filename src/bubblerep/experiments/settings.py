@@ -153,6 +153,9 @@ class ChaosSettings(Section):
     disagreement_over_lambda: float = bounded(1e-6, 0.0, lo_open=True, unit="lambda0",
                                               doc="the two integrators' maps disagree in a cell where their "
                                                   "end positions differ by more than this")
+    grid_points: int = bounded(21, 2, doc="how often the agent plays where it is chaotic: the growth at every step "
+                                          "of the case-study policy on this many x0 times x_T")
+    grid_max_steps: int = bounded(15, 1, unit="actions", doc="... within this many steps")
 
 
 @dataclass(frozen=True)

@@ -53,4 +53,8 @@ def plot(ds: xr.Dataset) -> Figure:
     along.set_ylabel("growth over the step")
     along.grid(alpha=0.3, lw=0.5)
     along.legend(loc="upper right", fontsize=7)
+    if "grid_growth" in ds:
+        taken = ds.grid_growth.values[np.isfinite(ds.grid_growth.values)]
+        along.set_title(f"the trained policy from every pair of a {round(np.sqrt(ds.sizes['pair']))}² grid: "
+                        f"{np.mean(taken >= threshold):.1%} of its {taken.size} steps chaotic", fontsize=9)
     return fig
