@@ -125,6 +125,27 @@ def ensemble_chosen(logs: dict[int, Any], policies: dict[int, Path], run: str, s
         "earlier_rule": {"rule": earlier["rule"], "seed": earlier["seed"]}}
 
 
+def ship_finished(jobs) -> int:
+    """Ship every finished training job of ``jobs`` not shipped yet (:func:`ship_job`, trained on this machine).
+
+    Args:
+        jobs: (its results folder, where to ship it, whether with its policy and card) per job.
+
+    Returns:
+        how many were newly shipped.
+    """
+    trained_on, shipped = trained_here(), 0
+    for source, target, with_policy in jobs:
+        if not ((source / "log.nc").is_file() and (source / "policy.pt").is_file()):
+            continue  # not finished
+        if (target / "episodes.nc").is_file():
+            continue  # shipped already: a finished job's log does not change
+        ship_job(source, target, trained_on, with_policy)
+        shipped += 1
+        print(f"shipped {source} -> {target}")
+    return shipped
+
+
 def trained_here() -> str:
     """What a run trained on this machine is a draw of: training rounds differently on another CPU's kernels
     (torch dispatches by instruction set), so the shipped files say which (the machine that ships is the one

@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 
 from ..params import ParameterError
-from .common import Parser, add_config_args, load_config, ship_job, trained_here, write_dataset
+from .common import Parser, add_config_args, load_config, ship_finished, write_dataset
 
 # the figures of `sweep-statistics plot`, named here so that building the parser imports no plotting (every
 # bubblerep command builds it); plots.sweep_statistics.FIGURES holds their functions under the same names
@@ -92,19 +92,9 @@ def _plot(args: argparse.Namespace) -> int:
 def _ship(args: argparse.Namespace) -> int:
     """Copy every finished job's per-episode log (and the case-study network's policies with their cards)."""
     raw, cfg = load_config(args)
-    trained_on = trained_here()
-    shipped = 0
-    for run in cfg.sweep.runs:
-        for seed in cfg.sweep_statistics.seeds:
-            source, target = Path(args.runs) / run / f"seed{seed}", Path(args.out) / run / f"seed{seed}"
-            if not ((source / "log.nc").is_file() and (source / "policy.pt").is_file()):
-                continue  # not finished
-            if (target / "episodes.nc").is_file():
-                continue  # shipped already: a finished job's log does not change
-            ship_job(source, target, trained_on, with_policy=run == cfg.sweep.case_study)
-            shipped += 1
-            print(f"shipped {source} -> {target}")
-    print(f"{shipped} finished jobs newly shipped to {args.out}")
+    jobs = [(Path(args.runs) / run / f"seed{seed}", Path(args.out) / run / f"seed{seed}", run == cfg.sweep.case_study)
+            for run in cfg.sweep.runs for seed in cfg.sweep_statistics.seeds]
+    print(f"{ship_finished(jobs)} finished jobs newly shipped to {args.out}")
     return 0
 
 

@@ -20,8 +20,7 @@ from .common import (
     env_settings,
     install_policy,
     load_config,
-    ship_job,
-    trained_here,
+    ship_finished,
     write_dataset,
 )
 
@@ -179,18 +178,8 @@ def _register_select(pol_stages) -> None:
 
 def _policy_ship(args: argparse.Namespace) -> int:
     runs, out = Path(args.runs), Path(args.out)
-    trained_on = trained_here()
-    shipped = 0
-    for source in sorted(runs.glob("*/seed*")):
-        target = out / source.relative_to(runs)
-        if not ((source / "log.nc").is_file() and (source / "policy.pt").is_file()):
-            continue  # not finished
-        if (target / "episodes.nc").is_file():
-            continue  # shipped already: a finished job's log does not change
-        ship_job(source, target, trained_on)
-        shipped += 1
-        print(f"shipped {source} -> {target}")
-    print(f"{shipped} finished jobs newly shipped to {out}")
+    jobs = [(source, out / source.relative_to(runs), True) for source in sorted(runs.glob("*/seed*"))]
+    print(f"{ship_finished(jobs)} finished jobs newly shipped to {out}")
     return 0
 
 
