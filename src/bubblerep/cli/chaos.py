@@ -41,8 +41,9 @@ def _chaos(args: argparse.Namespace) -> int:
         episodes = np.mean((grid >= cfg.chaos.chaotic_growth).any(axis=1))
         print(f"the policy on the {cfg.chaos.grid_points}^2 grid: {np.mean(taken >= cfg.chaos.chaotic_growth):.1%} of "
               f"its {taken.size} steps chaotic, {episodes:.1%} of its episodes have one")
-    print(f"the integrators at point {ds.attrs['integrator_point']}: {ds.attrs['integrators_disagree_share']:.1%} of "
-          f"the cells end more than {cfg.chaos.disagreement_over_lambda:g} lambda0 apart")
+    for start in ds.start.values:
+        print(f"the integrators from {start}: {float(ds.integrators_disagree.sel(start=start)):.1%} of the cells end "
+              f"more than {cfg.chaos.disagreement_over_lambda:g} lambda0 apart")
     title = "Predictability horizon: growth of a position shift over one step"
     print(f"wrote {write_dataset(ds, args.out, title, raw)}")
     return 0

@@ -99,7 +99,7 @@ def chaos_study(system, solvers: dict, case: xr.Dataset, settings: ChaosSettings
         system: the physics.
         solvers: ``{"dop853": ..., "rkck45": ...}``, the config's integrator first (the maps' and the case study's).
         case: the case study (:func:`~bubblerep.experiments.evaluation.case_study`): its unperturbed members' step
-            states and actions, and its point 2 (the integrators' comparison).
+            states and actions, and its point 2 (one start of the integrators' comparison).
         settings: the ``chaos`` section.
         step_cycles: cycles of one step.
         grid: :func:`grid_growth` of the case-study policy (optional).
@@ -108,8 +108,9 @@ def chaos_study(system, solvers: dict, case: xr.Dataset, settings: ChaosSettings
 
     Returns:
         ``growth`` (x0, pa0, pa1); ``trajectory_growth`` (controller, step) along each controller's unperturbed
-        member; ``integrator_x_final`` (integrator, pa0, pa1) at point 2, and the share of cells where they
-        disagree by more than ``settings.disagreement_over_lambda``.
+        member; ``integrator_x_final`` (start, integrator, pa0, pa1) from point 2 and from the first controller's
+        most chaotic step, and per start the share of cells where they disagree by more than
+        ``settings.disagreement_over_lambda``.
     """
     names = list(solvers)
     solver = solvers[names[0]]
@@ -127,12 +128,15 @@ def chaos_study(system, solvers: dict, case: xr.Dataset, settings: ChaosSettings
         along[i, taken] = step_growth(system, solver, run.step_state.values[taken], run.step_action.values[taken, 0],
                                       run.step_action.values[taken, 1], step_cycles, settings.shift_over_lambda,
                                       threads=threads)
-    point = case.sel(point=min(2, case.sizes["point"]))
-    ends = np.stack([solve_batch(system, s, pa0, pa1, np.repeat(point.point_state.values[None, :4], pa0.size, 0),
-                                 step_cycles, step_cycles, tau0=float(point.point_state.values[4]),
-                                 h0_cycles=float(point.point_state.values[5]), threads=threads,
-                                 backend=backend).state[:, 2].reshape(shape) for s in solvers.values()])
-    apart = np.abs(ends[0] - ends[1])
+    # the integrators from point 2 (Fig. 7's) and from the first controller's most chaotic step's start
+    steepest = int(np.nanargmax(along[0]))
+    states = {"point 2": case.point_state.sel(point=min(2, case.sizes["point"])).values,
+              f"step {steepest + 1}": case.step_state.values[0, steepest]}
+    ends = np.stack([np.stack([solve_batch(system, s, pa0, pa1, np.repeat(state[None, :4], pa0.size, 0), step_cycles,
+                                           step_cycles, tau0=float(state[4]), h0_cycles=float(state[5]),
+                                           threads=threads, backend=backend).state[:, 2].reshape(shape)
+                               for s in solvers.values()]) for state in states.values()])
+    apart = np.abs(ends[:, 0] - ends[:, 1])
     chaotic = growth >= settings.chaotic_growth
     extra = {} if grid is None else {"grid_growth": (("pair", "grid_step"), grid, cf(
         "1", f"the growth at each step of the case-study policy from every pair of a {settings.grid_points}^2 grid"))}
@@ -142,19 +146,21 @@ def chaos_study(system, solvers: dict, case: xr.Dataset, settings: ChaosSettings
          "chaotic": (("x0", "pa0", "pa1"), chaotic.astype(np.int8), cf("1", "growth >= chaotic_growth")),
          "trajectory_growth": (("controller", "case_step"), along,
                                cf("1", "the same growth at each step's state and action of the unperturbed member")),
-         "integrator_x_final": (("integrator", "pa0", "pa1"), ends,
-                                cf("lambda0", "position after one step from point 2, each integrator")),
-         "integrator_apart": (("pa0", "pa1"), apart, cf("lambda0", "|dop853 - rkck45| at the step's end")),
+         "integrator_x_final": (("start", "integrator", "pa0", "pa1"), ends,
+                                cf("lambda0", "position after one step from each start, each integrator")),
+         "integrator_apart": (("start", "pa0", "pa1"), apart, cf("lambda0", "the integrators' end positions apart")),
+         "integrators_disagree": ("start", np.mean(apart > settings.disagreement_over_lambda, axis=(1, 2)),
+                                  cf("1", "share of the cells where the integrators end further apart than "
+                                          "disagreement_over_lambda")),
          **extra},
         coords={"x0": ("x0", np.asarray(settings.x0_over_lambda), cf("lambda0", "start, at rest")),
                 "pa0": ("pa0", axis, cf("bar", "pressure amplitude at f0")),
                 "pa1": ("pa1", axis, cf("bar", "pressure amplitude at f1")),
                 "controller": ("controller", case.controller.values),
-                "case_step": ("case_step", case.case_step.values), "integrator": ("integrator", names)},
+                "case_step": ("case_step", case.case_step.values), "integrator": ("integrator", names),
+                "start": ("start", list(states))},
         attrs={"shift_over_lambda": settings.shift_over_lambda, "chaotic_growth": settings.chaotic_growth,
-               "step_cycles": step_cycles, "integrator_point": int(point.point),
-               "disagreement_over_lambda": settings.disagreement_over_lambda,
-               "integrators_disagree_share": float(np.mean(apart > settings.disagreement_over_lambda))},
+               "step_cycles": step_cycles, "disagreement_over_lambda": settings.disagreement_over_lambda},
     )
 
 
