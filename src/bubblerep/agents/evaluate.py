@@ -38,6 +38,17 @@ class PairEvaluation:
     def success_rate(self) -> float:
         return float(self.success.mean())
 
+    def cycles_to_target(self, step_cycles: int) -> np.ndarray:
+        """Per pair the acoustic cycles to the target.
+
+        Args:
+            step_cycles: acoustic cycles per step.
+
+        Returns:
+            steps x ``step_cycles``, -1 where the target was not reached.
+        """
+        return np.where(self.success, self.steps * step_cycles, -1)
+
     @property
     def mean_steps_to_target(self) -> float:
         """Mean steps over the successful pairs (NaN if none)."""

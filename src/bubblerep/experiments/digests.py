@@ -109,7 +109,7 @@ def _case_study_ensemble(cfg, models: Path) -> dict:
     e = play_ensemble(PolicyController(_policy(models, "case_study_policy")), env, ev.case_x0_over_lambda,
                       ev.case_x_target_over_lambda, ev.case_max_steps, ev.case_ensemble_members,
                       ev.case_ensemble_spacing_over_lambda)
-    return {"cycles": np.where(e.success, e.steps * cfg.env.step_cycles, -1)}
+    return {"cycles": e.cycles_to_target(cfg.env.step_cycles)}
 
 
 def _grid(cfg, models: Path) -> dict:

@@ -131,7 +131,7 @@ def seed_ensembles(policies, system, solver, env_settings, evaluation) -> xr.Dat
     for i, policy in enumerate(policies.values()):
         for name, (x0, x_target, max_steps) in episodes.items():
             e = play_ensemble(PolicyController(policy), env, x0, x_target, max_steps, members, spacing)
-            cycles[name][i] = np.where(e.success, e.steps * env_settings.step_cycles, -1)
+            cycles[name][i] = e.cycles_to_target(env_settings.step_cycles)
     dims = ("seed", "member")
     return xr.Dataset(
         {"selection_cycles": (dims, cycles["selection"], cf("acoustic cycles", "the selection episode's cycles to "

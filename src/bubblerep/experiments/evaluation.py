@@ -94,7 +94,7 @@ def push_scan(system, solver, env_settings, evaluation: EvaluationSettings,
         if fastest[r] >= 0:
             e = play_ensemble(ConstantPush(system, amps[fastest[r]], rule, push.component), env, x0, x_target,
                               evaluation.push_max_steps, members, spacing)
-            ensemble_cycles[r] = np.where(e.success, e.steps * env_settings.step_cycles, -1)
+            ensemble_cycles[r] = e.cycles_to_target(env_settings.step_cycles)
     dims = ("rule", "amplitude")
     return xr.Dataset(
         {"success": (dims, success.astype(np.int8), cf("1", "target reached (1) or not (0)")),
@@ -212,7 +212,7 @@ def ensemble_variables(ensembles, evaluation: EvaluationSettings, cycles: int) -
     runs = ensembles.values()
     return {
         "member_start": ("member", lead.x0, cf("lambda0", "the member's start")),
-        "ensemble_cycles": (ens, np.stack([np.where(e.success, e.steps * cycles, -1) for e in runs]),
+        "ensemble_cycles": (ens, np.stack([e.cycles_to_target(cycles) for e in runs]),
                             cf("acoustic cycles", "cycles to the target; -1: not reached")),
         "ensemble_failed": (ens, np.stack([e.failed for e in runs]).astype(np.int8), cf("1", "a simulation failed")),
         "ensemble_x_mean": ((*ens, "ensemble_cycle"),
