@@ -3,9 +3,9 @@
 import pytest
 from test_stage_times import write
 
+from bubblerep.bookkeeping.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+from bubblerep.bookkeeping.stage_times import read_benchmarks
 from bubblerep.cli import main
-from bubblerep.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
-from bubblerep.stage_times import read_benchmarks
 
 
 def start(stamp, rule, jobid, benchmark=None, threads=1):

@@ -5,7 +5,7 @@ import json
 import re
 from pathlib import Path
 
-from bubblerep.stage_times import minutes_text, read_benchmarks
+from bubblerep.bookkeeping.stage_times import minutes_text, read_benchmarks
 
 ROOT = Path(__file__).resolve().parents[1]
 RECORD = json.loads((ROOT / "docs" / "paper_run.json").read_text())

@@ -34,7 +34,7 @@ def test_the_version_is_written_once():
 
 
 # the layers of src/bubblerep, bottom to top (docs, Development: Layout); io is a utility every layer may use
-LAYERS = ["units", "params", "sources", "io", "progress", "stage_times", "packing", "run_record", "physics", "solvers",
+LAYERS = ["units", "params", "io", "progress", "bookkeeping", "physics", "solvers",
           "envs", "agents", "controllers", "experiments", "plots", "config", "cli", "__main__"]
 # entry points that turn a config mapping into objects (the one permitted way up)
 ENTRY_POINTS = {("envs", "config")}
@@ -70,6 +70,30 @@ def test_no_import_goes_up_a_layer():
                 wrong.append(f"{rel} imports {target}")
     assert not wrong, wrong
 
+
+
+def test_the_imports_have_no_cycle():
+    from bubblerep.bookkeeping.stage_sources import import_cycles, import_graph
+
+    graph = import_graph()
+    assert {"bubblerep.cli.reference", "bubblerep.io"} <= graph.keys()  # the graph covers the package
+    assert import_cycles(graph) == []
+
+
+def test_the_cycle_check_finds_a_cycle_through_a_function_level_import():
+    from bubblerep.bookkeeping.stage_sources import import_cycles
+
+    graph = {"bubblerep": {"bubblerep.envs"}, "bubblerep.envs": {"bubblerep.io"}, "bubblerep.io": {"bubblerep"},
+             "bubblerep.units": set()}
+    assert import_cycles(graph) == [["bubblerep", "bubblerep.envs", "bubblerep.io"]]
+
+
+def test_the_package_root_holds_only_the_shared_modules_and_no_module_is_over_500_lines():
+    src = ROOT / "src" / "bubblerep"
+    assert {p.stem for p in src.glob("*.py")} == {"__init__", "__main__", "config", "params", "io", "units",
+                                                   "progress"}
+    long = {str(p.relative_to(src)): n for p in src.rglob("*.py") if (n := len(p.read_text().splitlines())) > 500}
+    assert not long, long
 
 
 DOCS = ROOT / "docs"
@@ -138,14 +162,14 @@ def test_the_universal_page_embeds_the_tables_of_the_committed_radius_study():
 
 
 def test_the_paper_run_page_stage_times_are_generated_from_the_committed_benchmark_files():
-    from bubblerep.stage_times import read_benchmarks, stage_table
+    from bubblerep.bookkeeping.stage_times import read_benchmarks, stage_table
 
     assert _page_block("results/paper-run.md", "stage-times") == stage_table(read_benchmarks(DOCS / "stage_times"))
 
 
 def test_the_paper_run_page_packing_is_generated_from_the_committed_log_and_benchmark_files():
-    from bubblerep.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
-    from bubblerep.stage_times import read_benchmarks
+    from bubblerep.bookkeeping.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+    from bubblerep.bookkeeping.stage_times import read_benchmarks
 
     jobs = attach_cpu_times(read_schedule(DOCS / "paper_run.log"), read_benchmarks(DOCS / "stage_times"))
     assert _page_block("results/paper-run.md", "packing") == packing_table(packing_summary(jobs, cores=2))
@@ -182,15 +206,15 @@ def test_the_documentation_site_builds_strictly(tmp_path):
 
 
 def test_the_generated_reference_pages_are_current():
-    from bubblerep.cli.app import cli_markdown
+    from bubblerep.cli.reference import cli_markdown
     from bubblerep.config import read_config, schema_markdown
 
     assert (DOCS / "reference" / "configuration.md").read_text() == schema_markdown(
-        read_config(ROOT / "config" / "config.yaml")), "run: bubblerep reference"
-    assert (DOCS / "reference" / "cli.md").read_text() == cli_markdown(), "run: bubblerep reference"
+        read_config(ROOT / "config" / "config.yaml")), "run: bubblerep-reference"
+    assert (DOCS / "reference" / "cli.md").read_text() == cli_markdown(), "run: bubblerep-reference"
     from bubblerep.cli.reference import env_markdown
 
-    assert (DOCS / "reference" / "environment.md").read_text() == env_markdown(), "run: bubblerep reference"
+    assert (DOCS / "reference" / "environment.md").read_text() == env_markdown(), "run: bubblerep-reference"
 
 
 def test_the_install_commands_take_the_lock_file_and_it_is_what_is_installed():

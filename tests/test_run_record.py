@@ -3,8 +3,8 @@
 import json
 import sys
 
+from bubblerep.bookkeeping.run_record import cores_of, jobs_done, machine
 from bubblerep.cli import main
-from bubblerep.run_record import cores_of, jobs_done, machine
 
 SNAKEMAKE_TAIL = """[Wed Dec 16 18:00:00 2026]
 Finished jobid: 3 (Rule: fig1)

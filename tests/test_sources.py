@@ -4,7 +4,7 @@ import shutil
 
 import pytest
 
-from bubblerep.sources import ROOT, import_closure, stage_files, stage_hash
+from bubblerep.bookkeeping.stage_sources import ROOT, import_closure, stage_files, stage_hash
 
 # (command module, library modules) of some rules, as workflow/rules/*.smk name them
 STAGES = {"bifurcation": ("physics", "experiments.bifurcation"),

@@ -2,8 +2,8 @@
 
 import pytest
 
+from bubblerep.bookkeeping.stage_times import job_table, markdown_table, read_benchmarks, stage_table
 from bubblerep.cli import main
-from bubblerep.stage_times import job_table, markdown_table, read_benchmarks, stage_table
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 

@@ -7,6 +7,8 @@ import pytest
 import xarray as xr
 from scipy import stats
 
+from bubblerep.experiments import bootstrap as bs
+from bubblerep.experiments import sweep_findings as sf
 from bubblerep.experiments import sweep_statistics as st
 from bubblerep.params import ParameterError
 
@@ -17,45 +19,45 @@ def test_probability_of_improvement_is_mann_whitney_u_over_the_pairs():
     rng = np.random.default_rng(3)
     x, y = rng.integers(0, 4, 7).astype(float), rng.integers(0, 4, 5).astype(float)  # with ties
     u = stats.mannwhitneyu(x, y).statistic
-    assert st.probability_of_improvement(x, y) == pytest.approx(u / (x.size * y.size))
-    assert st.probability_of_improvement([1.0, 2.0], [2.0, 1.0]) == 0.5
+    assert bs.probability_of_improvement(x, y) == pytest.approx(u / (x.size * y.size))
+    assert bs.probability_of_improvement([1.0, 2.0], [2.0, 1.0]) == 0.5
 
 
 @pytest.mark.parametrize(("x", "y", "expected"), [
-    ([10, 11, 12, 13, 14], [0, 1, 2, 3, 4], st.REPRODUCED),     # X always better: P = 1, interval [1, 1]
-    ([0, 1, 2, 3, 4], [10, 11, 12, 13, 14], st.CONTRADICTED),   # Y always better
-    ([1, 2, 3, 4, 5], [0, 1, 2, 3, 4], st.UNRESOLVED),          # P = 0.68, its interval spans 0.5
+    ([10, 11, 12, 13, 14], [0, 1, 2, 3, 4], sf.REPRODUCED),     # X always better: P = 1, interval [1, 1]
+    ([0, 1, 2, 3, 4], [10, 11, 12, 13, 14], sf.CONTRADICTED),   # Y always better
+    ([1, 2, 3, 4, 5], [0, 1, 2, 3, 4], sf.UNRESOLVED),          # P = 0.68, its interval spans 0.5
 ])
 def test_the_criteria_on_constructed_scores(x, y, expected):
-    point, low, high = st.improvement_interval(x, y, 0.95, RESAMPLES, st.generator(0, "test"))
-    assert st.verdict(low, high, st.CHANCE, finding_above=True) == expected
+    point, low, high = bs.improvement_interval(x, y, 0.95, RESAMPLES, bs.generator(0, "test"))
+    assert sf.verdict(low, high, sf.CHANCE, finding_above=True) == expected
 
 
 def test_a_network_of_one_seed_against_several_resamples_the_other_alone():
     # one seed at 1.0 against (0, 2, 0.5): P = 2/3; a resample of the three is all below (P = 1) or all above (0)
-    point, low, high = st.improvement_interval([1.0], [0.0, 2.0, 0.5], 0.95, RESAMPLES, st.generator(0, "one"))
+    point, low, high = bs.improvement_interval([1.0], [0.0, 2.0, 0.5], 0.95, RESAMPLES, bs.generator(0, "one"))
     assert (point, low, high) == (pytest.approx(2 / 3), 0.0, 1.0)
-    flipped = st.improvement_interval([0.0, 2.0, 0.5], [1.0], 0.95, RESAMPLES, st.generator(0, "one"))
+    flipped = bs.improvement_interval([0.0, 2.0, 0.5], [1.0], 0.95, RESAMPLES, bs.generator(0, "one"))
     assert flipped == (pytest.approx(1 / 3), 0.0, 1.0)
-    assert st.improvement_interval([3.0], [0.0, 2.0, 0.5], 0.95, RESAMPLES, st.generator(0, "one")) == (1.0, 1.0, 1.0)
+    assert bs.improvement_interval([3.0], [0.0, 2.0, 0.5], 0.95, RESAMPLES, bs.generator(0, "one")) == (1.0, 1.0, 1.0)
 
 
 def test_an_absolute_bound_below_a_threshold():
-    assert st.verdict(0.2, 0.4, 0.5, finding_above=False) == st.REPRODUCED
-    assert st.verdict(0.6, 0.9, 0.5, finding_above=False) == st.CONTRADICTED
-    assert st.verdict(0.3, 0.7, 0.5, finding_above=False) == st.UNRESOLVED
+    assert sf.verdict(0.2, 0.4, 0.5, finding_above=False) == sf.REPRODUCED
+    assert sf.verdict(0.6, 0.9, 0.5, finding_above=False) == sf.CONTRADICTED
+    assert sf.verdict(0.3, 0.7, 0.5, finding_above=False) == sf.UNRESOLVED
 
 
 def test_a_finding_of_several_comparisons_needs_all_and_falls_with_any():
-    assert st.combined_verdict([st.REPRODUCED, st.REPRODUCED]) == st.REPRODUCED
-    assert st.combined_verdict([st.REPRODUCED, st.UNRESOLVED]) == st.UNRESOLVED
-    assert st.combined_verdict([st.REPRODUCED, st.UNRESOLVED, st.CONTRADICTED]) == st.CONTRADICTED
+    assert sf.combined_verdict([sf.REPRODUCED, sf.REPRODUCED]) == sf.REPRODUCED
+    assert sf.combined_verdict([sf.REPRODUCED, sf.UNRESOLVED]) == sf.UNRESOLVED
+    assert sf.combined_verdict([sf.REPRODUCED, sf.UNRESOLVED, sf.CONTRADICTED]) == sf.CONTRADICTED
 
 
 def test_seeds_to_resolve_scales_the_interval_as_one_over_sqrt_n():
     # half-width 0.3 toward the threshold, effect 0.1: (0.3 / 0.1)^2 = 9 times the seeds
-    assert st.seeds_to_resolve(0.6, 0.3, 0.9, 0.5, 5) == 45
-    assert np.isinf(st.seeds_to_resolve(0.5, 0.2, 0.8, 0.5, 5))
+    assert bs.seeds_to_resolve(0.6, 0.3, 0.9, 0.5, 5) == 45
+    assert np.isinf(bs.seeds_to_resolve(0.5, 0.2, 0.8, 0.5, 5))
 
 
 def log(activation, layers, returns, lengths, successes, config=None):
@@ -93,12 +95,12 @@ def statistics(logs):
 def test_the_stage_on_a_constructed_sweep_gives_each_finding_its_verdict():
     frames = st.tables(statistics(constructed_sweep()))
     verdicts = dict(zip(frames["finding"].finding, frames["finding"].verdict))
-    assert verdicts["one hidden layer does not converge"] == st.REPRODUCED
-    assert verdicts["larger ReLU networks did worse (128-128-128)"] == st.REPRODUCED
-    assert verdicts["two hidden layers of 128 is the best ReLU network"] in (st.UNRESOLVED, st.REPRODUCED)
+    assert verdicts["one hidden layer does not converge"] == sf.REPRODUCED
+    assert verdicts["larger ReLU networks did worse (128-128-128)"] == sf.REPRODUCED
+    assert verdicts["two hidden layers of 128 is the best ReLU network"] in (sf.UNRESOLVED, sf.REPRODUCED)
     # Tanh 256-256 loses clearly to nobody on the return but its episodes are longer than 128-128's? no:
     # lengths are 12 - mean // 10, so 128-128 (90) has length 3 and Tanh 256-256 (88) length 4: contradicted
-    assert verdicts["Tanh converges slightly better, with the shortest episodes (256-256)"] == st.CONTRADICTED
+    assert verdicts["Tanh converges slightly better, with the shortest episodes (256-256)"] == sf.CONTRADICTED
     headline = frames["headline"].set_index("quantity")
     assert headline.loc["case_cycles", "seeds_with_value"] == 4 and headline.loc["grid_success", "selected"] == 0.91
     markdown = st.markdown_tables(frames)

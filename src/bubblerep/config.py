@@ -253,10 +253,10 @@ def _range_cell(prop: Mapping[str, Any]) -> str:
 def schema_markdown(paper: Mapping[str, Any] | None = None) -> str:
     """The configuration reference (docs/reference/configuration.md): per section, every key with its type,
     default, allowed values and meaning, from :func:`json_schema`, and where ``paper`` (the paper config's
-    mapping) sets another value, that value (``bubblerep reference`` writes it)."""
+    mapping) sets another value, that value (``bubblerep-reference`` writes it)."""
     schema, paper = json_schema(), paper or {}
     lines = ["# Configuration reference", "",
-             "Generated from the parameter classes by `bubblerep reference` (a test keeps it current); the same "
+             "Generated from the parameter classes by `bubblerep-reference` (a test keeps it current); the same "
              "ranges validate every config before a job starts. A key left out takes the default below, the "
              "package default; `config/config.yaml` holds the paper's settings and differs from it where its "
              "comments say (the solver, the reward, the optimizer, the sweep). Units are in the key names "

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import datetime as _dt
 import hashlib
+import importlib.metadata
 import os
 import subprocess
 import tempfile
@@ -14,7 +15,6 @@ from typing import Any
 
 import xarray as xr
 
-from . import __version__
 from .params import canonical_json
 
 
@@ -45,7 +45,9 @@ def provenance(title: str, config: Mapping[str, Any], seed: int | None = None) -
     """Global attributes every bubblerep NetCDF file carries (NetCDF attributes cannot be None)."""
     return {
         "title": title,
-        "source": f"bubblerep {__version__}",
+        # the installed version (bubblerep.__version__ at install): importing the package here would make
+        # io, which the solvers use, import the package whose __init__ registers the envs that use the solvers
+        "source": f"bubblerep {importlib.metadata.version('bubblerep')}",
         "git_commit": git_commit(),
         "config": canonical_json(config),
         "config_hash": config_hash(config),

@@ -4,7 +4,7 @@ import os
 import re
 import sys
 
-from bubblerep import sources
+from bubblerep.bookkeeping import stage_sources
 from bubblerep.config import PHYSICS_SECTIONS, resolved_sections, sections_json, validate_config
 from bubblerep.params import canonical_json, results_only
 
@@ -19,8 +19,8 @@ RESULTS, FIGURES, LOGS = (f"{top}/{SETTINGS.run_name}" for top in ("results", "f
 
 def stage_source(command, *modules):
     """Hash of the code a stage runs: its command module (bubblerep/cli/COMMAND.py), cli/common.py and
-    its library modules with all they import (bubblerep/sources.py, stage_files)."""
-    return sources.stage_hash(command, *modules)
+    its library modules with all they import (bubblerep/bookkeeping/stage_sources.py, stage_files)."""
+    return stage_sources.stage_hash(command, *modules)
 
 
 CHECKPOINT_EVERY = SETTINGS.training.checkpoint_every_env_steps

@@ -1,8 +1,9 @@
 """The ``bubblerep`` command: thin — parse, call the library, write.
 
-One module per stage (``physics``, ``training``, ``evaluate``, ``velocity_maps``, ``sweep``,
+One module per stage (``physics``, ``training``, ``evaluate``, ``velocity_maps``, ``sweep``, ``chaos``,
 ``ablation``, ``report``, ``figures``, ``schema``, ``simulate``), each declaring its own
 subcommands; ``common`` holds what they share; ``app`` gathers them into the parser and runs it.
+``reference`` stands beside the app (``bubblerep-reference``: the generated reference pages).
 Run ``bubblerep --help`` or ``bubblerep STAGE --help``.
 """
 

@@ -152,7 +152,7 @@ def trained_here() -> str:
     that trained)."""
     import torch
 
-    from ..run_record import machine
+    from ..bookkeeping.run_record import machine
 
     return f"{machine()['cpu']}; torch CPU capability {torch.backends.cpu.get_cpu_capability()}"
 

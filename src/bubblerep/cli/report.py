@@ -9,15 +9,15 @@ from ..params import ParameterError
 
 
 def _stage_times(args: argparse.Namespace) -> int:
+    from ..bookkeeping.stage_times import markdown_table, read_benchmarks
     from ..io import write_text
-    from ..stage_times import markdown_table, read_benchmarks
 
     rows = read_benchmarks(args.logs)
     if not rows:
         raise ParameterError(f"no *.benchmark.tsv under {args.logs}")
     table = markdown_table(rows)
     if args.schedule:
-        from ..packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+        from ..bookkeeping.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
 
         try:
             jobs = attach_cpu_times(read_schedule(args.schedule), rows)
@@ -46,8 +46,8 @@ def _claims(args: argparse.Namespace) -> int:
 def _run_record(args: argparse.Namespace) -> int:
     import json
 
+    from ..bookkeeping.run_record import run_recorded
     from ..io import write_text
-    from ..run_record import run_recorded
 
     command = args.command[1:] if args.command[:1] == ["--"] else args.command
     if not command:

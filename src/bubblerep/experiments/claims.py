@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 REPRODUCED, DIFFERS, UNRESOLVED, NOT_COMPUTED = "reproduced", "differs", "unresolved", "not computed"
-# the sweep on many seeds' verdicts (experiments.sweep_statistics) as claims' verdicts
+# the sweep on many seeds' verdicts (experiments.sweep_findings) as claims' verdicts
 MANY_SEEDS_VERDICTS = {"reproduced": REPRODUCED, "contradicted": DIFFERS, "unresolved": UNRESOLVED,
                        "not computed": NOT_COMPUTED}
 

@@ -16,7 +16,7 @@ from collections.abc import Mapping
 import numpy as np
 import xarray as xr
 
-from .sweep_statistics import generator, improvement_interval, mean_interval
+from .bootstrap import generator, improvement_interval, mean_interval
 
 SCREEN_STEPS = (52_500, 55_000, 57_500, 60_000)
 RECIPE = "universal"

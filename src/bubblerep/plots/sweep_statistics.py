@@ -12,16 +12,9 @@ import xarray as xr
 from matplotlib import colormaps
 from matplotlib.figure import Figure
 
-from ..experiments.sweep_statistics import (
-    CHANCE,
-    CONTRADICTED,
-    NOT_COMPUTED,
-    REPRODUCED,
-    UNRESOLVED,
-    generator,
-    pointwise_band,
-    tables,
-)
+from ..experiments.bootstrap import generator, pointwise_band
+from ..experiments.sweep_findings import CHANCE, CONTRADICTED, NOT_COMPUTED, REPRODUCED, UNRESOLVED
+from ..experiments.sweep_statistics import tables
 from .style import new_figure, styled
 
 PANELS = (("relu", "ReLU"), ("tanh", "Tanh"))

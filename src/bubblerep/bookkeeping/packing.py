@@ -2,7 +2,7 @@
 
 Snakemake's log gives each job's start and finish (one-second resolution) and its threads (a
 ``threads:`` line where it is more than one); the rules' ``benchmark:`` files give each job's CPU
-time (:mod:`bubblerep.stage_times`). Over the run's wall time W (first start to last finish) on C
+time (:mod:`bubblerep.bookkeeping.stage_times`). Over the run's wall time W (first start to last finish) on C
 cores:
 
 - core-minutes: the sum of the jobs' CPU time, what the run computed;

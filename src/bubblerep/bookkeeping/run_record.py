@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from .io import git_commit
+from ..io import git_commit
 
 _DONE = re.compile(r"(\d+) of (\d+) steps \(100%\) done")
 _CORES = re.compile(r"(?:^|\s)(?:--cores|-c)[=\s]+(\d+)")

@@ -14,10 +14,11 @@ from __future__ import annotations
 import ast
 import functools
 import hashlib
+from collections.abc import Mapping
 from pathlib import Path
 
 PACKAGE = "bubblerep"
-ROOT = Path(__file__).resolve().parent
+ROOT = Path(__file__).resolve().parent.parent  # the package folder
 
 
 def module_file(name: str, root: Path = ROOT) -> Path | None:
@@ -68,9 +69,63 @@ def _imports(file: Path, top_level_only: bool, root: Path) -> set[str]:
             origin = ".".join(base[: len(base) - level + 1] + ([module] if module else []))
         else:
             origin = module
-        found.add(origin)
-        found.update(f"{origin}.{alias}" for alias in names)
+        submodules = {f"{origin}.{alias}" for alias in names if module_file(f"{origin}.{alias}", root)}
+        found.update(submodules)
+        if len(submodules) < len(names):  # a name defined in the module itself
+            found.add(origin)
     return {m for m in found if module_file(m, root) is not None}
+
+
+def import_graph(root: Path = ROOT) -> dict[str, set[str]]:
+    """Every package module and the package modules it imports, those inside functions too.
+
+    An import's parent packages are not edges (Python runs their ``__init__`` first, but that
+    is how packages work, not a dependency of the importing module).
+
+    Args:
+        root: the package folder (default: this package's).
+
+    Returns:
+        module name (dotted, ``bubblerep.`` first) -> the names it imports.
+    """
+    files = sorted(root.rglob("*.py"))
+    return {_module_name(file, root): _imports(file, False, root) - {_module_name(file, root)} for file in files}
+
+
+def import_cycles(graph: Mapping[str, set[str]]) -> list[list[str]]:
+    """The import cycles of ``graph``: its strongly connected components of more than one module.
+
+    Args:
+        graph: module -> the modules it imports (:func:`import_graph`).
+
+    Returns:
+        each cycle's modules, sorted; empty when the imports form a DAG.
+    """
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    cycles = []
+
+    def visit(module: str) -> None:  # Tarjan's algorithm; the package is a few dozen modules deep at most
+        index[module] = low[module] = len(index)
+        stack.append(module)
+        for target in sorted(graph.get(module, ())):
+            if target not in index:
+                visit(target)
+                low[module] = min(low[module], low[target])
+            elif target in stack:
+                low[module] = min(low[module], index[target])
+        if low[module] == index[module]:
+            component = []
+            while not component or component[-1] != module:
+                component.append(stack.pop())
+            if len(component) > 1:
+                cycles.append(sorted(component))
+
+    for module in sorted(graph):
+        if module not in index:
+            visit(module)
+    return cycles
 
 
 def import_closure(*modules: str, shallow: tuple[str, ...] = (), root: Path = ROOT) -> list[Path]:
