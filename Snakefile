@@ -8,12 +8,17 @@
 #   snakemake --cores 2 all --configfile config/quick.yaml   the same DAG in minutes
 from snakemake.utils import min_version, validate
 
+from bubblerep.config import validate_config
+
 min_version("9.0")
 
 
 configfile: "config/config.yaml"
 
 
+# bubblerep's own check first: a bad key is one line naming it and what is allowed (the schema's
+# message would print the whole schema); then the schema's, which also fills its defaults in
+validate_config(config)
 validate(config, "workflow/schemas/config.schema.yaml")
 
 

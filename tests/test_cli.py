@@ -120,3 +120,24 @@ def test_a_malformed_config_file_is_one_line_naming_file_and_line(tmp_path, caps
     assert len(err.splitlines()) == 1 and "f.yaml: line" in err and "Traceback" not in err
     assert main(["simulate", "--config-json", "{bad", "--x0", "0.1", "--cycles", "1"]) == 2
     assert "config JSON: line 1" in capsys.readouterr().err
+
+
+def test_the_top_level_and_the_policy_help_show_examples_and_where_the_documentation_is(capsys):
+    for argv in (["--help"], ["policy", "--help"]):
+        with pytest.raises(SystemExit):
+            main(argv)
+        out = capsys.readouterr().out
+        assert "examples:\n  bubblerep " in out, argv
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    out = capsys.readouterr().out
+    assert "docs/reference/cli.md" in out and "10.1016/j.ultsonch.2025.107290" in out
+
+
+def test_the_reference_generator_stands_beside_the_app():
+    from bubblerep.cli.app import COMMAND_MODULES
+
+    assert "bubblerep.cli.reference" not in {m.__name__ for m in COMMAND_MODULES}
+    exe = Path(sys.executable).with_name("bubblerep-reference")
+    proc = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0 and "example" in proc.stdout

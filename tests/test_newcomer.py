@@ -148,3 +148,28 @@ def test_the_pipeline_page_has_a_row_for_every_target():
     targets = {"all", "fig1", "fig2", "fig5", "fig6", "fig7", "sweep_summary", "case_study_policy", "controllers_table",
                "velocity_summary", "claims", "robustness", "universal", "sweep_statistics", "learning_ablation"}
     assert targets <= rows, sorted(targets - rows)
+
+
+@pytest.mark.parametrize("make", ["make", "make_vec"])
+def test_a_mistyped_keyword_of_gym_make_is_named_with_the_accepted_ones(make):
+    from bubblerep.envs import ENV_ID
+
+    kwargs = {"num_envs": 2} if make == "make_vec" else {}
+    with pytest.raises(TypeError, match=r"no keyword 'confg'; did you mean 'config'.*accepted: config"):
+        getattr(gym, make)(ENV_ID, confg={}, **kwargs)
+
+
+@pytest.mark.parametrize("typo, key", [("solvr:\n  atol: 1.0e-9\n", "solvr"),
+                                       ("solver:\n  metod: rkck\n", "solver.metod")])
+def test_a_config_typo_through_snakemake_is_a_few_lines_naming_the_key_and_the_allowed_ones(tmp_path, typo, key):
+    import sys
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(typo)
+    snakemake = Path(sys.executable).with_name("snakemake")
+    proc = subprocess.run([str(snakemake), "-n", "--configfile", str(bad)], cwd=ROOT, capture_output=True, text=True,
+                          timeout=120)
+    out = (proc.stdout + proc.stderr).strip().splitlines()
+    assert proc.returncode != 0
+    assert len(out) <= 12, "\n".join(out)
+    assert any(key in line and "allowed:" in line for line in out), "\n".join(out)

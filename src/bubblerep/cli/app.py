@@ -31,6 +31,16 @@ from . import (
 )
 from .common import Parser
 
+EXAMPLES = """examples:
+  bubblerep simulate --x0 0.1 --pa0 0.8 --pa1 0.0 --cycles 50
+      where one 50-cycle step at (0.8, 0) bar takes the bubble from 0.1 lambda0
+  bubblerep policy act --policy models/case_study_policy.pt --obs 0.8 0.4 0.4
+      the shipped policy's amplitudes (bar) for one observation
+  bubblerep evaluate case-study --help
+      one stage's options
+documentation: docs/index.md (or `mkdocs build --strict`, then open site/index.html); every command's
+--help is in docs/reference/cli.md"""
+
 # the order of `bubblerep --help`: the pipeline's stages as they run
 COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, velocity_maps, chaos, sweep,
                    sweep_statistics, robustness, report, digests, schema)
@@ -39,7 +49,10 @@ COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, vel
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(
         prog="bubblerep",
-        description="Reproduce 'Position control of an acoustic cavitation bubble by reinforcement learning'.",
+        description="Reproduce 'Position control of an acoustic cavitation bubble by reinforcement learning'\n"
+                    "(Klapcsik, Gyires-Toth, Rossello, Hegedus; doi:10.1016/j.ultsonch.2025.107290).\n"
+                    "Each stage of the pipeline is one command here; `snakemake --cores 2 all` runs them all.",
+        epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"bubblerep {__version__}")
     stages = parser.add_subparsers(dest="stage", required=True, metavar="STAGE", parser_class=Parser)

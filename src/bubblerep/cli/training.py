@@ -233,7 +233,15 @@ def register(stages) -> None:
     tr.add_argument("--no-progress", action="store_true", help="no progress bar")
     tr.set_defaults(func=_train)
 
-    pol = stages.add_parser("policy", help="use an exported policy")
+    pol = stages.add_parser(
+        "policy", help="use an exported policy", formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Use an exported policy (a .pt file with its settings: models/*.pt, or a training job's\n"
+                    "policy.pt): act, play a grid, measure its speed, ship it with a card, choose among seeds.",
+        epilog="examples:\n"
+               "  bubblerep policy act --policy models/case_study_policy.pt --obs 0.8 0.4 0.4\n"
+               "  bubblerep policy grid --policy models/case_study_policy.pt --config config/config.yaml \\\n"
+               "      --points 21 --max-steps 15 --out grid.nc\n"
+               "  bubblerep policy card --help")
     pol_stages = pol.add_subparsers(dest="policy_stage", required=True, metavar="ACTION", parser_class=Parser)
     act = pol_stages.add_parser("act", help="print the action for one observation",
                                 description="Observation [4 x_T, 4 x_t, 4 x_(t-1)] (x in lambda0) -> "

@@ -20,7 +20,20 @@ def _parts(config):
     return cfg.system, cfg.solver, cfg.env, cfg.randomization
 
 
-def single_from_config(config=None):
+def _refuse_unknown(given, accepted: tuple[str, ...], also: str = "") -> None:
+    """A keyword the entry point does not take: a TypeError that names it, the nearest accepted one and all
+    of them (gymnasium re-raises the creator's error; its message is what the user reads)."""
+    import difflib
+
+    unknown = sorted(set(given) - set(accepted))
+    if unknown:
+        near = {k: difflib.get_close_matches(k, accepted, n=1) for k in unknown}
+        hints = "".join(f"; did you mean {m[0]!r} for {k!r}?" for k, m in near.items() if m)
+        raise TypeError(f"{ENV_ID} takes no keyword {', '.join(map(repr, unknown))}{hints} "
+                        f"(accepted: {', '.join(accepted)}{also})")
+
+
+def single_from_config(config=None, **unknown):
     """:class:`~bubblerep.envs.bubble_env.BubblePositionEnv` of a config (no TimeLimit: :func:`make_env` adds it).
 
     Args:
@@ -28,9 +41,13 @@ def single_from_config(config=None):
 
     Returns:
         the environment, built from the config's physics, ``solver``, ``env`` and ``randomization`` sections.
+
+    Raises:
+        TypeError: another keyword (a typo of ``config``).
     """
     from .bubble_env import BubblePositionEnv
 
+    _refuse_unknown(unknown, ("config",), also=", and gymnasium.make's own, such as max_episode_steps")
     return BubblePositionEnv(*_parts(config))
 
 
@@ -44,9 +61,13 @@ def vector_from_config(num_envs: int = 1, config=None, **kwargs):
 
     Returns:
         the batched environment.
+
+    Raises:
+        TypeError: a keyword neither this function nor the class takes.
     """
     from .vector_env import BubblePositionVectorEnv
 
+    _refuse_unknown(kwargs, ("config", "max_episode_steps", "autoreset_mode"))
     system, solver, settings, randomization = _parts(config)
     return BubblePositionVectorEnv(num_envs, system, solver, settings, randomization=randomization, **kwargs)
 
