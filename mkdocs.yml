@@ -15,10 +15,23 @@ markdown_extensions:
   - admonition
   - pymdownx.superfences
   - pymdownx.arithmatex: {generic: true}
+# committed study files, and the generated table fragments that a page embeds (each shown there, not alone)
 exclude_docs: |
   sweep/seeds/
   universal/study/
   stage_times/
+  assets/vendor/package*.json
+  assets/vendor/update.sh
+  /claims.md
+  /stage_times.md
+  sweep/summary.md
+  sweep/statistics/statistics.md
+  evaluate/controllers.md
+  robustness/summary.md
+  velocity_maps/summary.md
+  universal/radius_study.md
+  ablation/summary.md
+  ablation/terminal_reward/summary.md
 nav:
   - Home: index.md
   - Getting started: getting-started.md

@@ -227,7 +227,7 @@ def json_schema() -> dict[str, Any]:
         properties[name] = {"type": "object", "description": (cls.__doc__ or "").strip().splitlines()[0],
                             "additionalProperties": False, "properties": fields}
     properties = {"run_name": {"type": "string", "pattern": RUN_NAME.pattern, "default": DEFAULT_RUN_NAME,
-                               "description": "output root: results/, figures/ and logs/<run_name>/"},
+                               "description": "output root: results/RUN_NAME/, figures/RUN_NAME/ and logs/RUN_NAME/"},
                   **properties}
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",

@@ -8,7 +8,7 @@ properties:
     type: string
     pattern: ^[A-Za-z0-9][A-Za-z0-9_.-]*$
     default: paper
-    description: 'output root: results/, figures/ and logs/<run_name>/'
+    description: 'output root: results/RUN_NAME/, figures/RUN_NAME/ and logs/RUN_NAME/'
   liquid:
     type: object
     description: Liquid properties (water at room temperature, paper Section 2).
