@@ -8,7 +8,18 @@ theme:
   name: material
   features: [navigation.sections, navigation.top, content.code.copy, search.highlight]
   palette: {scheme: default, primary: indigo}
-plugins: [search]
+  font: false  # the system's fonts: no web fonts fetched, the site reads the same offline
+# offline: search works from file:// (the index inlined); its iframe-worker shim and KaTeX are vendored from
+# npm (docs/assets/vendor/update.sh), so nothing is fetched from a CDN
+plugins: [search, offline]
+extra:
+  polyfills: [assets/vendor/iframe-worker/shim.js]
+extra_javascript:
+  - assets/javascripts/katex.js
+  - assets/vendor/katex/katex.min.js
+  - assets/vendor/katex/contrib/auto-render.min.js
+extra_css:
+  - assets/vendor/katex/katex.min.css
 markdown_extensions:
   - tables
   - toc: {permalink: true}
@@ -43,6 +54,7 @@ nav:
   - "The control problem: env and DDPG": control.md
   - Making the agent learn: learning.md
   - Results:
+      - "Linear theory and bifurcation (Figs. 1-2)": results/physics.md
       - Training sweep: results/sweep.md
       - Sweep on many seeds: results/sweep-statistics.md
       - Evaluation: results/evaluation.md
