@@ -20,6 +20,7 @@ extra_javascript:
   - assets/vendor/katex/contrib/auto-render.min.js
 extra_css:
   - assets/vendor/katex/katex.min.css
+  - assets/stylesheets/extra.css
 markdown_extensions:
   - tables
   - toc: {permalink: true}
