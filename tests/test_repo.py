@@ -9,7 +9,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_ci_runs_the_readme_test_command_then_the_slow_tier():
     commands = [line for line in (ROOT / ".ci" / "run").read_text().splitlines() if line and not line.startswith("#")]
-    fast, slow = commands[-2:]
+    # the fast tier first, the slow tier last (between them only the install of the site check's browser)
+    fast, slow = next(c for c in commands if c.startswith("python3 -m venv")), commands[-1]
     assert fast.startswith("python3 -m venv .venv") and fast.endswith("-m pytest")
     readme = (ROOT / "README.md").read_text()
     assert fast in readme and slow == ".venv/bin/python -m pytest -m slow" and slow in readme

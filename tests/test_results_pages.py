@@ -74,3 +74,23 @@ def test_the_universal_policys_success_over_its_training_range(page):
     text = (ROOT / page).read_text()
     assert f"{100 * min(inner):.1f}–{100 * max(inner):.1f} %" in text
     assert f"{_pct(rows[0.1]['success_mean'])} at 66 µm" in text
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/index.md", "docs/results/evaluation.md"])
+def test_the_case_studys_ensemble_and_the_push_over_the_agent_on_the_medians(page, controllers):
+    """The ensemble's numbers are the committed digest's members (tests/data/digests.json, the paper config, this
+    code); the push's ensemble is every member alike (weak driving is regular), its one trajectory's cycles."""
+    import json
+    import re
+
+    from bubblerep.experiments.ensemble import summarise
+
+    digests = json.loads((ROOT / "tests" / "data" / "digests.json").read_text())["entries"]
+    cycles = digests["case_study_ensemble"]["values"]["cycles"]
+    summary = summarise(cycles)
+    reached = sum(c >= 0 for c in cycles)
+    text = " ".join((ROOT / page).read_text().split())
+    assert re.search(rf"median \**{summary.median:.0f} cycles\**|median {summary.median:.0f} \(", text)
+    assert f"{summary.q1:.0f}–{summary.q3:.0f}" in text and f"{reached} of {len(cycles)}" in text
+    ratio = float(controllers["constant_push"]["case_cycles"]) / summary.median
+    assert f"{ratio:.1f} × on the" in text or f"**{ratio:.1f} ×** on the medians" in text
