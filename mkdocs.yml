@@ -70,3 +70,5 @@ nav:
       - Configuration: reference/configuration.md
       - Command line: reference/cli.md
   - Development: development.md
+  - Contributing: contributing.md
+  - Changelog: changelog.md

@@ -254,6 +254,14 @@ robustness:                      # robust and universal control (docs "Robustnes
       randomization: {radius_relative_spread: 0.1, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
       training: {total_env_steps: 60000, eval_radii_um: [54.0, 60.0, 66.0]}
       seeds: [1, 2]
+    # the study's full budget: the variant the plan's rule picked (81.2 % over the three sizes at the screening
+    # budget, the recipe 63.5 %), 120 000 steps on 4 seeds; its first 60 000 steps are the screening run's
+    universal_relu3_centred_120k:
+      env: {observe_radius: true, radius_observation_center_um: 60.0, radius_observation_um: 6.0}
+      agent: {hidden_layers: [256, 256, 256], activation: relu}
+      randomization: {radius_relative_spread: 0.1, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
+      training: {total_env_steps: 120000, eval_radii_um: [54.0, 60.0, 66.0]}
+      seeds: [1, 2, 3, 4]
   robust_policy: trained         # trained: the robust run's best-evaluated seed; committed: models/robust_policy.pt
   universal_policy: committed    # trained: the universal run's best-evaluated seed; committed: models/universal_policy.pt
   search_radii_um: [54.0, 57.0, 60.0, 63.0, 66.0]  # the direct search's map at each R0, every policy on its cells
