@@ -38,8 +38,8 @@ EXAMPLES = """examples:
       the shipped policy's amplitudes (bar) for one observation
   bubblerep evaluate case-study --help
       one stage's options
-documentation: docs/index.md (or `mkdocs build --strict`, then open site/index.html); every command's
---help is in docs/reference/cli.md"""
+documentation: docs/index.md, or the site (`mkdocs build --strict`, then open site/index.html);
+every command's --help: docs/reference/cli.md"""
 
 # the order of `bubblerep --help`: the pipeline's stages as they run
 COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, velocity_maps, chaos, sweep,
