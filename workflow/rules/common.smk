@@ -85,3 +85,7 @@ def stage_threads(wanted=None):
 
 # resources: mem_mb of each kind of job: the paper run's measured peak (docs/stage_times.md) plus a quarter
 MEM_MB = {"train": 700, "evaluate": 650, "robustness": 650, "velocity_map": 500, "bifurcation": 300, "small": 500}
+# resources: runtime (minutes) of each kind of job, what a cluster's scheduler enforces: the longest such job of
+# the paper run (docs/stage_times.md, Intel Xeon, two threads) at one thread on a CPU twice as slow, times three
+# (the ensembles and the third policy came after that run); a training job's from its expected cost instead
+RUNTIME_MIN = {"evaluate": 120, "robustness": 90, "velocity_map": 60, "bifurcation": 60, "small": 15}

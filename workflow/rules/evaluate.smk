@@ -21,6 +21,7 @@ rule push_scan:
     threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["evaluate"],
+        runtime=RUNTIME_MIN["evaluate"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "constant_push"),
         source=stage_source("evaluate", "experiments.evaluation"),
@@ -55,6 +56,7 @@ rule evaluation_map:
     threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["evaluate"],
+        runtime=RUNTIME_MIN["evaluate"],
     params:
         config=lambda w: stage_config(*PHYSICS_SECTIONS, "solver", "env", "agent", "evaluation",
                                       *(["constant_push"] if w.controller == "constant_push" else [])),
@@ -80,6 +82,7 @@ rule case_study:
     threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["evaluate"],
+        runtime=RUNTIME_MIN["evaluate"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "constant_push"),
         source=stage_source("evaluate", "experiments.evaluation"),
@@ -104,6 +107,7 @@ rule controllers_table:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         source=stage_source("evaluate", "experiments.comparison"),
     shell:
@@ -127,6 +131,7 @@ rule linear_comparison:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config(*PHYSICS_SECTIONS),
         source=stage_source("evaluate", "experiments.linear_comparison"),
@@ -222,6 +227,7 @@ rule policy_grid:
     threads: 1
     resources:
         mem_mb=MEM_MB["evaluate"],
+        runtime=RUNTIME_MIN["evaluate"],
     params:
         config=lambda w: run_config(w.study, w.run, w.seed),
         source=stage_source("training", "experiments.evaluation_map", "controllers", "agents.policy"),
@@ -255,6 +261,7 @@ rule policy_speed:
     threads: 1
     resources:
         mem_mb=MEM_MB["evaluate"],
+        runtime=RUNTIME_MIN["evaluate"],
     params:
         config=speed_config,
         source=stage_source("training", "experiments.control_speed", "agents.policy"),

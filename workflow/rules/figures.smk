@@ -18,6 +18,7 @@ rule fig1:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         **figure_params("fig1", "plots.fig1"),
     shell:

@@ -21,6 +21,7 @@ rule learning_ablation:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config("figures", "ablation"),
         source=stage_source("ablation", "experiments.ablation", "plots.learning_ablation"),

@@ -26,6 +26,7 @@ rule velocity_map:
     resources:
         gpu=1 if MAP_BACKEND == "cuda" else 0,
         mem_mb=MEM_MB["velocity_map"],
+        runtime=RUNTIME_MIN["velocity_map"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "velocity_map"),
         source=stage_source("velocity_maps", "experiments.velocity_map", "solvers.cuda"),
@@ -50,6 +51,7 @@ rule velocity_ensemble:
     resources:
         gpu=1 if MAP_BACKEND == "cuda" else 0,
         mem_mb=MEM_MB["velocity_map"],
+        runtime=RUNTIME_MIN["velocity_map"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "velocity_map"),
         source=stage_source("velocity_maps", "experiments.velocity_map", "solvers.cuda"),
@@ -73,6 +75,7 @@ rule velocity_summary:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         source=stage_source("velocity_maps", "experiments.velocity_map"),
     shell:
@@ -112,6 +115,7 @@ rule chaos:
     resources:
         gpu=1 if MAP_BACKEND == "cuda" else 0,
         mem_mb=MEM_MB["velocity_map"],
+        runtime=RUNTIME_MIN["velocity_map"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "velocity_map", "chaos"),
         source=stage_source("chaos", "experiments.chaos", "solvers.cuda", "agents.policy"),

@@ -13,6 +13,7 @@ rule linear_theory:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "linear_theory"),
         source=stage_source("physics", "experiments.linear_theory"),
@@ -34,6 +35,7 @@ rule bifurcation:
     threads: stage_threads()
     resources:
         mem_mb=MEM_MB["bifurcation"],
+        runtime=RUNTIME_MIN["bifurcation"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "bifurcation"),
         source=stage_source("physics", "experiments.bifurcation"),

@@ -21,6 +21,7 @@ rule claims:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         source=stage_source("report", "experiments.claims"),
     shell:

@@ -60,6 +60,7 @@ rule randomised_policy:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         run=lambda w: RANDOMISED[w.name][0],
         source=randomised_policy_source,
@@ -90,6 +91,7 @@ rule robustness_stage:
     threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["robustness"],
+        runtime=RUNTIME_MIN["robustness"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "robustness"),
         source=stage_source("robustness", "experiments.robustness", "agents.policy"),
@@ -142,6 +144,7 @@ rule radius_map:
     threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["evaluate"],
+        runtime=RUNTIME_MIN["evaluate"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "robustness"),
         source=stage_source("robustness", "experiments.radius_study", "agents.policy"),
@@ -168,6 +171,7 @@ rule radius_study:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config("robustness"),
         source=stage_source("robustness", "experiments.radius_study"),
@@ -211,6 +215,7 @@ rule radius_velocity_map:
     threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["velocity_map"],
+        runtime=RUNTIME_MIN["velocity_map"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "velocity_map"),
         source=stage_source("velocity_maps", "experiments.velocity_map", "agents.policy"),

@@ -28,6 +28,7 @@ rule sweep_summary:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config("figures", "sweep"),
         source=stage_source("sweep", "experiments.sweep"),
@@ -54,6 +55,7 @@ rule sweep_figure:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config("figures", "sweep"),
         source=lambda w: stage_source("sweep", "experiments.sweep", f"plots.{w.figure.split('_')[0]}"),
@@ -101,6 +103,7 @@ rule case_study_seeds:
     threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["evaluate"],
+        runtime=RUNTIME_MIN["evaluate"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation"),
         source=stage_source("evaluate", "experiments.ensemble"),
@@ -126,6 +129,7 @@ rule case_study_policy:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         config=CASE_STUDY_SECTION,
         source=stage_source("sweep", "experiments.sweep"),

@@ -41,6 +41,7 @@ rule sweep_statistics_summary:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "randomization", "agent", "training", "figures",
                             "sweep", "sweep_statistics"),
@@ -71,6 +72,7 @@ rule sweep_statistics_figure:
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config("figures", "sweep_statistics"),
         source=stage_source("sweep_statistics", "plots.sweep_statistics"),

@@ -24,6 +24,13 @@ def training_priority(w):
     return round(expected_core_minutes(job) + waiting)
 
 
+def training_runtime(w):
+    """Minutes a cluster grants one training job: three times its expected core-minutes (a CPU twice as slow
+    as the model's, and a margin), plus ten for the start."""
+    job = STUDIES[w.study].run_config(results_only(config), w.run, int(w.seed))
+    return round(3 * expected_core_minutes(job)) + 10
+
+
 def run_config(study, run, seed):
     """The resolved config of one training job, execution keys left out."""
     return canonical_json(results_only(STUDIES[study].run_config(results_only(config), run, int(seed))))
@@ -51,6 +58,7 @@ rule train:
     threads: 1
     resources:
         mem_mb=MEM_MB["train"],
+        runtime=training_runtime,
     priority: training_priority
     params:
         config=lambda w: run_config(w.study, w.run, w.seed),

@@ -1,4 +1,4 @@
-"""The run's report: ``stage-times``, ``claims`` and ``run-record`` (the whole run's record)."""
+"""The run's report: ``stage-times``, ``claims``, ``run-record`` (the whole run's record) and ``cluster-record``."""
 
 from __future__ import annotations
 
@@ -58,6 +58,21 @@ def _run_record(args: argparse.Namespace) -> int:
     return record["exit_code"]
 
 
+def _cluster_record(args: argparse.Namespace) -> int:
+    from ..bookkeeping.cluster_record import cluster_jobs, record_markdown, wall_seconds
+    from ..bookkeeping.stage_times import read_benchmarks
+    from ..io import write_text
+
+    jobs = cluster_jobs(args.log, args.jobcomp, read_benchmarks(args.logs))
+    local = wall_seconds(args.local_log) if args.local_log else None
+    text = record_markdown(jobs, wall_seconds(args.log), local)
+    if args.out:
+        print(f"wrote {write_text(args.out, text)}")
+    else:
+        print(text, end="")
+    return 0
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     st = stages.add_parser("stage-times", help="the stage-time table (Markdown) from Snakemake's benchmark files",
@@ -86,6 +101,20 @@ def register(stages) -> None:
     rr.add_argument("--log", required=True, metavar="FILE.log", help="the command's output, as shown")
     rr.add_argument("command", nargs=argparse.REMAINDER, help="-- then the command line")
     rr.set_defaults(func=_run_record)
+
+    cr = stages.add_parser("cluster-record", help="a run on SLURM: each job's id, state, time, resources asked, used",
+                           description="Joins the run's Snakemake log (which job went to which SLURM job, and when), "
+                                       "the scheduler's job log (jobcomp/filetxt: state, start, end, granted CPUs, "
+                                       "memory, time limit) and the rules' benchmark files (CPU time, peak memory "
+                                       "used) into one Markdown table, with the wall time against a local run's.",
+                           epilog="example: bubblerep cluster-record --log slurm_run.log --jobcomp "
+                                  ".slurm-local/jobcomp.log --logs logs/quick --local-log local_run.log")
+    cr.add_argument("--log", required=True, metavar="FILE.log", help="the cluster run's Snakemake log")
+    cr.add_argument("--jobcomp", required=True, metavar="FILE", help="the scheduler's job log (JobCompLoc)")
+    cr.add_argument("--logs", required=True, metavar="DIR", help="the run's log folder, e.g. logs/quick")
+    cr.add_argument("--local-log", metavar="FILE.log", help="the local run's Snakemake log, for its wall time")
+    cr.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
+    cr.set_defaults(func=_cluster_record)
 
     cl = stages.add_parser("claims", help="every claim of the paper against ours: CSV and Markdown",
                            description="Reads the run's results (linear theory, bifurcation, evaluation, velocity "

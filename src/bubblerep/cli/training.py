@@ -209,6 +209,20 @@ def _register_episodes(pol_stages) -> None:
     episodes.set_defaults(func=_policy_episodes)
 
 
+def _policy_actions(stages):
+    """The ``policy`` command's parser, with its examples; returns its actions' subparsers."""
+    pol = stages.add_parser(
+        "policy", help="use an exported policy", formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Use an exported policy (a .pt file with its settings: models/*.pt, or a training job's\n"
+                    "policy.pt): act, play a grid, measure its speed, ship it with a card, choose among seeds.",
+        epilog="examples:\n"
+               "  bubblerep policy act --policy models/case_study_policy.pt --obs 0.8 0.4 0.4\n"
+               "  bubblerep policy grid --policy models/case_study_policy.pt --config config/config.yaml \\\n"
+               "      --points 21 --max-steps 15 --out grid.nc\n"
+               "  bubblerep policy card --help")
+    return pol.add_subparsers(dest="policy_stage", required=True, metavar="ACTION", parser_class=Parser)
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     tr = stages.add_parser(
@@ -233,16 +247,7 @@ def register(stages) -> None:
     tr.add_argument("--no-progress", action="store_true", help="no progress bar")
     tr.set_defaults(func=_train)
 
-    pol = stages.add_parser(
-        "policy", help="use an exported policy", formatter_class=argparse.RawDescriptionHelpFormatter,
-        description="Use an exported policy (a .pt file with its settings: models/*.pt, or a training job's\n"
-                    "policy.pt): act, play a grid, measure its speed, ship it with a card, choose among seeds.",
-        epilog="examples:\n"
-               "  bubblerep policy act --policy models/case_study_policy.pt --obs 0.8 0.4 0.4\n"
-               "  bubblerep policy grid --policy models/case_study_policy.pt --config config/config.yaml \\\n"
-               "      --points 21 --max-steps 15 --out grid.nc\n"
-               "  bubblerep policy card --help")
-    pol_stages = pol.add_subparsers(dest="policy_stage", required=True, metavar="ACTION", parser_class=Parser)
+    pol_stages = _policy_actions(stages)
     act = pol_stages.add_parser("act", help="print the action for one observation",
                                 description="Observation [4 x_T, 4 x_t, 4 x_(t-1)] (x in lambda0) -> "
                                             "[PA0, PA1] in bar, as JSON.",
