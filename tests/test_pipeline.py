@@ -75,11 +75,8 @@ def jobs_to_run(proc: subprocess.CompletedProcess) -> set[str]:
 
 
 @pytest.fixture(scope="module")
-def workdir(tmp_path_factory):
-    path = tmp_path_factory.mktemp("dag")
-    proc = snakemake(path, TINY, *TARGETS)
-    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    return path
+def workdir(tiny_run):
+    return tiny_run  # conftest.py: the tiny run, once per session (the SLURM test compares against it too)
 
 
 def test_tiny_run_renders_both_figures(workdir):

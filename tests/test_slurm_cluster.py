@@ -18,7 +18,7 @@ import pytest
 import torch
 import yaml
 from test_bit_identity import VOLATILE
-from test_pipeline import TINY, snakemake
+from test_pipeline import TINY
 
 from bubblerep.io import load_netcdf
 
@@ -64,12 +64,9 @@ def same_policy(a: Path, b: Path) -> list[str]:
     return [f"{a.name}:{k}" for k in pa["state_dict"] if not torch.equal(pa["state_dict"][k], pb["state_dict"][k])]
 
 
-def test_the_tiny_dag_runs_as_slurm_jobs_and_equals_the_local_run(cluster, tmp_path):
-    local, remote = tmp_path / "local", tmp_path / "slurm"
-    local.mkdir(), remote.mkdir()
-    proc = snakemake(local, TINY, "all")
-    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
-
+def test_the_tiny_dag_runs_as_slurm_jobs_and_equals_the_local_run(cluster, tiny_run, tmp_path):
+    local, remote = tiny_run, tmp_path / "slurm"  # the local run: the session's tiny run (conftest.py)
+    remote.mkdir()
     (remote / "config.yaml").write_text(yaml.safe_dump(TINY))
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(remote),
            "--configfile", str(remote / "config.yaml"), "--profile", str(ROOT / "profiles" / "slurm"), "all"]
@@ -92,15 +89,16 @@ def test_the_tiny_dag_runs_as_slurm_jobs_and_equals_the_local_run(cluster, tmp_p
     assert all(states.get(job) == "COMPLETED" for job in submitted), states  # the scheduler's own record
     assert seen & set(submitted), "squeue listed none of the jobs while they ran"
 
-    differ = []
-    for a in sorted((local / "results").rglob("*")):
-        b = remote / a.relative_to(local)
-        assert b.exists(), f"the SLURM run lacks {a.relative_to(local)}"
+    differ, compared = [], 0
+    for b in sorted((remote / "results").rglob("*")):  # what `all` made (the local run made more targets)
+        a = local / b.relative_to(remote)
+        assert a.exists(), f"the local run lacks {b.relative_to(remote)}"
+        compared += b.suffix in (".nc", ".pt")
         if a.suffix == ".nc":
             differ += same_netcdf(a, b)
         elif a.suffix == ".pt":
             differ += same_policy(a, b)
-    assert differ == []
+    assert compared > 10 and differ == []
 
 
 def test_a_job_over_its_memory_fails_with_slurms_reason_not_a_hang(cluster, tmp_path):

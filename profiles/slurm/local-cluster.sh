@@ -13,6 +13,9 @@ set -euo pipefail
 DIR="$(mkdir -p "${BUBBLEREP_SLURM_DIR:-$PWD/.slurm-local}" && cd "${BUBBLEREP_SLURM_DIR:-$PWD/.slurm-local}" && pwd)"
 CONF="$DIR/slurm.conf"
 HOST="$(hostname -s)"
+# srun inside a job reads the default /etc/slurm/slurm.conf (the executor clears SLURM_* from a job's
+# environment, SLURM_CONF with them): `up` links it to this cluster's, where no other slurm.conf is there
+SYSTEM_CONF=/etc/slurm/slurm.conf
 
 install_packages() {
   local missing=()
@@ -78,9 +81,17 @@ start_munge() {
   cp /run/munge/bubblerep-munged.pid "$DIR/munged.pid"
 }
 
+link_system_conf() {
+  if [ -e "$SYSTEM_CONF" ] && ! { [ -L "$SYSTEM_CONF" ] && head -1 "$SYSTEM_CONF" | grep -q "local-cluster.sh"; }; then
+    echo "local-cluster: $SYSTEM_CONF is another cluster's; not replacing it" >&2; exit 5
+  fi
+  mkdir -p "$(dirname "$SYSTEM_CONF")" && ln -sfn "$CONF" "$SYSTEM_CONF"
+}
+
 up() {
   install_packages
   write_conf
+  link_system_conf
   start_munge
   export SLURM_CONF="$CONF"
   slurmctld -f "$CONF"   # each daemon daemonises and writes its own pid file (SlurmctldPidFile, SlurmdPidFile)
@@ -113,6 +124,8 @@ down() {
   stop_pid "$DIR/slurmd.pid"
   stop_pid "$DIR/slurmctld.pid"
   stop_pid "$DIR/munged.pid"
+  # the link `up` made, if it still points here
+  if [ -L "$SYSTEM_CONF" ] && [ "$(readlink "$SYSTEM_CONF")" = "$CONF" ]; then rm -f "$SYSTEM_CONF"; fi
   echo "local cluster down"
 }
 
