@@ -93,10 +93,10 @@ def test_the_tiny_dag_runs_as_slurm_jobs_and_equals_the_local_run(cluster, tiny_
     for b in sorted((remote / "results").rglob("*")):  # what `all` made (the local run made more targets)
         a = local / b.relative_to(remote)
         assert a.exists(), f"the local run lacks {b.relative_to(remote)}"
-        compared += b.suffix in (".nc", ".pt")
+        compared += b.suffix == ".nc" or b.name == "policy.pt"
         if a.suffix == ".nc":
             differ += same_netcdf(a, b)
-        elif a.suffix == ".pt":
+        elif a.name == "policy.pt":  # the exported policies (a training checkpoint is the job's own state)
             differ += same_policy(a, b)
     assert compared > 10 and differ == []
 
