@@ -34,6 +34,7 @@ exclude_docs: |
   stage_times/
   assets/vendor/package*.json
   assets/vendor/update.sh
+  cluster/*.log
   /claims.md
   /stage_times.md
   sweep/summary.md
@@ -48,7 +49,9 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - The pipeline and its configs: pipeline.md
-  - Cluster and GPU: cluster-gpu.md
+  - Cluster and GPU:
+      - cluster-gpu.md
+      - A real cluster run: cluster/quick_sweep.md
   - The model: model.md
   - Simulation and solvers: solvers.md
   - Chaos and reproducibility: chaos.md

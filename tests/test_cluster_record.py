@@ -6,18 +6,12 @@ from bubblerep.bookkeeping.cluster_record import cluster_jobs, read_jobcomp, rec
 
 LOG = """Using profile profiles/slurm for setting default command line arguments.
 [Fri Dec 18 04:00:00 2026]
-rule train:
-    output: results/quick/train/a/seed1/log.nc
-    log: logs/quick/train/a/seed1.log
-    jobid: 3
-    benchmark: logs/quick/train/a/seed1.benchmark.tsv
-    resources: mem_mb=700, runtime=40
-Job 3 has been submitted with SLURM jobid 7 (log: logs/slurm/rule_train/7.log).
+Job 3: Training train/a, seed 1 (DDPG; resumes from its checkpoint)
+Reason: Missing output files: results/quick/train/a/seed1/log.nc
+Job 3 has been submitted with SLURM jobid 7 (log: /w/logs/slurm/rule_train/train_a_1/7.log).
 [Fri Dec 18 04:00:02 2026]
-rule fig1:
-    output: figures/quick/fig1.png
-    jobid: 5
-Job 5 has been submitted with SLURM jobid 8 (log: logs/slurm/rule_fig1/8.log).
+Job 5: Fig. 1
+Job 5 has been submitted with SLURM jobid 8 (log: /w/logs/slurm/rule_fig1/8.log).
 [Fri Dec 18 04:01:30 2026]
 Finished jobid: 5 (Rule: fig1)
 [Fri Dec 18 04:02:00 2026]

@@ -11,10 +11,12 @@ from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
-from .packing import read_schedule
-from .stage_times import SUFFIX, minutes_text
+from .stage_times import minutes_text
 
-_SUBMITTED = re.compile(r"Job (\d+) has been submitted with SLURM jobid (\d+)")
+# the executor's line per submission; its log path is logs/slurm/rule_RULE/WILDCARDS/ID.log
+_SUBMITTED = re.compile(r"Job (\d+) has been submitted with SLURM jobid (\d+) \(log: (\S+?)\)?\.?$")
+_STAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
+_FINISH = re.compile(r"^Finished jobid: (\d+) \(Rule: (\w+)\)$")
 _JOBCOMP_FIELD = re.compile(r"(\w+)=(\S*)")
 
 
@@ -56,11 +58,43 @@ def _mem_mb(tres: str) -> float:
     return float(memory[:-1]) * scale[memory[-1]] if memory and memory[-1] in scale else float("nan")
 
 
+def _normalised(name: str) -> str:
+    """A job's wildcard values as the executor joins them (``train_relu_128_1``), from a benchmark name
+    (``train/relu_128/seed1``): the rules' literal ``seed`` and the separators dropped."""
+    return re.sub(r"[/_]+", "_", name.replace("seed", "")).strip("_")
+
+
+def _benchmark_row(rule: str, wildcards: str, benchmarks: list[dict]) -> dict:
+    """The benchmark row of the job whose executor log folder is ``rule_RULE/WILDCARDS`` ({} if none)."""
+    key = _normalised(wildcards)
+    for row in benchmarks:
+        name = row["job"]
+        if _normalised(name) == key or (wildcards == rule and name.split("/")[-1] == rule):
+            return row
+    return {}
+
+
+def _read_log(log: str | Path) -> tuple[list[tuple[int, int, str]], dict[int, str], float]:
+    """(Snakemake job, SLURM job, its executor log) per submission, each job's rule, and the wall seconds
+    from the log's first time stamp to its last job's finish."""
+    submitted, rules, first, last, stamp = [], {}, None, None, None
+    for line in Path(log).read_text().splitlines():
+        if m := _STAMP.match(line):
+            stamp = datetime.strptime(" ".join(m.group(1).split()), "%a %b %d %H:%M:%S %Y")
+            first = first or stamp
+        elif m := _SUBMITTED.search(line):
+            submitted.append((int(m.group(1)), int(m.group(2)), m.group(3)))
+        elif m := _FINISH.match(line):
+            rules[int(m.group(1))], last = m.group(2), stamp
+    wall = (last - first).total_seconds() if first and last else float("nan")
+    return submitted, rules, wall
+
+
 def cluster_jobs(log: str | Path, jobcomp: str | Path, benchmarks: list[dict]) -> list[ClusterJob]:
     """Every job the run submitted, joined across the three files.
 
     Args:
-        log: the run's Snakemake log.
+        log: the run's Snakemake log (its output).
         jobcomp: the scheduler's job log.
         benchmarks: the run's benchmark rows (``stage_times.read_benchmarks``).
 
@@ -70,25 +104,24 @@ def cluster_jobs(log: str | Path, jobcomp: str | Path, benchmarks: list[dict]) -
     Raises:
         ValueError: the log submitted no SLURM job, or a submitted job is missing from the job log.
     """
-    text = Path(log).read_text()
-    submitted = [(int(a), int(b)) for a, b in _SUBMITTED.findall(text)]
+    submitted, rules, _ = _read_log(log)
     if not submitted:
         raise ValueError(f"{log} submitted no SLURM job: not a run with the slurm executor?")
-    schedule = {job.jobid: job for job in read_schedule(log)}
     finished = read_jobcomp(jobcomp)
-    usage = {row["job"]: row for row in benchmarks}
     out = []
-    for jobid, slurm_id in submitted:
+    for jobid, slurm_id, job_log in submitted:
         if slurm_id not in finished:
             raise ValueError(f"SLURM job {slurm_id} is not in the job log {jobcomp}")
-        fields, job = finished[slurm_id], schedule.get(jobid)
+        fields = finished[slurm_id]
         start, end = (datetime.fromisoformat(fields[k]) for k in ("StartTime", "EndTime"))
-        bench = job.benchmark if job else None
-        used = next((row for name, row in usage.items() if bench and bench.endswith(f"/{name}{SUFFIX}")), {})
-        cpus = dict(item.split("=", 1) for item in fields.get("Tres", "").split(",") if "=" in item).get("cpu", "0")
+        folder = Path(job_log).parent
+        rule = rules.get(jobid, folder.parent.name.removeprefix("rule_"))
+        used = _benchmark_row(rule, folder.name if folder.parent.name.startswith("rule_") else rule, benchmarks)
+        tres = dict(item.split("=", 1) for item in fields.get("Tres", "").split(",") if "=" in item)
         limit = fields.get("TimeLimit", "")
-        out.append(ClusterJob(slurm_id=slurm_id, rule=job.rule if job else "?", state=fields.get("JobState", "?"),
-                              elapsed_s=(end - start).total_seconds(), cpus=int(cpus), mem_mb=_mem_mb(fields["Tres"]),
+        out.append(ClusterJob(slurm_id=slurm_id, rule=rule, state=fields.get("JobState", "?"),
+                              elapsed_s=(end - start).total_seconds(), cpus=int(tres.get("cpu", 0)),
+                              mem_mb=_mem_mb(fields.get("Tres", "")),
                               time_limit_min=float(limit) if limit.isdigit() else float("nan"),
                               cpu_s=used.get("cpu_seconds", float("nan")),
                               max_rss_mb=used.get("max_rss_mb", float("nan"))))
@@ -96,7 +129,7 @@ def cluster_jobs(log: str | Path, jobcomp: str | Path, benchmarks: list[dict]) -
 
 
 def wall_seconds(log: str | Path) -> float:
-    """A run's wall time from its Snakemake log: its first job's start to its last job's finish.
+    """A run's wall time from its Snakemake log: its first time stamp to its last job's finish.
 
     Args:
         log: the run's Snakemake log.
@@ -104,8 +137,7 @@ def wall_seconds(log: str | Path) -> float:
     Returns:
         seconds (one-second resolution, the log's).
     """
-    jobs = read_schedule(log)
-    return max(job.end_s for job in jobs) - min(job.start_s for job in jobs)
+    return _read_log(log)[2]
 
 
 def record_markdown(jobs: list[ClusterJob], cluster_wall_s: float, local_wall_s: float | None = None) -> str:
