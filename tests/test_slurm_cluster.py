@@ -24,7 +24,8 @@ from bubblerep.io import load_netcdf
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "profiles" / "slurm" / "local-cluster.sh"
-pytestmark = [pytest.mark.slow,
+# its own tier until its time in CI is measured (the tiny DAG locally, then through SLURM: about 15 minutes)
+pytestmark = [pytest.mark.cluster,
               pytest.mark.skipif(os.geteuid() != 0 or not shutil.which("apt-get"),
                                  reason="the local SLURM cluster needs root and apt-get (packages, munged)")]
 
