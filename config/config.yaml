@@ -262,6 +262,7 @@ robustness:                      # robust and universal control (docs "Robustnes
       randomization: {radius_relative_spread: 0.1, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
       training: {total_env_steps: 120000, eval_radii_um: [54.0, 60.0, 66.0]}
       seeds: [1, 2, 3, 4]
+  universal_run: universal_relu3_centred_120k  # the study's pick (docs "Universal control"); shipped: its seed 2
   robust_policy: trained         # trained: the robust run's best-evaluated seed; committed: models/robust_policy.pt
   universal_policy: committed    # trained: the universal run's best-evaluated seed; committed: models/universal_policy.pt
   search_radii_um: [54.0, 57.0, 60.0, 63.0, 66.0]  # the direct search's map at each R0, every policy on its cells

@@ -141,3 +141,12 @@ def test_the_reference_generator_stands_beside_the_app():
     exe = Path(sys.executable).with_name("bubblerep-reference")
     proc = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0 and "example" in proc.stdout
+
+
+def test_the_robustness_stage_plays_any_named_policies_and_refuses_none(capsys):
+    assert main(["robustness", "--out", "r.nc", "--csv", "r.csv"]) == 2
+    err = capsys.readouterr().err
+    assert "no policy to play" in err and len(err.strip().splitlines()) == 1
+    assert main(["robustness", "--nominal", "models/case_study_policy.pt",
+                 "--policy", "nominal=models/robust_policy.pt", "--out", "r.nc", "--csv", "r.csv"]) == 2
+    assert "is taken by --nominal" in capsys.readouterr().err

@@ -59,10 +59,14 @@ def test_a_committed_policy_is_recorded_with_the_seed_its_card_names(tmp_path):
 def test_the_universal_policy_observes_r0_and_ships_its_training_budget():
     card = json.loads((MODELS / "universal_policy.json").read_text())
     policy = load_policy(MODELS / "universal_policy.pt")
-    assert policy.observation_layout[-1] == "R0/60um" and policy.obs_dim == 4
-    config = card["config"]
-    assert config["env"]["observe_radius"] and config["randomization"]["radius_relative_spread"] == 0.1
-    assert config["training"]["total_env_steps"] == 120000
+    assert policy.observation_layout[-1].startswith("(R0-60um)") and policy.obs_dim == 4
+    config, robustness = card["config"], yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["robustness"]
+    run = robustness["runs"][robustness["universal_run"]]  # the paper config's universal run trained it
+    for section, overrides in run.items():
+        if section != "seeds":
+            assert {key: config[section][key] for key in overrides} == overrides, section
+    budget_seeds = sorted(int(p.stem.removeprefix("seed")) for p in (MODELS / "universal_training").glob("seed*.nc"))
+    assert budget_seeds == run["seeds"] and config["training"]["seed"] in budget_seeds
     assert {r["perturbation"] for r in card["robustness_evaluation"]} >= {"nominal", "radius", "combined_universal"}
     from bubblerep.io import load_netcdf
 

@@ -40,6 +40,6 @@ def test_the_recipe_wins_unless_a_variant_beats_it_by_more_than_two_points():
 
 def test_the_shipped_recipe_logs_score_at_the_screening_budget():
     """The recipe's two shipped seeds, cut at 60 000 steps: seed 2 learned, seed 1 stalled (the universal page)."""
-    scores = {seed: seed_scores(load_netcdf(ROOT / "models" / "universal_training" / f"seed{seed}.nc"))
+    scores = {seed: seed_scores(load_netcdf(ROOT / "docs" / "universal" / "study" / "universal" / f"seed{seed}" / "episodes.nc"))
               for seed in (1, 2)}
     assert scores[2]["all"] > scores[1]["all"] and 0 < scores[1]["all"] < 1

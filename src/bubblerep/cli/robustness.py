@@ -15,11 +15,17 @@ def _robustness(args: argparse.Namespace) -> int:
     from ..agents.policy import load_policy
     from ..experiments.robustness import robustness, summary_markdown, summary_table
     from ..io import write_text
+    from ..params import ParameterError
 
     raw, cfg = load_config(args)
-    policies = {"nominal": load_policy(args.nominal), "robust": load_policy(args.robust)}
-    if args.universal:
-        policies["universal"] = load_policy(args.universal)
+    named = {"nominal": args.nominal, "robust": args.robust, "universal": args.universal}
+    policies = {name: load_policy(path) for name, path in named.items() if path}
+    for name, policy in _named_policies(args.policy).items():
+        if name in policies:
+            raise ParameterError(f"--policy {name}=...: the name {name!r} is taken by --{name}")
+        policies[name] = policy
+    if not policies:
+        raise ParameterError("no policy to play: give --nominal, --robust, --universal or --policy NAME=FILE.pt")
     training = cfg.robustness.training_ranges(raw)
     ds = robustness(policies, cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.robustness, training,
                     threads=args.threads, progress=not args.no_progress)
@@ -118,9 +124,12 @@ def register(stages) -> None:
         epilog="example: bubblerep robustness --nominal models/case_study_policy.pt --robust "
                "models/robust_policy.pt --config config/config.yaml --threads 2 --out rob.nc --csv rob.csv")
     rob.add_argument("--no-progress", action="store_true", help="no progress bar")
-    rob.add_argument("--nominal", required=True, metavar="FILE.pt", help="the policy trained on the exact model")
-    rob.add_argument("--robust", required=True, metavar="FILE.pt", help="the policy trained with randomisation")
-    rob.add_argument("--universal", metavar="FILE.pt", help="the policy that observes R0 (optional)")
+    rob.add_argument("--nominal", metavar="FILE.pt", help="the policy trained on the exact model")
+    rob.add_argument("--robust", metavar="FILE.pt", help="the policy trained with randomisation")
+    rob.add_argument("--universal", metavar="FILE.pt", help="the policy that observes R0")
+    rob.add_argument("--policy", action="append", metavar="NAME=FILE.pt",
+                     help="any other policy, under its own name (repeatable), e.g. previous=old_policy.pt; "
+                          "at least one policy in all")
     add_config_args(rob)
     rob.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
     rob.add_argument("--out", required=True, metavar="FILE.nc")
