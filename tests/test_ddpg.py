@@ -128,6 +128,18 @@ def test_resume_equals_training_straight_through(tmp_path):
         np.testing.assert_array_equal(resumed.log[name], straight.log[name])
 
 
+def test_the_log_names_the_machines_that_trained_it_a_resume_elsewhere_both(tmp_path, monkeypatch):
+    from bubblerep.agents import train as train_module
+
+    ckpt = tmp_path / "ckpt.pt"
+    monkeypatch.setattr(train_module, "machine_label", lambda: "CPU A; torch CPU capability AVX2")
+    first = train(vector_from_config(2, ENV_CONFIG), SMALL_AGENT, small_training(16), checkpoint=ckpt, progress=False)
+    assert first.log.attrs["trained_on"] == "CPU A; torch CPU capability AVX2"
+    monkeypatch.setattr(train_module, "machine_label", lambda: "CPU B; torch CPU capability AVX512")
+    resumed = train(vector_from_config(2, ENV_CONFIG), SMALL_AGENT, small_training(30), resume=ckpt, progress=False)
+    assert resumed.log.attrs["trained_on"] == "CPU A; torch CPU capability AVX2 then CPU B; torch CPU capability AVX512"
+
+
 def test_exported_policy_acts_like_the_agent(tmp_path):
     result = train(vector_from_config(2, ENV_CONFIG), SMALL_AGENT, small_training(16), progress=False)
     path = export_policy(result.agent, tmp_path / "policy.pt")

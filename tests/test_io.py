@@ -50,3 +50,37 @@ def test_written_files_respect_the_umask(tmp_path):
         os.umask(old)
     for name in ("a.nc", "b.csv"):
         assert (tmp_path / name).stat().st_mode & 0o777 == 0o644  # readable by others, as open() would make it
+
+
+def test_the_commit_is_dirty_only_where_code_changed_not_the_committed_results(tmp_path, monkeypatch):
+    import subprocess
+
+    from bubblerep.io import RESULT_PATHS, git_commit
+
+    repo = tmp_path / "repo"
+    for name in ("src/code.py", *(f"{path}/result.txt" for path in RESULT_PATHS)):
+        (repo / name).parent.mkdir(parents=True, exist_ok=True)
+        (repo / name).write_text("one\n")
+    subprocess.run(["git", "init", "-q", str(repo)], check=True)
+    subprocess.run(["git", "-C", str(repo), "add", "."], check=True)
+    subprocess.run(["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "t"],
+                   check=True)
+    monkeypatch.setenv("GIT_DIR", str(repo / ".git"))
+    monkeypatch.setenv("GIT_WORK_TREE", str(repo))
+    clean = git_commit()
+    assert len(clean) == 40
+    for path in RESULT_PATHS:  # a policy shipped, a table written: the code is the commit's
+        (repo / path / "result.txt").write_text("two\n")
+    assert git_commit() == clean
+    (repo / "src" / "code.py").write_text("two\n")
+    assert git_commit() == clean + "-dirty"
+
+
+def test_provenance_names_a_path_inside_the_checkout_relative_to_its_root(tmp_path):
+    from pathlib import Path
+
+    from bubblerep.io import repo_relative
+
+    root = Path(__file__).resolve().parents[1]
+    assert repo_relative(root / "docs" / "sweep" / "seeds") == "docs/sweep/seeds"
+    assert repo_relative(tmp_path / "elsewhere" / "runs") == "runs"  # outside it: no machine's path

@@ -1,8 +1,15 @@
-"""The whole run's record: Snakemake's job count and cores from its output and command line, the machine."""
+"""The whole run's record: Snakemake's job count and cores from its output and command line, the machine, and
+one segment per start, written as the run goes, resumed on the same commit only."""
 
 import json
+import signal
+import subprocess
 import sys
+import time
 
+import pytest
+
+from bubblerep.bookkeeping import run_record
 from bubblerep.bookkeeping.run_record import cores_of, jobs_done, machine
 from bubblerep.cli import main
 
@@ -12,6 +19,21 @@ Finished jobid: 3 (Rule: fig1)
 Finished jobid: 0 (Rule: all)
 40 of 40 steps (100%) done
 """
+COMMIT = "0123456789abcdef0123456789abcdef01234567"
+
+
+@pytest.fixture
+def clean_commit(monkeypatch):
+    monkeypatch.setattr(run_record, "git_commit", lambda: COMMIT)
+
+
+def record_of(tmp_path, *script_lines, code=0):
+    """run-record on a Python command printing Snakemake's lines; the exit code and the record."""
+    script = "; ".join([*(f"print({line!r}, flush=True)" for line in script_lines), f"raise SystemExit({code})"])
+    out, log = tmp_path / "run.json", tmp_path / "run.log"
+    exit_code = main(["run-record", "--out", str(out), "--log", str(log), "--",
+                      sys.executable, "-c", script, "--cores", "2"])
+    return exit_code, json.loads(out.read_text())
 
 
 def test_jobs_and_cores_are_read_from_snakemakes_output_and_command():
@@ -28,13 +50,68 @@ def test_machine_names_cpu_cores_and_memory():
     assert m["memory_gib"] is None or m["memory_gib"] > 0
 
 
-def test_run_record_runs_the_command_and_keeps_its_exit_code(tmp_path, capsys):
-    out, log = tmp_path / "run.json", tmp_path / "run.log"
-    script = "import sys; print('2 of 2 steps (100%) done'); sys.exit(3)"
-    command = [sys.executable, "-c", script, "--cores", "2"]
-    code = main(["run-record", "--out", str(out), "--log", str(log), "--", *command])
-    record = json.loads(out.read_text())
-    assert code == 3 and record["exit_code"] == 3
-    assert record["jobs"] == 2 and record["cores"] == 2 and record["wall_seconds"] >= 0
+def test_a_segment_keeps_the_exit_code_the_jobs_and_the_machine(tmp_path, capsys, clean_commit):
+    code, record = record_of(tmp_path, *SNAKEMAKE_TAIL.splitlines(), code=3)
+    assert code == 3 and record["exit_code"] == 3 and record["commit"] == COMMIT
+    (segment,) = record["segments"]
+    assert segment["state"] == "failed" and segment["jobs_finished"] == 1  # fig1; the target `all` is no job
+    assert record["jobs"] == 40 and record["cores"] == 2 and segment["torch_cpu_capability"]
+    assert segment["core_minutes"] == pytest.approx(2 * segment["wall_seconds"] / 60, abs=0.1)
     assert record["start_utc"] <= record["end_utc"] and record["start_utc"].endswith("+00:00")
-    assert "2 of 2 steps" in log.read_text() and "2 of 2 steps" in capsys.readouterr().out
+    log = (tmp_path / "run.log").read_text()
+    assert log.startswith("# run-record: segment 1 started") and "40 of 40 steps" in capsys.readouterr().out
+
+
+def test_the_record_is_on_disk_while_the_run_goes(tmp_path, clean_commit):
+    out = tmp_path / "run.json"
+    peek = f"import json; print('jobs on disk:', json.load(open({str(out)!r}))['segments'][-1]['jobs_finished'])"
+    script = f"print('Finished jobid: 1 (Rule: fig1)', flush=True); import time; time.sleep(0.5); {peek}"
+    main(["run-record", "--out", str(out), "--log", str(tmp_path / "run.log"), "--", sys.executable, "-c", script])
+    assert "jobs on disk: 1" in (tmp_path / "run.log").read_text()
+
+
+def test_a_second_start_appends_a_segment_and_closes_a_lost_one(tmp_path, clean_commit):
+    record_of(tmp_path, "Finished jobid: 1 (Rule: a)", code=1)
+    out = tmp_path / "run.json"
+    lost = json.loads(out.read_text())
+    lost["segments"][0].update(state="running", end_utc=None, last_seen_utc="2026-12-18T07:00:00+00:00",
+                               start_utc="2026-12-18T06:00:00+00:00", wall_seconds=None)
+    out.write_text(json.dumps(lost))  # as a machine lost mid-run leaves it
+    code, record = record_of(tmp_path, "Finished jobid: 2 (Rule: b)", "Finished jobid: 3 (Rule: c)")
+    first, second = record["segments"]
+    assert first["state"] == "lost" and first["wall_seconds"] == 3600.0 and first["end_utc"] == first["last_seen_utc"]
+    assert code == 0 and second["state"] == "finished" and second["jobs_finished"] == 2
+    assert record["wall_seconds"] == pytest.approx(3600.0 + second["wall_seconds"], abs=0.2)
+    assert (tmp_path / "run.log").read_text().count("# run-record: segment") == 2  # appended, not overwritten
+
+
+def test_a_run_resumes_only_on_its_own_commit_and_from_a_clean_tree(tmp_path, monkeypatch, capsys, clean_commit):
+    record_of(tmp_path, "Finished jobid: 1 (Rule: a)")
+    monkeypatch.setattr(run_record, "git_commit", lambda: "f" * 40)
+    args = ["run-record", "--out", str(tmp_path / "run.json"), "--log", str(tmp_path / "run.log"), "--", "true"]
+    assert main(args) == 2 and "resumes only on its own commit" in capsys.readouterr().err
+    monkeypatch.setattr(run_record, "git_commit", lambda: COMMIT + "-dirty")
+    args[2] = str(tmp_path / "new.json")
+    assert main(args) == 2 and "clean commit" in capsys.readouterr().err
+    assert len(json.loads((tmp_path / "run.json").read_text())["segments"]) == 1
+
+
+def test_a_stop_reaches_the_command_and_the_segment_says_interrupted(tmp_path):
+    """The CLI in its own process (a clean git checkout of its own: GIT_DIR), stopped with SIGTERM."""
+    repo = tmp_path / "repo"
+    subprocess.run(["git", "init", "-q", str(repo)], check=True)
+    subprocess.run(["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q",
+                    "--allow-empty", "-m", "t"], check=True)
+    env = {"GIT_DIR": str(repo / ".git"), "GIT_WORK_TREE": str(repo), "PATH": "/usr/bin:/bin"}
+    out = tmp_path / "run.json"
+    script = "import time; print('Finished jobid: 1 (Rule: a)', flush=True); time.sleep(60)"
+    proc = subprocess.Popen([sys.executable, "-m", "bubblerep", "run-record", "--out", str(out), "--log",
+                             str(tmp_path / "run.log"), "--", sys.executable, "-c", script], env=env)
+    for _ in range(300):
+        if out.exists() and json.loads(out.read_text())["segments"][-1]["jobs_finished"] == 1:
+            break
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=30) != 0
+    (segment,) = json.loads(out.read_text())["segments"]
+    assert segment["state"] == "interrupted" and segment["stopped_by"] == "SIGTERM" and segment["wall_seconds"] < 30

@@ -3,7 +3,9 @@ profiles/slurm/local-cluster.sh): the tiny config's DAG runs as SLURM jobs, and 
 run's, bit for bit (the same CPU runs both), but for what differs between any two runs (the clock, the
 creation time, the commit).
 
-Skipped, with the reason, where the cluster cannot be brought up: it needs root (apt-get, munged)."""
+In the slow tier (CI runs it; about 7 minutes there beside the tiny local run it shares) and a tier of its own
+(``pytest -m cluster``). Skipped, with the reason, where the cluster cannot be brought up: it needs root (apt-get,
+munged) and the Debian packages (installed by the script where they are missing)."""
 
 import os
 import re
@@ -24,8 +26,7 @@ from bubblerep.io import load_netcdf
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "profiles" / "slurm" / "local-cluster.sh"
-# its own tier until its time in CI is measured (the tiny DAG locally, then through SLURM: about 15 minutes)
-pytestmark = [pytest.mark.cluster,
+pytestmark = [pytest.mark.slow, pytest.mark.cluster,
               pytest.mark.skipif(os.geteuid() != 0 or not shutil.which("apt-get"),
                                  reason="the local SLURM cluster needs root and apt-get (packages, munged)")]
 
@@ -34,6 +35,8 @@ pytestmark = [pytest.mark.cluster,
 def cluster(tmp_path_factory):
     env = {**os.environ, "BUBBLEREP_SLURM_DIR": str(tmp_path_factory.mktemp("slurm-state"))}
     up = subprocess.run([str(SCRIPT), "up"], env=env, capture_output=True, text=True, timeout=600)
+    if up.returncode in (3, 4):  # the script's own codes: not root, or apt-get could not install the packages
+        pytest.skip((up.stderr.strip() or f"local-cluster.sh up: exit {up.returncode}").splitlines()[-1])
     assert up.returncode == 0, up.stdout + up.stderr
     env["SLURM_CONF"] = str(Path(env["BUBBLEREP_SLURM_DIR"]) / "slurm.conf")
     pids = [int((Path(env["BUBBLEREP_SLURM_DIR"]) / f"{d}.pid").read_text()) for d in ("slurmctld", "slurmd")]

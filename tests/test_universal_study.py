@@ -10,6 +10,7 @@ from bubblerep.experiments.universal_study import RECIPE, pick_variant, screenin
 from bubblerep.io import load_netcdf
 
 ROOT = Path(__file__).resolve().parents[1]
+STUDY = ROOT / "docs" / "universal" / "study"  # each run's seeds: RUN/seedK/episodes.nc (the recipe's: universal)
 
 
 def constructed_log(pooled, by_radius, steps=(50_000, 52_500, 55_000, 57_500, 60_000, 62_500)):
@@ -40,6 +41,5 @@ def test_the_recipe_wins_unless_a_variant_beats_it_by_more_than_two_points():
 
 def test_the_shipped_recipe_logs_score_at_the_screening_budget():
     """The recipe's two shipped seeds, cut at 60 000 steps: seed 2 learned, seed 1 stalled (the universal page)."""
-    scores = {seed: seed_scores(load_netcdf(ROOT / "docs" / "universal" / "study" / "universal" / f"seed{seed}" / "episodes.nc"))
-              for seed in (1, 2)}
+    scores = {seed: seed_scores(load_netcdf(STUDY / "universal" / f"seed{seed}" / "episodes.nc")) for seed in (1, 2)}
     assert scores[2]["all"] > scores[1]["all"] and 0 < scores[1]["all"] < 1

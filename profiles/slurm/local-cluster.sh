@@ -24,7 +24,8 @@ install_packages() {
   if [ "$(id -u)" != 0 ]; then echo "local-cluster: ${missing[*]} missing, and installing them needs root" >&2; exit 3; fi
   export DEBIAN_FRONTEND=noninteractive
   apt-get install -y -q slurm-wlm slurmctld slurmd munge > "$DIR/apt.log" 2>&1 ||
-    { apt-get update -q >> "$DIR/apt.log" 2>&1 && apt-get install -y -q slurm-wlm slurmctld slurmd munge >> "$DIR/apt.log" 2>&1; }
+    { apt-get update -q >> "$DIR/apt.log" 2>&1 && apt-get install -y -q slurm-wlm slurmctld slurmd munge >> "$DIR/apt.log" 2>&1; } ||
+    { echo "local-cluster: apt-get could not install slurm-wlm, slurmctld, slurmd and munge (its log: $DIR/apt.log)" >&2; exit 4; }
 }
 
 write_conf() {

@@ -28,17 +28,40 @@ def config_hash(config: Mapping[str, Any]) -> str:
     return hashlib.sha256(canonical_json(config).encode()).hexdigest()[:16]
 
 
+# where the committed results live: writing them (shipping a policy, a card, a table) leaves the code as it was
+RESULT_PATHS = ("docs", "models", "benchmarks/results", "tests/data")
+
+
 def git_commit() -> str:
-    """Commit of the source tree (suffix ``-dirty`` with local changes), or ``unknown``."""
+    """Commit of the code that runs: suffix ``-dirty`` where a tracked file outside the committed results
+    (:data:`RESULT_PATHS`) has local changes, or ``unknown`` outside a git checkout."""
     here = Path(__file__).resolve().parent
+    code = [":(top)", *(f":(top,exclude){path}" for path in RESULT_PATHS)]
     try:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
                                 text=True, timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", *code], cwd=here,
                                capture_output=True, text=True, timeout=10, check=True).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     return f"{commit}-dirty" if dirty else commit
+
+
+def repo_relative(path: str | os.PathLike) -> str:
+    """``path`` as committed provenance names it: relative to the repository's root where it lies inside it
+    (never this machine's absolute path), else relative to the working directory, else its name alone.
+
+    Args:
+        path: a file or folder.
+
+    Returns:
+        the POSIX path.
+    """
+    here = Path(path).resolve()
+    for root in (Path(__file__).resolve().parents[2], Path.cwd()):  # src/bubblerep/io.py: the checkout's root
+        if here.is_relative_to(root):
+            return here.relative_to(root).as_posix()
+    return here.name
 
 
 def provenance(title: str, config: Mapping[str, Any], seed: int | None = None) -> dict[str, Any]:

@@ -24,6 +24,7 @@ import numpy as np
 import torch
 import xarray as xr
 
+from ..bookkeeping.run_record import machine_label
 from ..io import atomic_path, cf
 from ..params import ParameterError
 from ..progress import progress_bar
@@ -96,6 +97,7 @@ class TrainingLog:
     seconds: dict[str, float] = field(default_factory=lambda: {
         "simulation": 0.0, "updates": 0.0, "evaluation": 0.0, "other": 0.0})
     eval_radii_um: tuple[float, ...] = ()  # training.eval_radii_um: then evals also holds _BY_RADIUS's name
+    trained_on: list[str] = field(default_factory=list)  # each machine that trained it (CPU, torch kernels), in order
 
     def add(self, **values) -> None:
         for key, value in values.items():
@@ -156,7 +158,8 @@ def log_dataset(log: TrainingLog) -> xr.Dataset:
                 "component": ("component", ["pa0", "pa1"], {"long_name": "pressure-amplitude component"}),
                 **coords},
         attrs={f"seconds_{k}": v for k, v in log.seconds.items()}
-        | {f"fraction_{k}": v / total for k, v in log.seconds.items()},
+        | {f"fraction_{k}": v / total for k, v in log.seconds.items()}
+        | ({"trained_on": " then ".join(log.trained_on)} if log.trained_on else {}),
     )
 
 
@@ -381,6 +384,10 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
         state.log.eval_radii_um = tuple(settings.eval_radii_um)
     else:
         state = _restore(Checkpoint.load(resume, device), agent, buffer, rng, env)
+    # training rounds by the CPU's kernels: a job resumed elsewhere names both (a checkpoint older than the field
+    # has none)
+    here, machines = machine_label(), list(getattr(state.log, "trained_on", []))
+    state.log.trained_on = machines if here in machines else [*machines, here]
 
     def save(path):
         Checkpoint(agent=agent.state_dict(), buffer=buffer.state_dict(), rng=rng.bit_generator.state,

@@ -126,7 +126,7 @@ def ensemble_chosen(logs: dict[int, Any], policies: dict[int, Path], run: str, s
 
 
 def ship_finished(jobs) -> int:
-    """Ship every finished training job of ``jobs`` not shipped yet (:func:`ship_job`, trained on this machine).
+    """Ship every finished training job of ``jobs`` not shipped yet (:func:`ship_job`).
 
     Args:
         jobs: (its results folder, where to ship it, whether with its policy and card) per job.
@@ -134,40 +134,31 @@ def ship_finished(jobs) -> int:
     Returns:
         how many were newly shipped.
     """
-    trained_on, shipped = trained_here(), 0
+    shipped = 0
     for source, target, with_policy in jobs:
         if not ((source / "log.nc").is_file() and (source / "policy.pt").is_file()):
             continue  # not finished
         if (target / "episodes.nc").is_file():
             continue  # shipped already: a finished job's log does not change
-        ship_job(source, target, trained_on, with_policy)
+        ship_job(source, target, with_policy)
         shipped += 1
         print(f"shipped {source} -> {target}")
     return shipped
 
 
-def trained_here() -> str:
-    """What a run trained on this machine is a draw of: training rounds differently on another CPU's kernels
-    (torch dispatches by instruction set), so the shipped files say which (the machine that ships is the one
-    that trained)."""
-    import torch
-
-    from ..bookkeeping.run_record import machine
-
-    return f"{machine()['cpu']}; torch CPU capability {torch.backends.cpu.get_cpu_capability()}"
-
-
-def ship_job(source: Path, target: Path, trained_on: str, with_policy: bool = True) -> None:
-    """Ship a finished training job to commit: its per-episode log (``episodes.nc``, with ``trained_on``) and, with
-    ``with_policy``, its policy and card."""
+def ship_job(source: Path, target: Path, with_policy: bool = True) -> None:
+    """Ship a finished training job to commit: its per-episode log (``episodes.nc``, with ``trained_on``: the
+    machines its log names, or for a log older than that record this one) and, with ``with_policy``, its policy
+    and card."""
     import shutil
 
     from ..agents.policy_card import policy_card
+    from ..bookkeeping.run_record import machine_label
     from ..experiments.sweep_statistics import episode_log
     from ..io import atomic_path, git_commit, load_netcdf, write_netcdf, write_text
 
     log = load_netcdf(source / "log.nc")
-    log.attrs["trained_on"] = trained_on
+    trained_on = log.attrs.setdefault("trained_on", machine_label())
     write_netcdf(episode_log(log), target / "episodes.nc", compress=True)
     if with_policy:
         with atomic_path(target / "policy.pt", suffix=".pt") as tmp:

@@ -44,17 +44,16 @@ def _claims(args: argparse.Namespace) -> int:
 
 
 def _run_record(args: argparse.Namespace) -> int:
-    import json
-
     from ..bookkeeping.run_record import run_recorded
-    from ..io import write_text
 
     command = args.command[1:] if args.command[:1] == ["--"] else args.command
     if not command:
         raise ParameterError("run-record needs a command after --, e.g. -- snakemake --cores 2 all")
-    record = run_recorded(command, args.log)
-    path = write_text(args.out, json.dumps(record, indent=1) + "\n")
-    print(f"wrote {path}: {record['wall_seconds']} s, exit {record['exit_code']}")
+    record = run_recorded(command, args.log, args.out)
+    segment = record["segments"][-1]
+    print(f"wrote {args.out}: segment {len(record['segments'])} {segment['wall_seconds']} s ({segment['state']}, "
+          f"{segment['jobs_finished']} jobs finished), the run {record['wall_seconds']} s over "
+          f"{len(record['segments'])} segment(s)")
     return record["exit_code"]
 
 
@@ -91,14 +90,17 @@ def register(stages) -> None:
     st.set_defaults(func=_stage_times)
 
     rr = stages.add_parser("run-record", help="run a command (the paper run) and write its record as JSON",
-                           description="Runs the command after --, shows and logs its output, then writes a JSON "
-                                       "record: the command, the commit, start and end (UTC), wall seconds, exit "
-                                       "code, cores (its --cores), jobs (Snakemake's count) and the machine (CPU, "
-                                       "cores, memory, OS). The exit code is the command's.",
+                           description="Runs the command after --, shows its output and appends it to the log, "
+                                       "and keeps a JSON record as it goes (at every finished job): the command, "
+                                       "the commit, and one segment per start (start and end in UTC, wall seconds, "
+                                       "the CPU and torch's kernel capability, jobs finished, core-minutes, CPU "
+                                       "minutes, exit code), with the run's sums. Run it again on the same record "
+                                       "to resume a stopped run (the same commit only; a segment left open was "
+                                       "lost with its machine). The exit code is the command's.",
                            epilog="example: bubblerep run-record --out docs/paper_run.json --log logs/paper_run.log "
                                   "-- snakemake --cores 2 all")
-    rr.add_argument("--out", required=True, metavar="FILE.json", help="the record")
-    rr.add_argument("--log", required=True, metavar="FILE.log", help="the command's output, as shown")
+    rr.add_argument("--out", required=True, metavar="FILE.json", help="the record: created, or resumed")
+    rr.add_argument("--log", required=True, metavar="FILE.log", help="the command's output, as shown (appended)")
     rr.add_argument("command", nargs=argparse.REMAINDER, help="-- then the command line")
     rr.set_defaults(func=_run_record)
 

@@ -49,7 +49,7 @@ def _scores(cfg, scores_dir: Path) -> dict[int, tuple[float, float]]:
 
 def _summary(args: argparse.Namespace) -> int:
     from ..experiments.sweep_statistics import markdown_tables, statistics_dataset, tables
-    from ..io import write_text
+    from ..io import repo_relative, write_text
 
     raw, cfg = load_config(args)
     st = cfg.sweep_statistics
@@ -64,7 +64,7 @@ def _summary(args: argparse.Namespace) -> int:
     ds = statistics_dataset(_logs(raw, cfg, Path(args.runs), args.log_name), _scores(cfg, Path(args.scores)),
                             selected, alpha=cfg.figures.ema_alpha, confidence=st.confidence,
                             resamples=st.bootstrap_resamples, seed=st.bootstrap_seed, curve_points=st.curve_points)
-    ds.attrs["runs_from"] = f"{st.runs_from}: {args.runs}"
+    ds.attrs["runs_from"] = f"{st.runs_from}: {repo_relative(args.runs)}"  # no machine's path in a committed file
     print(f"wrote {write_dataset(ds, args.out, 'Training sweep on many seeds', raw)}")
     frames = tables(ds)
     for name, frame in frames.items():
