@@ -6,6 +6,7 @@
 #   snakemake --cores 2 robustness                   the policies under domain randomisation
 #   snakemake --cores 2 chaos_figure                 the predictability horizon (docs: Chaos and reproducibility)
 #   snakemake --cores 2 all --configfile config/quick.yaml   the same DAG in minutes
+#   snakemake --cores 2 all publish                  then the run into docs/ and models/ (docs: The paper run)
 from snakemake.utils import min_version, validate
 
 from bubblerep.config import validate_config
@@ -54,3 +55,7 @@ rule all:
         rules.chaos_figure.output,
         rules.robustness.output,
         rules.claims.output,
+
+
+# publish: after all, everything docs/ and models/ take from the run (workflow/rules/publish.smk)
+include: "workflow/rules/publish.smk"

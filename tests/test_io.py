@@ -52,7 +52,7 @@ def test_written_files_respect_the_umask(tmp_path):
         assert (tmp_path / name).stat().st_mode & 0o777 == 0o644  # readable by others, as open() would make it
 
 
-def test_the_commit_is_dirty_only_where_code_changed_not_the_committed_results(tmp_path, monkeypatch):
+def test_the_commit_is_the_codes_and_dirty_only_where_code_changed_not_the_results(tmp_path, monkeypatch):
     import subprocess
 
     from bubblerep.io import RESULT_PATHS, git_commit
@@ -72,6 +72,9 @@ def test_the_commit_is_dirty_only_where_code_changed_not_the_committed_results(t
     for path in RESULT_PATHS:  # a policy shipped, a table written: the code is the commit's
         (repo / path / "result.txt").write_text("two\n")
     assert git_commit() == clean
+    subprocess.run(["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qam", "r"],
+                   check=True)
+    assert git_commit() == clean  # a commit of results alone: the code is still the first commit's
     (repo / "src" / "code.py").write_text("two\n")
     assert git_commit() == clean + "-dirty"
 

@@ -28,20 +28,26 @@ def config_hash(config: Mapping[str, Any]) -> str:
     return hashlib.sha256(canonical_json(config).encode()).hexdigest()[:16]
 
 
-# where the committed results live: writing them (shipping a policy, a card, a table) leaves the code as it was
-RESULT_PATHS = ("docs", "models", "benchmarks/results", "tests/data")
+# where the committed results live (and a stopped run's saved state, runs/): writing them (shipping a policy, a
+# card, a table) leaves the code as it was
+RESULT_PATHS = ("docs", "models", "benchmarks/results", "tests/data", "runs")
 
 
 def git_commit() -> str:
-    """Commit of the code that runs: suffix ``-dirty`` where a tracked file outside the committed results
-    (:data:`RESULT_PATHS`) has local changes, or ``unknown`` outside a git checkout."""
+    """Commit of the code that runs: the last commit that changed a file outside the committed results
+    (:data:`RESULT_PATHS`; a commit of results alone changes no code), suffix ``-dirty`` where such a file has
+    local changes, or ``unknown`` outside a git checkout."""
     here = Path(__file__).resolve().parent
-    code = [":(top)", *(f":(top,exclude){path}" for path in RESULT_PATHS)]
+    code = ["--", ":(top)", *(f":(top,exclude){path}" for path in RESULT_PATHS)]
+
+    def git(*args):
+        return subprocess.run(["git", *args], cwd=here, capture_output=True, text=True, timeout=10,
+                              check=True).stdout.strip()
+
     try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
-                                text=True, timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", *code], cwd=here,
-                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+        # a shallow clone may not hold the commit that changed the code last: then HEAD
+        commit = git("log", "-1", "--format=%H", "HEAD", *code) or git("rev-parse", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no", *code)
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     return f"{commit}-dirty" if dirty else commit

@@ -1,4 +1,5 @@
-"""The run's report: ``stage-times``, ``claims``, ``run-record`` (the whole run's record) and ``cluster-record``."""
+"""The run's report: ``stage-times``, ``claims``, ``run-record`` (the whole run's record), ``run-state`` (a
+stopped run kept and put back), ``publish`` and ``cluster-record``."""
 
 from __future__ import annotations
 
@@ -57,6 +58,30 @@ def _run_record(args: argparse.Namespace) -> int:
     return record["exit_code"]
 
 
+def _publish(args: argparse.Namespace) -> int:
+    from ..experiments.publish import publish
+
+    log = Path(args.root) / "docs" / f"{args.run}_run.log"
+    written = publish(args.run, args.root, log if log.is_file() else None, args.cores)
+    print(f"published {len(written)} files from results/{args.run}, figures/{args.run} and logs/{args.run} "
+          f"into {args.root}/docs and {args.root}/models" + ("" if log.is_file() else f" (no {log}: no packing)"))
+    return 0
+
+
+def _run_state(args: argparse.Namespace) -> int:
+    from ..bookkeeping.run_state import restore_state, save_state
+
+    folder = args.state or str(Path(args.root) / "runs" / args.run)
+    if args.state_action == "save":
+        manifest = save_state(args.run, args.root, folder)
+        print(f"saved the finished part of run {args.run} to {folder} ({manifest}): commit that folder")
+    else:
+        restored = restore_state(args.run, args.root, folder)
+        print(f"restored {restored} files of run {args.run} from {folder}" if restored
+              else f"no saved state in {folder}: the run starts from nothing")
+    return 0
+
+
 def _cluster_record(args: argparse.Namespace) -> int:
     from ..bookkeeping.cluster_record import cluster_jobs, record_markdown, wall_seconds
     from ..bookkeeping.stage_times import read_benchmarks
@@ -70,6 +95,48 @@ def _cluster_record(args: argparse.Namespace) -> int:
     else:
         print(text, end="")
     return 0
+
+
+def _register_run(stages) -> None:
+    """The whole run's commands: run-record, run-state, publish."""
+    rr = stages.add_parser("run-record", help="run a command (the paper run) and write its record as JSON",
+                           description="Runs the command after --, shows its output and appends it to the log, "
+                                       "and keeps a JSON record as it goes (at every finished job): the command, "
+                                       "the commit, and one segment per start (start and end in UTC, wall seconds, "
+                                       "the CPU and torch's kernel capability, jobs finished, core-minutes, CPU "
+                                       "minutes, exit code), with the run's sums. Run it again on the same record "
+                                       "to resume a stopped run (the same commit only; a segment left open was "
+                                       "lost with its machine). The exit code is the command's.",
+                           epilog="example: bubblerep run-record --out docs/paper_run.json --log logs/paper_run.log "
+                                  "-- snakemake --cores 2 all")
+    rr.add_argument("--out", required=True, metavar="FILE.json", help="the record: created, or resumed")
+    rr.add_argument("--log", required=True, metavar="FILE.log", help="the command's output, as shown (appended)")
+    rr.add_argument("command", nargs=argparse.REMAINDER, help="-- then the command line")
+    rr.set_defaults(func=_run_record)
+
+    pub = stages.add_parser("publish", help="a finished run into docs/ and models/ (what snakemake publish runs)",
+                            description="Copies the run's figures, tables and claims into docs/, its benchmark "
+                                        "files into docs/stage_times/ with their tables in docs/stage_times.md "
+                                        "(the packing too, from docs/RUN_run.log, where run-record keeps the run's "
+                                        "output), and writes the cards of the policies it trained into models/.",
+                            epilog="example: bubblerep publish --run paper   (after snakemake --cores 2 all)")
+    pub.add_argument("--run", required=True, metavar="NAME", help="the run's name (run_name: paper, quick, ...)")
+    pub.add_argument("--root", default=".", metavar="DIR", help="the run's working directory (default: here)")
+    pub.add_argument("--cores", type=int, default=2, metavar="N", help="the run's --cores (default 2)")
+    pub.set_defaults(func=_publish)
+
+    state = stages.add_parser(
+        "run-state", help="a stopped run's finished part kept in the repository (save), and put back (restore)",
+        description="save: copies what the run finished (results/RUN, figures/RUN, logs/RUN, no output Snakemake "
+                    "marks incomplete, the checkpoints of training jobs not yet finished) with Snakemake's record "
+                    "of each output and their modification times into runs/RUN/, to commit at a stop. restore: "
+                    "puts it back on a fresh clone, so that Snakemake runs only the rest.",
+        epilog="example: bubblerep run-state save --run paper   (at a stop; then git add runs/paper)")
+    state.add_argument("state_action", choices=("save", "restore"), metavar="save|restore")
+    state.add_argument("--run", required=True, metavar="NAME", help="the run's name (run_name)")
+    state.add_argument("--root", default=".", metavar="DIR", help="the run's working directory (default: here)")
+    state.add_argument("--state", metavar="DIR", help="the state folder (default: ROOT/runs/NAME)")
+    state.set_defaults(func=_run_state)
 
 
 def register(stages) -> None:
@@ -89,20 +156,7 @@ def register(stages) -> None:
     st.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
     st.set_defaults(func=_stage_times)
 
-    rr = stages.add_parser("run-record", help="run a command (the paper run) and write its record as JSON",
-                           description="Runs the command after --, shows its output and appends it to the log, "
-                                       "and keeps a JSON record as it goes (at every finished job): the command, "
-                                       "the commit, and one segment per start (start and end in UTC, wall seconds, "
-                                       "the CPU and torch's kernel capability, jobs finished, core-minutes, CPU "
-                                       "minutes, exit code), with the run's sums. Run it again on the same record "
-                                       "to resume a stopped run (the same commit only; a segment left open was "
-                                       "lost with its machine). The exit code is the command's.",
-                           epilog="example: bubblerep run-record --out docs/paper_run.json --log logs/paper_run.log "
-                                  "-- snakemake --cores 2 all")
-    rr.add_argument("--out", required=True, metavar="FILE.json", help="the record: created, or resumed")
-    rr.add_argument("--log", required=True, metavar="FILE.log", help="the command's output, as shown (appended)")
-    rr.add_argument("command", nargs=argparse.REMAINDER, help="-- then the command line")
-    rr.set_defaults(func=_run_record)
+    _register_run(stages)
 
     cr = stages.add_parser("cluster-record", help="a run on SLURM: each job's id, state, time, resources asked, used",
                            description="Joins the run's Snakemake log (which job went to which SLURM job, and when), "

@@ -1,0 +1,173 @@
+"""Publishing a run: everything ``docs/``, ``models/`` and the README take from it, written in one step
+(``snakemake publish``, after ``all``).
+
+From the run's ``results/RUN``, ``figures/RUN`` and ``logs/RUN`` it copies the figures, the tables and the
+claims (:data:`COPIED`) and the rules' benchmark files, writes the stage-time tables (with the packing, from
+the run's own log where ``run-record`` keeps one) and the cards of the policies the run trained (the
+case-study policy and each seed of its network, and the robust policy where the run trained it). The report
+(``snakemake --report``) is the rule's second command; ``run-record`` writes the run's record and log into
+``docs/`` itself as the run goes (``docs/RUN_run.json``, ``docs/RUN_run.log``: the log the packing is read from).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import shutil
+from pathlib import Path
+
+from ..bookkeeping.stage_times import SUFFIX, markdown_table, read_benchmarks
+from ..io import git_commit, load_netcdf, write_text
+
+# (source under the run's folders, its place under the publishing root); {run} is the run's name
+COPIED = (
+    ("figures/{run}/*.png", "docs/figures"),
+    ("figures/{run}/*.pdf", "docs/figures"),
+    ("results/{run}/claims.csv", "docs"),
+    ("results/{run}/claims.md", "docs"),
+    ("results/{run}/train/summary.*", "docs/sweep"),
+    ("results/{run}/evaluate/controllers.*", "docs/evaluate"),
+    ("results/{run}/velocity_maps/summary.*", "docs/velocity_maps"),
+    ("results/{run}/robustness/summary.*", "docs/robustness"),
+    ("results/{run}/universal/radius_study.*", "docs/universal"),
+    ("results/{run}/universal/universal.nc", "docs/universal"),
+)
+STAGE_TIMES = "docs/stage_times"
+
+
+def copied_files(run: str, root: Path) -> list[tuple[Path, Path]]:
+    """The run's files :data:`COPIED` names that exist, each with its destination.
+
+    Args:
+        run: the run's name (``run_name``: paper, quick, ...).
+        root: the working directory the run wrote under, and the one published into.
+
+    Returns:
+        (source, destination) pairs, sorted.
+    """
+    pairs = []
+    for pattern, folder in COPIED:
+        pairs += [(path, root / folder / path.name) for path in sorted(root.glob(pattern.format(run=run)))]
+    return pairs
+
+
+def _copy(source: Path, target: Path) -> Path:
+    target.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(source, target)
+    return target
+
+
+def publish_benchmarks(run: str, root: Path) -> list[Path]:
+    """The rules' benchmark files of the run, under :data:`STAGE_TIMES` (the folder emptied first: a run's own).
+
+    Args:
+        run: the run's name.
+        root: the working directory.
+
+    Returns:
+        the files written.
+    """
+    logs, target = root / "logs" / run, root / STAGE_TIMES
+    shutil.rmtree(target, ignore_errors=True)
+    return [_copy(path, target / path.relative_to(logs)) for path in sorted(logs.rglob(f"*{SUFFIX}"))]
+
+
+def stage_times_markdown(root: Path, run_log: Path | None, cores: int) -> str:
+    """The stage-time tables of the published benchmark files, with the packing where the run's log is given.
+
+    Args:
+        root: the publishing root (its :data:`STAGE_TIMES`).
+        run_log: the run's Snakemake log (``run-record --log``), or None.
+        cores: the run's ``--cores``.
+
+    Returns:
+        the Markdown (``docs/stage_times.md``).
+    """
+    rows = read_benchmarks(root / STAGE_TIMES)
+    text = markdown_table(rows)
+    if run_log is not None and run_log.is_file():
+        from ..bookkeeping.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+
+        text += "\nPacking:\n\n" + packing_table(packing_summary(attach_cpu_times(read_schedule(run_log), rows),
+                                                                 cores))
+    return text
+
+
+def _grid_of(path: Path) -> dict:
+    from .evaluation_map import map_summary
+
+    return dataclasses.asdict(map_summary(load_netcdf(path)))
+
+
+def _nominal_grid(robustness_nc: Path, policy: str) -> dict:
+    """A policy's grid score from the robustness stage's exact-model condition (the same grid of (x0, x_T) and
+    step limit a ``policy grid`` plays)."""
+    ds = load_netcdf(robustness_nc)
+    row = ds.sel(policy=policy).isel(condition=list(ds.perturbation.values).index("nominal"))
+    return {"points": int(ds.attrs["grid_points"]), "max_steps": int(ds.attrs["max_steps"]),
+            "success_rate": float(row.success), "mean_steps_to_target": float(row.mean_steps)}
+
+
+def _write_card(policy: Path, log: Path, grid: dict, out: Path, robustness_csv: Path | None = None,
+                robustness_policy: str | None = None) -> Path:
+    from ..agents.policy_card import policy_card, robustness_scores
+
+    _copy(policy, out.with_suffix(".pt"))
+    card = policy_card(out.with_suffix(".pt"), load_netcdf(log), grid, git_commit())
+    if robustness_csv is not None:
+        card["robustness_evaluation"] = robustness_scores(robustness_csv, robustness_policy)
+    return write_text(out, json.dumps(card, indent=1) + "\n")
+
+
+def publish_cards(run: str, root: Path) -> list[Path]:
+    """The cards (and copies) of the policies the run trained, into ``models/``: the case-study policy
+    (scored on the evaluation map) and every seed of its network (on its final grid), and the robust
+    policy (on the robustness stage's exact-model grid, with every condition) where it was trained.
+
+    Args:
+        run: the run's name.
+        root: the working directory.
+
+    Returns:
+        the cards written (a policy the run took from ``models/`` is left as it is).
+    """
+    results, models = root / "results" / run, root / "models"
+    written = []
+    chosen = json.loads((results / "case_study" / "policy.json").read_text())
+    if chosen["source"] == "trained":
+        seeds = sorted(p.parent for p in (results / "train" / chosen["run"]).glob("seed*/grid.nc"))
+        for seed in seeds:
+            written.append(_write_card(seed / "policy.pt", seed / "log.nc", _grid_of(seed / "grid.nc"),
+                                       models / f"case_study_{seed.name}.json"))
+        job = results / "train" / chosen["run"] / f"seed{chosen['seed']}"
+        written.append(_write_card(results / "case_study" / "policy.pt", job / "log.nc",
+                                   _grid_of(results / "evaluate" / "map_policy.nc"), models / "case_study_policy.json"))
+    robust = results / "robust" / "policy.json"
+    if robust.is_file() and json.loads(robust.read_text())["source"] == "trained":
+        chosen = json.loads(robust.read_text())
+        job = results / "robustness" / chosen["run"] / f"seed{chosen['seed']}"
+        stage = results / "robustness"
+        written.append(_write_card(results / "robust" / "policy.pt", job / "log.nc",
+                                   _nominal_grid(stage / "robustness.nc", "robust"), models / "robust_policy.json",
+                                   stage / "summary.csv", "robust"))
+    return written
+
+
+def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None, cores: int = 2) -> list[Path]:
+    """Publish the run: the copies, the benchmark files, the stage-time tables and the cards.
+
+    Args:
+        run: the run's name.
+        root: the working directory the run wrote under (the repository's root for the paper run).
+        run_log: the run's Snakemake log, for the packing (None: the tables without it).
+        cores: the run's ``--cores``.
+
+    Returns:
+        every file written.
+    """
+    root = Path(root)
+    written = [_copy(source, target) for source, target in copied_files(run, root)]
+    written += publish_benchmarks(run, root)
+    written.append(write_text(root / "docs" / "stage_times.md",
+                              stage_times_markdown(root, Path(run_log) if run_log else None, cores)))
+    return written + publish_cards(run, root)

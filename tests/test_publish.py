@@ -1,0 +1,72 @@
+"""`snakemake publish` on the tiny run: it writes, in one step, every file of the kind the committed paper run
+put in docs/ and models/ (the ones the page tests compare), copies equal to the run's own, and runs nothing
+else."""
+
+import hashlib
+import json
+import re
+import shutil
+
+import pytest
+from test_pipeline import ROOT, TINY, snakemake
+
+pytestmark = pytest.mark.slow
+
+# what the committed tree holds from the paper run, by the names the pages and their tests read
+TABLES = ["docs/claims.csv", "docs/claims.md", "docs/sweep/summary.csv", "docs/sweep/summary.md",
+          "docs/evaluate/controllers.csv", "docs/evaluate/controllers.md", "docs/velocity_maps/summary.csv",
+          "docs/velocity_maps/summary.md", "docs/robustness/summary.csv", "docs/robustness/summary.md",
+          "docs/stage_times.md", "docs/report.html"]
+CARDS = ["case_study_policy", "case_study_seed1", "case_study_seed2", "robust_policy"]
+
+
+@pytest.fixture(scope="module")
+def published(tiny_run, tmp_path_factory):
+    work = tmp_path_factory.mktemp("publish") / "run"
+    shutil.copytree(tiny_run, work, symlinks=True)  # the run's files with their times: only publish is to run
+    proc = snakemake(work, TINY, "publish")
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    return work, proc.stdout + proc.stderr
+
+
+def test_publish_runs_nothing_but_itself(published):
+    _, log = published
+    assert set(re.findall(r"\(Rule: (\w+)\)", log)) == {"publish"}
+
+
+def test_publish_writes_every_table_the_pages_read_and_the_run_made(published):
+    work, _ = published
+    missing = [name for name in TABLES if not (work / name).is_file()]
+    assert not missing
+    assert (work / "docs/claims.csv").read_bytes() == (work / "results/tiny/claims.csv").read_bytes()
+    assert "Per stage:" in (work / "docs/stage_times.md").read_text()
+    assert "<html" in (work / "docs/report.html").read_text()[:2000].lower()
+    committed_kinds = {p.relative_to(ROOT / "docs" / "stage_times").parts[0] for p in
+                       (ROOT / "docs" / "stage_times").iterdir()}
+    published_kinds = {p.name for p in (work / "docs" / "stage_times").iterdir()}
+    assert committed_kinds <= published_kinds  # every stage the paper run timed, the tiny run's too
+
+
+def test_publish_copies_every_figure_of_the_run(published):
+    work, _ = published
+    figures = sorted(p.name for p in (work / "figures" / "tiny").iterdir())
+    assert figures and all((work / "docs" / "figures" / name).read_bytes() ==
+                           (work / "figures" / "tiny" / name).read_bytes() for name in figures)
+    committed = {p.name for p in (ROOT / "docs" / "figures").iterdir()}
+    assert {"fig1_linear_theory.png", "fig6_case_study.png", "fig7_velocity_maps.png"} <= committed & set(figures)
+
+
+def test_publish_writes_a_card_beside_each_policy_the_run_trained(published):
+    work, _ = published
+    chosen = json.loads((work / "results/tiny/case_study/policy.json").read_text())
+    for name in CARDS:
+        card = json.loads((work / "models" / f"{name}.json").read_text())
+        policy = (work / "models" / f"{name}.pt").read_bytes()
+        assert card["policy_sha256"] == hashlib.sha256(policy).hexdigest() and card["grid_evaluation"]
+    case = json.loads((work / "models/case_study_policy.json").read_text())
+    assert case["config"]["training"]["seed"] == chosen["seed"]
+    shipped = (work / "models/case_study_policy.pt").read_bytes()
+    assert shipped == (work / "results/tiny/case_study/policy.pt").read_bytes()
+    robust = json.loads((work / "models/robust_policy.json").read_text())
+    assert {r["perturbation"] for r in robust["robustness_evaluation"]} >= {"nominal", "combined"}
+    assert not (work / "models" / "universal_policy.json").exists()  # the tiny run took it from models/

@@ -1,0 +1,24 @@
+# Publishing a finished run (target: publish, after all; docs "The paper run"): everything docs/, models/ and
+# the README take from the run, written into this working directory's docs/ and models/ by `bubblerep publish`
+# (the figures, tables and claims; the benchmark files and the stage-time tables, with the packing from
+# docs/{run_name}_run.log where run-record keeps the run's output; the cards of the policies it trained), then
+# the report (snakemake --report docs/report.html, on the config this run resolved). No output files: a
+# target that runs each time it is asked for.
+
+rule publish:
+    message:
+        "Publishing the run into docs/ and models/: figures, tables, claims, stage times, cards, the report"
+    input:
+        rules.all.input,
+    localrule: True
+    params:
+        config_file=f"{LOGS}/publish_config.yaml",
+    log:
+        logs("publish"),
+    run:
+        import yaml
+
+        Path(params.config_file).write_text(yaml.safe_dump(dict(config), sort_keys=True))
+        shell("{BUBBLEREP} publish --run {SETTINGS.run_name} --cores {workflow.cores} > {log} 2>&1")
+        shell('"{sys.executable}" -m snakemake --snakefile {workflow.main_snakefile:q} --configfile '
+              "{params.config_file:q} --report docs/report.html --nolock >> {log} 2>&1")
