@@ -75,3 +75,23 @@ def test_command_appends_the_packing_and_refuses_a_bad_log(run, capsys):
     assert "| … with no job on the core (the order of jobs) | 1.0 |" in out
     not_a_log = run / "logs" / "train" / "a.benchmark.tsv"
     assert main(["stage-times", "--logs", str(run / "logs"), "--schedule", str(not_a_log)]) == 2
+
+
+def test_a_run_of_two_segments_is_packed_per_segment_and_the_cut_work_is_waste(run):
+    """Segment 1: job 1 runs 00:00-00:40 and is cut there (the stop); segment 2, an hour later: job 1 again,
+    00:00-01:40, beside job 2 (00:00-00:40)."""
+    from bubblerep.bookkeeping.packing import read_segments, run_packing
+
+    log = ["# run-record: segment 1 started 2026-12-17T10:00:00+00:00 on CPU A (AVX2)",
+           *start("00:00", "train", 1, "train/a"), "[Thu Dec 17 10:00:40 2026]", "Terminating processes",
+           "# run-record: segment 2 started 2026-12-17T11:00:00+00:00 on CPU B (AVX512)",
+           *start("00:00", "train", 1, "train/a"), *start("00:00", "train", 2, "train/b"),
+           *finish("00:40", "train", 2), *finish("01:40", "train", 1)]
+    (run / "segments.log").write_text("\n".join(log) + "\n")
+    first, second = read_segments(run / "segments.log")
+    assert [(j.jobid, j.end_s, j.cut) for j in first] == [(1, 40.0, True)]
+    s = run_packing(run / "segments.log", read_benchmarks(run / "logs"), cores=2)
+    assert s["segments"] == 2 and s["wall_s"] == 140.0  # 40 + 100 s: the hour between is no one's
+    assert s["core_s"] == 133.0  # 95 + 38: the cut job's 40 s show no CPU time (its benchmark is the rerun's)
+    assert s["idle_core_s"] == pytest.approx(2 * 140 - 133)  # the cut work among it
+    assert "summed over its 2 segments" in packing_table(s)

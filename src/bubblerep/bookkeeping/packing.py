@@ -14,6 +14,10 @@ cores:
   - *held, not computing*: core-time a job held (threads × its wall time) without computing on it
     (a two-thread stage's serial parts, a job's start-up), which only the job itself can win back;
 - the longest stretch with a core free, and when it began: where the order of jobs lost most.
+
+A run of several starts (``bubblerep run-record`` appends a ``# run-record: segment N started`` line to its log
+at each) is packed segment by segment and summed: the time between two segments (no machine) is no one's,
+and a job a stop cut is core-time held without a result, restarted work counted as waste.
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ _STAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
 _START = re.compile(r"^(?:local)?rule (\w+):$")
 _FINISH = re.compile(r"^Finished jobid: (\d+) \(Rule: (\w+)\)$")
 _FIELD = re.compile(r"^\s+(\w+): (.*)$")
+_SEGMENT = re.compile(r"^# run-record: segment \d+ started")
 
 
 @dataclass
@@ -42,23 +47,55 @@ class ScheduledJob:
     start_s: float
     end_s: float = float("nan")
     cpu_seconds: float = 0.0
+    cut: bool = False  # a stop ended it (end_s: the segment's last time seen); its work is redone later
 
 
-def read_schedule(log_path: str | Path) -> list[ScheduledJob]:
-    """Every job of a Snakemake log with its start, finish and threads, in start order.
+def read_segments(log_path: str | Path) -> list[list[ScheduledJob]]:
+    """Every job of a Snakemake log with its start, finish and threads, in start order, per segment of the
+    run (one for a log of one start); times in seconds from the segment's first start.
 
     Args:
         log_path: the run's log (Snakemake's output, as ``bubblerep run-record --log`` keeps it).
 
     Returns:
-        The jobs that started, ``end_s`` NaN for one that never finished (a killed run).
+        per segment its jobs; a job the segment's end cut is ``cut``, ending at the segment's last time.
 
     Raises:
         ValueError: the log holds no job start.
     """
+    lines = Path(log_path).read_text().splitlines()
+    cuts = [i for i, line in enumerate(lines) if _SEGMENT.match(line)]
+    parts = [lines[a:b] for a, b in zip([0, *cuts], [*cuts, len(lines)])]
+    segments = [jobs for jobs in map(_schedule, parts) if jobs]
+    if not segments:
+        raise ValueError(f"no job start in {log_path}: not a Snakemake log?")
+    return segments
+
+
+def read_schedule(log_path: str | Path) -> list[ScheduledJob]:
+    """The jobs of a log of one start (:func:`read_segments`'s first segment), an unfinished job's ``end_s`` NaN.
+
+    Args:
+        log_path: the run's log.
+
+    Returns:
+        the jobs that started, in start order.
+
+    Raises:
+        ValueError: the log holds no job start.
+    """
+    jobs = read_segments(log_path)[0]
+    for job in jobs:
+        if job.cut:
+            job.end_s, job.cut = float("nan"), False
+    return jobs
+
+
+def _schedule(lines: list[str]) -> list[ScheduledJob]:
+    """One segment's jobs (see :func:`read_segments`)."""
     jobs: dict[int, ScheduledJob] = {}
     stamp = t0 = block = None  # block: the fields of the job start being read
-    for line in [*Path(log_path).read_text().splitlines(), ""]:
+    for line in [*lines, ""]:
         if block is not None and (m := _FIELD.match(line)):
             block[m.group(1)] = m.group(2).strip()
             continue
@@ -74,8 +111,9 @@ def read_schedule(log_path: str | Path) -> list[ScheduledJob]:
             block = {"rule": m.group(1), "start_s": (stamp - t0).total_seconds()}
         elif (m := _FINISH.match(line)) and int(m.group(1)) in jobs:
             jobs[int(m.group(1))].end_s = (stamp - t0).total_seconds()
-    if not jobs:
-        raise ValueError(f"no job start in {log_path}: not a Snakemake log?")
+    for job in jobs.values():
+        if job.end_s != job.end_s:
+            job.end_s, job.cut = (stamp - t0).total_seconds(), True
     return sorted(jobs.values(), key=lambda j: (j.start_s, j.jobid))
 
 
@@ -94,7 +132,7 @@ def attach_cpu_times(jobs: list[ScheduledJob], benchmarks: list[dict]) -> list[S
     """
     by_job = {row["job"]: row["cpu_seconds"] for row in benchmarks}
     for job in jobs:
-        if job.benchmark is None:
+        if job.benchmark is None or job.cut:  # a cut job's benchmark file is its rerun's
             continue
         matches = [cpu for name, cpu in by_job.items() if job.benchmark.endswith(f"/{name}{SUFFIX}")]
         if len(matches) != 1:
@@ -134,9 +172,32 @@ def packing_summary(jobs: list[ScheduledJob], cores: int) -> dict:
         if open_since is not None and t_b - open_since > gap:
             gap, gap_start = t_b - open_since, open_since
     idle = cores * wall - cpu
-    return {"cores": cores, "wall_s": wall, "core_s": cpu, "floor_s": cpu / cores, "ratio": wall * cores / cpu,
+    return {"cores": cores, "wall_s": wall, "core_s": cpu, "floor_s": cpu / cores,
+            "ratio": wall * cores / cpu if cpu else float("inf"),  # a segment of cut jobs alone computed nothing
             "idle_core_s": idle, "no_job_core_s": no_job, "held_idle_core_s": idle - no_job,
             "gap_s": gap, "gap_start_s": gap_start}
+
+
+def run_packing(log_path: str | Path, benchmarks: list[dict], cores: int) -> dict:
+    """The whole run's packing over its segments: each segment packed alone (:func:`packing_summary`, its cut
+    jobs holding their cores to the stop with no CPU time to show), then summed; the longest free stretch is
+    the longest of any segment's.
+
+    Args:
+        log_path: the run's log (:func:`read_segments`).
+        benchmarks: the run's benchmark rows.
+        cores: the run's ``--cores``.
+
+    Returns:
+        :func:`packing_summary`'s keys over the run, and ``segments`` (how many).
+    """
+    parts = [packing_summary(attach_cpu_times(jobs, benchmarks), cores) for jobs in read_segments(log_path)]
+    total = {key: sum(p[key] for p in parts) for key in ("wall_s", "core_s", "idle_core_s", "no_job_core_s",
+                                                         "held_idle_core_s")}
+    longest = max(parts, key=lambda p: p["gap_s"])
+    return {**total, "cores": cores, "floor_s": total["core_s"] / cores,
+            "ratio": total["wall_s"] * cores / total["core_s"], "gap_s": longest["gap_s"],
+            "gap_start_s": longest["gap_start_s"], "segments": len(parts)}
 
 
 def _intervals(jobs: list[ScheduledJob]):
@@ -148,8 +209,9 @@ def _intervals(jobs: list[ScheduledJob]):
 def packing_table(summary: dict) -> str:
     """The packing as a Markdown table (what ``bubblerep stage-times --schedule`` adds)."""
     c = summary["cores"]
+    over = f", summed over its {summary['segments']} segments" if summary.get("segments", 1) > 1 else ""
     rows = [
-        ("wall time (first job's start to last job's end)", minutes_text(summary["wall_s"])),
+        (f"wall time (first job's start to last job's end{over})", minutes_text(summary["wall_s"])),
         ("core-minutes (CPU time of every job)", f"{summary['core_s'] / 60:.1f}"),
         (f"floor on {c} cores (core-minutes / {c})", minutes_text(summary["floor_s"])),
         ("packing ratio (wall time / floor; 1 is perfect)", f"{summary['ratio']:.2f}"),

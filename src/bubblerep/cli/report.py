@@ -18,11 +18,10 @@ def _stage_times(args: argparse.Namespace) -> int:
         raise ParameterError(f"no *.benchmark.tsv under {args.logs}")
     table = markdown_table(rows)
     if args.schedule:
-        from ..bookkeeping.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+        from ..bookkeeping.packing import packing_table, run_packing
 
         try:
-            jobs = attach_cpu_times(read_schedule(args.schedule), rows)
-            table += "\nPacking:\n\n" + packing_table(packing_summary(jobs, args.cores))
+            table += "\nPacking:\n\n" + packing_table(run_packing(args.schedule, rows, args.cores))
         except ValueError as error:
             raise ParameterError(f"--schedule {args.schedule}: {error}") from None
     if args.out:

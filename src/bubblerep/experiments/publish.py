@@ -86,10 +86,9 @@ def stage_times_markdown(root: Path, run_log: Path | None, cores: int) -> str:
     rows = read_benchmarks(root / STAGE_TIMES)
     text = markdown_table(rows)
     if run_log is not None and run_log.is_file():
-        from ..bookkeeping.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+        from ..bookkeeping.packing import packing_table, run_packing
 
-        text += "\nPacking:\n\n" + packing_table(packing_summary(attach_cpu_times(read_schedule(run_log), rows),
-                                                                 cores))
+        text += "\nPacking:\n\n" + packing_table(run_packing(run_log, rows, cores))
     return text
 
 
