@@ -151,9 +151,13 @@ def test_the_budget_figure_draws_each_radius_of_each_seed(tmp_path):
         log = train(env, DDPGSettings(hidden_layers=(4,), batch_size=4), settings, progress=False).log
         log.attrs["config"] = json.dumps({"training": {"seed": seed}})  # what the train command records
         logs.append(log)
-    labels = [line.get_label() for line in universal_budget.plot(logs).axes[0].lines if "seed" in line.get_label()]
-    assert labels == ["$R_0$ = 54 µm, seed 1", "$R_0$ = 66 µm, seed 1", "$R_0$ = 54 µm, seed 2",
-                      "$R_0$ = 66 µm, seed 2"]
+    ax = universal_budget.plot(logs).axes[0]
+    means = {line.get_label(): line.get_ydata() for line in ax.lines if line.get_label().startswith("$R_0$")}
+    assert list(means) == ["$R_0$ = 54 µm", "$R_0$ = 66 µm"]  # one curve per size: the seeds' mean
+    for radius, curve in zip((54.0, 66.0), means.values()):
+        np.testing.assert_allclose(curve, np.mean([log.eval_success_by_radius.sel(eval_radius_um=radius).values
+                                                   for log in logs], axis=0))
+    assert len(ax.lines) == 2 * (2 + 1) + 1  # and each seed's own, thin, per size; the 95 % line
     # what ships beside the committed policy (policy episodes) draws the same figure: no per-step series
     from bubblerep.cli import main
     from bubblerep.io import load_netcdf, write_netcdf

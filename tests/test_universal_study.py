@@ -43,3 +43,15 @@ def test_the_shipped_recipe_logs_score_at_the_screening_budget():
     """The recipe's two shipped seeds, cut at 60 000 steps: seed 2 learned, seed 1 stalled (the universal page)."""
     scores = {seed: seed_scores(load_netcdf(STUDY / "universal" / f"seed{seed}" / "episodes.nc")) for seed in (1, 2)}
     assert scores[2]["all"] > scores[1]["all"] and 0 < scores[1]["all"] < 1
+
+
+def test_the_universal_page_shows_the_studys_tables_as_its_shipped_logs_give_them():
+    from bubblerep.experiments.universal_study import FULL_STEPS, shipped_logs, table_markdown
+
+    page = (ROOT / "docs" / "results" / "universal.md").read_text()
+    screening = screening_table(shipped_logs(STUDY, [RECIPE, "universal_centred", "universal_relu3",
+                                                     "universal_relu3_centred"]))
+    assert pick_variant(screening) == "universal_relu3_centred"
+    assert table_markdown(screening, pick_variant(screening)) in page
+    full = screening_table(shipped_logs(STUDY, [RECIPE, "universal_relu3_centred_120k"]), steps=FULL_STEPS)
+    assert table_markdown(full) in page

@@ -83,6 +83,19 @@ def _radius_summary(args: argparse.Namespace) -> int:
     return 0
 
 
+def _universal_study(args: argparse.Namespace) -> int:
+    from ..experiments.universal_study import (FULL_STEPS, RECIPE, pick_variant, screening_table, shipped_logs,
+                                               table_markdown)
+
+    screening = screening_table(shipped_logs(args.study, [RECIPE, *args.screening]))
+    print(f"The screening (52 500-60 000 steps); the plan's pick: {pick_variant(screening)}\n")
+    print(table_markdown(screening, pick_variant(screening)))
+    if args.full:
+        print("The full budget (112 500-120 000 steps)\n")
+        print(table_markdown(screening_table(shipped_logs(args.study, [RECIPE, args.full]), steps=FULL_STEPS)))
+    return 0
+
+
 def _register_radius_study(stages) -> None:
     study = stages.add_parser("radius-study", help="the direct search and the policies at each bubble size",
                               description="Universal control (the paper's outlook): at each R0 the direct search "
@@ -109,6 +122,19 @@ def _register_radius_study(stages) -> None:
                          help="per R0 and controller: success, steps; the page's tables: FILE.md")
     summary.add_argument("--out", required=True, metavar="FILE.nc")
     summary.set_defaults(func=_radius_summary)
+    study = stages.add_parser(
+        "universal-study", help="the universal study's tables from its shipped logs (the plan's scores and pick)",
+        description="Scores each shipped run of the universal study (RUN/seedK/episodes.nc under --study) by the "
+                    "plan's rule: the mean success on its training evaluations at the three sizes over the last "
+                    "four up to the screening budget (and at 112 500-120 000 steps for --full), per variant the "
+                    "mean over seeds with its bootstrap interval and P(variant > the recipe); prints the "
+                    "universal page's tables and the pick.",
+        epilog="example: bubblerep universal-study --study docs/universal/study --screening universal_centred "
+               "universal_relu3 universal_relu3_centred --full universal_relu3_centred_120k")
+    study.add_argument("--study", required=True, metavar="DIR", help="the study's shipped runs")
+    study.add_argument("--screening", required=True, nargs="+", metavar="RUN", help="the screened variants")
+    study.add_argument("--full", metavar="RUN", help="the pick's full-budget run")
+    study.set_defaults(func=_universal_study)
 
 
 def register(stages) -> None:

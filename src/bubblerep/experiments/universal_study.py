@@ -12,6 +12,7 @@ are its shipped 120 000-step logs cut at the screening budget (constant explorat
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -19,6 +20,7 @@ import xarray as xr
 from .bootstrap import generator, improvement_interval, mean_interval
 
 SCREEN_STEPS = (52_500, 55_000, 57_500, 60_000)
+FULL_STEPS = (112_500, 115_000, 117_500, 120_000)  # the same window at the full budget
 RECIPE = "universal"
 MARGIN = 0.02  # a variant must beat the recipe's score by more than this to be chosen
 
@@ -48,19 +50,20 @@ def seed_scores(log: xr.Dataset, steps=SCREEN_STEPS) -> dict[str, float]:
 
 
 def screening_table(logs: Mapping[str, Mapping[int, xr.Dataset]], confidence: float = 0.95,
-                    resamples: int = 10_000, seed: int = 0):
+                    resamples: int = 10_000, seed: int = 0, steps=SCREEN_STEPS):
     """Per variant and size: the mean over seeds with its interval, and P(variant > recipe).
 
     Args:
         logs: variant -> seed -> its training log (the recipe among them as :data:`RECIPE`).
         confidence, resamples, seed: the bootstrap's level, resamples and seed.
+        steps: the evaluations scored (:func:`seed_scores`; :data:`FULL_STEPS` at the full budget).
 
     Returns:
         a pandas DataFrame: variant, size, seeds, per-seed scores, mean, low, high, P(> recipe) with its interval.
     """
     import pandas as pd
 
-    scores = {variant: {s: seed_scores(log) for s, log in seeds.items()} for variant, seeds in logs.items()}
+    scores = {variant: {s: seed_scores(log, steps) for s, log in seeds.items()} for variant, seeds in logs.items()}
     rows = []
     for variant, per_seed in scores.items():
         for size in next(iter(per_seed.values())):
@@ -93,3 +96,49 @@ def pick_variant(table) -> str:
     if RECIPE in overall.index and overall[best] <= overall[RECIPE] + MARGIN:
         return RECIPE
     return str(best)
+
+
+def table_markdown(table, picked: str | None = None) -> str:
+    """The universal page's table of a window: per variant its mean over seeds [interval] over the three sizes
+    together, P(variant > recipe) [interval], then each size's.
+
+    Args:
+        table: :func:`screening_table`'s frame.
+        picked: the variant to set in bold (the plan's pick), or None.
+
+    Returns:
+        the Markdown table.
+    """
+    def cell(row, bold=False):
+        mean = f"{100 * row['mean']:.1f} %"
+        return f"{'**' + mean + '**' if bold else mean} [{100 * row['low']:.1f}, {100 * row['high']:.1f}]"
+
+    sizes = [s for s in dict.fromkeys(table["size"]) if s != "all"]
+    lines = ["| variant | seeds | all three sizes | P(> recipe) | " + " | ".join(f"{s} µm" for s in sizes) + " |",
+             "|---" * (4 + len(sizes)) + "|"]
+    for variant, rows in table.groupby("variant", sort=False):
+        by = rows.set_index("size")
+        overall = by.loc["all"]
+        p = (f"{overall['p_above_recipe']:.2f} [{overall['p_low']:.2f}, {overall['p_high']:.2f}]"
+             if variant != RECIPE and "p_above_recipe" in by and overall["p_above_recipe"] == overall["p_above_recipe"]
+             else "–")
+        name = f"`{variant}`" + (" (the recipe)" if variant == RECIPE else "")
+        lines.append(f"| {name} | {int(overall['seeds'])} | {cell(overall, variant == picked)} | {p} | "
+                     + " | ".join(cell(by.loc[s]) for s in sizes) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def shipped_logs(study: str | Path, variants) -> dict[str, dict[int, xr.Dataset]]:
+    """The shipped per-episode logs of a study folder (``RUN/seedK/episodes.nc``), by variant and seed.
+
+    Args:
+        study: the folder (``docs/universal/study``).
+        variants: the runs to read.
+
+    Returns:
+        variant -> seed -> log.
+    """
+    from ..io import load_netcdf
+
+    return {v: {int(p.parent.name.removeprefix("seed")): load_netcdf(p)
+                for p in sorted((Path(study) / v).glob("seed*/episodes.nc"))} for v in variants}
