@@ -84,15 +84,16 @@ def _radius_summary(args: argparse.Namespace) -> int:
 
 
 def _universal_study(args: argparse.Namespace) -> int:
-    from ..experiments.universal_study import (FULL_STEPS, RECIPE, pick_variant, screening_table, shipped_logs,
-                                               table_markdown)
+    from ..experiments import universal_study as study
 
-    screening = screening_table(shipped_logs(args.study, [RECIPE, *args.screening]))
-    print(f"The screening (52 500-60 000 steps); the plan's pick: {pick_variant(screening)}\n")
-    print(table_markdown(screening, pick_variant(screening)))
+    screening = study.screening_table(study.shipped_logs(args.study, [study.RECIPE, *args.screening]))
+    picked = study.pick_variant(screening)
+    print(f"The screening (52 500-60 000 steps); the plan's pick: {picked}\n")
+    print(study.table_markdown(screening, picked))
     if args.full:
+        full = study.screening_table(study.shipped_logs(args.study, [study.RECIPE, args.full]), steps=study.FULL_STEPS)
         print("The full budget (112 500-120 000 steps)\n")
-        print(table_markdown(screening_table(shipped_logs(args.study, [RECIPE, args.full]), steps=FULL_STEPS)))
+        print(study.table_markdown(full))
     return 0
 
 
