@@ -55,10 +55,11 @@ def test_written_files_respect_the_umask(tmp_path):
 def test_the_commit_is_the_codes_and_dirty_only_where_code_changed_not_the_results(tmp_path, monkeypatch):
     import subprocess
 
-    from bubblerep.io import RESULT_PATHS, git_commit
+    from bubblerep.io import git_commit
 
+    results = ("docs", "models", "tests", "runs/paper", "benchmarks/results")  # what a run or a session writes
     repo = tmp_path / "repo"
-    for name in ("src/code.py", *(f"{path}/result.txt" for path in RESULT_PATHS)):
+    for name in ("src/code.py", *(f"{path}/result.txt" for path in results)):
         (repo / name).parent.mkdir(parents=True, exist_ok=True)
         (repo / name).write_text("one\n")
     subprocess.run(["git", "init", "-q", str(repo)], check=True)
@@ -69,7 +70,7 @@ def test_the_commit_is_the_codes_and_dirty_only_where_code_changed_not_the_resul
     monkeypatch.setenv("GIT_WORK_TREE", str(repo))
     clean = git_commit()
     assert len(clean) == 40
-    for path in RESULT_PATHS:  # a policy shipped, a table written: the code is the commit's
+    for path in results:  # a policy shipped, a table written, a test edited: the code is the commit's
         (repo / path / "result.txt").write_text("two\n")
     assert git_commit() == clean
     subprocess.run(["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qam", "r"],

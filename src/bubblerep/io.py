@@ -28,17 +28,18 @@ def config_hash(config: Mapping[str, Any]) -> str:
     return hashlib.sha256(canonical_json(config).encode()).hexdigest()[:16]
 
 
-# where the committed results live (and a stopped run's saved state, runs/): writing them (shipping a policy, a
-# card, a table) leaves the code as it was
-RESULT_PATHS = ("docs", "models", "benchmarks/results", "tests/data", "runs")
+# what a run computes with: a commit that touches none of these (results, documentation, tests, a stopped run's
+# saved state) changes no result, so provenance and a run's record name the last commit that touched one
+CODE_PATHS = ("src", "workflow", "Snakefile", "config", "profiles", "benchmarks", "pyproject.toml", "constraints.txt")
+_NOT_CODE = ("benchmarks/results",)  # the benchmarks' committed records
 
 
 def git_commit() -> str:
-    """Commit of the code that runs: the last commit that changed a file outside the committed results
-    (:data:`RESULT_PATHS`; a commit of results alone changes no code), suffix ``-dirty`` where such a file has
-    local changes, or ``unknown`` outside a git checkout."""
+    """Commit of the code that runs: the last commit that changed a file of :data:`CODE_PATHS` (a commit of
+    results, documentation or tests alone changes none), suffix ``-dirty`` where such a file has local changes,
+    or ``unknown`` outside a git checkout."""
     here = Path(__file__).resolve().parent
-    code = ["--", ":(top)", *(f":(top,exclude){path}" for path in RESULT_PATHS)]
+    code = ["--", *(f":(top){path}" for path in CODE_PATHS), *(f":(top,exclude){path}" for path in _NOT_CODE)]
 
     def git(*args):
         return subprocess.run(["git", *args], cwd=here, capture_output=True, text=True, timeout=10,
