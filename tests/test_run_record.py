@@ -115,3 +115,12 @@ def test_a_stop_reaches_the_command_and_the_segment_says_interrupted(tmp_path):
     assert proc.wait(timeout=30) != 0
     (segment,) = json.loads(out.read_text())["segments"]
     assert segment["state"] == "interrupted" and segment["stopped_by"] == "SIGTERM" and segment["wall_seconds"] < 30
+
+
+def test_a_finished_run_copies_its_record_and_log_where_the_repository_keeps_them(tmp_path, clean_commit):
+    out, log, final = tmp_path / "runs" / "record.json", tmp_path / "runs" / "run.log", tmp_path / "docs" / "run.json"
+    args = ["run-record", "--out", str(out), "--log", str(log), "--final", str(final), "--"]
+    assert main([*args, sys.executable, "-c", "raise SystemExit(1)"]) == 1 and not final.exists()  # not finished
+    assert main([*args, sys.executable, "-c", "print('done')"]) == 0
+    assert json.loads(final.read_text()) == json.loads(out.read_text())
+    assert final.with_suffix(".log").read_text() == log.read_text()

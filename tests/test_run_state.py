@@ -50,7 +50,10 @@ def test_save_keeps_the_finished_files_their_times_and_records_and_restore_puts_
 
 def test_the_command_saves_under_runs_and_says_where(tmp_path, capsys):
     fake_run(tmp_path)
+    (tmp_path / "runs" / "r").mkdir(parents=True)
+    (tmp_path / "runs" / "r" / "record.json").write_text("{}")  # run-record's, beside the state
     assert main(["run-state", "save", "--run", "r", "--root", str(tmp_path)]) == 0
+    assert (tmp_path / "runs" / "r" / "record.json").read_text() == "{}"
     assert (tmp_path / "runs" / "r" / "manifest.json").is_file() and "commit that folder" in capsys.readouterr().out
     shutil.rmtree(tmp_path / "results")
     assert main(["run-state", "restore", "--run", "r", "--root", str(tmp_path)]) == 0

@@ -1,7 +1,7 @@
 # Publishing a finished run (target: publish, after all; docs "The paper run"): everything docs/, models/ and
 # the README take from the run, written into this working directory's docs/ and models/ by `bubblerep publish`
-# (the figures, tables and claims; the benchmark files and the stage-time tables, with the packing from
-# docs/{run_name}_run.log where run-record keeps the run's output; the cards of the policies it trained), then
+# (the figures, tables and claims; the benchmark files and the stage-time tables, with the packing from the
+# run's log, runs/{run_name}/run.log where run-record keeps it; the cards of the policies it trained), then
 # the report (snakemake --report docs/report.html, on the config this run resolved). No output files: a
 # target that runs each time it is asked for.
 

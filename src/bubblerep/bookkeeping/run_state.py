@@ -59,14 +59,16 @@ def save_state(run: str, root: str | Path = ".", to: str | Path | None = None) -
     Args:
         run: the run's name.
         root: the run's working directory.
-        to: the state folder (default ``runs/RUN`` under ``root``); emptied first.
+        to: the state folder (default ``runs/RUN`` under ``root``); its saved part is replaced (what else it
+            holds, the run's record and log, stays).
 
     Returns:
         the manifest written.
     """
     root = Path(root)
     to = Path(to) if to else root / "runs" / run
-    shutil.rmtree(to, ignore_errors=True)
+    for part in ("files", "metadata"):
+        shutil.rmtree(to / part, ignore_errors=True)
     files = _finished_files(run, root)
     records = _decoded(root / _METADATA)
     manifest = {"run": run, "files": {}, "metadata": {}}  # metadata: output -> its record's path under it

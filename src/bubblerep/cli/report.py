@@ -50,6 +50,15 @@ def _run_record(args: argparse.Namespace) -> int:
     if not command:
         raise ParameterError("run-record needs a command after --, e.g. -- snakemake --cores 2 all")
     record = run_recorded(command, args.log, args.out)
+    if args.final and record["exit_code"] == 0:  # the finished run's record, where the repository keeps it
+        import json
+        import shutil
+
+        from ..io import write_text
+
+        write_text(args.final, json.dumps(record, indent=1) + "\n")
+        shutil.copyfile(args.log, Path(args.final).with_suffix(".log"))
+        print(f"the run finished: its record and log copied to {args.final} and its .log")
     segment = record["segments"][-1]
     print(f"wrote {args.out}: segment {len(record['segments'])} {segment['wall_seconds']} s ({segment['state']}, "
           f"{segment['jobs_finished']} jobs finished), the run {record['wall_seconds']} s over "
@@ -60,10 +69,13 @@ def _run_record(args: argparse.Namespace) -> int:
 def _publish(args: argparse.Namespace) -> int:
     from ..experiments.publish import publish
 
-    log = Path(args.root) / "docs" / f"{args.run}_run.log"
-    written = publish(args.run, args.root, log if log.is_file() else None, args.cores)
+    # the run's own log: the one run-record keeps beside its saved state while it goes, or a finished run's
+    logs = [Path(args.root) / "runs" / args.run / "run.log", Path(args.root) / "docs" / f"{args.run}_run.log"]
+    log = next((path for path in logs if path.is_file()), None)
+    written = publish(args.run, args.root, log, args.cores)
     print(f"published {len(written)} files from results/{args.run}, figures/{args.run} and logs/{args.run} "
-          f"into {args.root}/docs and {args.root}/models" + ("" if log.is_file() else f" (no {log}: no packing)"))
+          f"into {args.root}/docs and {args.root}/models" + (f" (packing from {log})" if log else " (no run log: "
+                                                              "no packing)"))
     return 0
 
 
@@ -110,14 +122,17 @@ def _register_run(stages) -> None:
                                   "-- snakemake --cores 2 all")
     rr.add_argument("--out", required=True, metavar="FILE.json", help="the record: created, or resumed")
     rr.add_argument("--log", required=True, metavar="FILE.log", help="the command's output, as shown (appended)")
+    rr.add_argument("--final", metavar="FILE.json",
+                    help="once the run has finished (exit 0), copy the record here and the log beside it (FILE.log)")
     rr.add_argument("command", nargs=argparse.REMAINDER, help="-- then the command line")
     rr.set_defaults(func=_run_record)
 
     pub = stages.add_parser("publish", help="a finished run into docs/ and models/ (what snakemake publish runs)",
                             description="Copies the run's figures, tables and claims into docs/, its benchmark "
                                         "files into docs/stage_times/ with their tables in docs/stage_times.md "
-                                        "(the packing too, from docs/RUN_run.log, where run-record keeps the run's "
-                                        "output), and writes the cards of the policies it trained into models/.",
+                                        "(the packing too, from the run's log: runs/RUN/run.log where run-record "
+                                        "keeps it, else docs/RUN_run.log), and writes the cards of the policies it "
+                                        "trained into models/.",
                             epilog="example: bubblerep publish --run paper   (after snakemake --cores 2 all)")
     pub.add_argument("--run", required=True, metavar="NAME", help="the run's name (run_name: paper, quick, ...)")
     pub.add_argument("--root", default=".", metavar="DIR", help="the run's working directory (default: here)")

@@ -5,8 +5,9 @@ From the run's ``results/RUN``, ``figures/RUN`` and ``logs/RUN`` it copies the f
 claims (:data:`COPIED`) and the rules' benchmark files, writes the stage-time tables (with the packing, from
 the run's own log where ``run-record`` keeps one) and the cards of the policies the run trained (the
 case-study policy and each seed of its network, and the robust policy where the run trained it). The report
-(``snakemake --report``) is the rule's second command; ``run-record`` writes the run's record and log into
-``docs/`` itself as the run goes (``docs/RUN_run.json``, ``docs/RUN_run.log``: the log the packing is read from).
+(``snakemake --report``) is the rule's second command. The run's record and log are ``run-record``'s: it keeps
+them beside the run's saved state while the run goes (``runs/RUN/record.json``, ``runs/RUN/run.log``: the log
+the packing is read from) and copies them into ``docs/`` once the run has finished (``--final``).
 """
 
 from __future__ import annotations
