@@ -386,7 +386,8 @@ def test_a_killed_training_job_resumes_and_equals_an_uninterrupted_run(tmp_path)
 
     import torch
 
-    config = {**TINY, "training": {**TINY["training"], "total_env_steps": 600, "checkpoint_every_env_steps": 100,
+    # long enough that the stop lands well before the end however fast the machine (600 steps: 9 s unloaded)
+    config = {**TINY, "training": {**TINY["training"], "total_env_steps": 1500, "checkpoint_every_env_steps": 100,
                                    "eval_every_env_steps": 200},
               "sweep": {"runs": {"relu_16_16": {"agent": {"activation": "relu"}}}, "case_study": "relu_16_16"}}
     target = "results/tiny/train/relu_16_16/seed1/log.nc"
