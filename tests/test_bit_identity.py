@@ -54,8 +54,8 @@ NEW_ATTRS = {"case_study.nc": {"ensemble_members", "ensemble_spacing_over_lambda
 # the push scan's new variable: its fastest pushes' ensembles (ODE only, exact; the baseline has no such variable)
 NEW_VARIABLES["push_scan.nc"] = {"member", "fastest_ensemble_cycles"}
 # what differs between two runs of the same code: the clock, the commit, the creation time, the paths in titles
-VOLATILE = ("seconds_", "fraction_", "git_commit", "created", "source", "trained_on", "steps_per_second", "seconds_per_decision",
-            "seconds", "title", "compute_seconds")
+VOLATILE = ("seconds_", "fraction_", "git_commit", "created", "source", "trained_on", "steps_per_second",
+            "seconds_per_decision", "seconds", "title", "compute_seconds")
 
 
 def _baseline_tree(tmp: Path) -> Path:
