@@ -83,3 +83,34 @@ def robustness_scores(summary_csv: str | Path, policy: str) -> list[dict[str, An
     keys = ("success_mean", "success_min", "success_max", "mean_steps")
     return [{"perturbation": r["perturbation"], "level": float(r["level"]), **{k: float(r[k]) for k in keys}}
             for r in rows]
+
+
+def write_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] | None, out: str | Path,
+               robustness_csv: str | Path | None = None, robustness_policy: str = "universal") -> Path:
+    """Ship a policy: copy it to ``out``'s name with ``.pt`` (where it is not there already) and write its card
+    (:func:`policy_card`, by this checkout's commit) at ``out``.
+
+    Args:
+        policy_path: the exported policy.
+        log: its training log.
+        grid: its grid score (:func:`policy_card`), or None.
+        out: the card (``models/NAME.json``); the policy goes beside it.
+        robustness_csv: the robustness stage's summary, for the card's ``robustness_evaluation``, or None.
+        robustness_policy: the policy's name in that summary.
+
+    Returns:
+        the card's path.
+    """
+    import shutil
+
+    from ..io import git_commit, write_text
+
+    out = Path(out)
+    shipped = out.with_suffix(".pt")
+    if Path(policy_path).resolve() != shipped.resolve():
+        out.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(policy_path, shipped)
+    card = policy_card(shipped, log, grid, git_commit())
+    if robustness_csv is not None:
+        card["robustness_evaluation"] = robustness_scores(robustness_csv, robustness_policy)
+    return write_text(out, json.dumps(card, indent=1) + "\n")

@@ -119,23 +119,14 @@ def _policy_speed(args: argparse.Namespace) -> int:
 
 def _policy_card(args: argparse.Namespace) -> int:
     import dataclasses
-    import shutil
 
-    from ..agents.policy_card import policy_card, robustness_scores
+    from ..agents.policy_card import write_card
     from ..experiments.evaluation_map import map_summary
-    from ..io import git_commit, load_netcdf, write_text
+    from ..io import load_netcdf
 
     grid = dataclasses.asdict(map_summary(load_netcdf(args.grid)))
-    card = policy_card(args.policy, load_netcdf(args.log), grid, git_commit())
-    if args.robustness:
-        card["robustness_evaluation"] = robustness_scores(args.robustness, args.robustness_policy)
-    out = Path(args.out)
-    card["policy"] = out.with_suffix(".pt").name
-    if Path(args.policy).resolve() != out.with_suffix(".pt").resolve():
-        out.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(args.policy, out.with_suffix(".pt"))
-    text = json.dumps(card, indent=1) + "\n"
-    print(f"wrote {write_text(out, text)}")
+    card = write_card(args.policy, load_netcdf(args.log), grid, args.out, args.robustness, args.robustness_policy)
+    print(f"wrote {card}")
     return 0
 
 

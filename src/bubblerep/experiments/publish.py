@@ -18,7 +18,7 @@ import shutil
 from pathlib import Path
 
 from ..bookkeeping.stage_times import SUFFIX, markdown_table, read_benchmarks
-from ..io import git_commit, load_netcdf, write_text
+from ..io import load_netcdf, write_text
 
 # (source under the run's folders, its place under the publishing root); {run} is the run's name
 COPIED = (
@@ -109,14 +109,10 @@ def _nominal_grid(robustness_nc: Path, policy: str) -> dict:
 
 
 def _write_card(policy: Path, log: Path, grid: dict, out: Path, robustness_csv: Path | None = None,
-                robustness_policy: str | None = None) -> Path:
-    from ..agents.policy_card import policy_card, robustness_scores
+                robustness_policy: str = "universal") -> Path:
+    from ..agents.policy_card import write_card
 
-    _copy(policy, out.with_suffix(".pt"))
-    card = policy_card(out.with_suffix(".pt"), load_netcdf(log), grid, git_commit())
-    if robustness_csv is not None:
-        card["robustness_evaluation"] = robustness_scores(robustness_csv, robustness_policy)
-    return write_text(out, json.dumps(card, indent=1) + "\n")
+    return write_card(policy, load_netcdf(log), grid, out, robustness_csv, robustness_policy)
 
 
 def publish_cards(run: str, root: Path) -> list[Path]:
