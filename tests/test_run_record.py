@@ -2,6 +2,7 @@
 one segment per start, written as the run goes, resumed on the same commit only."""
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -96,15 +97,19 @@ def test_a_run_resumes_only_on_its_own_commit_and_from_a_clean_tree(tmp_path, mo
     assert len(json.loads((tmp_path / "run.json").read_text())["segments"]) == 1
 
 
-def test_a_stop_reaches_the_command_and_the_segment_says_interrupted(tmp_path):
-    """The CLI in its own process (a clean git checkout of its own: GIT_DIR), stopped with SIGTERM."""
+def test_a_stop_ends_the_command_and_its_jobs_and_the_segment_says_interrupted(tmp_path):
+    """The CLI in its own process (a clean git checkout of its own: GIT_DIR), stopped with SIGTERM: the command
+    (here a parent that catches SIGTERM and waits for its job, as Snakemake does) and its job both end."""
     repo = tmp_path / "repo"
     subprocess.run(["git", "init", "-q", str(repo)], check=True)
     subprocess.run(["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q",
                     "--allow-empty", "-m", "t"], check=True)
     env = {"GIT_DIR": str(repo / ".git"), "GIT_WORK_TREE": str(repo), "PATH": "/usr/bin:/bin"}
     out = tmp_path / "run.json"
-    script = "import time; print('Finished jobid: 1 (Rule: a)', flush=True); time.sleep(60)"
+    job = tmp_path / "job.pid"
+    script = ("import signal, subprocess, sys; signal.signal(signal.SIGTERM, lambda *_: None); "
+              f"job = subprocess.Popen(['sleep', '60']); open({str(job)!r}, 'w').write(str(job.pid)); "
+              "print('Finished jobid: 1 (Rule: a)', flush=True); job.wait(); sys.exit(1)")
     proc = subprocess.Popen([sys.executable, "-m", "bubblerep", "run-record", "--out", str(out), "--log",
                              str(tmp_path / "run.log"), "--", sys.executable, "-c", script], env=env)
     for _ in range(300):
@@ -113,6 +118,8 @@ def test_a_stop_reaches_the_command_and_the_segment_says_interrupted(tmp_path):
         time.sleep(0.1)
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(timeout=30) != 0
+    with pytest.raises(ProcessLookupError):  # the job is gone (not even a zombie: its parent reaped it)
+        os.kill(int(job.read_text()), 0)
     (segment,) = json.loads(out.read_text())["segments"]
     assert segment["state"] == "interrupted" and segment["stopped_by"] == "SIGTERM" and segment["wall_seconds"] < 30
 

@@ -183,8 +183,9 @@ def run_recorded(command: list[str], log: str | Path, out: str | Path) -> dict:
         out: the record (JSON), created or resumed (:func:`load_record`).
 
     Returns:
-        the record; its last segment's ``exit_code`` is the command's (a SIGTERM or SIGINT to this process is
-        passed on to the command, and the segment says it was interrupted).
+        the record; its last segment's ``exit_code`` is the command's (a SIGTERM or SIGINT to this process ends
+        the command and every process it started, as a SIGTERM to their group, and the segment says it was
+        interrupted: the stop a session's end needs, no job left running).
     """
     out = Path(out)
     record = load_record(out, command, git_commit())
@@ -193,12 +194,13 @@ def run_recorded(command: list[str], log: str | Path, out: str | Path) -> dict:
     segment = _Segment(record, out, command)
     Path(log).parent.mkdir(parents=True, exist_ok=True)
     tail: list[str] = []
+    # the command leads a process group of its own, and a stop goes to the whole group: Snakemake alone would
+    # wait for its running jobs, and the jobs it starts in the background ignore SIGINT
     with open(log, "a") as keep, subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                                  text=True, bufsize=1) as proc:
-        # a stop (SIGTERM, SIGINT) goes on to the command, which ends its jobs; the segment closes with its code
+                                                  text=True, bufsize=1, start_new_session=True) as proc:
         def forward(signum, _frame):
             segment.stopped_by = signum
-            proc.send_signal(signum)
+            os.killpg(proc.pid, signal.SIGTERM)
 
         previous = {s: signal.signal(s, forward) for s in (signal.SIGTERM, signal.SIGINT)}
         keep.write(f"# run-record: segment {len(record['segments'])} started {segment.data['start_utc']} on "
