@@ -10,6 +10,9 @@ import shutil
 import pytest
 from test_pipeline import ROOT, TINY, snakemake
 
+from bubblerep.cli import main
+from bubblerep.io import git_commit
+
 pytestmark = pytest.mark.slow
 
 # what the committed tree holds from the paper run, by the names the pages and their tests read
@@ -70,3 +73,21 @@ def test_publish_writes_a_card_beside_each_policy_the_run_trained(published):
     robust = json.loads((work / "models/robust_policy.json").read_text())
     assert {r["perturbation"] for r in robust["robustness_evaluation"]} >= {"nominal", "combined"}
     assert not (work / "models" / "universal_policy.json").exists()  # the tiny run took it from models/
+
+
+def test_publish_ends_with_a_manifest_of_every_file_it_wrote_and_a_manifest_alone_finds_the_same(published):
+    """The manifest: this checkout's commit and the digest of each published file, the report too; written alone
+    (--manifest-only, for a run published before the manifest) it names the same files, with the record's commit."""
+    work, _ = published
+    manifest = json.loads((work / "docs/published.json").read_text())
+    assert manifest["commit"] == git_commit()
+    files = manifest["files"]
+    figures = {f"docs/figures/{p.name}" for p in (work / "figures" / "tiny").iterdir()}
+    assert figures | {*TABLES, *(f"models/{name}.{ext}" for name in CARDS for ext in ("json", "pt"))} <= set(files)
+    assert all(hashlib.sha256((work / name).read_bytes()).hexdigest() == digest for name, digest in files.items())
+    record = work / "runs" / "tiny" / "record.json"
+    record.parent.mkdir(parents=True, exist_ok=True)
+    record.write_text(json.dumps({"commit": "0" * 40}))
+    assert main(["publish", "--run", "tiny", "--root", str(work), "--manifest-only", "--also", "docs/report.html"]) == 0
+    alone = json.loads((work / "docs/published.json").read_text())
+    assert alone == {"commit": "0" * 40, "files": files}

@@ -61,7 +61,7 @@ def test_the_packing_model_ranks_the_paper_configs_jobs_as_the_paper_run_measure
     raw = results_only(read_config("config/config.yaml"))
     cfg = validate_config(raw)
     sweep = {run: expected_core_minutes(cfg.sweep.run_config(raw, run, 1)) for run in cfg.sweep.runs}
-    # measured (docs/stage_times.md): 8.0, 8.0, 9.0, 9.5, 13.4, 15.4 core-minutes
+    # measured on the Xeon (docs/paper_run_xeon/stage_times.md): 8.0, 8.0, 9.0, 9.5, 13.4, 15.4 core-minutes
     order = ["relu_128", "relu_64_64", "relu_128_128", "relu_128_128_128", "relu_256_256", "relu_256_256_256"]
     assert sorted(order, key=sweep.get) == order
     assert sweep["relu_64_64"] == pytest.approx(8.0, rel=0.1)

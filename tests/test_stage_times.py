@@ -2,7 +2,13 @@
 
 import pytest
 
-from bubblerep.bookkeeping.stage_times import job_table, markdown_table, read_benchmarks, stage_table
+from bubblerep.bookkeeping.stage_times import (
+    job_table,
+    markdown_table,
+    other_cpu_estimate,
+    read_benchmarks,
+    stage_table,
+)
 from bubblerep.cli import main
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
@@ -51,3 +57,27 @@ def test_command_writes_the_table_and_rejects_an_empty_folder(logs, tmp_path, ca
     empty = tmp_path / "empty"
     empty.mkdir()
     assert main(["stage-times", "--logs", str(empty)]) == 2
+
+
+def test_the_other_cpus_estimate_scales_each_stage_by_the_jobs_both_timed(logs, tmp_path_factory):
+    """train/a took half the CPU time there: train's ratio is 0.5; fig1, not timed there, takes the overall
+    ratio ((295 + 60) / (590 + 60)); a stage with no common job is not left out."""
+    other = tmp_path_factory.mktemp("other")
+    write(other / "train" / "a" / "seed1.benchmark.tsv", 300.0, 500, 295.0)
+    write(other / "train" / "b" / "seed1.benchmark.tsv", 60.0, 400, 60)
+    write(other / "velocity_maps" / "point1.benchmark.tsv", 60.0, 400, 60)
+    rows = {row["stage"]: row for row in other_cpu_estimate(read_benchmarks(logs), read_benchmarks(other))}
+    assert rows["train"]["common"] == 2 and rows["train"]["ratio"] == pytest.approx(355 / 650)
+    small = rows["figures, tables, small steps"]
+    assert small["common"] == 0 and small["estimate_seconds"] == pytest.approx(2 * 355 / 650)
+    assert rows["**all**"]["estimate_seconds"] == pytest.approx(355 + 2 * 355 / 650)
+    with pytest.raises(ValueError, match="no job in common"):
+        other_cpu_estimate(read_benchmarks(logs), read_benchmarks(other / "velocity_maps"))
+
+
+def test_stage_times_cli_adds_the_estimate_with_the_cpus_named(logs, tmp_path_factory, capsys):
+    other = tmp_path_factory.mktemp("other")
+    write(other / "fig1.benchmark.tsv", 3.0, 120, 4)
+    assert main(["stage-times", "--logs", str(logs), "--other", str(other), "--cpus", "AMD", "Xeon"]) == 0
+    out = capsys.readouterr().out
+    assert "Estimated on Xeon:" in out and "| **all** | 10 min 52 s | 1 | 2.00 | 21 min 44 s |" in out

@@ -83,13 +83,13 @@ def stage_threads(wanted=None):
     return wanted or cores or 1
 
 
-# resources: mem_mb of each kind of job: the paper run's measured peak (docs/stage_times.md) plus a quarter, plus
-# the Snakemake process that runs the job inside it on a cluster (SLURM counts the whole job: about 265 MB measured
-# on the local cluster, a bifurcation job killed at 485 MB against its 300)
+# resources: mem_mb of each kind of job: the Xeon paper run's measured peak (docs/paper_run_xeon/stage_times.md)
+# plus a quarter, plus the Snakemake process that runs the job inside it on a cluster (SLURM counts the whole job:
+# about 265 MB measured on the local cluster, a bifurcation job killed at 485 MB against its 300)
 SNAKEMAKE_IN_JOB_MB = 300
 MEM_MB = {kind: mb + SNAKEMAKE_IN_JOB_MB for kind, mb in
           {"train": 700, "evaluate": 650, "robustness": 650, "velocity_map": 500, "bifurcation": 300, "small": 500}.items()}
 # resources: runtime (minutes) of each kind of job, what a cluster's scheduler enforces: the longest such job of
-# the paper run (docs/stage_times.md, Intel Xeon, two threads) at one thread on a CPU twice as slow, times three
-# (the ensembles and the third policy came after that run); a training job's from its expected cost instead
+# the Xeon paper run (docs/paper_run_xeon/stage_times.md, two threads) at one thread on a CPU twice as slow, times
+# three (the ensembles and the third policy came after that run); a training job's from its expected cost instead
 RUNTIME_MIN = {"evaluate": 120, "robustness": 90, "velocity_map": 60, "bifurcation": 60, "small": 15}

@@ -1,9 +1,10 @@
 # Publishing a finished run (target: publish, after all; docs "The paper run"): everything docs/, models/ and
 # the README take from the run, written into this working directory's docs/ and models/ by `bubblerep publish`
 # (the figures, tables and claims; the benchmark files and the stage-time tables, with the packing from the
-# run's log, runs/{run_name}/run.log where run-record keeps it; the cards of the policies it trained), then
-# the report (snakemake --report docs/report.html, on the config this run resolved). No output files: a
-# target that runs each time it is asked for.
+# run's log, runs/{run_name}/run.log where run-record keeps it; the cards of the policies it trained), after
+# the report (snakemake --report docs/report.html, on the config this run resolved), and last the manifest
+# docs/published.json (the commit, every published file's SHA-256). No output files: a target that runs each
+# time it is asked for.
 
 rule publish:
     message:
@@ -19,6 +20,7 @@ rule publish:
         import yaml
 
         Path(params.config_file).write_text(yaml.safe_dump(dict(config), sort_keys=True))
-        shell("{BUBBLEREP} publish --run {SETTINGS.run_name} --cores {workflow.cores} > {log} 2>&1")
         shell('"{sys.executable}" -m snakemake --snakefile {workflow.main_snakefile:q} --configfile '
-              "{params.config_file:q} --report docs/report.html --nolock >> {log} 2>&1")
+              "{params.config_file:q} --report docs/report.html --nolock > {log} 2>&1")
+        shell("{BUBBLEREP} publish --run {SETTINGS.run_name} --cores {workflow.cores} --also docs/report.html "
+              ">> {log} 2>&1")

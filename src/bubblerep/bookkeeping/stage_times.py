@@ -72,18 +72,71 @@ def job_table(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _stages(rows: list[dict]) -> dict[str, list[dict]]:
+    """The rows by stage (group); single jobs outside any folder (figures, tables) in one stage together, last."""
+    stages: dict[str, list[dict]] = {}
+    for row in sorted(rows, key=lambda r: r["group"] == r["job"]):
+        stages.setdefault(row["group"] if row["group"] != row["job"] else "figures, tables, small steps",
+                          []).append(row)
+    return stages
+
+
 def stage_table(rows: list[dict]) -> str:
     """One row per stage (group): jobs, summed wall and CPU time, the cores its jobs kept busy on
     average (CPU / wall), the largest peak memory. Single jobs outside any folder (figures,
     tables) are one row together."""
-    lumped = "figures, tables, small steps"
-    stages: dict[str, list[dict]] = {}
-    for row in sorted(rows, key=lambda r: r["group"] == r["job"]):  # the lumped row last
-        stages.setdefault(row["group"] if row["group"] != row["job"] else lumped, []).append(row)
+    stages = _stages(rows)
     lines = ["| stage | jobs | wall time (sum) | CPU time (sum) | cores busy | peak memory (MB) |",
              "|---|---|---|---|---|---|"]
     for stage, members in [*stages.items(), ("**all**", rows)]:
         wall, cpu = sum(r["seconds"] for r in members), sum(r["cpu_seconds"] for r in members)
         lines.append(f"| {stage} | {len(members)} | {minutes_text(wall)} | {minutes_text(cpu)} | {cpu / wall:.2f} "
                      f"| {max(r['max_rss_mb'] for r in members):.0f} |")
+    return "\n".join(lines) + "\n"
+
+
+def other_cpu_estimate(rows: list[dict], other_rows: list[dict]) -> list[dict]:
+    """The run's CPU time per stage carried over to another CPU, by the ratio of the two CPUs' CPU time on the
+    jobs both timed (the same job names: an older run there); a stage with no such job takes the ratio over
+    all of them. An estimate: the code of a job may have changed between the two runs.
+
+    Args:
+        rows: this run's benchmark rows (:func:`read_benchmarks`).
+        other_rows: the other CPU's.
+
+    Returns:
+        one dict per stage and one for the whole run: ``stage``, ``cpu_seconds`` (here), ``common`` (jobs both
+        timed), ``ratio`` (there over here), ``estimate_seconds`` (there).
+
+    Raises:
+        ValueError: the two runs timed no job in common.
+    """
+    other = {row["job"]: row["cpu_seconds"] for row in other_rows}
+
+    def ratio(members):
+        common = [row for row in members if row["job"] in other]
+        here = sum(row["cpu_seconds"] for row in common)
+        return len(common), (sum(other[row["job"]] for row in common) / here if here else None)
+
+    total_common, overall = ratio(rows)
+    if overall is None:
+        raise ValueError("the two runs timed no job in common")
+    out = []
+    for stage, members in _stages(rows).items():
+        common, found = ratio(members)
+        cpu = sum(row["cpu_seconds"] for row in members)
+        out.append({"stage": stage, "cpu_seconds": cpu, "common": common, "ratio": found or overall,
+                    "estimate_seconds": cpu * (found or overall)})
+    cpu, estimate = sum(r["cpu_seconds"] for r in out), sum(r["estimate_seconds"] for r in out)
+    return out + [{"stage": "**all**", "cpu_seconds": cpu, "common": total_common, "ratio": estimate / cpu,
+                   "estimate_seconds": estimate}]
+
+
+def estimate_table(estimate: list[dict], here: str, other: str) -> str:
+    """:func:`other_cpu_estimate` as Markdown, the CPUs named in the header."""
+    lines = [f"| stage | CPU time on {here} | jobs timed on both | {other} / {here} | {other}, estimated |",
+             "|---|---|---|---|---|"]
+    for row in estimate:
+        lines.append(f"| {row['stage']} | {minutes_text(row['cpu_seconds'])} | {row['common']} | {row['ratio']:.2f} "
+                     f"| {minutes_text(row['estimate_seconds'])} |")
     return "\n".join(lines) + "\n"

@@ -24,6 +24,15 @@ def _stage_times(args: argparse.Namespace) -> int:
             table += "\nPacking:\n\n" + packing_table(run_packing(args.schedule, rows, args.cores))
         except ValueError as error:
             raise ParameterError(f"--schedule {args.schedule}: {error}") from None
+    if args.other:
+        from ..bookkeeping.stage_times import estimate_table, other_cpu_estimate
+
+        here, there = args.cpus
+        try:
+            table += f"\nEstimated on {there}:\n\n" + estimate_table(
+                other_cpu_estimate(rows, read_benchmarks(args.other)), here, there)
+        except (ValueError, FileNotFoundError) as error:
+            raise ParameterError(f"--other {args.other}: {error}") from None
     if args.out:
         print(f"wrote {write_text(args.out, table)}")
     else:
@@ -67,15 +76,27 @@ def _run_record(args: argparse.Namespace) -> int:
 
 
 def _publish(args: argparse.Namespace) -> int:
-    from ..experiments.publish import publish
+    import json
 
+    from ..experiments.publish import publish, published_files, write_manifest
+
+    root = Path(args.root)
+    also = tuple(Path(path) for path in args.also)
+    if args.manifest_only:  # a run published by a checkout from before the manifest: its record names the commit
+        records = [root / "runs" / args.run / "record.json", root / "docs" / f"{args.run}_run.json"]
+        record = next((path for path in records if path.is_file()), None)
+        if record is None:
+            raise ParameterError(f"--manifest-only: no record of run {args.run} ({' or '.join(map(str, records))})")
+        files = [path for path in published_files(args.run, root) if path.is_file()] + [root / p for p in also]
+        print(f"wrote {write_manifest(root, files, json.loads(record.read_text())['commit'])} ({len(files)} files)")
+        return 0
     # the run's own log: the one run-record keeps beside its saved state while it goes, or a finished run's
-    logs = [Path(args.root) / "runs" / args.run / "run.log", Path(args.root) / "docs" / f"{args.run}_run.log"]
+    logs = [root / "runs" / args.run / "run.log", root / "docs" / f"{args.run}_run.log"]
     log = next((path for path in logs if path.is_file()), None)
-    written = publish(args.run, args.root, log, args.cores)
+    written = publish(args.run, root, log, args.cores, also)
     print(f"published {len(written)} files from results/{args.run}, figures/{args.run} and logs/{args.run} "
-          f"into {args.root}/docs and {args.root}/models" + (f" (packing from {log})" if log else " (no run log: "
-                                                              "no packing)"))
+          f"into {root}/docs and {root}/models, their manifest {written[-1]}" +
+          (f" (packing from {log})" if log else " (no run log: no packing)"))
     return 0
 
 
@@ -131,12 +152,20 @@ def _register_run(stages) -> None:
                             description="Copies the run's figures, tables and claims into docs/, its benchmark "
                                         "files into docs/stage_times/ with their tables in docs/stage_times.md "
                                         "(the packing too, from the run's log: runs/RUN/run.log where run-record "
-                                        "keeps it, else docs/RUN_run.log), and writes the cards of the policies it "
-                                        "trained into models/.",
-                            epilog="example: bubblerep publish --run paper   (after snakemake --cores 2 all)")
+                                        "keeps it, else docs/RUN_run.log), writes the cards of the policies it "
+                                        "trained into models/, and last docs/published.json: this checkout's "
+                                        "commit and the SHA-256 of every file published.",
+                            epilog="example: bubblerep publish --run paper --also docs/report.html   (after "
+                                   "snakemake --cores 2 all and its --report)")
     pub.add_argument("--run", required=True, metavar="NAME", help="the run's name (run_name: paper, quick, ...)")
     pub.add_argument("--root", default=".", metavar="DIR", help="the run's working directory (default: here)")
     pub.add_argument("--cores", type=int, default=2, metavar="N", help="the run's --cores (default 2)")
+    pub.add_argument("--also", nargs="*", default=[], metavar="FILE",
+                     help="files published beside the run's (the report), relative to ROOT: in the manifest too")
+    pub.add_argument("--manifest-only", action="store_true",
+                     help="write only the manifest of what a publish of the run writes, with the commit of the "
+                          "run's record (runs/RUN/record.json, else docs/RUN_run.json): for a run published by a "
+                          "checkout from before the manifest")
     pub.set_defaults(func=_publish)
 
     state = stages.add_parser(
@@ -161,12 +190,19 @@ def register(stages) -> None:
                                        "peak memory: the paper-run page's table), then per job with a subtotal "
                                        "per stage and the total. With --schedule (the run's Snakemake log), a third: "
                                        "the packing (wall time against core-minutes / cores, the idle core-minutes "
-                                       "with no job and held by a job, the tail), from that run alone.",
-                           epilog="example: bubblerep stage-times --logs logs/paper --schedule logs/paper_run.log")
+                                       "with no job and held by a job, the tail), from that run alone. With "
+                                       "--other (another CPU's benchmark files of the same jobs, an older run), a "
+                                       "fourth: this run's CPU time per stage carried over to that CPU by the two "
+                                       "CPUs' ratio on the jobs both timed, an estimate.",
+                           epilog="example: bubblerep stage-times --logs logs/paper --schedule logs/paper_run.log "
+                                  "--other docs/paper_run_xeon/stage_times --cpus 'AMD EPYC' 'Intel Xeon'")
     st.add_argument("--logs", required=True, metavar="DIR", help="a run's log folder, e.g. logs/paper")
     st.add_argument("--schedule", metavar="FILE.log",
                     help="the same run's Snakemake log (run-record --log): add the packing table")
     st.add_argument("--cores", type=int, default=2, metavar="N", help="the run's --cores (default 2)")
+    st.add_argument("--other", metavar="DIR", help="another CPU's benchmark files of the same jobs: add the estimate")
+    st.add_argument("--cpus", nargs=2, default=("this CPU", "the other CPU"), metavar=("HERE", "OTHER"),
+                    help="the two CPUs' names for the estimate's header")
     st.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
     st.set_defaults(func=_stage_times)
 

@@ -8,17 +8,23 @@ case-study policy and each seed of its network, and the robust policy where the 
 (``snakemake --report``) is the rule's second command. The run's record and log are ``run-record``'s: it keeps
 them beside the run's saved state while the run goes (``runs/RUN/record.json``, ``runs/RUN/run.log``: the log
 the packing is read from) and copies them into ``docs/`` once the run has finished (``--final``).
+
+Last, a manifest (:data:`MANIFEST`) names the commit that computed the run and the SHA-256 of every file
+published, the report included: a test holds each committed copy to it, so a result replaced later by other
+code shows.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 
 from ..bookkeeping.stage_times import SUFFIX, markdown_table, read_benchmarks
-from ..io import load_netcdf, write_text
+from ..io import git_commit, load_netcdf, write_text
 
 # (source under the run's folders, its place under the publishing root); {run} is the run's name
 COPIED = (
@@ -34,6 +40,7 @@ COPIED = (
     ("results/{run}/universal/universal.nc", "docs/universal"),
 )
 STAGE_TIMES = "docs/stage_times"
+MANIFEST = "docs/published.json"
 
 
 def copied_files(run: str, root: Path) -> list[tuple[Path, Path]]:
@@ -115,55 +122,96 @@ def _write_card(policy: Path, log: Path, grid: dict, out: Path, robustness_csv: 
     return write_card(policy, load_netcdf(log), grid, out, robustness_csv, robustness_policy)
 
 
-def publish_cards(run: str, root: Path) -> list[Path]:
-    """The cards (and copies) of the policies the run trained, into ``models/``: the case-study policy
-    (scored on the evaluation map) and every seed of its network (on its final grid), and the robust
-    policy (on the robustness stage's exact-model grid, with every condition) where it was trained.
+def card_jobs(run: str, root: Path) -> list[tuple[Path, Callable[[], Path]]]:
+    """The cards a publish of the run writes into ``models/``, each with the call that writes it: the
+    case-study policy (scored on the evaluation map) and every seed of its network (on its final grid), and
+    the robust policy (on the robustness stage's exact-model grid, with every condition) where it was trained.
 
     Args:
         run: the run's name.
         root: the working directory.
 
     Returns:
-        the cards written (a policy the run took from ``models/`` is left as it is).
+        (card, writer) pairs; none for a policy the run took from ``models/``.
     """
     results, models = root / "results" / run, root / "models"
-    written = []
+    jobs = []
+
+    def job(out: Path, policy: Path, log: Path, grid: Callable[[], dict], *robustness) -> None:
+        jobs.append((out, lambda: _write_card(policy, log, grid(), out, *robustness)))
+
     chosen = json.loads((results / "case_study" / "policy.json").read_text())
     if chosen["source"] == "trained":
-        seeds = sorted(p.parent for p in (results / "train" / chosen["run"]).glob("seed*/grid.nc"))
-        for seed in seeds:
-            written.append(_write_card(seed / "policy.pt", seed / "log.nc", _grid_of(seed / "grid.nc"),
-                                       models / f"case_study_{seed.name}.json"))
-        job = results / "train" / chosen["run"] / f"seed{chosen['seed']}"
-        written.append(_write_card(results / "case_study" / "policy.pt", job / "log.nc",
-                                   _grid_of(results / "evaluate" / "map_policy.nc"), models / "case_study_policy.json"))
+        for seed in sorted(p.parent for p in (results / "train" / chosen["run"]).glob("seed*/grid.nc")):
+            job(models / f"case_study_{seed.name}.json", seed / "policy.pt", seed / "log.nc",
+                lambda seed=seed: _grid_of(seed / "grid.nc"))
+        trained = results / "train" / chosen["run"] / f"seed{chosen['seed']}"
+        job(models / "case_study_policy.json", results / "case_study" / "policy.pt", trained / "log.nc",
+            lambda: _grid_of(results / "evaluate" / "map_policy.nc"))
     robust = results / "robust" / "policy.json"
     if robust.is_file() and json.loads(robust.read_text())["source"] == "trained":
-        chosen = json.loads(robust.read_text())
-        job = results / "robustness" / chosen["run"] / f"seed{chosen['seed']}"
-        stage = results / "robustness"
-        written.append(_write_card(results / "robust" / "policy.pt", job / "log.nc",
-                                   _nominal_grid(stage / "robustness.nc", "robust"), models / "robust_policy.json",
-                                   stage / "summary.csv", "robust"))
-    return written
+        chosen, stage = json.loads(robust.read_text()), results / "robustness"
+        job(models / "robust_policy.json", results / "robust" / "policy.pt",
+            stage / chosen["run"] / f"seed{chosen['seed']}" / "log.nc",
+            lambda: _nominal_grid(stage / "robustness.nc", "robust"), stage / "summary.csv", "robust")
+    return jobs
 
 
-def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None, cores: int = 2) -> list[Path]:
-    """Publish the run: the copies, the benchmark files, the stage-time tables and the cards.
+def published_files(run: str, root: Path) -> list[Path]:
+    """Every file a publish of the run writes (the copies, the benchmark files and their tables, each card and
+    the policy beside it), found without writing any.
+
+    Args:
+        run: the run's name.
+        root: the working directory.
+
+    Returns:
+        the paths, sorted.
+    """
+    files = [target for _, target in copied_files(run, root)]
+    files += [root / STAGE_TIMES / path.relative_to(root / "logs" / run)
+              for path in (root / "logs" / run).rglob(f"*{SUFFIX}")]
+    files.append(root / "docs" / "stage_times.md")
+    for card, _ in card_jobs(run, root):
+        files += [card, card.with_suffix(".pt")]
+    return sorted(files)
+
+
+def write_manifest(root: Path, files: list[Path], commit: str) -> Path:
+    """:data:`MANIFEST`: the commit that computed the published files and each one's SHA-256.
+
+    Args:
+        root: the publishing root; the manifest names files relative to it.
+        files: the published files (each must exist).
+        commit: the run's code commit (its record's).
+
+    Returns:
+        the manifest's path.
+    """
+    digests = {path.relative_to(root).as_posix(): hashlib.sha256(path.read_bytes()).hexdigest()
+               for path in sorted(files)}
+    return write_text(root / MANIFEST, json.dumps({"commit": commit, "files": digests}, indent=1) + "\n")
+
+
+def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None, cores: int = 2,
+            also: tuple[Path, ...] = ()) -> list[Path]:
+    """Publish the run: the copies, the benchmark files, the stage-time tables, the cards and the manifest.
 
     Args:
         run: the run's name.
         root: the working directory the run wrote under (the repository's root for the paper run).
         run_log: the run's Snakemake log, for the packing (None: the tables without it).
         cores: the run's ``--cores``.
+        also: files published beside these, named in the manifest too (the report).
 
     Returns:
-        every file written.
+        every file written, the manifest last.
     """
     root = Path(root)
     written = [_copy(source, target) for source, target in copied_files(run, root)]
     written += publish_benchmarks(run, root)
     written.append(write_text(root / "docs" / "stage_times.md",
                               stage_times_markdown(root, Path(run_log) if run_log else None, cores)))
-    return written + publish_cards(run, root)
+    for card, write in card_jobs(run, root):
+        written += [write(), card.with_suffix(".pt")]
+    return written + [write_manifest(root, [*written, *(root / path for path in also)], git_commit())]

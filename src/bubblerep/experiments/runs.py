@@ -156,7 +156,7 @@ def resolved_job_config(config: Mapping[str, Any]) -> dict[str, Any]:
 def expected_core_minutes(job: Mapping[str, Any]) -> float:
     """A training job's expected cost, the pipeline's packing model (longest jobs first).
 
-    Fitted to the paper run's stage times (docs/stage_times.md, one job per core on its Intel Xeon): at
+    Fitted to the Xeon paper run's stage times (docs/paper_run_xeon/stage_times.md, one job per core): at
     60 000 steps about 8 core-minutes for the simulation and a small network, plus the updates, which grow
     with the hidden layers' weights (64-64: 8.0, 128-128: 9.0, 256-256-256: 15.4 measured); an evaluation
     at several exact sizes (``training.eval_radii_um``) adds about a tenth of a run per extra size (the
