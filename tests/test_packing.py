@@ -95,3 +95,20 @@ def test_a_run_of_two_segments_is_packed_per_segment_and_the_cut_work_is_waste(r
     assert s["core_s"] == 133.0  # 95 + 38: the cut job's 40 s show no CPU time (its benchmark is the rerun's)
     assert s["idle_core_s"] == pytest.approx(2 * 140 - 133)  # the cut work among it
     assert "summed over its 2 segments" in packing_table(s)
+
+
+def test_a_job_logged_by_its_message_takes_its_threads_and_benchmark_from_its_command(tmp_path):
+    """A rule with a message: is logged as `Job N: message`, no rule block: the command's --threads and its
+    log's name (the benchmark file beside it) stand in, the Finished line names the rule; a rule with a log
+    and no benchmark file shows no CPU time."""
+    log = ["[Thu Dec 17 10:00:00 2026]", "Job 4: Velocity map from point 1",
+           "Reason: Missing output files: results/p1.nc",
+           'Shell command: "python" -m bubblerep velocity-map --threads 2 > logs/run/maps/p1.log 2>&1',
+           "[Thu Dec 17 10:00:00 2026]", "Job 5: Publishing", "Reason: forced",
+           'Shell command: "python" -m bubblerep publish > logs/run/publish.log 2>&1',
+           *finish("00:50", "velocity_map", 4), *finish("00:50", "publish", 5)]
+    (tmp_path / "run.log").write_text("\n".join(log) + "\n")
+    write(tmp_path / "logs" / "maps" / "p1.benchmark.tsv", 50.0, 300, 80.0)
+    jobs = attach_cpu_times(read_schedule(tmp_path / "run.log"), read_benchmarks(tmp_path / "logs"))
+    assert [(j.jobid, j.rule, j.threads, j.end_s, j.cpu_seconds) for j in jobs] == [
+        (4, "velocity_map", 2, 50.0, 80.0), (5, "publish", 1, 50.0, 0.0)]

@@ -169,11 +169,19 @@ def test_the_paper_run_page_stage_times_are_generated_from_the_committed_benchma
 
 
 def test_the_paper_run_page_packing_is_generated_from_the_committed_log_and_benchmark_files():
-    from bubblerep.bookkeeping.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+    from bubblerep.bookkeeping.packing import packing_table, run_packing
     from bubblerep.bookkeeping.stage_times import read_benchmarks
 
-    jobs = attach_cpu_times(read_schedule(DOCS / "paper_run.log"), read_benchmarks(DOCS / "stage_times"))
-    assert _page_block("results/paper-run.md", "packing") == packing_table(packing_summary(jobs, cores=2))
+    packing = run_packing(DOCS / "paper_run.log", read_benchmarks(DOCS / "stage_times"), cores=2)
+    assert _page_block("results/paper-run.md", "packing") == packing_table(packing)
+
+
+def test_the_paper_run_pages_estimate_for_the_other_cpu_is_generated_from_both_runs_benchmark_files():
+    from bubblerep.bookkeeping.stage_times import estimate_table, other_cpu_estimate, read_benchmarks
+
+    estimate = other_cpu_estimate(read_benchmarks(DOCS / "stage_times"),
+                                  read_benchmarks(DOCS / "paper_run_xeon" / "stage_times"))
+    assert _page_block("results/paper-run.md", "xeon-estimate") == estimate_table(estimate, "AMD EPYC", "Intel Xeon")
 
 
 def test_the_readme_is_short_and_links_the_site():

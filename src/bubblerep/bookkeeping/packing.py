@@ -1,7 +1,10 @@
 """How well a run kept its cores busy, from its own Snakemake log and benchmark files: no second run.
 
 Snakemake's log gives each job's start and finish (one-second resolution) and its threads (a
-``threads:`` line where it is more than one); the rules' ``benchmark:`` files give each job's CPU
+``threads:`` line where it is more than one). A rule with a ``message:`` is logged as ``Job N: message``
+and its shell command, without that block: its threads are then the command's ``--threads N`` (1 without),
+its benchmark file the one named like its log (``> logs/RUN/NAME.log``: this workflow names both by the
+job), and its rule the ``Finished jobid`` line's. The rules' ``benchmark:`` files give each job's CPU
 time (:mod:`bubblerep.bookkeeping.stage_times`). Over the run's wall time W (first start to last finish) on C
 cores:
 
@@ -33,6 +36,10 @@ _STAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
 _START = re.compile(r"^(?:local)?rule (\w+):$")
 _FINISH = re.compile(r"^Finished jobid: (\d+) \(Rule: (\w+)\)$")
 _FIELD = re.compile(r"^\s+(\w+): (.*)$")
+_MESSAGE = re.compile(r"^Job (\d+): ")
+_SHELL = re.compile(r"^Shell command: (.*)$")
+_THREADS = re.compile(r"--threads[= ](\d+)")
+_LOG = re.compile(r">>? *(\S+)\.log(?: 2>&1)?\s*$")
 _SEGMENT = re.compile(r"^# run-record: segment \d+ started")
 
 
@@ -48,6 +55,7 @@ class ScheduledJob:
     end_s: float = float("nan")
     cpu_seconds: float = 0.0
     cut: bool = False  # a stop ended it (end_s: the segment's last time seen); its work is redone later
+    benchmark_from_log: bool = False  # benchmark inferred from the log's name (a job logged by its message)
 
 
 def read_segments(log_path: str | Path) -> list[list[ScheduledJob]]:
@@ -94,7 +102,7 @@ def read_schedule(log_path: str | Path) -> list[ScheduledJob]:
 def _schedule(lines: list[str]) -> list[ScheduledJob]:
     """One segment's jobs (see :func:`read_segments`)."""
     jobs: dict[int, ScheduledJob] = {}
-    stamp = t0 = block = None  # block: the fields of the job start being read
+    stamp = t0 = block = messaged = None  # block: the fields of a rule block; messaged: a `Job N:` start's job
     for line in [*lines, ""]:
         if block is not None and (m := _FIELD.match(line)):
             block[m.group(1)] = m.group(2).strip()
@@ -105,16 +113,30 @@ def _schedule(lines: list[str]) -> list[ScheduledJob]:
                 benchmark=block.get("benchmark"), start_s=block["start_s"])
             block = None
         if m := _STAMP.match(line):
-            stamp = datetime.strptime(" ".join(m.group(1).split()), "%a %b %d %H:%M:%S %Y")
+            stamp, messaged = datetime.strptime(" ".join(m.group(1).split()), "%a %b %d %H:%M:%S %Y"), None
             t0 = t0 or stamp
         elif (m := _START.match(line)) and stamp is not None:
             block = {"rule": m.group(1), "start_s": (stamp - t0).total_seconds()}
+        elif (m := _MESSAGE.match(line)) and stamp is not None:
+            messaged = jobs[int(m.group(1))] = ScheduledJob(jobid=int(m.group(1)), rule="?", threads=1,
+                                                            benchmark=None, start_s=(stamp - t0).total_seconds())
+        elif (m := _SHELL.match(line)) and messaged is not None:
+            _read_command(messaged, m.group(1))
         elif (m := _FINISH.match(line)) and int(m.group(1)) in jobs:
-            jobs[int(m.group(1))].end_s = (stamp - t0).total_seconds()
+            job = jobs[int(m.group(1))]
+            job.end_s, job.rule = (stamp - t0).total_seconds(), m.group(2)
     for job in jobs.values():
         if job.end_s != job.end_s:
             job.end_s, job.cut = (stamp - t0).total_seconds(), True
     return sorted(jobs.values(), key=lambda j: (j.start_s, j.jobid))
+
+
+def _read_command(job: ScheduledJob, command: str) -> None:
+    """A job logged by its message: its threads and benchmark file from its shell command."""
+    if m := _THREADS.search(command):
+        job.threads = int(m.group(1))
+    if m := _LOG.search(command):
+        job.benchmark, job.benchmark_from_log = f"{m.group(1)}{SUFFIX}", True
 
 
 def attach_cpu_times(jobs: list[ScheduledJob], benchmarks: list[dict]) -> list[ScheduledJob]:
@@ -135,6 +157,8 @@ def attach_cpu_times(jobs: list[ScheduledJob], benchmarks: list[dict]) -> list[S
         if job.benchmark is None or job.cut:  # a cut job's benchmark file is its rerun's
             continue
         matches = [cpu for name, cpu in by_job.items() if job.benchmark.endswith(f"/{name}{SUFFIX}")]
+        if not matches and job.benchmark_from_log:  # a rule with a log and no benchmark: no CPU time to show
+            continue
         if len(matches) != 1:
             raise ValueError(f"job {job.jobid} ({job.rule}): its benchmark {job.benchmark} is not among the "
                              f"{len(by_job)} benchmark files given")
