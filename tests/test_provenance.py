@@ -8,10 +8,9 @@ from pathlib import Path
 import netCDF4
 
 ROOT = Path(__file__).resolve().parents[1]
-# written from a dirty tree or naming a machine's path before the writers were fixed; the paper run's publish
-# (the cards) and the sweep_statistics stage (statistics.nc) rewrite them
+# written from a dirty tree before the writers were fixed; the paper run's publish rewrites them
 WAITING = {"models/case_study_policy.json", "models/case_study_seed1.json", "models/case_study_seed2.json",
-           "models/robust_policy.json", "docs/sweep/statistics/statistics.nc"}
+           "models/robust_policy.json"}
 MACHINE_PATH = re.compile(r"(?:^|[\s:=\"'])/(?:work|home|tmp|root|Users|opt|mnt)/")
 
 
