@@ -76,11 +76,12 @@ def test_publish_writes_a_card_beside_each_policy_the_run_trained(published):
 
 
 def test_publish_ends_with_a_manifest_of_every_file_it_wrote_and_a_manifest_alone_finds_the_same(published):
-    """The manifest: this checkout's commit and the digest of each published file, the report too; written alone
-    (--manifest-only, for a run published before the manifest) it names the same files, with the record's commit."""
+    """The manifest: the run's commit, the publishing checkout's and the digest of each published file, the
+    report too; written alone (--manifest-only, for a run published before the manifest) it names the same
+    files, with the commit of the run's record."""
     work, _ = published
     manifest = json.loads((work / "docs/published.json").read_text())
-    assert manifest["commit"] == git_commit()
+    assert manifest["commit"] == manifest["published_by"] == git_commit()  # the tiny run keeps no record
     files = manifest["files"]
     figures = {f"docs/figures/{p.name}" for p in (work / "figures" / "tiny").iterdir()}
     assert figures | {*TABLES, *(f"models/{name}.{ext}" for name in CARDS for ext in ("json", "pt"))} <= set(files)
@@ -90,4 +91,4 @@ def test_publish_ends_with_a_manifest_of_every_file_it_wrote_and_a_manifest_alon
     record.write_text(json.dumps({"commit": "0" * 40}))
     assert main(["publish", "--run", "tiny", "--root", str(work), "--manifest-only", "--also", "docs/report.html"]) == 0
     alone = json.loads((work / "docs/published.json").read_text())
-    assert alone == {"commit": "0" * 40, "files": files}
+    assert alone == {"commit": "0" * 40, "published_by": git_commit(), "files": files}

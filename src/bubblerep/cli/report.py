@@ -76,19 +76,17 @@ def _run_record(args: argparse.Namespace) -> int:
 
 
 def _publish(args: argparse.Namespace) -> int:
-    import json
-
-    from ..experiments.publish import publish, published_files, write_manifest
+    from ..experiments.publish import publish, published_files, run_commit, write_manifest
 
     root = Path(args.root)
     also = tuple(Path(path) for path in args.also)
     if args.manifest_only:  # a run published by a checkout from before the manifest: its record names the commit
-        records = [root / "runs" / args.run / "record.json", root / "docs" / f"{args.run}_run.json"]
-        record = next((path for path in records if path.is_file()), None)
-        if record is None:
-            raise ParameterError(f"--manifest-only: no record of run {args.run} ({' or '.join(map(str, records))})")
+        commit = run_commit(args.run, root)
+        if commit is None:
+            raise ParameterError(f"--manifest-only: no record of run {args.run} (runs/{args.run}/record.json or "
+                                 f"docs/{args.run}_run.json under {root})")
         files = [path for path in published_files(args.run, root) if path.is_file()] + [root / p for p in also]
-        print(f"wrote {write_manifest(root, files, json.loads(record.read_text())['commit'])} ({len(files)} files)")
+        print(f"wrote {write_manifest(root, files, commit)} ({len(files)} files)")
         return 0
     # the run's own log: the one run-record keeps beside its saved state while it goes, or a finished run's
     logs = [root / "runs" / args.run / "run.log", root / "docs" / f"{args.run}_run.log"]
@@ -153,8 +151,10 @@ def _register_run(stages) -> None:
                                         "files into docs/stage_times/ with their tables in docs/stage_times.md "
                                         "(the packing too, from the run's log: runs/RUN/run.log where run-record "
                                         "keeps it, else docs/RUN_run.log), writes the cards of the policies it "
-                                        "trained into models/, and last docs/published.json: this checkout's "
-                                        "commit and the SHA-256 of every file published.",
+                                        "trained into models/, and last docs/published.json: the commit of the "
+                                        "run's record (runs/RUN/record.json, else docs/RUN_run.json; this "
+                                        "checkout's without one), this checkout's, and the SHA-256 of every file "
+                                        "published.",
                             epilog="example: bubblerep publish --run paper --also docs/report.html   (after "
                                    "snakemake --cores 2 all and its --report)")
     pub.add_argument("--run", required=True, metavar="NAME", help="the run's name (run_name: paper, quick, ...)")

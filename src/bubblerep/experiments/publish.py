@@ -5,13 +5,13 @@ From the run's ``results/RUN``, ``figures/RUN`` and ``logs/RUN`` it copies the f
 claims (:data:`COPIED`) and the rules' benchmark files, writes the stage-time tables (with the packing, from
 the run's own log where ``run-record`` keeps one) and the cards of the policies the run trained (the
 case-study policy and each seed of its network, and the robust policy where the run trained it). The report
-(``snakemake --report``) is the rule's second command. The run's record and log are ``run-record``'s: it keeps
+(``snakemake --report``) is the rule's first command. The run's record and log are ``run-record``'s: it keeps
 them beside the run's saved state while the run goes (``runs/RUN/record.json``, ``runs/RUN/run.log``: the log
 the packing is read from) and copies them into ``docs/`` once the run has finished (``--final``).
 
-Last, a manifest (:data:`MANIFEST`) names the commit that computed the run and the SHA-256 of every file
-published, the report included: a test holds each committed copy to it, so a result replaced later by other
-code shows.
+Last, a manifest (:data:`MANIFEST`) names the commit that computed the run (its record's), the one that
+published it and the SHA-256 of every file published, the report included: a test holds each committed copy
+to it, so a result replaced later by other code shows.
 """
 
 from __future__ import annotations
@@ -177,8 +177,17 @@ def published_files(run: str, root: Path) -> list[Path]:
     return sorted(files)
 
 
+def run_commit(run: str, root: Path) -> str | None:
+    """The commit whose code computed the run: its record's (``runs/RUN/record.json`` while it goes, else
+    ``docs/RUN_run.json``), or None for a run without one."""
+    records = [root / "runs" / run / "record.json", root / "docs" / f"{run}_run.json"]
+    record = next((path for path in records if path.is_file()), None)
+    return json.loads(record.read_text())["commit"] if record else None
+
+
 def write_manifest(root: Path, files: list[Path], commit: str) -> Path:
-    """:data:`MANIFEST`: the commit that computed the published files and each one's SHA-256.
+    """:data:`MANIFEST`: the commit that computed the published files, the one that published them (this
+    checkout's: they differ where the publish came later) and each file's SHA-256.
 
     Args:
         root: the publishing root; the manifest names files relative to it.
@@ -190,7 +199,8 @@ def write_manifest(root: Path, files: list[Path], commit: str) -> Path:
     """
     digests = {path.relative_to(root).as_posix(): hashlib.sha256(path.read_bytes()).hexdigest()
                for path in sorted(files)}
-    return write_text(root / MANIFEST, json.dumps({"commit": commit, "files": digests}, indent=1) + "\n")
+    manifest = {"commit": commit, "published_by": git_commit(), "files": digests}
+    return write_text(root / MANIFEST, json.dumps(manifest, indent=1) + "\n")
 
 
 def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None, cores: int = 2,
@@ -214,4 +224,5 @@ def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None,
                               stage_times_markdown(root, Path(run_log) if run_log else None, cores)))
     for card, write in card_jobs(run, root):
         written += [write(), card.with_suffix(".pt")]
-    return written + [write_manifest(root, [*written, *(root / path for path in also)], git_commit())]
+    files = [*written, *(root / path for path in also)]
+    return written + [write_manifest(root, files, run_commit(run, root) or git_commit())]
