@@ -179,7 +179,15 @@ def published_files(run: str, root: Path) -> list[Path]:
 
 def run_commit(run: str, root: Path) -> str | None:
     """The commit whose code computed the run: its record's (``runs/RUN/record.json`` while it goes, else
-    ``docs/RUN_run.json``), or None for a run without one."""
+    ``docs/RUN_run.json``).
+
+    Args:
+        run: the run's name.
+        root: the working directory.
+
+    Returns:
+        the commit, or None for a run without a record.
+    """
     records = [root / "runs" / run / "record.json", root / "docs" / f"{run}_run.json"]
     record = next((path for path in records if path.is_file()), None)
     return json.loads(record.read_text())["commit"] if record else None
