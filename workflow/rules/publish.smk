@@ -20,6 +20,7 @@ rule publish:
         import yaml
 
         Path(params.config_file).write_text(yaml.safe_dump(dict(config), sort_keys=True))
+        Path("docs").mkdir(exist_ok=True)  # the report comes first, into a fresh clone's docs/ too
         shell('"{sys.executable}" -m snakemake --snakefile {workflow.main_snakefile:q} --configfile '
               "{params.config_file:q} --report docs/report.html --nolock > {log} 2>&1")
         shell("{BUBBLEREP} publish --run {SETTINGS.run_name} --cores {workflow.cores} --also docs/report.html "
