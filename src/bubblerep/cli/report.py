@@ -76,7 +76,7 @@ def _run_record(args: argparse.Namespace) -> int:
 
 
 def _publish(args: argparse.Namespace) -> int:
-    from ..experiments.publish import publish, published_files, run_commit, write_manifest
+    from ..experiments.publish import publish, published_files, run_commit, run_log, write_manifest
 
     root = Path(args.root)
     also = tuple(Path(path) for path in args.also)
@@ -88,9 +88,7 @@ def _publish(args: argparse.Namespace) -> int:
         files = [path for path in published_files(args.run, root) if path.is_file()] + [root / p for p in also]
         print(f"wrote {write_manifest(root, files, commit)} ({len(files)} files)")
         return 0
-    # the run's own log: the one run-record keeps beside its saved state while it goes, or a finished run's
-    logs = [root / "runs" / args.run / "run.log", root / "docs" / f"{args.run}_run.log"]
-    log = next((path for path in logs if path.is_file()), None)
+    log = run_log(args.run, root)
     written = publish(args.run, root, log, args.cores, also)
     print(f"published {len(written)} files from results/{args.run}, figures/{args.run} and logs/{args.run} "
           f"into {root}/docs and {root}/models, their manifest {written[-1]}" +

@@ -177,6 +177,25 @@ def published_files(run: str, root: Path) -> list[Path]:
     return sorted(files)
 
 
+def _run_file(run: str, root: Path, kept: str, final: str) -> Path | None:
+    """A run's file where ``run-record`` keeps it while the run goes (``runs/RUN/KEPT``), else where ``--final``
+    copies it once the run has finished (``docs/RUN_FINAL``); None where neither is."""
+    return next((p for p in (root / "runs" / run / kept, root / "docs" / f"{run}_{final}") if p.is_file()), None)
+
+
+def run_log(run: str, root: Path) -> Path | None:
+    """The run's own Snakemake log, the one the packing is read from.
+
+    Args:
+        run: the run's name.
+        root: the working directory.
+
+    Returns:
+        ``runs/RUN/run.log``, else ``docs/RUN_run.log``, or None for a run without one.
+    """
+    return _run_file(run, root, "run.log", "run.log")
+
+
 def run_commit(run: str, root: Path) -> str | None:
     """The commit whose code computed the run: its record's (``runs/RUN/record.json`` while it goes, else
     ``docs/RUN_run.json``).
@@ -188,8 +207,7 @@ def run_commit(run: str, root: Path) -> str | None:
     Returns:
         the commit, or None for a run without a record.
     """
-    records = [root / "runs" / run / "record.json", root / "docs" / f"{run}_run.json"]
-    record = next((path for path in records if path.is_file()), None)
+    record = _run_file(run, root, "record.json", "run.json")
     return json.loads(record.read_text())["commit"] if record else None
 
 
