@@ -22,7 +22,7 @@ import torch
 
 from bubblerep.agents.evaluate import grid_pairs
 from bubblerep.agents.policy import load_policy
-from bubblerep.experiments.digests import cpu_identity
+from bubblerep.experiments.publish.digests import cpu_identity
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_SINGLE_MS = 0.1

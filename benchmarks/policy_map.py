@@ -24,8 +24,8 @@ import torch
 from bubblerep.agents.policy import load_policy
 from bubblerep.config import read_config, validate_config
 from bubblerep.controllers import PolicyController
-from bubblerep.experiments.digests import cpu_identity
-from bubblerep.experiments.evaluation_map import evaluation_map
+from bubblerep.experiments.evaluate.evaluation_map import evaluation_map
+from bubblerep.experiments.publish.digests import cpu_identity
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_RATIO = 1.10

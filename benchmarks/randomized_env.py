@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from bubblerep.envs import vector_from_config
-from bubblerep.experiments.runs import Robustness
+from bubblerep.experiments.robustness.settings import Robustness
 
 VARIANTS = {
     "off": {},

@@ -21,8 +21,8 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from bubblerep.experiments.settings import VelocityMapSettings
-from bubblerep.experiments.velocity_map import velocity_map
+from bubblerep.experiments.maps.settings import VelocityMapSettings
+from bubblerep.experiments.maps.velocity_map import velocity_map
 from bubblerep.params import Solver, System
 from bubblerep.solvers.cuda import cuda_available, device_name
 

@@ -11,8 +11,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from bubblerep.experiments.settings import VelocityMapSettings
-from bubblerep.experiments.velocity_map import velocity_map
+from bubblerep.experiments.maps.settings import VelocityMapSettings
+from bubblerep.experiments.maps.velocity_map import velocity_map
 from bubblerep.params import Solver, System
 
 

@@ -76,7 +76,7 @@ def _jobs(out: Path, config: Path, randomised: Path):
          str(out / "ckpt.pt"), "--checkpoint", str(out / "ckpt.pt"), "--no-progress"],
         ["train", "--config", str(randomised), "--log-out", str(out / "robust.nc"), "--policy-out",
          str(out / "robust.pt"), "--no-progress"],
-        ["policy", "grid", "--policy", str(out / "policy.pt"), *common, "--points", "3", "--max-steps", "3",
+        ["evaluate", "policy-grid", "--policy", str(out / "policy.pt"), *common, "--points", "3", "--max-steps", "3",
          "--out", str(out / "grid.nc")],
         ["evaluate", "map", "--controller", "direct_search", *common, "--out", str(out / "map_direct_search.nc")],
         ["evaluate", "push-scan", *common, "--out", str(out / "push_scan.nc")],
@@ -103,7 +103,7 @@ def _run_all(src: Path, out: Path, config: Path, randomised: Path) -> None:
 def _recorded_config(config) -> str:
     """A recorded job config as today's code resolves it: a key added since, at its default, changes nothing a run
     computes (the rule the shipped runs are checked by, ``check_run_config``)."""
-    from bubblerep.experiments.runs import resolved_job_config
+    from bubblerep.experiments.training.runs import resolved_job_config
     from bubblerep.params import canonical_json
 
     config = json.loads(config) if isinstance(config, str) else config
@@ -171,7 +171,8 @@ def test_todays_code_computes_what_the_baseline_computed(tmp_path):
     # the forward pass's own bits: the policy grid again under torch's plainest kernels and MKL's compatible branch
     again = tmp_path / "again"
     again.mkdir()
-    grid = next(args for args in _jobs(tmp_path / "after", config, randomised) if args[:2] == ["policy", "grid"])
+    grid = next(args for args in _jobs(tmp_path / "after", config, randomised)
+                if args[:2] == ["evaluate", "policy-grid"])
     grid[grid.index("--out") + 1] = str(again / "grid.nc")
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "ATEN_CPU_CAPABILITY": "default", "MKL_CBWR": "COMPATIBLE"}
     proc = subprocess.run([sys.executable, "-m", "bubblerep", *grid], capture_output=True, text=True, env=env,

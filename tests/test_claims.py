@@ -6,7 +6,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from bubblerep.experiments.claims import (
+from bubblerep.experiments.physics.linear_theory import linear_theory_dataset
+from bubblerep.experiments.physics.settings import LinearTheorySettings
+from bubblerep.experiments.report.claims import (
     CLAIMS,
     DIFFERS,
     NOT_COMPUTED,
@@ -15,8 +17,6 @@ from bubblerep.experiments.claims import (
     evaluate_claims,
     markdown_table,
 )
-from bubblerep.experiments.linear_theory import linear_theory_dataset
-from bubblerep.experiments.settings import LinearTheorySettings
 from bubblerep.io import write_netcdf
 from bubblerep.params import System
 

@@ -4,7 +4,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from bubblerep.experiments.comparison import comparison_table, mean_steps_over_reference, steps_over_reference
+from bubblerep.experiments.evaluate.comparison import (
+    comparison_table,
+    mean_steps_over_reference,
+    steps_over_reference,
+)
 
 
 def constructed_map(name, points, steps):

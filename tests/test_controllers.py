@@ -5,9 +5,9 @@ import pytest
 
 from bubblerep.controllers import ConstantPush, DirectSearch, LinearFeedback, PolicyController
 from bubblerep.envs.settings import EnvSettings
-from bubblerep.experiments.evaluation import case_study, make_controller, push_scan
-from bubblerep.experiments.evaluation_map import evaluation_map
-from bubblerep.experiments.settings import EvaluationSettings
+from bubblerep.experiments.evaluate.evaluation import case_study, make_controller, push_scan
+from bubblerep.experiments.evaluate.evaluation_map import evaluation_map
+from bubblerep.experiments.evaluate.settings import EvaluationSettings
 from bubblerep.params import Solver, System
 from bubblerep.solvers.batch import solve_batch
 

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from bubblerep.experiments.chaos import rest_state, step_growth
-from bubblerep.experiments.ensemble import ensemble_starts, summarise
-from bubblerep.experiments.sweep import pick_by_ensemble
+from bubblerep.experiments.evaluate.ensemble import ensemble_starts, summarise
+from bubblerep.experiments.maps.chaos import rest_state, step_growth
+from bubblerep.experiments.sweep.summary import pick_by_ensemble
 from bubblerep.params import Solver, System
 
 SOLVER = Solver(method="dop853")
@@ -65,8 +65,8 @@ def test_the_portable_policy_ensemble_member_0_is_the_single_run(tmp_path):
     from bubblerep.agents.policy import load_policy
     from bubblerep.controllers import PolicyController
     from bubblerep.envs.settings import EnvSettings
-    from bubblerep.experiments.evaluation import case_study
-    from bubblerep.experiments.settings import EvaluationSettings
+    from bubblerep.experiments.evaluate.evaluation import case_study
+    from bubblerep.experiments.evaluate.settings import EvaluationSettings
 
     policy = load_policy(Path(__file__).resolve().parents[1] / "models" / "case_study_policy.pt")
     evaluation = replace(EvaluationSettings(), case_max_steps=2, case_ensemble_members=3)

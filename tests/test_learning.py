@@ -10,7 +10,7 @@ from bubblerep.agents.evaluate import evaluate_pairs, grid_pairs
 from bubblerep.agents.settings import DDPGSettings, TrainingSettings
 from bubblerep.agents.train import train
 from bubblerep.envs import vector_from_config
-from bubblerep.experiments.runs import RunSet
+from bubblerep.experiments.training.runs import RunSet
 from bubblerep.params import ParameterError
 
 CPU = torch.device("cpu")
@@ -169,7 +169,7 @@ def test_a_policy_card_describes_the_shipped_policy(tmp_path):
 
     from bubblerep.agents.policy import export_policy
     from bubblerep.cli import main
-    from bubblerep.experiments.evaluation_map import evaluation_map
+    from bubblerep.experiments.evaluate.evaluation_map import evaluation_map
     from bubblerep.io import provenance, write_netcdf
 
     env = vector_from_config(2, {"env": {"max_episode_steps": 3}})

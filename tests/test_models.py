@@ -46,7 +46,7 @@ def test_the_robust_policy_was_trained_with_randomisation():
 
 
 def test_a_committed_policy_is_recorded_with_the_seed_its_card_names(tmp_path):
-    from bubblerep.cli.common import committed_policy
+    from bubblerep.experiments.training.selection import committed_policy
 
     _, selection = committed_policy(str(MODELS / "case_study_policy.pt"))
     card = json.loads((MODELS / "case_study_policy.json").read_text())

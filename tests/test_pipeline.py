@@ -240,8 +240,8 @@ def test_tiny_sweep_statistics_and_the_same_numbers_from_the_shipped_runs(workdi
     as a committed folder give the same dataset (the committed path reads what the trained one read)."""
     import xarray as xr
 
-    from bubblerep.experiments.sweep_findings import NOT_COMPUTED
-    from bubblerep.experiments.sweep_statistics import tables
+    from bubblerep.experiments.sweep_statistics.findings import NOT_COMPUTED
+    from bubblerep.experiments.sweep_statistics.summary import tables
 
     root = workdir / "results" / "tiny"
     ds = load_netcdf(root / "sweep_statistics" / "statistics.nc")

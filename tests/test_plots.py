@@ -3,8 +3,8 @@
 import numpy as np
 import xarray as xr
 
-from bubblerep.experiments.linear_theory import linear_theory_dataset
-from bubblerep.experiments.settings import LinearTheorySettings
+from bubblerep.experiments.physics.linear_theory import linear_theory_dataset
+from bubblerep.experiments.physics.settings import LinearTheorySettings
 from bubblerep.params import System
 from bubblerep.plots import fig1, fig2, learning_ablation
 from bubblerep.plots.style import save_figure

@@ -37,11 +37,19 @@ def test_the_version_is_written_once():
 # the layers of src/bubblerep, bottom to top (docs, Development: Layout); io is a utility every layer may use
 LAYERS = ["units", "params", "io", "progress", "bookkeeping", "physics", "solvers",
           "envs", "agents", "controllers", "experiments", "plots", "config", "cli", "__main__"]
-# entry points that turn a config mapping into objects (the one permitted way up)
-ENTRY_POINTS = {("envs", "config")}
+# the stages' packages under experiments/, in their import order (bubblerep/bookkeeping/stages.py)
 
 
-def test_no_import_goes_up_a_layer():
+def _stage_rank(module: str) -> int:
+    """The position of a module's stage in the stage table (experiments.STAGE.x), -1 outside a stage package."""
+    from bubblerep.bookkeeping.stages import STAGES
+
+    order = [s.name for s in STAGES if s.has_package]
+    parts = module.split(".")
+    return order.index(parts[1]) if len(parts) > 2 and parts[1] in order else -1
+
+
+def test_no_import_goes_up_a_layer_nor_to_a_later_stage():
     import ast
 
     src = ROOT / "src" / "bubblerep"
@@ -67,8 +75,10 @@ def test_no_import_goes_up_a_layer():
             if not target:
                 continue
             there = layer(target)
-            if there in LAYERS and LAYERS.index(there) > LAYERS.index(here) and (here, there) not in ENTRY_POINTS:
+            if there in LAYERS and LAYERS.index(there) > LAYERS.index(here):
                 wrong.append(f"{rel} imports {target}")
+            elif here == there == "experiments" and _stage_rank(target) > _stage_rank(".".join(rel.parts)):
+                wrong.append(f"{rel} imports {target}, a stage below its own")
     assert not wrong, wrong
 
 
@@ -124,7 +134,7 @@ def test_the_robustness_page_embeds_the_table_of_the_committed_summary():
     import pandas as pd
     import yaml
 
-    from bubblerep.experiments.robustness import summary_markdown
+    from bubblerep.experiments.robustness.perturbed import summary_markdown
 
     committed = (DOCS / "robustness" / "summary.md").read_text()
     assert _page_block("results/robustness.md", "robustness") == committed
@@ -136,7 +146,7 @@ def test_the_velocity_maps_page_embeds_the_table_of_the_committed_summary():
     import pandas as pd
     import yaml
 
-    from bubblerep.experiments.velocity_map import point_markdown
+    from bubblerep.experiments.maps.velocity_map import point_markdown
 
     committed = (DOCS / "velocity_maps" / "summary.md").read_text()
     assert _page_block("results/velocity-maps.md", "velocity-maps") == committed
@@ -145,7 +155,7 @@ def test_the_velocity_maps_page_embeds_the_table_of_the_committed_summary():
 
 
 def test_the_sweep_statistics_page_embeds_the_tables_of_the_committed_dataset():
-    from bubblerep.experiments.sweep_statistics import markdown_tables, tables
+    from bubblerep.experiments.sweep_statistics.summary import markdown_tables, tables
     from bubblerep.io import load_netcdf
 
     committed = (DOCS / "sweep" / "statistics" / "statistics.md").read_text()
@@ -154,7 +164,7 @@ def test_the_sweep_statistics_page_embeds_the_tables_of_the_committed_dataset():
 
 
 def test_the_universal_page_embeds_the_tables_of_the_committed_radius_study():
-    from bubblerep.experiments.radius_study import universal_markdown
+    from bubblerep.experiments.robustness.radius_study import universal_markdown
     from bubblerep.io import load_netcdf
 
     committed = (DOCS / "universal" / "radius_study.md").read_text()

@@ -14,7 +14,7 @@ import torch
 
 from bubblerep.agents.inference import PortableActor
 from bubblerep.agents.policy import load_policy
-from bubblerep.experiments.digests import (
+from bubblerep.experiments.publish.digests import (
     CASES,
     POLICIES,
     array_digest,
@@ -100,7 +100,7 @@ def _kernel_settings():
 
 def test_the_actions_digest_is_the_same_under_every_torch_kernel_choice(shipped):
     script = ("import json, sys\nfrom pathlib import Path\nfrom bubblerep.agents.policy import load_policy\n"
-              "from bubblerep.experiments.digests import POLICIES, array_digest, fixed_observations\n"
+              "from bubblerep.experiments.publish.digests import POLICIES, array_digest, fixed_observations\n"
               "root = Path(sys.argv[1])\nout = {}\nfor name in POLICIES:\n"
               "    p = load_policy(root / 'models' / f'{name}.pt')\n"
               "    out[name] = array_digest(p(fixed_observations(p)))\nprint(json.dumps(out))\n")

@@ -83,7 +83,7 @@ def test_the_case_studys_ensemble_and_the_push_over_the_agent_on_the_medians(pag
     import json
     import re
 
-    from bubblerep.experiments.ensemble import summarise
+    from bubblerep.experiments.evaluate.ensemble import summarise
 
     digests = json.loads((ROOT / "tests" / "data" / "digests.json").read_text())["entries"]
     cycles = digests["case_study_ensemble"]["values"]["cycles"]

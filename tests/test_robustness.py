@@ -6,8 +6,8 @@ import pytest
 from bubblerep.config import validate_config
 from bubblerep.envs.randomization import Randomization
 from bubblerep.envs.settings import EnvSettings
-from bubblerep.experiments.robustness import robustness, summary_table
-from bubblerep.experiments.runs import Robustness
+from bubblerep.experiments.robustness.perturbed import robustness, summary_table
+from bubblerep.experiments.robustness.settings import Robustness
 from bubblerep.params import ParameterError, Solver, System
 
 SMALL = {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [-0.05, 0.05], "amplitude_error_levels": [0.2],
@@ -55,7 +55,7 @@ def test_a_policy_doing_nothing_succeeds_only_on_the_diagonal_and_its_perturbed_
 
 def test_the_packing_model_ranks_the_paper_configs_jobs_as_the_paper_run_measured_them():
     from bubblerep.config import read_config
-    from bubblerep.experiments.runs import expected_core_minutes
+    from bubblerep.experiments.training.runs import expected_core_minutes
     from bubblerep.params import results_only
 
     raw = results_only(read_config("config/config.yaml"))
@@ -73,7 +73,7 @@ def test_the_packing_model_ranks_the_paper_configs_jobs_as_the_paper_run_measure
 def test_the_pages_table_names_each_condition_and_shows_the_seed_range():
     import pandas as pd
 
-    from bubblerep.experiments.robustness import condition_label, summary_markdown
+    from bubblerep.experiments.robustness.perturbed import condition_label, summary_markdown
 
     assert condition_label("radius", -0.025, 60.0) == "R0 −2.5 % (58.5 µm)"
     assert condition_label("position_noise", 0.002, 60.0) == "position noise 0.002 λ0"

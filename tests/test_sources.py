@@ -7,10 +7,10 @@ import pytest
 from bubblerep.bookkeeping.stage_sources import ROOT, import_closure, stage_files, stage_hash
 
 # (command module, library modules) of some rules, as workflow/rules/*.smk name them
-STAGES = {"bifurcation": ("physics", "experiments.bifurcation"),
+STAGES = {"bifurcation": ("physics", "experiments.physics.bifurcation"),
           "train": ("training", "agents.train", "agents.policy", "envs.vector_env"),
-          "fig2": ("figures", "plots.fig2"), "evaluation_map": ("evaluate", "experiments.evaluation"),
-          "velocity_map": ("velocity_maps", "experiments.velocity_map")}
+          "fig2": ("figures", "plots.fig2"), "evaluation_map": ("evaluate", "experiments.evaluate.evaluation"),
+          "velocity_map": ("maps", "experiments.maps.velocity_map")}
 
 
 def names(command, *modules):
@@ -18,7 +18,8 @@ def names(command, *modules):
 
 
 def test_closures_hold_what_each_stage_runs_and_no_more():
-    linear, bifurcation = names("physics", "experiments.linear_theory"), names("physics", "experiments.bifurcation")
+    linear = names("physics", "experiments.physics.linear_theory")
+    bifurcation = names("physics", "experiments.physics.bifurcation")
     training = names("training", "agents.train", "envs.vector_env")
     fig1 = names("figures", "plots.fig1")
     every = {"cli/__init__.py", "cli/common.py", "config.py", "params.py", "__init__.py"}  # what every rule runs
@@ -29,6 +30,10 @@ def test_closures_hold_what_each_stage_runs_and_no_more():
     assert "physics/linear.py" in linear and not any(f.startswith("solvers/") for f in linear | fig1)
     assert "agents/ddpg.py" in training and "agents/ddpg.py" not in bifurcation
     assert "plots/style.py" in fig1 and "io.py" in fig1 and not any(f.startswith("physics/") for f in fig1)
+    # a stage's settings, not another's: config.py builds the sections by name, at run time
+    assert "experiments/physics/settings.py" in bifurcation
+    assert not any(f.startswith("experiments/") for f in training | fig1)
+    assert not {"experiments/training/runs.py", "experiments/evaluate/settings.py"} & (linear | bifurcation)
 
 
 @pytest.fixture

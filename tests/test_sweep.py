@@ -7,7 +7,8 @@ import pytest
 import xarray as xr
 
 from bubblerep.config import validate_config
-from bubblerep.experiments import sweep
+from bubblerep.experiments.sweep import summary as sweep
+from bubblerep.experiments.training.selection import pick_best_evaluated_seed
 from bubblerep.params import ParameterError
 
 
@@ -79,7 +80,7 @@ def test_case_study_seed_is_the_best_training_evaluation():
     logs = {1: make_log("tanh", (8,), [1], [1], [1], best=(0.8, 3.0)),
             2: make_log("tanh", (8,), [1], [1], [1], best=(0.9, 5.0)),
             3: make_log("tanh", (8,), [1], [1], [1], best=(0.9, 4.0))}
-    assert sweep.pick_case_study_seed(logs) == 3
+    assert pick_best_evaluated_seed(logs) == 3
 
 
 def test_sweep_section_defaults_to_the_papers_eight_networks():

@@ -7,9 +7,9 @@ import pytest
 import xarray as xr
 from scipy import stats
 
-from bubblerep.experiments import bootstrap as bs
-from bubblerep.experiments import sweep_findings as sf
-from bubblerep.experiments import sweep_statistics as st
+from bubblerep.experiments.sweep_statistics import bootstrap as bs
+from bubblerep.experiments.sweep_statistics import findings as sf
+from bubblerep.experiments.sweep_statistics import summary as st
 from bubblerep.params import ParameterError
 
 RESAMPLES = 2000

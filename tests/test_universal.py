@@ -12,10 +12,15 @@ from bubblerep.agents.ddpg import DDPG
 from bubblerep.agents.policy import export_policy, load_policy
 from bubblerep.agents.settings import DDPGSettings
 from bubblerep.envs.settings import EnvSettings
-from bubblerep.experiments.radius_study import radius_maps, radius_table, universal_dataset, universal_markdown
-from bubblerep.experiments.robustness import robustness
-from bubblerep.experiments.runs import Robustness
-from bubblerep.experiments.settings import EvaluationSettings
+from bubblerep.experiments.evaluate.settings import EvaluationSettings
+from bubblerep.experiments.robustness.perturbed import robustness
+from bubblerep.experiments.robustness.radius_study import (
+    radius_maps,
+    radius_table,
+    universal_dataset,
+    universal_markdown,
+)
+from bubblerep.experiments.robustness.settings import Robustness
 from bubblerep.params import ParameterError, Solver, System
 
 SEARCH = EvaluationSettings(search_candidates=2, search_map_points=3)
@@ -170,12 +175,13 @@ def test_the_budget_figure_draws_each_radius_of_each_seed(tmp_path):
 
 
 def test_policy_grid_plays_a_universal_policy_in_the_env_of_its_own_observation(tmp_path, capsys):
-    """`bubblerep policy grid` on the paper config (R0 not observed) builds the observation the policy takes."""
+    """`bubblerep evaluate policy-grid` on the paper config (R0 not observed) builds the observation the policy
+    takes."""
     from bubblerep.cli import main
     from bubblerep.io import load_netcdf
 
     _policy(tmp_path, "universal", True)
     out = tmp_path / "grid.nc"
-    assert main(["policy", "grid", "--policy", str(tmp_path / "universal.pt"), "--points", "2", "--max-steps", "1",
-                 "--threads", "1", "--out", str(out)]) == 0
+    assert main(["evaluate", "policy-grid", "--policy", str(tmp_path / "universal.pt"), "--points", "2",
+                 "--max-steps", "1", "--threads", "1", "--out", str(out)]) == 0
     assert dict(load_netcdf(out).sizes) == {"x0": 2, "x_target": 2}

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from bubblerep.experiments.settings import VelocityMapSettings
-from bubblerep.experiments.velocity_map import point_summary, resolve_backend, velocity_map
+from bubblerep.experiments.maps.settings import VelocityMapSettings
+from bubblerep.experiments.maps.velocity_map import point_summary, resolve_backend, velocity_map
 from bubblerep.params import ParameterError, Solver, System
 from bubblerep.solvers.batch import solve_batch, solve_trajectory
 

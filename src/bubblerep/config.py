@@ -10,45 +10,30 @@ an unknown section or key, or a value out of range, is a
 
 from __future__ import annotations
 
+import functools
+import importlib
 import json
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any
 
-from .agents.settings import DDPGSettings, TrainingSettings
-from .envs.randomization import Randomization
-from .envs.settings import EnvSettings
-from .experiments.runs import Robustness, RunSet, Sweep
-from .experiments.settings import (
-    BifurcationSettings,
-    ChaosSettings,
-    ConstantPushSettings,
-    EvaluationSettings,
-    LinearTheorySettings,
-    SweepStatisticsSettings,
-    VelocityMapSettings,
-)
-from .params import ParameterError, Section, Solver, System, bounded, canonical_json, choice
+from .params import ParameterError, Solver, System, canonical_json, read_config  # noqa: F401 (read_config: the config's reader)
+
+if TYPE_CHECKING:  # the classes are imported where a section is built (section_classes): see there
+    from .agents.settings import DDPGSettings, TrainingSettings
+    from .envs.randomization import Randomization
+    from .envs.settings import EnvSettings
+    from .experiments.evaluate.settings import ConstantPushSettings, EvaluationSettings
+    from .experiments.maps.settings import ChaosSettings, VelocityMapSettings
+    from .experiments.physics.settings import BifurcationSettings, LinearTheorySettings
+    from .experiments.robustness.settings import Robustness
+    from .experiments.sweep.settings import Sweep
+    from .experiments.sweep_statistics.settings import SweepStatisticsSettings
+    from .experiments.training.runs import RunSet
+    from .plots.settings import FigureSettings
 
 PHYSICS_SECTIONS = ("liquid", "bubble", "drive", "model")
-
-
-@dataclass(frozen=True)
-class FigureSettings(Section):
-    """The ``figures`` config section; every figure is written as PNG and PDF."""
-
-    SECTION: ClassVar[str] = "figures"
-    dpi: int = bounded(200, 50, 1200, unit="dots per inch (PNG)")
-    ema_alpha: float = bounded(0.02, 0.0, 1.0, lo_open=True,
-                               doc="smoothing factor of the learning curves' exponential moving average "
-                                   "y_i = alpha x_i + (1 - alpha) y_(i-1), per episode (Figs. 3-4)")
-    # The paper plots "the three best models" without a rule; its return grows with episode
-    # length under this reward (a run that never arrives outscores one that arrives in 3 steps)
-    fig4_best_by: str = choice("success", ("success", "return"),
-                               doc="Fig. 4's three best runs: highest late training success (then shorter "
-                                   "episodes), or highest final EMA return (then shorter episodes)")
 
 
 RUN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -76,23 +61,46 @@ class Config:
     robustness: Robustness
 
 
-STAGE_SECTIONS = {
-    "solver": Solver,
-    "linear_theory": LinearTheorySettings,
-    "bifurcation": BifurcationSettings,
-    "figures": FigureSettings,
-    "env": EnvSettings,
-    "randomization": Randomization,
-    "agent": DDPGSettings,
-    "training": TrainingSettings,
-    "evaluation": EvaluationSettings,
-    "constant_push": ConstantPushSettings,
-    "velocity_map": VelocityMapSettings,
-    "chaos": ChaosSettings,
-    "sweep_statistics": SweepStatisticsSettings,
+# each section's class, by module: a stage's code imports its own sections' classes, and this module imports
+# them only when a whole config is built, so a rule's code hash (bubblerep.bookkeeping.stage_sources, which reads
+# import statements) covers the settings its stage runs and no other stage's
+STAGE_SECTION_CLASSES = {
+    "solver": "bubblerep.params:Solver",
+    "linear_theory": "bubblerep.experiments.physics.settings:LinearTheorySettings",
+    "bifurcation": "bubblerep.experiments.physics.settings:BifurcationSettings",
+    "figures": "bubblerep.plots.settings:FigureSettings",
+    "env": "bubblerep.envs.settings:EnvSettings",
+    "randomization": "bubblerep.envs.randomization:Randomization",
+    "agent": "bubblerep.agents.settings:DDPGSettings",
+    "training": "bubblerep.agents.settings:TrainingSettings",
+    "evaluation": "bubblerep.experiments.evaluate.settings:EvaluationSettings",
+    "constant_push": "bubblerep.experiments.evaluate.settings:ConstantPushSettings",
+    "velocity_map": "bubblerep.experiments.maps.settings:VelocityMapSettings",
+    "chaos": "bubblerep.experiments.maps.settings:ChaosSettings",
+    "sweep_statistics": "bubblerep.experiments.sweep_statistics.settings:SweepStatisticsSettings",
 }
-RUN_SET_SECTIONS = {"ablation": RunSet, "sweep": Sweep, "robustness": Robustness}
-SECTIONS = (*PHYSICS_SECTIONS, *STAGE_SECTIONS, *RUN_SET_SECTIONS)
+RUN_SET_SECTION_CLASSES = {
+    "ablation": "bubblerep.experiments.training.runs:RunSet",
+    "sweep": "bubblerep.experiments.sweep.settings:Sweep",
+    "robustness": "bubblerep.experiments.robustness.settings:Robustness",
+}
+SECTIONS = (*PHYSICS_SECTIONS, *STAGE_SECTION_CLASSES, *RUN_SET_SECTION_CLASSES)
+
+
+@functools.cache
+def section_class(name: str) -> type:
+    """The class of config section ``name`` (a stage or run-set section), imported on first use.
+
+    Args:
+        name: a key of :data:`STAGE_SECTION_CLASSES` or :data:`RUN_SET_SECTION_CLASSES`.
+
+    Returns:
+        the section's dataclass.
+    """
+    module, _, cls = {**STAGE_SECTION_CLASSES, **RUN_SET_SECTION_CLASSES}[name].partition(":")
+    return getattr(importlib.import_module(module), cls)
+
+
 DEFAULT_RUN_NAME = "paper"
 
 
@@ -111,50 +119,16 @@ def validate_config(config: Mapping[str, Any] | None) -> Config:
             raise ParameterError(f"config section {name} must be a mapping of keys, got {value!r}")
     # the base sections first, so that an error in one is reported there, not in the first run that reads it
     system = System.from_dict(config)
-    stages = {name: cls.from_dict(config.get(name)) for name, cls in STAGE_SECTIONS.items()}
-    run_sets = {name: cls.from_config(config.get(name), config) for name, cls in RUN_SET_SECTIONS.items()}
+    stages = {name: section_class(name).from_dict(config.get(name)) for name in STAGE_SECTION_CLASSES}
+    run_sets = {name: section_class(name).from_config(config.get(name), config)
+                for name in RUN_SET_SECTION_CLASSES}
     return Config(run_name=run_name, system=system, **stages, **run_sets)
 
 
 def resolved_sections(cfg: Config) -> dict[str, Any]:
     """Every physics and stage section with its defaults filled in (the run-set sections left out):
     a key left out and a key at its default give the same text."""
-    return {**cfg.system.to_dict(), **{name: getattr(cfg, name).to_dict() for name in STAGE_SECTIONS}}
-
-
-def read_config(path: str | Path | None = None, text: str | None = None) -> dict[str, Any]:
-    """The raw mapping from a YAML file, or from JSON text (what the Snakemake rules pass).
-
-    In YAML write floats with a dot or a sign in the exponent's mantissa (``1.0e-10``):
-    YAML 1.1 reads ``1e-10`` as a string, which validation then rejects.
-    """
-    import yaml
-
-    if path is not None and text is not None:
-        raise ParameterError("give a config file or config text, not both")
-    if path is not None:
-        file = Path(path)
-        if not file.is_file():
-            raise ParameterError(f"config file not found: {file}")
-        text = file.read_text()
-    if not text:
-        raw = {}
-    elif path is None:
-        try:
-            raw = json.loads(text)  # YAML would read 1e-10 (no dot) as a string
-        except json.JSONDecodeError as err:
-            raise ParameterError(f"config JSON: line {err.lineno}, column {err.colno}: {err.msg}") from None
-    else:
-        try:
-            raw = yaml.safe_load(text) or {}
-        except yaml.YAMLError as err:
-            mark = getattr(err, "problem_mark", None)
-            where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
-            problem = getattr(err, "problem", None) or str(err).splitlines()[0]
-            raise ParameterError(f"{file}: {where}{problem}") from None
-    if not isinstance(raw, dict):
-        raise ParameterError("a config must hold a mapping of sections")
-    return raw
+    return {**cfg.system.to_dict(), **{name: getattr(cfg, name).to_dict() for name in STAGE_SECTION_CLASSES}}
 
 
 def sections_json(config: Mapping[str, Any], *names: str) -> str:
@@ -203,7 +177,8 @@ def json_schema() -> dict[str, Any]:
 
     from .params import Bubble, Drive, Liquid, ModelSwitches
 
-    classes = {"liquid": Liquid, "bubble": Bubble, "drive": Drive, "model": ModelSwitches, **STAGE_SECTIONS}
+    classes = {"liquid": Liquid, "bubble": Bubble, "drive": Drive, "model": ModelSwitches,
+               **{name: section_class(name) for name in STAGE_SECTION_CLASSES}}
     properties = {}
     for name, cls in classes.items():
         properties[name] = {
@@ -220,7 +195,8 @@ def json_schema() -> dict[str, Any]:
     overrides = {"type": "object", "additionalProperties": False, "properties": {
         **{key: without_defaults(properties[key]) for key in ("env", "randomization", "agent", "training")},
         "seeds": {"type": "array", "items": {"type": "integer", "minimum": 0}, "minItems": 1}}}
-    for name, cls in RUN_SET_SECTIONS.items():
+    for name in RUN_SET_SECTION_CLASSES:
+        cls = section_class(name)
         # every key from its field; the run mapping's overrides and the run names by hand
         fields = {f.name: (_free_schema(f, overrides) if "checked_by" in f.metadata else _field_schema(f))
                   for f in dataclasses.fields(cls)}

@@ -18,7 +18,7 @@ import xarray as xr
 from .params import canonical_json
 
 
-def cf(units: str, long_name: str, **extra: Any) -> dict[str, Any]:
+def cf_attrs(units: str, long_name: str, **extra: Any) -> dict[str, Any]:
     """The CF attributes of a variable: ``units`` and ``long_name`` (and any others)."""
     return {"units": units, "long_name": long_name, **extra}
 

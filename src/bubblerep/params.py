@@ -7,7 +7,8 @@ range. Units are in the field names (``_bar``, ``_um``, ``_khz``) or, for the
 dimensionless ones, in the docstrings.
 
 :class:`System` combines the physical sections; :func:`bubblerep.physics.model.coefficients`
-turns it into the dimensionless coefficients of the model (``docs/model.md``).
+turns it into the dimensionless coefficients of the model (``docs/model.md``); :func:`read_config`
+reads a config file's mapping.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -291,3 +293,38 @@ class System:
     def wavelength_m(self) -> float:
         """lambda0 = c / f0."""
         return self.liquid.sound_speed_m_s / (self.drive.f0_khz * KHZ_HZ)
+
+
+def read_config(path: str | Path | None = None, text: str | None = None) -> dict[str, Any]:
+    """The raw mapping from a YAML file, or from JSON text (what the Snakemake rules pass).
+
+    In YAML write floats with a dot or a sign in the exponent's mantissa (``1.0e-10``):
+    YAML 1.1 reads ``1e-10`` as a string, which validation then rejects.
+    """
+    import yaml
+
+    if path is not None and text is not None:
+        raise ParameterError("give a config file or config text, not both")
+    if path is not None:
+        file = Path(path)
+        if not file.is_file():
+            raise ParameterError(f"config file not found: {file}")
+        text = file.read_text()
+    if not text:
+        raw = {}
+    elif path is None:
+        try:
+            raw = json.loads(text)  # YAML would read 1e-10 (no dot) as a string
+        except json.JSONDecodeError as err:
+            raise ParameterError(f"config JSON: line {err.lineno}, column {err.colno}: {err.msg}") from None
+    else:
+        try:
+            raw = yaml.safe_load(text) or {}
+        except yaml.YAMLError as err:
+            mark = getattr(err, "problem_mark", None)
+            where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
+            problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+            raise ParameterError(f"{file}: {where}{problem}") from None
+    if not isinstance(raw, dict):
+        raise ParameterError("a config must hold a mapping of sections")
+    return raw

@@ -4,7 +4,7 @@ import os
 import re
 import sys
 
-from bubblerep.bookkeeping import stage_sources
+from bubblerep.bookkeeping import stage_sources, stages
 from bubblerep.config import PHYSICS_SECTIONS, resolved_sections, sections_json, validate_config
 from bubblerep.params import canonical_json, results_only
 
@@ -17,10 +17,11 @@ SETTINGS = validate_config(config)
 RESULTS, FIGURES, LOGS = (f"{top}/{SETTINGS.run_name}" for top in ("results", "figures", "logs"))
 
 
-def stage_source(command, *modules):
-    """Hash of the code a stage runs: its command module (bubblerep/cli/COMMAND.py), cli/common.py and
-    its library modules with all they import (bubblerep/bookkeeping/stage_sources.py, stage_files)."""
-    return stage_sources.stage_hash(command, *modules)
+def stage_source(stage, *modules):
+    """Hash of the code a stage's rule runs: the stage's command module (bubblerep/cli/STAGE.py, STAGE the rules
+    file's name), cli/common.py and the library modules it names, with all they import
+    (bubblerep/bookkeeping/stage_sources.py, stage_files; the stages: bubblerep/bookkeeping/stages.py)."""
+    return stage_sources.stage_hash(stages.stage(stage).name, *modules)
 
 
 CHECKPOINT_EVERY = SETTINGS.training.checkpoint_every_env_steps

@@ -24,7 +24,7 @@ rule push_scan:
         runtime=RUNTIME_MIN["evaluate"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "constant_push"),
-        source=stage_source("evaluate", "experiments.evaluation"),
+        source=stage_source("evaluate", "experiments.evaluate.evaluation"),
     shell:
         "{BUBBLEREP} evaluate push-scan --config-json {params.config:q} --threads {threads} --out {output} > {log} 2>&1"
 
@@ -60,7 +60,7 @@ rule evaluation_map:
     params:
         config=lambda w: stage_config(*PHYSICS_SECTIONS, "solver", "env", "agent", "evaluation",
                                       *(["constant_push"] if w.controller == "constant_push" else [])),
-        source=stage_source("evaluate", "experiments.evaluation", "experiments.evaluation_map"),
+        source=stage_source("evaluate", "experiments.evaluate.evaluation", "experiments.evaluate.evaluation_map"),
         inputs=input_options,
     shell:
         "{BUBBLEREP} evaluate map --controller {wildcards.controller} {params.inputs} --config-json "
@@ -85,7 +85,7 @@ rule case_study:
         runtime=RUNTIME_MIN["evaluate"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "constant_push"),
-        source=stage_source("evaluate", "experiments.evaluation"),
+        source=stage_source("evaluate", "experiments.evaluate.evaluation"),
     shell:
         "{BUBBLEREP} evaluate case-study --policy {input.policy} --push-scan {input.push} --config-json "
         "{params.config:q} --threads {threads} --out {output} > {log} 2>&1"
@@ -109,7 +109,7 @@ rule controllers_table:
         mem_mb=MEM_MB["small"],
         runtime=RUNTIME_MIN["small"],
     params:
-        source=stage_source("evaluate", "experiments.comparison"),
+        source=stage_source("evaluate", "experiments.evaluate.comparison"),
     shell:
         "{BUBBLEREP} evaluate table --maps {input.maps} --case-study {input.case} --csv {output.csv} > {log} 2>&1"
 
@@ -134,7 +134,7 @@ rule linear_comparison:
         runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config(*PHYSICS_SECTIONS),
-        source=stage_source("evaluate", "experiments.linear_comparison"),
+        source=stage_source("evaluate", "experiments.evaluate.linear_comparison"),
     shell:
         "{BUBBLEREP} evaluate linear-comparison --push-scan {input.scan} --push-map {input.push_map} "
         "--policy-map {input.policy_map} --case-study {input.case} --config-json {params.config:q} "
@@ -204,8 +204,8 @@ use rule fig1 as push_scan_figure with:
 def policy_file(w):
     """The policy a score rule plays: the job's own, or for the sweep's shipped runs the shipped one."""
     if w.study == "train" and SETTINGS.sweep_statistics.runs_from == "committed":
-        return f"{COMMITTED_SEEDS}/{w.run}/seed{w.seed}/policy.pt"
-    return f"{RESULTS}/{w.study}/{w.run}/seed{w.seed}/policy.pt"
+        return f"{job_dir(COMMITTED_SEEDS, w.run, w.seed).as_posix()}/policy.pt"
+    return f"{job_dir(f'{RESULTS}/{w.study}', w.run, w.seed).as_posix()}/policy.pt"
 
 
 # a training job's exported policy, scored: the final grid (its run set's eval_grid_points, eval_max_steps)
@@ -216,7 +216,7 @@ rule policy_grid:
     input:
         policy_file,
     output:
-        f"{RESULTS}/{{study}}/{{run}}/seed{{seed}}/grid.nc",
+        f"{JOB_DIR}/grid.nc",
     log:
         logs("{study}/{run}/seed{seed}_grid"),
     benchmark:
@@ -230,11 +230,11 @@ rule policy_grid:
         runtime=RUNTIME_MIN["evaluate"],
     params:
         config=lambda w: run_config(w.study, w.run, w.seed),
-        source=stage_source("training", "experiments.evaluation_map", "controllers", "agents.policy"),
+        source=stage_source("evaluate", "experiments.evaluate.evaluation_map", "controllers", "agents.policy"),
         points=lambda w: STUDIES[w.study].eval_grid_points,
         max_steps=lambda w: STUDIES[w.study].eval_max_steps,
     shell:
-        "{BUBBLEREP} policy grid --policy {input} --config-json {params.config:q} --points {params.points} "
+        "{BUBBLEREP} evaluate policy-grid --policy {input} --config-json {params.config:q} --points {params.points} "
         "--max-steps {params.max_steps} --threads {threads} --out {output} > {log} 2>&1"
 
 
@@ -250,7 +250,7 @@ rule policy_speed:
         policy=policy_file,
         reference=expand(rules.evaluation_map.output, controller="direct_search"),
     output:
-        f"{RESULTS}/{{study}}/{{run}}/seed{{seed}}/speed.nc",
+        f"{JOB_DIR}/speed.nc",
     log:
         logs("{study}/{run}/seed{seed}_speed"),
     benchmark:
@@ -264,7 +264,7 @@ rule policy_speed:
         runtime=RUNTIME_MIN["evaluate"],
     params:
         config=speed_config,
-        source=stage_source("training", "experiments.control_speed", "agents.policy"),
+        source=stage_source("evaluate", "experiments.evaluate.control_speed", "agents.policy"),
     shell:
-        "{BUBBLEREP} policy speed --policy {input.policy} --reference {input.reference} --config-json "
+        "{BUBBLEREP} evaluate policy-speed --policy {input.policy} --reference {input.reference} --config-json "
         "{params.config:q} --threads {threads} --out {output} > {log} 2>&1"

@@ -24,7 +24,7 @@ rule learning_ablation:
         runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config("figures", "ablation"),
-        source=stage_source("ablation", "experiments.ablation", "plots.learning_ablation"),
+        source=stage_source("learning", "experiments.learning.ablation", "plots.learning_ablation"),
         stem=lambda wildcards, output: figure_stem(wildcards, output.figure),
         results=f"{RESULTS}/ablation",
     shell:

@@ -2,7 +2,7 @@
 # of the grid, on CPU threads or on a CUDA GPU (velocity_map.backend; auto picks). A CUDA job
 # declares resources gpu=1, so a GPU machine or a cluster profile schedules it right.
 
-from bubblerep.experiments.velocity_map import resolve_backend
+from bubblerep.experiments.maps.velocity_map import resolve_backend
 
 MAPS = f"{RESULTS}/velocity_maps"
 MAP_BACKEND = resolve_backend(SETTINGS.velocity_map.backend)
@@ -29,7 +29,7 @@ rule velocity_map:
         runtime=RUNTIME_MIN["velocity_map"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "velocity_map"),
-        source=stage_source("velocity_maps", "experiments.velocity_map", "solvers.cuda"),
+        source=stage_source("maps", "experiments.maps.velocity_map", "solvers.cuda"),
     shell:
         "{BUBBLEREP} velocity-map --case-study {input} --point {wildcards.point} --config-json {params.config:q} "
         "--backend {MAP_BACKEND} "
@@ -54,7 +54,7 @@ rule velocity_ensemble:
         runtime=RUNTIME_MIN["velocity_map"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "velocity_map"),
-        source=stage_source("velocity_maps", "experiments.velocity_map", "solvers.cuda"),
+        source=stage_source("maps", "experiments.maps.velocity_map", "solvers.cuda"),
     shell:
         "{BUBBLEREP} velocity-ensemble --case-study {input} --config-json {params.config:q} --threads {threads} "
         "--no-progress --out {output} > {log} 2>&1"
@@ -77,7 +77,7 @@ rule velocity_summary:
         mem_mb=MEM_MB["small"],
         runtime=RUNTIME_MIN["small"],
     params:
-        source=stage_source("velocity_maps", "experiments.velocity_map"),
+        source=stage_source("maps", "experiments.maps.velocity_map"),
     shell:
         "{BUBBLEREP} velocity-summary --maps {input} --csv {output.csv} > {log} 2>&1"
 
@@ -118,7 +118,7 @@ rule chaos:
         runtime=RUNTIME_MIN["velocity_map"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "velocity_map", "chaos"),
-        source=stage_source("chaos", "experiments.chaos", "solvers.cuda", "agents.policy"),
+        source=stage_source("maps", "experiments.maps.chaos", "solvers.cuda", "agents.policy"),
     shell:
         "{BUBBLEREP} chaos --case-study {input.case} --policy {input.policy} --config-json {params.config:q} "
         "--backend {MAP_BACKEND} "
@@ -138,3 +138,33 @@ use rule fig1 as chaos_figure with:
         benchmarks("chaos_figure")
     params:
         **figure_params("chaos", "plots.chaos"),
+
+
+# the one-step velocity maps from rest at the case study's start, at each R0 of the training range
+SEARCH_RADII = [f"{r:g}" for r in SETTINGS.robustness.search_radii_um]
+
+
+rule radius_velocity_map:
+    message:
+        "Universal control at R0 = {wildcards.radius} um: one step from rest at every (PA0, PA1)"
+    input:
+        UNIVERSAL_POLICY,
+    output:
+        f"{UNIVERSAL_RESULTS}/velocity_{{radius}}um.nc",
+    log:
+        logs("universal/velocity_{radius}um"),
+    benchmark:
+        benchmarks("universal/velocity_{radius}um")
+    wildcard_constraints:
+        radius="|".join(map(re.escape, SEARCH_RADII)),
+    threads: stage_threads(2)
+    resources:
+        mem_mb=MEM_MB["velocity_map"],
+        runtime=RUNTIME_MIN["velocity_map"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "velocity_map"),
+        source=stage_source("maps", "experiments.maps.velocity_map", "agents.policy"),
+        x0=SETTINGS.evaluation.case_x0_over_lambda,
+    shell:
+        "{BUBBLEREP} velocity-map --from-rest {params.x0} --policy {input} --radius {wildcards.radius} "
+        "--config-json {params.config:q} --threads {threads} --no-progress --out {output} > {log} 2>&1"

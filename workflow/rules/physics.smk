@@ -16,7 +16,7 @@ rule linear_theory:
         runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "linear_theory"),
-        source=stage_source("physics", "experiments.linear_theory"),
+        source=stage_source("physics", "experiments.physics.linear_theory"),
     shell:
         "{BUBBLEREP} linear-theory --config-json {params.config:q} --out {output} > {log} 2>&1"
 
@@ -38,7 +38,7 @@ rule bifurcation:
         runtime=RUNTIME_MIN["bifurcation"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "bifurcation"),
-        source=stage_source("physics", "experiments.bifurcation"),
+        source=stage_source("physics", "experiments.physics.bifurcation"),
     shell:
         "{BUBBLEREP} bifurcation --config-json {params.config:q} --pa1 {wildcards.pa1} "
         "--threads {threads} --out {output} > {log} 2>&1"

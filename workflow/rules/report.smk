@@ -1,6 +1,6 @@
 # The claims table: every quantitative or qualitative claim of the paper against this run's results.
 
-from bubblerep.experiments.claims import CLAIMS
+from bubblerep.experiments.report.claims import CLAIMS
 
 BENCHMARKS = os.path.join(workflow.basedir, "benchmarks", "results")
 REPOSITORY = workflow.basedir  # its docs/ holds the committed studies the claims read (the sweep on many seeds)
@@ -23,7 +23,7 @@ rule claims:
         mem_mb=MEM_MB["small"],
         runtime=RUNTIME_MIN["small"],
     params:
-        source=stage_source("report", "experiments.claims"),
+        source=stage_source("report", "experiments.report.claims"),
     shell:
         "{BUBBLEREP} claims --results {RESULTS} --benchmarks {BENCHMARKS:q} --repository {REPOSITORY:q} "
         "--csv {output.csv} > {log} 2>&1"

@@ -7,17 +7,6 @@
 # cells, their table and the universal figure. Target: universal (not in all: docs "Universal control").
 
 ROBUSTNESS = SETTINGS.robustness
-UNIVERSAL_RESULTS = f"{RESULTS}/universal"
-# the policies trained under randomisation: name -> (its run, trained or committed: models/{name}_policy.pt)
-RANDOMISED = {"robust": (ROBUSTNESS.robust_run, ROBUSTNESS.robust_policy),
-              "universal": (ROBUSTNESS.universal_run, ROBUSTNESS.universal_policy)}
-
-
-def randomised_run_logs(name):
-    """The training logs of the run behind the robust or the universal policy (one per seed)."""
-    return study_files("robustness", "log.nc", [RANDOMISED[name][0]])
-
-
 UNIVERSAL_LOGS = randomised_run_logs("universal")
 # the budget figure's logs: the universal run's, or with the shipped policy the seeds' per-episode parts shipped
 # beside it (bubblerep policy episodes), so that the committed policy's figures need no training
@@ -26,51 +15,6 @@ UNIVERSAL_BUDGET_LOGS = (UNIVERSAL_LOGS if ROBUSTNESS.universal_policy == "train
                              os.path.dirname(log)) + ".nc") for log in UNIVERSAL_LOGS])
 
 
-def committed_model(name):
-    return os.path.join(workflow.basedir, "models", f"{name}_policy.pt")
-
-
-def randomised_policy_inputs(w):
-    run, source = RANDOMISED[w.name]
-    if source == "committed":
-        return [committed_model(w.name)]
-    return randomised_run_logs(w.name) + study_files("robustness", "policy.pt", [run])
-
-
-def randomised_policy_source(w):
-    if RANDOMISED[w.name][1] == "committed":
-        return f"--committed {committed_model(w.name)}"
-    return "--log " + " ".join(randomised_run_logs(w.name))
-
-
-rule randomised_policy:
-    message:
-        "The {wildcards.name} policy: the best-evaluated seed of its run, or the shipped one"
-    input:
-        randomised_policy_inputs,
-    output:
-        policy=f"{RESULTS}/{{name}}/policy.pt",
-        selection=f"{RESULTS}/{{name}}/policy.json",
-    log:
-        logs("{name}/policy"),
-    benchmark:
-        benchmarks("{name}/policy")
-    wildcard_constraints:
-        name="|".join(RANDOMISED),
-    threads: 1
-    resources:
-        mem_mb=MEM_MB["small"],
-        runtime=RUNTIME_MIN["small"],
-    params:
-        run=lambda w: RANDOMISED[w.name][0],
-        source=randomised_policy_source,
-        code=stage_source("training", "experiments.sweep"),
-    shell:
-        "{BUBBLEREP} policy select --run {params.run} {params.source} --out {output.policy} > {log} 2>&1"
-
-
-ROBUST_POLICY = expand(rules.randomised_policy.output.policy, name="robust")[0]
-UNIVERSAL_POLICY = expand(rules.randomised_policy.output.policy, name="universal")[0]
 
 
 rule robustness_stage:
@@ -94,7 +38,7 @@ rule robustness_stage:
         runtime=RUNTIME_MIN["robustness"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "robustness"),
-        source=stage_source("robustness", "experiments.robustness", "agents.policy"),
+        source=stage_source("robustness", "experiments.robustness.perturbed", "agents.policy"),
     shell:
         "{BUBBLEREP} robustness --nominal {input.nominal} --robust {input.robust} --universal {input.universal} "
         "--config-json {params.config:q} "
@@ -147,7 +91,7 @@ rule radius_map:
         runtime=RUNTIME_MIN["evaluate"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "robustness"),
-        source=stage_source("robustness", "experiments.radius_study", "agents.policy"),
+        source=stage_source("robustness", "experiments.robustness.radius_study", "agents.policy"),
         policies=lambda w, input: " ".join(f"--policy {name}={path}" for name, path in input.items()),
     shell:
         "{BUBBLEREP} radius-study map --radius {wildcards.radius} {params.policies} --config-json {params.config:q} "
@@ -174,7 +118,7 @@ rule radius_study:
         runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config("robustness"),
-        source=stage_source("robustness", "experiments.radius_study"),
+        source=stage_source("robustness", "experiments.robustness.radius_study"),
     shell:
         "{BUBBLEREP} radius-study summary --maps {input.maps} --robustness {input.robustness} "
         "--config-json {params.config:q} --csv {output.csv} --out {output.nc} > {log} 2>&1"
@@ -193,36 +137,6 @@ use rule fig1 as universal_figure with:
         benchmarks("universal_figure")
     params:
         **figure_params("universal", "plots.universal"),
-
-
-# the one-step velocity maps from rest at the case study's start, at each R0 of the training range
-SEARCH_RADII = [f"{r:g}" for r in ROBUSTNESS.search_radii_um]
-
-
-rule radius_velocity_map:
-    message:
-        "Universal control at R0 = {wildcards.radius} um: one step from rest at every (PA0, PA1)"
-    input:
-        UNIVERSAL_POLICY,
-    output:
-        f"{UNIVERSAL_RESULTS}/velocity_{{radius}}um.nc",
-    log:
-        logs("universal/velocity_{radius}um"),
-    benchmark:
-        benchmarks("universal/velocity_{radius}um")
-    wildcard_constraints:
-        radius="|".join(map(re.escape, SEARCH_RADII)),
-    threads: stage_threads(2)
-    resources:
-        mem_mb=MEM_MB["velocity_map"],
-        runtime=RUNTIME_MIN["velocity_map"],
-    params:
-        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "velocity_map"),
-        source=stage_source("velocity_maps", "experiments.velocity_map", "agents.policy"),
-        x0=SETTINGS.evaluation.case_x0_over_lambda,
-    shell:
-        "{BUBBLEREP} velocity-map --from-rest {params.x0} --policy {input} --radius {wildcards.radius} "
-        "--config-json {params.config:q} --threads {threads} --no-progress --out {output} > {log} 2>&1"
 
 
 use rule fig1 as universal_velocity_figure with:

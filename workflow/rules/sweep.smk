@@ -31,7 +31,7 @@ rule sweep_summary:
         runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config("figures", "sweep"),
-        source=stage_source("sweep", "experiments.sweep"),
+        source=stage_source("sweep", "experiments.sweep.summary"),
         results=SWEEP_RESULTS,
     shell:
         "{BUBBLEREP} sweep summary --config-json {params.config:q} --results {params.results} --csv {output.csv} "
@@ -58,7 +58,7 @@ rule sweep_figure:
         runtime=RUNTIME_MIN["small"],
     params:
         config=stage_config("figures", "sweep"),
-        source=lambda w: stage_source("sweep", "experiments.sweep", f"plots.{w.figure.split('_')[0]}"),
+        source=lambda w: stage_source("sweep", "experiments.sweep.summary", f"plots.{w.figure.split('_')[0]}"),
         stem=figure_stem,
         name=lambda w: w.figure.split("_")[0],
         results=SWEEP_RESULTS,
@@ -106,10 +106,10 @@ rule case_study_seeds:
         runtime=RUNTIME_MIN["evaluate"],
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation"),
-        source=stage_source("evaluate", "experiments.ensemble"),
+        source=stage_source("sweep", "experiments.evaluate.ensemble"),
         seeds=" ".join(str(seed) for seed in SWEEP.seeds_of(SWEEP.case_study)),
     shell:
-        "{BUBBLEREP} evaluate seeds --policies {input} --seeds {params.seeds} --config-json {params.config:q} "
+        "{BUBBLEREP} sweep seeds --policies {input} --seeds {params.seeds} --config-json {params.config:q} "
         "--threads {threads} --out {output} > {log} 2>&1"
 
 
@@ -132,7 +132,7 @@ rule case_study_policy:
         runtime=RUNTIME_MIN["small"],
     params:
         config=CASE_STUDY_SECTION,
-        source=stage_source("sweep", "experiments.sweep"),
+        source=stage_source("sweep", "experiments.sweep.selection"),
         results=SWEEP_RESULTS,
     shell:
         "{BUBBLEREP} sweep case-study --config-json {params.config:q} --results {params.results} "

@@ -18,10 +18,13 @@ def statistics_runs():
 
 def statistics_inputs(wildcards):
     folder, log_name = statistics_runs()
-    case = f"{SWEEP_RESULTS}/{SWEEP.case_study}"
-    return {"logs": [f"{folder}/{run}/seed{seed}/{log_name}" for run in SWEEP.runs for seed in STATISTICS.seeds],
-            "grids": [f"{case}/seed{seed}/grid.nc" for seed in STATISTICS.seeds],
-            "speeds": [f"{case}/seed{seed}/speed.nc" for seed in STATISTICS.seeds],
+    def job_file(root, run, seed, name):
+        return f"{job_dir(root, run, seed).as_posix()}/{name}"
+
+    case = (SWEEP_RESULTS, SWEEP.case_study)
+    return {"logs": [job_file(folder, run, seed, log_name) for run in SWEEP.runs for seed in STATISTICS.seeds],
+            "grids": [job_file(*case, seed, "grid.nc") for seed in STATISTICS.seeds],
+            "speeds": [job_file(*case, seed, "speed.nc") for seed in STATISTICS.seeds],
             "selection": rules.case_study_policy.output.selection}
 
 
@@ -45,7 +48,7 @@ rule sweep_statistics_summary:
     params:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "randomization", "agent", "training", "figures",
                             "sweep", "sweep_statistics"),
-        source=stage_source("sweep_statistics", "experiments.sweep_statistics"),
+        source=stage_source("sweep_statistics", "experiments.sweep_statistics.summary"),
         runs=lambda w: statistics_runs()[0],
         log_name=lambda w: statistics_runs()[1],
         scores=f"{SWEEP_RESULTS}/{SWEEP.case_study}",

@@ -1,8 +1,10 @@
 # Training jobs: one per (study, run, seed), for the sweep (results/.../train/), the learning
-# ablation (results/.../ablation/) and the robust policy (results/.../robustness/). A job's params hold its own resolved config, so editing or
-# adding one run retrains that run only; a killed job resumes from its last checkpoint.
+# ablation (results/.../ablation/) and the robust and universal policies (results/.../robustness/). A job's
+# params hold its own resolved config, so editing or adding one run retrains that run only; a killed job
+# resumes from its last checkpoint. Then each randomised run's policy chosen among its seeds.
 
-from bubblerep.experiments.runs import expected_core_minutes
+from bubblerep.experiments.training.jobs import job_dir
+from bubblerep.experiments.training.runs import expected_core_minutes
 
 # the sweep's runs trained once and shipped (sweep_statistics.runs_from: committed; docs "Sweep on many seeds")
 COMMITTED_SEEDS = os.path.join(workflow.basedir, "docs", "sweep", "seeds")
@@ -39,15 +41,20 @@ def run_config(study, run, seed):
 def study_files(study, name, runs=None):
     """RESULTS/{study}/{run}/seed{seed}/{name} of every job of a study (or of the given runs)."""
     runset = STUDIES[study]
-    return [f"{RESULTS}/{study}/{run}/seed{seed}/{name}" for run in (runs or runset.runs) for seed in runset.seeds_of(run)]
+    return [f"{job_dir(f'{RESULTS}/{study}', run, seed).as_posix()}/{name}" for run in (runs or runset.runs)
+            for seed in runset.seeds_of(run)]
+
+
+# a job's folder, the wildcards' pattern (bubblerep.experiments.training.jobs.job_dir: the CLI and publish use it too)
+JOB_DIR = job_dir(f"{RESULTS}/{{study}}", "{run}", "{seed}").as_posix()
 
 
 rule train:
     message:
         "Training {wildcards.study}/{wildcards.run}, seed {wildcards.seed} (DDPG; resumes from its checkpoint)"
     output:
-        log=f"{RESULTS}/{{study}}/{{run}}/seed{{seed}}/log.nc",
-        policy=f"{RESULTS}/{{study}}/{{run}}/seed{{seed}}/policy.pt",
+        log=f"{JOB_DIR}/log.nc",
+        policy=f"{JOB_DIR}/policy.pt",
     log:
         logs("{study}/{run}/seed{seed}"),
     benchmark:
@@ -63,9 +70,68 @@ rule train:
     params:
         config=lambda w: run_config(w.study, w.run, w.seed),
         source=stage_source("training", "agents.train", "agents.policy", "envs.vector_env"),
-        checkpoint=lambda w: f"{RESULTS}/{w.study}/{w.run}/seed{w.seed}/checkpoint.pt",
+        checkpoint=lambda w: f"{job_dir(f'{RESULTS}/{w.study}', w.run, w.seed).as_posix()}/checkpoint.pt",
     shell:
         "{BUBBLEREP} train --config-json {params.config:q} --log-out {output.log} --policy-out {output.policy} "
         "--checkpoint {params.checkpoint} --checkpoint-every {CHECKPOINT_EVERY} --resume-if-exists "
         "--threads {threads} > {log} 2>&1"
 
+
+# the policies trained under randomisation (robustness.smk plays them): each run's best-evaluated seed, or the
+# shipped policy
+UNIVERSAL_RESULTS = f"{RESULTS}/universal"
+# name -> (its run, trained or committed: models/{name}_policy.pt)
+RANDOMISED = {"robust": (SETTINGS.robustness.robust_run, SETTINGS.robustness.robust_policy),
+              "universal": (SETTINGS.robustness.universal_run, SETTINGS.robustness.universal_policy)}
+
+
+def randomised_run_logs(name):
+    """The training logs of the run behind the robust or the universal policy (one per seed)."""
+    return study_files("robustness", "log.nc", [RANDOMISED[name][0]])
+
+
+def committed_model(name):
+    return os.path.join(workflow.basedir, "models", f"{name}_policy.pt")
+
+
+def randomised_policy_inputs(w):
+    run, source = RANDOMISED[w.name]
+    if source == "committed":
+        return [committed_model(w.name)]
+    return randomised_run_logs(w.name) + study_files("robustness", "policy.pt", [run])
+
+
+def randomised_policy_source(w):
+    if RANDOMISED[w.name][1] == "committed":
+        return f"--committed {committed_model(w.name)}"
+    return "--log " + " ".join(randomised_run_logs(w.name))
+
+
+rule randomised_policy:
+    message:
+        "The {wildcards.name} policy: the best-evaluated seed of its run, or the shipped one"
+    input:
+        randomised_policy_inputs,
+    output:
+        policy=f"{RESULTS}/{{name}}/policy.pt",
+        selection=f"{RESULTS}/{{name}}/policy.json",
+    log:
+        logs("{name}/policy"),
+    benchmark:
+        benchmarks("{name}/policy")
+    wildcard_constraints:
+        name="|".join(RANDOMISED),
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
+    params:
+        run=lambda w: RANDOMISED[w.name][0],
+        chosen_from=randomised_policy_source,
+        source=stage_source("training", "experiments.training.selection"),
+    shell:
+        "{BUBBLEREP} policy select --run {params.run} {params.chosen_from} --out {output.policy} > {log} 2>&1"
+
+
+ROBUST_POLICY = expand(rules.randomised_policy.output.policy, name="robust")[0]
+UNIVERSAL_POLICY = expand(rules.randomised_policy.output.policy, name="universal")[0]

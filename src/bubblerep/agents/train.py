@@ -25,7 +25,7 @@ import torch
 import xarray as xr
 
 from ..bookkeeping.run_record import machine_label
-from ..io import atomic_path, cf
+from ..io import atomic_path, cf_attrs
 from ..params import ParameterError
 from ..progress import progress_bar
 from .ddpg import DDPG, ReplayBuffer
@@ -137,24 +137,25 @@ def log_dataset(log: TrainingLog) -> xr.Dataset:
         ``_EVAL_FIELDS`` entry with CF units; attributes ``seconds_<phase>`` (s) and ``fraction_<phase>``.
     """
     total = sum(log.seconds.values()) or 1.0
-    data = {name: (dim, np.array(log.series[name], dtype), cf(units, long_name))
+    data = {name: (dim, np.array(log.series[name], dtype), cf_attrs(units, long_name))
             for name, (dim, dtype, units, long_name) in _LOG_FIELDS.items()}
     for name, (long_name, units) in _EVAL_FIELDS.items():
         if name != "eval_step":
             values = np.array(log.evals[name], float)
             dims = ("eval", "component") if name == "eval_action_mean" else ("eval",)
-            data[name] = (dims, values.reshape(-1, 2) if len(dims) == 2 else values, cf(units, long_name))
-    coords = {name: (dim, np.array(log.series[name], np.int64), cf("1", long_name))
+            data[name] = (dims, values.reshape(-1, 2) if len(dims) == 2 else values, cf_attrs(units, long_name))
+    coords = {name: (dim, np.array(log.series[name], np.int64), cf_attrs("1", long_name))
               for name, (dim, long_name) in _COORDS.items()}
     if log.eval_radii_um:
         name, long_name = _BY_RADIUS
         data[name] = (("eval", "eval_radius_um"), np.array(log.evals[name], float).reshape(-1, len(log.eval_radii_um)),
-                      cf("1", long_name))
-        coords["eval_radius_um"] = ("eval_radius_um", np.array(log.eval_radii_um, float), cf("um", "R0 of the eval"))
+                      cf_attrs("1", long_name))
+        coords["eval_radius_um"] = ("eval_radius_um", np.array(log.eval_radii_um, float),
+                                    cf_attrs("um", "R0 of the eval"))
     return xr.Dataset(
         data,
         coords={"eval_step": ("eval", np.array(log.evals["eval_step"], np.int64),
-                              cf("1", _EVAL_FIELDS["eval_step"][0])),
+                              cf_attrs("1", _EVAL_FIELDS["eval_step"][0])),
                 "component": ("component", ["pa0", "pa1"], {"long_name": "pressure-amplitude component"}),
                 **coords},
         attrs={f"seconds_{k}": v for k, v in log.seconds.items()}

@@ -2,10 +2,11 @@
 
 The pipeline hashes these files into each rule's params, so an edit reruns
 exactly the stages whose code it touches. Imports are read from the source
-(``ast``), also those inside functions (the CLI and the stages import lazily);
-for package ``__init__`` modules and the modules named ``shallow`` only the
-module-level imports are followed, so lazy imports of every stage (the CLI's,
-a package's factories) do not tie all stages together.
+(``ast``), also those inside functions (the CLI and the stages import lazily),
+but not those under ``if TYPE_CHECKING:`` (they never run). For package ``__init__``
+modules and the modules named ``shallow`` only the module-level imports are followed,
+so lazy imports of every stage (the CLI's, a package's factories) do not tie all stages
+together.
 Standard library only: Snakemake imports this while parsing the workflow.
 """
 
@@ -47,12 +48,27 @@ def _import_statements(source: str, filename: str,
     since every rule's closure reads the same files (36 closures: 7 s of a dry run otherwise)."""
     tree = ast.parse(source, filename=filename)
     statements = []
-    for node in tree.body if top_level_only else ast.walk(tree):
+    for node in tree.body if top_level_only else _walk_run_time(tree):
         if isinstance(node, ast.Import):
             statements.append((None, "", tuple(alias.name for alias in node.names)))
         elif isinstance(node, ast.ImportFrom):
             statements.append((node.level, node.module or "", tuple(alias.name for alias in node.names)))
     return tuple(statements)
+
+
+def _type_checking_only(node: ast.AST) -> bool:
+    test = getattr(node, "test", None) if isinstance(node, ast.If) else None
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING")
+
+
+def _walk_run_time(tree: ast.AST):
+    """``ast.walk`` without the ``if TYPE_CHECKING:`` blocks: imports for annotations never run."""
+    todo = [tree]
+    while todo:
+        node = todo.pop()
+        yield node
+        todo.extend(child for child in ast.iter_child_nodes(node) if not _type_checking_only(child))
 
 
 def _imports(file: Path, top_level_only: bool, root: Path) -> set[str]:

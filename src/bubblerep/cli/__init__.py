@@ -1,8 +1,10 @@
 """The ``bubblerep`` command: thin — parse, call the library, write.
 
-One module per stage (``physics``, ``training``, ``evaluate``, ``velocity_maps``, ``sweep``, ``chaos``,
-``ablation``, ``report``, ``figures``, ``schema``, ``simulate``), each declaring its own
-subcommands; ``common`` holds what they share; ``app`` gathers them into the parser and runs it.
+One module per stage, named as its rules file in ``workflow/rules/`` (``physics``, ``figures``, ``training``,
+``sweep``, ``sweep_statistics``, ``learning``, ``evaluate``, ``maps``, ``robustness``, ``report``,
+``publish``), and the commands no rule runs (``bookkeeping``, ``digests``, ``schema``, ``simulate``),
+each declaring its own subcommands; ``common`` holds what they share (parsing, writing); ``app``
+gathers them into the parser and runs it.
 ``reference`` stands beside the app (``bubblerep-reference``: the generated reference pages).
 Run ``bubblerep --help`` or ``bubblerep STAGE --help``.
 """

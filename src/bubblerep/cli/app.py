@@ -1,6 +1,8 @@
 """The ``bubblerep`` parser, gathered from the command modules, and its entry point ``main``.
 
-Each module of this package declares one stage's subcommands (``register``); the
+Each module of this package declares one stage's subcommands (``register``), named as the stage's rules
+file (``workflow/rules/maps.smk``: ``cli/maps.py``); ``bookkeeping``, ``digests``, ``schema`` and
+``simulate`` are the commands no rule runs. The
 pipeline hashes a rule's own command module and ``common``, not this one, so an edit
 here or in another stage's module reruns nothing that does not run it.
 """
@@ -14,12 +16,14 @@ from collections.abc import Sequence
 from .. import __version__
 from ..params import ParameterError
 from . import (
-    ablation,
-    chaos,
+    bookkeeping,
     digests,
     evaluate,
     figures,
+    learning,
+    maps,
     physics,
+    publish,
     report,
     robustness,
     schema,
@@ -27,7 +31,6 @@ from . import (
     sweep,
     sweep_statistics,
     training,
-    velocity_maps,
 )
 from .common import Parser
 
@@ -42,8 +45,8 @@ documentation: docs/index.md, or the site (`mkdocs build --strict`, then open si
 every command's --help: docs/reference/cli.md"""
 
 # the order of `bubblerep --help`: the pipeline's stages as they run
-COMMAND_MODULES = (simulate, physics, figures, training, ablation, evaluate, velocity_maps, chaos, sweep,
-                   sweep_statistics, robustness, report, digests, schema)
+COMMAND_MODULES = (simulate, physics, figures, training, learning, evaluate, maps, sweep, sweep_statistics, robustness,
+                   report, publish, bookkeeping, digests, schema)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -10,7 +10,7 @@ from ..params import ParameterError
 
 def _digests(args: argparse.Namespace) -> int:
     from ..config import read_config, validate_config
-    from ..experiments.digests import CASES, compute, cpu_identity, read_digests, write_entry
+    from ..experiments.publish.digests import CASES, compute, cpu_identity, read_digests, write_entry
 
     root, path = Path(args.root), Path(args.file)
     cfg = validate_config(read_config(root / "config" / "config.yaml"))

@@ -1,18 +1,22 @@
-"""``bubblerep evaluate``: the controllers on the map (Fig. 5), the case study (Fig. 6), the table."""
+"""The evaluate stage (workflow/rules/evaluate.smk), ``bubblerep evaluate``: the controllers on the map (Fig. 5), the
+case study (Fig. 6), the table, linear theory against the simulation, and a policy file scored (``policy-grid``,
+``policy-speed``)."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
+import numpy as np
+
 from ..config import Config
 from ..params import ParameterError
-from .common import Parser, add_config_args, controller_map, env_settings, load_config, write_dataset
+from .common import Parser, add_config_args, env_settings, load_config, write_dataset
 
 
 def _evaluation_controller(args: argparse.Namespace, cfg: Config, name: str):
     from ..agents.policy import load_policy
-    from ..experiments.evaluation import make_controller, push_scan_summary
+    from ..experiments.evaluate.evaluation import make_controller, push_scan_summary
     from ..io import load_netcdf
 
     policy = load_policy(args.policy) if name == "policy" else None
@@ -31,12 +35,13 @@ def _evaluation_controller(args: argparse.Namespace, cfg: Config, name: str):
 
 
 def _evaluate_map(args: argparse.Namespace) -> int:
-    from ..experiments.evaluation_map import map_summary
+    from ..experiments.evaluate.evaluation_map import agent_returns, evaluation_map, map_summary
 
     raw, cfg = load_config(args)
     ev = cfg.evaluation
     points = ev.search_map_points if args.controller == "direct_search" else ev.map_points
-    ds = controller_map(cfg, _evaluation_controller(args, cfg, args.controller), points, ev.max_steps, args.threads)
+    ds = evaluation_map(_evaluation_controller(args, cfg, args.controller), cfg.system, cfg.solver,
+                        env_settings(cfg, args.threads), points, ev.max_steps, **agent_returns(cfg.agent))
     s = map_summary(ds)
     print(f"{args.controller}: {points}x{points} map, success {s.success_rate:.3f}, within 15 steps "
           f"{s.success_within_15_steps:.3f}, {s.seconds:.0f} s, {1e3 * s.seconds_per_decision:.3f} ms per decision")
@@ -45,7 +50,7 @@ def _evaluate_map(args: argparse.Namespace) -> int:
 
 
 def _evaluate_push_scan(args: argparse.Namespace) -> int:
-    from ..experiments.evaluation import push_scan
+    from ..experiments.evaluate.evaluation import push_scan
 
     raw, cfg = load_config(args)
     ds = push_scan(cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation, cfg.constant_push)
@@ -57,7 +62,7 @@ def _evaluate_push_scan(args: argparse.Namespace) -> int:
 
 
 def _evaluate_case_study(args: argparse.Namespace) -> int:
-    from ..experiments.evaluation import CONTROLLERS, case_study
+    from ..experiments.evaluate.evaluation import CONTROLLERS, case_study
 
     raw, cfg = load_config(args)
     controllers = {name: _evaluation_controller(args, cfg, name) for name in CONTROLLERS}
@@ -68,27 +73,10 @@ def _evaluate_case_study(args: argparse.Namespace) -> int:
     return 0
 
 
-def _evaluate_seeds(args: argparse.Namespace) -> int:
-    from ..agents.policy import load_policy
-    from ..experiments.ensemble import seed_ensembles, summarise
-
-    raw, cfg = load_config(args)
-    if len(args.policies) != len(args.seeds):
-        raise ParameterError(f"--policies gives {len(args.policies)} files, --seeds {len(args.seeds)} seeds")
-    policies = {seed: load_policy(path) for seed, path in zip(args.seeds, args.policies)}
-    ds = seed_ensembles(policies, cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation)
-    for seed in ds.seed.values:
-        at = ds.sel(seed=seed)
-        print(f"seed {seed}: selection {summarise(at.selection_cycles.values).text()}; case study "
-              f"{summarise(at.ensemble_cycles.values).text()}")
-    print(f"wrote {write_dataset(ds, args.out, 'The case-study network, every seed as an ensemble', raw)}")
-    return 0
-
-
 def _evaluate_linear_comparison(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ..experiments.linear_comparison import linear_comparison, linear_summary
+    from ..experiments.evaluate.linear_comparison import linear_comparison, linear_summary
     from ..io import load_netcdf
 
     raw, cfg = load_config(args)
@@ -111,7 +99,7 @@ def _evaluate_linear_comparison(args: argparse.Namespace) -> int:
 
 
 def _evaluate_table(args: argparse.Namespace) -> int:
-    from ..experiments.comparison import comparison_table, markdown_table
+    from ..experiments.evaluate.comparison import comparison_table, markdown_table
     from ..io import load_netcdf, write_text
 
     maps = [load_netcdf(path) for path in args.maps]
@@ -119,6 +107,43 @@ def _evaluate_table(args: argparse.Namespace) -> int:
     write_text(args.csv, table.to_csv(index=False, float_format="%.4g"))
     write_text(Path(args.csv).with_suffix(".md"), markdown_table(table))
     print(table.to_string(index=False))
+    return 0
+
+
+def _policy_grid(args: argparse.Namespace) -> int:
+    from ..agents.policy import load_policy
+    from ..controllers import PolicyController
+    from ..experiments.evaluate.evaluation_map import agent_returns, evaluation_map, map_summary
+
+    raw, cfg = load_config(args)
+    for name in ("points", "max_steps"):
+        if getattr(args, name) < 1:
+            raise ParameterError(f"--{name.replace('_', '-')} = {getattr(args, name)} must be >= 1")
+    policy = load_policy(args.policy)  # played in the env that builds its own observation (a universal one: R0)
+    env = policy.observation_settings(env_settings(cfg, args.threads))
+    ds = evaluation_map(PolicyController(policy), cfg.system, cfg.solver, env, args.points, args.max_steps,
+                        **agent_returns(cfg.agent))
+    s = map_summary(ds)
+    print(f"{args.points}x{args.points} pairs in {s.seconds:.1f} s: success {s.success_rate:.3f}, mean steps to "
+          f"target {s.mean_steps_to_target:.2f}, {s.failed_simulations} failed simulations")
+    print(f"wrote {write_dataset(ds, args.out, f'Policy {args.policy} on an x0 x x_T grid', raw)}")
+    return 0
+
+
+def _policy_speed(args: argparse.Namespace) -> int:
+    from ..agents.policy import load_policy
+    from ..experiments.evaluate.control_speed import control_speed, speed_summary
+    from ..io import load_netcdf
+
+    raw, cfg = load_config(args)
+    policy = load_policy(args.policy)
+    ds = control_speed(policy, cfg.system, cfg.solver, policy.observation_settings(env_settings(cfg, args.threads)),
+                       cfg.evaluation, load_netcdf(args.reference))
+    s = speed_summary(ds)
+    case = f"{s.case_cycles:.0f} cycles" if np.isfinite(s.case_cycles) else "not reached"
+    print(f"steps over the {s.reference}'s: {s.mean_steps_over_reference:.2f} on the {s.cells_both_reach} cells "
+          f"both reach; case study {s.x0:g} -> {s.x_target:g}: {case}")
+    print(f"wrote {write_dataset(ds, args.out, f'Speed of control of {args.policy}', raw)}")
     return 0
 
 
@@ -149,19 +174,6 @@ def register(stages) -> None:
         sub.add_argument("--policy", metavar="FILE.pt", help="the trained policy (controller policy)")
         sub.add_argument("--push-scan", metavar="FILE.nc", help="the push scan (its fastest amplitude)")
         sub.add_argument("--threads", type=int, metavar="N", help="numba threads")
-    ev_seeds = ev_stages.add_parser(
-        "seeds", help="each seed's policy as an ensemble: on the selection episode and on the case study",
-        description="Plays each policy from evaluation.case_ensemble_members starts "
-                    "(evaluation.case_ensemble_spacing_over_lambda apart) on the selection episode "
-                    "(evaluation.selection_*, the case-study policy's choice) and on the case study (the claims).",
-        epilog="example: bubblerep evaluate seeds --policies models/case_study_seed1.pt models/case_study_seed2.pt "
-               "--seeds 1 2 --config config/config.yaml --out seeds.nc")
-    ev_seeds.add_argument("--policies", nargs="+", required=True, metavar="FILE.pt")
-    ev_seeds.add_argument("--seeds", nargs="+", required=True, type=int, metavar="K", help="each policy's seed")
-    ev_seeds.add_argument("--threads", type=int, metavar="N", help="numba threads")
-    ev_seeds.add_argument("--out", required=True, metavar="FILE.nc")
-    add_config_args(ev_seeds)
-    ev_seeds.set_defaults(func=_evaluate_seeds)
     ev_lin = ev_stages.add_parser(
         "linear-comparison", help="the constant push's time by linear theory beside the simulated one and the agent's",
         description="Integrates dx/dt = u(x), the linear drift (Fig. 1) at the push's amplitudes, for the case "
@@ -176,6 +188,33 @@ def register(stages) -> None:
     add_config_args(ev_lin)
     ev_lin.add_argument("--out", required=True, metavar="FILE.nc")
     ev_lin.set_defaults(func=_evaluate_linear_comparison)
+    grid = ev_stages.add_parser(
+        "policy-grid", help="play the policy deterministically from every (x0, x_T) of a grid",
+        description="One episode from rest per pair of an N x N grid over the env window, all pairs batched; "
+                    "writes success, steps and cycles to the target, final distance and failures (NetCDF).",
+        epilog="example: bubblerep evaluate policy-grid --policy p.pt --config config/config.yaml --points 21 "
+               "--max-steps 15 --out grid.nc")
+    grid.add_argument("--policy", required=True, metavar="FILE.pt", help="an exported policy (models/*.pt)")
+    add_config_args(grid)
+    grid.add_argument("--points", type=int, default=21, metavar="N", help="grid points per axis (default 21)")
+    grid.add_argument("--max-steps", type=int, default=15, metavar="M", help="actions per episode (default 15)")
+    grid.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
+    grid.add_argument("--out", required=True, metavar="FILE.nc", help="the grid's results (NetCDF)")
+    grid.set_defaults(func=_policy_grid)
+    speed = ev_stages.add_parser(
+        "policy-speed",
+        help="how fast the policy controls: steps over the direct search's, and the case study's cycles",
+        description="Plays the policy on the reference map's cells with its step limit (the direct search's "
+                    "evaluation map) and on the case study (evaluation.case_*); writes the per-cell ratio of "
+                    "steps, its mean over the cells both reach, and the case study's cycles (NetCDF).",
+        epilog="example: bubblerep evaluate policy-speed --policy p.pt --reference results/paper/evaluate/"
+               "map_direct_search.nc --config config/config.yaml --out speed.nc")
+    speed.add_argument("--policy", required=True, metavar="FILE.pt", help="an exported policy (models/*.pt)")
+    speed.add_argument("--reference", required=True, metavar="MAP.nc", help="the direct search's evaluation map")
+    add_config_args(speed)
+    speed.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
+    speed.add_argument("--out", required=True, metavar="FILE.nc", help="the speed of control (NetCDF)")
+    speed.set_defaults(func=_policy_speed)
     ev_table = ev_stages.add_parser("table", help="per controller: success, steps, cycles, failures, cost (CSV, MD)")
     ev_table.add_argument("--maps", nargs="+", required=True, metavar="MAP.nc")
     ev_table.add_argument("--case-study", required=True, metavar="CASE.nc")

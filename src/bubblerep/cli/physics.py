@@ -10,7 +10,7 @@ from .common import add_config_args, load_config, write_dataset
 
 
 def _linear_theory(args: argparse.Namespace) -> int:
-    from ..experiments.linear_theory import linear_theory_dataset
+    from ..experiments.physics.linear_theory import linear_theory_dataset
 
     raw, cfg = load_config(args)
     ds = linear_theory_dataset(cfg.system, cfg.linear_theory)
@@ -19,7 +19,7 @@ def _linear_theory(args: argparse.Namespace) -> int:
 
 
 def _bifurcation(args: argparse.Namespace) -> int:
-    from ..experiments.bifurcation import run_bifurcation
+    from ..experiments.physics.bifurcation import run_bifurcation
     from ..physics.model import coefficients
 
     raw, cfg = load_config(args)

@@ -1,47 +1,13 @@
-"""The run's report: ``stage-times``, ``claims``, ``run-record`` (the whole run's record), ``run-state`` (a
-stopped run kept and put back), ``publish`` and ``cluster-record``."""
+"""The report stage (workflow/rules/report.smk): ``claims``, every claim of the paper against ours."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
-from ..params import ParameterError
-
-
-def _stage_times(args: argparse.Namespace) -> int:
-    from ..bookkeeping.stage_times import markdown_table, read_benchmarks
-    from ..io import write_text
-
-    rows = read_benchmarks(args.logs)
-    if not rows:
-        raise ParameterError(f"no *.benchmark.tsv under {args.logs}")
-    table = markdown_table(rows)
-    if args.schedule:
-        from ..bookkeeping.packing import packing_table, run_packing
-
-        try:
-            table += "\nPacking:\n\n" + packing_table(run_packing(args.schedule, rows, args.cores))
-        except ValueError as error:
-            raise ParameterError(f"--schedule {args.schedule}: {error}") from None
-    if args.other:
-        from ..bookkeeping.stage_times import estimate_table, other_cpu_estimate
-
-        here, there = args.cpus
-        try:
-            table += f"\nEstimated on {there}:\n\n" + estimate_table(
-                other_cpu_estimate(rows, read_benchmarks(args.other)), here, there)
-        except (ValueError, FileNotFoundError) as error:
-            raise ParameterError(f"--other {args.other}: {error}") from None
-    if args.out:
-        print(f"wrote {write_text(args.out, table)}")
-    else:
-        print(table, end="")
-    return 0
-
 
 def _claims(args: argparse.Namespace) -> int:
-    from ..experiments.claims import evaluate_claims, markdown_table
+    from ..experiments.report.claims import evaluate_claims, markdown_table
     from ..io import write_text
 
     table = evaluate_claims(args.results, args.benchmarks, args.repository)
@@ -52,185 +18,18 @@ def _claims(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_record(args: argparse.Namespace) -> int:
-    from ..bookkeeping.run_record import run_recorded
-
-    command = args.command[1:] if args.command[:1] == ["--"] else args.command
-    if not command:
-        raise ParameterError("run-record needs a command after --, e.g. -- snakemake --cores 2 all")
-    record = run_recorded(command, args.log, args.out)
-    if args.final and record["exit_code"] == 0:  # the finished run's record, where the repository keeps it
-        import json
-        import shutil
-
-        from ..io import write_text
-
-        write_text(args.final, json.dumps(record, indent=1) + "\n")
-        shutil.copyfile(args.log, Path(args.final).with_suffix(".log"))
-        print(f"the run finished: its record and log copied to {args.final} and its .log")
-    segment = record["segments"][-1]
-    print(f"wrote {args.out}: segment {len(record['segments'])} {segment['wall_seconds']} s ({segment['state']}, "
-          f"{segment['jobs_finished']} jobs finished), the run {record['wall_seconds']} s over "
-          f"{len(record['segments'])} segment(s)")
-    return record["exit_code"]
-
-
-def _publish(args: argparse.Namespace) -> int:
-    from ..experiments.publish import publish, published_files, run_commit, run_log, write_manifest
-
-    root = Path(args.root)
-    also = tuple(Path(path) for path in args.also)
-    if args.manifest_only:  # a run published by a checkout from before the manifest: its record names the commit
-        commit = run_commit(args.run, root)
-        if commit is None:
-            raise ParameterError(f"--manifest-only: no record of run {args.run} (runs/{args.run}/record.json or "
-                                 f"docs/{args.run}_run.json under {root})")
-        files = [path for path in published_files(args.run, root) if path.is_file()] + [root / p for p in also]
-        print(f"wrote {write_manifest(root, files, commit)} ({len(files)} files)")
-        return 0
-    log = run_log(args.run, root)
-    written = publish(args.run, root, log, args.cores, also)
-    print(f"published {len(written)} files from results/{args.run}, figures/{args.run} and logs/{args.run} "
-          f"into {root}/docs and {root}/models, their manifest {written[-1]}" +
-          (f" (packing from {log})" if log else " (no run log: no packing)"))
-    return 0
-
-
-def _run_state(args: argparse.Namespace) -> int:
-    from ..bookkeeping.run_state import restore_state, save_state
-
-    folder = args.state or str(Path(args.root) / "runs" / args.run)
-    if args.state_action == "save":
-        manifest = save_state(args.run, args.root, folder)
-        print(f"saved the finished part of run {args.run} to {folder} ({manifest}): commit that folder")
-    else:
-        restored = restore_state(args.run, args.root, folder)
-        print(f"restored {restored} files of run {args.run} from {folder}" if restored
-              else f"no saved state in {folder}: the run starts from nothing")
-    return 0
-
-
-def _cluster_record(args: argparse.Namespace) -> int:
-    from ..bookkeeping.cluster_record import cluster_jobs, record_markdown, wall_seconds
-    from ..bookkeeping.stage_times import read_benchmarks
-    from ..io import write_text
-
-    jobs = cluster_jobs(args.log, args.jobcomp, read_benchmarks(args.logs))
-    local = wall_seconds(args.local_log) if args.local_log else None
-    text = record_markdown(jobs, wall_seconds(args.log), local)
-    if args.out:
-        print(f"wrote {write_text(args.out, text)}")
-    else:
-        print(text, end="")
-    return 0
-
-
-def _register_run(stages) -> None:
-    """The whole run's commands: run-record, run-state, publish."""
-    rr = stages.add_parser("run-record", help="run a command (the paper run) and write its record as JSON",
-                           description="Runs the command after --, shows its output and appends it to the log, "
-                                       "and keeps a JSON record as it goes (at every finished job): the command, "
-                                       "the commit, and one segment per start (start and end in UTC, wall seconds, "
-                                       "the CPU and torch's kernel capability, jobs finished, core-minutes, CPU "
-                                       "minutes, exit code), with the run's sums. Run it again on the same record "
-                                       "to resume a stopped run (the same commit only; a segment left open was "
-                                       "lost with its machine). The exit code is the command's.",
-                           epilog="example: bubblerep run-record --out docs/paper_run.json --log logs/paper_run.log "
-                                  "-- snakemake --cores 2 all")
-    rr.add_argument("--out", required=True, metavar="FILE.json", help="the record: created, or resumed")
-    rr.add_argument("--log", required=True, metavar="FILE.log", help="the command's output, as shown (appended)")
-    rr.add_argument("--final", metavar="FILE.json",
-                    help="once the run has finished (exit 0), copy the record here and the log beside it (FILE.log)")
-    rr.add_argument("command", nargs=argparse.REMAINDER, help="-- then the command line")
-    rr.set_defaults(func=_run_record)
-
-    pub = stages.add_parser("publish", help="a finished run into docs/ and models/ (what snakemake publish runs)",
-                            description="Copies the run's figures, tables and claims into docs/, its benchmark "
-                                        "files into docs/stage_times/ with their tables in docs/stage_times.md "
-                                        "(the packing too, from the run's log: runs/RUN/run.log where run-record "
-                                        "keeps it, else docs/RUN_run.log), writes the cards of the policies it "
-                                        "trained into models/, and last docs/published.json: the commit of the "
-                                        "run's record (runs/RUN/record.json, else docs/RUN_run.json; this "
-                                        "checkout's without one), this checkout's, and the SHA-256 of every file "
-                                        "published.",
-                            epilog="example: bubblerep publish --run paper --also docs/report.html   (after "
-                                   "snakemake --cores 2 all and its --report)")
-    pub.add_argument("--run", required=True, metavar="NAME", help="the run's name (run_name: paper, quick, ...)")
-    pub.add_argument("--root", default=".", metavar="DIR", help="the run's working directory (default: here)")
-    pub.add_argument("--cores", type=int, default=2, metavar="N", help="the run's --cores (default 2)")
-    pub.add_argument("--also", nargs="*", default=[], metavar="FILE",
-                     help="files published beside the run's (the report), relative to ROOT: in the manifest too")
-    pub.add_argument("--manifest-only", action="store_true",
-                     help="write only the manifest of what a publish of the run writes, with the commit of the "
-                          "run's record (runs/RUN/record.json, else docs/RUN_run.json): for a run published by a "
-                          "checkout from before the manifest")
-    pub.set_defaults(func=_publish)
-
-    state = stages.add_parser(
-        "run-state", help="a stopped run's finished part kept in the repository (save), and put back (restore)",
-        description="save: copies what the run finished (results/RUN, figures/RUN, logs/RUN, no output Snakemake "
-                    "marks incomplete, the checkpoints of training jobs not yet finished) with Snakemake's record "
-                    "of each output and their modification times into runs/RUN/, to commit at a stop. restore: "
-                    "puts it back on a fresh clone, so that Snakemake runs only the rest.",
-        epilog="example: bubblerep run-state save --run paper   (at a stop; then git add runs/paper)")
-    state.add_argument("state_action", choices=("save", "restore"), metavar="save|restore")
-    state.add_argument("--run", required=True, metavar="NAME", help="the run's name (run_name)")
-    state.add_argument("--root", default=".", metavar="DIR", help="the run's working directory (default: here)")
-    state.add_argument("--state", metavar="DIR", help="the state folder (default: ROOT/runs/NAME)")
-    state.set_defaults(func=_run_state)
-
-
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
-    st = stages.add_parser("stage-times", help="the stage-time table (Markdown) from Snakemake's benchmark files",
-                           description="Reads LOGS/**/*.benchmark.tsv (every rule's benchmark: file) and prints two "
-                                       "Markdown tables: per stage (jobs, summed wall and CPU time, cores busy, "
-                                       "peak memory: the paper-run page's table), then per job with a subtotal "
-                                       "per stage and the total. With --schedule (the run's Snakemake log), a third: "
-                                       "the packing (wall time against core-minutes / cores, the idle core-minutes "
-                                       "with no job and held by a job, the tail), from that run alone. With "
-                                       "--other (another CPU's benchmark files of the same jobs, an older run), a "
-                                       "fourth: this run's CPU time per stage carried over to that CPU by the two "
-                                       "CPUs' ratio on the jobs both timed, an estimate.",
-                           epilog="example: bubblerep stage-times --logs logs/paper --schedule logs/paper_run.log "
-                                  "--other docs/paper_run_xeon/stage_times --cpus 'AMD EPYC' 'Intel Xeon'")
-    st.add_argument("--logs", required=True, metavar="DIR", help="a run's log folder, e.g. logs/paper")
-    st.add_argument("--schedule", metavar="FILE.log",
-                    help="the same run's Snakemake log (run-record --log): add the packing table")
-    st.add_argument("--cores", type=int, default=2, metavar="N", help="the run's --cores (default 2)")
-    st.add_argument("--other", metavar="DIR", help="another CPU's benchmark files of the same jobs: add the estimate")
-    st.add_argument("--cpus", nargs=2, default=("this CPU", "the other CPU"), metavar=("HERE", "OTHER"),
-                    help="the two CPUs' names for the estimate's header")
-    st.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
-    st.set_defaults(func=_stage_times)
-
-    _register_run(stages)
-
-    cr = stages.add_parser("cluster-record", help="a run on SLURM: each job's id, state, time, resources asked, used",
-                           description="Joins the run's Snakemake log (which job went to which SLURM job, and when), "
-                                       "the scheduler's job log (jobcomp/filetxt: state, start, end, granted CPUs, "
-                                       "memory, time limit) and the rules' benchmark files (CPU time, peak memory "
-                                       "used) into one Markdown table, with the wall time against a local run's.",
-                           epilog="example: bubblerep cluster-record --log slurm_run.log --jobcomp "
-                                  ".slurm-local/jobcomp.log --logs logs/quick --local-log local_run.log")
-    cr.add_argument("--log", required=True, metavar="FILE.log", help="the cluster run's Snakemake log")
-    cr.add_argument("--jobcomp", required=True, metavar="FILE", help="the scheduler's job log (JobCompLoc)")
-    cr.add_argument("--logs", required=True, metavar="DIR", help="the run's log folder, e.g. logs/quick")
-    cr.add_argument("--local-log", metavar="FILE.log", help="the local run's Snakemake log, for its wall time")
-    cr.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
-    cr.set_defaults(func=_cluster_record)
-
-    cl = stages.add_parser("claims", help="every claim of the paper against ours: CSV and Markdown",
+    claims = stages.add_parser("claims", help="every claim of the paper against ours: CSV and Markdown",
                            description="Reads the run's results (linear theory, bifurcation, evaluation, velocity "
                                        "maps, robustness), the benchmark records and the committed sweep on many "
                                        "seeds (docs/sweep/statistics); one row per claim: paper value, ours, "
                                        "criterion, verdict (reproduced / differs / unresolved / not computed).",
                            epilog="example: bubblerep claims --results results/paper --benchmarks benchmarks/results "
                                   "--csv results/paper/claims.csv")
-    cl.add_argument("--results", required=True, metavar="DIR", help="a run's results folder")
-    cl.add_argument("--benchmarks", default="benchmarks/results", metavar="DIR", help="the benchmark records")
-    cl.add_argument("--repository", default=".", metavar="DIR",
+    claims.add_argument("--results", required=True, metavar="DIR", help="a run's results folder")
+    claims.add_argument("--benchmarks", default="benchmarks/results", metavar="DIR", help="the benchmark records")
+    claims.add_argument("--repository", default=".", metavar="DIR",
                     help="the checkout whose docs/ holds the committed studies (default: here)")
-    cl.add_argument("--csv", required=True, metavar="FILE.csv", help="the table (also written as FILE.md)")
-    cl.set_defaults(func=_claims)
-
+    claims.add_argument("--csv", required=True, metavar="FILE.csv", help="the table (also written as FILE.md)")
+    claims.set_defaults(func=_claims)

@@ -13,7 +13,7 @@ def _robustness(args: argparse.Namespace) -> int:
     import pandas as pd
 
     from ..agents.policy import load_policy
-    from ..experiments.robustness import robustness, summary_markdown, summary_table
+    from ..experiments.robustness.perturbed import robustness, summary_markdown, summary_table
     from ..io import write_text
     from ..params import ParameterError
 
@@ -54,7 +54,7 @@ def _named_policies(specs) -> dict:
 
 
 def _radius_map(args: argparse.Namespace) -> int:
-    from ..experiments.radius_study import radius_maps
+    from ..experiments.robustness.radius_study import radius_maps
 
     raw, cfg = load_config(args)
     ds = radius_maps(_named_policies(args.policy), cfg.system, cfg.solver, env_settings(cfg, args.threads),
@@ -68,7 +68,7 @@ def _radius_map(args: argparse.Namespace) -> int:
 
 
 def _radius_summary(args: argparse.Namespace) -> int:
-    from ..experiments.radius_study import radius_table, universal_dataset, universal_markdown
+    from ..experiments.robustness.radius_study import radius_table, universal_dataset, universal_markdown
     from ..io import load_netcdf, write_text
 
     raw, cfg = load_config(args)
@@ -84,7 +84,7 @@ def _radius_summary(args: argparse.Namespace) -> int:
 
 
 def _universal_study(args: argparse.Namespace) -> int:
-    from ..experiments import universal_study as study
+    from ..experiments.robustness import universal_study as study
 
     screening = study.screening_table(study.shipped_logs(args.study, [study.RECIPE, *args.screening]))
     picked = study.pick_variant(screening)

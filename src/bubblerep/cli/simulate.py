@@ -44,12 +44,12 @@ def _simulate(args: argparse.Namespace) -> int:
     summary = {"solver": name, "pa0_bar": pa0, "pa1_bar": pa1, "x0": args.x0, "cycles": args.cycles,
                **trajectory.summary(), "wall_s": wall_s}
     if args.out:
-        from ..io import cf
+        from ..io import cf_attrs
 
         ds = trajectory.to_dataset(first_cycle=0)
-        ds["pa0_bar"] = ((), pa0, cf("bar", "pressure amplitude at f0"))
-        ds["pa1_bar"] = ((), pa1, cf("bar", "pressure amplitude at f1"))
-        ds["x0"] = ((), args.x0, cf("1", "initial position x/lambda0"))
+        ds["pa0_bar"] = ((), pa0, cf_attrs("bar", "pressure amplitude at f0"))
+        ds["pa1_bar"] = ((), pa1, cf_attrs("bar", "pressure amplitude at f1"))
+        ds["x0"] = ((), args.x0, cf_attrs("1", "initial position x/lambda0"))
         run = {"pa0_bar": pa0, "pa1_bar": pa1, "x0": args.x0, "cycles": args.cycles, "solver": name}
         summary["out"] = str(write_dataset(ds, args.out, "bubblerep simulate: one trajectory from rest",
                                     {**system.to_dict(), "solver": solver.to_dict(), "run": run}))

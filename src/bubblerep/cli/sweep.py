@@ -1,4 +1,5 @@
-"""``bubblerep sweep``: the training sweep's table, Figs. 3-4 and the case-study policy."""
+"""The sweep stage (workflow/rules/sweep.smk), ``bubblerep sweep``: the training sweep's table, Figs. 3-4, the
+case-study network's seeds as ensembles and the case-study policy chosen by them."""
 
 from __future__ import annotations
 
@@ -8,19 +9,20 @@ from pathlib import Path
 
 from ..config import Config
 from ..params import ParameterError
-from .common import Parser, add_config_args, committed_policy, ensemble_chosen, install_policy, load_config
+from .common import Parser, add_config_args, env_settings, load_config, write_dataset
 
 
 def _sweep_logs(cfg: Config, results: str, runs=None) -> dict[str, list]:
     """run -> its seeds' training logs, read from RESULTS/{run}/seed{seed}/log.nc."""
+    from ..experiments.training.jobs import job_dir
     from ..io import load_netcdf
 
-    return {run: [load_netcdf(Path(results) / run / f"seed{seed}" / "log.nc") for seed in cfg.sweep.seeds_of(run)]
+    return {run: [load_netcdf(job_dir(results, run, seed) / "log.nc") for seed in cfg.sweep.seeds_of(run)]
             for run in (runs or cfg.sweep.runs)}
 
 
 def _sweep_summary(args: argparse.Namespace) -> int:
-    from ..experiments.sweep import markdown_table, summary_table
+    from ..experiments.sweep.summary import markdown_table, summary_table
     from ..io import write_text
 
     raw, cfg = load_config(args)
@@ -32,7 +34,7 @@ def _sweep_summary(args: argparse.Namespace) -> int:
 
 
 def _sweep_figure(args: argparse.Namespace) -> int:
-    from ..experiments.sweep import best_runs, summary_table
+    from ..experiments.sweep.summary import best_runs, summary_table
     from ..plots.style import save_figure
 
     raw, cfg = load_config(args)
@@ -54,6 +56,10 @@ def _sweep_figure(args: argparse.Namespace) -> int:
 
 
 def _sweep_case_study(args: argparse.Namespace) -> int:
+    from ..experiments.sweep.selection import ensemble_chosen
+    from ..experiments.training.jobs import job_dir
+    from ..experiments.training.selection import committed_policy, install_policy
+
     raw, cfg = load_config(args)
     sweep = cfg.sweep
     if sweep.case_study_policy == "committed":
@@ -61,7 +67,7 @@ def _sweep_case_study(args: argparse.Namespace) -> int:
     else:
         seeds = sweep.seeds_of(sweep.case_study)
         logs = dict(zip(seeds, _sweep_logs(cfg, args.results, [sweep.case_study])[sweep.case_study]))
-        policies = {s: Path(args.results) / sweep.case_study / f"seed{s}" / "policy.pt" for s in seeds}
+        policies = {s: job_dir(args.results, sweep.case_study, s) / "policy.pt" for s in seeds}
         if not args.seeds:
             raise ParameterError("a trained case-study policy is chosen on its seeds' ensembles: give --seeds "
                                  "(bubblerep evaluate seeds)")
@@ -69,6 +75,23 @@ def _sweep_case_study(args: argparse.Namespace) -> int:
 
         source, selection = ensemble_chosen(logs, policies, sweep.case_study, load_netcdf(args.seeds))
     install_policy(source, selection, args.out)
+    return 0
+
+
+def _sweep_seeds(args: argparse.Namespace) -> int:
+    from ..agents.policy import load_policy
+    from ..experiments.evaluate.ensemble import seed_ensembles, summarise
+
+    raw, cfg = load_config(args)
+    if len(args.policies) != len(args.seeds):
+        raise ParameterError(f"--policies gives {len(args.policies)} files, --seeds {len(args.seeds)} seeds")
+    policies = {seed: load_policy(path) for seed, path in zip(args.seeds, args.policies)}
+    ds = seed_ensembles(policies, cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.evaluation)
+    for seed in ds.seed.values:
+        at = ds.sel(seed=seed)
+        print(f"seed {seed}: selection {summarise(at.selection_cycles.values).text()}; case study "
+              f"{summarise(at.ensemble_cycles.values).text()}")
+    print(f"wrote {write_dataset(ds, args.out, 'The case-study network, every seed as an ensemble', raw)}")
     return 0
 
 
@@ -89,10 +112,23 @@ def register(stages) -> None:
     figs.add_argument("figure", choices=("fig3", "fig4"))
     figs.add_argument("--out", required=True, metavar="STEM", help="output path without extension")
     figs.set_defaults(func=_sweep_figure)
+    seeds = sweep_stages.add_parser(
+        "seeds", help="each seed's policy as an ensemble: on the selection episode and on the case study",
+        description="Plays each policy from evaluation.case_ensemble_members starts "
+                    "(evaluation.case_ensemble_spacing_over_lambda apart) on the selection episode "
+                    "(evaluation.selection_*, the case-study policy's choice) and on the case study (the claims).",
+        epilog="example: bubblerep sweep seeds --policies models/case_study_seed1.pt models/case_study_seed2.pt "
+               "--seeds 1 2 --config config/config.yaml --out seeds.nc")
+    seeds.add_argument("--policies", nargs="+", required=True, metavar="FILE.pt")
+    seeds.add_argument("--seeds", nargs="+", required=True, type=int, metavar="K", help="each policy's seed")
+    seeds.add_argument("--threads", type=int, metavar="N", help="numba threads")
+    seeds.add_argument("--out", required=True, metavar="FILE.nc")
+    add_config_args(seeds)
+    seeds.set_defaults(func=_sweep_seeds)
     case = sweep_stages.add_parser(
         "case-study", help="the policy every later stage uses (sweep.case_study, sweep.case_study_policy)",
         description="trained: copies the case-study run's policy from the seed whose ensemble on the selection "
-                    "episode (evaluation.selection_*; --seeds, from bubblerep evaluate seeds) reaches most often, "
+                    "episode (evaluation.selection_*; --seeds, from bubblerep sweep seeds) reaches most often, "
                     "then fastest, then by the best evaluation during training; committed: copies --committed. "
                     "Writes OUT and OUT.json (what was chosen, why, and what the earlier rule would have chosen).")
     case.add_argument("--committed", default="models/case_study_policy.pt", metavar="FILE.pt",

@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 
 from ..params import ParameterError
-from .common import Parser, add_config_args, load_config, ship_finished, write_dataset
+from .common import Parser, add_config_args, load_config, write_dataset
 
 # the figures of `sweep-statistics plot`, named here so that building the parser imports no plotting (every
 # bubblerep command builds it); plots.sweep_statistics.FIGURES holds their functions under the same names
@@ -18,14 +18,15 @@ FIGURES = {"fig3_seeds": "Fig. 3 on every seed: EMA episodic return, mean and in
 
 def _logs(raw, cfg, runs_dir: Path, name: str) -> dict:
     """run -> seed -> the job's training log (or its per-episode part), checked against today's config."""
-    from ..experiments.sweep_statistics import check_run_config
+    from ..experiments.sweep_statistics.summary import check_run_config
+    from ..experiments.training.jobs import job_dir
     from ..io import load_netcdf
     from ..params import results_only
 
     out = {}
     for run in cfg.sweep.runs:
         for seed in cfg.sweep_statistics.seeds:
-            path = runs_dir / run / f"seed{seed}" / name
+            path = job_dir(runs_dir, run, seed) / name
             log = load_netcdf(path)
             check_run_config(json.loads(log.attrs["config"]),
                              cfg.sweep.run_config(results_only(raw), run, seed), str(path))
@@ -35,8 +36,8 @@ def _logs(raw, cfg, runs_dir: Path, name: str) -> dict:
 
 def _scores(cfg, scores_dir: Path) -> dict[int, tuple[float, float]]:
     """seed -> (final-grid success, case-study cycles or NaN) of the case-study network's policies."""
-    from ..experiments.control_speed import speed_summary
-    from ..experiments.evaluation_map import map_summary
+    from ..experiments.evaluate.control_speed import speed_summary
+    from ..experiments.evaluate.evaluation_map import map_summary
     from ..io import load_netcdf
 
     out = {}
@@ -48,7 +49,7 @@ def _scores(cfg, scores_dir: Path) -> dict[int, tuple[float, float]]:
 
 
 def _summary(args: argparse.Namespace) -> int:
-    from ..experiments.sweep_statistics import markdown_tables, statistics_dataset, tables
+    from ..experiments.sweep_statistics.summary import markdown_tables, statistics_dataset, tables
     from ..io import repo_relative, write_text
 
     raw, cfg = load_config(args)
@@ -91,8 +92,10 @@ def _plot(args: argparse.Namespace) -> int:
 
 def _ship(args: argparse.Namespace) -> int:
     """Copy every finished job's per-episode log (and the case-study network's policies with their cards)."""
+    from ..experiments.training.jobs import job_dir, ship_finished
+
     raw, cfg = load_config(args)
-    jobs = [(Path(args.runs) / run / f"seed{seed}", Path(args.out) / run / f"seed{seed}", run == cfg.sweep.case_study)
+    jobs = [(job_dir(args.runs, run, seed), job_dir(args.out, run, seed), run == cfg.sweep.case_study)
             for run in cfg.sweep.runs for seed in cfg.sweep_statistics.seeds]
     print(f"{ship_finished(jobs)} finished jobs newly shipped to {args.out}")
     return 0

@@ -1,5 +1,6 @@
-"""Training and the exported policy: ``train``, ``policy act``, ``policy grid``, ``policy speed``, ``policy card``,
-``policy select``."""
+"""The training stage (workflow/rules/training.smk): ``train``, and the exported policy: ``policy act``,
+``policy card``, ``policy select``, ``policy ship``, ``policy episodes`` (a policy is scored by ``evaluate
+policy-grid`` and ``policy-speed``)."""
 
 from __future__ import annotations
 
@@ -11,18 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..params import ParameterError
-from .common import (
-    Parser,
-    add_config_args,
-    best_evaluated,
-    committed_policy,
-    controller_map,
-    env_settings,
-    install_policy,
-    load_config,
-    ship_finished,
-    write_dataset,
-)
+from .common import Parser, add_config_args, env_settings, load_config, write_dataset
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -81,47 +71,11 @@ def _policy_act(args: argparse.Namespace) -> int:
     return 0
 
 
-def _policy_grid(args: argparse.Namespace) -> int:
-    from ..agents.policy import load_policy
-    from ..controllers import PolicyController
-    from ..experiments.evaluation_map import map_summary
-
-    raw, cfg = load_config(args)
-    for name in ("points", "max_steps"):
-        if getattr(args, name) < 1:
-            raise ParameterError(f"--{name.replace('_', '-')} = {getattr(args, name)} must be >= 1")
-    policy = load_policy(args.policy)  # played in the env that builds its own observation (a universal one: R0)
-    ds = controller_map(cfg, PolicyController(policy), args.points, args.max_steps, args.threads,
-                        env=policy.observation_settings(env_settings(cfg, args.threads)))
-    s = map_summary(ds)
-    print(f"{args.points}x{args.points} pairs in {s.seconds:.1f} s: success {s.success_rate:.3f}, mean steps to "
-          f"target {s.mean_steps_to_target:.2f}, {s.failed_simulations} failed simulations")
-    print(f"wrote {write_dataset(ds, args.out, f'Policy {args.policy} on an x0 x x_T grid', raw)}")
-    return 0
-
-
-def _policy_speed(args: argparse.Namespace) -> int:
-    from ..agents.policy import load_policy
-    from ..experiments.control_speed import control_speed, speed_summary
-    from ..io import load_netcdf
-
-    raw, cfg = load_config(args)
-    policy = load_policy(args.policy)
-    ds = control_speed(policy, cfg.system, cfg.solver, policy.observation_settings(env_settings(cfg, args.threads)),
-                       cfg.evaluation, load_netcdf(args.reference))
-    s = speed_summary(ds)
-    case = f"{s.case_cycles:.0f} cycles" if np.isfinite(s.case_cycles) else "not reached"
-    print(f"steps over the {s.reference}'s: {s.mean_steps_over_reference:.2f} on the {s.cells_both_reach} cells "
-          f"both reach; case study {s.x0:g} -> {s.x_target:g}: {case}")
-    print(f"wrote {write_dataset(ds, args.out, f'Speed of control of {args.policy}', raw)}")
-    return 0
-
-
 def _policy_card(args: argparse.Namespace) -> int:
     import dataclasses
 
     from ..agents.policy_card import write_card
-    from ..experiments.evaluation_map import map_summary
+    from ..experiments.evaluate.evaluation_map import map_summary
     from ..io import load_netcdf
 
     grid = dataclasses.asdict(map_summary(load_netcdf(args.grid)))
@@ -131,7 +85,7 @@ def _policy_card(args: argparse.Namespace) -> int:
 
 
 def _policy_episodes(args: argparse.Namespace) -> int:
-    from ..experiments.sweep_statistics import episode_log
+    from ..experiments.training.jobs import episode_log
     from ..io import load_netcdf, write_netcdf
 
     print(f"wrote {write_netcdf(episode_log(load_netcdf(args.log)), args.out, compress=True)}")
@@ -139,6 +93,7 @@ def _policy_episodes(args: argparse.Namespace) -> int:
 
 
 def _policy_select(args: argparse.Namespace) -> int:
+    from ..experiments.training.selection import best_evaluated, committed_policy, install_policy
     from ..io import load_netcdf
 
     if args.committed:
@@ -168,6 +123,8 @@ def _register_select(pol_stages) -> None:
 
 
 def _policy_ship(args: argparse.Namespace) -> int:
+    from ..experiments.training.jobs import ship_finished
+
     runs, out = Path(args.runs), Path(args.out)
     jobs = [(source, out / source.relative_to(runs), True) for source in sorted(runs.glob("*/seed*"))]
     print(f"{ship_finished(jobs)} finished jobs newly shipped to {out}")
@@ -205,10 +162,10 @@ def _policy_actions(stages):
     pol = stages.add_parser(
         "policy", help="use an exported policy", formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Use an exported policy (a .pt file with its settings: models/*.pt, or a training job's\n"
-                    "policy.pt): act, play a grid, measure its speed, ship it with a card, choose among seeds.",
+                    "policy.pt): act, ship it with a card, choose among seeds, ship a study's jobs.",
         epilog="examples:\n"
                "  bubblerep policy act --policy models/case_study_policy.pt --obs 0.8 0.4 0.4\n"
-               "  bubblerep policy grid --policy models/case_study_policy.pt --config config/config.yaml \\\n"
+               "  bubblerep evaluate policy-grid --policy models/case_study_policy.pt --config config/config.yaml \\\n"
                "      --points 21 --max-steps 15 --out grid.nc\n"
                "  bubblerep policy card --help")
     return pol.add_subparsers(dest="policy_stage", required=True, metavar="ACTION", parser_class=Parser)
@@ -248,33 +205,7 @@ def register(stages) -> None:
                      help="the observation: scale x target, scale x now, scale x one step before (scale "
                           "env.observation_scale, 4 in the paper config; x in lambda0, within the env window)")
     act.set_defaults(func=_policy_act)
-    grid = pol_stages.add_parser(
-        "grid", help="play the policy deterministically from every (x0, x_T) of a grid",
-        description="One episode from rest per pair of an N x N grid over the env window, all pairs batched; "
-                    "writes success, steps and cycles to the target, final distance and failures (NetCDF).",
-        epilog="example: bubblerep policy grid --policy p.pt --config config/config.yaml --points 21 "
-               "--max-steps 15 --out grid.nc")
-    grid.add_argument("--policy", required=True, metavar="FILE.pt", help="an exported policy (models/*.pt)")
-    add_config_args(grid)
-    grid.add_argument("--points", type=int, default=21, metavar="N", help="grid points per axis (default 21)")
-    grid.add_argument("--max-steps", type=int, default=15, metavar="M", help="actions per episode (default 15)")
-    grid.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
-    grid.add_argument("--out", required=True, metavar="FILE.nc", help="the grid's results (NetCDF)")
-    grid.set_defaults(func=_policy_grid)
 
-    speed = pol_stages.add_parser(
-        "speed", help="how fast the policy controls: steps over the direct search's, and the case study's cycles",
-        description="Plays the policy on the reference map's cells with its step limit (the direct search's "
-                    "evaluation map) and on the case study (evaluation.case_*); writes the per-cell ratio of "
-                    "steps, its mean over the cells both reach, and the case study's cycles (NetCDF).",
-        epilog="example: bubblerep policy speed --policy p.pt --reference results/paper/evaluate/"
-               "map_direct_search.nc --config config/config.yaml --out speed.nc")
-    speed.add_argument("--policy", required=True, metavar="FILE.pt", help="an exported policy (models/*.pt)")
-    speed.add_argument("--reference", required=True, metavar="MAP.nc", help="the direct search's evaluation map")
-    add_config_args(speed)
-    speed.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
-    speed.add_argument("--out", required=True, metavar="FILE.nc", help="the speed of control (NetCDF)")
-    speed.set_defaults(func=_policy_speed)
     card = pol_stages.add_parser(
         "card", help="ship a policy: copy it beside a JSON card of its settings, training and grid score",
         description="Copies --policy to OUT.pt and writes OUT.json: network, selection, training summary "

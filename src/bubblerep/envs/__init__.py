@@ -8,16 +8,35 @@ config mapping becomes those objects here, at the entry points (``gymnasium.make
 ENV_ID = "bubblerep/BubblePosition-v0"
 
 
-def _parts(config):
-    """The env's objects from a config mapping or the path of a config file (YAML)."""
+ENV_SECTIONS = ("liquid", "bubble", "drive", "model", "solver", "env", "randomization")
+
+
+def config_objects(config):
+    """The environment's validated objects from a config mapping or the path of a config file (YAML).
+
+    Only the sections the environment reads are built (:data:`ENV_SECTIONS`); a pipeline config's other
+    sections are the stages' (``bubblerep.config.validate_config`` checks a whole config).
+
+    Args:
+        config: a config mapping, the path of a YAML config file, or None for the package defaults.
+
+    Returns:
+        (system, solver, env settings, randomization).
+    """
     import os
 
-    from ..config import read_config, validate_config
+    from ..params import ParameterError, Solver, System, read_config
+    from .randomization import Randomization
+    from .settings import EnvSettings
 
     if isinstance(config, (str, os.PathLike)):
         config = read_config(config)
-    cfg = validate_config(config)
-    return cfg.system, cfg.solver, cfg.env, cfg.randomization
+    config = dict(config or {})
+    for name in ENV_SECTIONS:
+        if config.get(name) is not None and not isinstance(config[name], dict):
+            raise ParameterError(f"config section {name} must be a mapping of keys, got {config[name]!r}")
+    return (System.from_dict(config), Solver.from_dict(config.get("solver")), EnvSettings.from_dict(config.get("env")),
+            Randomization.from_dict(config.get("randomization")))
 
 
 def _refuse_unknown(given, accepted: tuple[str, ...], also: str = "") -> None:
@@ -48,7 +67,7 @@ def single_from_config(config=None, **unknown):
     from .bubble_env import BubblePositionEnv
 
     _refuse_unknown(unknown, ("config",), also=", and gymnasium.make's own, such as max_episode_steps")
-    return BubblePositionEnv(*_parts(config))
+    return BubblePositionEnv(*config_objects(config))
 
 
 def vector_from_config(num_envs: int = 1, config=None, **kwargs):
@@ -68,7 +87,7 @@ def vector_from_config(num_envs: int = 1, config=None, **kwargs):
     from .vector_env import BubblePositionVectorEnv
 
     _refuse_unknown(kwargs, ("config", "max_episode_steps", "autoreset_mode"))
-    system, solver, settings, randomization = _parts(config)
+    system, solver, settings, randomization = config_objects(config)
     return BubblePositionVectorEnv(num_envs, system, solver, settings, randomization=randomization, **kwargs)
 
 
@@ -102,5 +121,5 @@ def make_env(config=None):
     import gymnasium
 
     register_envs()
-    limit = _parts(config)[2].max_episode_steps
+    limit = config_objects(config)[2].max_episode_steps
     return gymnasium.make(ENV_ID, config=config, max_episode_steps=limit)

@@ -8,7 +8,7 @@ import xarray as xr
 from matplotlib import colormaps
 from matplotlib.figure import Figure
 
-from ..experiments.sweep import ema, network_label
+from ..experiments.sweep.summary import ema, network_label
 from .curves import band
 from .style import new_figure, styled
 

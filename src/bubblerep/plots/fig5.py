@@ -10,7 +10,7 @@ from matplotlib import colormaps
 from matplotlib.colors import BoundaryNorm
 from matplotlib.figure import Figure
 
-from ..experiments.evaluation_map import map_summary
+from ..experiments.evaluate.evaluation_map import map_summary
 from .style import new_figure, styled
 
 TITLES = {"policy": "trained policy (RL)", "constant_push": "constant push", "linear_feedback": "linear feedback",

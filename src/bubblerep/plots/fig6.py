@@ -10,8 +10,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
-from ..experiments.ensemble import summarise
-from ..experiments.evaluation import case_episode
+from ..experiments.evaluate.ensemble import summarise
+from ..experiments.evaluate.evaluation import case_episode
 from .fig5 import TITLES
 from .style import COMPONENT_COLORS, new_figure, styled
 

@@ -9,7 +9,7 @@ import xarray as xr
 from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 
-from ..experiments.velocity_map import velocity_summary
+from ..experiments.maps.velocity_map import velocity_summary
 from .style import new_figure, styled
 
 

@@ -12,7 +12,7 @@ import xarray as xr
 from matplotlib import colormaps
 from matplotlib.figure import Figure
 
-from ..experiments.sweep import ema
+from ..experiments.sweep.summary import ema
 from .curves import band
 from .style import new_figure, styled
 

@@ -7,7 +7,7 @@ import xarray as xr
 from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 
-from ..experiments.linear_comparison import linear_summary
+from ..experiments.evaluate.linear_comparison import linear_summary
 from .style import new_figure, styled
 
 RULE_STYLES = {"single_component": ("#c0392b", "25 kHz alone (the paper's)"),

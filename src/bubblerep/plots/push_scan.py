@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import xarray as xr
 from matplotlib.figure import Figure
 
-from ..experiments.evaluation import case_episode
+from ..experiments.evaluate.evaluation import case_episode
 from .linear_vs_simulated import RULE_STYLES
 from .style import new_figure, styled
 

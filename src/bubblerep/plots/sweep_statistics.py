@@ -12,9 +12,9 @@ import xarray as xr
 from matplotlib import colormaps
 from matplotlib.figure import Figure
 
-from ..experiments.bootstrap import generator, pointwise_band
-from ..experiments.sweep_findings import CHANCE, CONTRADICTED, NOT_COMPUTED, REPRODUCED, UNRESOLVED
-from ..experiments.sweep_statistics import tables
+from ..experiments.sweep_statistics.bootstrap import generator, pointwise_band
+from ..experiments.sweep_statistics.findings import CHANCE, CONTRADICTED, NOT_COMPUTED, REPRODUCED, UNRESOLVED
+from ..experiments.sweep_statistics.summary import tables
 from .style import new_figure, styled
 
 PANELS = (("relu", "ReLU"), ("tanh", "Tanh"))

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import xarray as xr
 from matplotlib.figure import Figure
 
-from ..experiments.velocity_map import velocity_summary
+from ..experiments.maps.velocity_map import velocity_summary
 from .fig7 import velocity_maps_figure
 from .style import styled
 

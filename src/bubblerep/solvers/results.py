@@ -7,7 +7,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 import xarray as xr
 
-from ..io import cf
+from ..io import cf_attrs
 from .status import STATUS_FLAG_ATTRS, Status
 
 STATE_NAMES = ("R/R0", "d(R/R0)/dtau", "x/lambda0", "d(x/lambda0)/dtau")
@@ -78,15 +78,15 @@ class Trajectory:
         cycle = np.arange(first_cycle, first_cycle + self.x_mean.size)
         ds = xr.Dataset(
             {
-                "x_mean": ("cycle", self.x_mean, cf("1", "cycle-mean bubble position x/lambda0")),
-                "r_min": ("cycle", self.r_min, cf("1", "minimum bubble radius R/R0 in the cycle")),
-                "r_max": ("cycle", self.r_max, cf("1", "maximum bubble radius R/R0 in the cycle")),
+                "x_mean": ("cycle", self.x_mean, cf_attrs("1", "cycle-mean bubble position x/lambda0")),
+                "r_min": ("cycle", self.r_min, cf_attrs("1", "minimum bubble radius R/R0 in the cycle")),
+                "r_max": ("cycle", self.r_max, cf_attrs("1", "maximum bubble radius R/R0 in the cycle")),
                 "final_state": ("state", np.asarray(self.state, float),
-                                cf("1", "dimensionless state at the end")),
+                                cf_attrs("1", "dimensionless state at the end")),
                 "status": ((), np.int8(self.status), {"long_name": "integration status", **STATUS_FLAG_ATTRS}),
             },
             coords={
-                "cycle": ("cycle", cycle, cf("1", "acoustic cycle of f0 (0 = start)")),
+                "cycle": ("cycle", cycle, cf_attrs("1", "acoustic cycle of f0 (0 = start)")),
                 "state": ("state", list(STATE_NAMES), {"long_name": "state component"}),
             },
         )

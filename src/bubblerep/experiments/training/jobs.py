@@ -1,0 +1,84 @@
+"""A training job's folder, ``ROOT/{run}/seed{seed}/`` (its ``log.nc``, ``policy.pt``, ``checkpoint.pt``, scores), and
+shipping a finished job to commit (its per-episode log, and its policy with its card)."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import xarray as xr
+
+
+def job_dir(root: str | os.PathLike, run: str, seed: int | str) -> Path:
+    """The folder of one training job: ``root/run/seed{seed}`` (the pipeline's rules, the CLI and publish alike).
+
+    Args:
+        root: the study's folder (``results/paper/train``, a shipped study's ``docs/sweep/seeds``).
+        run: the run's name (or a Snakemake wildcard, ``"{run}"``).
+        seed: its seed (or ``"{seed}"``).
+
+    Returns:
+        the job's folder.
+    """
+    return Path(root) / run / f"seed{seed}"
+
+
+def episode_log(log: xr.Dataset) -> xr.Dataset:
+    """The per-episode part of a training log (what the statistics read), its attributes kept.
+
+    The per-step series (losses, throughput) are dropped, so that a shipped run is about a tenth of its log.
+
+    Args:
+        log: a whole training log.
+
+    Returns:
+        the ``episode`` variables, with the total steps and failed simulations kept as attributes
+        ``env_steps`` and ``failed_simulations``.
+    """
+    steps = log.sizes.get("step", 0)
+    out = log.drop_dims("step") if "step" in log.dims else log.copy()
+    out.attrs.update({"env_steps": int(log.step[-1]) if steps else 0,
+                      "failed_simulations": int(log.failures[-1]) if steps else 0})
+    return out
+
+
+def ship_finished(jobs) -> int:
+    """Ship every finished training job of ``jobs`` not shipped yet (:func:`ship_job`).
+
+    Args:
+        jobs: (its results folder, where to ship it, whether with its policy and card) per job.
+
+    Returns:
+        how many were newly shipped.
+    """
+    shipped = 0
+    for source, target, with_policy in jobs:
+        if not ((source / "log.nc").is_file() and (source / "policy.pt").is_file()):
+            continue  # not finished
+        if (target / "episodes.nc").is_file():
+            continue  # shipped already: a finished job's log does not change
+        ship_job(source, target, with_policy)
+        shipped += 1
+        print(f"shipped {source} -> {target}")
+    return shipped
+
+
+def ship_job(source: Path, target: Path, with_policy: bool = True) -> None:
+    """Ship a finished training job to commit: its per-episode log (``episodes.nc``, with ``trained_on``: the
+    machines its log names, or for a log older than that record this one) and, with ``with_policy``, its policy
+    and card."""
+    import shutil
+
+    from ...agents.policy_card import policy_card
+    from ...bookkeeping.run_record import machine_label
+    from ...io import atomic_path, git_commit, load_netcdf, write_netcdf, write_text
+
+    log = load_netcdf(source / "log.nc")
+    trained_on = log.attrs.setdefault("trained_on", machine_label())
+    write_netcdf(episode_log(log), target / "episodes.nc", compress=True)
+    if with_policy:
+        with atomic_path(target / "policy.pt", suffix=".pt") as tmp:
+            shutil.copyfile(source / "policy.pt", tmp)
+        card = {**policy_card(target / "policy.pt", log, None, git_commit()), "trained_on": trained_on}
+        write_text(target / "policy.json", json.dumps(card, indent=1) + "\n")
