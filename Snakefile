@@ -9,13 +9,16 @@
 #   snakemake --cores 2 all publish                  then the run into docs/ and models/ (docs: The paper run)
 from snakemake.utils import min_version, validate
 
-from bubblerep.config import validate_config
+from bubblerep.config import replace_run_sets, validate_config
 
 min_version("9.0")
 
 
 configfile: "config/config.yaml"
 
+
+# a --configfile's run sets replace the paper's whole (Snakemake would merge the runs: the paper's plus its own)
+replace_run_sets(config, workflow.overwrite_configfiles)
 
 # bubblerep's own check first: a bad key is one line naming it and what is allowed (the schema's
 # message would print the whole schema); then the schema's, which also fills its defaults in

@@ -1,8 +1,11 @@
 # The same DAG as config/config.yaml in a few minutes (first contact, CI):
 #   snakemake --cores 2 all --configfile config/quick.yaml
-# Only the sizes shrink: the physics, the solver, the reward and the optimizer are the paper
-# config's (set below where they are not the package defaults); other keys not given here take
-# the package defaults (docs/reference/configuration.md).
+# Only the sizes shrink. Under Snakemake this file is merged into config/config.yaml: a key not
+# given here takes the paper config's value (Snakemake reads config/config.yaml first), and a run
+# set's runs given here replace the paper's whole (bubblerep.config.replace_run_sets), so every
+# target trains at this file's sizes. Given alone to a bubblerep command (--config), a key not given
+# takes the package default (docs/reference/configuration.md): hence the paper's physics, solver,
+# reward and optimizer are set below where they differ from the defaults.
 
 run_name: quick                  # outputs under results/quick/ etc.: the paper run stays
 
@@ -69,6 +72,14 @@ ablation:                        # snakemake learning_ablation --configfile conf
       agent: {exploration_noise: 1.0, success_end: bootstrap}
 
 robustness:                      # paper: a 21 x 21 grid, 4 radius, 3 amplitude-error and 3 noise levels, 2 seeds
+  runs:                          # the paper's robust and universal runs at this file's training size
+    robust:
+      randomization: {radius_relative_spread: 0.05, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
+    universal:
+      env: {observe_radius: true}
+      randomization: {radius_relative_spread: 0.1, amplitude_error: 0.1, position_noise_over_lambda: 0.002}
+      training: {eval_radii_um: [54.0, 60.0, 66.0]}
+  universal_run: universal
   eval_grid_points: 5
   radius_levels: [-0.05, 0.05]
   amplitude_error_levels: [0.1]

@@ -66,6 +66,9 @@ def _baseline_tree(tmp: Path) -> Path:
     return tmp / "src"
 
 
+GRID_COMMAND = ["evaluate", "policy-grid"]
+
+
 def _jobs(out: Path, config: Path, randomised: Path):
     """The short jobs, as bubblerep arguments."""
     common = ["--config", str(config)]
@@ -76,7 +79,7 @@ def _jobs(out: Path, config: Path, randomised: Path):
          str(out / "ckpt.pt"), "--checkpoint", str(out / "ckpt.pt"), "--no-progress"],
         ["train", "--config", str(randomised), "--log-out", str(out / "robust.nc"), "--policy-out",
          str(out / "robust.pt"), "--no-progress"],
-        ["evaluate", "policy-grid", "--policy", str(out / "policy.pt"), *common, "--points", "3", "--max-steps", "3",
+        [*GRID_COMMAND, "--policy", str(out / "policy.pt"), *common, "--points", "3", "--max-steps", "3",
          "--out", str(out / "grid.nc")],
         ["evaluate", "map", "--controller", "direct_search", *common, "--out", str(out / "map_direct_search.nc")],
         ["evaluate", "push-scan", *common, "--out", str(out / "push_scan.nc")],
@@ -95,6 +98,8 @@ def _run_all(src: Path, out: Path, config: Path, randomised: Path) -> None:
                            capture_output=True, text=True, check=True).stdout
     assert Path(where.strip()).is_relative_to(src), where  # the tree under test, not the installed one
     for args in _jobs(out, config, randomised):
+        if args[:2] == GRID_COMMAND and not (src / "bubblerep" / "cli" / "maps.py").is_file():
+            args = ["policy", "grid", *args[2:]]  # the baseline's name of the command, before the stages' house
         proc = subprocess.run([sys.executable, "-m", "bubblerep", *args], capture_output=True, text=True, env=env,
                               timeout=600)
         assert proc.returncode == 0, (src, args[:2], proc.stderr[-2000:])
@@ -172,7 +177,7 @@ def test_todays_code_computes_what_the_baseline_computed(tmp_path):
     again = tmp_path / "again"
     again.mkdir()
     grid = next(args for args in _jobs(tmp_path / "after", config, randomised)
-                if args[:2] == ["evaluate", "policy-grid"])
+                if args[:2] == GRID_COMMAND)
     grid[grid.index("--out") + 1] = str(again / "grid.nc")
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "ATEN_CPU_CAPABILITY": "default", "MKL_CBWR": "COMPATIBLE"}
     proc = subprocess.run([sys.executable, "-m", "bubblerep", *grid], capture_output=True, text=True, env=env,

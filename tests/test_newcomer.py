@@ -51,6 +51,25 @@ def test_a_shipped_policy_gives_the_env_it_was_trained_on():
     assert info["success"] and reward > 100  # the paper config's terminal reward, not the package default's
 
 
+def test_the_readme_policy_example_prints_what_its_comment_says(capsys):
+    """The README's example plays the shipped policy through the portable inference: the same steps, success and
+    x to 4 digits on every CPU the digests name, so its comment is checked here, not trusted."""
+    import re
+
+    readme = (ROOT / "README.md").read_text()
+    block = next(b for b in re.findall(r"```python\n(.*?)```", readme, re.S) if "load_policy" in b)
+    expected = re.search(r"# steps, reached, x \(lambda0\): (.+)$", block, re.M).group(1).strip()
+    cwd = Path.cwd()
+    try:
+        import os
+
+        os.chdir(ROOT)
+        exec(compile(block, "README.md", "exec"), {})
+    finally:
+        os.chdir(cwd)
+    assert capsys.readouterr().out.strip() == expected
+
+
 def test_gym_make_takes_a_config_path():
     env = gym.make(ENV_ID, config=str(ROOT / "config" / "config.yaml"))
     assert env.unwrapped.solver.method == "dop853" and env.unwrapped.settings.success_reward == 100.0
@@ -173,3 +192,51 @@ def test_a_config_typo_through_snakemake_is_a_few_lines_naming_the_key_and_the_a
     assert proc.returncode != 0
     assert len(out) <= 12, "\n".join(out)
     assert any(key in line and "allowed:" in line for line in out), "\n".join(out)
+
+
+def test_every_target_under_the_quick_config_trains_at_the_quick_size():
+    """`--configfile config/quick.yaml` is merged into the paper config; its run sets replace the paper's, so no
+    target schedules a training job above quick's 2000 env steps (the learning ablation scheduled 29 paper-sized
+    ones before)."""
+    import json
+    import re
+    import sys
+
+    snakemake = Path(sys.executable).with_name("snakemake")
+    listed = subprocess.run([str(snakemake), "--list-target-rules"], cwd=ROOT, capture_output=True, text=True,
+                            timeout=120).stdout.split()
+    targets = [t for t in listed if t != "publish"]
+    assert {"all", "learning_ablation", "sweep_statistics", "universal", "robustness"} <= set(targets)
+    proc = subprocess.run([str(snakemake), "-n", "-p", "--configfile", "config/quick.yaml", "--forceall", *targets],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    trains = [line for line in proc.stdout.splitlines() if " -m bubblerep train " in line]
+    assert len(trains) > 20, len(trains)  # the sweep, the ablation, the statistics' seeds, the randomised runs
+    steps = [json.loads(re.search(r"--config-json '(.*?)' --log-out", line).group(1))["training"]["total_env_steps"]
+             for line in trains]
+    assert max(steps) <= 2000, sorted(steps)[-5:]
+
+
+@pytest.mark.parametrize("action, says", [([np.nan, 0.5], "not finite"), ([0.5, 0.5, 0.5], "shape (3,)"),
+                                          ([[0.5]], "shape (1, 1)"), ("loud", "not numbers")])
+def test_a_bad_action_is_one_line_naming_its_shape_and_the_range(action, says):
+    env = gym.make(ENV_ID)
+    env.reset(seed=0)
+    with pytest.raises(ValueError) as err:
+        env.unwrapped.step(action)
+    message = str(err.value)
+    assert says in message and "[0, 1] bar" in message and "\n" not in message
+
+
+def test_a_bad_action_to_the_batched_env_names_the_shape_it_takes():
+    env = gym.make_vec(ENV_ID, num_envs=3)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"shape \(2,\): the env takes shape \(3, 2\)"):
+        env.step(np.array([0.5, 0.5]))
+
+
+def test_load_policy_on_a_directory_says_it_is_one(tmp_path):
+    from bubblerep.agents.policy import PolicyFileError
+
+    with pytest.raises(PolicyFileError, match="is a directory"):
+        load_policy(tmp_path)

@@ -404,7 +404,9 @@ def test_a_killed_training_job_resumes_and_equals_an_uninterrupted_run(tmp_path)
     while not checkpoint.exists() and time.time() < deadline and proc.poll() is None:
         time.sleep(0.2)
     assert checkpoint.exists() and proc.poll() is None, "the job ended before its first checkpoint"
-    os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C: Snakemake stops the job and marks its output incomplete
+    # SIGTERM, as a scheduler or run-record stops a run: Snakemake and its job both get it. Not SIGINT: a test
+    # run started in the background (`bash .ci/run &`, nohup) inherits SIGINT as ignored, and the job ran on
+    os.killpg(proc.pid, signal.SIGTERM)
     proc.wait(timeout=120)
     job_log = killed / "logs/tiny/train/relu_16_16/seed1.log"
     assert not (killed / target).exists(), "the job was not stopped:\n" + job_log.read_text()[-2000:]

@@ -11,7 +11,8 @@ import time
 import pytest
 
 from bubblerep.bookkeeping import run_record
-from bubblerep.bookkeeping.run_record import cores_of, jobs_done, machine
+from bubblerep.bookkeeping.machine import machine
+from bubblerep.bookkeeping.run_record import cores_of, jobs_done
 from bubblerep.cli import main
 
 SNAKEMAKE_TAIL = """[Wed Dec 16 18:00:00 2026]

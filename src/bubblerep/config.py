@@ -125,6 +125,27 @@ def validate_config(config: Mapping[str, Any] | None) -> Config:
     return Config(run_name=run_name, system=system, **stages, **run_sets)
 
 
+def replace_run_sets(config: dict[str, Any], configfiles) -> None:
+    """Make each ``--configfile``'s run sets replace the paper config's, in place.
+
+    Snakemake merges a ``--configfile`` into ``config/config.yaml`` key by key, so a run set's ``runs`` would be
+    the paper's runs plus the file's (``config/quick.yaml``'s learning ablation scheduled the paper's 29
+    paper-sized jobs). A config file that gives a run set's ``runs`` replaces them whole, and with them the
+    names that point into them (``sweep.case_study``, ``robustness.robust_run``, ``universal_run``) where the
+    file gives those too.
+
+    Args:
+        config: Snakemake's merged config (changed in place).
+        configfiles: the ``--configfile`` paths, in the order given.
+    """
+    for path in configfiles:
+        raw = read_config(path)
+        for name in RUN_SET_SECTION_CLASSES:
+            section = raw.get(name) or {}
+            if "runs" in section:
+                config[name]["runs"] = section["runs"]
+
+
 def resolved_sections(cfg: Config) -> dict[str, Any]:
     """Every physics and stage section with its defaults filled in (the run-set sections left out):
     a key left out and a key at its default give the same text."""

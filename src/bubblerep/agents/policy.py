@@ -181,6 +181,8 @@ def load_policy(path: str | Path) -> Policy:
         PolicyFileError: a ``ValueError`` naming the file, if it holds no bubblerep policy.
     """
     path = Path(path)
+    if path.is_dir():
+        raise PolicyFileError(f"{path} is a directory, not a policy file (models/*.pt, a job's policy.pt)")
     if not path.is_file():
         raise FileNotFoundError(f"no such policy file: {path}")
     try:

@@ -22,7 +22,7 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
     Args:
         policy_path: the exported policy (``bubblerep train --policy-out``).
         log: its training log (or its per-episode part): config, commit, seconds, episodes.
-        grid: its ``policy grid`` evaluation's points, max_steps, success_rate and mean_steps_to_target
+        grid: its ``evaluate policy-grid`` evaluation's points, max_steps, success_rate and mean_steps_to_target
             (the grid's summary), or None (then the card has no ``grid_evaluation``).
         written_by: the commit of the code writing the card.
 

@@ -24,7 +24,7 @@ import numpy as np
 import torch
 import xarray as xr
 
-from ..bookkeeping.run_record import machine_label
+from ..bookkeeping.machine import machine_label
 from ..io import atomic_path, cf_attrs
 from ..params import ParameterError
 from ..progress import progress_bar

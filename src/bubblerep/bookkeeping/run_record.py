@@ -14,7 +14,6 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
-import platform
 import re
 import resource
 import shlex
@@ -26,36 +25,11 @@ from pathlib import Path
 
 from ..io import git_commit, write_text
 from ..params import ParameterError
+from .machine import machine, torch_capability
 
 _DONE = re.compile(r"(\d+) of (\d+) steps \(100%\) done")
 _FINISHED = re.compile(r"^Finished jobid: \d+ \(Rule: (\w+)\)")
 _CORES = re.compile(r"(?:^|\s)(?:--cores|-c)[=\s]+(\d+)")
-
-
-def machine() -> dict:
-    """CPU model, logical cores, memory and OS of this machine (Linux's /proc where it has one)."""
-    cpu, mem_gib = platform.processor() or "unknown", None
-    cpuinfo, meminfo = Path("/proc/cpuinfo"), Path("/proc/meminfo")
-    if cpuinfo.exists():
-        names = re.findall(r"^model name\s*:\s*(.+)$", cpuinfo.read_text(), flags=re.M)
-        cpu = names[0].strip() if names else cpu
-    if meminfo.exists():
-        kib = re.search(r"^MemTotal:\s+(\d+) kB", meminfo.read_text(), flags=re.M)
-        mem_gib = round(int(kib.group(1)) / 2**20, 1) if kib else None
-    return {"cpu": cpu, "logical_cores": os.cpu_count(), "memory_gib": mem_gib, "os": platform.platform(),
-            "python": platform.python_version()}
-
-
-def torch_capability() -> str:
-    """The instruction set torch's CPU kernels dispatch to here (AVX2, AVX512, ...): training rounds by it."""
-    import torch
-
-    return torch.backends.cpu.get_cpu_capability()
-
-
-def machine_label() -> str:
-    """What a training run here is a draw of: the CPU and the instruction set torch's kernels dispatch to."""
-    return f"{machine()['cpu']}; torch CPU capability {torch_capability()}"
 
 
 def jobs_done(output: str) -> int | None:

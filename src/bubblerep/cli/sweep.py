@@ -70,7 +70,7 @@ def _sweep_case_study(args: argparse.Namespace) -> int:
         policies = {s: job_dir(args.results, sweep.case_study, s) / "policy.pt" for s in seeds}
         if not args.seeds:
             raise ParameterError("a trained case-study policy is chosen on its seeds' ensembles: give --seeds "
-                                 "(bubblerep evaluate seeds)")
+                                 "(bubblerep sweep seeds)")
         from ..io import load_netcdf
 
         source, selection = ensemble_chosen(logs, policies, sweep.case_study, load_netcdf(args.seeds))

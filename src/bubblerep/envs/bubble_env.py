@@ -45,6 +45,31 @@ def spaces(settings: EnvSettings) -> tuple[gym.spaces.Box, gym.spaces.Box]:
 RADIUS_OBSERVATION_MAX = 10.0  # the observed (R0 - centre) / radius_observation_um lies below this
 
 
+def checked_amplitudes(action, settings: EnvSettings, envs: int | None = None) -> np.ndarray:
+    """An action as amplitudes in bar, clipped to the action space, or a one-line ``ValueError`` naming what is
+    wrong with it (a wrong shape, a NaN or infinity) and what the env takes.
+
+    Args:
+        action: (PA0, PA1) in bar, or one such row per environment.
+        settings: the ``env`` section (the amplitudes' range).
+        envs: the number of environments of a batched env (None: a single env).
+
+    Returns:
+        the clipped amplitudes: shape (2,), or (envs, 2).
+    """
+    shape = (2,) if envs is None else (envs, 2)
+    where = f"[{settings.pa_min_bar:g}, {settings.pa_max_bar:g}] bar"
+    try:
+        pa = np.asarray(action, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"action {action!r} is not numbers: the env takes (PA0, PA1) in {where}") from None
+    if pa.size != int(np.prod(shape)):
+        raise ValueError(f"action of shape {pa.shape}: the env takes shape {shape}, (PA0, PA1) in {where}")
+    if not np.isfinite(pa).all():
+        raise ValueError(f"action {pa.tolist()} is not finite: the env takes (PA0, PA1) in {where}")
+    return np.clip(pa.reshape(shape), settings.pa_min_bar, settings.pa_max_bar)
+
+
 def draw_start(rng: np.random.Generator, settings: EnvSettings, options: Mapping[str, Any] | None):
     """Initial and target position: uniform in the window, or fixed by ``options`` x0 / x_target.
 
@@ -260,7 +285,7 @@ class BubblePositionEnv(gym.Env):
         if self._y is None:
             raise RuntimeError("call reset() before step()")
         s, dr = self.settings, self.randomization
-        pa = np.clip(np.asarray(action, dtype=float).reshape(2), s.pa_min_bar, s.pa_max_bar)
+        pa = checked_amplitudes(action, s)
         applied = pa * dr.amplitude_factors(self.np_random) if dr.amplitude_error > 0 else pa
         applied = np.maximum(applied, 0.0)
         traj = solve_trajectory(self.system, self.solver, self._y, s.step_cycles, applied[0], applied[1],

@@ -22,7 +22,7 @@ from gymnasium.vector.utils import batch_space
 from ..params import ParameterError, Solver, System
 from ..solvers.batch import solve_batch
 from ..solvers.status import Status
-from .bubble_env import draw_start, reset_info, spaces, step_info, step_outcome
+from .bubble_env import checked_amplitudes, draw_start, reset_info, spaces, step_info, step_outcome
 from .randomization import Randomization
 from .settings import EnvSettings
 
@@ -128,7 +128,7 @@ class BubblePositionVectorEnv(VectorEnv):
             :func:`~bubblerep.envs.bubble_env.step_info`, batched, plus ``reset`` (the rows that started over).
         """
         s, n = self.settings, self.num_envs
-        pa = np.clip(np.asarray(actions, dtype=float).reshape(n, 2), s.pa_min_bar, s.pa_max_bar)
+        pa = checked_amplitudes(actions, s, n)
         holding = self.metadata["autoreset_mode"] == AutoresetMode.DISABLED
         # rows whose episode ended last step are not simulated: they reset now (NEXT_STEP) or hold (DISABLED)
         idle = np.flatnonzero(self._autoreset)

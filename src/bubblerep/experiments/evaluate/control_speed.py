@@ -1,6 +1,6 @@
 """How fast a policy controls: its steps over the direct search's on the direct search's map, and the case study.
 
-The learning study scores every trained policy this way (``bubblerep policy speed``), beside its
+The learning study scores every trained policy this way (``bubblerep evaluate policy-speed``), beside its
 success on the grid; the evaluation stage's table does the same for the case-study policy
 (:mod:`bubblerep.experiments.evaluate.comparison`).
 """
@@ -74,7 +74,7 @@ class SpeedSummary:
 
 
 def speed_summary(ds: xr.Dataset) -> SpeedSummary:
-    """The summary of a :func:`control_speed` (``policy speed``) dataset.
+    """The summary of a :func:`control_speed` (``evaluate policy-speed``) dataset.
 
     Args:
         ds: what :func:`control_speed` returned (or its NetCDF file, opened).

@@ -113,7 +113,7 @@ class MapSummary:
 
 
 def map_summary(ds: xr.Dataset) -> MapSummary:
-    """The summary of an :func:`evaluation_map` (or ``policy grid``) dataset.
+    """The summary of an :func:`evaluation_map` (or ``evaluate policy-grid``) dataset.
 
     Args:
         ds: what :func:`evaluation_map` returned (or its NetCDF file, opened).

@@ -30,7 +30,7 @@ def job_table(entries: Iterable[tuple[str, int, xr.Dataset, xr.Dataset, xr.Datas
     """One row (dim ``job``) per training job of the learning study.
 
     Args:
-        entries: (run, seed, training log, ``policy grid`` dataset, ``policy speed`` dataset) per job.
+        entries: (run, seed, training log, ``evaluate policy-grid`` dataset, ``evaluate policy-speed`` dataset) per job.
 
     Returns:
         per job: grid success and mean steps, steps over the direct search's, case-study cycles, the

@@ -30,16 +30,9 @@ def cpu_identity() -> dict[str, str]:
         ``{"cpu_model": ..., "torch_capability": ...}``: ``/proc/cpuinfo``'s model name and
         ``torch.backends.cpu.get_cpu_capability()`` (the instruction set of torch's kernels).
     """
-    import torch
+    from ...bookkeeping.machine import cpu_model, torch_capability
 
-    model = "unknown"
-    cpuinfo = Path("/proc/cpuinfo")
-    if cpuinfo.is_file():
-        for line in cpuinfo.read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    return {"cpu_model": model, "torch_capability": torch.backends.cpu.get_cpu_capability()}
+    return {"cpu_model": cpu_model(), "torch_capability": torch_capability()}
 
 
 def array_digest(array) -> str:
@@ -79,7 +72,7 @@ def fixed_observations(policy, n: int = OBSERVATIONS, seed: int = 0) -> np.ndarr
     return env.observe(x_target, x, x_prev, radius)
 
 
-def _with(cfg, **sections):
+def _resized(cfg, **sections):
     """``cfg`` with some keys of some sections replaced (small sizes), each section validated again."""
     from dataclasses import replace
 
@@ -135,7 +128,7 @@ def _direct_search_map(cfg, models: Path) -> dict:
 def _push_scan(cfg, models: Path) -> dict:
     from ..evaluate.evaluation import push_scan
 
-    cfg = _with(cfg, evaluation={"push_pa_start_bar": 0.3, "push_pa_stop_bar": 0.5, "push_pa_steps": 3,
+    cfg = _resized(cfg, evaluation={"push_pa_start_bar": 0.3, "push_pa_stop_bar": 0.5, "push_pa_steps": 3,
                                  "push_max_steps": 50, "case_ensemble_members": 2})
     ds = push_scan(cfg.system, cfg.solver, cfg.env, cfg.evaluation, cfg.constant_push)
     return {"cycles": ds.cycles.values, "final_distance": ds.final_distance.values}
@@ -144,7 +137,7 @@ def _push_scan(cfg, models: Path) -> dict:
 def _bifurcation(cfg, models: Path) -> dict:
     from ..physics.bifurcation import run_bifurcation
 
-    cfg = _with(cfg, bifurcation={"pa0_start_bar": 0.2, "pa0_stop_bar": 0.6, "pa0_steps": 3,
+    cfg = _resized(cfg, bifurcation={"pa0_start_bar": 0.2, "pa0_stop_bar": 0.6, "pa0_steps": 3,
                                   "x0_over_lambda": (0.1, 0.15), "transient_cycles": 64, "recorded_cycles": 8})
     ds = run_bifurcation(cfg.system, cfg.solver, cfg.bifurcation, 0.1, progress=False)
     return {"x_mean": ds.x_mean.values}

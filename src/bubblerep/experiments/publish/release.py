@@ -109,7 +109,7 @@ def _grid_of(path: Path) -> dict:
 
 def _nominal_grid(robustness_nc: Path, policy: str) -> dict:
     """A policy's grid score from the robustness stage's exact-model condition (the same grid of (x0, x_T) and
-    step limit a ``policy grid`` plays)."""
+    step limit a ``evaluate policy-grid`` plays)."""
     ds = load_netcdf(robustness_nc)
     row = ds.sel(policy=policy).isel(condition=list(ds.perturbation.values).index("nominal"))
     return {"points": int(ds.attrs["grid_points"]), "max_steps": int(ds.attrs["max_steps"]),

@@ -32,23 +32,23 @@ class Claim:
     #                                                    or a verdict)
 
 
-def _nc(path):
+def _load_netcdf(path):
     from ...io import load_netcdf
 
     return load_netcdf(path)
 
 
-def _csv(path):
+def _load_csv(path):
     import pandas as pd
 
     return pd.read_csv(path)
 
 
-def _json(path):
+def _load_json(path):
     return json.loads(Path(path).read_text())
 
 
-LOADERS = {".nc": _nc, ".csv": _csv, ".json": _json}
+LOADERS = {".nc": _load_netcdf, ".csv": _load_csv, ".json": _load_json}
 
 
 def _end_states(ds):
@@ -70,7 +70,7 @@ def _single_above(ds, pa0=0.44):
     return f"all starts end at {ends.min():.4f}-{ends.max():.4f} λ0 for PA0 >= {pa0} bar", bool(ok)
 
 
-def _row(table, column, value):
+def _first_row_where(table, column, value):
     rows = table[table[column] == value]
     return rows.iloc[0] if len(rows) else None
 
@@ -82,7 +82,7 @@ MANY_SEEDS = "docs/sweep/statistics/findings.csv"
 def _many_seeds(finding):
     """A training finding judged on every seed, with what one seed each would have concluded beside it."""
     def check(table):
-        row = _row(table, "finding", finding)
+        row = _first_row_where(table, "finding", finding)
         if row is None:
             raise KeyError(finding)
         ours = (f"{row.verdict} on {row.seeds} seeds ({row.comparisons_reproduced} of {row.comparisons} "
@@ -94,7 +94,7 @@ def _many_seeds(finding):
 
 
 def _controller(table, name):
-    row = _row(table, "controller", name)
+    row = _first_row_where(table, "controller", name)
     if row is None:
         raise KeyError(name)
     return row

@@ -22,7 +22,7 @@ def ensemble_chosen(logs: dict[int, Any], policies: dict[int, Path], run: str, s
         logs: seed -> the case-study network's training log.
         policies: seed -> its policy file.
         run: the case-study network's run.
-        seeds: the seeds' selection ensembles (``evaluate seeds``).
+        seeds: the seeds' selection ensembles (``sweep seeds``).
 
     Returns:
         the chosen policy file, and the record of the choice.

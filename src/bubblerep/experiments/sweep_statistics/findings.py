@@ -134,12 +134,12 @@ def combined_verdict(verdicts: Sequence[str]) -> str:
 
 
 def _values(jobs: xr.Dataset, net: Network, metric: str) -> np.ndarray:
-    run = run_of(jobs, net)
+    run = run_of_network(jobs, net)
     values = jobs[metric].sel(run=run).values
     return values[np.isfinite(values)]
 
 
-def run_of(jobs: xr.Dataset, net: Network) -> str:
+def run_of_network(jobs: xr.Dataset, net: Network) -> str:
     """The run that trained a network.
 
     Args:

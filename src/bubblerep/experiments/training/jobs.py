@@ -71,7 +71,7 @@ def ship_job(source: Path, target: Path, with_policy: bool = True) -> None:
     import shutil
 
     from ...agents.policy_card import policy_card
-    from ...bookkeeping.run_record import machine_label
+    from ...bookkeeping.machine import machine_label
     from ...io import atomic_path, git_commit, load_netcdf, write_netcdf, write_text
 
     log = load_netcdf(source / "log.nc")
