@@ -101,7 +101,7 @@ def test_the_cycle_check_finds_a_cycle_through_a_function_level_import():
 
 def test_the_package_root_holds_only_the_shared_modules_and_no_module_is_over_500_lines():
     src = ROOT / "src" / "bubblerep"
-    assert {p.stem for p in src.glob("*.py")} == {"__init__", "__main__", "config", "params", "io", "units",
+    assert {p.stem for p in src.glob("*.py")} == {"__init__", "__main__", "config", "params", "io", "units", "markdown",
                                                    "progress"}
     long = {str(p.relative_to(src)): n for p in src.rglob("*.py") if (n := len(p.read_text().splitlines())) > 500}
     assert not long, long

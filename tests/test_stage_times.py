@@ -38,8 +38,8 @@ def test_rows_and_groups(logs):
 def test_markdown_totals(logs):
     table = job_table(read_benchmarks(logs)).splitlines()
     assert "| fig1 | 3.2 s | 2.0 s | 120 |" in table
-    assert "| **train** (2 jobs) | **11 min 06 s** | 10 min 50 s | |" in table
-    assert table[-1] == "| **all** (3 jobs) | **11 min 09 s** | 10 min 52 s | |"
+    assert "| **train** (2 jobs) | **11 min 06 s** | 10 min 50 s |  |" in table  # an empty cell: markdown.table_line
+    assert table[-1] == "| **all** (3 jobs) | **11 min 09 s** | 10 min 52 s |  |"
 
 
 def test_stage_table_sums_per_stage_and_lumps_single_jobs(logs):

@@ -72,8 +72,20 @@ def test_paper_findings_verdicts():
     assert table.loc["relu_128", "verdict"] == "agrees"           # one layer: late success 0.1 < 0.5
     assert table.loc["relu_128_128", "verdict"] == "differs"      # relu_128 has the higher return
     assert table.loc["relu_256_256", "verdict"] == "agrees"       # larger: lower return than 128-128
-    assert (table.loc[["tanh_128_128", "tanh_256_256"], "verdict"] == "differs").all()
-    assert table.loc["relu_256_256", "paper_finding"] == "larger than 128-128: worse"
+    assert table.loc["tanh_256_256", "verdict"] == "differs"
+    # the finding names 256-256 Tanh only: 128-128 Tanh is no finding's
+    assert table.loc["tanh_128_128", "paper_finding"] == table.loc["tanh_128_128", "verdict"] == ""
+    # the statistics stage's names, from the one list (bubblerep.experiments.sweep.findings)
+    assert table.loc["relu_256_256", "paper_finding"] == "larger ReLU networks did worse (256-256)"
+
+
+def test_the_sweep_the_statistics_and_the_claims_loop_over_one_list_of_findings():
+    from bubblerep.experiments.report.claims import CLAIMS
+    from bubblerep.experiments.sweep.findings import paper_findings
+
+    names = [f.name for f in paper_findings()]
+    assert len(names) == 6
+    assert [c.claim for c in CLAIMS if c.claim in names] == names
 
 
 def test_case_study_seed_is_the_best_training_evaluation():

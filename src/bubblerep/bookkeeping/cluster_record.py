@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
+from .. import markdown
 from .stage_times import minutes_text
 
 # the executor's line per submission; its log path is logs/slurm/rule_RULE/WILDCARDS/ID.log
@@ -154,12 +155,12 @@ def record_markdown(jobs: list[ClusterJob], cluster_wall_s: float, local_wall_s:
     def measured(value, text):
         return "–" if value != value else text(value)  # NaN: the rule has no benchmark file
 
-    lines = ["| SLURM job | rule | state | elapsed | CPUs | memory asked (MB) | memory used, peak RSS (MB) "
-             "| time limit (min) | CPU time used |", "|---|---|---|---|---|---|---|---|---|"]
-    for j in jobs:
-        rss, cpu = measured(j.max_rss_mb, "{:.0f}".format), measured(j.cpu_s, minutes_text)
-        lines.append(f"| {j.slurm_id} | {j.rule} | {j.state} | {minutes_text(j.elapsed_s)} | {j.cpus} | {j.mem_mb:.0f} "
-                     f"| {rss} | {j.time_limit_min:.0f} | {cpu} |")
+    header = ["SLURM job", "rule", "state", "elapsed", "CPUs", "memory asked (MB)", "memory used, peak RSS (MB)",
+              "time limit (min)", "CPU time used"]
+    rows = [(j.slurm_id, j.rule, j.state, minutes_text(j.elapsed_s), j.cpus, f"{j.mem_mb:.0f}",
+             measured(j.max_rss_mb, "{:.0f}".format), f"{j.time_limit_min:.0f}", measured(j.cpu_s, minutes_text))
+            for j in jobs]
+    lines = [markdown.table(header, rows).rstrip("\n")]
     lines += ["", f"Wall time through SLURM: **{minutes_text(cluster_wall_s)}** ({len(jobs)} jobs)."]
     if local_wall_s is not None:
         lines[-1] += (f" The same config run locally on the same machine: {minutes_text(local_wall_s)} "

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
+from .. import markdown
 from .stage_times import SUFFIX, minutes_text
 
 _STAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
@@ -245,4 +246,4 @@ def packing_table(summary: dict) -> str:
         ("the longest stretch with a core free", f"{minutes_text(summary['gap_s'])}, from minute "
                                                   f"{summary['gap_start_s'] / 60:.1f}"),
     ]
-    return "| packing | measured |\n|---|---|\n" + "".join(f"| {name} | {value} |\n" for name, value in rows)
+    return markdown.table(["packing", "measured"], rows)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+from .. import markdown
+
 SUFFIX = ".benchmark.tsv"
 
 
@@ -56,20 +58,20 @@ def markdown_table(rows: list[dict]) -> str:
 def job_table(rows: list[dict]) -> str:
     """Every job's wall time, peak memory and CPU time, a subtotal per group, the total (sums of wall time:
     jobs that ran side by side overlap, so the total is the serial cost, not the elapsed time)."""
-    lines = ["| job | wall time | CPU time | peak memory (MB) |", "|---|---|---|---|"]
+    lines = []
     groups: dict[str, list[dict]] = {}
     for row in rows:
         groups.setdefault(row["group"], []).append(row)
     for group, members in groups.items():
         for row in members:
-            lines.append(f"| {row['job']} | {minutes_text(row['seconds'])} | {minutes_text(row['cpu_seconds'])} "
-                         f"| {row['max_rss_mb']:.0f} |")
+            lines.append((row["job"], minutes_text(row["seconds"]), minutes_text(row["cpu_seconds"]),
+                          f"{row['max_rss_mb']:.0f}"))
         if len(members) > 1:
             wall, cpu = (minutes_text(sum(r[k] for r in members)) for k in ("seconds", "cpu_seconds"))
-            lines.append(f"| **{group}** ({len(members)} jobs) | **{wall}** | {cpu} | |")
-    lines.append(f"| **all** ({len(rows)} jobs) | **{minutes_text(sum(r['seconds'] for r in rows))}** "
-                 f"| {minutes_text(sum(r['cpu_seconds'] for r in rows))} | |")
-    return "\n".join(lines) + "\n"
+            lines.append((f"**{group}** ({len(members)} jobs)", f"**{wall}**", cpu, ""))
+    lines.append((f"**all** ({len(rows)} jobs)", f"**{minutes_text(sum(r['seconds'] for r in rows))}**",
+                  minutes_text(sum(r["cpu_seconds"] for r in rows)), ""))
+    return markdown.table(["job", "wall time", "CPU time", "peak memory (MB)"], lines)
 
 
 def _stages(rows: list[dict]) -> dict[str, list[dict]]:
@@ -86,13 +88,13 @@ def stage_table(rows: list[dict]) -> str:
     average (CPU / wall), the largest peak memory. Single jobs outside any folder (figures,
     tables) are one row together."""
     stages = _stages(rows)
-    lines = ["| stage | jobs | wall time (sum) | CPU time (sum) | cores busy | peak memory (MB) |",
-             "|---|---|---|---|---|---|"]
+    lines = []
     for stage, members in [*stages.items(), ("**all**", rows)]:
         wall, cpu = sum(r["seconds"] for r in members), sum(r["cpu_seconds"] for r in members)
-        lines.append(f"| {stage} | {len(members)} | {minutes_text(wall)} | {minutes_text(cpu)} | {cpu / wall:.2f} "
-                     f"| {max(r['max_rss_mb'] for r in members):.0f} |")
-    return "\n".join(lines) + "\n"
+        lines.append((stage, len(members), minutes_text(wall), minutes_text(cpu), f"{cpu / wall:.2f}",
+                      f"{max(r['max_rss_mb'] for r in members):.0f}"))
+    return markdown.table(["stage", "jobs", "wall time (sum)", "CPU time (sum)", "cores busy", "peak memory (MB)"],
+                          lines)
 
 
 def other_cpu_estimate(rows: list[dict], other_rows: list[dict]) -> list[dict]:
@@ -134,9 +136,7 @@ def other_cpu_estimate(rows: list[dict], other_rows: list[dict]) -> list[dict]:
 
 def estimate_table(estimate: list[dict], here: str, other: str) -> str:
     """:func:`other_cpu_estimate` as Markdown, the CPUs named in the header."""
-    lines = [f"| stage | CPU time on {here} | jobs timed on both | {other} / {here} | {other}, estimated |",
-             "|---|---|---|---|---|"]
-    for row in estimate:
-        lines.append(f"| {row['stage']} | {minutes_text(row['cpu_seconds'])} | {row['common']} | {row['ratio']:.2f} "
-                     f"| {minutes_text(row['estimate_seconds'])} |")
-    return "\n".join(lines) + "\n"
+    return markdown.table(
+        ["stage", f"CPU time on {here}", "jobs timed on both", f"{other} / {here}", f"{other}, estimated"],
+        [(row["stage"], minutes_text(row["cpu_seconds"]), row["common"], f"{row['ratio']:.2f}",
+          minutes_text(row["estimate_seconds"])) for row in estimate])

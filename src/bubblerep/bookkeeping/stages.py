@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+from .. import markdown
+
 
 class Stage(NamedTuple):
     """One stage of the pipeline."""
@@ -82,9 +84,7 @@ def stage_markdown() -> str:
     def code(items):
         return ", ".join(f"`{item}`" for item in items) or "–"
 
-    lines = ["| stage (rules file) | command module | code | figures | what it computes |", "|---|---|---|---|---|"]
-    for row in STAGES:
-        package = f"`experiments/{row.name}/`" if row.has_package else "`plots/`"
-        lines.append(f"| `workflow/rules/{row.name}.smk` | `cli/{row.name}.py` | {package}: {code(row.modules)} | "
-                     f"{code(row.figures)} | {row.does} |")
-    return "\n".join(lines) + "\n"
+    rows = [(f"`workflow/rules/{row.name}.smk`", f"`cli/{row.name}.py`",
+             f"{'`experiments/' + row.name + '/`' if row.has_package else '`plots/`'}: {code(row.modules)}",
+             code(row.figures), row.does) for row in STAGES]
+    return markdown.table(["stage (rules file)", "command module", "code", "figures", "what it computes"], rows)

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 import xarray as xr
 
+from ... import markdown
 from .ensemble import summarise
 from .evaluation import case_episode
 from .evaluation_map import map_summary
@@ -112,11 +113,11 @@ def markdown_table(table) -> str:
     Returns:
         the Markdown table.
     """
-    lines = ["| controller | map | success | within 15 steps | mean (median) steps to target | mean cycles "
-             "| failed sims | ms per decision (one env.) | case study 0.05 → 0.25, ensemble: median cycles "
-             "(quartiles; reached; × policy) "
-             "| steps / direct search's (cells both reach) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    header = ["controller", "map", "success", "within 15 steps", "mean (median) steps to target", "mean cycles",
+              "failed sims", "ms per decision (one env.)",
+              "case study 0.05 → 0.25, ensemble: median cycles (quartiles; reached; × policy)",
+              "steps / direct search's (cells both reach)"]
+    lines = []
     for r in table.itertuples():
         def show(value):
             return f"{value:.0f}" if np.isfinite(value) else "∞"
@@ -124,8 +125,8 @@ def markdown_table(table) -> str:
         reached = f"{show(r.case_cycles_q1)}–{show(r.case_cycles_q3)}; {r.case_reached:.0%}"
         case = (f"{r.case_cycles} ({reached}; {r.case_ratio_to_policy:.1f}×)" if r.case_cycles > 0
                 else f"not reached ({reached})")
-        lines.append(f"| {r.controller} | {r.map_points}² | {r.success:.1%} | {r.success_within_15_steps:.1%} "
-                     f"| {r.mean_steps_to_target:.2f} ({r.median_steps_to_target:.0f}) | {r.mean_cycles_to_target:.0f} "
-                     f"| {r.failed_simulations} | {r.ms_per_decision:.3g} | {case} "
-                     f"| {r.steps_over_direct_search:.2f} ({r.cells_both_reach}) |")
-    return "\n".join(lines) + "\n"
+        lines.append((r.controller, f"{r.map_points}²", f"{r.success:.1%}", f"{r.success_within_15_steps:.1%}",
+                      f"{r.mean_steps_to_target:.2f} ({r.median_steps_to_target:.0f})",
+                      f"{r.mean_cycles_to_target:.0f}", r.failed_simulations, f"{r.ms_per_decision:.3g}", case,
+                      f"{r.steps_over_direct_search:.2f} ({r.cells_both_reach})"))
+    return markdown.table(header, lines)

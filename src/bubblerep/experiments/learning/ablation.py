@@ -12,6 +12,8 @@ from collections.abc import Iterable
 import numpy as np
 import xarray as xr
 
+from ... import markdown
+
 
 def _last_eval(log: xr.Dataset):
     """name -> the value at the last evaluation during training (NaN without any)."""
@@ -128,16 +130,13 @@ def markdown_table(summary, overrides) -> str:
         worst = f"{row.case_cycles_max:.0f}" if np.isfinite(row.case_cycles_max) else "never"
         return f"{row.case_cycles_mean:.0f} ({worst}; {row.case_reached}/{row.seeds} arrive)"
 
-    lines = ["| run | settings (env, agent, training) | seeds | 21×21 success: mean (min–max) | mean steps to target "
-             "| steps / direct search's | case study cycles: mean (worst seed) "
-             "| critic / MC return (last eval) | deterministic actions at a bound | actor tanh saturation "
-             "| actor gradient norm | minutes per run |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for row in summary.itertuples():
-        lines.append(
-            f"| {row.run} | {settings(row.run)} | {row.seeds} | {row.grid_success_mean:.1%} "
-            f"({row.grid_success_min:.1%}–{row.grid_success_max:.1%}) | {row.grid_mean_steps:.2f} "
-            f"| {row.steps_over_direct_search:.2f} | {case(row)} "
-            f"| {row.last_eval_q_over_mc:.2f} | {row.last_eval_action_at_bound:.0%} | {row.late_actor_saturation:.0%} "
-            f"| {row.late_actor_grad_norm:.3f} | {row.training_minutes_mean:.1f} |")
-    return "\n".join(lines) + "\n"
+    header = ["run", "settings (env, agent, training)", "seeds", "21×21 success: mean (min–max)",
+              "mean steps to target", "steps / direct search's", "case study cycles: mean (worst seed)",
+              "critic / MC return (last eval)", "deterministic actions at a bound", "actor tanh saturation",
+              "actor gradient norm", "minutes per run"]
+    return markdown.table(header, [
+        (row.run, settings(row.run), row.seeds,
+         f"{row.grid_success_mean:.1%} ({row.grid_success_min:.1%}–{row.grid_success_max:.1%})",
+         f"{row.grid_mean_steps:.2f}", f"{row.steps_over_direct_search:.2f}", case(row),
+         f"{row.last_eval_q_over_mc:.2f}", f"{row.last_eval_action_at_bound:.0%}", f"{row.late_actor_saturation:.0%}",
+         f"{row.late_actor_grad_norm:.3f}", f"{row.training_minutes_mean:.1f}") for row in summary.itertuples()])

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from ... import markdown
 from ...io import cf_attrs
 from ...solvers.batch import solve_batch
 from ...solvers.cuda import cuda_available, device_name
@@ -136,14 +137,13 @@ def point_markdown(table, neighbourhood_bar: float) -> str:
     Returns:
         the Markdown table.
     """
-    lines = ["| point | x/λ0 | agent (PA0, PA1) bar | its velocity | optimum (PA0, PA1) bar | its velocity | agent / "
-             f"optimum | mean ±{neighbourhood_bar:g} bar around the agent | … around the optimum |", "|---" * 9 + "|"]
-    for r in table.itertuples():
-        lines.append(f"| {r.point} | {r.x:.4f} | ({r.agent_pa0_bar:.2f}, {r.agent_pa1_bar:.2f}) | "
-                     f"{1e3 * r.agent_velocity:.3f} | ({r.optimum_pa0_bar:.2f}, {r.optimum_pa1_bar:.2f}) | "
-                     f"{1e3 * r.optimum_velocity:.3f} | {r.agent_over_optimum:.0%} | "
-                     f"{1e3 * r.agent_neighbourhood_velocity:.3f} | {1e3 * r.optimum_neighbourhood_velocity:.3f} |")
-    return "\n".join(lines) + "\n"
+    header = ["point", "x/λ0", "agent (PA0, PA1) bar", "its velocity", "optimum (PA0, PA1) bar", "its velocity",
+              "agent / optimum", f"mean ±{neighbourhood_bar:g} bar around the agent", "… around the optimum"]
+    return markdown.table(header, [
+        (r.point, f"{r.x:.4f}", f"({r.agent_pa0_bar:.2f}, {r.agent_pa1_bar:.2f})", f"{1e3 * r.agent_velocity:.3f}",
+         f"({r.optimum_pa0_bar:.2f}, {r.optimum_pa1_bar:.2f})", f"{1e3 * r.optimum_velocity:.3f}",
+         f"{r.agent_over_optimum:.0%}", f"{1e3 * r.agent_neighbourhood_velocity:.3f}",
+         f"{1e3 * r.optimum_neighbourhood_velocity:.3f}") for r in table.itertuples()])
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ... import markdown
+from ..sweep.findings import paper_findings
+
 REPRODUCED, DIFFERS, UNRESOLVED, NOT_COMPUTED = "reproduced", "differs", "unresolved", "not computed"
 # the sweep on many seeds' verdicts (experiments.sweep_statistics.findings) as claims' verdicts
 MANY_SEEDS_VERDICTS = {"reproduced": REPRODUCED, "contradicted": DIFFERS, "unresolved": UNRESOLVED,
@@ -208,19 +211,8 @@ CLAIMS = [
           "one step at (1, 0) bar ends within 0.002 λ0 of 0.082", "velocity_maps/point1.nc",
           lambda d: (f"{float(d.x_final.sel(pa0=1.0, pa1=0.0, method='nearest')):.4f} λ0",
                      abs(float(d.x_final.sel(pa0=1.0, pa1=0.0, method="nearest")) - 0.082) <= 0.002)),
-    Claim("two hidden layers of 128 is the best ReLU network", "yes",
-          "P(128-128 > Y) above 0.5 on the final EMA return, 95 % CI over seeds, for every other ReLU network Y",
-          MANY_SEEDS, _many_seeds("two hidden layers of 128 is the best ReLU network")),
-    *(Claim(f"larger ReLU networks did worse ({net})", "yes",
-            f"P(128-128 > {net}) above 0.5 on the final EMA return, 95 % CI over seeds", MANY_SEEDS,
-            _many_seeds(f"larger ReLU networks did worse ({net})"))
-      for net in ("256-256", "128-128-128", "256-256-256")),
-    Claim("one hidden layer does not converge", "yes", "mean late training success below 50 %, 95 % CI over seeds",
-          MANY_SEEDS, _many_seeds("one hidden layer does not converge")),
-    Claim("Tanh converges slightly better, with the shortest episodes (256-256)", "yes",
-          "P(256-256 Tanh > Y) above 0.5 on the final EMA return and episode length, 95 % CI over seeds, "
-          "for every ReLU network Y", MANY_SEEDS,
-          _many_seeds("Tanh converges slightly better, with the shortest episodes (256-256)")),
+    *(Claim(finding.name, "yes", finding.claim_criterion, MANY_SEEDS, _many_seeds(finding.name))
+      for finding in paper_findings()),
     Claim("the RL agent reaches the target from 97 % of the (x0, x_T) map", "97 %", "success >= 95 %",
           "evaluate/controllers.csv",
           lambda t: (f"{_controller(t, 'policy').success:.1%} of {_controller(t, 'policy').map_points}²",
@@ -317,7 +309,6 @@ def markdown_table(table) -> str:
     Returns:
         the Markdown table.
     """
-    lines = ["| claim | paper | ours | criterion | verdict | from |", "|---|---|---|---|---|---|"]
-    for r in table.itertuples():
-        lines.append(f"| {r.claim} | {r.paper} | {r.ours} | {r.criterion} | **{r.verdict}** | `{r.source}` |")
-    return "\n".join(lines) + "\n"
+    return markdown.table(["claim", "paper", "ours", "criterion", "verdict", "from"],
+                          [(r.claim, r.paper, r.ours, r.criterion, f"**{r.verdict}**", f"`{r.source}`")
+                           for r in table.itertuples()])

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from ... import markdown
 from ...agents.evaluate import evaluate_pairs, grid_pairs
 from ...controllers import PolicyController
 from ...envs.randomization import Randomization
@@ -143,8 +144,7 @@ def summary_markdown(table, radius0_um: float) -> str:
         the Markdown table.
     """
     policies = list(dict.fromkeys(table["policy"]))
-    lines = ["| condition | " + " | ".join(f"{p} policy" for p in policies) + " |",
-             "|---" * (len(policies) + 1) + "|"]
+    lines = []
     for (perturbation, level), rows in table.groupby(["perturbation", "level"], sort=False):
         cells = []
         for policy in policies:
@@ -152,5 +152,5 @@ def summary_markdown(table, radius0_um: float) -> str:
             spread = (f" ({100 * r.success_min:.1f}–{100 * r.success_max:.1f})"
                       if r.success_max > r.success_min else "")
             cells.append(f"{100 * r.success_mean:.1f} %{spread}")
-        lines.append(f"| {condition_label(perturbation, level, radius0_um)} | " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+        lines.append([condition_label(perturbation, level, radius0_um), *cells])
+    return markdown.table(["condition", *(f"{p} policy" for p in policies)], lines)

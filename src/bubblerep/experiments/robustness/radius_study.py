@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from ... import markdown
 from ...controllers import PolicyController
 from ...io import cf_attrs
 from ..evaluate.comparison import mean_steps_over_reference
@@ -145,10 +146,10 @@ def universal_markdown(ds: xr.Dataset) -> str:
         the Markdown, each table under a line naming its grid.
     """
     def row(name, values, fmt="{:.1f} %", scale=100.0):
-        return f"| {name} | " + " | ".join("–" if np.isnan(v) else fmt.format(scale * v) for v in values) + " |"
+        return markdown.table_line([name, *("–" if np.isnan(v) else fmt.format(scale * v) for v in values)])
 
     def header(radii):
-        return ["| R0 (µm) | " + " | ".join(f"{r:g}" for r in radii) + " |", "|---" * (len(radii) + 1) + "|"]
+        return markdown.table(["R0 (µm)", *(f"{r:g}" for r in radii)], []).rstrip("\n").split("\n")
 
     grid_radii, map_radii = ds.grid_radius_um.values, ds.map_radius_um.values
     lines = [f"On the {ds.attrs['grid_points']} × {ds.attrs['grid_points']} grid ({ds.attrs['grid_max_steps']} "

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ... import markdown
 from ..sweep_statistics.bootstrap import generator, improvement_interval, mean_interval
 
 SCREEN_STEPS = (52_500, 55_000, 57_500, 60_000)
@@ -114,8 +115,7 @@ def table_markdown(table, picked: str | None = None) -> str:
         return f"{'**' + mean + '**' if bold else mean} [{100 * row['low']:.1f}, {100 * row['high']:.1f}]"
 
     sizes = [s for s in dict.fromkeys(table["size"]) if s != "all"]
-    lines = ["| variant | seeds | all three sizes | P(> recipe) | " + " | ".join(f"{s} µm" for s in sizes) + " |",
-             "|---" * (4 + len(sizes)) + "|"]
+    lines = []
     for variant, rows in table.groupby("variant", sort=False):
         by = rows.set_index("size")
         overall = by.loc["all"]
@@ -123,9 +123,9 @@ def table_markdown(table, picked: str | None = None) -> str:
              if variant != RECIPE and "p_above_recipe" in by and overall["p_above_recipe"] == overall["p_above_recipe"]
              else "–")
         name = f"`{variant}`" + (" (the recipe)" if variant == RECIPE else "")
-        lines.append(f"| {name} | {int(overall['seeds'])} | {cell(overall, variant == picked)} | {p} | "
-                     + " | ".join(cell(by.loc[s]) for s in sizes) + " |")
-    return "\n".join(lines) + "\n"
+        lines.append([name, int(overall["seeds"]), cell(overall, variant == picked), p,
+                      *(cell(by.loc[s]) for s in sizes)])
+    return markdown.table(["variant", "seeds", "all three sizes", "P(> recipe)", *(f"{s} µm" for s in sizes)], lines)
 
 
 def shipped_logs(study: str | Path, variants) -> dict[str, dict[int, xr.Dataset]]:

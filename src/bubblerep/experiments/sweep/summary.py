@@ -15,9 +15,11 @@ import numpy as np
 import xarray as xr
 from scipy.signal import lfilter
 
-# a run "converged" when its training episodes reach the target this often at the end
-CONVERGED_SUCCESS = 0.5
-LATE_FRACTION = 0.1  # "the last 10 % of episodes"
+from ... import markdown
+from .findings import label, one_seed_findings
+
+# a run's late success: over "the last 10 % of episodes" (converged: sweep.findings.CONVERGED_SUCCESS)
+LATE_FRACTION = 0.1
 
 
 def ema(values, alpha: float) -> np.ndarray:
@@ -66,16 +68,15 @@ def by_network(logs: Mapping[str, Sequence[xr.Dataset]]) -> dict[str, Sequence[x
 
 
 def network_label(log: xr.Dataset) -> str:
-    """A run's network as the figures name it.
+    """A run's network as the figures and tables name it (:func:`~bubblerep.experiments.sweep.findings.label`).
 
     Args:
         log: a training log.
 
     Returns:
-        e.g. ``ReLU 128-128``.
+        e.g. ``128-128 ReLU``.
     """
-    activation, layers = network(log)
-    return f"{'-'.join(map(str, layers))} {activation.capitalize() if activation == 'tanh' else 'ReLU'}"
+    return label(network(log))
 
 
 def job_metrics(log: xr.Dataset, alpha: float) -> dict[str, float]:
@@ -128,7 +129,7 @@ def summary_table(logs: Mapping[str, Sequence[xr.Dataset]], alpha: float):
                      "wall_seconds_total": float(metrics["wall_seconds"].sum()),
                      "failed_simulations": int(metrics["failed_simulations"].sum())})
     table = pd.DataFrame(rows)
-    findings = paper_findings(table)
+    findings = one_seed_findings(table)
     table["paper_finding"] = [findings.get(run, ("", ""))[0] for run in table["run"]]
     table["verdict"] = [findings.get(run, ("", ""))[1] for run in table["run"]]
     return table
@@ -151,47 +152,6 @@ def best_runs(table, by: str = "success", k: int = 3) -> list[str]:
     """
     ranked = table.sort_values([BEST_BY[by], "final_ema_length"], ascending=[False, True], kind="stable")
     return ranked["run"].head(k).tolist()
-
-
-def _verdict(ok: bool) -> str:
-    return "agrees" if ok else "differs"
-
-
-def paper_findings(table) -> dict[str, tuple[str, str]]:
-    """run -> (the paper's finding that applies to it, agrees / differs with our summary), on one seed.
-
-    The paper (Section 3.1): 128-128 is the best ReLU network, larger ones did worse, one hidden layer did
-    not converge, Tanh converged slightly better and gave the shortest episodes. "Better" is the final EMA
-    return; "converged" is a late training success of at least :data:`CONVERGED_SUCCESS`.
-
-    Args:
-        table: :func:`summary_table`'s DataFrame.
-
-    Returns:
-        run -> (finding, verdict).
-    """
-    relu = table[table.activation == "relu"]
-    tanh = table[table.activation == "tanh"]
-    reference = relu[relu.hidden_layers == "128-128"]
-    out: dict[str, tuple[str, str]] = {}
-    ref_return = float(reference.final_ema_return.iloc[0]) if len(reference) else np.nan
-    for row in relu.itertuples():
-        layers = tuple(int(n) for n in row.hidden_layers.split("-"))
-        if len(layers) == 1:
-            out[row.run] = ("one hidden layer does not converge",
-                            _verdict(row.late_success_rate < CONVERGED_SUCCESS))
-        elif row.hidden_layers == "128-128":
-            out[row.run] = ("the best ReLU network", _verdict(row.final_ema_return >= relu.final_ema_return.max()))
-        elif len(reference) and (len(layers) > 2 or max(layers) > 128):
-            out[row.run] = ("larger than 128-128: worse", _verdict(row.final_ema_return < ref_return))
-        elif len(reference):
-            out[row.run] = ("below 128-128 (the best ReLU)", _verdict(row.final_ema_return < ref_return))
-    if len(tanh) and len(relu):
-        shortest = table.final_ema_length.min()
-        for row in tanh.itertuples():
-            ok = row.final_ema_return > relu.final_ema_return.max() and row.final_ema_length <= shortest
-            out[row.run] = ("Tanh: better than every ReLU, shortest episodes", _verdict(ok))
-    return out
 
 
 def pick_by_ensemble(logs: Mapping[int, xr.Dataset], seeds: xr.Dataset) -> int:
@@ -227,12 +187,10 @@ def markdown_table(table) -> str:
     Returns:
         the Markdown table.
     """
-    lines = ["| run | network | seeds | final EMA return | final EMA episode length | late success "
-             "| failed sims | wall min | env steps/s | paper's finding | verdict |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for row in table.itertuples():
-        lines.append(
-            f"| {row.run} | {row.hidden_layers} {row.activation} | {row.seeds} | {row.final_ema_return:.2f} "
-            f"| {row.final_ema_length:.2f} | {row.late_success_rate:.0%} | {row.failed_simulations} "
-            f"| {row.wall_seconds / 60:.1f} | {row.env_steps_per_second:.0f} | {row.paper_finding} | {row.verdict} |")
-    return "\n".join(lines) + "\n"
+    header = ["run", "network", "seeds", "final EMA return", "final EMA episode length", "late success", "failed sims",
+              "wall min", "env steps/s", "paper's finding", "verdict"]
+    return markdown.table(header, [
+        (row.run, f"{row.hidden_layers} {row.activation}", row.seeds, f"{row.final_ema_return:.2f}",
+         f"{row.final_ema_length:.2f}", f"{row.late_success_rate:.0%}", row.failed_simulations,
+         f"{row.wall_seconds / 60:.1f}", f"{row.env_steps_per_second:.0f}", row.paper_finding, row.verdict)
+        for row in table.itertuples()])

@@ -1,4 +1,4 @@
-"""The paper's six training findings as comparisons between networks, and their verdicts on many seeds.
+"""The paper's six training findings (:mod:`bubblerep.experiments.sweep.findings`) and their verdicts on many seeds.
 
 The criteria were fixed before any of the runs were read:
 
@@ -13,12 +13,11 @@ The criteria were fixed before any of the runs were read:
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 
-from ..sweep.summary import CONVERGED_SUCCESS
+from ..sweep.findings import Finding, Network, label
 from .bootstrap import generator, improvement_interval, mean_interval, seeds_to_resolve
 
 REPRODUCED, CONTRADICTED, UNRESOLVED = "reproduced", "contradicted", "unresolved"
@@ -26,77 +25,6 @@ REPRODUCED, CONTRADICTED, UNRESOLVED = "reproduced", "contradicted", "unresolved
 NOT_COMPUTED = "not computed"  # the sweep has no run of a network the finding names
 
 CHANCE = 0.5  # P(X > Y) of two networks that learn equally well
-
-Network = tuple[str, tuple[int, ...]]  # (activation, hidden layers)
-
-
-@dataclass(frozen=True)
-class Comparison:
-    """P(X > Y) on ``metric``; ``lower_is_better`` compares -metric (shorter episodes are better)."""
-
-    x: Network
-    y: Network
-    metric: str
-    lower_is_better: bool = False
-
-
-@dataclass(frozen=True)
-class Finding:
-    """A paper finding: comparisons that must all hold, or (``threshold``) an absolute bound on a mean."""
-
-    name: str
-    criterion: str
-    comparisons: tuple[Comparison, ...] = ()
-    absolute: tuple[Network, str, float] | None = None  # (network, metric, the mean must lie below this)
-
-
-def _relu(*layers: int) -> Network:
-    return "relu", tuple(layers)
-
-
-RELU_NETWORKS = (_relu(64, 64), _relu(128, 128), _relu(256, 256), _relu(128, 128, 128), _relu(256, 256, 256),
-                 _relu(128))
-
-BEST_RELU, TANH_BEST = _relu(128, 128), ("tanh", (256, 256))
-
-
-def paper_findings() -> tuple[Finding, ...]:
-    """The six training findings of the paper (Section 3.1), as comparisons between networks.
-
-    Returns:
-        the findings, each with its criterion in words.
-    """
-    others = [n for n in RELU_NETWORKS if n != BEST_RELU]
-    larger = [_relu(256, 256), _relu(128, 128, 128), _relu(256, 256, 256)]
-    return (
-        Finding("two hidden layers of 128 is the best ReLU network",
-                "P(128-128 > Y) above 0.5 on the final EMA return for every other ReLU network Y",
-                tuple(Comparison(BEST_RELU, y, "final_ema_return") for y in others)),
-        *(Finding(f"larger ReLU networks did worse ({'-'.join(map(str, y[1]))})",
-                  f"P(128-128 > {label(y)}) above 0.5 on the final EMA return",
-                  (Comparison(BEST_RELU, y, "final_ema_return"),)) for y in larger),
-        Finding("one hidden layer does not converge", "mean late training success of 128 ReLU below 50 %",
-                absolute=(_relu(128), "late_success_rate", CONVERGED_SUCCESS)),
-        Finding("Tanh converges slightly better, with the shortest episodes (256-256)",
-                "P(256-256 Tanh > Y) above 0.5 on the final EMA return and on the final EMA episode length "
-                "(shorter is better) for every ReLU network Y",
-                tuple(Comparison(TANH_BEST, y, metric, metric == "final_ema_length")
-                      for y in RELU_NETWORKS for metric in ("final_ema_return", "final_ema_length"))),
-    )
-
-
-def label(net: Network) -> str:
-    """A network as the tables name it.
-
-    Args:
-        net: (activation, hidden layers).
-
-    Returns:
-        e.g. ``128-128 ReLU``.
-    """
-    activation, layers = net
-    return f"{'-'.join(map(str, layers))} {'Tanh' if activation == 'tanh' else 'ReLU'}"
-
 
 def verdict(low: float, high: float, threshold: float, finding_above: bool) -> str:
     """The criterion of a finding on its interval.

@@ -16,9 +16,11 @@ from collections.abc import Mapping
 import numpy as np
 import xarray as xr
 
+from ... import markdown
+from ..sweep.findings import paper_findings
 from ..sweep.summary import LATE_FRACTION, by_network, ema, network
 from .bootstrap import generator, mean_interval
-from .findings import finding_table, paper_findings
+from .findings import finding_table
 
 METRICS = ("final_ema_return", "final_ema_length", "late_success_rate")
 
@@ -253,29 +255,28 @@ def markdown_tables(frames: Mapping[str, object]) -> str:
     """
     pct = "{:.0%}"
     findings, comparisons, networks, headline = (frames[k] for k in ("finding", "comparison", "network", "headline"))
-    lines = ["| finding | criterion | seeds | verdict | comparisons reproduced / contradicted | one seed each "
-             "(seed: verdict) | seeds per network to resolve |", "|---|---|---|---|---|---|---|"]
-    for r in findings.itertuples():
-        lines.append(f"| {r.finding} | {r.criterion} | {r.seeds} | **{r.verdict}** | {r.comparisons_reproduced} / "
-                     f"{r.comparisons_contradicted} of {r.comparisons} | {r.one_seed_verdicts} "
-                     f"| {_seeds_needed(r.seeds_to_resolve)} |")
-    lines += ["", "| finding | quantity | metric | estimate [95 % CI] | verdict | seeds to resolve |",
-              "|---|---|---|---|---|---|"]
-    for r in comparisons.itertuples():
-        lines.append(f"| {r.finding} | {r.quantity} | {r.metric} | {_interval(r.estimate, r.low, r.high)} "
-                     f"| {r.verdict} | {_seeds_needed(r.seeds_to_resolve)} |")
-    lines += ["", "| network | seeds | final EMA return | final EMA episode length | late success |",
-              "|---|---|---|---|---|"]
-    for r in networks.itertuples():
-        lines.append(f"| {r.hidden_layers} {r.activation} | {r.seeds} "
-                     f"| {_interval(r.final_ema_return, r.final_ema_return_low, r.final_ema_return_high, '{:.1f}')} "
-                     f"| {_interval(r.final_ema_length, r.final_ema_length_low, r.final_ema_length_high)} "
-                     f"| {_interval(r.late_success_rate, r.late_success_rate_low, r.late_success_rate_high, pct)} |")
-    lines += ["", "| quantity | seeds (with a value) | mean [95 % CI] | min-max | selected policy (seed) | per seed |",
-              "|---|---|---|---|---|---|"]
+    tables = [
+        markdown.table(["finding", "criterion", "seeds", "verdict", "comparisons reproduced / contradicted",
+                        "one seed each (seed: verdict)", "seeds per network to resolve"],
+                       [(r.finding, r.criterion, r.seeds, f"**{r.verdict}**",
+                         f"{r.comparisons_reproduced} / {r.comparisons_contradicted} of {r.comparisons}",
+                         r.one_seed_verdicts, _seeds_needed(r.seeds_to_resolve)) for r in findings.itertuples()]),
+        markdown.table(["finding", "quantity", "metric", "estimate [95 % CI]", "verdict", "seeds to resolve"],
+                       [(r.finding, r.quantity, r.metric, _interval(r.estimate, r.low, r.high), r.verdict,
+                         _seeds_needed(r.seeds_to_resolve)) for r in comparisons.itertuples()]),
+        markdown.table(["network", "seeds", "final EMA return", "final EMA episode length", "late success"],
+                       [(f"{r.hidden_layers} {r.activation}", r.seeds,
+                         _interval(r.final_ema_return, r.final_ema_return_low, r.final_ema_return_high, "{:.1f}"),
+                         _interval(r.final_ema_length, r.final_ema_length_low, r.final_ema_length_high),
+                         _interval(r.late_success_rate, r.late_success_rate_low, r.late_success_rate_high, pct))
+                        for r in networks.itertuples()]),
+    ]
+    headline_rows = []
     for r in headline.itertuples():
         fmt = "{:.1%}" if r.quantity == "grid_success" else "{:.0f}"
-        lines.append(f"| {r.quantity} | {r.seeds} ({r.seeds_with_value}) | {_interval(r.mean, r.low, r.high, fmt)} "
-                     f"| {fmt.format(r.min)}-{fmt.format(r.max)} | {fmt.format(r.selected)} ({r.selected_seed}) "
-                     f"| {r.per_seed} |")
-    return "\n".join(lines) + "\n"
+        headline_rows.append((r.quantity, f"{r.seeds} ({r.seeds_with_value})", _interval(r.mean, r.low, r.high, fmt),
+                              f"{fmt.format(r.min)}-{fmt.format(r.max)}",
+                              f"{fmt.format(r.selected)} ({r.selected_seed})", r.per_seed))
+    tables.append(markdown.table(["quantity", "seeds (with a value)", "mean [95 % CI]", "min-max",
+                                  "selected policy (seed)", "per seed"], headline_rows))
+    return "\n".join(tables)
