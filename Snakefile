@@ -7,6 +7,7 @@
 #   snakemake --cores 2 chaos_figure                 the predictability horizon (docs: Chaos and reproducibility)
 #   snakemake --cores 2 all --configfile config/quick.yaml   the same DAG in minutes
 #   snakemake --cores 2 all publish                  then the run into docs/ and models/ (docs: The paper run)
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
 from bubblerep.config import replace_run_sets, validate_config
@@ -62,3 +63,12 @@ rule all:
 
 # publish: after all, everything docs/ and models/ take from the run (workflow/rules/publish.smk)
 include: "workflow/rules/publish.smk"
+
+
+# what Snakemake would report in 20 lines, or never: --cores 0, a target that is neither a rule nor a file's path
+if workflow.resource_settings.cores == 0:
+    raise WorkflowError("--cores must be at least 1 (with 0 no job can ever start)")
+TARGET_RULES = sorted(r.name for r in workflow.rules if not r.has_wildcards())
+for target in command_line_targets():
+    if target not in TARGET_RULES and "/" not in target and "." not in target:
+        raise WorkflowError(f"unknown target {target!r}; the targets: {', '.join(TARGET_RULES)} (or an output's path)")

@@ -12,6 +12,7 @@ theme:
 # offline: search works from file:// (the index inlined); its iframe-worker shim and KaTeX are vendored from
 # npm (docs/assets/vendor/update.sh), so nothing is fetched from a CDN
 plugins: [search, offline]
+hooks: [docs/hooks/relative_404.py]  # the 404 page's links relative, as the other pages'
 extra:
   polyfills: [assets/vendor/iframe-worker/shim.js]
 extra_javascript:
@@ -29,6 +30,7 @@ markdown_extensions:
   - pymdownx.arithmatex: {generic: true}
 # committed study files, and the generated table fragments that a page embeds (each shown there, not alone)
 exclude_docs: |
+  hooks/
   sweep/seeds/
   universal/study/
   stage_times/

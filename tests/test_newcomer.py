@@ -240,3 +240,18 @@ def test_load_policy_on_a_directory_says_it_is_one(tmp_path):
 
     with pytest.raises(PolicyFileError, match="is a directory"):
         load_policy(tmp_path)
+
+
+@pytest.mark.parametrize("args, says", [(["fig8"], "unknown target 'fig8'; the targets: all, "),
+                                        (["--cores", "0", "fig1"], "--cores must be at least 1")])
+def test_a_command_line_mistake_is_a_few_lines_before_snakemake_starts(args, says):
+    """An unknown target (Snakemake: 23 lines without the targets) and --cores 0 (Snakemake: waits forever)."""
+    import sys
+
+    snakemake = Path(sys.executable).with_name("snakemake")
+    proc = subprocess.run([str(snakemake), "-n", *args], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    out = (proc.stdout + proc.stderr).strip().splitlines()
+    assert proc.returncode != 0 and len(out) <= 6, "\n".join(out)
+    assert any(says in line for line in out), "\n".join(out)
+    if args == ["fig8"]:
+        assert "fig7" in next(line for line in out if says in line)

@@ -145,9 +145,9 @@ def test_execution_keys_rerun_nothing(workdir):
 
 @pytest.mark.parametrize("command, stages, untouched", [
     # (the learning study's speed reruns too: it is measured against the direct search's map)
-    ("evaluate", {"push_scan", "evaluation_map", "case_study", "case_study_seeds", "controllers_table",
-                  "linear_comparison"},
-     {"train", "policy_grid", "sweep_summary", "sweep_figure", "bifurcation", "linear_theory"}),
+    ("evaluate", {"push_scan", "evaluation_map", "case_study", "controllers_table", "linear_comparison",
+                  "policy_grid", "policy_speed"},
+     {"train", "case_study_seeds", "sweep_summary", "sweep_figure", "bifurcation", "linear_theory"}),
     ("physics", {"linear_theory", "bifurcation"},
      {"train", "policy_grid", "evaluation_map", "case_study", "push_scan", "velocity_map", "robustness_stage"}),
 ])
@@ -224,7 +224,8 @@ def test_tiny_sweep_trains_every_run_renders_figs_3_4_and_picks_the_case_study(w
     summary = pd.read_csv(root / "summary.csv")
     assert summary["run"].tolist() == ["relu_8", "relu_16_16", "tanh_16_16"]
     assert summary["seeds"].tolist() == [1, 1, 2] and (summary["env_steps"] == 64).all()
-    assert summary.loc[0, "paper_finding"] == "one hidden layer does not converge"
+    # the tiny sweep trains none of the paper's networks: no run is a finding's (as on many seeds, below)
+    assert summary["paper_finding"].isna().all()
     for stem in ("fig3_episodic_return", "fig4_episode_length"):
         for ext in ("png", "pdf"):
             assert (workdir / "figures" / "tiny" / f"{stem}.{ext}").stat().st_size > 1000

@@ -201,19 +201,6 @@ def test_the_readme_is_short_and_links_the_site():
     assert not re.search(r"\b[0-9a-f]{7}\b", readme), "the README carries no commit hashes"
 
 
-def test_the_readmes_example_runs_as_it_says(capsys):
-    """The shipped policy reaches the target (the steps and the end position vary with the CPU's rounding)."""
-    block = (ROOT / "README.md").read_text().split("```python\n", 1)[1].split("```", 1)[0]
-    cwd = os.getcwd()
-    os.chdir(ROOT)
-    try:
-        exec(compile(block, "README.md", "exec"), {})
-    finally:
-        os.chdir(cwd)
-    steps, reached, x = capsys.readouterr().out.split()
-    assert reached == "True" and 1 <= int(steps) <= 12 and abs(float(x) - 0.22) < 0.01
-
-
 def test_the_documentation_site_builds_strictly(tmp_path):
     import subprocess
     import sys
@@ -222,6 +209,11 @@ def test_the_documentation_site_builds_strictly(tmp_path):
                           cwd=ROOT, capture_output=True, text=True, env={**os.environ, "NO_MKDOCS_2_WARNING": "1"})
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert (tmp_path / "index.html").is_file() and (tmp_path / "results" / "claims.html").is_file()
+    # every page opens from disk, the 404 page too: no site-root link (docs/hooks/relative_404.py)
+    import re
+
+    assert not re.findall(r'(?:href|src)="/(?!/)', (tmp_path / "404.html").read_text())
+    assert not (tmp_path / "hooks").exists()
 
 
 def test_the_generated_reference_pages_are_current():

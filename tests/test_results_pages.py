@@ -94,3 +94,33 @@ def test_the_case_studys_ensemble_and_the_push_over_the_agent_on_the_medians(pag
     assert f"{summary.q1:.0f}–{summary.q3:.0f}" in text and f"{reached} of {len(cycles)}" in text
     ratio = float(controllers["constant_push"]["case_cycles"]) / summary.median
     assert f"{ratio:.1f} × on the" in text or f"**{ratio:.1f} ×** on the medians" in text
+
+
+def test_the_universal_pages_first_table_is_the_committed_datasets():
+    """The opening table of *Universal control* (why a policy needs R0) quotes the datasets the page's generated
+    tables come from, to 0.1 %: it once held rounded numbers of another measurement."""
+    from bubblerep.io import load_netcdf
+
+    docs = Path(__file__).resolve().parents[1] / "docs"
+    text = (docs / "results" / "universal.md").read_text()
+    block = text.split("<!-- why-r0: begin -->\n", 1)[1].split("<!-- why-r0: end -->", 1)[0]
+    rows = [line.strip("|").split("|") for line in block.splitlines()[2:]]
+    quoted = {cells[0].strip(): [float(c.strip().rstrip(" %")) for c in cells[1:]] for cells in rows}
+    radii = [54.0, 57.0, 60.0, 63.0, 66.0]
+    ours = load_netcdf(docs / "universal" / "universal.nc")
+    first = load_netcdf(docs / "universal" / "study" / "measurements" / "universal_seed2" / "universal.nc")
+
+    def pct(values):
+        return [round(100 * float(v), 1) for v in values]
+
+    expected = {
+        "nominal policy": pct(ours.grid_success.sel(policy="nominal", grid_radius_um=radii).values),
+        "robust policy": pct(ours.grid_success.sel(policy="robust", grid_radius_um=radii).values),
+        "direct search": pct(ours.map_success.sel(controller="direct_search", map_radius_um=radii).values),
+        "the first universal policy": pct(first.grid_success.sel(policy="universal", grid_radius_um=radii).values),
+        "the universal policy": pct(ours.grid_success.sel(policy="universal", grid_radius_um=radii).values),
+    }
+    for name, values in expected.items():
+        row = next(v for label, v in quoted.items() if label.split(" (")[0].split(",")[0] == name)
+        assert row == values, name
+    assert len(quoted) == len(expected)

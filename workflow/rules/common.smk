@@ -3,6 +3,7 @@ import json
 import os
 import re
 import sys
+from pathlib import Path
 
 from bubblerep.bookkeeping import stage_sources, stages
 from bubblerep.config import PHYSICS_SECTIONS, resolved_sections, sections_json, validate_config
@@ -94,3 +95,18 @@ MEM_MB = {kind: mb + SNAKEMAKE_IN_JOB_MB for kind, mb in
 # the Xeon paper run (docs/paper_run_xeon/stage_times.md, two threads) at one thread on a CPU twice as slow, times
 # three (the ensembles and the third policy came after that run); a training job's from its expected cost instead
 RUNTIME_MIN = {"evaluate": 120, "robustness": 90, "velocity_map": 60, "bifurcation": 60, "small": 15}
+
+
+# the Snakefile checks them at its end: Snakemake sets its own targets only after parsing
+def command_line_targets():
+    """The targets typed on Snakemake's command line; none where this is not that command (a job's own Snakemake
+    on a cluster, an API call), or where its arguments do not parse."""
+    from snakemake.cli import get_argument_parser
+
+    program = Path(sys.argv[0])
+    if "snakemake" not in program.parts and program.name != "snakemake" or "--target-jobs" in sys.argv:
+        return []
+    try:
+        return list(get_argument_parser().parse_known_args(sys.argv[1:])[0].targets or [])
+    except (SystemExit, Exception):  # an argument only Snakemake's own parse understands: no check
+        return []

@@ -114,7 +114,7 @@ def markdown_table(table) -> str:
         the Markdown table.
     """
     header = ["controller", "map", "success", "within 15 steps", "mean (median) steps to target", "mean cycles",
-              "failed sims", "ms per decision (one env.)",
+              "failed sims", "ms per decision, mean over the case study (one env., first call included)",
               "case study 0.05 → 0.25, ensemble: median cycles (quartiles; reached; × policy)",
               "steps / direct search's (cells both reach)"]
     lines = []
