@@ -40,7 +40,12 @@ training:
   eval_grid_points: 3
   policy_selection: best         # as the paper config
 
-# sweep: not given, so the paper's eight networks (one seed each), each trained as above
+sweep:                           # four of the paper's eight networks, one seed each: Figs. 3-4 keep both panels
+  runs:
+    relu_128:     {agent: {hidden_layers: [128], activation: relu}}
+    relu_128_128: {agent: {hidden_layers: [128, 128], activation: relu}}
+    relu_256_256: {agent: {hidden_layers: [256, 256], activation: relu}}
+    tanh_256_256: {agent: {hidden_layers: [256, 256], activation: tanh}}  # the case-study network
 
 evaluation:
   map_points: 11                 # paper: 101
@@ -52,12 +57,13 @@ evaluation:
   search_candidates: 5           # paper: 11
   search_map_points: 6           # paper: 11 (on the map's cells: 10 a multiple of 5)
   case_max_steps: 40
+  case_ensemble_members: 8       # paper: 40 starts 1e-9 lambda0 apart per controller
 
 velocity_map:
   pa0_points: 32                 # paper: 256
   pa1_points: 32
-  ensemble_members: 8            # paper: 16 members' states at points 2-4...
-  ensemble_points: 16            # ... a 64 x 64 map at each
+  ensemble_members: 4            # paper: 16 members' states at points 2-4...
+  ensemble_points: 8             # ... a 64 x 64 map at each
 
 ablation:                        # snakemake learning_ablation --configfile config/quick.yaml: a few minutes
   seeds: [1]
@@ -86,5 +92,7 @@ robustness:                      # paper: a 21 x 21 grid, 4 radius, 3 amplitude-
   position_noise_levels: [0.002]
   noise_seeds: [1]
 
-chaos:                           # paper: 64 x 64 amplitude pairs from rest at 0.05, 0.125, 0.2
-  pa_points: 16
+chaos:                           # paper: 64 x 64 amplitude pairs from rest at 0.05, 0.125, 0.2; the policy on 21 x 21
+  pa_points: 8
+  x0_over_lambda: [0.05, 0.2]
+  grid_points: 5
