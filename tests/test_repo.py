@@ -217,8 +217,8 @@ def test_the_documentation_site_builds_strictly(tmp_path):
 
 
 def test_the_generated_reference_pages_are_current():
-    from bubblerep.cli.reference import cli_markdown
-    from bubblerep.config import read_config, schema_markdown
+    from bubblerep.cli.reference import cli_markdown, schema_markdown
+    from bubblerep.config import read_config
 
     assert (DOCS / "reference" / "configuration.md").read_text() == schema_markdown(
         read_config(ROOT / "config" / "config.yaml")), "run: bubblerep-reference"

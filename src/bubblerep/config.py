@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import functools
 import importlib
-import json
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -234,47 +233,3 @@ def json_schema() -> dict[str, Any]:
         "additionalProperties": False,
         "properties": properties,
     }
-
-
-def _range_cell(prop: Mapping[str, Any]) -> str:
-    item = prop.get("items", prop)
-    if "enum" in item:
-        return " \\| ".join(f"`{v}`" for v in item["enum"])
-    bounds = []
-    for key, sign in (("minimum", "≥"), ("exclusiveMinimum", ">"), ("maximum", "≤"), ("exclusiveMaximum", "<")):
-        if key in item:
-            bounds.append(f"{sign} {item[key]:g}" if isinstance(item[key], float) else f"{sign} {item[key]}")
-    return ", ".join(bounds)
-
-
-def schema_markdown(paper: Mapping[str, Any] | None = None) -> str:
-    """The configuration reference (docs/reference/configuration.md): per section, every key with its type,
-    default, allowed values and meaning, from :func:`json_schema`, and where ``paper`` (the paper config's
-    mapping) sets another value, that value (``bubblerep-reference`` writes it)."""
-    schema, paper = json_schema(), paper or {}
-    lines = ["# Configuration reference", "",
-             "Generated from the parameter classes by `bubblerep-reference` (a test keeps it current); the same "
-             "ranges validate every config before a job starts. A key left out takes the default below, the "
-             "package default; `config/config.yaml` holds the paper's settings and differs from it where its "
-             "comments say (the solver, the reward, the optimizer, the sweep). Units are in the key names "
-             "(`_bar`, `_um`, `_khz`, `_over_lambda`: in λ0, `_cycles`: acoustic cycles of f0). The column *paper "
-             "config* shows `config/config.yaml`'s value where it is not the default; the run sets (`runs`) are "
-             "described in that file's comments and on the results pages.", ""]
-    for name, section in schema["properties"].items():
-        if name == "run_name":
-            lines += ["## run_name", "", f"{section['description']}; default `{section['default']}`.", ""]
-            continue
-        lines += [f"## {name}", "", section.get("description", "").replace("``", "`"), "",
-                  "| key | type | default | paper config | allowed | meaning |", "|---|---|---|---|---|---|"]
-        for key, prop in section["properties"].items():
-            kind = prop.get("type", "")
-            if kind == "array":
-                kind = f"list of {prop.get('items', {}).get('type', '')}"
-            default = prop.get("default", "")
-            default = f"`{json.dumps(default)}`" if default != "" else ""
-            meaning = prop.get("description", "").replace("|", "\\|")
-            ours = (paper.get(name) or {}).get(key, prop.get("default"))
-            ours = f"`{json.dumps(ours)}`" if ours != prop.get("default") and not isinstance(ours, dict) else ""
-            lines.append(f"| `{key}` | {kind} | {default} | {ours} | {_range_cell(prop)} | {meaning} |")
-        lines.append("")
-    return "\n".join(lines)

@@ -11,7 +11,57 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from typing import Any
+
+
+def _range_cell(prop: Mapping[str, Any]) -> str:
+    item = prop.get("items", prop)
+    if "enum" in item:
+        return " \\| ".join(f"`{v}`" for v in item["enum"])
+    bounds = []
+    for key, sign in (("minimum", "≥"), ("exclusiveMinimum", ">"), ("maximum", "≤"), ("exclusiveMaximum", "<")):
+        if key in item:
+            bounds.append(f"{sign} {item[key]:g}" if isinstance(item[key], float) else f"{sign} {item[key]}")
+    return ", ".join(bounds)
+
+
+def schema_markdown(paper: Mapping[str, Any] | None = None) -> str:
+    """The configuration reference (docs/reference/configuration.md): per section, every key with its type,
+    default, allowed values and meaning, from :func:`json_schema`, and where ``paper`` (the paper config's
+    mapping) sets another value, that value (``bubblerep-reference`` writes it)."""
+    import json
+
+    from .. import markdown
+    from ..config import json_schema
+
+    schema, paper = json_schema(), paper or {}
+    lines = ["# Configuration reference", "",
+             "Generated from the parameter classes by `bubblerep-reference` (a test keeps it current); the same "
+             "ranges validate every config before a job starts. A key left out takes the default below, the "
+             "package default; `config/config.yaml` holds the paper's settings and differs from it where its "
+             "comments say (the solver, the reward, the optimizer, the sweep). Units are in the key names "
+             "(`_bar`, `_um`, `_khz`, `_over_lambda`: in λ0, `_cycles`: acoustic cycles of f0). The column *paper "
+             "config* shows `config/config.yaml`'s value where it is not the default; the run sets (`runs`) are "
+             "described in that file's comments and on the results pages.", ""]
+    for name, section in schema["properties"].items():
+        if name == "run_name":
+            lines += ["## run_name", "", f"{section['description']}; default `{section['default']}`.", ""]
+            continue
+        lines += [f"## {name}", "", section.get("description", "").replace("``", "`"), ""]
+        rows = []
+        for key, prop in section["properties"].items():
+            kind = prop.get("type", "")
+            if kind == "array":
+                kind = f"list of {prop.get('items', {}).get('type', '')}"
+            default = prop.get("default", "")
+            default = f"`{json.dumps(default)}`" if default != "" else ""
+            meaning = prop.get("description", "").replace("|", "\\|")
+            ours = (paper.get(name) or {}).get(key, prop.get("default"))
+            ours = f"`{json.dumps(ours)}`" if ours != prop.get("default") and not isinstance(ours, dict) else ""
+            rows.append((f"`{key}`", kind, default, ours, _range_cell(prop), meaning))
+        lines.append(markdown.table(["key", "type", "default", "paper config", "allowed", "meaning"], rows))
+    return "\n".join(lines)
 
 
 def env_markdown() -> str:
@@ -104,7 +154,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns:
         the exit status.
     """
-    from ..config import read_config, schema_markdown
+    from ..config import read_config
     from ..io import write_text
 
     args = build_parser().parse_args(argv)
