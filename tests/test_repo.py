@@ -35,7 +35,7 @@ def test_the_version_is_written_once():
 
 
 # the layers of src/bubblerep, bottom to top (docs, Development: Layout); io is a utility every layer may use
-LAYERS = ["units", "params", "io", "progress", "bookkeeping", "physics", "solvers",
+LAYERS = ["units", "markdown", "params", "io", "progress", "bookkeeping", "physics", "solvers",
           "envs", "agents", "controllers", "experiments", "plots", "config", "cli", "__main__"]
 # the stages' packages under experiments/, in their import order (bubblerep/bookkeeping/stages.py)
 
