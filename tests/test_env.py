@@ -143,6 +143,45 @@ def test_vector_env_equals_single_envs_with_the_same_seeds_and_actions():
         done = term_v | trunc_v
 
 
+def _episodes(mode, steps=14):
+    """Per row, its episodes as (observations, rewards, terminated, truncated), under an autoreset mode; the
+    actions are a fixed function of the observation, so both modes choose alike."""
+    from gymnasium.vector import AutoresetMode
+
+    n = 3
+    venv = vector_from_config(n, {"env": {"max_episode_steps": 3}, "randomization": {"position_noise_over_lambda":
+                                                                                        0.001}},
+                              autoreset_mode=getattr(AutoresetMode, mode))
+    obs, _ = venv.reset(seed=5)
+    rows = [[[obs[i]], [], [], []] for i in range(n)]
+    episodes = [[] for _ in range(n)]
+    for _ in range(steps):
+        actions = np.stack([np.clip(o[:2] / 4, 0, 1) for o in obs]).astype(np.float32)
+        obs, rew, term, trunc, info = venv.step(actions)
+        for i in range(n):
+            if mode == "NEXT_STEP" and info["reset"][i]:  # the reset step: the new episode's first observation
+                rows[i] = [[obs[i]], [], [], []]
+                continue
+            last = info["final_obs"][i] if mode == "SAME_STEP" and info.get("_final_obs", np.zeros(n))[i] else obs[i]
+            rows[i][0].append(last)
+            rows[i][1].append(rew[i]), rows[i][2].append(term[i]), rows[i][3].append(trunc[i])
+            if term[i] or trunc[i]:
+                episodes[i].append([np.array(v) for v in rows[i]])
+                rows[i] = [[obs[i]], [], [], []]  # SAME_STEP: obs is already the new episode's first
+    return episodes
+
+
+def test_same_step_autoreset_plays_the_episodes_next_step_plays():
+    """SAME_STEP (Stable-Baselines3's convention) resets an ended row in the step that ended it, the ended
+    episode's last observation in info["final_obs"]: each row's episodes are those of NEXT_STEP, bit for bit."""
+    same, next_ = _episodes("SAME_STEP"), _episodes("NEXT_STEP", steps=20)
+    for row_same, row_next in zip(same, next_):
+        assert len(row_same) >= 3  # crosses several resets
+        for a, b in zip(row_same, row_next):
+            for x, y in zip(a, b):
+                np.testing.assert_array_equal(x, y)
+
+
 def test_make_vec_uses_the_vector_entry_point():
     venv = gym.make_vec(ENV_ID, num_envs=4, config={"env": {"threads": 2}})
     assert isinstance(venv.unwrapped, BubblePositionVectorEnv)

@@ -1,12 +1,17 @@
 """N position-control environments stepped together: one call of the parallel batch driver per step.
 
 Equal to N :class:`~bubblerep.envs.bubble_env.BubblePositionEnv` seeded with
-``seed + i`` and given the same actions. Autoreset is Gymnasium 1.x NEXT_STEP:
+``seed + i`` and given the same actions. Autoreset is Gymnasium 1.x NEXT_STEP by default:
 the step after an episode ends resets that environment and ignores its action
 (reward 0, not terminated, not truncated); a learner must not store that
-transition. With ``autoreset_mode=AutoresetMode.DISABLED`` (evaluation) an
-environment whose episode has ended holds: it is not simulated again, its
-reward is 0 and its flags are false, until the next ``reset``.
+transition. With ``AutoresetMode.SAME_STEP`` (what Stable-Baselines3 expects) an episode that
+ends is reset in the same step: the step's reward, flags and ``info`` are the ended episode's, its
+observation is the new episode's first, and the ended episode's last observation is in
+``info["final_obs"]`` (rows ``info["_final_obs"]``); each row draws its episodes from its own
+generator in the same order, so both modes play the same episodes. With
+``autoreset_mode=AutoresetMode.DISABLED`` (evaluation) an environment whose episode has ended
+holds: it is not simulated again, its reward is 0 and its flags are false, until the next
+``reset``.
 """
 
 from __future__ import annotations
@@ -52,7 +57,8 @@ class BubblePositionVectorEnv(VectorEnv):
             solver: the integrator and its tolerances (default: :class:`~bubblerep.params.Solver`).
             settings: the ``env`` section (default: the package defaults).
             max_episode_steps: truncate after this many steps (default: ``settings.max_episode_steps``).
-            autoreset_mode: NEXT_STEP (training) or DISABLED (evaluation: an ended row holds).
+            autoreset_mode: NEXT_STEP (training), SAME_STEP (an ended row starts over in the step that ended
+                it: Stable-Baselines3) or DISABLED (evaluation: an ended row holds).
             randomization: domain randomisation (default: off).
         """
         self._setup(system or System(), solver or Solver(), settings or EnvSettings(), num_envs,
@@ -61,8 +67,8 @@ class BubblePositionVectorEnv(VectorEnv):
     def _setup(self, system, solver, settings, num_envs, max_episode_steps, autoreset_mode, randomization) -> None:
         if int(num_envs) < 1:
             raise ParameterError(f"num_envs = {num_envs} must be >= 1")
-        if autoreset_mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED):
-            raise ParameterError(f"autoreset_mode {autoreset_mode} not supported: NEXT_STEP or DISABLED")
+        if autoreset_mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP, AutoresetMode.DISABLED):
+            raise ParameterError(f"autoreset_mode {autoreset_mode} not supported: NEXT_STEP, SAME_STEP or DISABLED")
         self.metadata = {**self.metadata, "autoreset_mode": autoreset_mode}
         self.system, self.solver, self.settings, self.randomization = system, solver, settings, randomization
         self.num_envs = n = int(num_envs)
@@ -175,10 +181,15 @@ class BubblePositionVectorEnv(VectorEnv):
 
         obs = s.observe(self._x_target, self._x_seen, seen_before, self._radius_seen_um)
         self._autoreset[active] = terminated[active] | truncated[active]
+        ended = np.flatnonzero(self._autoreset) if self.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP else []
         info = step_info(x=x_new, x_target=self._x_target.copy(), pa_bar=pa, pa_applied_bar=applied,
                          radius_um=self._radius_um.copy(), x_mean_cycles=x_mean, r_min=r_min, r_max=r_max,
                          solver_steps=steps, status=status, success=success, failed=failed, left_window=left)
         info["reset"] = np.isin(np.arange(n), resetting)  # the batched env's own: these rows started over
+        if len(ended):  # SAME_STEP: the ended rows start over now; their last observation goes to the info
+            info["final_obs"], info["_final_obs"] = obs.copy(), np.isin(np.arange(n), ended)
+            self._reset_rows(ended)
+            obs[ended] = s.observe(self._x_target, self._x_seen, self._x_seen, self._radius_seen_um)[ended]
         return obs, reward.astype(np.float64), terminated, truncated, info
 
     def simulation_state(self) -> dict[str, np.ndarray]:
