@@ -22,13 +22,14 @@ INFO_KEYS = ("x", "x_target", "success", "failed", "left_window")  # what each e
 
 
 class BubbleSB3VecEnv(VecEnv):
-    """:class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` for Stable-Baselines3.
-
-    Args:
-        env: a batched env with ``autoreset_mode=AutoresetMode.SAME_STEP``.
-    """
+    """:class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` for Stable-Baselines3."""
 
     def __init__(self, env: BubblePositionVectorEnv):
+        """Wrap a batched env.
+
+        Args:
+            env: a batched env with ``autoreset_mode=AutoresetMode.SAME_STEP``.
+        """
         if env.metadata["autoreset_mode"] != AutoresetMode.SAME_STEP:
             raise ValueError("Stable-Baselines3 needs the batched env with autoreset_mode=AutoresetMode.SAME_STEP, "
                              f"got {env.metadata['autoreset_mode']}")
@@ -55,6 +56,11 @@ class BubbleSB3VecEnv(VecEnv):
         return obs
 
     def step_async(self, actions: np.ndarray) -> None:
+        """Keep the actions for :meth:`step_wait`.
+
+        Args:
+            actions: (n, 2) amplitudes (PA0, PA1) in bar.
+        """
         self._actions = actions
 
     def step_wait(self):
@@ -73,16 +79,50 @@ class BubbleSB3VecEnv(VecEnv):
         return obs, reward.astype(np.float32), dones, infos
 
     def close(self) -> None:
+        """Close the batched env."""
         self.env.close()
 
     def get_attr(self, attr_name: str, indices=None) -> list[Any]:
+        """An attribute of the batched env, once per environment asked for (they share it).
+
+        Args:
+            attr_name: the attribute.
+            indices: which environments (None: all).
+
+        Returns:
+            the attribute's value, once per environment.
+        """
         return [getattr(self.env, attr_name)] * len(self._get_indices(indices))
 
     def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
+        """Set an attribute of the batched env (every environment's: they share it).
+
+        Args:
+            attr_name: the attribute.
+            value: its new value.
+            indices: ignored: the environments share the attribute.
+        """
         setattr(self.env, attr_name, value)
 
     def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list[Any]:
+        """Not offered: the environments step as one batch, not as separate objects.
+
+        Args:
+            method_name, method_args, indices, method_kwargs: SB3's call.
+
+        Returns:
+            nothing; raises NotImplementedError naming the batched env to call instead.
+        """
         raise NotImplementedError("the environments step as one batch: call the batched env itself (.env)")
 
     def env_is_wrapped(self, wrapper_class, indices=None) -> list[bool]:
+        """Whether the environments are wrapped in ``wrapper_class``: never (they are one batched env).
+
+        Args:
+            wrapper_class: a Gymnasium wrapper class (SB3 asks for its ``Monitor``).
+            indices: which environments (None: all).
+
+        Returns:
+            False per environment.
+        """
         return [False] * len(self._get_indices(indices))
