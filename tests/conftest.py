@@ -1,5 +1,8 @@
+import shutil
+
 import pytest
 
+from bubblerep.bookkeeping.stage_sources import ROOT as PACKAGE_ROOT
 from bubblerep.params import Solver, System
 
 
@@ -22,3 +25,17 @@ def tiny_run(tmp_path_factory):
     proc = snakemake(path, TINY, *TARGETS)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return path
+
+
+@pytest.fixture
+def package(tmp_path):
+    """A copy of the bubblerep package folder, to edit without touching the tree (the code-hash tests)."""
+    root = tmp_path / "bubblerep"
+    shutil.copytree(PACKAGE_ROOT, root, ignore=shutil.ignore_patterns("__pycache__"))
+    return root
+
+
+def append_edit(path):
+    """An edit of a source file that changes its bytes and nothing it does."""
+    with open(path, "a") as f:
+        f.write("\n# an edit\n")

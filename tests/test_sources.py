@@ -1,8 +1,8 @@
 """A stage's code hash follows its imports: an edit reruns the stages that run the edited code, no others."""
 
-import shutil
 
 import pytest
+from conftest import append_edit
 
 from bubblerep.bookkeeping.stage_sources import ROOT, import_closure, stage_files, stage_hash
 
@@ -36,45 +36,33 @@ def test_closures_hold_what_each_stage_runs_and_no_more():
     assert not {"experiments/training/runs.py", "experiments/evaluate/settings.py"} & (linear | bifurcation)
 
 
-@pytest.fixture
-def package(tmp_path):
-    root = tmp_path / "bubblerep"
-    shutil.copytree(ROOT, root, ignore=shutil.ignore_patterns("__pycache__"))
-    return root
-
-
-def edit(path):
-    with open(path, "a") as f:
-        f.write("\n# an edit\n")
-
-
 def test_an_edit_reruns_exactly_the_stages_that_import_it(package):
     def hashes():
         return {stage: stage_hash(*spec, root=package) for stage, spec in STAGES.items()}
 
     before = hashes()
-    edit(package / "agents" / "ddpg.py")
+    append_edit(package / "agents" / "ddpg.py")
     after_agent = hashes()
     assert {k for k in before if after_agent[k] != before[k]} == {"train"}
-    edit(package / "solvers" / "rkck.py")
+    append_edit(package / "solvers" / "rkck.py")
     after_solver = hashes()
     assert {k for k in before if after_solver[k] != after_agent[k]} == {"bifurcation", "train", "evaluation_map",
                                                                          "velocity_map"}
-    edit(package / "config.py")  # every rule runs the CLI's config parsing
+    append_edit(package / "config.py")  # every rule runs the CLI's config parsing
     assert all(a != b for a, b in zip(hashes().values(), after_solver.values()))
 
 
 @pytest.mark.parametrize("command", sorted({spec[0] for spec in STAGES.values()} | {"app"}))
 def test_an_edit_of_one_command_module_changes_only_its_stages(package, command):
     before = {stage: stage_hash(*spec, root=package) for stage, spec in STAGES.items()}
-    edit(package / "cli" / f"{command}.py")
+    append_edit(package / "cli" / f"{command}.py")
     after = {stage: stage_hash(*spec, root=package) for stage, spec in STAGES.items()}
     assert {k for k in before if after[k] != before[k]} == {k for k, spec in STAGES.items() if spec[0] == command}
 
 
 def test_an_edit_of_the_shared_cli_helpers_changes_every_stage(package):
     before = {stage: stage_hash(*spec, root=package) for stage, spec in STAGES.items()}
-    edit(package / "cli" / "common.py")
+    append_edit(package / "cli" / "common.py")
     assert all(stage_hash(*spec, root=package) != before[stage] for stage, spec in STAGES.items())
 
 

@@ -3,9 +3,9 @@ against the rules, the command modules and the package tree; and each stage's ha
 
 import argparse
 import re
-import shutil
 
 import pytest
+from conftest import append_edit
 
 from bubblerep.bookkeeping.stage_sources import ROOT, stage_hash
 from bubblerep.bookkeeping.stages import STAGES, stage, stage_markdown
@@ -76,20 +76,8 @@ def test_the_development_page_shows_the_stage_table():
     assert text.split(begin, 1)[1].split(end, 1)[0] == stage_markdown()
 
 
-@pytest.fixture
-def package(tmp_path):
-    root = tmp_path / "bubblerep"
-    shutil.copytree(ROOT, root, ignore=shutil.ignore_patterns("__pycache__"))
-    return root
-
-
 def _hashes(root):
     return {row.name: stage_hash(row.name, *row.modules, *row.figures, root=root) for row in STAGES}
-
-
-def _edit(path):
-    with open(path, "a") as f:
-        f.write("\n# an edit\n")
 
 
 # an edit of one stage's module -> the stages whose hash changes: that stage and those that import it
@@ -109,6 +97,6 @@ EDITS = {
 @pytest.mark.parametrize("edited", sorted(EDITS))
 def test_an_edit_of_one_stage_changes_that_stage_and_those_that_import_it_only(package, edited):
     before = _hashes(package)
-    _edit(package / edited)
+    append_edit(package / edited)
     after = _hashes(package)
     assert {name for name in before if after[name] != before[name]} == EDITS[edited]
