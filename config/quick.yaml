@@ -1,4 +1,4 @@
-# The same DAG as config/config.yaml in about 4 minutes (251 s from a clean copy on 2 AMD EPYC cores; first contact, CI):
+# The same DAG as config/config.yaml in about 5 minutes (286 s from a clean clone, numba cache empty, 2 AMD EPYC cores):
 #   snakemake --cores 2 all --configfile config/quick.yaml
 # Only the sizes shrink. Under Snakemake this file is merged into config/config.yaml: a key not
 # given here takes the paper config's value (Snakemake reads config/config.yaml first), and a run
