@@ -37,6 +37,7 @@ include: "workflow/rules/learning.smk"
 include: "workflow/rules/evaluate.smk"
 include: "workflow/rules/maps.smk"
 include: "workflow/rules/robustness.smk"
+include: "workflow/rules/agents.smk"
 include: "workflow/rules/report.smk"
 
 

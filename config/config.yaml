@@ -268,3 +268,12 @@ robustness:                      # robust and universal control (docs "Robustnes
   search_radii_um: [54.0, 57.0, 60.0, 63.0, 66.0]  # the direct search's map at each R0, every policy on its cells
   wide_radii_um: [45.0, 50.0, 70.0, 75.0, 80.0]    # ... the universal policy and the direct search only (snakemake universal)
   search_max_steps: 15           # the policies' grid's step limit
+
+agents:                          # which agent controls best (docs/results/agents.md): snakemake agents (not in all)
+  seeds: [1, 2]                  # the screening: two seeds per variant (the recipe: the five-seed study's runs)
+  runs:                          # each variant one change from the recipe (agent, training above)
+    td3:         {agent: {algorithm: td3}}                                  # twin critics, smoothing, delay
+    gamma095:    {agent: {gamma: 0.95}}                                     # arriving sooner is worth more
+    relu3:       {agent: {hidden_layers: [256, 256, 256], activation: relu}}  # the five-seed study's best learner
+    envs16:      {training: {num_envs: 16}}                                 # the authors' layout
+    budget_120k: {training: {total_env_steps: 120000}}                      # short of data, or of method?

@@ -96,3 +96,9 @@ chaos:                           # paper: 64 x 64 amplitude pairs from rest at 0
   pa_points: 8
   x0_over_lambda: [0.05, 0.2]
   grid_points: 5
+
+agents:                          # snakemake agents --configfile config/quick.yaml: two variants at this file's size
+  seeds: [1]
+  runs:
+    td3:         {agent: {algorithm: td3}}
+    gamma095:    {agent: {gamma: 0.95}}

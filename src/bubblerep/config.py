@@ -23,6 +23,7 @@ if TYPE_CHECKING:  # the classes are imported where a section is built (section_
     from .agents.settings import DDPGSettings, TrainingSettings
     from .envs.randomization import Randomization
     from .envs.settings import EnvSettings
+    from .experiments.agents.settings import AgentsStudy
     from .experiments.evaluate.settings import ConstantPushSettings, EvaluationSettings
     from .experiments.maps.settings import ChaosSettings, VelocityMapSettings
     from .experiments.physics.settings import BifurcationSettings, LinearTheorySettings
@@ -58,6 +59,7 @@ class Config:
     ablation: RunSet
     sweep: Sweep
     robustness: Robustness
+    agents: AgentsStudy
 
 
 # each section's class, by module: a stage's code imports its own sections' classes, and this module imports
@@ -82,6 +84,7 @@ RUN_SET_SECTION_CLASSES = {
     "ablation": "bubblerep.experiments.training.runs:RunSet",
     "sweep": "bubblerep.experiments.sweep.settings:Sweep",
     "robustness": "bubblerep.experiments.robustness.settings:Robustness",
+    "agents": "bubblerep.experiments.agents.settings:AgentsStudy",
 }
 SECTIONS = (*PHYSICS_SECTIONS, *STAGE_SECTION_CLASSES, *RUN_SET_SECTION_CLASSES)
 

@@ -1,14 +1,16 @@
 # Training jobs: one per (study, run, seed), for the sweep (results/.../train/), the learning
-# ablation (results/.../ablation/) and the robust and universal policies (results/.../robustness/). A job's
-# params hold its own resolved config, so editing or adding one run retrains that run only; a killed job
-# resumes from its last checkpoint. Then each randomised run's policy chosen among its seeds.
+# ablation (results/.../ablation/), the robust and universal policies (results/.../robustness/) and the agents
+# study (results/.../agents/). A job's params hold its own resolved config, so editing or adding one run
+# retrains that run only; a killed job resumes from its last checkpoint. Then each randomised run's policy
+# chosen among its seeds.
 
 from bubblerep.experiments.training.jobs import job_dir
 from bubblerep.experiments.training.runs import expected_core_minutes
 
 # the sweep's runs trained once and shipped (sweep_statistics.runs_from: committed; docs "Sweep on many seeds")
 COMMITTED_SEEDS = os.path.join(workflow.basedir, "docs", "sweep", "seeds")
-STUDIES = {"train": SETTINGS.sweep, "ablation": SETTINGS.ablation, "robustness": SETTINGS.robustness}
+STUDIES = {"train": SETTINGS.sweep, "ablation": SETTINGS.ablation, "robustness": SETTINGS.robustness,
+           "agents": SETTINGS.agents}
 
 
 # minutes of the stages that wait on a study's jobs (the paper run's stage times): the case-study seeds feed

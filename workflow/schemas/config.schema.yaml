@@ -1322,3 +1322,33 @@ properties:
         minimum: 1
         default: 15
         description: the step limit on the maps at each R0 actions
+  agents:
+    type: object
+    description: 'The ``agents`` section: the study''s variants, each one change from the recipe (the
+      config''s ``agent`` and'
+    additionalProperties: false
+    properties:
+      runs:
+        type: object
+        additionalProperties: *id011
+        description: variant name -> overrides (and its own seeds)
+      seeds:
+        type: array
+        items:
+          type: integer
+          minimum: 0
+        minItems: 1
+        default:
+        - 1
+        - 2
+        description: the screening's seeds of every variant without its own
+      eval_grid_points:
+        type: integer
+        minimum: 1
+        default: 21
+        description: 'the final grid: this many x0 times this many x_T'
+      eval_max_steps:
+        type: integer
+        minimum: 1
+        default: 15
+        description: actions per final-grid episode

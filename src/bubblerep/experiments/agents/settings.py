@@ -1,0 +1,22 @@
+"""The settings of the agents stage (config section ``agents``: the study's variants of the recipe, each a
+training run, screened on two seeds; docs/results/agents.md holds the plan)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+from ...params import bounded, free_field
+from ..training.runs import RunSet
+
+
+@dataclass(frozen=True)
+class AgentsStudy(RunSet):
+    """The ``agents`` section: the study's variants, each one change from the recipe (the config's ``agent`` and
+    ``training``), trained on ``seeds``; the measure is each run's best evaluation during training."""
+
+    SECTION: ClassVar[str] = "agents"
+    runs: Mapping[str, Mapping[str, Any]] = free_field(default_factory=dict, checked_by="RunSet.from_config",
+                                                       doc="variant name -> overrides (and its own seeds)")
+    seeds: tuple[int, ...] = bounded((1, 2), 0, doc="the screening's seeds of every variant without its own")
