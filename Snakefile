@@ -4,6 +4,7 @@
 #   snakemake --cores 2 case_study_policy            the policy the evaluation stages use
 #   snakemake --cores 2 learning_ablation            the learning study (README, Learning)
 #   snakemake --cores 2 robustness                   the policies under domain randomisation
+#   snakemake --cores 2 agents                       the agents study (docs: Which agent controls best)
 #   snakemake --cores 2 chaos_figure                 the predictability horizon (docs: Chaos and reproducibility)
 #   snakemake --cores 2 all --configfile config/quick.yaml   the same DAG in minutes
 #   snakemake --cores 2 all publish                  then the run into docs/ and models/ (docs: The paper run)

@@ -46,7 +46,8 @@ def test_the_shipped_recipe_logs_score_at_the_screening_budget():
 
 
 def test_the_universal_page_shows_the_studys_tables_as_its_shipped_logs_give_them():
-    from bubblerep.experiments.robustness.universal_study import FULL_STEPS, shipped_logs, table_markdown
+    from bubblerep.experiments.robustness.universal_study import FULL_STEPS, table_markdown
+    from bubblerep.experiments.training.jobs import shipped_logs
 
     page = (ROOT / "docs" / "results" / "universal.md").read_text()
     screening = screening_table(shipped_logs(STUDY, [RECIPE, "universal_centred", "universal_relu3",

@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from .. import __version__
 from ..params import ParameterError
 from . import (
+    agents,
     bookkeeping,
     digests,
     evaluate,
@@ -46,7 +47,7 @@ every command's --help: docs/reference/cli.md"""
 
 # the order of `bubblerep --help`: the pipeline's stages as they run
 COMMAND_MODULES = (simulate, physics, figures, training, learning, evaluate, maps, sweep, sweep_statistics, robustness,
-                   report, publish, bookkeeping, digests, schema)
+                   agents, report, publish, bookkeeping, digests, schema)
 
 
 def build_parser() -> argparse.ArgumentParser:

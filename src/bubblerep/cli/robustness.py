@@ -85,13 +85,14 @@ def _radius_summary(args: argparse.Namespace) -> int:
 
 def _universal_study(args: argparse.Namespace) -> int:
     from ..experiments.robustness import universal_study as study
+    from ..experiments.training.jobs import shipped_logs
 
-    screening = study.screening_table(study.shipped_logs(args.study, [study.RECIPE, *args.screening]))
+    screening = study.screening_table(shipped_logs(args.study, [study.RECIPE, *args.screening]))
     picked = study.pick_variant(screening)
     print(f"The screening (52 500-60 000 steps); the plan's pick: {picked}\n")
     print(study.table_markdown(screening, picked))
     if args.full:
-        full = study.screening_table(study.shipped_logs(args.study, [study.RECIPE, args.full]), steps=study.FULL_STEPS)
+        full = study.screening_table(shipped_logs(args.study, [study.RECIPE, args.full]), steps=study.FULL_STEPS)
         print("The full budget (112 500-120 000 steps)\n")
         print(study.table_markdown(full))
     return 0

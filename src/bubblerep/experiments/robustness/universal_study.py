@@ -12,7 +12,6 @@ are its shipped 120 000-step logs cut at the screening budget (constant explorat
 from __future__ import annotations
 
 from collections.abc import Mapping
-from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -126,19 +125,3 @@ def table_markdown(table, picked: str | None = None) -> str:
         lines.append([name, int(overall["seeds"]), cell(overall, variant == picked), p,
                       *(cell(by.loc[s]) for s in sizes)])
     return markdown.table(["variant", "seeds", "all three sizes", "P(> recipe)", *(f"{s} µm" for s in sizes)], lines)
-
-
-def shipped_logs(study: str | Path, variants) -> dict[str, dict[int, xr.Dataset]]:
-    """The shipped per-episode logs of a study folder (``RUN/seedK/episodes.nc``), by variant and seed.
-
-    Args:
-        study: the folder (``docs/universal/study``).
-        variants: the runs to read.
-
-    Returns:
-        variant -> seed -> log.
-    """
-    from ...io import load_netcdf
-
-    return {v: {int(p.parent.name.removeprefix("seed")): load_netcdf(p)
-                for p in sorted((Path(study) / v).glob("seed*/episodes.nc"))} for v in variants}

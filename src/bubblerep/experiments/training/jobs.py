@@ -82,3 +82,27 @@ def ship_job(source: Path, target: Path, with_policy: bool = True) -> None:
             shutil.copyfile(source / "policy.pt", tmp)
         card = {**policy_card(target / "policy.pt", log, None, git_commit()), "trained_on": trained_on}
         write_text(target / "policy.json", json.dumps(card, indent=1) + "\n")
+
+
+def shipped_logs(study: str | Path, variants) -> dict[str, dict[int, xr.Dataset]]:
+    """The training logs of a study folder (``RUN/seedK/``: a job's ``log.nc``, or a shipped job's
+    ``episodes.nc``), by run and seed.
+
+    Args:
+        study: the folder (``docs/universal/study``, ``results/paper/agents``).
+        variants: the runs to read.
+
+    Returns:
+        run -> seed -> log (a run without a finished seed maps to {}).
+    """
+    from ...io import load_netcdf
+
+    logs = {}
+    for variant in variants:
+        logs[variant] = {}
+        for folder in sorted((Path(study) / variant).glob("seed*")):
+            path = next((folder / name for name in ("log.nc", "episodes.nc") if (folder / name).is_file()), None)
+            if path is not None:
+                logs[variant][int(folder.name.removeprefix("seed"))] = load_netcdf(path)
+    return logs
+

@@ -1,0 +1,69 @@
+"""``bubblerep agents``: the agents study (docs/results/agents.md), its screening scored by the plan's rule."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .common import Parser, add_config_args, load_config
+
+
+def _screening(args: argparse.Namespace) -> int:
+    from ..experiments.agents import screening
+    from ..experiments.training.jobs import shipped_logs
+    from ..io import write_text
+    from ..params import ParameterError
+
+    _, cfg = load_config(args)
+    def seeds_in(folder: Path) -> dict:
+        return shipped_logs(folder.parent, [folder.name])[folder.name]
+
+    logs = {screening.RECIPE: seeds_in(Path(args.recipe))}
+    for spec in args.variants:
+        name, sep, folder = spec.partition("=")
+        seeds = seeds_in(Path(folder) if sep else Path(args.study) / name)
+        logs[name] = {s: log for s, log in seeds.items() if not args.seeds or s in args.seeds}
+    missing = [variant for variant, seeds in logs.items() if not seeds]
+    if missing:
+        raise ParameterError(f"no finished seed of {', '.join(missing)} (seedK/log.nc or seedK/episodes.nc under "
+                             f"its folder: --study/RUN, RUN=DIR or --recipe)")
+    stats = cfg.sweep_statistics
+    table = screening.screening_table(logs, stats.confidence, stats.bootstrap_resamples, stats.bootstrap_seed)
+    picked = screening.pick_variant(table)
+    text = screening.table_markdown(table, picked)
+    if args.csv:
+        write_text(args.csv, table.to_csv(index=False, float_format="%.6g"))
+    if args.markdown:
+        write_text(args.markdown, text + "\n")
+    print(f"The screening; the plan's pick: {picked or 'none above the recipe (train the recipe longer)'}\n")
+    print(text)
+    return 0
+
+
+def register(stages) -> None:
+    """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
+    agents = stages.add_parser("agents", help="the agents study: which algorithm and recipe controls best",
+                               description="The agents study (docs/results/agents.md): its variants' training runs "
+                                           "scored by the plan's rule.")
+    actions = agents.add_subparsers(dest="agents_stage", required=True, metavar="ACTION", parser_class=Parser)
+    screen = actions.add_parser(
+        "screening", help="the screening's table and the plan's pick, from the runs' training logs",
+        description="Scores every seed of each variant (RUN/seedK/log.nc or the shipped episodes.nc under --study) "
+                    "and of the recipe (seedK/ under --recipe) by M, the expected actions to the target on its "
+                    "best 7 x 7 evaluation during training (an unreached pair counts eval_max_steps + 1); per "
+                    "variant the mean M with its bootstrap interval, the worst seed and P(variant > recipe) = "
+                    "P(M_variant < M_recipe) with its stratified interval (the sweep_statistics section's level, "
+                    "resamples and seed); prints the table and the pick (the highest P, a tie to fewer minutes).",
+        epilog="example: bubblerep agents screening --study docs/agents/runs --recipe docs/sweep/seeds/tanh_256_256 "
+               "--variants td3 relu3=docs/sweep/seeds/relu_256_256_256 --config config/config.yaml")
+    screen.add_argument("--study", required=True, metavar="DIR", help="the variants' runs (RUN/seedK/)")
+    screen.add_argument("--recipe", required=True, metavar="DIR", help="the recipe's seeds (seedK/)")
+    screen.add_argument("--variants", required=True, nargs="+", metavar="RUN[=DIR]",
+                        help="the screened variants: RUN under --study, or RUN=DIR for one whose seeds are elsewhere "
+                             "(the same jobs trained for another study)")
+    screen.add_argument("--seeds", nargs="+", type=int, metavar="K",
+                        help="score only these seeds of each variant (the screening's; the recipe keeps all its own)")
+    add_config_args(screen)
+    screen.add_argument("--csv", type=Path, metavar="FILE.csv", help="the table's numbers")
+    screen.add_argument("--markdown", type=Path, metavar="FILE.md", help="the page's table")
+    screen.set_defaults(func=_screening)

@@ -1,0 +1,66 @@
+"""The agents study's screening (docs/results/agents.md): the plan's measure M, P(variant > recipe) and the pick."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from bubblerep.experiments.agents.screening import RECIPE, pick_variant, screening_table, seed_measure
+
+ROOT = Path(__file__).resolve().parents[1]
+SEEDS = ROOT / "docs" / "sweep" / "seeds"
+
+
+def _log(success: float, mean_steps: float, minutes: float = 20.0, eval_max_steps: int = 15) -> xr.Dataset:
+    return xr.Dataset(attrs={"best_success": success, "best_mean_steps": mean_steps, "seconds_updates": 60 * minutes,
+                             "config": json.dumps({"training": {"eval_max_steps": eval_max_steps}})})
+
+
+def test_m_counts_an_unreached_pair_as_one_action_over_the_limit():
+    assert seed_measure(_log(1.0, 4.0)) == 4.0
+    assert seed_measure(_log(0.5, 4.0)) == pytest.approx(0.5 * 4 + 0.5 * 16)
+    assert seed_measure(_log(0.0, np.nan, eval_max_steps=11)) == 12.0
+    with pytest.raises(ValueError, match="never evaluated"):
+        seed_measure(xr.Dataset())
+
+
+def test_fewer_actions_than_every_recipe_seed_is_p_one_and_the_pick():
+    logs = {RECIPE: {s: _log(1.0, 5.0 + s) for s in (1, 2, 3)},
+            "fast": {1: _log(1.0, 4.0), 2: _log(1.0, 4.5)},
+            "slow": {1: _log(0.8, 7.0), 2: _log(0.7, 7.0)}}
+    table = screening_table(logs, resamples=200).set_index("variant")
+    assert table.loc["fast", "p_above_recipe"] == 1.0 and table.loc["slow", "p_above_recipe"] == 0.0
+    assert table.loc["slow", "worst"] == pytest.approx(0.7 * 7 + 0.3 * 16)
+    assert table.loc["fast", "minutes"] == pytest.approx(20.0)
+    assert pick_variant(table.reset_index()) == "fast"
+
+
+def test_a_tie_goes_to_the_cheaper_variant_and_none_above_half_picks_none():
+    logs = {RECIPE: {1: _log(1.0, 6.0), 2: _log(1.0, 7.0)},
+            "dear": {1: _log(1.0, 4.0), 2: _log(1.0, 4.0)},
+            "cheap": {1: _log(1.0, 5.0, minutes=10.0), 2: _log(1.0, 5.0, minutes=10.0)}}
+    assert pick_variant(screening_table(logs, resamples=200)) == "cheap"
+    worse = {RECIPE: logs[RECIPE], "worse": {1: _log(1.0, 8.0)}}
+    assert pick_variant(screening_table(worse, resamples=200)) is None
+    with pytest.raises(ValueError, match="no 'recipe'"):
+        screening_table({"worse": worse["worse"]})
+
+
+def test_the_command_scores_shipped_seeds_and_keeps_only_the_screenings():
+    proc = subprocess.run([sys.executable, "-m", "bubblerep", "agents", "screening", "--study", str(SEEDS),
+                           "--recipe", str(SEEDS / "tanh_256_256"), "--variants", "relu_256_256_256",
+                           f"relu3={SEEDS / 'relu_256_256_256'}", "--seeds", "1", "2"],
+                          capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    rows = [line for line in proc.stdout.splitlines() if line.startswith("| `")]
+    assert len(rows) == 3 and "| 5 |" in rows[0] and all("| 2 |" in row for row in rows[1:])
+    same = [rows[k].replace("**", "").split("|")[3:6] for k in (1, 2)]
+    assert same[0] == same[1]  # the same seeds' M, mean and worst under either name
+    missing = subprocess.run([sys.executable, "-m", "bubblerep", "agents", "screening", "--study", str(SEEDS),
+                              "--recipe", str(SEEDS / "tanh_256_256"), "--variants", "nothing_here"],
+                             capture_output=True, text=True, cwd=ROOT)
+    assert missing.returncode == 2 and "no finished seed of nothing_here" in missing.stderr
