@@ -277,3 +277,11 @@ agents:                          # which agent controls best (docs/results/agent
     relu3:       {agent: {hidden_layers: [256, 256, 256], activation: relu}}  # the five-seed study's best learner
     envs16:      {training: {num_envs: 16}}                                 # the authors' layout
     budget_120k: {training: {total_env_steps: 120000}}                      # short of data, or of method?
+    # Stable-Baselines3 (the sb3 extra): the recipe's network, learning rate, gamma and batch
+    ppo:         {agent: {algorithm: ppo}, training: {num_envs: 16, total_env_steps: 120000}}  # the paper's outlook
+    sac:         {agent: {algorithm: sac}}                                  # entropy-regularised, stochastic actor
+    rppo:        {agent: {algorithm: recurrent_ppo}, training: {num_envs: 16, total_env_steps: 120000}}  # an LSTM
+    sb3_ddpg:                    # the cross-check: SB3's TD3 as the recipe's DDPG (one critic, no smoothing, delay 2)
+      agent: {algorithm: sb3_td3}
+      seeds: [1, 2, 3]
+  cross_check: sb3_ddpg          # not a candidate: P(it > recipe) is P(SB3 > in-house), its interval should hold 0.5

@@ -97,8 +97,12 @@ chaos:                           # paper: 64 x 64 amplitude pairs from rest at 0
   x0_over_lambda: [0.05, 0.2]
   grid_points: 5
 
-agents:                          # snakemake agents --configfile config/quick.yaml: two variants at this file's size
+agents:                          # snakemake agents --configfile config/quick.yaml: each algorithm once, this file's size
   seeds: [1]
   runs:
     td3:         {agent: {algorithm: td3}}
-    gamma095:    {agent: {gamma: 0.95}}
+    ppo:         {agent: {algorithm: ppo, rollout_steps: 32}}
+    sac:         {agent: {algorithm: sac}}
+    rppo:        {agent: {algorithm: recurrent_ppo, rollout_steps: 32}}
+    sb3_ddpg:    {agent: {algorithm: sb3_td3}}
+  cross_check: sb3_ddpg

@@ -28,7 +28,8 @@ rule agents:
         source=stage_source("agents", "experiments.agents.screening"),
         variants=" ".join(AGENTS.runs),
         seeds=" ".join(map(str, AGENTS.seeds)),
+        not_candidates=f"--not-candidates {AGENTS.cross_check}" if AGENTS.cross_check else "",
     shell:
         "{BUBBLEREP} agents screening --study {RESULTS}/agents --recipe {RECIPE_SEEDS:q} --variants {params.variants} "
-        "--seeds {params.seeds} --config-json {params.config:q} --csv {output.csv} --markdown {output.markdown} "
+        "--seeds {params.seeds} {params.not_candidates} --config-json {params.config:q} --csv {output.csv} --markdown {output.markdown} "
         "> {log} 2>&1"

@@ -53,7 +53,7 @@ JOB_DIR = job_dir(f"{RESULTS}/{{study}}", "{run}", "{seed}").as_posix()
 
 rule train:
     message:
-        "Training {wildcards.study}/{wildcards.run}, seed {wildcards.seed} (DDPG; resumes from its checkpoint)"
+        "Training {wildcards.study}/{wildcards.run}, seed {wildcards.seed} (resumes from its checkpoint)"
     output:
         log=f"{JOB_DIR}/log.nc",
         policy=f"{JOB_DIR}/policy.pt",
@@ -71,7 +71,7 @@ rule train:
     priority: training_priority
     params:
         config=lambda w: run_config(w.study, w.run, w.seed),
-        source=stage_source("training", "agents.train", "agents.policy", "envs.vector_env"),
+        source=stage_source("training", "agents.train", "agents.sb3_train", "agents.policy", "envs.vector_env"),
         checkpoint=lambda w: f"{job_dir(f'{RESULTS}/{w.study}', w.run, w.seed).as_posix()}/checkpoint.pt",
     shell:
         "{BUBBLEREP} train --config-json {params.config:q} --log-out {output.log} --policy-out {output.policy} "

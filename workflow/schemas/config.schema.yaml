@@ -471,9 +471,26 @@ properties:
         enum: &id005
         - ddpg
         - td3
+        - sb3_td3
+        - sac
+        - ppo
+        - recurrent_ppo
         default: ddpg
-        description: 'td3 (diagnostic only): twin critics and target-policy smoothing (Fujimoto et al.
-          2018, noise 0.2 clipped at 0.5 in the tanh space)'
+        description: 'ddpg, td3 (twin critics and target-policy smoothing, Fujimoto et al. 2018, noise
+          0.2 clipped at 0.5 in the tanh space): the in-house trainer; sb3_td3 (SB3''s TD3 as the recipe''s
+          DDPG: one critic, no smoothing), sac, ppo, recurrent_ppo: Stable-Baselines3 (the sb3 extra),
+          with learning_rate, gamma, batch_size, the network and, off-policy, buffer_size, tau (and sb3_td3''s
+          noise and policy_delay) from this section'
+      rollout_steps:
+        type: integer
+        minimum: 1
+        default: 128
+        description: 'ppo and recurrent_ppo only: the rollout between updates steps per environment'
+      epochs:
+        type: integer
+        minimum: 1
+        default: 10
+        description: 'ppo and recurrent_ppo only: passes over each rollout'
       hidden_layers:
         type: array
         items: &id006
@@ -1049,8 +1066,19 @@ properties:
                 algorithm:
                   type: string
                   enum: *id005
-                  description: 'td3 (diagnostic only): twin critics and target-policy smoothing (Fujimoto
-                    et al. 2018, noise 0.2 clipped at 0.5 in the tanh space)'
+                  description: 'ddpg, td3 (twin critics and target-policy smoothing, Fujimoto et al. 2018,
+                    noise 0.2 clipped at 0.5 in the tanh space): the in-house trainer; sb3_td3 (SB3''s
+                    TD3 as the recipe''s DDPG: one critic, no smoothing), sac, ppo, recurrent_ppo: Stable-Baselines3
+                    (the sb3 extra), with learning_rate, gamma, batch_size, the network and, off-policy,
+                    buffer_size, tau (and sb3_td3''s noise and policy_delay) from this section'
+                rollout_steps:
+                  type: integer
+                  minimum: 1
+                  description: 'ppo and recurrent_ppo only: the rollout between updates steps per environment'
+                epochs:
+                  type: integer
+                  minimum: 1
+                  description: 'ppo and recurrent_ppo only: passes over each rollout'
                 hidden_layers:
                   type: array
                   items: *id006
@@ -1352,3 +1380,8 @@ properties:
         minimum: 1
         default: 15
         description: actions per final-grid episode
+      cross_check:
+        type: string
+        default: ''
+        description: 'a run that is not a candidate ('''' for none): SB3''s TD3 as the recipe''s DDPG,
+          whose P(> recipe) is P(SB3 > in-house)'

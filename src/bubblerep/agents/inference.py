@@ -19,18 +19,20 @@ import numba
 import numpy as np
 
 ACTIVATION_CODES = {"relu": 0, "tanh": 1}
+OUTPUT_CODES = {"tanh": 0, "clip": 1}  # bubblerep.agents.networks.OUTPUTS
 
 
 class PortableActor:
     """A trained actor as plain float64 arrays: obs (n, obs_dim) -> actions (n, act_dim) float32, bar."""
 
-    def __init__(self, state_dict, activation: str, action_low, action_high):
-        """The network of an exported policy (:func:`bubblerep.agents.policy.export_policy`'s ``state_dict``).
+    def __init__(self, state_dict, activation: str, action_low, action_high, output: str = "tanh"):
+        """The network of an exported policy (:func:`bubblerep.agents.policy.write_policy`'s ``state_dict``).
 
         Args:
             state_dict: the actor's weights, ``net.{k}.weight`` (out, in) and ``net.{k}.bias`` per linear layer.
             activation: ``relu`` or ``tanh`` (hidden layers).
             action_low, action_high: the action bounds, bar.
+            output: ``tanh`` (rescaled to the bounds) or ``clip`` (the last layer's output clipped to them).
         """
         layers = sorted({int(key.split(".")[1]) for key in state_dict if key.startswith("net.")})
         weights = [np.asarray(state_dict[f"net.{k}.weight"], np.float64) for k in layers]
@@ -40,6 +42,7 @@ class PortableActor:
         self.biases = np.concatenate(biases)
         self.sizes = np.array([weights[0].shape[1], *(w.shape[0] for w in weights)], np.int64)
         self.activation = ACTIVATION_CODES[activation]
+        self.output = OUTPUT_CODES[output]
         low, high = (np.asarray(a, np.float32).astype(np.float64) for a in (action_low, action_high))
         self.scale, self.offset = (high - low) / 2.0, (high + low) / 2.0
 
@@ -57,7 +60,7 @@ class PortableActor:
             (n, act_dim) float32 actions, bar.
         """
         obs = np.ascontiguousarray(np.asarray(obs, np.float32), np.float64)
-        return _forward_batch(obs, self.weights, self.biases, self.sizes, self.activation, self.scale,
+        return _forward_batch(obs, self.weights, self.biases, self.sizes, self.activation, self.output, self.scale,
                               self.offset).astype(np.float32)
 
 
@@ -74,7 +77,7 @@ def _dense(a, b, n_in, n_out, weights, w_at, biases, b_at):
 
 
 @numba.njit(cache=True)
-def _forward_one(x, out, work_a, work_b, weights, biases, sizes, activation, scale, offset):
+def _forward_one(x, out, work_a, work_b, weights, biases, sizes, activation, output, scale, offset):
     """One observation ``x`` through the network into ``out``; ``work_a``, ``work_b``: scratch of the widest
     layer, each layer's input and output in turn."""
     n_layers = sizes.size - 1
@@ -98,14 +101,17 @@ def _forward_one(x, out, work_a, work_b, weights, biases, sizes, activation, sca
         b_at += n_out
     last = work_b if n_layers % 2 == 1 else work_a
     for j in range(sizes[n_layers]):
-        out[j] = scale[j] * math.tanh(last[j]) + offset[j]
+        if output == 0:
+            out[j] = scale[j] * math.tanh(last[j]) + offset[j]
+        else:  # float32 bounds, as torch.clamp compares
+            out[j] = min(max(last[j], offset[j] - scale[j]), offset[j] + scale[j])
 
 
 @numba.njit(cache=True)
-def _forward_batch(obs, weights, biases, sizes, activation, scale, offset):
+def _forward_batch(obs, weights, biases, sizes, activation, output, scale, offset):
     n = obs.shape[0]
     out = np.empty((n, sizes[-1]))
     work_a, work_b = np.empty(sizes.max()), np.empty(sizes.max())
     for k in range(n):
-        _forward_one(obs[k], out[k], work_a, work_b, weights, biases, sizes, activation, scale, offset)
+        _forward_one(obs[k], out[k], work_a, work_b, weights, biases, sizes, activation, output, scale, offset)
     return out

@@ -30,10 +30,17 @@ def mlp(n_in: int, hidden: Sequence[int], n_out: int, activation: str) -> nn.Seq
     return nn.Sequential(*layers)
 
 
-class Actor(nn.Module):
-    """obs -> tanh -> a = (high - low)/2 * y + (high + low)/2 (the paper's rescaling, Section 3.1)."""
+# how the last layer's output u becomes an action: tanh, rescaled to [low, high] (DDPG, TD3, SAC), or u clipped to
+# [low, high] (PPO's Gaussian mean, Stable-Baselines3's convention for an unsquashed Box action)
+OUTPUTS = ("tanh", "clip")
 
-    def __init__(self, obs_dim: int, act_dim: int, hidden: Sequence[int], activation: str, low, high):
+
+class Actor(nn.Module):
+    """obs -> tanh -> a = (high - low)/2 * y + (high + low)/2 (the paper's rescaling, Section 3.1), or with
+    ``output="clip"`` the last layer's output clipped to [low, high]."""
+
+    def __init__(self, obs_dim: int, act_dim: int, hidden: Sequence[int], activation: str, low, high,
+                 output: str = "tanh"):
         """A fresh actor.
 
         Args:
@@ -42,8 +49,12 @@ class Actor(nn.Module):
             hidden: the hidden layers' widths.
             activation: ``relu`` or ``tanh``.
             low, high: the action bounds, bar.
+            output: one of :data:`OUTPUTS`.
         """
         super().__init__()
+        if output not in OUTPUTS:
+            raise ValueError(f"output = {output!r}: one of {', '.join(OUTPUTS)}")
+        self.output = output
         self.net = mlp(obs_dim, hidden, act_dim, activation)
         low = torch.as_tensor(low, dtype=torch.float32)
         high = torch.as_tensor(high, dtype=torch.float32)
@@ -70,6 +81,9 @@ class Actor(nn.Module):
         Returns:
             actions in bar, last axis act_dim.
         """
+        if self.output == "clip":
+            low, high = self.action_bias - self.action_scale, self.action_bias + self.action_scale
+            return torch.clamp(self.net(obs), low, high)
         return self.squash(self.net(obs))
 
 

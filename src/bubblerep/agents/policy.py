@@ -18,6 +18,7 @@ from .inference import PortableActor
 from .networks import Actor
 
 POLICY_FORMAT = "bubblerep-policy-1"
+RECURRENT_FORMAT = "bubblerep-sb3-recurrent-1"  # an LSTM policy's SB3 model: trained and scored, not played here
 # the env keys the observation reads
 OBSERVATION_KEYS = ("observation_scale", "observe_radius", "radius_observation_um", "radius_observation_center_um")
 
@@ -35,21 +36,66 @@ def export_policy(agent, path: str | Path, metadata: dict[str, Any] | None = Non
     Returns:
         ``path``.
     """
+    actor = agent.actor
+    return write_policy(path, obs_dim=actor.net[0].in_features, act_dim=actor.net[-1].out_features,
+                        hidden_layers=agent.settings.hidden_layers, activation=agent.settings.activation,
+                        action_low=agent.action_low, action_high=agent.action_high,
+                        state_dict=state_dict or actor.state_dict(), metadata=metadata)
+
+
+def write_policy(path: str | Path, *, obs_dim: int, act_dim: int, hidden_layers, activation: str, action_low,
+                 action_high, state_dict: dict[str, Any], metadata: dict[str, Any] | None = None,
+                 output: str = "tanh") -> Path:
+    """Write a policy file: an actor's architecture, action scaling and weights (any trainer's).
+
+    Args:
+        path: the policy file to write; parent folders are made.
+        obs_dim, act_dim: the observation's and the action's length.
+        hidden_layers, activation: the network (:class:`~bubblerep.agents.networks.Actor`).
+        action_low, action_high: the action bounds, bar.
+        state_dict: the weights, as :class:`~bubblerep.agents.networks.Actor`'s ``net`` names them.
+        metadata: stored with it (the training config, the selection, the best evaluation).
+        output: how the last layer becomes an action (:data:`~bubblerep.agents.networks.OUTPUTS`).
+
+    Returns:
+        ``path``.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    actor = agent.actor
-    first, last = actor.net[0], actor.net[-1]
     torch.save({
         "format": POLICY_FORMAT,
-        "obs_dim": first.in_features,
-        "act_dim": last.out_features,
-        "hidden_layers": list(agent.settings.hidden_layers),
-        "activation": agent.settings.activation,
-        "action_low": agent.action_low.tolist(),
-        "action_high": agent.action_high.tolist(),
-        "state_dict": {k: v.detach().cpu() for k, v in (state_dict or actor.state_dict()).items()},
+        "obs_dim": int(obs_dim),
+        "act_dim": int(act_dim),
+        "hidden_layers": list(hidden_layers),
+        "activation": activation,
+        "output": output,
+        "action_low": np.asarray(action_low).tolist(),
+        "action_high": np.asarray(action_high).tolist(),
+        "state_dict": {k: v.detach().cpu() for k, v in state_dict.items()},
         "metadata": metadata or {},
     }, path)
+    return path
+
+
+def write_recurrent_model(path: str | Path, model, metadata: dict[str, Any] | None = None) -> Path:
+    """Write a recurrent SB3 model where a policy file goes (a training job's output): :func:`load_policy` refuses it
+    in one line, since the portable inference plays feed-forward networks only.
+
+    Args:
+        path: the file to write.
+        model: the trained ``RecurrentPPO`` model.
+        metadata: stored with it (the training config, the best evaluation).
+
+    Returns:
+        ``path``.
+    """
+    import io
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    saved = io.BytesIO()
+    model.save(saved)
+    torch.save({"format": RECURRENT_FORMAT, "model": saved.getvalue(), "metadata": metadata or {}}, path)
     return path
 
 
@@ -64,21 +110,26 @@ class Policy:
         """The actor rebuilt from a loaded policy file's contents.
 
         Args:
-            spec: what :func:`export_policy` wrote.
+            spec: what :func:`write_policy` wrote.
 
         Raises:
             PolicyFileError: ``spec`` is not of :data:`POLICY_FORMAT`.
         """
+        if isinstance(spec, dict) and spec.get("format") == RECURRENT_FORMAT:
+            raise PolicyFileError("a recurrent SB3 model (recurrent_ppo), not a policy the portable inference plays "
+                                  "(feed-forward networks only): load it with sb3_contrib.RecurrentPPO from its "
+                                  "'model' bytes")
         if not isinstance(spec, dict) or spec.get("format") != POLICY_FORMAT:
             found = spec.get("format") if isinstance(spec, dict) else type(spec).__name__
             raise PolicyFileError(f"not a bubblerep policy (format {found!r}, expected {POLICY_FORMAT!r})")
         self.spec = spec
+        output = spec.get("output", "tanh")  # a file written before PPO's policies: tanh
         self.actor = Actor(spec["obs_dim"], spec["act_dim"], spec["hidden_layers"], spec["activation"],
-                           spec["action_low"], spec["action_high"])
+                           spec["action_low"], spec["action_high"], output)
         self.actor.load_state_dict(spec["state_dict"])
         self.actor.eval()
         self.portable = PortableActor(spec["state_dict"], spec["activation"], spec["action_low"],
-                                      spec["action_high"])
+                                      spec["action_high"], output)
 
     @property
     def obs_dim(self) -> int:
@@ -168,7 +219,7 @@ class Policy:
 
 
 def load_policy(path: str | Path) -> Policy:
-    """The policy in a file written by :func:`export_policy`.
+    """The policy in a file written by :func:`write_policy`.
 
     Args:
         path: the policy file (``models/*.pt``, ``results/*/policy.pt``).

@@ -7,6 +7,8 @@ from typing import ClassVar
 
 from ..params import Section, bounded, choice
 
+# the algorithms Stable-Baselines3 (and sb3-contrib) train (bubblerep.agents.sb3_train; the sb3 extra)
+SB3_ALGORITHMS = ("sb3_td3", "sac", "ppo", "recurrent_ppo")
 
 @dataclass(frozen=True)
 class DDPGSettings(Section):
@@ -38,9 +40,15 @@ class DDPGSettings(Section):
                                   "with the value of keeping that reward forever, r / (1 - gamma))")
     policy_delay: int = bounded(2, 1, doc="critic updates per actor and target update")
     grad_clip_norm: float = bounded(0.0, 0.0, doc="0: off; else clip each network's gradient norm to this")
-    algorithm: str = choice("ddpg", ("ddpg", "td3"),
-                            doc="td3 (diagnostic only): twin critics and target-policy smoothing "
-                                "(Fujimoto et al. 2018, noise 0.2 clipped at 0.5 in the tanh space)")
+    algorithm: str = choice("ddpg", ("ddpg", "td3", *SB3_ALGORITHMS),
+                            doc="ddpg, td3 (twin critics and target-policy smoothing, Fujimoto et al. 2018, noise 0.2 "
+                                "clipped at 0.5 in the tanh space): the in-house trainer; sb3_td3 (SB3's TD3 as the "
+                                "recipe's DDPG: one critic, no smoothing), sac, ppo, recurrent_ppo: Stable-Baselines3 "
+                                "(the sb3 extra), with learning_rate, gamma, batch_size, the network and, off-policy, "
+                                "buffer_size, tau (and sb3_td3's noise and policy_delay) from this section")
+    rollout_steps: int = bounded(128, 1, unit="steps per environment",
+                                 doc="ppo and recurrent_ppo only: the rollout between updates")
+    epochs: int = bounded(10, 1, doc="ppo and recurrent_ppo only: passes over each rollout")
     hidden_layers: tuple[int, ...] = bounded((256, 256), 1, unit="neurons per hidden layer")
     activation: str = choice("tanh", ("relu", "tanh"), doc="hidden-layer activation")
 

@@ -112,6 +112,11 @@ class TrainResult:
     best_actor: dict | None = None  # the actor's state_dict at the best evaluation (None without evaluation)
     best: dict | None = None        # that evaluation: step, success, mean steps
 
+    @property
+    def actor(self):
+        """The trained actor (:class:`~bubblerep.agents.networks.Actor`)."""
+        return self.agent.actor
+
     def export_state(self, selection: str) -> dict:
         """The actor weights to export.
 

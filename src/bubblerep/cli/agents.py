@@ -29,7 +29,7 @@ def _screening(args: argparse.Namespace) -> int:
                              f"its folder: --study/RUN, RUN=DIR or --recipe)")
     stats = cfg.sweep_statistics
     table = screening.screening_table(logs, stats.confidence, stats.bootstrap_resamples, stats.bootstrap_seed)
-    picked = screening.pick_variant(table)
+    picked = screening.pick_variant(table, args.not_candidates or ())
     text = screening.table_markdown(table, picked)
     if args.csv:
         write_text(args.csv, table.to_csv(index=False, float_format="%.6g"))
@@ -61,6 +61,8 @@ def register(stages) -> None:
     screen.add_argument("--variants", required=True, nargs="+", metavar="RUN[=DIR]",
                         help="the screened variants: RUN under --study, or RUN=DIR for one whose seeds are elsewhere "
                              "(the same jobs trained for another study)")
+    screen.add_argument("--not-candidates", nargs="+", metavar="RUN",
+                        help="variants scored but never picked (the cross-check, agents.cross_check)")
     screen.add_argument("--seeds", nargs="+", type=int, metavar="K",
                         help="score only these seeds of each variant (the screening's; the recipe keeps all its own)")
     add_config_args(screen)

@@ -16,16 +16,26 @@ from .common import Parser, add_config_args, env_settings, load_config, write_da
 
 
 def _train(args: argparse.Namespace) -> int:
-    from ..agents.policy import export_policy
-    from ..agents.train import train
+    from ..agents.settings import SB3_ALGORITHMS
     from ..envs.vector_env import BubblePositionVectorEnv
+
     raw, cfg = load_config(args)
     overrides = {k: v for k, v in (("total_env_steps", args.total_env_steps),
                                    ("checkpoint_every_env_steps", args.checkpoint_every)) if v is not None}
     training = type(cfg.training).from_dict({**cfg.training.to_dict(), **overrides})
     raw = {**raw, "training": training.to_dict()}
+    sb3 = cfg.agent.algorithm in SB3_ALGORITHMS
+    if sb3:  # Stable-Baselines3 resets an ended episode in the step that ended it
+        from gymnasium.vector import AutoresetMode
+
+        from ..agents.sb3_train import policy_output
+        from ..agents.sb3_train import train_sb3 as train
+        autoreset = {"autoreset_mode": AutoresetMode.SAME_STEP}
+    else:
+        from ..agents.train import train
+        autoreset = {}
     env = BubblePositionVectorEnv(training.num_envs, cfg.system, cfg.solver, env_settings(cfg, args.threads),
-                                  randomization=cfg.randomization)
+                                  randomization=cfg.randomization, **autoreset)
     resume = args.resume
     if args.resume_if_exists:
         if not args.checkpoint:
@@ -39,16 +49,34 @@ def _train(args: argparse.Namespace) -> int:
     log = result.log
     print(f"{training.total_env_steps} environment steps in {time.perf_counter() - start:.1f} s; "
           f"{log.sizes['episode']} episodes, {int(log.failures[-1]) if log.sizes['step'] else 0} failed simulations")
-    print(f"wrote {write_dataset(log, args.log_out, 'DDPG training log', raw, seed=training.seed)}")
+    title = f"{cfg.agent.algorithm.upper()} training log"
+    print(f"wrote {write_dataset(log, args.log_out, title, raw, seed=training.seed)}")
     if result.best is not None:
         print(f"best evaluation at step {result.best['step']}: success {result.best['success']:.3f}, "
               f"mean steps {result.best['mean_steps']:.2f}")
     if args.policy_out:
-        selection = training.policy_selection
-        meta = {"config": raw, "selection": selection, "best": result.best}
-        print(f"wrote {export_policy(result.agent, args.policy_out, meta, result.export_state(selection))} "
-              f"({selection} policy)")
+        _write_trained_policy(args.policy_out, result, cfg, raw, training, policy_output(cfg.agent) if sb3 else "tanh")
     return 0
+
+
+def _write_trained_policy(path, result, cfg, raw, training, output: str) -> None:
+    """The trained policy's file (the best or the last weights); a recurrent policy's, which the portable inference
+    cannot play, holds its last SB3 model (:func:`~bubblerep.agents.policy.write_recurrent_model`)."""
+    from ..agents.policy import write_policy, write_recurrent_model
+
+    if result.actor is None:
+        print(f"wrote {write_recurrent_model(path, result.model, {'config': raw, 'best': result.best})} "
+              "(the last model: a recurrent policy, which the portable inference does not play)")
+        return
+    selection = training.policy_selection
+    actor = result.actor
+    low, high = (actor.action_bias - actor.action_scale).cpu(), (actor.action_bias + actor.action_scale).cpu()
+    meta = {"config": raw, "selection": selection, "best": result.best}
+    written = write_policy(path, obs_dim=actor.net[0].in_features, act_dim=actor.net[-1].out_features,
+                           hidden_layers=cfg.agent.hidden_layers, activation=cfg.agent.activation,
+                           action_low=low.numpy(), action_high=high.numpy(),
+                           state_dict=result.export_state(selection), metadata=meta, output=output)
+    print(f"wrote {written} ({selection} policy)")
 
 
 def _policy_act(args: argparse.Namespace) -> int:

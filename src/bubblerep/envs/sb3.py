@@ -10,6 +10,7 @@ them. The simulation stays one batched call per step: no per-environment loop bu
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import numpy as np
@@ -35,6 +36,7 @@ class BubbleSB3VecEnv(VecEnv):
                              f"got {env.metadata['autoreset_mode']}")
         self.env = env
         self._actions: np.ndarray | None = None
+        self.seconds_stepping = 0.0  # wall time inside the batched env's steps (the simulation), s
         super().__init__(env.num_envs, env.single_observation_space, env.single_action_space)
 
     def reset(self) -> np.ndarray:
@@ -69,7 +71,9 @@ class BubbleSB3VecEnv(VecEnv):
         Returns:
             (observations, rewards float32, dones, one info dict per environment).
         """
+        start = time.perf_counter()
         obs, reward, terminated, truncated, info = self.env.step(self._actions)
+        self.seconds_stepping += time.perf_counter() - start
         dones = terminated | truncated
         infos: list[dict[str, Any]] = [{key: info[key][i] for key in INFO_KEYS} for i in range(self.num_envs)]
         for i in np.flatnonzero(dones):

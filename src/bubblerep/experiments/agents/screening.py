@@ -88,17 +88,18 @@ def screening_table(logs: Mapping[str, Mapping[int, xr.Dataset]], confidence: fl
     return pd.DataFrame(rows)
 
 
-def pick_variant(table) -> str | None:
+def pick_variant(table, exclude=()) -> str | None:
     """The plan's rule: the variant with the highest P(variant > recipe), a tie to the one with fewer minutes.
 
     Args:
         table: :func:`screening_table`'s frame.
+        exclude: runs that are not candidates (the cross-check).
 
     Returns:
         the chosen variant, or None when no variant's P is above 0.5 (the plan then trains the recipe at the
         longer budget).
     """
-    variants = table[table["variant"] != RECIPE]
+    variants = table[(table["variant"] != RECIPE) & ~table["variant"].isin(list(exclude))]
     if variants.empty or not (variants["p_above_recipe"] > 0.5).any():
         return None
     best = variants.sort_values(["p_above_recipe", "minutes"], ascending=[False, True], kind="stable")
