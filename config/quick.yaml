@@ -97,12 +97,11 @@ chaos:                           # paper: 64 x 64 amplitude pairs from rest at 0
   x0_over_lambda: [0.05, 0.2]
   grid_points: 5
 
-agents:                          # snakemake agents --configfile config/quick.yaml: each algorithm once, this file's size
+agents:                          # snakemake agents --configfile config/quick.yaml: each SB3 algorithm once, 1000 steps
   seeds: [1]
   runs:
-    td3:         {agent: {algorithm: td3}}
-    ppo:         {agent: {algorithm: ppo, rollout_steps: 32}}
-    sac:         {agent: {algorithm: sac}}
-    rppo:        {agent: {algorithm: recurrent_ppo, rollout_steps: 32}}
-    sb3_ddpg:    {agent: {algorithm: sb3_td3}}
+    ppo:         {agent: {algorithm: ppo, rollout_steps: 32}, training: {total_env_steps: 1000}}
+    sac:         {agent: {algorithm: sac}, training: {total_env_steps: 1000}}
+    rppo:        {agent: {algorithm: recurrent_ppo, rollout_steps: 32}, training: {total_env_steps: 1000}}
+    sb3_ddpg:    {agent: {algorithm: sb3_td3}, training: {total_env_steps: 1000}}
   cross_check: sb3_ddpg

@@ -44,8 +44,13 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
     "robustness": {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [0.05], "amplitude_error_levels": [0.1],
                    "position_noise_levels": [0.002], "noise_seeds": [1], "search_radii_um": [57.0],
                    "wide_radii_um": [70.0], "search_max_steps": 2},
+    "agents": {"seeds": [1], "cross_check": "sb3_ddpg",  # one run of each SB3 algorithm
+               "runs": {"ppo": {"agent": {"algorithm": "ppo", "rollout_steps": 8}},
+                        "sac": {"agent": {"algorithm": "sac"}},
+                        "rppo": {"agent": {"algorithm": "recurrent_ppo", "rollout_steps": 8}},
+                        "sb3_ddpg": {"agent": {"algorithm": "sb3_td3"}}}},
 }
-TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal")
+TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal", "agents")
 pytestmark = pytest.mark.slow  # every test here runs Snakemake; most need the tiny run (about 3 minutes)
 
 
@@ -188,6 +193,24 @@ def test_tiny_ablation_trains_every_run_and_summarises(workdir):
         end = "bootstrap" if run == "b" else "absorbing"
         assert f'"success_end":"{end}"' in log.attrs["config"]
     assert (workdir / "figures" / "tiny" / "learning_ablation.png").stat().st_size > 1000
+
+
+def test_the_agents_study_trains_each_sb3_algorithm_and_scores_it_against_the_recipe(workdir):
+    import pandas as pd
+
+    from bubblerep.agents.policy import PolicyFileError, load_policy
+
+    root = workdir / "results" / "tiny" / "agents"
+    table = pd.read_csv(root / "screening.csv")
+    assert table["variant"].tolist() == ["recipe", "ppo", "sac", "rppo", "sb3_ddpg"]
+    assert (table["seeds"] == [5, 1, 1, 1, 1]).all() and table["p_above_recipe"][1:].between(0, 1).all()
+    for run in ("ppo", "sac", "rppo", "sb3_ddpg"):
+        log = load_netcdf(root / run / "seed1" / "log.nc")
+        assert log.eval_step.values.tolist() == [32, 64] and log.sizes["episode"] > 0
+    assert load_policy(root / "ppo" / "seed1" / "policy.pt").spec["output"] == "clip"
+    assert load_policy(root / "sb3_ddpg" / "seed1" / "policy.pt")(np.array([0.2, 0.8, 0.0]) + 0.4).shape == (2,)
+    with pytest.raises(PolicyFileError, match="recurrent"):
+        load_policy(root / "rppo" / "seed1" / "policy.pt")
 
 
 def test_adding_an_ablation_run_trains_only_that_run(workdir):

@@ -124,3 +124,58 @@ def test_the_universal_pages_first_table_is_the_committed_datasets():
         row = next(v for label, v in quoted.items() if label.split(" (")[0].split(",")[0] == name)
         assert row == values, name
     assert len(quoted) == len(expected)
+
+
+def test_every_bound_number_of_the_results_pages_is_what_its_file_gives():
+    """docs/results/numbers.json binds each measured number of a results page's prose to a value of a committed file
+    (bubblerep.bookkeeping.page_numbers): a remade run that changes one, or a new number without a source, fails."""
+    from bubblerep.bookkeeping.page_numbers import check
+
+    assert check(ROOT) == []
+
+
+def test_the_pending_numbers_only_shrink():
+    """Quotes that no committed file gives yet (a dataset not committed, a sum, an estimate) are listed as pending;
+    the list started at 186 and may only shrink: a new number comes with its source."""
+    import json
+
+    ledger = json.loads((DOCS / "results" / "numbers.json").read_text())
+    assert sum(map(len, ledger["pending"].values())) <= 186
+
+
+def _tiny_repo(tmp_path, value="0.875"):
+    (tmp_path / "docs" / "results").mkdir(parents=True)
+    (tmp_path / "config").mkdir()
+    (tmp_path / "config" / "config.yaml").write_text("env: {step_cycles: 50}\n")
+    (tmp_path / "docs" / "scores.csv").write_text(f"run,success\na,{value}\n")
+    page = tmp_path / "docs" / "results" / "page.md"
+    page.write_text("From `docs/scores.csv`: run a reaches **87.5 %** in 50 cycles.\n")
+    return page
+
+
+def test_a_remade_file_or_a_new_sentence_is_a_problem_and_never_rebound(tmp_path):
+    from bubblerep.bookkeeping import page_numbers as pn
+
+    page = _tiny_repo(tmp_path)
+    ledger, unbound = pn.bind(tmp_path)
+    assert unbound == [] and [(e["quote"], e["source"], e["scale"]) for e in ledger["bound"]["docs/results/page.md"]] \
+        == [("87.5 %", "docs/scores.csv", 100.0), ("50 cycles", "config/config.yaml", 1.0)]
+    pn.write_ledger(tmp_path, ledger)
+    assert pn.check(tmp_path) == []
+    (tmp_path / "docs" / "scores.csv").write_text("run,success\na,0.9\n")  # a remade run
+    [problem] = pn.check(tmp_path)
+    assert "'87.5 %'" in problem and "now gives 90" in problem
+    assert pn.bind(tmp_path)[0]["bound"]["docs/results/page.md"][0]["index"] == ledger["bound"][
+        "docs/results/page.md"][0]["index"]  # kept as it was: the prose must follow
+    page.write_text(page.read_text() + "It took 12.5 min.\n")  # a new number, from no file
+    assert any("'12.5 min'" in p and "no source" in p for p in pn.check(tmp_path))
+    [unbound] = pn.bind(tmp_path)[1]
+    assert unbound.startswith("docs/results/page.md:2: '12.5 min' (after '") and "It took" in unbound
+
+
+def test_quotes_skip_code_links_and_generated_blocks_and_read_spaced_thousands():
+    from bubblerep.bookkeeping.page_numbers import quotes
+
+    text = ("`0.5 s` [a](b/1.5.md) <!-- t: begin -->| 2.5 % |<!-- t: end --> 120 000 steps, 0.065 ms, "
+            "Fig. 7, 3 seeds, 1.55 ×")
+    assert [(q.digits, q.unit) for q in quotes(text)] == [("120000", "steps"), ("0.065", "ms"), ("1.55", "×")]

@@ -46,13 +46,19 @@ def test_the_shipped_recipe_logs_score_at_the_screening_budget():
 
 
 def test_the_universal_page_shows_the_studys_tables_as_its_shipped_logs_give_them():
-    from bubblerep.experiments.robustness.universal_study import FULL_STEPS, table_markdown
+    from bubblerep.experiments.robustness import universal_study as study
     from bubblerep.experiments.training.jobs import shipped_logs
 
     page = (ROOT / "docs" / "results" / "universal.md").read_text()
-    screening = screening_table(shipped_logs(STUDY, [RECIPE, "universal_centred", "universal_relu3",
-                                                     "universal_relu3_centred"]))
+
+    def block(name):
+        return page.split(f"<!-- {name}: begin -->\n", 1)[1].split(f"<!-- {name}: end -->", 1)[0].strip()
+
+    logs = shipped_logs(STUDY, [RECIPE, "universal_centred", "universal_relu3", "universal_relu3_centred"])
+    screening = screening_table(logs)
     assert pick_variant(screening) == "universal_relu3_centred"
-    assert table_markdown(screening, pick_variant(screening)) in page
-    full = screening_table(shipped_logs(STUDY, [RECIPE, "universal_relu3_centred_120k"]), steps=FULL_STEPS)
-    assert table_markdown(full) in page
+    assert block("universal-seeds") == study.seeds_markdown(logs).strip()
+    assert block("universal-screening") == study.table_markdown(screening, pick_variant(screening)).strip()
+    full = shipped_logs(STUDY, [RECIPE, "universal_relu3_centred_120k"])
+    assert block("universal-full-seeds") == study.full_budget_markdown(full["universal_relu3_centred_120k"]).strip()
+    assert block("universal-full") == study.table_markdown(screening_table(full, steps=study.FULL_STEPS)).strip()

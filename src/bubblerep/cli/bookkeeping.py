@@ -92,6 +92,27 @@ def _cluster_record(args: argparse.Namespace) -> int:
     return 0
 
 
+def _page_numbers(args: argparse.Namespace) -> int:
+    from ..bookkeeping import page_numbers
+
+    root = Path(args.root).resolve()
+    if args.bind:
+        ledger, unbound = page_numbers.bind(root, allow_pending=args.allow_pending)
+        for line in unbound:
+            print(line)
+        if unbound:
+            print(f"{len(unbound)} quotes have no source: cite the file each comes from (ledger unchanged)")
+            return 1
+        path = page_numbers.write_ledger(root, ledger)
+        print(f"wrote {path}: {sum(map(len, ledger['bound'].values()))} quotes bound, "
+              f"{sum(map(len, ledger['pending'].values()))} pending")
+    problems = page_numbers.check(root)
+    for line in problems:
+        print(line)
+    print(f"{len(problems)} problems")
+    return 1 if problems else 0
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     record = stages.add_parser("run-record", help="run a command (the paper run) and write its record as JSON",
@@ -161,3 +182,20 @@ def register(stages) -> None:
     cluster.add_argument("--local-log", metavar="FILE.log", help="the local run's Snakemake log, for its wall time")
     cluster.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
     cluster.set_defaults(func=_cluster_record)
+    _register_page_numbers(stages)
+
+
+def _register_page_numbers(stages) -> None:
+    numbers = stages.add_parser(
+        "page-numbers", help="check every number of the results pages against the file it comes from",
+        description="Each measured number in the prose of docs/results/*.md (a decimal, a percentage, a ratio, a "
+                    "count with a unit) is bound in docs/results/numbers.json to a value of a committed file (the "
+                    "page's generated blocks, a file it cites, the config). Checks every binding; with --bind, "
+                    "first binds the quotes without one (never rebinding one whose file now disagrees: the prose "
+                    "must follow). Exit 1 on any problem.",
+        epilog="example: bubblerep page-numbers --bind")
+    numbers.add_argument("--bind", action="store_true", help="bind new quotes first, then check")
+    numbers.add_argument("--allow-pending", action="store_true",
+                         help="with --bind: list a quote no source gives as pending (only to start a ledger)")
+    numbers.add_argument("--root", default=".", metavar="DIR", help="the repository (default: here)")
+    numbers.set_defaults(func=_page_numbers)

@@ -89,11 +89,14 @@ def _universal_study(args: argparse.Namespace) -> int:
 
     screening = study.screening_table(shipped_logs(args.study, [study.RECIPE, *args.screening]))
     picked = study.pick_variant(screening)
-    print(f"The screening (52 500-60 000 steps); the plan's pick: {picked}\n")
+    print(f"The screening (52 500-60 000 steps), each run, then each variant; the plan's pick: {picked}\n")
+    print(study.seeds_markdown(shipped_logs(args.study, [study.RECIPE, *args.screening])) + "\n")
     print(study.table_markdown(screening, picked))
     if args.full:
-        full = study.screening_table(shipped_logs(args.study, [study.RECIPE, args.full]), steps=study.FULL_STEPS)
-        print("The full budget (112 500-120 000 steps)\n")
+        full_logs = shipped_logs(args.study, [study.RECIPE, args.full])
+        full = study.screening_table(full_logs, steps=study.FULL_STEPS)
+        print("\nThe full budget: each seed, then the variant (112 500-120 000 steps)\n")
+        print(study.full_budget_markdown(full_logs[args.full]) + "\n")
         print(study.table_markdown(full))
     return 0
 

@@ -18,6 +18,7 @@ import xarray as xr
 
 from ... import markdown
 from ..sweep_statistics.bootstrap import generator, improvement_interval, mean_interval
+from ..training.jobs import run_minutes
 
 RECIPE = "recipe"  # the baseline's name: the five-seed study's tanh_256_256 runs (docs/sweep/seeds)
 
@@ -41,11 +42,6 @@ def seed_measure(log: xr.Dataset) -> float:
     success = float(log.attrs["best_success"])
     mean_steps = float(log.attrs["best_mean_steps"]) if success > 0 else 0.0
     return success * mean_steps + (1 - success) * unreached
-
-
-def run_minutes(log: xr.Dataset) -> float:
-    """A run's own clock: simulation, updates, evaluation and the rest, in minutes (one thread: its CPU time)."""
-    return sum(float(v) for k, v in log.attrs.items() if k.startswith("seconds_")) / 60
 
 
 def screening_table(logs: Mapping[str, Mapping[int, xr.Dataset]], confidence: float = 0.95,

@@ -125,3 +125,57 @@ def table_markdown(table, picked: str | None = None) -> str:
         lines.append([name, int(overall["seeds"]), cell(overall, variant == picked), p,
                       *(cell(by.loc[s]) for s in sizes)])
     return markdown.table(["variant", "seeds", "all three sizes", "P(> recipe)", *(f"{s} µm" for s in sizes)], lines)
+
+
+def _pct(value: float) -> str:
+    return f"{100 * value:.1f} %"
+
+
+def seeds_markdown(logs: Mapping[str, Mapping[int, xr.Dataset]], steps=SCREEN_STEPS) -> str:
+    """The universal page's table of each screened run and seed: its own clock, then its scores over the three
+    sizes and at each (:func:`seed_scores`).
+
+    Args:
+        logs: variant -> seed -> its training log (the recipe, :data:`RECIPE`, cut at the window: no clock).
+        steps: the evaluations scored.
+
+    Returns:
+        the Markdown table.
+    """
+    from ..training.jobs import run_minutes
+
+    lines = []
+    for variant, seeds in logs.items():
+        for seed, log in seeds.items():
+            scores = seed_scores(log, steps)
+            name = f"`{variant}`" + (" (the recipe, cut at the window)" if variant == RECIPE and seed == min(seeds)
+                                     else "")
+            clock = "–" if variant == RECIPE else f"{run_minutes(log):.1f} min"
+            lines.append([name, seed, clock, *(_pct(v) for v in scores.values())])
+    sizes = [k for k in seed_scores(next(iter(next(iter(logs.values())).values())), steps) if k != "all"]
+    return markdown.table(["run", "seed", "its own clock", "all three sizes", *(f"{s} µm" for s in sizes)], lines)
+
+
+def full_budget_markdown(seeds: Mapping[int, xr.Dataset]) -> str:
+    """The universal page's table of the pick's full-budget seeds: the clock, the best evaluation over the three
+    sizes, its step, each size's success there, and the score of the last four evaluations (:data:`FULL_STEPS`).
+
+    Args:
+        seeds: seed -> its training log.
+
+    Returns:
+        the Markdown table.
+    """
+    from ..training.jobs import run_minutes
+
+    lines = []
+    for seed, log in seeds.items():
+        at = list(log.eval_step.values).index(int(log.attrs["best_step"]))
+        lines.append([seed, f"{run_minutes(log):.1f} min", _pct(float(log.attrs["best_success"])),
+                      f"{int(log.attrs['best_step']):,} steps".replace(",", " "),
+                      *(_pct(float(v)) for v in log.eval_success_by_radius.values[at]),
+                      _pct(seed_scores(log, FULL_STEPS)["all"])])
+    radii = next(iter(seeds.values())).eval_radius_um.values
+    return markdown.table(["seed", "its own clock", "best evaluation (three sizes)", "at",
+                           *(f"{r:g} µm" for r in radii), "its last four (112 500–120 000)"], lines)
+

@@ -106,3 +106,16 @@ def shipped_logs(study: str | Path, variants) -> dict[str, dict[int, xr.Dataset]
                 logs[variant][int(folder.name.removeprefix("seed"))] = load_netcdf(path)
     return logs
 
+
+def run_minutes(log: xr.Dataset) -> float:
+    """A training job's own clock: simulation, updates, evaluation and the rest, in minutes (one thread: its CPU
+    time).
+
+    Args:
+        log: its training log (or the shipped per-episode part).
+
+    Returns:
+        minutes.
+    """
+    return sum(float(v) for k, v in log.attrs.items() if k.startswith("seconds_")) / 60
+
