@@ -136,11 +136,11 @@ def test_every_bound_number_of_the_results_pages_is_what_its_file_gives():
 
 def test_the_pending_numbers_only_shrink():
     """Quotes that no committed file gives yet (a dataset not committed, a sum, an estimate) are listed as pending;
-    the list started at 186 and may only shrink: a new number comes with its source."""
+    the list started at 181 and may only shrink: a new number comes with its source."""
     import json
 
     ledger = json.loads((DOCS / "results" / "numbers.json").read_text())
-    assert sum(map(len, ledger["pending"].values())) <= 186
+    assert sum(map(len, ledger["pending"].values())) <= 181
 
 
 def _tiny_repo(tmp_path, value="0.875"):
@@ -177,5 +177,7 @@ def test_quotes_skip_code_links_and_generated_blocks_and_read_spaced_thousands()
     from bubblerep.bookkeeping.page_numbers import quotes
 
     text = ("`0.5 s` [a](b/1.5.md) <!-- t: begin -->| 2.5 % |<!-- t: end --> 120 000 steps, 0.065 ms, "
-            "Fig. 7, 3 seeds, 1.55 ×")
-    assert [(q.digits, q.unit) for q in quotes(text)] == [("120000", "steps"), ("0.065", "ms"), ("1.55", "×")]
+            "Fig. 7, Section 3.1, 3 seeds, 1.55 ×, 29.4\nminutes")
+    assert [(q.text, q.digits, q.unit) for q in quotes(text)] == [
+        ("120 000 steps", "120000", "steps"), ("0.065 ms", "0.065", "ms"), ("1.55 ×", "1.55", "×"),
+        ("29.4 minutes", "29.4", "minutes")]

@@ -79,10 +79,12 @@ def quotes(page_text: str) -> list[Quote]:
     out = []
     for match in QUOTE.finditer(text):
         digits, unit = re.sub(r"[ \u2009\u202f]", "", match.group(1)), match.group(2) or ""
-        if "." not in digits and not unit:
-            continue
+        if "." not in digits and not unit or re.search(r"(Section|Sec\.|Table|Fig\.|Figs\.|Eq\.)\s*$",
+                                                         text[max(0, match.start() - 12):match.start()]):
+            continue  # a count, a size, a year; a section's, table's or figure's number
         before = " ".join(text[max(0, match.start() - 120):match.start()].split())[-40:]
-        out.append(Quote(match.group(0), digits, unit, before, text.count("\n", 0, match.start()) + 1))
+        out.append(Quote(" ".join(match.group(0).split()), digits, unit, before,
+                         text.count("\n", 0, match.start()) + 1))
     return out
 
 
@@ -177,8 +179,13 @@ def shows(quote: Quote, value: float, scale: float) -> bool:
     return f"{abs(value) * scale:.{decimals}f}" == quote.digits
 
 
+# how a file's value may be shown with a unit: a fraction as a percentage, seconds as ms, minutes or hours
+SCALES = {"%": (1.0, 100.0), "ms": (1.0, 1000.0), "min": (1.0, 1 / 60), "minutes": (1.0, 1 / 60),
+          "core-minutes": (1.0, 1 / 60), "h": (1.0, 1 / 3600)}
+
+
 def _scales(quote: Quote) -> tuple[float, ...]:
-    return (1.0, 100.0) if quote.unit == "%" else (1.0,)
+    return SCALES.get(quote.unit, (1.0,))
 
 
 class Sources:
