@@ -277,6 +277,7 @@ agents:                          # which agent controls best (docs/results/agent
     relu3:       {agent: {hidden_layers: [256, 256, 256], activation: relu}}  # the five-seed study's best learner
     envs16:      {training: {num_envs: 16}}                                 # the authors' layout
     budget_120k: {training: {total_env_steps: 120000}}                      # short of data, or of method?
+    demos:       {training: {demonstrations: direct_search}}  # the buffer starts with the search's 256 episodes
     # Stable-Baselines3 (the sb3 extra): the recipe's network, learning rate, gamma and batch
     ppo:         {agent: {algorithm: ppo}, training: {num_envs: 16, total_env_steps: 120000}}  # the paper's outlook
     sac:         {agent: {algorithm: sac}}                                  # entropy-regularised, stochastic actor

@@ -212,7 +212,7 @@ def test_every_target_under_the_quick_config_trains_at_the_quick_size():
     assert proc.returncode == 0, proc.stderr[-2000:]
     trains = [line for line in proc.stdout.splitlines() if " -m bubblerep train " in line]
     assert len(trains) > 20, len(trains)  # the sweep, the ablation, the statistics' seeds, the randomised runs
-    steps = [json.loads(re.search(r"--config-json '(.*?)' --log-out", line).group(1))["training"]["total_env_steps"]
+    steps = [json.loads(re.search(r"--config-json '([^']*)'", line).group(1))["training"]["total_env_steps"]
              for line in trains]
     assert max(steps) <= 2000, sorted(steps)[-5:]
 

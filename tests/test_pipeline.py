@@ -202,7 +202,7 @@ def test_the_agents_study_trains_each_sb3_algorithm_and_scores_it_against_the_re
 
     root = workdir / "results" / "tiny" / "agents"
     table = pd.read_csv(root / "screening.csv")
-    assert table["variant"].tolist() == ["recipe", "ppo", "sac", "rppo", "sb3_ddpg"]
+    assert table["variant"].tolist() == ["recipe", "ppo", "rppo", "sac", "sb3_ddpg"]  # the config as written (sorted)
     assert (table["seeds"] == [5, 1, 1, 1, 1]).all() and table["p_above_recipe"][1:].between(0, 1).all()
     for run in ("ppo", "sac", "rppo", "sb3_ddpg"):
         log = load_netcdf(root / run / "seed1" / "log.nc")

@@ -51,9 +51,42 @@ def study_files(study, name, runs=None):
 JOB_DIR = job_dir(f"{RESULTS}/{{study}}", "{run}", "{seed}").as_posix()
 
 
+def demonstrations_input(w):
+    """A job's demonstrations (its run's, one file for every seed), where its config asks for them."""
+    job = STUDIES[w.study].run_config(results_only(config), w.run, int(w.seed))
+    if job.get("training", {}).get("demonstrations", "none") == "none":
+        return []
+    return [f"{RESULTS}/{w.study}/{w.run}/demonstrations.nc"]
+
+
+rule demonstrations:
+    message:
+        "The direct search's demonstrations for {wildcards.study}/{wildcards.run}"
+    output:
+        f"{RESULTS}/{{study}}/{{run}}/demonstrations.nc",
+    log:
+        logs("{study}/{run}/demonstrations"),
+    benchmark:
+        benchmarks("{study}/{run}/demonstrations")
+    wildcard_constraints:
+        study="|".join(STUDIES),
+    threads: 2
+    resources:
+        mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"] * 4,
+    params:
+        # the run's own physics, env and demonstration keys (its first seed's config: they do not depend on the seed)
+        config=lambda w: run_config(w.study, w.run, STUDIES[w.study].seeds_of(w.run)[0]),
+        source=stage_source("training", "experiments.training.demonstrations", "controllers"),
+    shell:
+        "{BUBBLEREP} demonstrations --config-json {params.config:q} --threads {threads} --out {output} > {log} 2>&1"
+
+
 rule train:
     message:
         "Training {wildcards.study}/{wildcards.run}, seed {wildcards.seed} (resumes from its checkpoint)"
+    input:
+        demonstrations=demonstrations_input,
     output:
         log=f"{JOB_DIR}/log.nc",
         policy=f"{JOB_DIR}/policy.pt",
@@ -73,8 +106,10 @@ rule train:
         config=lambda w: run_config(w.study, w.run, w.seed),
         source=stage_source("training", "agents.train", "agents.sb3_train", "agents.policy", "envs.vector_env"),
         checkpoint=lambda w: f"{job_dir(f'{RESULTS}/{w.study}', w.run, w.seed).as_posix()}/checkpoint.pt",
+        demonstrations=lambda w, input: f"--demonstrations {input.demonstrations}" if input.demonstrations else "",
     shell:
-        "{BUBBLEREP} train --config-json {params.config:q} --log-out {output.log} --policy-out {output.policy} "
+        "{BUBBLEREP} train --config-json {params.config:q} {params.demonstrations} --log-out {output.log} "
+        "--policy-out {output.policy} "
         "--checkpoint {params.checkpoint} --checkpoint-every {CHECKPOINT_EVERY} --resume-if-exists "
         "--threads {threads} > {log} 2>&1"
 

@@ -580,9 +580,28 @@ properties:
         description: 'empty: evaluate on the training env; else the eval grid at each of these exact R0
           (the other randomisation kept), logged per radius, the policy selected on their pooled pairs
           um'
-      policy_selection:
+      demonstrations:
         type: string
         enum: &id010
+        - none
+        - direct_search
+        default: none
+        description: 'direct_search: the replay buffer starts with the direct search''s transitions (bubblerep
+          demonstrations; the in-house trainer only), not counted as environment steps'
+      demonstration_episodes:
+        type: integer
+        minimum: 1
+        default: 256
+        description: 'with demonstrations: the direct search''s episodes from uniform random (x0, x_T)
+          pairs (about 3 transitions each)'
+      demonstration_seed:
+        type: integer
+        minimum: 0
+        default: 0
+        description: 'with demonstrations: the draws of their (x0, x_T) pairs'
+      policy_selection:
+        type: string
+        enum: &id011
         - last
         - best
         default: last
@@ -881,7 +900,7 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: &id011
+        additionalProperties: &id012
           type: object
           additionalProperties: false
           properties:
@@ -1144,9 +1163,24 @@ properties:
                   description: 'empty: evaluate on the training env; else the eval grid at each of these
                     exact R0 (the other randomisation kept), logged per radius, the policy selected on
                     their pooled pairs um'
-                policy_selection:
+                demonstrations:
                   type: string
                   enum: *id010
+                  description: 'direct_search: the replay buffer starts with the direct search''s transitions
+                    (bubblerep demonstrations; the in-house trainer only), not counted as environment
+                    steps'
+                demonstration_episodes:
+                  type: integer
+                  minimum: 1
+                  description: 'with demonstrations: the direct search''s episodes from uniform random
+                    (x0, x_T) pairs (about 3 transitions each)'
+                demonstration_seed:
+                  type: integer
+                  minimum: 0
+                  description: 'with demonstrations: the draws of their (x0, x_T) pairs'
+                policy_selection:
+                  type: string
+                  enum: *id011
                   description: 'the exported policy: the last, or the best on the eval grid (highest success,
                     then fewest steps)'
             seeds:
@@ -1183,7 +1217,7 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: *id011
+        additionalProperties: *id012
         description: 'run name -> overrides (and its own seeds); default: the paper''s eight networks,
           one seed each'
       seeds:
@@ -1224,7 +1258,7 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: *id011
+        additionalProperties: *id012
         description: 'run name -> overrides (and its own seeds); default: the robust policy''s run'
       seeds:
         type: array
@@ -1358,7 +1392,7 @@ properties:
     properties:
       runs:
         type: object
-        additionalProperties: *id011
+        additionalProperties: *id012
         description: variant name -> overrides (and its own seeds)
       seeds:
         type: array

@@ -269,6 +269,8 @@ def train_sb3(env, agent: DDPGSettings, settings: TrainingSettings, *, checkpoin
                              "(bubblerep.agents.train)")
     if env.num_envs != settings.num_envs:
         raise ParameterError(f"the env has {env.num_envs} environments, training.num_envs = {settings.num_envs}")
+    if settings.demonstrations != "none":
+        raise ParameterError("training.demonstrations is the in-house trainer's (agent.algorithm ddpg or td3)")
     torch.set_num_threads(settings.torch_threads)
     device = resolve_device(settings.device)
     vec = BubbleSB3VecEnv(env)

@@ -76,6 +76,13 @@ class TrainingSettings(Section):
                                                    "each of these exact R0 (the other randomisation kept), "
                                                    "logged per radius, the policy selected on their pooled pairs",
                                                may_be_empty=True)
+    demonstrations: str = choice("none", ("none", "direct_search"),
+                                 doc="direct_search: the replay buffer starts with the direct search's transitions "
+                                     "(bubblerep demonstrations; the in-house trainer only), not counted as "
+                                     "environment steps")
+    demonstration_episodes: int = bounded(256, 1, doc="with demonstrations: the direct search's episodes from "
+                                                     "uniform random (x0, x_T) pairs (about 3 transitions each)")
+    demonstration_seed: int = bounded(0, 0, doc="with demonstrations: the draws of their (x0, x_T) pairs")
     policy_selection: str = choice("last", ("last", "best"),
                                    doc="the exported policy: the last, or the best on the eval grid "
                                        "(highest success, then fewest steps)")

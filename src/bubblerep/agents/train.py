@@ -359,7 +359,7 @@ def _show(bar, state: LoopState, n: int) -> None:
 
 
 def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, checkpoint: str | Path | None = None,
-          resume: str | Path | None = None, progress: bool = True) -> TrainResult:
+          resume: str | Path | None = None, progress: bool = True, demonstrations=None) -> TrainResult:
     """Train DDPG on ``env`` for ``settings.total_env_steps`` environment steps.
 
     Args:
@@ -369,9 +369,16 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
         checkpoint: write the whole state here every ``checkpoint_every_env_steps`` and at the end.
         resume: continue from this checkpoint.
         progress: draw a progress bar.
+        demonstrations: with ``training.demonstrations: direct_search``, the transitions stored in the replay
+            buffer before the first step: (obs, actions in bar, rewards, next_obs, terminated, success), one row
+            each (:func:`bubblerep.experiments.training.demonstrations.transitions`); a resumed run has them in its
+            checkpoint's buffer.
 
     Returns:
         the agent, its buffer, the training log (:func:`log_dataset`) and the best evaluation's actor.
+
+    Raises:
+        ParameterError: an env of another size, or demonstrations asked for and not given (or the reverse).
     """
     n = env.num_envs
     if n != settings.num_envs:
@@ -385,6 +392,7 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
     buffer = ReplayBuffer(agent_settings.buffer_size, obs_dim, low.size)
     rng = np.random.default_rng(settings.seed)  # exploration, random actions, replay sampling
     if resume is None:
+        _prefill(buffer, agent, settings, demonstrations)
         env.action_space.seed(settings.seed)
         state = LoopState.start(env.reset(seed=settings.seed)[0])
         state.log.eval_radii_um = tuple(settings.eval_radii_um)
@@ -429,6 +437,17 @@ def train(env, agent_settings: DDPGSettings, settings: TrainingSettings, *, chec
     if state.best is not None:
         result.log.attrs.update({f"best_{k}": v for k, v in state.best.items()})
     return result
+
+
+def _prefill(buffer: ReplayBuffer, agent: DDPG, settings: TrainingSettings, demonstrations) -> None:
+    """Store the demonstrations (``training.demonstrations``) in the fresh buffer, as the agent stores a step."""
+    if (settings.demonstrations != "none") != (demonstrations is not None):
+        raise ParameterError(f"training.demonstrations = {settings.demonstrations!r}, and demonstrations were "
+                             f"{'not ' if demonstrations is None else ''}given (bubblerep train --demonstrations)")
+    if demonstrations is not None:
+        obs, actions, rewards, next_obs, terminated, success = demonstrations
+        stored, absorbing = agent.stored_transition(rewards, terminated, success)
+        buffer.add(obs, actions, stored, next_obs, absorbing)
 
 
 def _restore(saved: Checkpoint, agent: DDPG, buffer: ReplayBuffer, rng: np.random.Generator, env) -> LoopState:

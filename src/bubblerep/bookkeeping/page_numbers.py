@@ -166,11 +166,18 @@ def cited_files(page_text: str, page: Path, root: Path) -> list[Path]:
             files = [path] if path.is_file() else [f for f in sorted(path.rglob("*")) if f.suffix != ".nc"]
             for file in files:
                 relative = file.relative_to(root.resolve())
-                # a results page is not a source (its quotes are what is checked); another page's table is
-                if file.is_file() and file.suffix in DATA_SUFFIXES and relative.parent != RESULTS:
+                if file.is_file() and file.suffix in DATA_SUFFIXES and _is_table(relative):
                     found[relative] = None
             break
     return list(found)
+
+
+def _is_table(path: Path) -> bool:
+    """Whether a cited file holds data: a CSV, JSON, YAML or NetCDF file, or a generated Markdown table (in a
+    folder under docs/, not a page of the site, whose numbers move whenever its prose is edited)."""
+    if path.suffix != ".md":
+        return True
+    return len(path.parts) > 2 and path.parts[0] == "docs" and path.parent != RESULTS
 
 
 def shows(quote: Quote, value: float, scale: float) -> bool:

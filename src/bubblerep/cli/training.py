@@ -43,9 +43,15 @@ def _train(args: argparse.Namespace) -> int:
         if Path(args.checkpoint).is_file():
             resume = args.checkpoint
             print(f"resuming from {resume}")
+    extra = {}
+    if args.demonstrations:
+        from ..experiments.training.demonstrations import transitions
+        from ..io import load_netcdf
+
+        extra["demonstrations"] = transitions(load_netcdf(args.demonstrations))
     start = time.perf_counter()
     result = train(env, cfg.agent, training, checkpoint=args.checkpoint, resume=resume,
-                   progress=not args.no_progress)
+                   progress=not args.no_progress, **extra)
     log = result.log
     print(f"{training.total_env_steps} environment steps in {time.perf_counter() - start:.1f} s; "
           f"{log.sizes['episode']} episodes, {int(log.failures[-1]) if log.sizes['step'] else 0} failed simulations")
@@ -77,6 +83,33 @@ def _write_trained_policy(path, result, cfg, raw, training, output: str) -> None
                            action_low=low.numpy(), action_high=high.numpy(),
                            state_dict=result.export_state(selection), metadata=meta, output=output)
     print(f"wrote {written} ({selection} policy)")
+
+
+def _demonstrations(args: argparse.Namespace) -> int:
+    from ..experiments.training.demonstrations import demonstrations
+
+    raw, cfg = load_config(args)
+    ds = demonstrations(cfg.system, cfg.solver, env_settings(cfg, args.threads), cfg.training.demonstration_episodes,
+                        cfg.evaluation.search_candidates, cfg.training.demonstration_seed, threads=args.threads)
+    print(f"{ds.sizes['transition']} transitions from {ds.attrs['episodes']} episodes "
+          f"({ds.attrs['successes']} reached) in {ds.attrs['seconds']:.1f} s")
+    print(f"wrote {write_dataset(ds, args.out, 'Demonstrations of the direct search', raw)}")
+    return 0
+
+
+def _register_demonstrations(stages) -> None:
+    demos = stages.add_parser(
+        "demonstrations", help="the direct search's transitions, to start a replay buffer with",
+        description="Plays the direct search (evaluation.search_candidates per amplitude, one step ahead from the "
+                    "true state) from training.demonstration_episodes uniform random (x0, x_T) pairs of the window, "
+                    "from rest, until each reaches its target or the episode's limit; writes every step as a "
+                    "transition (observation, action, reward, next observation, terminated, success) with its "
+                    "cost in seconds, for training.demonstrations: direct_search.",
+        epilog="example: bubblerep demonstrations --config config/config.yaml --threads 2 --out demos.nc")
+    add_config_args(demos)
+    demos.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
+    demos.add_argument("--out", required=True, metavar="FILE.nc")
+    demos.set_defaults(func=_demonstrations)
 
 
 def _policy_act(args: argparse.Namespace) -> int:
@@ -202,9 +235,10 @@ def _policy_actions(stages):
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     tr = stages.add_parser(
-        "train", help="train DDPG on the position-control environment",
-        description="Train DDPG (sections agent, training, env) on the batched environment; writes the "
-                    "training log (NetCDF) and, with --policy-out, the trained actor.",
+        "train", help="train an agent (DDPG, TD3, or SB3's PPO, SAC, TD3, RecurrentPPO) on the control problem",
+        description="Train agent.algorithm (sections agent, training, env) on the batched environment: DDPG or "
+                    "TD3 in-house, or with the sb3 extra Stable-Baselines3's sb3_td3, sac, ppo, recurrent_ppo; "
+                    "writes the training log (NetCDF) and, with --policy-out, the trained actor.",
         epilog="example: bubblerep train --config config/quick.yaml --total-env-steps 2000 --log-out log.nc "
                "--policy-out policy.pt")
     add_config_args(tr)
@@ -216,12 +250,16 @@ def register(stages) -> None:
     tr.add_argument("--checkpoint-every", type=int, metavar="N",
                     help="override training.checkpoint_every_env_steps (0: only at the end)")
     tr.add_argument("--threads", type=int, metavar="N", help="numba threads of the batched env (env.threads)")
+    tr.add_argument("--demonstrations", metavar="FILE.nc",
+                    help="the direct search's transitions (bubblerep demonstrations), for "
+                         "training.demonstrations: direct_search")
     resume = tr.add_mutually_exclusive_group()
     resume.add_argument("--resume", metavar="FILE.pt", help="continue from this checkpoint")
     resume.add_argument("--resume-if-exists", action="store_true",
                         help="continue from --checkpoint if that file exists (a restarted pipeline job)")
     tr.add_argument("--no-progress", action="store_true", help="no progress bar")
     tr.set_defaults(func=_train)
+    _register_demonstrations(stages)
 
     pol_stages = _policy_actions(stages)
     act = pol_stages.add_parser("act", help="print the action for one observation",
