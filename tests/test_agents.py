@@ -56,11 +56,42 @@ def test_the_command_scores_shipped_seeds_and_keeps_only_the_screenings():
                            f"relu3={SEEDS / 'relu_256_256_256'}", "--seeds", "1", "2"],
                           capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
-    rows = [line for line in proc.stdout.splitlines() if line.startswith("| `")]
-    assert len(rows) == 3 and "| 5 |" in rows[0] and all("| 2 |" in row for row in rows[1:])
+    import re
+
+    first, runs = [part for part in re.split(r"\n\s*\n", proc.stdout) if part.strip()][1:3]  # variants', runs'
+    runs = runs.strip()
+    rows = [line for line in first.splitlines() if line.startswith("| `")]
+    assert len(rows) == 3 and len(runs.splitlines()) == 2 + 5 + 2 + 2  # header, the recipe's 5, 2 + 2
+    assert "| 5 |" in rows[0] and all("| 2 |" in row for row in rows[1:])
     same = [rows[k].replace("**", "").split("|")[3:6] for k in (1, 2)]
     assert same[0] == same[1]  # the same seeds' M, mean and worst under either name
     missing = subprocess.run([sys.executable, "-m", "bubblerep", "agents", "screening", "--study", str(SEEDS),
                               "--recipe", str(SEEDS / "tanh_256_256"), "--variants", "nothing_here"],
                              capture_output=True, text=True, cwd=ROOT)
     assert missing.returncode == 2 and "no finished seed of nothing_here" in missing.stderr
+
+
+def test_the_agents_page_shows_the_screening_of_the_shipped_runs():
+    """The results of docs/results/agents.md are the command's output on the shipped runs (the page names it)."""
+    page = (ROOT / "docs" / "results" / "agents.md").read_text()
+    block = page.split("<!-- agents-screening: begin -->\n", 1)[1].split("<!-- agents-screening: end -->", 1)[0]
+    proc = subprocess.run([sys.executable, "-m", "bubblerep", "agents", "screening", "--study", "docs/agents/runs",
+                           "--recipe", "docs/sweep/seeds/tanh_256_256", "--variants",
+                           "relu3=docs/sweep/seeds/relu_256_256_256", "budget_120k", "--seeds", "1", "2",
+                           "--not-candidates", "sb3_ddpg", "--config", "config/config.yaml"],
+                          capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    assert block.strip() == proc.stdout.split("\n", 2)[2].strip()
+
+
+def test_relu3s_screening_seeds_are_the_five_seed_studys_jobs():
+    """The page scores relu3 by the five-seed study's relu_256_256_256 seeds 1-2: the same resolved job config."""
+    from bubblerep.config import read_config, validate_config
+    from bubblerep.experiments.training.runs import resolved_job_config
+    from bubblerep.io import load_netcdf
+
+    raw = read_config(ROOT / "config" / "config.yaml")
+    study = validate_config(raw).agents
+    for seed in (1, 2):
+        shipped = json.loads(load_netcdf(SEEDS / "relu_256_256_256" / f"seed{seed}" / "episodes.nc").attrs["config"])
+        assert resolved_job_config(shipped) == resolved_job_config(study.run_config(raw, "relu3", seed))

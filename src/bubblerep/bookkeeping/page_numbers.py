@@ -174,10 +174,11 @@ def cited_files(page_text: str, page: Path, root: Path) -> list[Path]:
 
 def _is_table(path: Path) -> bool:
     """Whether a cited file holds data: a CSV, JSON, YAML or NetCDF file, or a generated Markdown table (in a
-    folder under docs/, not a page of the site, whose numbers move whenever its prose is edited)."""
-    if path.suffix != ".md":
-        return True
-    return len(path.parts) > 2 and path.parts[0] == "docs" and path.parent != RESULTS
+    folder under docs/, not a page of the site, whose numbers move whenever its prose is edited); nothing under
+    docs/results/ (the pages and this ledger)."""
+    if path.parent == RESULTS:
+        return False
+    return path.suffix != ".md" or (len(path.parts) > 2 and path.parts[0] == "docs")
 
 
 def shows(quote: Quote, value: float, scale: float) -> bool:

@@ -30,7 +30,7 @@ def _screening(args: argparse.Namespace) -> int:
     stats = cfg.sweep_statistics
     table = screening.screening_table(logs, stats.confidence, stats.bootstrap_resamples, stats.bootstrap_seed)
     picked = screening.pick_variant(table, args.not_candidates or ())
-    text = screening.table_markdown(table, picked)
+    text = screening.table_markdown(table, picked) + "\n\n" + screening.runs_markdown(logs)
     if args.csv:
         write_text(args.csv, table.to_csv(index=False, float_format="%.6g"))
     if args.markdown:

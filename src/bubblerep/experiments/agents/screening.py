@@ -124,3 +124,26 @@ def table_markdown(table, picked: str | None = None) -> str:
                       f"[{row['low']:.2f}, {row['high']:.2f}]", f"{row['worst']:.2f}", p, f"{row['minutes']:.1f}"])
     return markdown.table(["variant", "seeds", "M per seed (seed:M)", "mean M [95 %]", "worst seed", "P(> recipe)",
                            "minutes a run"], lines)
+
+
+def runs_markdown(logs: Mapping[str, Mapping[int, xr.Dataset]]) -> str:
+    """The agents page's table of every run: its best evaluation during training (step, success, mean actions over
+    the reached pairs), M, its own clock, the machine and the commit it trained on.
+
+    Args:
+        logs: variant -> seed -> its training log.
+
+    Returns:
+        the Markdown table.
+    """
+    lines = []
+    for variant, seeds in logs.items():
+        for seed, log in seeds.items():
+            attrs = log.attrs
+            lines.append([f"`{variant}`", seed, f"{int(attrs['best_step']):,}".replace(",", " "),
+                          f"{100 * float(attrs['best_success']):.1f} %", f"{float(attrs['best_mean_steps']):.2f}",
+                          f"{seed_measure(log):.2f}", f"{run_minutes(log):.1f} min", attrs.get("trained_on", "–"),
+                          f"`{str(attrs.get('git_commit', ''))[:7]}`"])
+    return markdown.table(["variant", "seed", "best evaluation at", "success", "mean actions", "M", "its own clock",
+                           "trained on", "commit"], lines)
+
