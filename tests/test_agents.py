@@ -95,3 +95,15 @@ def test_relu3s_screening_seeds_are_the_five_seed_studys_jobs():
     for seed in (1, 2):
         shipped = json.loads(load_netcdf(SEEDS / "relu_256_256_256" / f"seed{seed}" / "episodes.nc").attrs["config"])
         assert resolved_job_config(shipped) == resolved_job_config(study.run_config(raw, "relu3", seed))
+
+
+def test_the_figure_draws_every_variant_over_steps_and_clock():
+    from bubblerep.experiments.training.jobs import shipped_logs
+    from bubblerep.plots.agents import measure_curve, plot
+
+    logs = {RECIPE: shipped_logs(SEEDS, ["tanh_256_256"])["tanh_256_256"]}
+    steps, m = measure_curve(logs[RECIPE][1])
+    assert m[-1] == pytest.approx(seed_measure(logs[RECIPE][1])) and steps[-1] == 60_000  # seed 1's best: the last
+    fig = plot(logs)
+    by_steps, by_clock = fig.axes[:2]
+    assert len(by_clock.lines) == 2 * 5 and by_steps.get_xlabel() == "environment steps"

@@ -15,6 +15,7 @@ rule agents:
     output:
         csv=f"{RESULTS}/agents/screening.csv",
         markdown=f"{RESULTS}/agents/screening.md",
+        figure=figure_outputs("agents", "agents", "Agents"),
     log:
         logs("agents/screening"),
     benchmark:
@@ -24,12 +25,13 @@ rule agents:
         mem_mb=MEM_MB["small"],
         runtime=RUNTIME_MIN["small"],
     params:
-        config=stage_config("sweep_statistics"),
-        source=stage_source("agents", "experiments.agents.screening"),
+        config=stage_config("sweep_statistics", "figures"),
+        source=stage_source("agents", "experiments.agents.screening", "plots.agents"),
+        stem=lambda wildcards, output: figure_stem(wildcards, output.figure),
         variants=" ".join(AGENTS.runs),
         seeds=" ".join(map(str, AGENTS.seeds)),
         not_candidates=f"--not-candidates {AGENTS.cross_check}" if AGENTS.cross_check else "",
     shell:
-        "{BUBBLEREP} agents screening --study {RESULTS}/agents --recipe {RECIPE_SEEDS:q} --variants {params.variants} "
-        "--seeds {params.seeds} {params.not_candidates} --config-json {params.config:q} --csv {output.csv} --markdown {output.markdown} "
-        "> {log} 2>&1"
+        "{BUBBLEREP} agents screening --study {RESULTS}/agents --recipe {RECIPE_SEEDS:q} "
+        "--variants {params.variants} --seeds {params.seeds} {params.not_candidates} --config-json {params.config:q} "
+        "--csv {output.csv} --markdown {output.markdown} --figure {params.stem} > {log} 2>&1"

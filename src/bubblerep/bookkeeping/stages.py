@@ -54,7 +54,7 @@ STAGES = (
           ("experiments.robustness.perturbed", "experiments.robustness.radius_study", "agents.policy"),
           ("plots.robustness", "plots.universal", "plots.universal_velocity", "plots.universal_budget")),
     Stage("agents", "the agents study: the variants of the recipe screened against it, the plan's pick",
-          ("experiments.agents.screening",), ()),
+          ("experiments.agents.screening",), ("plots.agents",)),
     Stage("report", "the claims table: every claim of the paper against ours",
           ("experiments.report.claims",), ()),
     Stage("publish", "a finished run into docs/ and models/, with its manifest", (), ()),

@@ -35,6 +35,12 @@ def _screening(args: argparse.Namespace) -> int:
         write_text(args.csv, table.to_csv(index=False, float_format="%.6g"))
     if args.markdown:
         write_text(args.markdown, text + "\n")
+    if args.figure:
+        from ..plots.agents import plot
+        from ..plots.style import save_figure
+
+        for path in save_figure(plot(logs), args.figure, dpi=cfg.figures.dpi):
+            print(f"wrote {path}")
     print(f"The screening; the plan's pick: {picked or 'none above the recipe (train the recipe longer)'}\n")
     print(text)
     return 0
@@ -68,4 +74,5 @@ def register(stages) -> None:
     add_config_args(screen)
     screen.add_argument("--csv", type=Path, metavar="FILE.csv", help="the table's numbers")
     screen.add_argument("--markdown", type=Path, metavar="FILE.md", help="the page's table")
+    screen.add_argument("--figure", metavar="STEM", help="the figure (STEM.png, STEM.pdf): M over steps and clock")
     screen.set_defaults(func=_screening)
