@@ -107,3 +107,45 @@ def test_the_figure_draws_every_variant_over_steps_and_clock():
     fig = plot(logs)
     by_steps, by_clock = fig.axes[:2]
     assert len(by_clock.lines) == 2 * 5 and by_steps.get_xlabel() == "environment steps"
+
+
+def test_point_1_of_the_shipped_policy_is_the_velocity_maps():
+    """Fig. 7's point 1 through the goals' path equals the maps stage's committed summary (the paper run): the shipped
+    case-study policy's action from rest at 0.05 and its velocity, to the solver's tolerance."""
+    import csv
+
+    from bubblerep.agents.policy import load_policy
+    from bubblerep.config import read_config, validate_config
+    from bubblerep.experiments.agents.goals import point1_velocity
+
+    cfg = validate_config(read_config(ROOT / "config" / "config.yaml"))
+    with (ROOT / "docs" / "velocity_maps" / "summary.csv").open() as f:
+        row = next(r for r in csv.DictReader(f) if r["point"] == "1")
+    policy = load_policy(ROOT / "models" / "case_study_policy.pt")
+    action, velocity = point1_velocity(policy, cfg.system, cfg.solver, cfg.env, 0.05, 0.25)
+    np.testing.assert_allclose(action, [float(row["agent_pa0_bar"]), float(row["agent_pa1_bar"])], rtol=1e-4,
+                               atol=1e-8)
+    assert velocity == pytest.approx(float(row["agent_velocity"]), rel=1e-4)
+
+
+def test_the_goals_of_a_policy_on_a_tiny_map(tmp_path):
+    from bubblerep.agents.policy import load_policy
+    from bubblerep.config import read_config, validate_config
+    from bubblerep.experiments.agents.goals import goals_markdown, measure_goals
+    from bubblerep.experiments.evaluate.evaluation import make_controller
+    from bubblerep.experiments.evaluate.evaluation_map import evaluation_map
+    from bubblerep.experiments.evaluate.settings import EvaluationSettings
+
+    raw = read_config(ROOT / "config" / "config.yaml")
+    cfg = validate_config(raw)
+    evaluation = EvaluationSettings.from_dict({**cfg.evaluation.to_dict(), "search_candidates": 2,
+                                               "case_ensemble_members": 2, "case_max_steps": 8})
+    search = make_controller("direct_search", cfg.system, cfg.solver, cfg.env, evaluation)
+    search_map = evaluation_map(search, cfg.system, cfg.solver, cfg.env, 2, 3)
+    policy = load_policy(ROOT / "models" / "case_study_policy.pt")
+    goals = measure_goals(policy, cfg.system, cfg.solver, cfg.env, evaluation, search_map, 0.0006365,
+                          grid_points=2, grid_steps=3)
+    assert 0 <= goals.grid_success <= 1 and goals.case_members == 2 and 0 <= goals.case_reached <= 2
+    assert goals.cells_both_reach + goals.cells_search_only <= 4
+    assert goals.point1_over_optimum == pytest.approx(0.00033918 / 0.0006365, rel=1e-3)
+    assert "| shipped |" in goals_markdown({"shipped": goals})

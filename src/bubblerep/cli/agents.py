@@ -46,6 +46,35 @@ def _screening(args: argparse.Namespace) -> int:
     return 0
 
 
+def _goals(args: argparse.Namespace) -> int:
+    import csv
+
+    from ..agents.policy import load_policy
+    from ..experiments.agents.goals import goals_markdown, measure_goals
+    from ..io import load_netcdf, write_text
+    from ..params import ParameterError
+    from .common import env_settings
+
+    _, cfg = load_config(args)
+    with open(args.velocity_summary, newline="") as f:
+        point1 = next(row for row in csv.DictReader(f) if row["point"] == "1")
+    search_map = load_netcdf(args.search_map)
+    rows = {}
+    for spec in args.policy:
+        name, sep, path = spec.partition("=")
+        if not sep:
+            raise ParameterError(f"--policy {spec!r}: expected NAME=FILE.pt")
+        policy = load_policy(path)
+        rows[name] = measure_goals(policy, cfg.system, cfg.solver, policy.observation_settings(env_settings(cfg, None)),
+                                   cfg.evaluation, search_map, float(point1["optimum_velocity"]))
+        print(f"{name}: {rows[name]}")
+    text = goals_markdown(rows)
+    if args.markdown:
+        write_text(args.markdown, text + "\n")
+    print(text)
+    return 0
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     agents = stages.add_parser("agents", help="the agents study: which algorithm and recipe controls best",
@@ -76,3 +105,21 @@ def register(stages) -> None:
     screen.add_argument("--markdown", type=Path, metavar="FILE.md", help="the page's table")
     screen.add_argument("--figure", metavar="STEM", help="the figure (STEM.png, STEM.pdf): M over steps and clock")
     screen.set_defaults(func=_screening)
+    goals = actions.add_parser(
+        "goals", help="the goals' measures of policies: grid, speed against the search, case ensemble, point 1",
+        description="Plays each policy through the portable inference on the 21 x 21 grid (15 steps), on the "
+                    "direct search's own map (--search-map: its cells and step limit; the mean of the policy's steps "
+                    "over the search's on the cells both reach, and the cells only the search reaches), on the case "
+                    "study as an ensemble (evaluation.case_ensemble_members starts, 1e-9 lambda0 apart) and at "
+                    "Fig. 7's point 1 (its action's velocity over the optimum's of --velocity-summary's point 1).",
+        epilog="example: bubblerep agents goals --policy recipe=models/case_study_policy.pt --search-map "
+               "results/paper/evaluate/map_direct_search.nc --velocity-summary docs/velocity_maps/summary.csv "
+               "--config config/config.yaml")
+    goals.add_argument("--policy", required=True, action="append", metavar="NAME=FILE.pt", help="repeatable")
+    goals.add_argument("--search-map", required=True, metavar="FILE.nc", help="the direct search's evaluation map")
+    goals.add_argument("--velocity-summary", required=True, metavar="FILE.csv",
+                       help="the velocity maps' summary (its point 1's optimum velocity)")
+    add_config_args(goals)
+    goals.add_argument("--markdown", type=Path, metavar="FILE.md", help="the page's table")
+    goals.set_defaults(func=_goals)
+
