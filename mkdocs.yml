@@ -67,7 +67,7 @@ nav:
       - Velocity maps: results/velocity-maps.md
       - Robust control: results/robustness.md
       - Universal control: results/universal.md
-      - "Agents study (the plan)": results/agents.md
+      - "Agents study (the plan, its results)": results/agents.md
       - Claims: results/claims.md
       - The paper run and stage times: results/paper-run.md
       - Benchmarks: results/benchmarks.md

@@ -48,7 +48,8 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
                "runs": {"ppo": {"agent": {"algorithm": "ppo", "rollout_steps": 8}},
                         "sac": {"agent": {"algorithm": "sac"}},
                         "rppo": {"agent": {"algorithm": "recurrent_ppo", "rollout_steps": 8}},
-                        "sb3_ddpg": {"agent": {"algorithm": "sb3_td3"}}}},
+                        "sb3_ddpg": {"agent": {"algorithm": "sb3_td3"}},
+                        "demos": {"training": {"demonstrations": "direct_search", "demonstration_episodes": 2}}}},
 }
 TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal", "agents")
 pytestmark = pytest.mark.slow  # every test here runs Snakemake; most need the tiny run (about 3 minutes)
@@ -195,16 +196,19 @@ def test_tiny_ablation_trains_every_run_and_summarises(workdir):
     assert (workdir / "figures" / "tiny" / "learning_ablation.png").stat().st_size > 1000
 
 
-def test_the_agents_study_trains_each_sb3_algorithm_and_scores_it_against_the_recipe(workdir):
+def test_the_agents_study_trains_each_sb3_algorithm_and_the_demonstrations_and_scores_them(workdir):
     import pandas as pd
 
     from bubblerep.agents.policy import PolicyFileError, load_policy
 
     root = workdir / "results" / "tiny" / "agents"
     table = pd.read_csv(root / "screening.csv")
-    assert table["variant"].tolist() == ["recipe", "ppo", "rppo", "sac", "sb3_ddpg"]  # the config as written (sorted)
-    assert (table["seeds"] == [5, 1, 1, 1, 1]).all() and table["p_above_recipe"][1:].between(0, 1).all()
-    for run in ("ppo", "sac", "rppo", "sb3_ddpg"):
+    assert table["variant"].tolist() == ["recipe", "demos", "ppo", "rppo", "sac", "sb3_ddpg"]  # as written (sorted)
+    assert (table["seeds"] == [5, 1, 1, 1, 1, 1]).all() and table["p_above_recipe"][1:].between(0, 1).all()
+    demos = load_netcdf(root / "demos" / "demonstrations.nc")
+    assert demos.attrs["episodes"] == 2 and demos.sizes["transition"] >= 2
+    assert '"demonstrations":"direct_search"' in load_netcdf(root / "demos" / "seed1" / "log.nc").attrs["config"]
+    for run in ("ppo", "sac", "rppo", "sb3_ddpg", "demos"):
         log = load_netcdf(root / run / "seed1" / "log.nc")
         assert log.eval_step.values.tolist() == [32, 64] and log.sizes["episode"] > 0
     assert load_policy(root / "ppo" / "seed1" / "policy.pt").spec["output"] == "clip"

@@ -47,7 +47,8 @@ def plot(logs: Mapping[str, Mapping[int, xr.Dataset]]) -> Figure:
         curves = [measure_curve(log) for log in seeds.values()]
         band(by_steps, curves, color, variant)
         for (steps, m), log in zip(curves, seeds.values()):
-            minutes = steps * run_minutes(log) / float(log.attrs["env_steps"])
+            total = json.loads(log.attrs["config"])["training"]["total_env_steps"]  # a job's log.nc or its shipped part
+            minutes = steps * run_minutes(log) / total
             by_clock.plot(minutes, m, color=color, lw=0.9, alpha=0.8)
             best = np.flatnonzero(steps == int(log.attrs["best_step"]))[:1]
             by_clock.plot(minutes[best], m[best], "o", color=color, ms=4)
