@@ -271,6 +271,8 @@ robustness:                      # robust and universal control (docs "Robustnes
 
 agents:                          # which agent controls best (docs/results/agents.md): snakemake agents (not in all)
   seeds: [1, 2]                  # the screening: two seeds per variant (the recipe: the five-seed study's runs)
+  eval_grid_points: 21           # the goals' grid (snakemake agents_goals): 21 x 21 pairs...
+  eval_max_steps: 15             # ...at most 15 actions each
   runs:                          # each variant one change from the recipe (agent, training above)
     td3:         {agent: {algorithm: td3}}                                  # twin critics, smoothing, delay
     gamma095:    {agent: {gamma: 0.95}}                                     # arriving sooner is worth more
@@ -286,3 +288,4 @@ agents:                          # which agent controls best (docs/results/agent
       agent: {algorithm: sb3_td3}
       seeds: [1, 2, 3]
   cross_check: sb3_ddpg          # not a candidate: P(it > recipe) is P(SB3 > in-house), its interval should hold 0.5
+  chosen: ""                     # the screening's pick (then its seeds: [1, 2, 3, 4, 5]); snakemake agents_goals

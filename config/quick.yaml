@@ -105,3 +105,5 @@ agents:                          # snakemake agents --configfile config/quick.ya
     rppo:        {agent: {algorithm: recurrent_ppo, rollout_steps: 32}, training: {total_env_steps: 1000}}
     sb3_ddpg:    {agent: {algorithm: sb3_td3}, training: {total_env_steps: 1000}}
   cross_check: sb3_ddpg
+  chosen: sac                    # so that snakemake agents_goals runs here too (the paper config's waits for the pick)
+  eval_grid_points: 5

@@ -149,3 +149,14 @@ def test_the_goals_of_a_policy_on_a_tiny_map(tmp_path):
     assert goals.cells_both_reach + goals.cells_search_only <= 4
     assert goals.point1_over_optimum == pytest.approx(0.00033918 / 0.0006365, rel=1e-3)
     assert "| shipped |" in goals_markdown({"shipped": goals})
+
+
+def test_the_chosen_and_the_cross_check_must_be_runs_of_the_study():
+    from bubblerep.experiments.agents.settings import AgentsStudy
+    from bubblerep.params import ParameterError
+
+    runs = {"td3": {"agent": {"algorithm": "td3"}}}
+    assert AgentsStudy.from_config({"runs": runs, "chosen": "td3"}, {}).chosen == "td3"
+    for key in ("chosen", "cross_check"):
+        with pytest.raises(ParameterError, match=f"agents.{key} = 'ppo' is not one of its runs: td3"):
+            AgentsStudy.from_config({"runs": runs, key: "ppo"}, {})

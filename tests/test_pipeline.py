@@ -44,14 +44,14 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
     "robustness": {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [0.05], "amplitude_error_levels": [0.1],
                    "position_noise_levels": [0.002], "noise_seeds": [1], "search_radii_um": [57.0],
                    "wide_radii_um": [70.0], "search_max_steps": 2},
-    "agents": {"seeds": [1], "cross_check": "sb3_ddpg",  # one run of each SB3 algorithm
+    "agents": {"seeds": [1], "cross_check": "sb3_ddpg", "chosen": "sac", "eval_grid_points": 2, "eval_max_steps": 2,
                "runs": {"ppo": {"agent": {"algorithm": "ppo", "rollout_steps": 8}},
                         "sac": {"agent": {"algorithm": "sac"}},
                         "rppo": {"agent": {"algorithm": "recurrent_ppo", "rollout_steps": 8}},
                         "sb3_ddpg": {"agent": {"algorithm": "sb3_td3"}},
                         "demos": {"training": {"demonstrations": "direct_search", "demonstration_episodes": 2}}}},
 }
-TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal", "agents")
+TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal", "agents", "agents_goals")
 pytestmark = pytest.mark.slow  # every test here runs Snakemake; most need the tiny run (about 3 minutes)
 
 
@@ -215,6 +215,14 @@ def test_the_agents_study_trains_each_sb3_algorithm_and_the_demonstrations_and_s
     assert load_policy(root / "sb3_ddpg" / "seed1" / "policy.pt")(np.array([0.2, 0.8, 0.0]) + 0.4).shape == (2,)
     with pytest.raises(PolicyFileError, match="recurrent"):
         load_policy(root / "rppo" / "seed1" / "policy.pt")
+
+
+def test_the_chosen_variants_seeds_meet_the_goals_and_one_is_shipped(workdir):
+    root = workdir / "results" / "tiny" / "agents"
+    rows = [line for line in (root / "goals.md").read_text().splitlines() if line.startswith("| ")][2:]
+    assert [row.split("|")[1].strip() for row in rows] == ["recipe", "sac_seed1"]
+    selection = json.loads((root / "policy.json").read_text())
+    assert selection["seed"] == 1 and load_netcdf(root / "chosen_seeds.nc").sizes["seed"] == 1
 
 
 def test_adding_an_ablation_run_trains_only_that_run(workdir):

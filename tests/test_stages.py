@@ -86,7 +86,7 @@ EDITS = {
     "experiments/maps/settings.py": {"maps", "robustness"},  # the universal velocity figure reads the maps' summary
     "experiments/training/runs.py": {"sweep_statistics", "robustness"},  # run sets; last publish's docstring edit
     "experiments/evaluate/ensemble.py": {"evaluate", "maps", "sweep", "sweep_statistics", "learning", "robustness",
-                                         "report"},
+                                         "agents", "report"},
     "experiments/report/claims.py": {"report"},
     "plots/fig7.py": {"maps", "robustness"},  # the universal velocity figure draws as Fig. 7
     "cli/maps.py": {"maps"},

@@ -1,6 +1,7 @@
 # The agents study (docs/results/agents.md): its variants' training jobs (rule train, study "agents") on the
-# screening's seeds, scored against the paper's recipe by the plan's rule. Target: agents (not in `all`: it is
-# beyond the paper, and its runs are shipped under docs/agents/runs).
+# screening's seeds, scored against the paper's recipe by the plan's rule (target agents); then the chosen
+# variant's (agents.chosen) every seed on the goals and its shipped seed (target agents_goals). Neither is in
+# `all`: the study is beyond the paper, and its runs are shipped under docs/agents/runs.
 
 AGENTS = SETTINGS.agents
 # the recipe's seeds: the five-seed study's shipped tanh_256_256 runs (the plan's baseline, not trained again)
@@ -35,3 +36,74 @@ rule agents:
         "{BUBBLEREP} agents screening --study {RESULTS}/agents --recipe {RECIPE_SEEDS:q} "
         "--variants {params.variants} --seeds {params.seeds} {params.not_candidates} --config-json {params.config:q} "
         "--csv {output.csv} --markdown {output.markdown} --figure {params.stem} > {log} 2>&1"
+
+
+def chosen_jobs(w):
+    """The chosen variant's every seed (log, policy); without agents.chosen, a one-line error (only where asked)."""
+    if not AGENTS.chosen:
+        raise WorkflowError("agents.chosen is not set: the screening's pick names it (snakemake agents, "
+                            "docs/results/agents.md)")
+    return study_files("agents", "log.nc", [AGENTS.chosen]) + study_files("agents", "policy.pt", [AGENTS.chosen])
+
+
+rule agents_policy:
+    message:
+        "The agents study's shipped seed of {AGENTS.chosen}: the seed whose selection ensemble does best"
+    input:
+        chosen_jobs,
+    output:
+        policy=f"{RESULTS}/agents/policy.pt",
+        selection=f"{RESULTS}/agents/policy.json",
+        ensembles=f"{RESULTS}/agents/chosen_seeds.nc",
+    log:
+        logs("agents/policy"),
+    benchmark:
+        benchmarks("agents/policy")
+    threads: stage_threads(2)
+    resources:
+        mem_mb=MEM_MB["evaluate"],
+        runtime=RUNTIME_MIN["evaluate"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation"),
+        source=stage_source("agents", "experiments.evaluate.ensemble", "experiments.sweep.selection"),
+    shell:
+        "{BUBBLEREP} agents select --study {RESULTS}/agents --run {AGENTS.chosen} --config-json {params.config:q} "
+        "--threads {threads} --ensembles {output.ensembles} --out {output.policy} > {log} 2>&1"
+
+
+def goals_policies(w=None):
+    """NAME=FILE of every policy the goals play: the chosen variant's seeds, and the paper's case-study policy."""
+    chosen = {f"{AGENTS.chosen}_seed{seed}": f"{job_dir(f'{RESULTS}/agents', AGENTS.chosen, seed).as_posix()}/policy.pt"
+              for seed in AGENTS.seeds_of(AGENTS.chosen)} if AGENTS.chosen else {}
+    return {"recipe": rules.case_study_policy.output.policy, **chosen}
+
+
+rule agents_goals:
+    message:
+        "The agents study's goals: the chosen variant's every seed and the case-study policy, through the portable "
+        "inference"
+    input:
+        chosen=chosen_jobs,
+        policies=list(goals_policies().values()),
+        search_map=expand(rules.evaluation_map.output, controller="direct_search"),
+        velocity=rules.velocity_summary.output.csv,
+        shipped=rules.agents_policy.output.policy,
+    output:
+        markdown=f"{RESULTS}/agents/goals.md",
+    log:
+        logs("agents/goals"),
+    benchmark:
+        benchmarks("agents/goals")
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["evaluate"],
+        runtime=RUNTIME_MIN["evaluate"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation"),
+        source=stage_source("agents", "experiments.agents.goals"),
+        policies=" ".join(f"--policy {name}={path}" for name, path in goals_policies().items()),
+        grid=f"--grid-points {AGENTS.eval_grid_points} --grid-steps {AGENTS.eval_max_steps}",
+    shell:
+        "{BUBBLEREP} agents goals {params.policies} {params.grid} --search-map {input.search_map} --velocity-summary "
+        "{input.velocity} --config-json {params.config:q} --markdown {output.markdown} > {log} 2>&1"
+

@@ -1414,6 +1414,11 @@ properties:
         minimum: 1
         default: 15
         description: actions per final-grid episode
+      chosen:
+        type: string
+        default: ''
+        description: 'the plan''s pick, once the screening has run ('''' before): its every seed is played
+          on the goals and the seed its selection ensemble picks is shipped'
       cross_check:
         type: string
         default: ''

@@ -53,8 +53,10 @@ STAGES = (
     Stage("robustness", "the policies under perturbations; universal control at each R0",
           ("experiments.robustness.perturbed", "experiments.robustness.radius_study", "agents.policy"),
           ("plots.robustness", "plots.universal", "plots.universal_velocity", "plots.universal_budget")),
-    Stage("agents", "the agents study: the variants of the recipe screened against it, the plan's pick",
-          ("experiments.agents.screening",), ("plots.agents",)),
+    Stage("agents", "the agents study: the variants of the recipe screened against it, the plan's pick, its seeds "
+          "on the goals and its shipped seed",
+          ("experiments.agents.screening", "experiments.agents.goals", "experiments.evaluate.ensemble",
+           "experiments.sweep.selection"), ("plots.agents",)),
     Stage("report", "the claims table: every claim of the paper against ours",
           ("experiments.report.claims",), ()),
     Stage("publish", "a finished run into docs/ and models/, with its manifest", (), ()),

@@ -46,6 +46,30 @@ def _screening(args: argparse.Namespace) -> int:
     return 0
 
 
+def _select(args: argparse.Namespace) -> int:
+    from ..agents.policy import load_policy
+    from ..experiments.evaluate.ensemble import seed_ensembles, summarise
+    from ..experiments.sweep.selection import ensemble_chosen
+    from ..experiments.training.jobs import job_dir, shipped_logs
+    from ..experiments.training.selection import install_policy
+    from ..params import ParameterError
+    from .common import env_settings, write_dataset
+
+    raw, cfg = load_config(args)
+    logs = shipped_logs(args.study, [args.run])[args.run]
+    if not logs:
+        raise ParameterError(f"no finished seed of {args.run} under {args.study}")
+    files = {seed: job_dir(args.study, args.run, seed) / "policy.pt" for seed in logs}
+    ds = seed_ensembles({seed: load_policy(path) for seed, path in files.items()}, cfg.system, cfg.solver,
+                        env_settings(cfg, args.threads), cfg.evaluation)
+    for seed in ds.seed.values:
+        print(f"seed {seed}: selection {summarise(ds.sel(seed=seed).selection_cycles.values).text()}")
+    write_dataset(ds, args.ensembles, f"The agents study's {args.run}: every seed as an ensemble", raw)
+    source, selection = ensemble_chosen(logs, files, args.run, ds)
+    install_policy(source, selection, args.out)
+    return 0
+
+
 def _goals(args: argparse.Namespace) -> int:
     import csv
 
@@ -66,7 +90,8 @@ def _goals(args: argparse.Namespace) -> int:
             raise ParameterError(f"--policy {spec!r}: expected NAME=FILE.pt")
         policy = load_policy(path)
         rows[name] = measure_goals(policy, cfg.system, cfg.solver, policy.observation_settings(env_settings(cfg, None)),
-                                   cfg.evaluation, search_map, float(point1["optimum_velocity"]))
+                                   cfg.evaluation, search_map, float(point1["optimum_velocity"]),
+                                   grid_points=args.grid_points, grid_steps=args.grid_steps)
         print(f"{name}: {rows[name]}")
     text = goals_markdown(rows)
     if args.markdown:
@@ -107,7 +132,8 @@ def register(stages) -> None:
     screen.set_defaults(func=_screening)
     goals = actions.add_parser(
         "goals", help="the goals' measures of policies: grid, speed against the search, case ensemble, point 1",
-        description="Plays each policy through the portable inference on the 21 x 21 grid (15 steps), on the "
+        description="Plays each policy through the portable inference on the N x N grid (--grid-points, "
+                    "--grid-steps; the pipeline: agents.eval_grid_points, eval_max_steps), on the "
                     "direct search's own map (--search-map: its cells and step limit; the mean of the policy's steps "
                     "over the search's on the cells both reach, and the cells only the search reaches), on the case "
                     "study as an ensemble (evaluation.case_ensemble_members starts, 1e-9 lambda0 apart) and at "
@@ -119,7 +145,25 @@ def register(stages) -> None:
     goals.add_argument("--search-map", required=True, metavar="FILE.nc", help="the direct search's evaluation map")
     goals.add_argument("--velocity-summary", required=True, metavar="FILE.csv",
                        help="the velocity maps' summary (its point 1's optimum velocity)")
+    goals.add_argument("--grid-points", type=int, default=21, metavar="N", help="the grid: N x N pairs (21)")
+    goals.add_argument("--grid-steps", type=int, default=15, metavar="N", help="its step limit (15)")
     add_config_args(goals)
     goals.add_argument("--markdown", type=Path, metavar="FILE.md", help="the page's table")
     goals.set_defaults(func=_goals)
+    select = actions.add_parser(
+        "select", help="the shipped seed of a run: the seed whose selection ensemble does best",
+        description="Plays every seed's policy of --run (RUN/seedK/policy.pt under --study) as an ensemble on the "
+                    "selection episode (evaluation.selection_*) and on the case study, writes them (--ensembles), "
+                    "and installs the seed whose selection ensemble reaches most often, then the lowest median "
+                    "cycles, then the best evaluation during training (the case-study policy's rule) as --out, "
+                    "with the record of the choice beside it (FILE.json).",
+        epilog="example: bubblerep agents select --study results/paper/agents --run relu3 --config "
+               "config/config.yaml --ensembles seeds.nc --out agents_policy.pt")
+    select.add_argument("--study", required=True, metavar="DIR", help="the study's runs (RUN/seedK/)")
+    select.add_argument("--run", required=True, metavar="RUN", help="the chosen variant")
+    add_config_args(select)
+    select.add_argument("--threads", type=int, metavar="N", help="numba threads (env.threads)")
+    select.add_argument("--ensembles", required=True, metavar="FILE.nc", help="every seed's ensembles")
+    select.add_argument("--out", required=True, metavar="FILE.pt", help="the chosen policy; its record: FILE.json")
+    select.set_defaults(func=_select)
 

@@ -112,6 +112,53 @@ def field_trig(tau, y3, c):
     return sx0, cx0, st0, ct0, sx1, cx1, st1, ct1
 
 
+@numba.njit(cache=True, inline="always")
+def radial_terms(y1, y2, y4, c, trig):
+    """The Keller-Miksis equation as D y2' = N (:func:`rhs`'s legend).
+
+    Args:
+        y1, y2, y4: R/R0, its tau-derivative, the tau-derivative of x/lambda0.
+        c: the coefficient vector (NCOEF float64).
+        trig: :func:`field_trig` at the bubble's time and position.
+
+    Returns:
+        (N, D), dimensionless.
+    """
+    sx0, cx0, st0, ct0, sx1, cx1, st1, ct1 = trig
+    inv_y1 = 1.0 / y1
+    c7y2 = c[C7] * y2
+    numerator = (
+        (c[C0] + c[C1] * y2) * y1 ** (-c[N3])
+        - c[C2] * (1.0 + c7y2)
+        - (c[C3] + c[C4] * y2) * inv_y1
+        - 1.5 * (1.0 - c[C7_3] * y2) * y2 * y2
+        - (1.0 + c7y2) * (c[Q0] * sx0 * st0 + c[Q1] * sx1 * st1)
+        - c[C7] * y1 * (c[AQ0] * sx0 * ct0 + c[AQ1] * sx1 * ct1)
+        - c[C7] * y1 * y4 * (c[XQ0] * cx0 * st0 + c[XQ1] * cx1 * st1)
+        + c[C11] * y4 * y4
+    )
+    return numerator, y1 * (1.0 - c7y2) + c[C4C7]
+
+
+@numba.njit(cache=True, inline="always")
+def translational_acceleration(y1, y2, y4, c, trig):
+    """y4' of :func:`rhs`: the primary Bjerknes force, the drag on the velocity relative to the liquid, added mass.
+
+    Args:
+        y1, y2, y4: R/R0, its tau-derivative, the tau-derivative of x/lambda0.
+        c: the coefficient vector (NCOEF float64).
+        trig: :func:`field_trig` at the bubble's time and position.
+
+    Returns:
+        y4', dimensionless.
+    """
+    sx0, cx0, st0, ct0, sx1, cx1, st1, ct1 = trig
+    inv_y1 = 1.0 / y1
+    bjerknes = c[B0] * cx0 * st0 + c[B1] * cx1 * st1
+    liquid_velocity = c[V0] * cx0 * ct0 + c[V1] * cx1 * ct1
+    return -bjerknes - c[DRAG] * inv_y1 * inv_y1 * (y4 - liquid_velocity) - 3.0 * y2 * y4 * inv_y1
+
+
 @numba.njit(cache=True)
 def rhs(tau, y1, y2, y3, y4, c):
     """Derivatives (y1', y2', y3', y4', z') with z' = y3; scalars in, a 5-tuple out.
@@ -138,24 +185,9 @@ def rhs(tau, y1, y2, y3, y4, c):
     Returns:
         (y1', y2', y3', y4', z'), z the running integral of y3 (per-cycle mean positions).
     """
-    sx0, cx0, st0, ct0, sx1, cx1, st1, ct1 = field_trig(tau, y3, c)
-    inv_y1 = 1.0 / y1
-    c7y2 = c[C7] * y2
-    numerator = (
-        (c[C0] + c[C1] * y2) * y1 ** (-c[N3])
-        - c[C2] * (1.0 + c7y2)
-        - (c[C3] + c[C4] * y2) * inv_y1
-        - 1.5 * (1.0 - c[C7_3] * y2) * y2 * y2
-        - (1.0 + c7y2) * (c[Q0] * sx0 * st0 + c[Q1] * sx1 * st1)
-        - c[C7] * y1 * (c[AQ0] * sx0 * ct0 + c[AQ1] * sx1 * ct1)
-        - c[C7] * y1 * y4 * (c[XQ0] * cx0 * st0 + c[XQ1] * cx1 * st1)
-        + c[C11] * y4 * y4
-    )
-    denominator = y1 * (1.0 - c7y2) + c[C4C7]
-    bjerknes = c[B0] * cx0 * st0 + c[B1] * cx1 * st1
-    liquid_velocity = c[V0] * cx0 * ct0 + c[V1] * cx1 * ct1
-    dy4 = -bjerknes - c[DRAG] * inv_y1 * inv_y1 * (y4 - liquid_velocity) - 3.0 * y2 * y4 * inv_y1
-    return y2, numerator / denominator, y4, dy4, y3
+    trig = field_trig(tau, y3, c)
+    numerator, denominator = radial_terms(y1, y2, y4, c, trig)
+    return y2, numerator / denominator, y4, translational_acceleration(y1, y2, y4, c, trig), y3
 
 
 @numba.njit(cache=True)

@@ -1,0 +1,79 @@
+"""Two coupled bubbles (bubblerep.physics.two_bubbles), in regimes where the motion is regular: the uncoupled pair is
+two single bubbles, the pair is symmetric under exchange and mirroring, bubbles in phase attract and in antiphase
+repel, and touching bubbles are seen."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from bubblerep.params import System
+from bubblerep.physics.model import coefficients, rhs_vector
+from bubblerep.physics.two_bubbles import pair_coefficients, rhs_pair_vector, touching
+
+SYSTEM = System()
+TOL = dict(method="DOP853", rtol=1e-12, atol=1e-12)
+
+
+def _rest(x):
+    return [1.0, 0.0, x, 0.0, 0.0]
+
+
+def _pair(x_a, x_b, r_a, r_b, pa0, pa1, cycles, coupled=True):
+    ca, cb, k = pair_coefficients(SYSTEM, pa0, pa1, r_a, r_b, coupled)
+    sol = solve_ivp(rhs_pair_vector, (0.0, cycles), _rest(x_a) + _rest(x_b), args=(ca, cb, k), **TOL)
+    assert sol.success
+    return sol.y[:, -1]
+
+
+def _single(x, r, pa0, pa1, cycles):
+    sol = solve_ivp(rhs_vector, (0.0, cycles), _rest(x), args=(coefficients(SYSTEM, pa0, pa1, radius_um=r),), **TOL)
+    return sol.y[:, -1]
+
+
+def test_the_uncoupled_pair_is_two_single_bubbles():
+    end = _pair(0.1, 0.2, 60.0, 50.0, 0.2, 0.1, 50, coupled=False)
+    np.testing.assert_allclose(end[2], _single(0.1, 60.0, 0.2, 0.1, 50)[2], atol=1e-9)
+    np.testing.assert_allclose(end[7], _single(0.2, 50.0, 0.2, 0.1, 50)[2], atol=1e-9)
+    np.testing.assert_allclose(end[[0, 5]], [_single(0.1, 60.0, 0.2, 0.1, 50)[0], _single(0.2, 50.0, 0.2, 0.1, 50)[0]],
+                               atol=1e-9)
+
+
+def test_exchanging_the_bubbles_exchanges_their_trajectories():
+    ab = _pair(0.1, 0.16, 60.0, 50.0, 0.3, 0.2, 20)
+    ba = _pair(0.16, 0.1, 50.0, 60.0, 0.3, 0.2, 20)
+    np.testing.assert_allclose(ab[:5], ba[5:], atol=1e-12)
+    np.testing.assert_allclose(ab[5:], ba[:5], atol=1e-12)
+
+
+@pytest.mark.parametrize("centre, pa0, pa1", [(0.25, 0.3, 0.0), (0.125, 0.0, 0.3)])
+def test_equal_bubbles_placed_mirror_symmetrically_stay_so(centre, pa0, pa1):
+    d = 0.03
+    end = _pair(centre - d, centre + d, 60.0, 60.0, pa0, pa1, 20)
+    assert end[2] - centre == pytest.approx(-(end[7] - centre), abs=1e-12)
+    assert end[0] == pytest.approx(end[5], abs=1e-12)
+
+
+def test_equal_bubbles_in_phase_attract():
+    """At weak driving the two radii oscillate in phase, so the secondary force pulls them together: the
+    separation with the coupling falls below the separation without it."""
+    coupled = _pair(0.13, 0.17, 60.0, 60.0, 0.1, 0.0, 20)
+    free = _pair(0.13, 0.17, 60.0, 60.0, 0.1, 0.0, 20, coupled=False)
+    assert (coupled[7] - coupled[2]) < (free[7] - free[2]) - 1e-10
+
+
+@pytest.mark.parametrize("r_b, sign", [(62.0, -1), (80.0, +1)])
+def test_bubbles_on_either_side_of_the_50_khz_resonance_repel(r_b, sign):
+    """Driven at 50 kHz alone, a 60 um bubble and one of 62 um (both below the 66 um resonance: in phase) attract;
+    one of 80 um (above it: antiphase) repels."""
+    coupled = _pair(0.10, 0.14, 60.0, r_b, 0.0, 0.05, 20)
+    free = _pair(0.10, 0.14, 60.0, r_b, 0.0, 0.05, 20, coupled=False)
+    assert sign * ((coupled[7] - coupled[2]) - (free[7] - free[2])) > 1e-6
+
+
+def test_touching_bubbles_are_seen():
+    _, _, k = pair_coefficients(SYSTEM, 0.1, 0.0, 60.0, 50.0)
+    sum_of_radii = k[4] + k[5]  # R0a + R0b in lambda0
+    y = np.array(_rest(0.1) + _rest(0.1 + 0.99 * sum_of_radii))
+    assert touching(y, k)
+    y[7] = 0.1 + 1.01 * sum_of_radii
+    assert not touching(y, k)
