@@ -219,7 +219,8 @@ def test_the_agents_study_trains_each_sb3_algorithm_and_the_demonstrations_and_s
 
 def test_the_chosen_variants_seeds_meet_the_goals_and_one_is_shipped(workdir):
     root = workdir / "results" / "tiny" / "agents"
-    rows = [line for line in (root / "goals.md").read_text().splitlines() if line.startswith("| ")][2:]
+    header, *rows = [line for line in (root / "goals.md").read_text().splitlines() if line.startswith("| ")]
+    assert "| 2 × 2 grid, 2 steps |" in header
     assert [row.split("|")[1].strip() for row in rows] == ["recipe", "sac_seed1"]
     selection = json.loads((root / "policy.json").read_text())
     assert selection["seed"] == 1 and load_netcdf(root / "chosen_seeds.nc").sizes["seed"] == 1

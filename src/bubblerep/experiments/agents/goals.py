@@ -23,7 +23,9 @@ from ..evaluate.evaluation_map import evaluation_map, map_summary
 class Goals:
     """One policy on the goals' four measures."""
 
-    grid_success: float          # share of the 21 x 21 grid's pairs reached within its step limit
+    grid_points: int             # the grid: grid_points x grid_points (x0, x_T) pairs...
+    grid_steps: int              # ...each within this many actions
+    grid_success: float          # share of the grid's pairs reached
     steps_over_search: float     # mean over the cells both reach of its steps over the direct search's
     cells_both_reach: int
     cells_search_only: int       # cells the direct search reaches and the policy does not
@@ -86,7 +88,7 @@ def measure_goals(policy, system, solver, env_settings, evaluation, search_map: 
     cycles = ensemble.cycles_to_target(env_settings.step_cycles)
     action, velocity = point1_velocity(policy, system, solver, env_settings, evaluation.case_x0_over_lambda,
                                        evaluation.case_x_target_over_lambda)
-    return Goals(grid_success=grid.success_rate, steps_over_search=ratio, cells_both_reach=cells,
+    return Goals(grid_points=grid_points, grid_steps=grid_steps, grid_success=grid.success_rate, steps_over_search=ratio, cells_both_reach=cells,
                  cells_search_only=search_only, case_median_cycles=summarise(cycles).median,
                  case_reached=int((cycles >= 0).sum()), case_members=members,
                  point1_action_bar=(float(action[0]), float(action[1])),
@@ -102,10 +104,12 @@ def goals_markdown(rows: dict[str, Goals]) -> str:
     Returns:
         the Markdown table.
     """
+    first = next(iter(rows.values()))
     lines = [[name, f"{100 * g.grid_success:.1f} %", f"{g.steps_over_search:.2f} ({g.cells_both_reach})",
               g.cells_search_only, f"{g.case_median_cycles:.0f}", f"{g.case_reached} of {g.case_members}",
               f"({g.point1_action_bar[0]:.2f}, {g.point1_action_bar[1]:.2f})", f"{100 * g.point1_over_optimum:.0f} %"]
              for name, g in rows.items()]
-    return markdown.table(["policy", "21 × 21 grid, 15 steps", "steps / direct search's (cells both reach)",
+    return markdown.table(["policy", f"{first.grid_points} × {first.grid_points} grid, {first.grid_steps} steps",
+                           "steps / direct search's (cells both reach)",
                            "cells only the search reaches", "case study: median cycles", "members arriving",
                            "point 1 action, bar", "point 1 velocity / optimum's"], lines)
