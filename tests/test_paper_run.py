@@ -34,13 +34,15 @@ NOT_FROM_THE_RUN = {
     "docs/figures/learning_ablation.*": "55df1e4",
     "docs/figures/learning_ablation_terminal_reward.*": "3b78b6f",
     "docs/cluster/*": "0381427",
+    "docs/agents/runs/budget_120k/*": "2c43ba3",
+    "docs/figures/agents.*": "6b70882",
 }
 # what the run computed outside `all`, on its own commit: the many-seed statistics re-scored (their policies'
 # grids and case studies under the portable inference) from the shipped seeds
 ON_THE_RUNS_COMMIT = ("docs/sweep/statistics/*", "docs/figures/fig3_seeds.*", "docs/figures/fig4_seeds.*",
                       "docs/figures/improvement.*")
 RESULT_FOLDERS = ("docs/figures", "docs/sweep", "docs/evaluate", "docs/velocity_maps", "docs/robustness",
-                  "docs/universal", "docs/ablation", "docs/cluster", "models")
+                  "docs/universal", "docs/ablation", "docs/cluster", "docs/agents", "models")
 
 
 def _utc(text: str) -> dt.datetime:

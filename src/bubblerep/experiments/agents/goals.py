@@ -88,7 +88,8 @@ def measure_goals(policy, system, solver, env_settings, evaluation, search_map: 
     cycles = ensemble.cycles_to_target(env_settings.step_cycles)
     action, velocity = point1_velocity(policy, system, solver, env_settings, evaluation.case_x0_over_lambda,
                                        evaluation.case_x_target_over_lambda)
-    return Goals(grid_points=grid_points, grid_steps=grid_steps, grid_success=grid.success_rate, steps_over_search=ratio, cells_both_reach=cells,
+    return Goals(grid_points=grid_points, grid_steps=grid_steps, grid_success=grid.success_rate,
+                 steps_over_search=ratio, cells_both_reach=cells,
                  cells_search_only=search_only, case_median_cycles=summarise(cycles).median,
                  case_reached=int((cycles >= 0).sum()), case_members=members,
                  point1_action_bar=(float(action[0]), float(action[1])),
