@@ -72,16 +72,17 @@ def test_the_command_scores_shipped_seeds_and_keeps_only_the_screenings():
 
 
 def test_the_agents_page_shows_the_screening_of_the_shipped_runs():
-    """The results of docs/results/agents.md are the command's output on the shipped runs (the page names it)."""
+    """The results of docs/results/agents.md are the output of the command the page names, on the shipped runs."""
+    import re
+    import shlex
+
     page = (ROOT / "docs" / "results" / "agents.md").read_text()
     block = page.split("<!-- agents-screening: begin -->\n", 1)[1].split("<!-- agents-screening: end -->", 1)[0]
-    proc = subprocess.run([sys.executable, "-m", "bubblerep", "agents", "screening", "--study", "docs/agents/runs",
-                           "--recipe", "docs/sweep/seeds/tanh_256_256", "--variants",
-                           "relu3=docs/sweep/seeds/relu_256_256_256", "budget_120k", "--seeds", "1", "2",
-                           "--not-candidates", "sb3_ddpg", "--config", "config/config.yaml"],
-                          capture_output=True, text=True, cwd=ROOT)
+    command = re.search(r"`(bubblerep agents screening [^`]*)`", page).group(1)
+    proc = subprocess.run([sys.executable, "-m", "bubblerep", *shlex.split(command)[1:], "--config",
+                           "config/config.yaml"], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
-    assert block.strip() == proc.stdout.split("\n", 2)[2].strip()
+    assert block.strip() == proc.stdout[proc.stdout.index("| variant"):].strip()
 
 
 def test_relu3s_screening_seeds_are_the_five_seed_studys_jobs():

@@ -34,7 +34,7 @@ NOT_FROM_THE_RUN = {
     "docs/figures/learning_ablation.*": "55df1e4",
     "docs/figures/learning_ablation_terminal_reward.*": "3b78b6f",
     "docs/cluster/*": "0381427",
-    "docs/agents/runs/budget_120k/*": "2c43ba3",
+    "docs/agents/runs/*": "2c43ba3",
     "docs/figures/agents.*": "6b70882",
 }
 # what the run computed outside `all`, on its own commit: the many-seed statistics re-scored (their policies'

@@ -167,6 +167,11 @@ def test_a_remade_file_or_a_new_sentence_is_a_problem_and_never_rebound(tmp_path
     assert "'87.5 %'" in problem and "now gives 90" in problem
     assert pn.bind(tmp_path)[0]["bound"]["docs/results/page.md"][0]["index"] == ledger["bound"][
         "docs/results/page.md"][0]["index"]  # kept as it was: the prose must follow
+    (tmp_path / "docs" / "scores.csv").write_text("run,success\nb,0.5\na,0.875\n")  # a row added: the value moved
+    [problem] = pn.check(tmp_path)
+    assert "moved within it" in problem
+    pn.write_ledger(tmp_path, pn.bind(tmp_path)[0])
+    assert pn.check(tmp_path) == []
     page.write_text(page.read_text() + "It took 12.5 min.\n")  # a new number, from no file
     assert any("'12.5 min'" in p and "no source" in p for p in pn.check(tmp_path))
     [unbound] = pn.bind(tmp_path)[1]

@@ -259,14 +259,17 @@ def check(root: Path, ledger: dict | None = None) -> list[str]:
                 values = sources.numbers(entry["source"])
                 value = values[entry["index"]] if entry["index"] < len(values) else math.nan
                 if not shows(quote, value, entry["scale"]):
-                    problems.append(f"{where}: {entry['source']} now gives {value * entry['scale']:g}: the prose must "
-                                    "follow the file (then delete the entry and --bind)")
+                    moved = _find(quote, [entry["source"]], sources) is not None
+                    problems.append(f"{where}: {entry['source']} now gives {value * entry['scale']:g} there" + (
+                        "; the value moved within it: bubblerep page-numbers --bind" if moved else
+                        ": the prose must follow the file (then delete the entry and --bind)"))
     return problems
 
 
 def bind(root: Path, allow_pending: bool = False) -> tuple[dict, list[str]]:
     """The ledger with an entry for every quote that has none, from the first source of :func:`page_sources` that
-    gives it; entries that still match are kept, and one that disagrees is kept as it is (a problem for :func:`check`).
+    gives it; entries that still match are kept, one whose value moved within its source (a table grew) follows
+    it there, and one whose source no longer holds it is kept as it is (a problem for :func:`check`).
 
     Args:
         root: the repository.
@@ -283,6 +286,9 @@ def bind(root: Path, allow_pending: bool = False) -> tuple[dict, list[str]]:
         name = page.relative_to(root).as_posix()
         entries = old.get("bound", {}).get(name, []) + old.get("pending", {}).get(name, [])
         for quote, entry in _matched(quotes(page.read_text()), entries):
+            if entry is not None and "source" in entry and not _still_shows(quote, entry, sources):
+                # the same source, the value moved (a table grew): follow it; a value gone stays a problem
+                entry = _find(quote, [entry["source"]], sources) or entry
             if entry is None or "source" not in entry:
                 found = _find(quote, page_sources(page.relative_to(root), root), sources)
                 if found is not None:
@@ -294,6 +300,11 @@ def bind(root: Path, allow_pending: bool = False) -> tuple[dict, list[str]]:
                     entry = {"quote": quote.text, "context": quote.context}
             (bound if "source" in entry else pending).setdefault(name, []).append(entry)
     return {"bound": bound, "pending": pending}, unbound
+
+
+def _still_shows(quote: Quote, entry: dict, sources: Sources) -> bool:
+    values = sources.numbers(entry["source"])
+    return entry["index"] < len(values) and shows(quote, values[entry["index"]], entry["scale"])
 
 
 def _find(quote: Quote, candidates: list[str], sources: Sources) -> dict | None:
