@@ -77,3 +77,16 @@ def test_touching_bubbles_are_seen():
     assert touching(y, k)
     y[7] = 0.1 + 1.01 * sum_of_radii
     assert not touching(y, k)
+
+
+def test_the_compiled_pair_is_the_independent_si_path():
+    """The same equations written again in SI units with a NumPy solve of the four accelerations
+    (bubblerep.solvers.reference_pair): 50 cycles at 1e-12, a 60 and an 80 um bubble 0.04 lambda0 apart under both
+    components, within 1e-9 (positions in lambda0, radii in R0)."""
+    from bubblerep.solvers.reference_pair import solve_pair_reference
+
+    compiled = _pair(0.10, 0.14, 60.0, 80.0, 0.1, 0.05, 50)
+    reference = solve_pair_reference(SYSTEM, 0.1, 0.05, (60.0, 80.0), (0.10, 0.14), 50)
+    np.testing.assert_allclose(compiled[[0, 2, 5, 7]], reference[[0, 2, 4, 6]], atol=1e-9)
+    uncoupled = _pair(0.10, 0.14, 60.0, 80.0, 0.1, 0.05, 50, coupled=False)
+    assert np.abs(compiled[[2, 7]] - uncoupled[[2, 7]]).max() > 1e-7  # the coupling is felt at this distance
