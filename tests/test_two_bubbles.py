@@ -90,3 +90,40 @@ def test_the_compiled_pair_is_the_independent_si_path():
     np.testing.assert_allclose(compiled[[0, 2, 5, 7]], reference[[0, 2, 4, 6]], atol=1e-9)
     uncoupled = _pair(0.10, 0.14, 60.0, 80.0, 0.1, 0.05, 50, coupled=False)
     assert np.abs(compiled[[2, 7]] - uncoupled[[2, 7]]).max() > 1e-7  # the coupling is felt at this distance
+
+
+@pytest.mark.parametrize("radii, x, amplitudes", [
+    ((60.0, 60.0), (0.238, 0.262), (0.02, 0.0)),    # equal bubbles about the 25 kHz antinode: in phase, attraction
+    ((60.0, 80.0), (0.113, 0.137), (0.0, 0.01)),    # either side of the 66 um resonance at 50 kHz: repulsion
+])
+def test_the_secondary_bjerknes_drift_is_linear_theorys(radii, x, amplitudes):
+    """At small driving and k1 D = 0.30, the distance's drift with the coupling on minus off (cycles 150-450, after
+    the transient) against -rho <V_a' V_b'> / (4 pi D^2) from each bubble's linear response and the drag balance:
+    the same sign, within 10 %."""
+    from bubblerep.physics.linear import relative_drift_lambda_per_cycle
+    from bubblerep.physics.two_bubbles import pair_coefficients
+
+    predicted = relative_drift_lambda_per_cycle(SYSTEM, radii, x, *amplitudes)
+    gaps = []
+    for coupled in (True, False):
+        ca, cb, k = pair_coefficients(SYSTEM, *amplitudes, *radii, coupled)
+        sol = solve_ivp(rhs_pair_vector, (0.0, 450.0), _rest(x[0]) + _rest(x[1]), args=(ca, cb, k), method="DOP853",
+                        rtol=1e-10, atol=1e-12, t_eval=[150.0, 450.0])
+        gaps.append(sol.y[7] - sol.y[2])
+    measured = ((gaps[0] - gaps[1])[1] - (gaps[0] - gaps[1])[0]) / 300.0
+    assert measured == pytest.approx(predicted, rel=0.10)
+
+
+def test_the_secondary_drift_falls_as_the_inverse_square_of_the_distance():
+    """Equal bubbles about the 25 kHz antinode at D = 0.012 and 0.024 lambda0 (k1 D <= 0.3): the coupling's drift of
+    their distance (on minus off, cycles 150-450) falls by 2^2 when D doubles (measured slope -2.07)."""
+    drifts = []
+    for d in (0.012, 0.024):
+        gaps = []
+        for coupled in (True, False):
+            ca, cb, k = pair_coefficients(SYSTEM, 0.02, 0.0, 60.0, 60.0, coupled)
+            sol = solve_ivp(rhs_pair_vector, (0.0, 450.0), _rest(0.25 - d / 2) + _rest(0.25 + d / 2), args=(ca, cb, k),
+                            method="DOP853", rtol=1e-10, atol=1e-12, t_eval=[150.0, 450.0])
+            gaps.append(sol.y[7] - sol.y[2])
+        drifts.append(((gaps[0] - gaps[1])[1] - (gaps[0] - gaps[1])[0]) / 300.0)
+    assert np.log2(drifts[1] / drifts[0]) == pytest.approx(-2.0, abs=0.15)

@@ -53,18 +53,76 @@ def bjerknes_force_n(system: System, x_over_lambda, pa0_bar: float, pa1_bar: flo
     response ``H_i`` (viscosity and radiation); the cross term of f0 and f1
     averages to zero.
     """
-    liq, bub = system.liquid, system.bubble
-    r0 = bub.equilibrium_radius_um * UM_M
-    rho, c, mu = liq.density_kg_m3, liq.sound_speed_m_s, liq.viscosity_pa_s
-    k_stiff = _stiffness_pa(liq, bub.polytropic_exponent, r0)
+    r0 = system.bubble.equilibrium_radius_um * UM_M
     x_m = np.asarray(x_over_lambda, float) * system.wavelength_m
     forces = []
     for (omega, k), pa_bar in zip(_components(system), (pa0_bar, pa1_bar)):
-        radiation = 1.0 + 1j * omega * r0 / c
-        response = -radiation / (radiation * (k_stiff + 4j * mu * omega) - rho * omega**2 * r0**2)
+        response = radial_response_per_pa(system, r0, omega)
         pa = pa_bar * BAR_PA
         forces.append(-math.pi * r0**3 * response.real * pa**2 * k * np.sin(2.0 * k * x_m))
     return np.stack(forces)
+
+
+def radial_response_per_pa(system: System, radius_m: float, omega: float) -> complex:
+    """The damped linear response H of R/R0 - 1 to a driving pressure p e^(i omega t) (viscosity and radiation):
+    (R/R0 - 1) = H p, in 1/Pa.
+
+    Args:
+        system: the liquid and the gas.
+        radius_m: the equilibrium radius, m.
+        omega: the angular frequency, rad/s.
+
+    Returns:
+        H, complex, 1/Pa.
+    """
+    liq = system.liquid
+    rho, c, mu = liq.density_kg_m3, liq.sound_speed_m_s, liq.viscosity_pa_s
+    k_stiff = _stiffness_pa(liq, system.bubble.polytropic_exponent, radius_m)
+    radiation = 1.0 + 1j * omega * radius_m / c
+    return -radiation / (radiation * (k_stiff + 4j * mu * omega) - rho * omega**2 * radius_m**2)
+
+
+def secondary_bjerknes_force_n(system: System, radii_um, x_over_lambda, pa0_bar: float, pa1_bar: float) -> float:
+    """The time-averaged secondary Bjerknes force between two bubbles, -rho <V_a' V_b'> / (4 pi D^2), N: negative
+    pulls them together (in phase), positive pushes them apart (antiphase). Each volume rate from the bubble's own
+    linear response at each frequency to the local pressure (the other bubble's field left out); the
+    two frequencies' cross terms average to zero.
+
+    Args:
+        system: the physics.
+        radii_um: the two equilibrium radii, um.
+        x_over_lambda: the two positions, lambda0.
+        pa0_bar, pa1_bar: the amplitudes, bar.
+
+    Returns:
+        the force along the line between them, N (positive: repulsion).
+    """
+    radii = np.asarray(radii_um, float) * UM_M
+    x_m = np.asarray(x_over_lambda, float) * system.wavelength_m
+    distance = abs(x_m[1] - x_m[0])
+    correlation = 0.0  # <V_a' V_b'>, m^6/s^2
+    for (omega, k), pa_bar in zip(_components(system), (pa0_bar, pa1_bar)):
+        eps = [radial_response_per_pa(system, r, omega) * pa_bar * BAR_PA * math.sin(k * x) for r, x in zip(radii, x_m)]
+        correlation += 0.5 * (4.0 * math.pi) ** 2 * radii[0] ** 3 * radii[1] ** 3 * omega**2 * (
+            eps[0] * np.conj(eps[1])).real
+    return -system.liquid.density_kg_m3 * correlation / (4.0 * math.pi * distance**2)
+
+
+def relative_drift_lambda_per_cycle(system: System, radii_um, x_over_lambda, pa0_bar: float, pa1_bar: float) -> float:
+    """How fast the secondary Bjerknes force alone changes the bubbles' distance, each bubble at its Levich drag
+    balance F / (12 pi mu R0): lambda0 per acoustic cycle of f0 (negative: they close in).
+
+    Args:
+        system: the physics.
+        radii_um, x_over_lambda: the two bubbles' radii (um) and positions (lambda0).
+        pa0_bar, pa1_bar: the amplitudes, bar.
+
+    Returns:
+        d(D / lambda0) / d(cycles).
+    """
+    force = secondary_bjerknes_force_n(system, radii_um, x_over_lambda, pa0_bar, pa1_bar)
+    mobility = sum(1.0 / (12.0 * math.pi * system.liquid.viscosity_pa_s * r * UM_M) for r in radii_um)
+    return force * mobility / system.liquid.sound_speed_m_s
 
 
 def drift_velocity_m_s(system: System, x_over_lambda, pa0_bar: float, pa1_bar: float) -> np.ndarray:
