@@ -136,11 +136,11 @@ def test_every_bound_number_of_the_results_pages_is_what_its_file_gives():
 
 def test_the_pending_numbers_only_shrink():
     """Quotes that no committed file gives yet (a dataset not committed, a sum, an estimate) are listed as pending;
-    the list started at 236 and may only shrink: a new number comes with its source."""
+    the list started at 217 and may only shrink: a new number comes with its source."""
     import json
 
     ledger = json.loads((DOCS / "results" / "numbers.json").read_text())
-    assert sum(map(len, ledger["pending"].values())) <= 236
+    assert sum(map(len, ledger["pending"].values())) <= 217
 
 
 def _tiny_repo(tmp_path, value="0.875"):
@@ -186,3 +186,5 @@ def test_quotes_skip_code_links_and_generated_blocks_and_read_spaced_thousands()
     assert [(q.text, q.digits, q.unit) for q in quotes(text)] == [
         ("120 000 steps", "120000", "steps"), ("0.065 ms", "0.065", "ms"), ("1.55 ×", "1.55", "×"),
         ("29.4 minutes", "29.4", "minutes")]
+    table = "| case | RKCK45 (ms) | steps |\n|---|---|---|\n| 0.2 | 4.56 | 155 |\n"
+    assert [(q.text, q.unit) for q in quotes(table)] == [("0.2", ""), ("4.56", "ms")]  # a column's unit

@@ -78,7 +78,8 @@ def quotes(page_text: str) -> list[Quote]:
     text = prose(page_text)
     out = []
     for match in QUOTE.finditer(text):
-        digits, unit = re.sub(r"[ \u2009\u202f]", "", match.group(1)), match.group(2) or ""
+        digits = re.sub(r"[ \u2009\u202f]", "", match.group(1))
+        unit = match.group(2) or _column_unit(text, match.start())
         if "." not in digits and not unit or re.search(r"(Section|Sec\.|Table|Fig\.|Figs\.|Eq\.)\s*$",
                                                          text[max(0, match.start() - 12):match.start()]):
             continue  # a count, a size, a year; a section's, table's or figure's number
@@ -86,6 +87,25 @@ def quotes(page_text: str) -> list[Quote]:
         out.append(Quote(" ".join(match.group(0).split()), digits, unit, before,
                          text.count("\n", 0, match.start()) + 1))
     return out
+
+
+def _column_unit(text: str, at: int) -> str:
+    """The unit a Markdown table's column header gives in parentheses ("RKCK45 (ms)") for a number at ``at`` in one
+    of its rows; "" outside a table or without one."""
+    start = text.rfind("\n", 0, at) + 1
+    line = text[start:text.find("\n", at) if "\n" in text[at:] else len(text)]
+    if not line.lstrip().startswith("|"):
+        return ""
+    lines = text[:start].split("\n")[:-1]
+    header = line
+    for previous in reversed(lines):  # the table's first line: its header
+        if not previous.lstrip().startswith("|"):
+            break
+        header = previous
+    column = line[:at - start].count("|") - 1
+    cells = header.strip().strip("|").split("|")
+    found = re.search(r"\((" + "|".join(map(re.escape, UNITS)) + r")\)", cells[column]) if column < len(cells) else None
+    return found.group(1) if found else ""
 
 
 def file_numbers(path: Path) -> list[float]:
