@@ -35,9 +35,9 @@ def test_editing_the_model_recompiles_the_solver_that_inlines_it(tmp_path):
     model = package / "physics" / "model.py"
     # switch off the translational acceleration: the bubble, starting at rest, must stay at x = 0.1
     source = model.read_text()
-    assert "return y2, numerator / denominator, y4, dy4, y3" in source
-    model.write_text(source.replace("return y2, numerator / denominator, y4, dy4, y3",
-                                    "return y2, numerator / denominator, y4, 0.0 * dy4, y3"))
+    line = "return y2, numerator / denominator, y4, translational_acceleration(y1, y2, y4, c, trig), y3"
+    assert line in source
+    model.write_text(source.replace(line, line.replace("y4, translational", "y4, 0.0 * translational")))
     assert x_final() == 0.1
     model.write_text(source)
     assert x_final() == moving  # and back, from the first cache folder
