@@ -49,7 +49,8 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
                         "sac": {"agent": {"algorithm": "sac"}},
                         "rppo": {"agent": {"algorithm": "recurrent_ppo", "rollout_steps": 8}},
                         "sb3_ddpg": {"agent": {"algorithm": "sb3_td3"}},
-                        "demos": {"training": {"demonstrations": "direct_search", "demonstration_episodes": 2}}}},
+                        "demos": {"env": {"max_episode_steps": 2},  # the search's episodes: 2 steps, 121 sims each
+                                  "training": {"demonstrations": "direct_search", "demonstration_episodes": 2}}}},
 }
 TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal", "agents", "agents_goals")
 pytestmark = pytest.mark.slow  # every test here runs Snakemake; most need the tiny run (about 3 minutes)
