@@ -31,7 +31,7 @@ from ..progress import progress_bar
 from .evaluate import PairEvaluation, evaluate_pairs, grid_pairs
 from .networks import Actor
 from .settings import SB3_ALGORITHMS, DDPGSettings, TrainingSettings
-from .train import TrainingLog, log_dataset, resolve_device
+from .train import TrainingLog, TrainResult, log_dataset, resolve_device
 
 ACTIVATION_MODULES = {"relu": torch.nn.ReLU, "tanh": torch.nn.Tanh}
 # the per-update series SB3 does not hand out (NaN in the log)
@@ -48,18 +48,7 @@ class SB3Result:
     best_actor: dict | None = None  # its state_dict at the best evaluation (None without evaluation)
     best: dict | None = None        # that evaluation: step, success, mean steps
 
-    def export_state(self, selection: str) -> dict:
-        """The actor weights to export.
-
-        Args:
-            selection: ``best`` (the last when nothing was evaluated) or ``last``.
-
-        Returns:
-            the actor's ``state_dict``.
-        """
-        if selection == "best" and self.best_actor is not None:
-            return self.best_actor
-        return self.actor.state_dict()
+    export_state = TrainResult.export_state  # the best evaluation's weights, or the last: the same rule
 
 
 def build_model(env, agent: DDPGSettings, settings: TrainingSettings, device: torch.device):

@@ -128,7 +128,7 @@ class TrainResult:
         """
         if selection == "best" and self.best_actor is not None:
             return self.best_actor
-        return self.agent.actor.state_dict()
+        return self.actor.state_dict()
 
 
 def log_dataset(log: TrainingLog) -> xr.Dataset:
