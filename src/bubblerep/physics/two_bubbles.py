@@ -35,27 +35,29 @@ K_AB, K_BA, T_A, T_B, R0A_L, R0B_L = range(6)  # R0i_L = R0i / lambda0 (the touc
 NCOUPLING = 6
 
 
-def pair_coefficients(system, pa0_bar, pa1_bar, radius_a_um: float, radius_b_um: float, coupled: bool = True):
-    """Each bubble's coefficient vector and the coupling's.
+def pair_coefficients(system, pa0_bar, pa1_bar, radius_a_um, radius_b_um, coupled: bool = True):
+    """Each bubble's coefficient vector and the coupling's, for one pair or one per row.
 
     Args:
         system: the physics (:class:`~bubblerep.params.System`).
-        pa0_bar, pa1_bar: the amplitudes, bar (scalars).
-        radius_a_um, radius_b_um: the bubbles' equilibrium radii, um.
+        pa0_bar, pa1_bar: the amplitudes, bar (scalars, or equal-length arrays).
+        radius_a_um, radius_b_um: the bubbles' equilibrium radii, um (scalars or arrays like the amplitudes).
         coupled: False zeroes the coupling (each bubble then follows the single-bubble model).
 
     Returns:
-        (bubble a's, bubble b's :func:`~bubblerep.physics.model.coefficients`, the coupling's NCOUPLING vector).
+        (bubble a's, bubble b's :func:`~bubblerep.physics.model.coefficients`, the coupling's NCOUPLING values):
+        vectors for scalars, else one row per pair.
     """
     ca = coefficients(system, pa0_bar, pa1_bar, radius_um=radius_a_um)
     cb = coefficients(system, pa0_bar, pa1_bar, radius_um=radius_b_um)
     wavelength = system.liquid.sound_speed_m_s / (system.drive.f0_khz * 1e3)
-    ra, rb = radius_a_um * UM_M / wavelength, radius_b_um * UM_M / wavelength  # R0 / lambda0
+    shape = ca.shape[:-1]
+    ra, rb = (np.broadcast_to(np.asarray(r, float) * UM_M / wavelength, shape) for r in (radius_a_um, radius_b_um))
     on = 1.0 if coupled else 0.0
-    k = np.zeros(NCOUPLING)
-    k[K_AB], k[K_BA] = on * rb**3 / ra**2, on * ra**3 / rb**2
-    k[T_A], k[T_B] = on * 2.0 * ra**3, on * 2.0 * rb**3
-    k[R0A_L], k[R0B_L] = ra, rb
+    k = np.zeros(shape + (NCOUPLING,))
+    k[..., K_AB], k[..., K_BA] = on * rb**3 / ra**2, on * ra**3 / rb**2
+    k[..., T_A], k[..., T_B] = on * 2.0 * ra**3, on * 2.0 * rb**3
+    k[..., R0A_L], k[..., R0B_L] = ra, rb
     return ca, cb, k
 
 

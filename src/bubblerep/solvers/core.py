@@ -49,6 +49,42 @@ DOP_FACTOR_MIN, DOP_FACTOR_MAX = 0.333, 6.0
 DOP_EXPONENT = 1.0 / dop853.ORDER
 
 
+@numba.njit(cache=True, inline="always")
+def grown_factor(ratio, method):
+    """The next step over an accepted one: safety * ratio^(1/p), capped (RKCK45: p = 5, at most 5; DOP853:
+    p = 8, at most 6).
+
+    Args:
+        ratio: the accepted trial's tolerance ratio (> 1).
+        method: the method code (:data:`METHODS`).
+
+    Returns:
+        the factor on the step.
+    """
+    if method == DOP853:
+        return min(DOP_FACTOR_MAX, SAFETY * ratio ** DOP_EXPONENT)
+    return min(RKCK_FACTOR_MAX, SAFETY * ratio ** 0.2)
+
+
+@numba.njit(cache=True, inline="always")
+def shrunk_factor(ratio, method):
+    """The retry over a rejected step: safety * ratio^(1/p), floored (RKCK45: p = 4, at least 0.1; DOP853:
+    p = 8, at least 0.333); the floor itself when the trial was not finite (ratio NaN).
+
+    Args:
+        ratio: the rejected trial's tolerance ratio (<= 1, or NaN).
+        method: the method code (:data:`METHODS`).
+
+    Returns:
+        the factor on the step.
+    """
+    if math.isnan(ratio):
+        return RKCK_FACTOR_MIN if method == RKCK45 else DOP_FACTOR_MIN
+    if method == DOP853:
+        return max(DOP_FACTOR_MIN, SAFETY * ratio ** DOP_EXPONENT)
+    return max(RKCK_FACTOR_MIN, SAFETY * ratio ** 0.25)
+
+
 @numba.njit(cache=True)
 def advance_cycle(tau, y1, y2, y3, y4, h, c, settings, steps_left):
     """Integrate one acoustic cycle, from ``tau`` to exactly ``tau + 1``.
@@ -95,21 +131,11 @@ def advance_cycle(tau, y1, y2, y3, y4, h, c, settings, steps_left):
             r_max = max(r_max, y[0])
             if last:
                 break  # a step clipped at the cycle end says little about the right size: keep the proposal
-            if method == DOP853:
-                factor = min(DOP_FACTOR_MAX, SAFETY * ratio ** DOP_EXPONENT)
-            else:
-                factor = min(RKCK_FACTOR_MAX, SAFETY * ratio ** 0.2)
-            h = min(h_try * factor, h_max)
+            h = min(h_try * grown_factor(ratio, method), h_max)
             k1 = rhs5(tau, y, c)
         else:
             rejected += 1
-            if math.isnan(ratio):
-                factor = RKCK_FACTOR_MIN if method == RKCK45 else DOP_FACTOR_MIN
-            elif method == DOP853:
-                factor = max(DOP_FACTOR_MIN, SAFETY * ratio ** DOP_EXPONENT)
-            else:
-                factor = max(RKCK_FACTOR_MIN, SAFETY * ratio ** 0.25)
-            h = h_try * factor
+            h = h_try * shrunk_factor(ratio, method)
             if h < h_min:
                 status = STEP_UNDERFLOW
                 break

@@ -15,6 +15,8 @@ class Status(enum.IntEnum):
     MAX_STEPS = 3
     #: the SciPy reference integrator reported failure
     SCIPY_FAILED = 4
+    #: two bubbles touched (their centres at most the sum of their radii apart): the pair's integration stops
+    TOUCHING = 5
 
 
 STATUS_FLAG_ATTRS = {
