@@ -54,6 +54,37 @@ def test_simulate_writes_netcdf_with_units_and_provenance(tmp_path, capsys):
     assert np.isfinite(ds.x_mean).all()
 
 
+def test_simulate_two_bubbles_reports_both_and_uncoupled_each_is_one_bubble(capsys, tmp_path):
+    args = ("--pa0", "0.3", "--pa1", "0.1", "--x0", "0.10", "0.14", "--r0-um", "60", "80", "--cycles", "30")
+    rc, pair = run_json(capsys, *args, "--out", str(tmp_path / "pair.nc"))
+    _, free = run_json(capsys, *args, "--uncoupled")
+    _, alone = run_json(capsys, "--pa0", "0.3", "--pa1", "0.1", "--x0", "0.14", "--r0-um", "80", "--cycles", "30")
+    assert rc == 0 and pair["status"] == "OK" and pair["coupled"] and not free["coupled"]
+    assert [b["r0_um"] for b in pair["bubbles"]] == [60.0, 80.0]
+    assert abs(free["bubbles"][1]["x_final"] - alone["x_final"]) < 1e-9 and alone["r0_um"] == 80.0
+    assert abs(pair["bubbles"][1]["x_final"] - free["bubbles"][1]["x_final"]) > 1e-6  # the coupling acts
+    ds = load_netcdf(tmp_path / "pair.nc")
+    assert ds.x_mean.dims == ("cycle", "bubble") and list(ds.r0_um.values) == [60.0, 80.0]
+    assert float(ds.x_mean[-1, 1]) == pytest.approx(pair["bubbles"][1]["x_final"], abs=1e-3)
+
+
+def test_simulate_two_bubbles_that_touch_exit_1_with_their_status(capsys):
+    rc, report = run_json(capsys, "--pa0", "0.3", "--x0", "0.150", "0.154", "--cycles", "100")
+    assert rc == 1 and report["status"] == "TOUCHING" and report["tau_final"] < 100
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["--pa0", "0.1", "--x0", "0.1", "0.2", "0.3", "--cycles", "5"], "one or two positions"),
+    (["--pa0", "0.1", "--x0", "0.1", "0.2", "--r0-um", "60", "--cycles", "5"], "as many radii"),
+    (["--pa0", "0.1", "--x0", "0.1", "0.2", "--r0-um", "60", "-1", "--cycles", "5"], "equilibrium_radius_um"),
+    (["--pa0", "0.1", "--x0", "0.1", "0.2", "--cycles", "5", "--solver", "lsoda"], "lsoda integrates one"),
+])
+def test_bad_two_bubble_arguments_give_one_line_error(capsys, argv, fragment):
+    assert main(["simulate", *argv]) == 2
+    err = capsys.readouterr().err
+    assert fragment in err and len(err.strip().splitlines()) == 1
+
+
 @pytest.mark.parametrize("argv, fragment", [
     (["--pa0", "-0.1", "--x0", "0.1", "--cycles", "5"], "pa0_bar = -0.1"),
     (["--pa0", "0.1", "--x0", "0.6", "--cycles", "5"], "initial.x_over_lambda"),

@@ -194,6 +194,14 @@ def test_the_paper_run_pages_estimate_for_the_other_cpu_is_generated_from_both_r
     assert _page_block("results/paper-run.md", "xeon-estimate") == estimate_table(estimate, "AMD EPYC", "Intel Xeon")
 
 
+def test_no_page_holds_a_control_character():
+    """A TeX backslash written through a Python string (\\f, \\t, \\b) becomes a control character that renders
+    as nothing: no Markdown page carries one."""
+    bad = [str(path.relative_to(ROOT)) for path in [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+           if any(ch in path.read_text() for ch in "\x08\x0b\x0c\t\r")]
+    assert not bad, bad
+
+
 def test_the_readme_is_short_and_links_the_site():
     readme = (ROOT / "README.md").read_text()
     assert len(readme.splitlines()) <= 150
