@@ -73,6 +73,7 @@ nav:
       - Benchmarks: results/benchmarks.md
   - Reference:
       - "The environment: specification": reference/environment.md
+      - "The two-bubble environment": reference/two-bubble-environment.md
       - Configuration: reference/configuration.md
       - Command line: reference/cli.md
   - Development: development.md

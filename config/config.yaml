@@ -269,6 +269,12 @@ robustness:                      # robust and universal control (docs "Robustnes
   wide_radii_um: [45.0, 50.0, 70.0, 75.0, 80.0]    # ... the universal policy and the direct search only (snakemake universal)
   search_max_steps: 15           # the policies' grid's step limit
 
+two_bubbles:                     # two coupled bubbles (docs/reference/two-bubble-environment.md); window, step, reward: env
+  radii_um: [60.0, 80.0]         # either side of the 50 kHz resonance (66 um): the waves act on them differently
+  coupled: true                  # radiated pressure and secondary Bjerknes force (false: side by side)
+  separation_min_over_lambda: 0.01  # start and target pairs at least 0.6 mm apart...
+  separation_max_over_lambda: 0.05  # ...and at most 3 mm: inside the coupling's range (0.08 lambda0)
+
 agents:                          # which agent controls best (docs/results/agents.md): snakemake agents (not in all)
   seeds: [1, 2]                  # the screening: two seeds per variant (the recipe: the five-seed study's runs)
   eval_grid_points: 21           # the goals' grid (snakemake agents_goals): 21 x 21 pairs...

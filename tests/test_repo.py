@@ -234,6 +234,8 @@ def test_the_generated_reference_pages_are_current():
     from bubblerep.cli.reference import env_markdown
 
     assert (DOCS / "reference" / "environment.md").read_text() == env_markdown(), "run: bubblerep-reference"
+    assert (DOCS / "reference" / "two-bubble-environment.md").read_text() == env_markdown(two_bubbles=True), \
+        "run: bubblerep-reference"
 
 
 def test_the_install_commands_take_the_lock_file_and_it_is_what_is_installed():

@@ -23,6 +23,7 @@ if TYPE_CHECKING:  # the classes are imported where a section is built (section_
     from .agents.settings import DDPGSettings, TrainingSettings
     from .envs.randomization import Randomization
     from .envs.settings import EnvSettings
+    from .envs.two_bubble_settings import TwoBubbleTask
     from .experiments.agents.settings import AgentsStudy
     from .experiments.evaluate.settings import ConstantPushSettings, EvaluationSettings
     from .experiments.maps.settings import ChaosSettings, VelocityMapSettings
@@ -56,6 +57,7 @@ class Config:
     velocity_map: VelocityMapSettings
     chaos: ChaosSettings
     sweep_statistics: SweepStatisticsSettings
+    two_bubbles: TwoBubbleTask
     ablation: RunSet
     sweep: Sweep
     robustness: Robustness
@@ -79,6 +81,7 @@ STAGE_SECTION_CLASSES = {
     "velocity_map": "bubblerep.experiments.maps.settings:VelocityMapSettings",
     "chaos": "bubblerep.experiments.maps.settings:ChaosSettings",
     "sweep_statistics": "bubblerep.experiments.sweep_statistics.settings:SweepStatisticsSettings",
+    "two_bubbles": "bubblerep.envs.two_bubble_settings:TwoBubbleTask",
 }
 RUN_SET_SECTION_CLASSES = {
     "ablation": "bubblerep.experiments.training.runs:RunSet",

@@ -893,6 +893,43 @@ properties:
         default: trained
         description: 'trained: the training jobs'' logs (all of them run where missing); committed: the
           shipped runs under docs/sweep/seeds (their configs checked against this one)'
+  two_bubbles:
+    type: object
+    description: 'Two coupled bubbles'' position control: their sizes, their coupling, how far apart they
+      start and end.'
+    additionalProperties: false
+    properties:
+      radii_um:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+        minItems: 1
+        default:
+        - 60.0
+        - 80.0
+        description: 'R0 of bubble a and of bubble b: either side of the 50 kHz resonance (about 66 um),
+          so the 50 kHz wave pushes them apart (a to its antinode, b to its node) and they do not share
+          their attractors um'
+      coupled:
+        type: boolean
+        default: true
+        description: 'the bubbles feel each other (radiated pressure, secondary Bjerknes force); false:
+          side by side, each as one bubble alone'
+      separation_min_over_lambda:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.5
+        default: 0.01
+        description: the two start positions, and the two targets, at least this far apart (0.01 lambda0
+          = 0.6 mm, about 4 times the two radii) lambda0
+      separation_max_over_lambda:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.5
+        default: 0.05
+        description: '...and at most this far: inside the coupling''s range (incompressible and instantaneous,
+          D well below lambda1 / 2 pi = 0.08 lambda0) lambda0'
   ablation:
     type: object
     description: 'A config section of training runs (the ``ablation`` section: the learning study).'

@@ -64,20 +64,26 @@ def schema_markdown(paper: Mapping[str, Any] | None = None) -> str:
     return "\n".join(lines)
 
 
-def env_markdown() -> str:
-    """The environment's specification page: the env class's docstring, which is the specification.
+def env_markdown(two_bubbles: bool = False) -> str:
+    """An environment's specification page: the env class's docstring, which is the specification.
+
+    Args:
+        two_bubbles: the two-bubble env's page (``bubblerep/TwoBubblePosition-v0``) instead of the single bubble's.
 
     Returns:
         the page's Markdown.
     """
     import inspect
 
+    from ..envs import ENV_ID, TWO_BUBBLE_ENV_ID
     from ..envs.bubble_env import BubblePositionEnv
+    from ..envs.two_bubble_env import TwoBubblePositionEnv
 
-    doc = inspect.getdoc(BubblePositionEnv)
-    summary, body = doc.split("\n", 1)
-    return (f"# The environment: `bubblerep/BubblePosition-v0`\n\n*{summary}*\n\nThe docstring of "
-            f"`bubblerep.envs.bubble_env.BubblePositionEnv`, written here by `bubblerep-reference` (a test keeps "
+    cls, env_id = (TwoBubblePositionEnv, TWO_BUBBLE_ENV_ID) if two_bubbles else (BubblePositionEnv, ENV_ID)
+    summary, body = inspect.getdoc(cls).split("\n", 1)
+    title = "The two-bubble environment" if two_bubbles else "The environment"
+    return (f"# {title}: `{env_id}`\n\n*{summary}*\n\nThe docstring of "
+            f"`{cls.__module__}.{cls.__name__}`, written here by `bubblerep-reference` (a test keeps "
             f"it current).\n{body.replace(':class:', '').replace(':func:', '')}\n")
 
 
@@ -131,7 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = Parser(
         prog="bubblerep-reference", description="Write the documentation's generated pages: the configuration "
         "reference from the parameter classes (with the paper config's values where they differ from the defaults), "
-        "every bubblerep command's --help, and the environment's specification.",
+        "every bubblerep command's --help, and the two environments' specifications.",
         epilog="example: bubblerep-reference   (after a change of a parameter class, a command's options or the "
                "env's docstring; tests/test_repo.py fails until the pages are current)")
     parser.add_argument("--paper-config", default="config/config.yaml", metavar="FILE.yaml",
@@ -142,11 +148,13 @@ def build_parser() -> argparse.ArgumentParser:
                         help="the command-line page (default docs/reference/cli.md)")
     parser.add_argument("--env-md", default="docs/reference/environment.md", metavar="FILE.md",
                         help="the environment's specification page (default docs/reference/environment.md)")
+    parser.add_argument("--two-bubble-env-md", default="docs/reference/two-bubble-environment.md", metavar="FILE.md",
+                        help="the two-bubble environment's page (default docs/reference/two-bubble-environment.md)")
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Write the three pages.
+    """Write the four pages.
 
     Args:
         argv: the arguments (default ``sys.argv[1:]``).
@@ -161,6 +169,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"wrote {write_text(args.config_md, schema_markdown(read_config(args.paper_config)))}")
     print(f"wrote {write_text(args.cli_md, cli_markdown())}")
     print(f"wrote {write_text(args.env_md, env_markdown())}")
+    print(f"wrote {write_text(args.two_bubble_env_md, env_markdown(two_bubbles=True))}")
     return 0
 
 

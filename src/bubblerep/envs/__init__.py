@@ -6,6 +6,7 @@ config mapping becomes those objects here, at the entry points (``gymnasium.make
 """
 
 ENV_ID = "bubblerep/BubblePosition-v0"
+TWO_BUBBLE_ENV_ID = "bubblerep/TwoBubblePosition-v0"
 
 
 ENV_SECTIONS = ("liquid", "bubble", "drive", "model", "solver", "env", "randomization")
@@ -39,7 +40,27 @@ def config_objects(config):
             Randomization.from_dict(config.get("randomization")))
 
 
-def _refuse_unknown(given, accepted: tuple[str, ...], also: str = "") -> None:
+def two_bubble_config_objects(config):
+    """The two-bubble environment's validated objects from a config mapping or a YAML file's path.
+
+    Args:
+        config: a config mapping, the path of a YAML config file, or None for the package defaults.
+
+    Returns:
+        (system, solver, env settings, the ``two_bubbles`` task).
+    """
+    import os
+
+    from ..params import read_config
+    from .two_bubble_settings import TwoBubbleTask
+
+    if isinstance(config, (str, os.PathLike)):
+        config = read_config(config)
+    system, solver, settings, _ = config_objects(config)
+    return system, solver, settings, TwoBubbleTask.from_dict((config or {}).get("two_bubbles"))
+
+
+def _refuse_unknown(given, accepted: tuple[str, ...], also: str = "", env_id: str = ENV_ID) -> None:
     """A keyword the entry point does not take: a TypeError that names it, the nearest accepted one and all
     of them (gymnasium re-raises the creator's error; its message is what the user reads)."""
     import difflib
@@ -48,8 +69,30 @@ def _refuse_unknown(given, accepted: tuple[str, ...], also: str = "") -> None:
     if unknown:
         near = {k: difflib.get_close_matches(k, accepted, n=1) for k in unknown}
         hints = "".join(f"; did you mean {m[0]!r} for {k!r}?" for k, m in near.items() if m)
-        raise TypeError(f"{ENV_ID} takes no keyword {', '.join(map(repr, unknown))}{hints} "
+        raise TypeError(f"{env_id} takes no keyword {', '.join(map(repr, unknown))}{hints} "
                         f"(accepted: {', '.join(accepted)}{also})")
+
+
+def _build(env_id: str, config, kwargs, num_envs: int | None = None):
+    """The environment of ``env_id`` from a config: the single one (``num_envs`` None) or the batched one."""
+    if num_envs is None:
+        _refuse_unknown(kwargs, ("config",), also=", and gymnasium.make's own, such as max_episode_steps",
+                        env_id=env_id)
+    else:
+        _refuse_unknown(kwargs, ("config", "max_episode_steps", "autoreset_mode"), env_id=env_id)
+    if env_id == TWO_BUBBLE_ENV_ID:
+        from .two_bubble_env import TwoBubblePositionEnv, TwoBubblePositionVectorEnv
+
+        objects = two_bubble_config_objects(config)
+        return TwoBubblePositionEnv(*objects) if num_envs is None else TwoBubblePositionVectorEnv(
+            num_envs, *objects, **kwargs)
+    from .bubble_env import BubblePositionEnv
+    from .vector_env import BubblePositionVectorEnv
+
+    system, solver, settings, randomization = config_objects(config)
+    if num_envs is None:
+        return BubblePositionEnv(system, solver, settings, randomization)
+    return BubblePositionVectorEnv(num_envs, system, solver, settings, randomization=randomization, **kwargs)
 
 
 def single_from_config(config=None, **unknown):
@@ -64,10 +107,7 @@ def single_from_config(config=None, **unknown):
     Raises:
         TypeError: another keyword (a typo of ``config``).
     """
-    from .bubble_env import BubblePositionEnv
-
-    _refuse_unknown(unknown, ("config",), also=", and gymnasium.make's own, such as max_episode_steps")
-    return BubblePositionEnv(*config_objects(config))
+    return _build(ENV_ID, config, unknown)
 
 
 def vector_from_config(num_envs: int = 1, config=None, **kwargs):
@@ -84,29 +124,34 @@ def vector_from_config(num_envs: int = 1, config=None, **kwargs):
     Raises:
         TypeError: a keyword neither this function nor the class takes.
     """
-    from .vector_env import BubblePositionVectorEnv
+    return _build(ENV_ID, config, kwargs, num_envs)
 
-    _refuse_unknown(kwargs, ("config", "max_episode_steps", "autoreset_mode"))
-    system, solver, settings, randomization = config_objects(config)
-    return BubblePositionVectorEnv(num_envs, system, solver, settings, randomization=randomization, **kwargs)
+
+def _two_bubble_single(config=None, **unknown):
+    return _build(TWO_BUBBLE_ENV_ID, config, unknown)
+
+
+def _two_bubble_vector(num_envs: int = 1, config=None, **kwargs):
+    return _build(TWO_BUBBLE_ENV_ID, config, kwargs, num_envs)
 
 
 def register_envs() -> None:
-    """Register ``bubblerep/BubblePosition-v0`` (done on ``import bubblerep`` when gymnasium is present)."""
+    """Register ``bubblerep/BubblePosition-v0`` and ``bubblerep/TwoBubblePosition-v0`` (done on
+    ``import bubblerep`` when gymnasium is present)."""
     import gymnasium
 
     from .settings import EnvSettings
 
-    if ENV_ID not in gymnasium.registry:
-        gymnasium.register(
-            id=ENV_ID,
-            entry_point="bubblerep.envs:single_from_config",
-            vector_entry_point="bubblerep.envs:vector_from_config",
-            max_episode_steps=EnvSettings().max_episode_steps,
-        )
+    entries = {ENV_ID: ("single_from_config", "vector_from_config"),
+               TWO_BUBBLE_ENV_ID: ("_two_bubble_single", "_two_bubble_vector")}
+    for env_id, (single, vector) in entries.items():
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point=f"bubblerep.envs:{single}",
+                               vector_entry_point=f"bubblerep.envs:{vector}",
+                               max_episode_steps=EnvSettings().max_episode_steps)
 
 
-def make_env(config=None):
+def make_env(config=None, *, two_bubbles: bool = False):
     """``gymnasium.make`` of the environment with the TimeLimit of ``config["env"]["max_episode_steps"]``.
 
     (A plain ``gymnasium.make(ENV_ID, config=...)`` truncates at the registered default, 12,
@@ -114,6 +159,7 @@ def make_env(config=None):
 
     Args:
         config: a config mapping, the path of a YAML config file, or None for the package defaults.
+        two_bubbles: the two-bubble environment (``bubblerep/TwoBubblePosition-v0``) instead of the single one.
 
     Returns:
         the wrapped environment (``TimeLimit`` and Gymnasium's checkers).
@@ -122,4 +168,4 @@ def make_env(config=None):
 
     register_envs()
     limit = config_objects(config)[2].max_episode_steps
-    return gymnasium.make(ENV_ID, config=config, max_episode_steps=limit)
+    return gymnasium.make(TWO_BUBBLE_ENV_ID if two_bubbles else ENV_ID, config=config, max_episode_steps=limit)

@@ -19,7 +19,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
@@ -27,6 +26,7 @@ from gymnasium.vector.utils import batch_space
 from ..params import ParameterError, Solver, System
 from ..solvers.batch import solve_batch
 from ..solvers.status import Status
+from .batch_state import BatchState
 from .bubble_env import checked_amplitudes, draw_start, reset_info, spaces, step_info, step_outcome
 from .randomization import Randomization
 from .settings import EnvSettings
@@ -36,7 +36,7 @@ from .settings import EnvSettings
 STATE_KEYS = ("y", "tau", "h", "x_target", "elapsed", "autoreset", "radius_um", "offset", "x_seen", "radius_seen_um")
 
 
-class BubblePositionVectorEnv(VectorEnv):
+class BubblePositionVectorEnv(BatchState, VectorEnv):
     """N environments of :class:`~bubblerep.params.System`, ``Solver`` and ``EnvSettings`` (default: the paper's).
 
     From a config mapping: ``gymnasium.make_vec("bubblerep/BubblePosition-v0", num_envs=N, config=...)``
@@ -45,6 +45,7 @@ class BubblePositionVectorEnv(VectorEnv):
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+    STATE_KEYS = STATE_KEYS
 
     def __init__(self, num_envs: int = 1, system: System | None = None, solver: Solver | None = None,
                  settings: EnvSettings | None = None, max_episode_steps: int | None = None,
@@ -97,10 +98,7 @@ class BubblePositionVectorEnv(VectorEnv):
             self._radius_um[i], self._offset[i], self._radius_seen_um[i] = dr.draw_episode(self._rngs[i], radius)
             self._y[i] = (1.0, 0.0, x0, 0.0)
             self._x_seen[i] = dr.observed(self._rngs[i], x0, self._offset[i])
-        self._tau[rows] = 0.0
-        self._h[rows] = self.solver.h_init_cycles
-        self._elapsed[rows] = 0
-        self._autoreset[rows] = False
+        self._restart_clocks(rows)
 
     def reset(self, *, seed: int | list[int] | None = None, options: Mapping[str, Any] | None = None):
         """Reset all environments; ``seed`` int seeds env i with ``seed + i`` (as Gymnasium's SyncVectorEnv).
@@ -112,11 +110,7 @@ class BubblePositionVectorEnv(VectorEnv):
         Returns:
             (observations (n, obs_dim) float32, info of :func:`~bubblerep.envs.bubble_env.reset_info`, batched).
         """
-        if seed is not None:
-            seeds = [seed + i for i in range(self.num_envs)] if np.isscalar(seed) else list(seed)
-            if len(seeds) != self.num_envs:
-                raise ParameterError(f"{len(seeds)} seeds for {self.num_envs} environments")
-            self._rngs = [gym.utils.seeding.np_random(int(s))[0] for s in seeds]
+        self._seed_rows(seed)
         self._reset_rows(np.arange(self.num_envs), options)
         x, seen = self._y[:, 2].copy(), self._x_seen.copy()
         return self.settings.observe(self._x_target, seen, seen, self._radius_seen_um), reset_info(
@@ -200,23 +194,3 @@ class BubblePositionVectorEnv(VectorEnv):
             "x_target": targets in λ0}``.
         """
         return {"y": self._y.copy(), "tau": self._tau.copy(), "h": self._h.copy(), "x_target": self._x_target.copy()}
-
-    def get_state(self) -> dict[str, Any]:
-        """The whole simulation state, so that a resumed run continues exactly.
-
-        Returns:
-            a copy of every :data:`STATE_KEYS` array and the generators' states (``rngs``).
-        """
-        return {**{key: getattr(self, f"_{key}").copy() for key in STATE_KEYS},
-                "rngs": [rng.bit_generator.state for rng in self._rngs]}
-
-    def set_state(self, state: Mapping[str, Any]) -> None:
-        """Restore a state written by :meth:`get_state` (the same number of environments).
-
-        Args:
-            state: the mapping :meth:`get_state` returned.
-        """
-        for key in STATE_KEYS:
-            getattr(self, f"_{key}")[...] = state[key]
-        for rng, rng_state in zip(self._rngs, state["rngs"]):
-            rng.bit_generator.state = rng_state

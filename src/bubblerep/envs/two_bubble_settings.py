@@ -1,0 +1,89 @@
+"""The ``two_bubbles`` config section: the two-bubble task's sizes, coupling and separations, as data.
+
+The window, the step, the reward and the episode's length are the ``env`` section's, shared with one bubble.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from ..params import ParameterError, Section, bounded
+
+
+@dataclass(frozen=True)
+class TwoBubbleTask(Section):
+    """Two coupled bubbles' position control: their sizes, their coupling, how far apart they start and end."""
+
+    SECTION: ClassVar[str] = "two_bubbles"
+    radii_um: tuple[float, ...] = bounded(
+        (60.0, 80.0), 0.0, lo_open=True, unit="um",
+        doc="R0 of bubble a and of bubble b: either side of the 50 kHz resonance (about 66 um), so the 50 kHz "
+            "wave pushes them apart (a to its antinode, b to its node) and they do not share their attractors")
+    coupled: bool = field(default=True, metadata={
+        "doc": "the bubbles feel each other (radiated pressure, secondary Bjerknes force); false: side by side, "
+               "each as one bubble alone"})
+    separation_min_over_lambda: float = bounded(
+        0.01, 0.0, 0.5, lo_open=True, unit="lambda0",
+        doc="the two start positions, and the two targets, at least this far apart (0.01 lambda0 = 0.6 mm, "
+            "about 4 times the two radii)")
+    separation_max_over_lambda: float = bounded(
+        0.05, 0.0, 0.5, lo_open=True, unit="lambda0",
+        doc="...and at most this far: inside the coupling's range (incompressible and instantaneous, D well below "
+            "lambda1 / 2 pi = 0.08 lambda0)")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if len(self.radii_um) != 2:
+            raise ParameterError(f"two_bubbles.radii_um = {list(self.radii_um)} must hold two radii (a, b)")
+        if not self.separation_min_over_lambda < self.separation_max_over_lambda:
+            raise ParameterError(f"two_bubbles.separation_min_over_lambda = {self.separation_min_over_lambda} must "
+                                 f"be below separation_max_over_lambda = {self.separation_max_over_lambda}")
+
+    def draw_pair(self, rng: np.random.Generator, lo: float, hi: float) -> tuple[float, float]:
+        """Two positions uniform in [lo, hi], their distance in [separation_min, separation_max] (by rejection).
+
+        Args:
+            rng: the environment's generator.
+            lo, hi: the window, lambda0.
+
+        Returns:
+            (x_a, x_b), lambda0.
+
+        Raises:
+            ParameterError: the window is narrower than the smallest separation.
+        """
+        if hi - lo <= self.separation_min_over_lambda:
+            raise ParameterError(f"the window [{lo}, {hi}] lambda0 is narrower than "
+                                 f"two_bubbles.separation_min_over_lambda = {self.separation_min_over_lambda}")
+        while True:
+            x_a, x_b = rng.uniform(lo, hi, size=2)
+            if self.separation_min_over_lambda <= abs(x_b - x_a) <= self.separation_max_over_lambda:
+                return float(x_a), float(x_b)
+
+    def check_pair(self, name: str, pair, lo: float, hi: float) -> tuple[float, float]:
+        """A pair of positions given as a reset option, checked against the window and the separations.
+
+        Args:
+            name: the option's name (for the message).
+            pair: (x_a, x_b), lambda0.
+            lo, hi: the window, lambda0.
+
+        Returns:
+            (x_a, x_b) as floats.
+
+        Raises:
+            ParameterError: not two numbers, outside the window, or too close / too far apart.
+        """
+        values = np.asarray(pair, float).ravel()
+        if values.shape != (2,) or not np.isfinite(values).all():
+            raise ParameterError(f"reset option {name} = {pair!r} must be two positions (x_a, x_b) in lambda0")
+        if not ((lo <= values) & (values <= hi)).all():
+            raise ParameterError(f"reset option {name} = {values.tolist()} must lie in [{lo}, {hi}] lambda0")
+        gap = abs(values[1] - values[0])
+        if not self.separation_min_over_lambda <= gap <= self.separation_max_over_lambda:
+            raise ParameterError(f"reset option {name} = {values.tolist()}: the bubbles {gap:.4g} lambda0 apart, "
+                                 f"must be [{self.separation_min_over_lambda}, {self.separation_max_over_lambda}]")
+        return float(values[0]), float(values[1])

@@ -1,0 +1,137 @@
+"""bubblerep/TwoBubblePosition-v0: Gymnasium's checker, the single env as a batch of one, the autoreset modes on the
+same episodes, the reset options, success, touching, and clear errors."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from gymnasium.vector import AutoresetMode
+
+from bubblerep.envs import TWO_BUBBLE_ENV_ID, make_env, two_bubble_config_objects
+from bubblerep.envs.two_bubble_env import TwoBubblePositionEnv, TwoBubblePositionVectorEnv
+from bubblerep.params import ParameterError
+
+SHORT = {"env": {"step_cycles": 10, "max_episode_steps": 3, "success_reward": 100.0, "failure_penalty": -100.0}}
+ACTIONS = [(0.2, 0.1), (0.0, 0.3), (0.3, 0.0), (0.1, 0.1)]
+
+
+def _vector(n, mode=AutoresetMode.NEXT_STEP, config=SHORT):
+    return TwoBubblePositionVectorEnv(n, *two_bubble_config_objects(config), autoreset_mode=mode)
+
+
+def test_gymnasium_checks_the_env_and_make_registers_it():
+    env = make_env(SHORT, two_bubbles=True)
+    assert env.spec.id == TWO_BUBBLE_ENV_ID and env.spec.max_episode_steps == 3
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, info = env.reset(seed=1)
+    assert obs.shape == (6,) and obs.dtype == np.float32 and env.observation_space.contains(obs)
+    assert info["x"].shape == (2,) and 0.01 <= abs(info["x"][1] - info["x"][0]) <= 0.05
+    vec = gym.make_vec(TWO_BUBBLE_ENV_ID, num_envs=2, config=SHORT)
+    assert vec.reset(seed=1)[0].shape == (2, 6)
+
+
+def test_the_single_env_is_row_i_of_the_batch_seeded_seed_plus_i():
+    batch = _vector(2)
+    obs_b, _ = batch.reset(seed=5)
+    single = TwoBubblePositionEnv(*two_bubble_config_objects(SHORT))
+    obs_s, _ = single.reset(seed=6)
+    assert np.array_equal(obs_b[1], obs_s)
+    for action in ACTIONS[:2]:
+        obs_b, reward_b, term_b, _, info_b = batch.step(np.array([action, action]))
+        obs_s, reward_s, term_s, _, info_s = single.step(action)
+        assert np.array_equal(obs_b[1], obs_s) and reward_b[1] == reward_s and term_b[1] == term_s
+        assert np.array_equal(info_b["x"][1], info_s["x"]) and info_s["status"] == "OK"
+
+
+def _episodes(mode, steps):
+    """Per ended episode, its last step's (reward, terminated, truncated) and last observation, row by row; each
+    episode's k-th step takes ACTIONS[k] (NEXT_STEP's reset steps take a zero action, ignored)."""
+    env = _vector(2, mode)
+    env.reset(seed=11)
+    ended = {0: [], 1: []}
+    in_episode = np.zeros(2, int)
+    resetting = np.zeros(2, bool)
+    for _ in range(steps):
+        actions = np.array([(0.0, 0.0) if resetting[i] else ACTIONS[in_episode[i]] for i in range(2)])
+        obs, reward, terminated, truncated, info = env.step(actions)
+        in_episode = np.where(resetting, 0, in_episode + 1)
+        for i in np.flatnonzero(terminated | truncated):
+            last = info["final_obs"][i] if mode == AutoresetMode.SAME_STEP else obs[i]
+            ended[i].append((reward[i], terminated[i], truncated[i], last.tobytes()))
+            in_episode[i] = 0
+        resetting = (terminated | truncated) & (mode == AutoresetMode.NEXT_STEP)
+    return ended
+
+
+def test_same_step_autoreset_plays_the_episodes_next_step_plays():
+    """NEXT_STEP spends one step per episode on the reset, so 8 of its steps hold the episodes 6 SAME_STEP steps
+    hold (3 steps each): the same ends, the same last observations."""
+    next_step, same_step = _episodes(AutoresetMode.NEXT_STEP, 8), _episodes(AutoresetMode.SAME_STEP, 6)
+    assert all(len(same_step[i]) == 2 for i in range(2))
+    assert next_step == same_step
+
+
+def test_an_ended_row_holds_when_autoreset_is_disabled():
+    env = _vector(1, AutoresetMode.DISABLED)
+    env.reset(seed=2)
+    for action in ACTIONS[:3]:
+        obs, *_ = env.step(np.array([action]))
+    held, reward, terminated, truncated, info = env.step(np.array([ACTIONS[3]]))
+    assert np.array_equal(held, obs) and reward[0] == 0.0 and not (terminated[0] or truncated[0])
+    assert info["solver_steps"][0] == 0
+
+
+def test_both_at_their_targets_is_a_success_and_fixed_options_are_used():
+    env = TwoBubblePositionEnv(*two_bubble_config_objects(SHORT))
+    _, info = env.reset(seed=0, options={"x0": (0.12, 0.15), "x_target": (0.121, 0.149)})
+    assert np.array_equal(info["x"], [0.12, 0.15]) and np.array_equal(info["x_target"], [0.121, 0.149])
+    _, reward, terminated, _, info = env.step((0.0, 0.0))
+    assert info["success"] and terminated and 100.0 < reward <= 101.0
+
+
+def test_touching_bubbles_end_the_episode_as_a_failure():
+    config = {"env": {**SHORT["env"], "step_cycles": 50}, "two_bubbles": {"radii_um": [60.0, 60.0],
+                                                                          "separation_min_over_lambda": 0.004}}
+    env = TwoBubblePositionEnv(*two_bubble_config_objects(config))
+    env.reset(seed=0, options={"x0": (0.150, 0.154), "x_target": (0.10, 0.12)})
+    _, reward, terminated, _, info = env.step((0.3, 0.0))
+    assert info["touching"] and info["failed"] and terminated and reward == -100.0 and info["status"] == "TOUCHING"
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"x0": (0.12, 0.125)}, "apart"),
+    ({"x_target": (0.02, 0.05)}, "must lie in"),
+    ({"x0": (0.1,)}, "two positions"),
+    ({"start": (0.1, 0.12)}, "unknown reset option"),
+])
+def test_bad_reset_options_are_refused(options, message):
+    env = TwoBubblePositionEnv(*two_bubble_config_objects(SHORT))
+    with pytest.raises(ParameterError, match=message):
+        env.reset(seed=0, options=options)
+
+
+@pytest.mark.parametrize("config, message", [
+    ({"two_bubbles": {"radii_um": [60.0]}}, "two radii"),
+    ({"two_bubbles": {"separation_min_over_lambda": 0.06}}, "must be below"),
+    ({"env": {"observe_radius": True}}, "observe_radius"),
+])
+def test_a_bad_task_is_refused_at_construction(config, message):
+    with pytest.raises(ParameterError, match=message):
+        TwoBubblePositionEnv(*two_bubble_config_objects(config))
+
+
+def test_a_typo_in_the_keyword_is_named():
+    with pytest.raises(TypeError, match="did you mean 'config'"):
+        gym.make(TWO_BUBBLE_ENV_ID, confg={})
+
+
+def test_a_restored_state_continues_exactly():
+    env = _vector(2)
+    env.reset(seed=4)
+    env.step(np.array(ACTIONS[:2]))
+    saved = env.get_state()
+    ahead = [env.step(np.array(ACTIONS[2:4]))[0] for _ in range(2)]
+    env.step(np.array(ACTIONS[:2]))  # wander off, then come back
+    env.set_state(saved)
+    again = [env.step(np.array(ACTIONS[2:4]))[0] for _ in range(2)]
+    assert all(np.array_equal(a, b) for a, b in zip(ahead, again))
