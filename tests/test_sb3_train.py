@@ -79,3 +79,16 @@ def test_a_recurrent_policy_trains_is_scored_by_its_log_and_is_refused_by_the_po
     path = write_recurrent_model(tmp_path / "policy.pt", result.model, {"best": result.best})
     with pytest.raises(PolicyFileError, match="recurrent SB3 model"):
         load_policy(path)
+    # shipped: its log and a card that says why the model stays with the run
+    import json
+
+    from bubblerep.experiments.training.jobs import ship_job
+    from bubblerep.io import write_netcdf
+
+    result.log.attrs.update({"config": json.dumps(CONFIG), "git_commit": "0" * 40})
+    write_netcdf(result.log, tmp_path / "log.nc")
+    ship_job(tmp_path, tmp_path / "shipped")
+    card = json.loads((tmp_path / "shipped" / "policy.json").read_text())
+    assert (tmp_path / "shipped" / "episodes.nc").is_file() and not (tmp_path / "shipped" / "policy.pt").exists()
+    assert card["policy"] is None and "portable inference" in card["not_shipped"]
+    assert card["best_evaluation"] == result.best

@@ -28,7 +28,8 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
 
     Returns:
         the card: policy file and digest, network, observation layout, selection, training (steps,
-        episodes, failures, seconds per phase, commit), the grid evaluation, the config, ``written_by``.
+        episodes, failures, seconds per phase, commit), the grid evaluation, the config, ``written_by``; for a
+        recurrent model no file, digest nor network, but ``not_shipped`` saying why.
     """
     import torch
 
@@ -40,12 +41,19 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
     seconds = {k.removeprefix("seconds_"): float(v) for k, v in log.attrs.items() if k.startswith("seconds_")}
     from ..envs.settings import EnvSettings
 
+    from .policy import RECURRENT_FORMAT
+
     config = json.loads(log.attrs["config"])
+    if spec.get("format") == RECURRENT_FORMAT:  # scored by its log; the portable inference does not play it
+        policy = {"policy": None, "not_shipped": "a recurrent SB3 model (an LSTM policy): the portable inference "
+                                                 "does not play it, so its file stays with the run"}
+    else:
+        policy = {"policy": Path(policy_path).name,
+                  "policy_sha256": hashlib.sha256(Path(policy_path).read_bytes()).hexdigest(),
+                  "network": {"hidden_layers": spec["hidden_layers"], "activation": spec["activation"],
+                              "action_low_bar": spec["action_low"], "action_high_bar": spec["action_high"]}}
     card = {
-        "policy": Path(policy_path).name,
-        "policy_sha256": hashlib.sha256(Path(policy_path).read_bytes()).hexdigest(),
-        "network": {"hidden_layers": spec["hidden_layers"], "activation": spec["activation"],
-                    "action_low_bar": spec["action_low"], "action_high_bar": spec["action_high"]},
+        **policy,
         "observation": list(EnvSettings.from_dict(config.get("env")).observation_layout),
         "selection": spec["metadata"].get("selection"), "best_evaluation": spec["metadata"].get("best"),
         "training": {"env_steps": steps, "episodes": int(log.sizes["episode"]), "failed_simulations": failures,

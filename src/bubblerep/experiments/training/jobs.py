@@ -67,7 +67,7 @@ def ship_finished(jobs) -> int:
 def ship_job(source: Path, target: Path, with_policy: bool = True) -> None:
     """Ship a finished training job to commit: its per-episode log (``episodes.nc``, with ``trained_on``: the
     machines its log names, or for a log older than that record this one) and, with ``with_policy``, its policy
-    and card."""
+    and card (a recurrent model's card alone: the portable inference does not play it)."""
     import shutil
 
     from ...agents.policy_card import policy_card
@@ -78,9 +78,10 @@ def ship_job(source: Path, target: Path, with_policy: bool = True) -> None:
     trained_on = log.attrs.setdefault("trained_on", machine_label())
     write_netcdf(episode_log(log), target / "episodes.nc", compress=True)
     if with_policy:
-        with atomic_path(target / "policy.pt", suffix=".pt") as tmp:
-            shutil.copyfile(source / "policy.pt", tmp)
-        card = {**policy_card(target / "policy.pt", log, None, git_commit()), "trained_on": trained_on}
+        card = {**policy_card(source / "policy.pt", log, None, git_commit()), "trained_on": trained_on}
+        if card["policy"] is not None:  # a recurrent model is not shipped: its card says so
+            with atomic_path(target / "policy.pt", suffix=".pt") as tmp:
+                shutil.copyfile(source / "policy.pt", tmp)
         write_text(target / "policy.json", json.dumps(card, indent=1) + "\n")
 
 
