@@ -35,6 +35,7 @@ NOT_FROM_THE_RUN = {
     "docs/figures/learning_ablation_terminal_reward.*": "3b78b6f",
     "docs/cluster/*": "0381427",
     "docs/agents/runs/ppo/*": "0fe1aef",  # the SB3 variants and demos, at the commit that built them
+    "docs/agents/runs/rppo/*": "0fe1aef",
     "docs/agents/runs/*": "2c43ba3",
     "docs/agents/checkpoints/*": "2c43ba3",  # the unfinished runs, to resume (the agents page)
     "docs/figures/agents.*": "6b70882",
