@@ -274,6 +274,7 @@ two_bubbles:                     # two coupled bubbles (docs/reference/two-bubbl
   coupled: true                  # radiated pressure and secondary Bjerknes force (false: side by side)
   separation_min_over_lambda: 0.01  # start and target pairs at least 0.6 mm apart...
   separation_max_over_lambda: 0.05  # ...and at most 3 mm: inside the coupling's range (0.08 lambda0)
+  targets: uniform               # drawn as the starts (reachable: where random steps take the pair; slow)
 
 agents:                          # which agent controls best (docs/results/agents.md): snakemake agents (not in all)
   seeds: [1, 2]                  # the screening: two seeds per variant (the recipe: the five-seed study's runs)

@@ -135,3 +135,14 @@ def test_a_restored_state_continues_exactly():
     env.set_state(saved)
     again = [env.step(np.array(ACTIONS[2:4]))[0] for _ in range(2)]
     assert all(np.array_equal(a, b) for a, b in zip(ahead, again))
+
+
+def test_reachable_targets_are_where_random_steps_take_the_pair_within_the_task():
+    config = {"env": {"step_cycles": 10}, "two_bubbles": {"targets": "reachable", "target_steps": 2,
+                                                          "target_distance_min_over_lambda": 0.002}}
+    env, again = _vector(3, config=config), _vector(3, config=config)
+    _, info = env.reset(seed=8)
+    assert np.array_equal(info["x_target"], again.reset(seed=8)[1]["x_target"])  # from the rows' own streams
+    gap = np.abs(info["x_target"][:, 1] - info["x_target"][:, 0])
+    assert ((gap >= 0.01) & (gap <= 0.05)).all() and ((info["x_target"] >= 0.05) & (info["x_target"] <= 0.25)).all()
+    assert (np.abs(info["x_target"] - info["x"]).max(axis=1) >= 0.002).all()

@@ -930,6 +930,29 @@ properties:
         default: 0.05
         description: '...and at most this far: inside the coupling''s range (incompressible and instantaneous,
           D well below lambda1 / 2 pi = 0.08 lambda0) lambda0'
+      targets:
+        type: string
+        enum:
+        - uniform
+        - reachable
+        default: uniform
+        description: 'uniform: drawn as the starts; reachable: where target_steps steps of random amplitudes
+          (uniform in the action space) take the pair from its start, redrawn while the pair touches,
+          leaves the window, ends outside the separations or moves less than target_distance_min_over_lambda,
+          so that some action sequence reaches them (slow: most random walks of close bubbles end in a
+          collision)'
+      target_steps:
+        type: integer
+        minimum: 1
+        default: 3
+        description: the random steps that place reachable targets environment steps
+      target_distance_min_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        default: 0.02
+        description: a reachable target pair is redrawn until one bubble's target lies at least this far
+          from its start (no episode is won by standing still) lambda0
   ablation:
     type: object
     description: 'A config section of training runs (the ``ablation`` section: the learning study).'

@@ -40,7 +40,6 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
         steps, failures = int(log.attrs["env_steps"]), int(log.attrs["failed_simulations"])
     seconds = {k.removeprefix("seconds_"): float(v) for k, v in log.attrs.items() if k.startswith("seconds_")}
     from ..envs.settings import EnvSettings
-
     from .policy import RECURRENT_FORMAT
 
     config = json.loads(log.attrs["config"])

@@ -131,16 +131,37 @@ class TwoBubblePositionVectorEnv(BatchState, VectorEnv):
         if unknown:
             raise ParameterError(f"unknown reset option(s) {sorted(unknown)}; allowed: x0, x_target (two each)")
         for i in rows:
-            # both pairs always drawn, so fixing one keeps the stream
-            drawn = {"x0": self.task.draw_pair(self._rngs[i], lo, hi), "x_target": self.task.draw_pair(
-                self._rngs[i], lo, hi)}
-            for key, value in (options or {}).items():
-                given = np.asarray(value, float)
-                drawn[key] = self.task.check_pair(key, given[i] if given.ndim == 2 else given, lo, hi)
-            self._y[i] = (1.0, 0.0, drawn["x0"][0], 0.0, 1.0, 0.0, drawn["x0"][1], 0.0)
-            self._x_target[i] = drawn["x_target"]
+            given = {key: np.asarray(value, float) for key, value in (options or {}).items()}
+            given = {key: self.task.check_pair(key, value[i] if value.ndim == 2 else value, lo, hi)
+                     for key, value in given.items()}
+            x0 = self.task.draw_pair(self._rngs[i], lo, hi)  # always drawn, so fixing it keeps the stream
+            x0 = given.get("x0", x0)
+            self._y[i] = (1.0, 0.0, x0[0], 0.0, 1.0, 0.0, x0[1], 0.0)
+            self._x_target[i] = given.get("x_target") or self._draw_target(i)
         self._x_prev[rows] = self.positions[rows]
         self._restart_clocks(rows)
+
+    def _draw_target(self, i: int) -> tuple[float, float]:
+        """Row i's targets: a uniform pair, or where ``target_steps`` random steps take the pair from its start
+        (redrawn while the pair touches, fails, leaves the window or ends outside the separations)."""
+        s, task, rng = self.settings, self.task, self._rngs[i]
+        if task.targets == "uniform":
+            return task.draw_pair(rng, s.x_min_over_lambda, s.x_max_over_lambda)
+        while True:
+            y, tau, h = self._y[i:i + 1], 0.0, self.solver.h_init_cycles
+            for _ in range(task.target_steps):
+                pa = rng.uniform(s.pa_min_bar, s.pa_max_bar, size=2)
+                batch = solve_pair_batch(self.system, self.solver, pa[0], pa[1], y, s.step_cycles, 0, tau, h,
+                                         radii_um=task.radii_um, coupled=task.coupled, threads=1)
+                if batch.status[0] != Status.OK:
+                    break
+                y, tau, h = batch.state, batch.tau[0], batch.h_next_cycles[0]
+            x = y[0, 2::4]
+            gap = abs(x[1] - x[0])
+            travel = np.abs(x - self._y[i, 2::4]).max()
+            if (batch.status[0] == Status.OK and s.in_window(x).all() and travel >= task.target_distance_min_over_lambda
+                    and task.separation_min_over_lambda <= gap <= task.separation_max_over_lambda):
+                return float(x[0]), float(x[1])
 
     def reset(self, *, seed: int | list[int] | None = None, options: Mapping[str, Any] | None = None):
         """Reset all environments; ``seed`` int seeds env i with ``seed + i``.
@@ -210,6 +231,15 @@ class TwoBubblePositionVectorEnv(BatchState, VectorEnv):
             obs[ended] = self._observe()[ended]
         return obs, reward.astype(np.float64), terminated, truncated, info
 
+    def simulation_state(self) -> dict[str, np.ndarray]:
+        """What a controller may read besides the observation (copies).
+
+        Returns:
+            ``{"y": (n, 8) the pair's dimensionless state, "tau": time in cycles, "h": step proposal in cycles,
+            "x_target": (n, 2) targets in λ0}``.
+        """
+        return {"y": self._y.copy(), "tau": self._tau.copy(), "h": self._h.copy(), "x_target": self._x_target.copy()}
+
 
 class TwoBubblePositionEnv(gym.Env):
     """Move two coupled acoustic cavitation bubbles, each to its own target, with two standing waves.
@@ -247,9 +277,13 @@ class TwoBubblePositionEnv(gym.Env):
 
     **Starting state**: both bubbles at rest (R = R0, no velocity), acoustic phase 0; the two start positions
     uniform in the window with their distance in [``two_bubbles.separation_min_over_lambda``,
-    ``separation_max_over_lambda``] = [0.01, 0.05] λ0 (by rejection), the two targets drawn the same way
-    (either bubble may be the left one); ``reset(options={"x0": (x_a, x_b), "x_target": (x_a, x_b)})`` fixes
-    them (both pairs are always drawn, so fixing one keeps the stream).
+    ``separation_max_over_lambda``] = [0.01, 0.05] λ0 (by rejection; either bubble may be the left one). The
+    targets (``two_bubbles.targets``): *uniform* (default), drawn as the starts; or *reachable*, where
+    ``two_bubbles.target_steps`` (3) steps of random amplitudes take the pair from its start, redrawn while it
+    touches, leaves the window, ends outside the separations or neither bubble's target is
+    ``two_bubbles.target_distance_min_over_lambda`` (0.02 λ0) from its start, so that some sequence of actions
+    reaches them (two amplitudes cannot place two bubbles anywhere). ``reset(options={"x0": (x_a, x_b),
+    "x_target": (x_a, x_b)})`` fixes them (the start is always drawn, so fixing it keeps the stream).
 
     **Episode end**: *terminated* on success (both within tolerance), on a failed simulation or touching
     bubbles, or (``window_exit: terminate``) on leaving the window; *truncated* after ``env.max_episode_steps``

@@ -10,7 +10,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..params import ParameterError, Section, bounded
+from ..params import ParameterError, Section, bounded, choice
 
 
 @dataclass(frozen=True)
@@ -33,6 +33,17 @@ class TwoBubbleTask(Section):
         0.05, 0.0, 0.5, lo_open=True, unit="lambda0",
         doc="...and at most this far: inside the coupling's range (incompressible and instantaneous, D well below "
             "lambda1 / 2 pi = 0.08 lambda0)")
+
+    targets: str = choice(
+        "uniform", ("uniform", "reachable"),
+        doc="uniform: drawn as the starts; reachable: where target_steps steps of random amplitudes (uniform in "
+            "the action space) take the pair from its start, redrawn while the pair touches, leaves the window, "
+            "ends outside the separations or moves less than target_distance_min_over_lambda, so that some action "
+            "sequence reaches them (slow: most random walks of close bubbles end in a collision)")
+    target_steps: int = bounded(3, 1, unit="environment steps", doc="the random steps that place reachable targets")
+    target_distance_min_over_lambda: float = bounded(
+        0.02, 0.0, 0.5, unit="lambda0", doc="a reachable target pair is redrawn until one bubble's target lies at "
+                                            "least this far from its start (no episode is won by standing still)")
 
     def __post_init__(self) -> None:
         super().__post_init__()

@@ -1,0 +1,41 @@
+"""The two-bubble direct search: its choice is the candidate whose step the environment rewards most (checked by
+stepping the environment once per candidate), and looking two steps ahead costs m more simulations per first step
+that goes on."""
+
+import numpy as np
+from gymnasium.vector import AutoresetMode
+
+from bubblerep.controllers.two_bubble_search import TwoBubbleDirectSearch
+from bubblerep.envs import two_bubble_config_objects
+from bubblerep.envs.two_bubble_env import TwoBubblePositionVectorEnv
+
+CONFIG = {"env": {"step_cycles": 5, "success_reward": 100.0, "failure_penalty": -100.0},
+          "two_bubbles": {"targets": "uniform"}}
+OBJECTS = two_bubble_config_objects(CONFIG)
+
+
+def _env(n):
+    env = TwoBubblePositionVectorEnv(n, *OBJECTS, autoreset_mode=AutoresetMode.DISABLED)
+    obs, _ = env.reset(seed=3, options={"x0": (0.12, 0.15), "x_target": (0.125, 0.16)})
+    return env, obs
+
+
+def test_the_search_takes_the_candidate_the_environment_rewards_most():
+    search = TwoBubbleDirectSearch(*OBJECTS, candidates=3, threads=1)
+    env, obs = _env(1)
+    choice = search(obs, env.simulation_state())
+    trial, _ = _env(len(search.grid))  # every candidate from the same state, one environment each
+    rewards = trial.step(search.grid)[1]
+    assert np.array_equal(choice[0], search.grid[np.argmax(rewards)])
+    assert search.decisions == 1 and search.simulations == 9 and search.seconds > 0
+
+
+def test_two_steps_ahead_cost_m_plus_m_per_going_candidate_and_keep_a_candidate_of_the_grid():
+    """m first steps, then m second steps after each first step that did not end the episode (m^2 at most)."""
+    search = TwoBubbleDirectSearch(*OBJECTS, candidates=2, lookahead=2, threads=1)
+    env, obs = _env(1)
+    choice = search(obs, env.simulation_state())
+    trial, _ = _env(len(search.grid))
+    going = np.count_nonzero(~trial.step(search.grid)[2])
+    assert going > 0 and search.simulations == 4 + 4 * going
+    assert any(np.array_equal(choice[0], row) for row in search.grid)
