@@ -37,7 +37,6 @@ NOT_FROM_THE_RUN = {
     "docs/agents/runs/ppo/*": "0fe1aef",  # the SB3 variants and demos, at the commit that built them
     "docs/agents/runs/rppo/*": "0fe1aef",
     "docs/agents/runs/*": "2c43ba3",
-    "docs/agents/checkpoints/*": "2c43ba3",  # the unfinished runs, to resume (the agents page)
     "docs/figures/agents.*": "6b70882",
 }
 # what the run computed outside `all`, on its own commit: the many-seed statistics re-scored (their policies'
