@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import time
 from pathlib import Path
@@ -112,7 +113,8 @@ def main() -> None:
 
     record = {
         "benchmark": "two_bubbles", "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-        "machine": {**cpu_identity(), "torch": torch.__version__, "numba_threads": 1},
+        "machine": {**cpu_identity(), "torch": torch.__version__, "numba_threads": 1,
+                    "load_average_1min": os.getloadavg()[0]},  # other work beside it: the ratios hold, not the times
         "solver": solver.to_dict(), "envs": args.envs, "repeats": args.repeats,
         "env_step_s": {"one_bubble": step_one, "two_bubbles": step_two},
         "env_step_ratio": step_two / step_one, "target_env_step_ratio": TARGET_STEP_RATIO,
