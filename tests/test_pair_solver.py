@@ -1,14 +1,15 @@
-"""The pair's integrator (bubblerep.solvers.pair) against independent paths, where the motion is regular: the SciPy
-path of the same equations in SI units, two single bubbles when the coupling is off, the exchange of the bubbles;
+"""The pair's integrator (bubblerep.solvers.pair) against independent paths, where the motion is regular: SciPy's
+integration of the same equations, two single bubbles when the coupling is off, the exchange of the bubbles;
 and touching bubbles end with their own status, never a NaN."""
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from bubblerep.params import ParameterError, Solver, System
+from bubblerep.physics.two_bubbles import pair_coefficients, rhs_pair_vector
 from bubblerep.solvers.batch import solve_batch
 from bubblerep.solvers.pair import solve_pair_batch
-from bubblerep.solvers.reference_pair import solve_pair_reference
 from bubblerep.solvers.status import Status
 
 SYSTEM = System()
@@ -20,11 +21,15 @@ def _rest(x_a, x_b):
     return [[1.0, 0.0, x_a, 0.0, 1.0, 0.0, x_b, 0.0]]
 
 
-def test_the_pair_agrees_with_the_scipy_path_of_its_equations():
-    """At 1e-12 both ways, 50 cycles of moderate driving with the coupling on: the positions to 1e-9 lambda0."""
+def test_the_pair_integrates_its_equations_as_scipy_does():
+    """At 1e-12 both ways, 50 cycles of moderate driving with the coupling on: the positions to 1e-9 lambda0 against
+    SciPy's DOP853 on the same right-hand side (which tests/test_two_bubbles.py holds to the SI path)."""
     pair = solve_pair_batch(SYSTEM, TIGHT, 0.3, 0.2, _rest(0.1, 0.16), 50, radii_um=(60.0, 50.0))
-    reference = solve_pair_reference(SYSTEM, 0.3, 0.2, (60.0, 50.0), (0.1, 0.16), 50)
-    assert pair.status[0] == Status.OK
+    ca, cb, k = pair_coefficients(SYSTEM, 0.3, 0.2, 60.0, 50.0)
+    start = [1.0, 0.0, 0.1, 0.0, 0.0, 1.0, 0.0, 0.16, 0.0, 0.0]
+    sol = solve_ivp(rhs_pair_vector, (0.0, 50.0), start, args=(ca, cb, k), method="DOP853", rtol=1e-12, atol=1e-12)
+    reference = sol.y[[0, 1, 2, 3, 5, 6, 7, 8], -1]
+    assert pair.status[0] == Status.OK and sol.success
     np.testing.assert_allclose(pair.state[0, [2, 6]], reference[[2, 6]], rtol=0, atol=1e-9)
     np.testing.assert_allclose(pair.state[0, [0, 4]], reference[[0, 4]], rtol=0, atol=1e-7)
 
