@@ -39,6 +39,7 @@ include: "workflow/rules/evaluate.smk"
 include: "workflow/rules/maps.smk"
 include: "workflow/rules/robustness.smk"
 include: "workflow/rules/agents.smk"
+include: "workflow/rules/two_bubbles.smk"
 include: "workflow/rules/report.smk"
 
 

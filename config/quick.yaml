@@ -107,3 +107,8 @@ agents:                          # snakemake agents --configfile config/quick.ya
   cross_check: sb3_ddpg
   chosen: sac                    # so that snakemake agents_goals runs here too (the paper config's waits for the pick)
   eval_grid_points: 5
+
+two_bubbles:                     # snakemake two_bubbles --configfile config/quick.yaml: 8 configurations, 6 steps
+  sample_size: 8
+  search_max_steps: 6
+  search_candidates: 5

@@ -39,3 +39,22 @@ def test_two_steps_ahead_cost_m_plus_m_per_going_candidate_and_keep_a_candidate_
     going = np.count_nonzero(~trial.step(search.grid)[2])
     assert going > 0 and search.simulations == 4 + 4 * going
     assert any(np.array_equal(choice[0], row) for row in search.grid)
+
+
+def test_the_search_command_plays_the_fixed_sample_and_writes_its_episodes(tmp_path, capsys):
+    import json
+
+    from bubblerep.cli import main
+    from bubblerep.io import load_netcdf
+
+    config = {**CONFIG, "two_bubbles": {**CONFIG["two_bubbles"], "sample_size": 3, "search_max_steps": 2,
+                                        "search_candidates": 2}}
+    assert main(["two-bubbles", "search", "--config-json", json.dumps(config), "--out", str(tmp_path / "s.nc"),
+                 "--no-progress"]) == 0
+    assert "of 3 configurations reached" in capsys.readouterr().out
+    ds = load_netcdf(tmp_path / "s.nc")
+    assert ds.sizes["config"] == 3 and ds.x.shape == (3, 3, 2) and ds.pa_bar.shape == (3, 2, 2)
+    assert (ds.steps <= 2).all() and ds.attrs["simulations_per_decision"] == 4
+    assert np.array_equal(ds.x[:, 0].values, ds.x0.values)  # step 0 is the start
+    again = TwoBubblePositionVectorEnv(3, *OBJECTS).reset(seed=2026)[1]  # the sample is the env's draw
+    assert np.array_equal(ds.x_target.values, again["x_target"])

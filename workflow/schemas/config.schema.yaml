@@ -953,6 +953,26 @@ properties:
         default: 0.02
         description: a reachable target pair is redrawn until one bubble's target lies at least this far
           from its start (no episode is won by standing still) lambda0
+      sample_size:
+        type: integer
+        minimum: 1
+        default: 200
+        description: the two_bubbles stage's fixed sample of (start, target) pairs configurations
+      sample_seed:
+        type: integer
+        minimum: 0
+        default: 2026
+        description: 'the sample''s seed (environment row i: sample_seed + i)'
+      search_max_steps:
+        type: integer
+        minimum: 1
+        default: 20
+        description: the direct search's steps per episode environment steps
+      search_candidates:
+        type: integer
+        minimum: 2
+        default: 11
+        description: the direct search's grid points per amplitude
   ablation:
     type: object
     description: 'A config section of training runs (the ``ablation`` section: the learning study).'

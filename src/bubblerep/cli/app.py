@@ -32,6 +32,7 @@ from . import (
     sweep,
     sweep_statistics,
     training,
+    two_bubbles,
 )
 from .common import Parser
 
@@ -47,7 +48,7 @@ every command's --help: docs/reference/cli.md"""
 
 # the order of `bubblerep --help`: the pipeline's stages as they run
 COMMAND_MODULES = (simulate, physics, figures, training, learning, evaluate, maps, sweep, sweep_statistics, robustness,
-                   agents, report, publish, bookkeeping, digests, schema)
+                   agents, two_bubbles, report, publish, bookkeeping, digests, schema)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -45,6 +45,12 @@ class TwoBubbleTask(Section):
         0.02, 0.0, 0.5, unit="lambda0", doc="a reachable target pair is redrawn until one bubble's target lies at "
                                             "least this far from its start (no episode is won by standing still)")
 
+    sample_size: int = bounded(200, 1, unit="configurations",
+                               doc="the two_bubbles stage's fixed sample of (start, target) pairs")
+    sample_seed: int = bounded(2026, 0, doc="the sample's seed (environment row i: sample_seed + i)")
+    search_max_steps: int = bounded(20, 1, unit="environment steps", doc="the direct search's steps per episode")
+    search_candidates: int = bounded(11, 2, doc="the direct search's grid points per amplitude")
+
     def __post_init__(self) -> None:
         super().__post_init__()
         if len(self.radii_um) != 2:

@@ -1,0 +1,52 @@
+"""``bubblerep two-bubbles``: the two-bubble task's fixed sample and the direct search played on it."""
+
+from __future__ import annotations
+
+import argparse
+
+from .common import Parser, add_config_args, load_config, write_dataset
+
+
+def _search(args: argparse.Namespace) -> int:
+    from ..controllers.two_bubble_search import TwoBubbleDirectSearch
+    from ..envs import two_bubble_config_objects
+    from ..experiments.two_bubbles.sample import fixed_sample, play
+
+    raw, cfg = load_config(args)
+    objects = two_bubble_config_objects(raw)
+    task = cfg.two_bubbles
+    sample = fixed_sample(objects, task.sample_size, task.sample_seed)
+    search = TwoBubbleDirectSearch(*objects, candidates=task.search_candidates, threads=args.threads)
+    result = play(objects, search, sample, task.search_max_steps, progress=not args.no_progress)
+    result.attrs["simulations_per_decision"] = search.simulations / max(search.decisions, 1)
+    out = write_dataset(result, args.out, "bubblerep two-bubbles search: the direct search on the fixed sample", raw,
+                        seed=task.sample_seed)
+    reached = result.success.values
+    steps = result.steps_to_target.values[reached]
+    mean_steps = f"{steps.mean():.2f}" if steps.size else "none reached"
+    print(f"{int(reached.sum())} of {reached.size} configurations reached ({100 * reached.mean():.1f} %), "
+          f"{int(result.touching.sum())} touched; steps to target: mean {mean_steps}; "
+          f"{1e3 * result.attrs['decision_seconds']:.0f} ms a decision")
+    print(f"wrote {out}")
+    return 0
+
+
+def register(stages) -> None:
+    """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
+    pair = stages.add_parser("two-bubbles", help="two coupled bubbles: the task's sample and its direct search",
+                             description="The two-bubble task (bubblerep/TwoBubblePosition-v0, the two_bubbles "
+                                         "section): its fixed sample of configurations and the controllers on it.")
+    actions = pair.add_subparsers(dest="two_bubbles_stage", required=True, metavar="ACTION", parser_class=Parser)
+    search = actions.add_parser(
+        "search", help="the direct search on the fixed sample: its success, steps and cost",
+        description="Draws the fixed sample (two_bubbles.sample_size configurations from sample_seed, as the "
+                    "environment draws them) and plays each as one episode of at most search_max_steps steps, "
+                    "the direct search deciding each step (a search_candidates^2 amplitude grid, one step ahead, "
+                    "the environment's reward). Writes per configuration its outcome and steps, per step the "
+                    "positions and amplitudes.",
+        epilog="example: bubblerep two-bubbles search --config config/config.yaml --out search.nc --threads 2")
+    add_config_args(search)
+    search.add_argument("--out", required=True, metavar="FILE.nc", help="the episodes")
+    search.add_argument("--threads", type=int, default=1, metavar="N", help="numba threads (default 1)")
+    search.add_argument("--no-progress", action="store_true", help="no progress bar")
+    search.set_defaults(func=_search)
