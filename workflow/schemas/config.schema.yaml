@@ -973,6 +973,50 @@ properties:
         minimum: 2
         default: 11
         description: the direct search's grid points per amplitude
+      drift_centre_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        default: 0.125
+        description: 'the drift figure: the pair''s midpoint (the 50 kHz pressure antinode) lambda0'
+      drift_separations_over_lambda:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 0.5
+        minItems: 1
+        default:
+        - 0.006
+        - 0.008
+        - 0.012
+        - 0.016
+        - 0.024
+        - 0.032
+        - 0.048
+        description: the drift figure's separations (k1 D <= 0.3 up to 0.024 lambda0) lambda0
+      drift_pa0_bar:
+        type: array
+        items:
+          type: number
+          minimum: 0.0
+        minItems: 1
+        default:
+        - 0.0
+        - 0.0
+        - 0.02
+        description: 'the drift figure''s weak drivings: PA0 of each... bar'
+      drift_pa1_bar:
+        type: array
+        items:
+          type: number
+          minimum: 0.0
+        minItems: 1
+        default:
+        - 0.01
+        - 0.02
+        - 0.0
+        description: '...and its PA1 bar'
   ablation:
     type: object
     description: 'A config section of training runs (the ``ablation`` section: the learning study).'

@@ -31,6 +31,22 @@ def _search(args: argparse.Namespace) -> int:
     return 0
 
 
+def _drift(args: argparse.Namespace) -> int:
+    from ..envs import two_bubble_config_objects
+    from ..experiments.two_bubbles.drift import drift_study
+    from ..plots.style import save_figure
+    from ..plots.two_bubble_drift import plot
+
+    raw, cfg = load_config(args)
+    system, solver, _, task = two_bubble_config_objects(raw)
+    study = drift_study(system, solver, task)
+    out = write_dataset(study, args.out, "bubblerep two-bubbles drift: the drift against the separation", raw)
+    print(f"wrote {out}")
+    for path in save_figure(plot(study), args.figure, dpi=cfg.figures.dpi):
+        print(f"wrote {path}")
+    return 0
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     pair = stages.add_parser("two-bubbles", help="two coupled bubbles: the task's sample and its direct search",
@@ -50,3 +66,14 @@ def register(stages) -> None:
     search.add_argument("--threads", type=int, default=1, metavar="N", help="numba threads (default 1)")
     search.add_argument("--no-progress", action="store_true", help="no progress bar")
     search.set_defaults(func=_search)
+    drift = actions.add_parser(
+        "drift", help="the drift against the separation at weak driving: simulated, linear theory, primary beside",
+        description="At each of two_bubbles.drift_separations_over_lambda and each weak driving (drift_pa0_bar, "
+                    "drift_pa1_bar), two bubbles of radii_um about drift_centre_over_lambda: the coupling's drift of "
+                    "their distance simulated (coupled minus uncoupled, cycles 150-450) and from linear theory, and "
+                    "the primary forces' drift of it; the dataset and its figure.",
+        epilog="example: bubblerep two-bubbles drift --config config/config.yaml --out drift.nc --figure drift")
+    add_config_args(drift)
+    drift.add_argument("--out", required=True, metavar="FILE.nc", help="the drift study")
+    drift.add_argument("--figure", required=True, metavar="STEM", help="the figure (STEM.png, STEM.pdf)")
+    drift.set_defaults(func=_drift)

@@ -51,8 +51,20 @@ class TwoBubbleTask(Section):
     search_max_steps: int = bounded(20, 1, unit="environment steps", doc="the direct search's steps per episode")
     search_candidates: int = bounded(11, 2, doc="the direct search's grid points per amplitude")
 
+    drift_centre_over_lambda: float = bounded(
+        0.125, 0.0, 0.5, unit="lambda0", doc="the drift figure: the pair's midpoint (the 50 kHz pressure antinode)")
+    drift_separations_over_lambda: tuple[float, ...] = bounded(
+        (0.006, 0.008, 0.012, 0.016, 0.024, 0.032, 0.048), 0.0, 0.5, lo_open=True, unit="lambda0",
+        doc="the drift figure's separations (k1 D <= 0.3 up to 0.024 lambda0)")
+    drift_pa0_bar: tuple[float, ...] = bounded((0.0, 0.0, 0.02), 0.0, unit="bar",
+                                              doc="the drift figure's weak drivings: PA0 of each...")
+    drift_pa1_bar: tuple[float, ...] = bounded((0.01, 0.02, 0.0), 0.0, unit="bar", doc="...and its PA1")
+
     def __post_init__(self) -> None:
         super().__post_init__()
+        if len(self.drift_pa0_bar) != len(self.drift_pa1_bar):
+            raise ParameterError(f"two_bubbles.drift_pa0_bar and drift_pa1_bar must be as long (got "
+                                 f"{len(self.drift_pa0_bar)} and {len(self.drift_pa1_bar)})")
         if len(self.radii_um) != 2:
             raise ParameterError(f"two_bubbles.radii_um = {list(self.radii_um)} must hold two radii (a, b)")
         if not self.separation_min_over_lambda < self.separation_max_over_lambda:
