@@ -58,3 +58,17 @@ def test_the_search_command_plays_the_fixed_sample_and_writes_its_episodes(tmp_p
     assert np.array_equal(ds.x[:, 0].values, ds.x0.values)  # step 0 is the start
     again = TwoBubblePositionVectorEnv(3, *OBJECTS).reset(seed=2026)[1]  # the sample is the env's draw
     assert np.array_equal(ds.x_target.values, again["x_target"])
+
+
+def test_the_coupling_share_of_a_step_is_measured_against_the_same_step_uncoupled():
+    """The task's pair driven at 0.3 bar on both components: the coupling moves the bubbles too (a share above
+    1e-3 of a displacement); with the coupling off in the task the steps are the uncoupled ones (share 0)."""
+    from bubblerep.experiments.two_bubbles.sample import fixed_sample, play
+
+    for coupled, check in ((True, lambda s: np.nanmax(s) > 1e-3), (False, lambda s: np.nanmax(s) < 1e-9)):
+        config = {**CONFIG, "two_bubbles": {**CONFIG["two_bubbles"], "coupled": coupled}}
+        objects = two_bubble_config_objects(config)
+        sample = fixed_sample(objects, 2, 5)
+        result = play(objects, lambda obs, state: np.full((len(obs), 2), 0.3), sample, 2)
+        assert check(result.coupling_share.values), result.coupling_share.values
+        assert 0.0 <= result.attrs["coupling_matters_share"] <= 1.0

@@ -10,7 +10,7 @@ from .common import Parser, add_config_args, load_config, write_dataset
 def _search(args: argparse.Namespace) -> int:
     from ..controllers.two_bubble_search import TwoBubbleDirectSearch
     from ..envs import two_bubble_config_objects
-    from ..experiments.two_bubbles.sample import fixed_sample, play
+    from ..experiments.two_bubbles.sample import COUPLING_MATTERS, fixed_sample, play
 
     raw, cfg = load_config(args)
     objects = two_bubble_config_objects(raw)
@@ -26,7 +26,9 @@ def _search(args: argparse.Namespace) -> int:
     mean_steps = f"{steps.mean():.2f}" if steps.size else "none reached"
     print(f"{int(reached.sum())} of {reached.size} configurations reached ({100 * reached.mean():.1f} %), "
           f"{int(result.touching.sum())} touched; steps to target: mean {mean_steps}; "
-          f"{1e3 * result.attrs['decision_seconds']:.0f} ms a decision")
+          f"{1e3 * result.attrs['decision_seconds']:.0f} ms a decision; the coupling is over "
+          f"{COUPLING_MATTERS:g} of a bubble's displacement in {100 * result.attrs['coupling_matters_share']:.0f} % "
+          f"of the steps")
     print(f"wrote {out}")
     return 0
 

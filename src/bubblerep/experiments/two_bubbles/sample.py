@@ -11,6 +11,10 @@ from gymnasium.vector import AutoresetMode
 from ...envs.two_bubble_env import TwoBubblePositionVectorEnv
 from ...io import cf_attrs
 from ...progress import progress_bar
+from ...solvers.pair import solve_pair_batch
+from ...solvers.status import Status
+
+COUPLING_MATTERS = 0.1  # the coupling's share of a step's displacement above which it is said to matter
 
 
 def fixed_sample(objects, size: int, seed: int) -> xr.Dataset:
@@ -44,8 +48,11 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
 
     Returns:
         per configuration ``success``, ``touching``, ``failed``, ``steps`` (the steps taken), ``steps_to_target``
-        (NaN where not reached), and per step the positions ``x`` (after the step; step 0 the start) and the
-        amplitudes ``pa_bar``; the controller's ``decision_seconds`` per decision as an attribute.
+        (NaN where not reached), and per step the positions ``x`` (after the step; step 0 the start), the
+        amplitudes ``pa_bar`` and ``coupling_share``: per bubble |dx - dx_uncoupled| / |dx_uncoupled|, the step's
+        displacement with the coupling against the same step without it (the secondary force's effect over the
+        primary's); as attributes the controller's ``decision_seconds`` per decision and the share of steps in
+        which the coupling matters (above :data:`COUPLING_MATTERS` for either bubble).
     """
     n = sample.sizes["config"]
     env = TwoBubblePositionVectorEnv(n, *objects, max_episode_steps=max_steps, autoreset_mode=AutoresetMode.DISABLED)
@@ -53,6 +60,8 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
     x = np.full((n, max_steps + 1, 2), np.nan)
     pa = np.full((n, max_steps, 2), np.nan)
     x[:, 0] = info["x"]
+    share = np.full((n, max_steps, 2), np.nan)
+    system, solver, settings, task = objects
     running = np.ones(n, bool)
     steps = np.zeros(n, np.int64)
     success, touching, failed = (np.zeros(n, bool) for _ in range(3))
@@ -70,6 +79,13 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
             decisions += rows.size
             obs, _, terminated, truncated, info = env.step(actions)
             pa[rows, k], x[rows, k + 1] = actions[rows], info["x"][rows]
+            alone = solve_pair_batch(system, solver, actions[rows, 0], actions[rows, 1], state["y"],
+                                     settings.step_cycles, 0, tau0=state["tau"], h0_cycles=state["h"],
+                                     radii_um=task.radii_um, coupled=False)
+            ok = (alone.status == Status.OK) & (info["status"][rows] == Status.OK)
+            moved_alone = alone.state[:, 2::4] - x[rows, k]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                share[rows[ok], k] = np.abs(x[rows, k + 1] - x[rows, k] - moved_alone)[ok] / np.abs(moved_alone)[ok]
             steps[rows] += 1
             success |= info["success"]
             touching |= info["touching"]
@@ -87,7 +103,19 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
          "steps_to_target": (dims, np.where(success, steps, np.nan).astype(float),
                              cf_attrs("1", "environment steps to both targets (NaN: not reached)")),
          "x": (("config", "step", "bubble"), x, cf_attrs("1", "position x/lambda0 after each step (0: the start)")),
-         "pa_bar": (("config", "action_step", "component"), pa, cf_attrs("bar", "the amplitudes (PA0, PA1)"))},
+         "pa_bar": (("config", "action_step", "component"), pa, cf_attrs("bar", "the amplitudes (PA0, PA1)")),
+         "coupling_share": (("config", "action_step", "bubble"), share,
+                            cf_attrs("1", "|displacement - uncoupled displacement| / |uncoupled displacement|"))},
         coords={"step": np.arange(max_steps + 1), "action_step": np.arange(max_steps), "component": ["pa0", "pa1"]},
         attrs={"decision_seconds": seconds / max(decisions, 1), "decisions": decisions,
+               "coupling_matters_share": _matters_share(share),
                "success_rate": float(success.mean()), "max_steps": max_steps})
+
+
+def _matters_share(share: np.ndarray) -> float:
+    """The share of the measured steps in which the coupling's share of either bubble's displacement is above
+    :data:`COUPLING_MATTERS` (0 without a measured step)."""
+    measured = np.isfinite(share).any(axis=2)
+    if not measured.any():
+        return 0.0
+    return float(np.mean((np.nan_to_num(share, nan=0.0) > COUPLING_MATTERS).any(axis=2)[measured]))
