@@ -10,6 +10,7 @@ from bubblerep.params import ParameterError, Solver, System
 from bubblerep.physics.two_bubbles import pair_coefficients, rhs_pair_vector
 from bubblerep.solvers.batch import solve_batch
 from bubblerep.solvers.pair import solve_pair_batch
+from bubblerep.solvers.reference_pair import solve_pair_reference
 from bubblerep.solvers.status import Status
 
 SYSTEM = System()
@@ -92,3 +93,16 @@ def test_bad_input_is_refused_clearly(kwargs, message):
     args = dict(pa0_bar=0.1, pa1_bar=0.0, y0=_rest(0.1, 0.2), radii_um=(60.0, 50.0)) | kwargs
     with pytest.raises(ParameterError, match=message):
         solve_pair_batch(SYSTEM, SOLVER, args["pa0_bar"], args["pa1_bar"], args["y0"], 5, radii_um=args["radii_um"])
+
+
+def test_the_50_khz_phase_is_the_si_paths_and_zero_is_no_phase():
+    """The f1 wave's phase (the two-bubble task's third control): against the SI path with the same phase to 1e-9
+    lambda0 over 20 cycles at 1e-12; phase 0 gives the phaseless result bit for bit; a phase moves the bubbles."""
+    phased = solve_pair_batch(SYSTEM, TIGHT, 0.2, 0.3, _rest(0.1, 0.14), 20, radii_um=(60.0, 80.0), phase1_rad=1.1)
+    reference = solve_pair_reference(SYSTEM, 0.2, 0.3, (60.0, 80.0), (0.1, 0.14), 20, phase1_rad=1.1)
+    np.testing.assert_allclose(phased.state[0, [2, 6]], reference[[2, 6]], rtol=0, atol=1e-9)
+    plain = solve_pair_batch(SYSTEM, SOLVER, 0.2, 0.3, _rest(0.1, 0.14), 20, radii_um=(60.0, 80.0))
+    zero = solve_pair_batch(SYSTEM, SOLVER, 0.2, 0.3, _rest(0.1, 0.14), 20, radii_um=(60.0, 80.0), phase1_rad=0.0)
+    shifted = solve_pair_batch(SYSTEM, SOLVER, 0.2, 0.3, _rest(0.1, 0.14), 20, radii_um=(60.0, 80.0), phase1_rad=1.1)
+    assert np.array_equal(plain.state, zero.state)
+    assert np.abs(shifted.state[0, [2, 6]] - plain.state[0, [2, 6]]).max() > 1e-6

@@ -146,3 +146,18 @@ def test_reachable_targets_are_where_random_steps_take_the_pair_within_the_task(
     gap = np.abs(info["x_target"][:, 1] - info["x_target"][:, 0])
     assert ((gap >= 0.01) & (gap <= 0.05)).all() and ((info["x_target"] >= 0.05) & (info["x_target"] <= 0.25)).all()
     assert (np.abs(info["x_target"] - info["x"]).max(axis=1) >= 0.002).all()
+
+
+def test_the_phase_is_a_third_action_with_phase_control():
+    config = {**SHORT, "two_bubbles": {"phase_control": True}}
+    env = TwoBubblePositionEnv(*two_bubble_config_objects(config))
+    assert env.action_space.shape == (3,) and env.action_space.high[2] == 1.0
+    check_env(env, skip_render_check=True)
+    results = []
+    for phase in (0.0, 0.3, 1.3):  # cycles of the 50 kHz wave, taken modulo 1
+        env.reset(seed=3, options={"x0": (0.12, 0.15), "x_target": (0.2, 0.22)})
+        _, _, _, _, info = env.step((0.3, 0.6, phase))
+        results.append(info["x"])
+    assert not np.array_equal(results[0], results[1]) and np.allclose(results[1], results[2], rtol=0, atol=1e-9)
+    with pytest.raises(ValueError, match=r"shape \(1, 3\)"):
+        env.step((0.3, 0.6))

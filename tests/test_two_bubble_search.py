@@ -25,8 +25,8 @@ def test_the_search_takes_the_candidate_the_environment_rewards_most():
     env, obs = _env(1)
     choice = search(obs, env.simulation_state())
     trial, _ = _env(len(search.grid))  # every candidate from the same state, one environment each
-    rewards = trial.step(search.grid)[1]
-    assert np.array_equal(choice[0], search.grid[np.argmax(rewards)])
+    rewards = trial.step(search.actions)[1]
+    assert np.array_equal(choice[0], search.actions[np.argmax(rewards)])
     assert search.decisions == 1 and search.simulations == 9 and search.seconds > 0
 
 
@@ -36,9 +36,9 @@ def test_two_steps_ahead_cost_m_plus_m_per_going_candidate_and_keep_a_candidate_
     env, obs = _env(1)
     choice = search(obs, env.simulation_state())
     trial, _ = _env(len(search.grid))
-    going = np.count_nonzero(~trial.step(search.grid)[2])
+    going = np.count_nonzero(~trial.step(search.actions)[2])
     assert going > 0 and search.simulations == 4 + 4 * going
-    assert any(np.array_equal(choice[0], row) for row in search.grid)
+    assert any(np.array_equal(choice[0], row) for row in search.actions)
 
 
 def test_the_search_command_plays_the_fixed_sample_and_writes_its_episodes(tmp_path, capsys):
@@ -53,7 +53,7 @@ def test_the_search_command_plays_the_fixed_sample_and_writes_its_episodes(tmp_p
                  "--no-progress"]) == 0
     assert "of 3 configurations reached" in capsys.readouterr().out
     ds = load_netcdf(tmp_path / "s.nc")
-    assert ds.sizes["config"] == 3 and ds.x.shape == (3, 3, 2) and ds.pa_bar.shape == (3, 2, 2)
+    assert ds.sizes["config"] == 3 and ds.x.shape == (3, 3, 2) and ds.action.shape == (3, 2, 2)
     assert (ds.steps <= 2).all() and ds.attrs["simulations_per_decision"] == 4
     assert np.array_equal(ds.x[:, 0].values, ds.x0.values)  # step 0 is the start
     again = TwoBubblePositionVectorEnv(3, *OBJECTS).reset(seed=2026)[1]  # the sample is the env's draw
@@ -72,3 +72,14 @@ def test_the_coupling_share_of_a_step_is_measured_against_the_same_step_uncouple
         result = play(objects, lambda obs, state: np.full((len(obs), 2), 0.3), sample, 2)
         assert check(result.coupling_share.values), result.coupling_share.values
         assert 0.0 <= result.attrs["coupling_matters_share"] <= 1.0
+
+
+def test_with_phase_control_the_search_tries_every_phase():
+    config = {**CONFIG, "two_bubbles": {**CONFIG["two_bubbles"], "phase_control": True, "search_phases": 3}}
+    objects = two_bubble_config_objects(config)
+    search = TwoBubbleDirectSearch(*objects, candidates=2, threads=1)
+    env = TwoBubblePositionVectorEnv(1, *objects, autoreset_mode=AutoresetMode.DISABLED)
+    obs, _ = env.reset(seed=3, options={"x0": (0.12, 0.15), "x_target": (0.125, 0.16)})
+    choice = search(obs, env.simulation_state())
+    assert search.simulations == 12 and choice.shape == (1, 3)
+    assert set(np.round(search.actions[:, 2], 6)) == set(np.round(np.arange(3) / 3, 6))

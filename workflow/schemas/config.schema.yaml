@@ -953,6 +953,16 @@ properties:
         default: 0.02
         description: a reachable target pair is redrawn until one bubble's target lies at least this far
           from its start (no episode is won by standing still) lambda0
+      phase_control:
+        type: boolean
+        default: false
+        description: 'a third action: the phase of the 50 kHz wave in cycles of that wave, [0, 1] (MPDRL''s
+          extra control), held with the amplitudes for the step'
+      search_phases:
+        type: integer
+        minimum: 1
+        default: 4
+        description: with phase_control, the direct search's phases (k / search_phases cycles)
       sample_size:
         type: integer
         minimum: 1

@@ -20,7 +20,9 @@ class TwoBubbleDirectSearch:
     m = candidates^2), and takes the candidate of the highest step reward (:func:`pair_outcome`: the two
     bubbles' mean shaped reward, the success bonus, the failure penalty for a failed or touching pair); with
     ``lookahead=2`` every candidate is followed by each of the m again and a first step is scored by the best
-    two-step sum (m^2 simulations of a step per decision). ``seconds`` and ``simulations`` add up the cost.
+    two-step sum (m^2 simulations of a step per decision). With the task's ``phase_control`` the 50 kHz wave's
+    phase is a third control: the grid holds every amplitude pair at each of ``search_phases`` phases
+    (k / search_phases cycles), so m = candidates^2 x search_phases. ``seconds`` and ``simulations`` add up the cost.
     """
 
     name = "direct_search"
@@ -39,8 +41,11 @@ class TwoBubbleDirectSearch:
         if lookahead not in (1, 2):
             raise ValueError(f"lookahead = {lookahead}: the search looks one or two steps ahead")
         axis = np.linspace(settings.pa_min_bar, settings.pa_max_bar, int(candidates))
-        pa0, pa1 = np.meshgrid(axis, axis, indexing="ij")
-        self.grid = np.stack([pa0.ravel(), pa1.ravel()], axis=1)  # (m, 2) bar
+        phases = np.arange(task.search_phases) / task.search_phases if task.phase_control else [0.0]
+        pa0, pa1, phase = np.meshgrid(axis, axis, phases, indexing="ij")
+        # (m, 3): PA0, PA1 (bar) and the phase (cycles of f1); the env takes the phase only with phase_control
+        self.grid = np.stack([pa0.ravel(), pa1.ravel(), phase.ravel()], axis=1)
+        self.actions = self.grid if task.phase_control else self.grid[:, :2]
         self.system, self.solver, self.settings, self.task = system, solver, settings, task
         self.lookahead, self.threads = lookahead, threads
         self.decisions, self.simulations, self.seconds = 0, 0, 0.0
@@ -51,7 +56,8 @@ class TwoBubbleDirectSearch:
         batch = solve_pair_batch(self.system, self.solver, np.tile(self.grid[:, 0], n), np.tile(self.grid[:, 1], n),
                                  np.repeat(y, m, axis=0), self.settings.step_cycles, 0, tau0=np.repeat(tau, m),
                                  h0_cycles=np.repeat(h, m), radii_um=self.task.radii_um,
-                                 coupled=self.task.coupled, threads=self.threads)
+                                 coupled=self.task.coupled, phase1_rad=2.0 * np.pi * np.tile(self.grid[:, 2], n),
+                                 threads=self.threads)
         self.simulations += n * m
         reward, terminated = pair_outcome(self.settings, batch.state[:, 2::4], np.repeat(x_target, m, axis=0),
                                           batch.status)[:2]
@@ -65,7 +71,7 @@ class TwoBubbleDirectSearch:
             state: the environments' simulation state (``y`` (n, 8), ``tau``, ``h``, ``x_target`` (n, 2)).
 
         Returns:
-            (n, 2) amplitudes, bar.
+            (n, 2) amplitudes, bar (with ``phase_control`` (n, 3), the phase in cycles of f1).
         """
         start = time.perf_counter()
         n, m = state["y"].shape[0], self.grid.shape[0]
@@ -80,4 +86,4 @@ class TwoBubbleDirectSearch:
                 score = flat.reshape(n, m)
         self.decisions += n
         self.seconds += time.perf_counter() - start
-        return self.grid[np.argmax(score, axis=1)]
+        return self.actions[np.argmax(score, axis=1)]

@@ -26,14 +26,15 @@ BUBBLES = 2
 STATE_KEYS = ("y", "tau", "h", "x_target", "x_prev", "elapsed", "autoreset")  # what a checkpoint holds
 
 
-def pair_spaces(settings: EnvSettings) -> tuple[gym.spaces.Box, gym.spaces.Box]:
+def pair_spaces(settings: EnvSettings, task: TwoBubbleTask) -> tuple[gym.spaces.Box, gym.spaces.Box]:
     """The observation (each bubble's target, position and previous position, scaled) and action spaces.
 
     Args:
         settings: the ``env`` section (the window, the scale, the amplitudes' range).
+        task: the ``two_bubbles`` section (``phase_control`` adds the 50 kHz wave's phase to the action).
 
     Returns:
-        (observation Box (6,) float32, action Box (2,) float32 in bar).
+        (observation Box (6,) float32, action Box (2,) in bar, or (3,) with the phase in [0, 1] cycles of f1).
 
     Raises:
         ParameterError: ``env.observe_radius`` (the pair's sizes are fixed by the task, not observed).
@@ -43,7 +44,34 @@ def pair_spaces(settings: EnvSettings) -> tuple[gym.spaces.Box, gym.spaces.Box]:
     s = settings
     obs = gym.spaces.Box(np.float32(s.observation_scale * s.x_min_over_lambda),
                          np.float32(s.observation_scale * s.x_max_over_lambda), shape=(3 * BUBBLES,), dtype=np.float32)
-    return obs, gym.spaces.Box(s.pa_min_bar, s.pa_max_bar, shape=(2,), dtype=np.float32)
+    low, high = [s.pa_min_bar] * 2, [s.pa_max_bar] * 2
+    if task.phase_control:
+        low, high = [*low, 0.0], [*high, 1.0]
+    return obs, gym.spaces.Box(np.array(low, np.float32), np.array(high, np.float32), dtype=np.float32)
+
+
+def checked_action(action, settings: EnvSettings, task: TwoBubbleTask, envs: int) -> np.ndarray:
+    """A batch of actions: the amplitudes clipped to the action space (:func:`checked_amplitudes`) and, with
+    ``phase_control``, the phase (in cycles of the f1 wave, taken modulo 1) as radians; a one-line ``ValueError``
+    for a wrong shape or a NaN.
+
+    Args:
+        action: (envs, 2) amplitudes in bar, or (envs, 3) with the phase in cycles of f1.
+        settings, task: the ``env`` and ``two_bubbles`` sections.
+        envs: the number of environments.
+
+    Returns:
+        (envs, 3): PA0, PA1 (bar) and the phase (rad; 0 without ``phase_control``).
+    """
+    if not task.phase_control:
+        return np.column_stack([checked_amplitudes(action, settings, envs), np.zeros(envs)])
+    a = np.asarray(action, dtype=float)
+    if a.size != 3 * envs or not np.isfinite(a).all():
+        raise ValueError(f"action {a.tolist()}: the env takes shape ({envs}, 3), finite: (PA0, PA1) in "
+                         f"[{settings.pa_min_bar:g}, {settings.pa_max_bar:g}] bar and the 50 kHz wave's phase in "
+                         f"cycles, [0, 1]")
+    a = a.reshape(envs, 3)
+    return np.column_stack([checked_amplitudes(a[:, :2], settings, envs), 2.0 * np.pi * np.mod(a[:, 2], 1.0)])
 
 
 def pair_outcome(settings: EnvSettings, x_new, x_target, status):
@@ -104,7 +132,7 @@ class TwoBubblePositionVectorEnv(BatchState, VectorEnv):
         self.settings, self.task = settings or EnvSettings(), task or TwoBubbleTask()
         self.num_envs = n = int(num_envs)
         self.max_episode_steps = int(max_episode_steps or self.settings.max_episode_steps)
-        self.single_observation_space, self.single_action_space = pair_spaces(self.settings)
+        self.single_observation_space, self.single_action_space = pair_spaces(self.settings, self.task)
         self.observation_space = batch_space(self.single_observation_space, n)
         self.action_space = batch_space(self.single_action_space, n)
         self._rngs = [np.random.default_rng() for _ in range(n)]
@@ -181,15 +209,16 @@ class TwoBubblePositionVectorEnv(BatchState, VectorEnv):
         """Step every environment once: the rows that simulate in one call of the pair's integrator.
 
         Args:
-            actions: (n, 2) amplitudes (PA0, PA1) in bar; clipped to the action space; ignored for rows that
-                reset (NEXT_STEP) or hold (DISABLED) this step.
+            actions: (n, 2) amplitudes (PA0, PA1) in bar, (n, 3) with ``phase_control`` (the phase, cycles);
+                clipped to the action space; ignored for rows that reset (NEXT_STEP) or hold (DISABLED) this step.
 
         Returns:
             (observations, rewards float64, terminated, truncated, info): info as the single env's, batched,
             plus ``reset`` (the rows that started over).
         """
         s, n = self.settings, self.num_envs
-        pa = checked_amplitudes(actions, s, n)
+        action = checked_action(actions, s, self.task, n)
+        pa = action[:, :2]
         idle = np.flatnonzero(self._autoreset)
         resetting = idle[:0] if self.metadata["autoreset_mode"] == AutoresetMode.DISABLED else idle
         active = np.flatnonzero(~self._autoreset)
@@ -201,7 +230,8 @@ class TwoBubblePositionVectorEnv(BatchState, VectorEnv):
         if active.size:
             batch = solve_pair_batch(self.system, self.solver, pa[active, 0], pa[active, 1], self._y[active],
                                      s.step_cycles, tau0=self._tau[active], h0_cycles=self._h[active],
-                                     radii_um=self.task.radii_um, coupled=self.task.coupled, threads=s.threads)
+                                     radii_um=self.task.radii_um, coupled=self.task.coupled,
+                                     phase1_rad=action[active, 2], threads=s.threads)
             good = active[batch.status == Status.OK]
             ok = batch.status == Status.OK
             self._y[good], self._tau[good], self._h[good] = batch.state[ok], batch.tau[ok], batch.h_next_cycles[ok]
@@ -220,7 +250,8 @@ class TwoBubblePositionVectorEnv(BatchState, VectorEnv):
         x_new[idle] = self.positions[idle]
         obs = self._observe()
         self._autoreset[active] = terminated[active] | truncated[active]
-        info = {"x": x_new, "x_target": self._x_target.copy(), "pa_bar": pa, "x_mean_cycles": x_mean,
+        info = {"x": x_new, "x_target": self._x_target.copy(), "pa_bar": pa, "phase1_rad": action[:, 2],
+                "x_mean_cycles": x_mean,
                 "r_min": r_min, "r_max": r_max, "separation": np.abs(x_new[:, 1] - x_new[:, 0]),
                 "solver_steps": steps, "status": status, "success": success, "failed": failed, "touching": touching,
                 "left_window": left, "reset": np.isin(np.arange(n), resetting)}
@@ -255,7 +286,9 @@ class TwoBubblePositionEnv(gym.Env):
     amplitudes act on the two bubbles differently, which is what makes both targets reachable.
 
     **Action space**: ``Box(pa_min_bar, pa_max_bar, (2,), float32)``, [0, 1] bar: PA0 (f0) and PA1 (f1);
-    values outside are clipped.
+    values outside are clipped. With ``two_bubbles.phase_control`` a third value, the phase of the 50 kHz wave
+    in cycles of that wave, [0, 1] (taken modulo 1): p1 ∝ sin(k1 x) sin(ω1 t + 2π value), MPDRL's extra control,
+    held with the amplitudes for the step.
 
     **Observation space**: ``Box(s x_min, s x_max, (6,), float32)``, s = ``env.observation_scale`` (4), every
     position in λ0 clipped to the window [``env.x_min_over_lambda``, ``env.x_max_over_lambda``] = [0.05, 0.25]:
@@ -289,9 +322,10 @@ class TwoBubblePositionEnv(gym.Env):
     bubbles, or (``window_exit: terminate``) on leaving the window; *truncated* after ``env.max_episode_steps``
     (12) steps by the TimeLimit of ``gymnasium.make`` / :func:`bubblerep.envs.make_env` (``two_bubbles=True``).
 
-    **info**: ``x`` and ``x_target`` ((2,) λ0); after a step also ``pa_bar``, ``x_mean_cycles`` ((cycles, 2),
-    the per-cycle mean positions), ``r_min``, ``r_max`` ((2,), R/R0 over the step), ``separation`` (λ0),
-    ``solver_steps``, ``status`` (the integrator's), ``success``, ``failed``, ``touching``, ``left_window``.
+    **info**: ``x`` and ``x_target`` ((2,) λ0); after a step also ``pa_bar``, ``phase1_rad`` (the phase
+    applied, rad; 0 without ``phase_control``), ``x_mean_cycles`` ((cycles, 2), the per-cycle mean positions),
+    ``r_min``, ``r_max`` ((2,), R/R0 over the step), ``separation`` (λ0), ``solver_steps``, ``status`` (the
+    integrator's), ``success``, ``failed``, ``touching``, ``left_window``.
 
     **Arguments**: ``gymnasium.make("bubblerep/TwoBubblePosition-v0", config=...)`` with a config mapping or
     the path of a YAML file; the sections read are the physics (``liquid``, ``bubble`` but its radius,
@@ -301,7 +335,7 @@ class TwoBubblePositionEnv(gym.Env):
 
     **Version history**
 
-    * v0: the amplitudes as the action (the 50 kHz wave's phase, MPDRL's third control, not yet offered).
+    * v0: the amplitudes as the action, and with ``two_bubbles.phase_control`` the 50 kHz wave's phase.
     """
 
     metadata = {"render_modes": []}

@@ -45,6 +45,10 @@ class TwoBubbleTask(Section):
         0.02, 0.0, 0.5, unit="lambda0", doc="a reachable target pair is redrawn until one bubble's target lies at "
                                             "least this far from its start (no episode is won by standing still)")
 
+    phase_control: bool = field(default=False, metadata={
+        "doc": "a third action: the phase of the 50 kHz wave in cycles of that wave, [0, 1] (MPDRL's extra "
+               "control), held with the amplitudes for the step"})
+    search_phases: int = bounded(4, 1, doc="with phase_control, the direct search's phases (k / search_phases cycles)")
     sample_size: int = bounded(200, 1, unit="configurations",
                                doc="the two_bubbles stage's fixed sample of (start, target) pairs")
     sample_seed: int = bounded(2026, 0, doc="the sample's seed (environment row i: sample_seed + i)")

@@ -30,12 +30,13 @@ import numpy as np
 from ..units import UM_M
 from .model import coefficients, field_trig, radial_terms, translational_acceleration
 
-# the coupling's coefficient vector
+# the coupling's coefficient vector (and the f1 wave's phase, which only the pair takes)
 K_AB, K_BA, T_A, T_B, R0A_L, R0B_L = range(6)  # R0i_L = R0i / lambda0 (the touching test)
-NCOUPLING = 6
+PHASE_COS, PHASE_SIN = 6, 7  # cos and sin of the f1 wave's phase phi1: p1 ~ sin(k1 x) sin(omega1 t + phi1)
+NCOUPLING = 8
 
 
-def pair_coefficients(system, pa0_bar, pa1_bar, radius_a_um, radius_b_um, coupled: bool = True):
+def pair_coefficients(system, pa0_bar, pa1_bar, radius_a_um, radius_b_um, coupled: bool = True, phase1_rad=0.0):
     """Each bubble's coefficient vector and the coupling's, for one pair or one per row.
 
     Args:
@@ -43,6 +44,8 @@ def pair_coefficients(system, pa0_bar, pa1_bar, radius_a_um, radius_b_um, couple
         pa0_bar, pa1_bar: the amplitudes, bar (scalars, or equal-length arrays).
         radius_a_um, radius_b_um: the bubbles' equilibrium radii, um (scalars or arrays like the amplitudes).
         coupled: False zeroes the coupling (each bubble then follows the single-bubble model).
+        phase1_rad: the f1 wave's phase, rad (a scalar, or an array like the amplitudes): 0 is the single
+            bubble's field.
 
     Returns:
         (bubble a's, bubble b's :func:`~bubblerep.physics.model.coefficients`, the coupling's NCOUPLING values):
@@ -58,7 +61,18 @@ def pair_coefficients(system, pa0_bar, pa1_bar, radius_a_um, radius_b_um, couple
     k[..., K_AB], k[..., K_BA] = on * rb**3 / ra**2, on * ra**3 / rb**2
     k[..., T_A], k[..., T_B] = on * 2.0 * ra**3, on * 2.0 * rb**3
     k[..., R0A_L], k[..., R0B_L] = ra, rb
+    phase = np.broadcast_to(np.asarray(phase1_rad, float), shape)
+    k[..., PHASE_COS], k[..., PHASE_SIN] = np.cos(phase), np.sin(phase)
     return ca, cb, k
+
+
+@numba.njit(cache=True, inline="always")
+def phased(trig, k):
+    """:func:`~bubblerep.physics.model.field_trig` with the f1 wave's time factors shifted by its phase:
+    sin(a1 tau + phi1) and cos(a1 tau + phi1) (exact for phi1 = 0: a product by 1 and a sum with 0)."""
+    sx0, cx0, st0, ct0, sx1, cx1, st1, ct1 = trig
+    c, s = k[PHASE_COS], k[PHASE_SIN]
+    return sx0, cx0, st0, ct0, sx1, cx1, st1 * c + ct1 * s, ct1 * c - st1 * s
 
 
 @numba.njit(cache=True)
@@ -70,12 +84,12 @@ def rhs_pair(tau, y1a, y2a, y3a, y4a, y1b, y2b, y3b, y4b, ca, cb, k):
         y1a, y2a, y3a, y4a: bubble a's R/R0a, its tau-derivative, x/lambda0, its tau-derivative.
         y1b, y2b, y3b, y4b: bubble b's.
         ca, cb: each bubble's coefficient vector (:func:`pair_coefficients`).
-        k: the coupling's (NCOUPLING float64).
+        k: the coupling's and the f1 wave's phase (NCOUPLING float64).
 
     Returns:
         the ten derivatives (no allocation).
     """
-    trig_a, trig_b = field_trig(tau, y3a, ca), field_trig(tau, y3b, cb)
+    trig_a, trig_b = phased(field_trig(tau, y3a, ca), k), phased(field_trig(tau, y3b, cb), k)
     na, da = radial_terms(y1a, y2a, y4a, ca, trig_a)
     nb, db = radial_terms(y1b, y2b, y4b, cb, trig_b)
     gap = y3b - y3a

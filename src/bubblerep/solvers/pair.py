@@ -225,7 +225,7 @@ def _integrate_rows(y0, tau0, h0, ca, cb, k, n_cycles, n_record, settings, table
 
 def solve_pair_batch(system: System, solver: Solver, pa0_bar, pa1_bar, y0: np.ndarray, n_cycles: int,
                      n_record: int | None = None, tau0=0.0, h0_cycles=None, *, radii_um, coupled: bool = True,
-                     threads: int | None = None) -> BatchResult:
+                     phase1_rad=0.0, threads: int | None = None) -> BatchResult:
     """Integrate ``n`` independent pairs of coupled bubbles for ``n_cycles`` acoustic cycles each.
 
     Args:
@@ -240,6 +240,7 @@ def solve_pair_batch(system: System, solver: Solver, pa0_bar, pa1_bar, y0: np.nd
         h0_cycles: scalar or (n,) first step proposals (default: ``solver.h_init_cycles``).
         radii_um: the equilibrium radii (R0a, R0b), um: a pair, or (n, 2) one pair per row.
         coupled: False integrates the two bubbles side by side without their coupling.
+        phase1_rad: scalar or (n,) phase of the f1 wave, rad (0: the single bubble's field).
         threads: numba threads (default: numba's current setting).
 
     Returns:
@@ -264,8 +265,9 @@ def solve_pair_batch(system: System, solver: Solver, pa0_bar, pa1_bar, y0: np.nd
     pa0, pa1 = _per_run(pa0_bar, n, "pa0_bar"), _per_run(pa1_bar, n, "pa1_bar")
     tau = _per_run(tau0, n, "tau0")
     h = _per_run(solver.h_init_cycles if h0_cycles is None else h0_cycles, n, "h0_cycles")
+    phase = _per_run(phase1_rad, n, "phase1_rad")
     ca, cb, k = (np.ascontiguousarray(np.reshape(a, (n, -1))) for a in pair_coefficients(
-        system, pa0, pa1, radii[:, 0], radii[:, 1], coupled))
+        system, pa0, pa1, radii[:, 0], radii[:, 1], coupled, phase))
     out = (np.empty((n, 8)), np.empty(n), np.empty(n), *(np.empty(n, np.int64) for _ in range(3)),
            *(np.full((n, n_record, 2), np.nan) for _ in range(3)))
     budget = np.full(n, int(solver.max_steps), np.int64)

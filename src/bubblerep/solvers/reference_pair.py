@@ -16,7 +16,7 @@ from ..params import ParameterError, System
 from ..units import BAR_PA, KHZ_HZ, UM_M
 
 
-def _rhs_si(t, s, system: System, pa_pa, radii_m, coupled: bool):
+def _rhs_si(t, s, system: System, pa_pa, radii_m, coupled: bool, phases_rad):
     liq, n = system.liquid, system.bubble.polytropic_exponent
     rho, c, sigma, mu = liq.density_kg_m3, liq.sound_speed_m_s, liq.surface_tension_n_m, liq.viscosity_pa_s
     p0, pv = liq.ambient_pressure_bar * BAR_PA, liq.vapour_pressure_bar * BAR_PA
@@ -29,14 +29,14 @@ def _rhs_si(t, s, system: System, pa_pa, radii_m, coupled: bool):
         pg0 = p0 - pv + 2 * sigma / radii_m[i]
         with np.errstate(invalid="ignore"):  # a trial stage of a step that will be rejected may take R < 0
             pg = pg0 * (radii_m[i] / r[i]) ** (3 * n)
-        drive = np.sum(pa_pa * np.sin(k * x[i]) * np.sin(omega * t))
-        drive_rate = np.sum(pa_pa * omega * np.sin(k * x[i]) * np.cos(omega * t))
+        drive = np.sum(pa_pa * np.sin(k * x[i]) * np.sin(omega * t + phases_rad))
+        drive_rate = np.sum(pa_pa * omega * np.sin(k * x[i]) * np.cos(omega * t + phases_rad))
         lhs[i] = (1 - rdot[i] / c) * r[i] + 4 * mu / (rho * c)
         rhs[i] = (pg / rho * (1 + (1 - 3 * n) * rdot[i] / c) - (p0 - pv) / rho * (1 + rdot[i] / c)
                   - 2 * sigma / (rho * r[i]) - 4 * mu * rdot[i] / (rho * r[i]) - (1 + rdot[i] / c) * drive / rho
                   - r[i] / (rho * c) * drive_rate + xdot[i] ** 2 / 4 - 1.5 * (1 - rdot[i] / (3 * c)) * rdot[i] ** 2)
-        liquid_velocity = drag_on * np.sum(pa_pa / (rho * c) * np.cos(k * x[i]) * np.cos(omega * t))
-        trans[i] = (-2 / rho * np.sum(pa_pa * k * np.cos(k * x[i]) * np.sin(omega * t))
+        liquid_velocity = drag_on * np.sum(pa_pa / (rho * c) * np.cos(k * x[i]) * np.cos(omega * t + phases_rad))
+        trans[i] = (-2 / rho * np.sum(pa_pa * k * np.cos(k * x[i]) * np.sin(omega * t + phases_rad))
                     - 18 * mu * (xdot[i] - liquid_velocity) / (rho * r[i] ** 2) - 3 * rdot[i] * xdot[i] / r[i])
     # unknowns [R_a'', R_b'', x_a'', x_b'']; the coupling: radiated pressure and secondary Bjerknes force
     a = np.diag([lhs[0], lhs[1], 1.0, 1.0])
@@ -54,7 +54,7 @@ def _rhs_si(t, s, system: System, pa_pa, radii_m, coupled: bool):
 
 
 def solve_pair_reference(system: System, pa0_bar: float, pa1_bar: float, radii_um, x0_over_lambda, cycles: float,
-                         coupled: bool = True, rtol: float = 1e-12) -> np.ndarray:
+                         coupled: bool = True, rtol: float = 1e-12, phase1_rad: float = 0.0) -> np.ndarray:
     """Two bubbles from rest, integrated in SI units by SciPy's DOP853.
 
     Args:
@@ -65,6 +65,7 @@ def solve_pair_reference(system: System, pa0_bar: float, pa1_bar: float, radii_u
         cycles: acoustic cycles of f0 to integrate.
         coupled: whether the bubbles feel each other.
         rtol: the relative tolerance (the absolute one: rtol times each component's scale).
+        phase1_rad: the f1 wave's phase, rad.
 
     Returns:
         the end state, dimensionless as the compiled model's: [y1a, y2a, y3a, y4a, y1b, y2b, y3b, y4b].
@@ -83,7 +84,7 @@ def solve_pair_reference(system: System, pa0_bar: float, pa1_bar: float, radii_u
     scale[4:6] = radii[1], radii[1] * f0
     pa = np.array([pa0_bar, pa1_bar]) * BAR_PA
     sol = solve_ivp(_rhs_si, (0.0, cycles / f0), s0, method="DOP853", rtol=rtol, atol=rtol * scale,
-                    args=(system, pa, radii, coupled))
+                    args=(system, pa, radii, coupled, np.array([0.0, phase1_rad])))
     if not sol.success:
         raise RuntimeError(f"the two-bubble reference failed: {sol.message}")
     end = sol.y[:, -1]

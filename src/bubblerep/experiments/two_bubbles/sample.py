@@ -49,7 +49,7 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
     Returns:
         per configuration ``success``, ``touching``, ``failed``, ``steps`` (the steps taken), ``steps_to_target``
         (NaN where not reached), and per step the positions ``x`` (after the step; step 0 the start), the
-        amplitudes ``pa_bar`` and ``coupling_share``: per bubble |dx - dx_uncoupled| / |dx_uncoupled|, the step's
+        controller's ``action`` and ``coupling_share``: per bubble |dx - dx_uncoupled| / |dx_uncoupled|, the step's
         displacement with the coupling against the same step without it (the secondary force's effect over the
         primary's); as attributes the controller's ``decision_seconds`` per decision and the share of steps in
         which the coupling matters (above :data:`COUPLING_MATTERS` for either bubble).
@@ -57,8 +57,9 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
     n = sample.sizes["config"]
     env = TwoBubblePositionVectorEnv(n, *objects, max_episode_steps=max_steps, autoreset_mode=AutoresetMode.DISABLED)
     obs, info = env.reset(options={"x0": sample.x0.values, "x_target": sample.x_target.values})
+    width = env.single_action_space.shape[0]  # PA0, PA1 (and with phase_control the phase)
     x = np.full((n, max_steps + 1, 2), np.nan)
-    pa = np.full((n, max_steps, 2), np.nan)
+    pa = np.full((n, max_steps, width), np.nan)
     x[:, 0] = info["x"]
     share = np.full((n, max_steps, 2), np.nan)
     system, solver, settings, task = objects
@@ -73,15 +74,15 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
                 break
             state = {key: value[rows] for key, value in env.simulation_state().items()}
             start = time.perf_counter()
-            actions = np.zeros((n, 2))
+            actions = np.zeros((n, width))
             actions[rows] = controller(obs[rows], state)
             seconds += time.perf_counter() - start
             decisions += rows.size
             obs, _, terminated, truncated, info = env.step(actions)
             pa[rows, k], x[rows, k + 1] = actions[rows], info["x"][rows]
-            alone = solve_pair_batch(system, solver, actions[rows, 0], actions[rows, 1], state["y"],
+            alone = solve_pair_batch(system, solver, info["pa_bar"][rows, 0], info["pa_bar"][rows, 1], state["y"],
                                      settings.step_cycles, 0, tau0=state["tau"], h0_cycles=state["h"],
-                                     radii_um=task.radii_um, coupled=False)
+                                     radii_um=task.radii_um, coupled=False, phase1_rad=info["phase1_rad"][rows])
             ok = (alone.status == Status.OK) & (info["status"][rows] == Status.OK)
             moved_alone = alone.state[:, 2::4] - x[rows, k]
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -103,10 +104,12 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
          "steps_to_target": (dims, np.where(success, steps, np.nan).astype(float),
                              cf_attrs("1", "environment steps to both targets (NaN: not reached)")),
          "x": (("config", "step", "bubble"), x, cf_attrs("1", "position x/lambda0 after each step (0: the start)")),
-         "pa_bar": (("config", "action_step", "component"), pa, cf_attrs("bar", "the amplitudes (PA0, PA1)")),
+         "action": (("config", "action_step", "component"), pa,
+                    {"long_name": "the action: PA0, PA1 (bar) and with phase_control the 50 kHz phase (cycles)"}),
          "coupling_share": (("config", "action_step", "bubble"), share,
                             cf_attrs("1", "|displacement - uncoupled displacement| / |uncoupled displacement|"))},
-        coords={"step": np.arange(max_steps + 1), "action_step": np.arange(max_steps), "component": ["pa0", "pa1"]},
+        coords={"step": np.arange(max_steps + 1), "action_step": np.arange(max_steps),
+                "component": ["pa0_bar", "pa1_bar", "phase1_cycles"][:width]},
         attrs={"decision_seconds": seconds / max(decisions, 1), "decisions": decisions,
                "coupling_matters_share": _matters_share(share),
                "success_rate": float(success.mean()), "max_steps": max_steps})
