@@ -92,6 +92,22 @@ def test_the_compiled_pair_is_the_independent_si_path():
     assert np.abs(compiled[[2, 7]] - uncoupled[[2, 7]]).max() > 1e-7  # the coupling is felt at this distance
 
 
+def _coupling_drift(radii, x_a, x_b, pa0, pa1):
+    """The coupling's drift of the distance, lambda0 per cycle: (D coupled - D uncoupled) from cycle 150 to 450
+    (cycle means, after the transient), for pairs at rest (arrays of starts), by the pair's compiled integrator."""
+    from bubblerep.params import Solver
+    from bubblerep.solvers.pair import solve_pair_batch
+
+    solver = Solver.from_dict({"method": "dop853", "rtol": 1e-10, "atol": 1e-12})
+    y0 = np.zeros((np.size(x_a), 8))
+    y0[:, 0] = y0[:, 4] = 1.0
+    y0[:, 2], y0[:, 6] = x_a, x_b
+    gaps = [solve_pair_batch(SYSTEM, solver, pa0, pa1, y0, 450, 301, radii_um=radii, coupled=coupled).x_mean
+            for coupled in (True, False)]
+    excess = (gaps[0][:, :, 1] - gaps[0][:, :, 0]) - (gaps[1][:, :, 1] - gaps[1][:, :, 0])
+    return (excess[:, -1] - excess[:, 0]) / 300.0
+
+
 @pytest.mark.parametrize("radii, x, amplitudes", [
     ((60.0, 60.0), (0.238, 0.262), (0.02, 0.0)),    # equal bubbles about the 25 kHz antinode: in phase, attraction
     ((60.0, 80.0), (0.113, 0.137), (0.0, 0.01)),    # either side of the 66 um resonance at 50 kHz: repulsion
@@ -101,29 +117,15 @@ def test_the_secondary_bjerknes_drift_is_linear_theorys(radii, x, amplitudes):
     the transient) against -rho <V_a' V_b'> / (4 pi D^2) from each bubble's linear response and the drag balance:
     the same sign, within 10 %."""
     from bubblerep.physics.linear import relative_drift_lambda_per_cycle
-    from bubblerep.physics.two_bubbles import pair_coefficients
 
     predicted = relative_drift_lambda_per_cycle(SYSTEM, radii, x, *amplitudes)
-    gaps = []
-    for coupled in (True, False):
-        ca, cb, k = pair_coefficients(SYSTEM, *amplitudes, *radii, coupled)
-        sol = solve_ivp(rhs_pair_vector, (0.0, 450.0), _rest(x[0]) + _rest(x[1]), args=(ca, cb, k), method="DOP853",
-                        rtol=1e-10, atol=1e-12, t_eval=[150.0, 450.0])
-        gaps.append(sol.y[7] - sol.y[2])
-    measured = ((gaps[0] - gaps[1])[1] - (gaps[0] - gaps[1])[0]) / 300.0
+    measured = _coupling_drift(radii, x[0], x[1], *amplitudes)[0]
     assert measured == pytest.approx(predicted, rel=0.10)
 
 
 def test_the_secondary_drift_falls_as_the_inverse_square_of_the_distance():
     """Equal bubbles about the 25 kHz antinode at D = 0.012 and 0.024 lambda0 (k1 D <= 0.3): the coupling's drift of
-    their distance (on minus off, cycles 150-450) falls by 2^2 when D doubles (measured slope -2.07)."""
-    drifts = []
-    for d in (0.012, 0.024):
-        gaps = []
-        for coupled in (True, False):
-            ca, cb, k = pair_coefficients(SYSTEM, 0.02, 0.0, 60.0, 60.0, coupled)
-            sol = solve_ivp(rhs_pair_vector, (0.0, 450.0), _rest(0.25 - d / 2) + _rest(0.25 + d / 2), args=(ca, cb, k),
-                            method="DOP853", rtol=1e-10, atol=1e-12, t_eval=[150.0, 450.0])
-            gaps.append(sol.y[7] - sol.y[2])
-        drifts.append(((gaps[0] - gaps[1])[1] - (gaps[0] - gaps[1])[0]) / 300.0)
+    their distance (on minus off, cycles 150-450) falls by 2^2 when D doubles."""
+    d = np.array([0.012, 0.024])
+    drifts = _coupling_drift((60.0, 60.0), 0.25 - d / 2, 0.25 + d / 2, 0.02, 0.0)
     assert np.log2(drifts[1] / drifts[0]) == pytest.approx(-2.0, abs=0.15)
