@@ -9,8 +9,9 @@ run (ratios: the machines are shared):
   step from fresh resets under the same amplitudes, same solver and tolerance (the goal: the pair's step at most
   3 x the single's);
 * one decision of the direct search on an 11 x 11 grid (121 one-step simulations per state) for one bubble and
-  for two, from the states the env's resets give, and the two-bubble search looking two steps ahead
-  (121^2 simulations) on ``--lookahead-decisions`` states;
+  for two, from the states the env's resets give; the two-bubble search with the 50 kHz wave's phase as a third
+  control (``two_bubbles.search_phases`` phases: 121 x 4 simulations); and looking two steps ahead (up to 121^2
+  simulations) on ``--lookahead-decisions`` states;
 * one forward pass of a 256-256 tanh policy on one observation (the portable inference): the shipped case-study
   policy (3 inputs) and the same network with the two-bubble env's 6 inputs (untrained weights: the cost does not
   depend on them).
@@ -40,6 +41,7 @@ from bubblerep.envs import config_objects, two_bubble_config_objects
 from bubblerep.envs.two_bubble_env import TwoBubblePositionVectorEnv
 from bubblerep.envs.vector_env import BubblePositionVectorEnv
 from bubblerep.experiments.publish.digests import cpu_identity
+from bubblerep.params import read_config
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "config" / "config.yaml"
@@ -92,6 +94,14 @@ def main() -> None:
         search(obs, env.simulation_state())
         decision[name] = {"simulations_per_decision": int(search.grid.shape[0]),
                           "ms": 1e3 * search.seconds / search.decisions}
+    phased = two_bubble_config_objects({**read_config(CONFIG), "two_bubbles": {
+        **(read_config(CONFIG).get("two_bubbles") or {}), "phase_control": True}})
+    with_phase = TwoBubbleDirectSearch(*phased, candidates=11, threads=1)
+    env = TwoBubblePositionVectorEnv(n, *phased)
+    obs, _ = env.reset(seed=100)
+    with_phase(obs, env.simulation_state())
+    decision["two_bubbles_with_phase"] = {"simulations_per_decision": int(with_phase.grid.shape[0]),
+                                          "ms": 1e3 * with_phase.seconds / with_phase.decisions}
     two_step = TwoBubbleDirectSearch(*pair_objects, candidates=11, lookahead=2, threads=1)
     env = TwoBubblePositionVectorEnv(args.lookahead_decisions, *pair_objects)
     obs, _ = env.reset(seed=100)
