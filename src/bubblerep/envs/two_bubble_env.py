@@ -232,8 +232,8 @@ class TwoBubblePositionVectorEnv(BatchState, VectorEnv):
                                      s.step_cycles, tau0=self._tau[active], h0_cycles=self._h[active],
                                      radii_um=self.task.radii_um, coupled=self.task.coupled,
                                      phase1_rad=action[active, 2], threads=s.threads)
-            good = active[batch.status == Status.OK]
             ok = batch.status == Status.OK
+            good = active[ok]
             self._y[good], self._tau[good], self._h[good] = batch.state[ok], batch.tau[ok], batch.h_next_cycles[ok]
             status[active], x_mean[active] = batch.status, batch.x_mean
             r_min[active], r_max[active] = np.nanmin(batch.r_min, axis=1), np.nanmax(batch.r_max, axis=1)
