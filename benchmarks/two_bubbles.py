@@ -10,7 +10,7 @@ run (ratios: the machines are shared):
   3 x the single's);
 * one decision of the direct search on an 11 x 11 grid (121 one-step simulations per state) for one bubble and
   for two, from the states the env's resets give; the two-bubble search with the 50 kHz wave's phase as a third
-  control (``two_bubbles.search_phases`` phases: 121 x 4 simulations); and looking two steps ahead (up to 121^2
+  control (``two_bubbles_study.search_phases`` phases: 121 x 4 simulations); and looking two steps ahead (up to 121^2
   simulations) on ``--lookahead-decisions`` states;
 * one forward pass of a 256-256 tanh policy on one observation (the portable inference): the shipped case-study
   policy (3 inputs) and the same network with the two-bubble env's 6 inputs (untrained weights: the cost does not

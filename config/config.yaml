@@ -274,7 +274,13 @@ two_bubbles:                     # two coupled bubbles (docs/reference/two-bubbl
   coupled: true                  # radiated pressure and secondary Bjerknes force (false: side by side)
   separation_min_over_lambda: 0.01  # start and target pairs at least 0.6 mm apart...
   separation_max_over_lambda: 0.05  # ...and at most 3 mm: inside the coupling's range (0.08 lambda0)
-  targets: uniform               # drawn as the starts (reachable: where random steps take the pair; slow)
+  targets: uniform               # drawn as the starts, in their order (reachable: where random steps take the pair)
+
+two_bubbles_study:               # snakemake two_bubbles (not in all): the sample, the search, the trained runs
+  seeds: [1, 2, 3]
+  runs:
+    recipe: {}                   # the paper's DDPG recipe (agent, training above) on the pair
+  chosen: recipe                 # the run whose best-evaluated seed plays the sample
 
 agents:                          # which agent controls best (docs/results/agents.md): snakemake agents (not in all)
   seeds: [1, 2]                  # the screening: two seeds per variant (the recipe: the five-seed study's runs)

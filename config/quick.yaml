@@ -108,7 +108,10 @@ agents:                          # snakemake agents --configfile config/quick.ya
   chosen: sac                    # so that snakemake agents_goals runs here too (the paper config's waits for the pick)
   eval_grid_points: 5
 
-two_bubbles:                     # snakemake two_bubbles --configfile config/quick.yaml: 8 configurations, 6 steps
+two_bubbles_study:               # snakemake two_bubbles --configfile config/quick.yaml: 8 configurations, 6 steps
+  seeds: [1]
+  runs:
+    recipe: {training: {total_env_steps: 500}}
   sample_size: 8
   search_max_steps: 6
   search_candidates: 5

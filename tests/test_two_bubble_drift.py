@@ -7,15 +7,15 @@ import pytest
 
 from bubblerep.envs import two_bubble_config_objects
 from bubblerep.experiments.two_bubbles.drift import drift_study
+from bubblerep.experiments.two_bubbles.settings import TwoBubbleStudy
 
-CONFIG = {"two_bubbles": {"drift_separations_over_lambda": [0.024, 0.032], "drift_pa0_bar": [0.0, 0.02],
-                          "drift_pa1_bar": [0.01, 0.0]}}
+STUDY = {"drift_separations_over_lambda": [0.024, 0.032], "drift_pa0_bar": [0.0, 0.02], "drift_pa1_bar": [0.01, 0.0]}
 
 
 @pytest.fixture(scope="module")
 def study():
-    system, solver, _, task = two_bubble_config_objects(CONFIG)
-    return drift_study(system, solver, task)
+    system, solver, _, task = two_bubble_config_objects({})
+    return drift_study(system, solver, task, TwoBubbleStudy.from_config(STUDY, {}))
 
 
 def test_the_simulated_drift_is_linear_theorys_at_weak_driving(study):

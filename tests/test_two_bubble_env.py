@@ -137,6 +137,15 @@ def test_a_restored_state_continues_exactly():
     assert all(np.array_equal(a, b) for a, b in zip(ahead, again))
 
 
+def test_uniform_targets_keep_the_starts_order_as_the_bubbles_cannot_pass_each_other():
+    _, info = _vector(64).reset(seed=3)
+    start_order = info["x"][:, 1] > info["x"][:, 0]
+    assert np.array_equal(info["x_target"][:, 1] > info["x_target"][:, 0], start_order)
+    assert 0 < start_order.sum() < 64  # either bubble may be the left one
+    gap = np.abs(info["x_target"][:, 1] - info["x_target"][:, 0])
+    assert ((gap >= 0.01) & (gap <= 0.05)).all()
+
+
 def test_reachable_targets_are_where_random_steps_take_the_pair_within_the_task():
     config = {"env": {"step_cycles": 10}, "two_bubbles": {"targets": "reachable", "target_steps": 2,
                                                           "target_distance_min_over_lambda": 0.002}}

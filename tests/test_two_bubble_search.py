@@ -47,8 +47,7 @@ def test_the_search_command_plays_the_fixed_sample_and_writes_its_episodes(tmp_p
     from bubblerep.cli import main
     from bubblerep.io import load_netcdf
 
-    config = {**CONFIG, "two_bubbles": {**CONFIG["two_bubbles"], "sample_size": 3, "search_max_steps": 2,
-                                        "search_candidates": 2}}
+    config = {**CONFIG, "two_bubbles_study": {"sample_size": 3, "search_max_steps": 2, "search_candidates": 2}}
     assert main(["two-bubbles", "search", "--config-json", json.dumps(config), "--out", str(tmp_path / "s.nc"),
                  "--no-progress"]) == 0
     assert "of 3 configurations reached" in capsys.readouterr().out
@@ -75,9 +74,9 @@ def test_the_coupling_share_of_a_step_is_measured_against_the_same_step_uncouple
 
 
 def test_with_phase_control_the_search_tries_every_phase():
-    config = {**CONFIG, "two_bubbles": {**CONFIG["two_bubbles"], "phase_control": True, "search_phases": 3}}
+    config = {**CONFIG, "two_bubbles": {**CONFIG["two_bubbles"], "phase_control": True}}
     objects = two_bubble_config_objects(config)
-    search = TwoBubbleDirectSearch(*objects, candidates=2, threads=1)
+    search = TwoBubbleDirectSearch(*objects, candidates=2, phases=3, threads=1)
     env = TwoBubblePositionVectorEnv(1, *objects, autoreset_mode=AutoresetMode.DISABLED)
     obs, _ = env.reset(seed=3, options={"x0": (0.12, 0.15), "x_target": (0.125, 0.16)})
     choice = search(obs, env.simulation_state())

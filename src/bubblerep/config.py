@@ -32,6 +32,7 @@ if TYPE_CHECKING:  # the classes are imported where a section is built (section_
     from .experiments.sweep.settings import Sweep
     from .experiments.sweep_statistics.settings import SweepStatisticsSettings
     from .experiments.training.runs import RunSet
+    from .experiments.two_bubbles.settings import TwoBubbleStudy
     from .plots.settings import FigureSettings
 
 PHYSICS_SECTIONS = ("liquid", "bubble", "drive", "model")
@@ -62,6 +63,7 @@ class Config:
     sweep: Sweep
     robustness: Robustness
     agents: AgentsStudy
+    two_bubbles_study: TwoBubbleStudy
 
 
 # each section's class, by module: a stage's code imports its own sections' classes, and this module imports
@@ -88,6 +90,7 @@ RUN_SET_SECTION_CLASSES = {
     "sweep": "bubblerep.experiments.sweep.settings:Sweep",
     "robustness": "bubblerep.experiments.robustness.settings:Robustness",
     "agents": "bubblerep.experiments.agents.settings:AgentsStudy",
+    "two_bubbles_study": "bubblerep.experiments.two_bubbles.settings:TwoBubbleStudy",
 }
 SECTIONS = (*PHYSICS_SECTIONS, *STAGE_SECTION_CLASSES, *RUN_SET_SECTION_CLASSES)
 

@@ -1,6 +1,6 @@
 # Training jobs: one per (study, run, seed), for the sweep (results/.../train/), the learning
-# ablation (results/.../ablation/), the robust and universal policies (results/.../robustness/) and the agents
-# study (results/.../agents/). A job's params hold its own resolved config, so editing or adding one run
+# ablation (results/.../ablation/), the robust and universal policies (results/.../robustness/), the agents
+# study (results/.../agents/) and the two-bubble controllers (results/.../two_bubbles/, on the pair's env). A job's params hold its own resolved config, so editing or adding one run
 # retrains that run only; a killed job resumes from its last checkpoint. Then each randomised run's policy
 # chosen among its seeds.
 
@@ -10,7 +10,8 @@ from bubblerep.experiments.training.runs import expected_core_minutes
 # the sweep's runs trained once and shipped (sweep_statistics.runs_from: committed; docs "Sweep on many seeds")
 COMMITTED_SEEDS = os.path.join(workflow.basedir, "docs", "sweep", "seeds")
 STUDIES = {"train": SETTINGS.sweep, "ablation": SETTINGS.ablation, "robustness": SETTINGS.robustness,
-           "agents": SETTINGS.agents}
+           "agents": SETTINGS.agents, "two_bubbles": SETTINGS.two_bubbles_study}
+PAIR_STUDIES = ("two_bubbles",)  # trained on bubblerep/TwoBubblePosition-v0 (bubblerep train --two-bubbles)
 
 
 # minutes of the stages that wait on a study's jobs (the paper run's stage times): the case-study seeds feed
@@ -104,11 +105,14 @@ rule train:
     priority: training_priority
     params:
         config=lambda w: run_config(w.study, w.run, w.seed),
-        source=stage_source("training", "agents.train", "agents.sb3_train", "agents.policy", "envs.vector_env"),
+        source=stage_source("training", "agents.train", "agents.sb3_train", "agents.policy", "envs.vector_env",
+                            "envs.two_bubble_env"),
         checkpoint=lambda w: f"{job_dir(f'{RESULTS}/{w.study}', w.run, w.seed).as_posix()}/checkpoint.pt",
         demonstrations=lambda w, input: f"--demonstrations {input.demonstrations}" if input.demonstrations else "",
+        pair=lambda w: "--two-bubbles" if w.study in PAIR_STUDIES else "",
     shell:
-        "{BUBBLEREP} train --config-json {params.config:q} {params.demonstrations} --log-out {output.log} "
+        "{BUBBLEREP} train --config-json {params.config:q} {params.pair} {params.demonstrations} "
+        "--log-out {output.log} "
         "--policy-out {output.policy} "
         "--checkpoint {params.checkpoint} --checkpoint-every {CHECKPOINT_EVERY} --resume-if-exists "
         "--threads {threads} > {log} 2>&1"

@@ -18,7 +18,7 @@ rule two_bubbles_search:
         mem_mb=MEM_MB["small"],
         runtime=RUNTIME_MIN["evaluate"],
     params:
-        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "two_bubbles"),
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "two_bubbles", "two_bubbles_study"),
         source=stage_source("two_bubbles", "experiments.two_bubbles.sample", "controllers"),
     shell:
         "{BUBBLEREP} two-bubbles search --config-json {params.config:q} --threads {threads} --no-progress "
@@ -40,7 +40,7 @@ rule two_bubbles_drift:
         mem_mb=MEM_MB["small"],
         runtime=RUNTIME_MIN["small"],
     params:
-        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "two_bubbles", "figures"),
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "two_bubbles", "two_bubbles_study", "figures"),
         source=stage_source("two_bubbles", "experiments.two_bubbles.drift", "plots.two_bubble_drift"),
         stem=lambda wildcards, output: figure_stem(wildcards, output.figure),
     shell:

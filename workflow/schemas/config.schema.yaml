@@ -936,11 +936,11 @@ properties:
         - uniform
         - reachable
         default: uniform
-        description: 'uniform: drawn as the starts; reachable: where target_steps steps of random amplitudes
-          (uniform in the action space) take the pair from its start, redrawn while the pair touches,
-          leaves the window, ends outside the separations or moves less than target_distance_min_over_lambda,
-          so that some action sequence reaches them (slow: most random walks of close bubbles end in a
-          collision)'
+        description: 'uniform: drawn as the starts, in the start''s order (on one axis the bubbles cannot
+          pass each other); reachable: where target_steps steps of random amplitudes (uniform in the action
+          space) take the pair from its start, redrawn while the pair touches, leaves the window, ends
+          outside the separations or moves less than target_distance_min_over_lambda, so that some action
+          sequence reaches them (slow: most random walks of close bubbles end in a collision)'
       target_steps:
         type: integer
         minimum: 1
@@ -958,75 +958,12 @@ properties:
         default: false
         description: 'a third action: the phase of the 50 kHz wave in cycles of that wave, [0, 1] (MPDRL''s
           extra control), held with the amplitudes for the step'
-      search_phases:
-        type: integer
-        minimum: 1
-        default: 4
-        description: with phase_control, the direct search's phases (k / search_phases cycles)
-      sample_size:
-        type: integer
-        minimum: 1
-        default: 200
-        description: the two_bubbles stage's fixed sample of (start, target) pairs configurations
-      sample_seed:
+      validation_seed:
         type: integer
         minimum: 0
-        default: 2026
-        description: 'the sample''s seed (environment row i: sample_seed + i)'
-      search_max_steps:
-        type: integer
-        minimum: 1
-        default: 20
-        description: the direct search's steps per episode environment steps
-      search_candidates:
-        type: integer
-        minimum: 2
-        default: 11
-        description: the direct search's grid points per amplitude
-      drift_centre_over_lambda:
-        type: number
-        minimum: 0.0
-        maximum: 0.5
-        default: 0.125
-        description: 'the drift figure: the pair''s midpoint (the 50 kHz pressure antinode) lambda0'
-      drift_separations_over_lambda:
-        type: array
-        items:
-          type: number
-          exclusiveMinimum: 0.0
-          maximum: 0.5
-        minItems: 1
-        default:
-        - 0.006
-        - 0.008
-        - 0.012
-        - 0.016
-        - 0.024
-        - 0.032
-        - 0.048
-        description: the drift figure's separations (k1 D <= 0.3 up to 0.024 lambda0) lambda0
-      drift_pa0_bar:
-        type: array
-        items:
-          type: number
-          minimum: 0.0
-        minItems: 1
-        default:
-        - 0.0
-        - 0.0
-        - 0.02
-        description: 'the drift figure''s weak drivings: PA0 of each... bar'
-      drift_pa1_bar:
-        type: array
-        items:
-          type: number
-          minimum: 0.0
-        minItems: 1
-        default:
-        - 0.01
-        - 0.02
-        - 0.0
-        description: '...and its PA1 bar'
+        default: 7
+        description: 'a training run''s evaluations: training.eval_grid_points^2 configurations drawn
+          from this seed (rows validation_seed + i, apart from two_bubbles_study.sample_seed''s)'
   ablation:
     type: object
     description: 'A config section of training runs (the ``ablation`` section: the learning study).'
@@ -1558,3 +1495,107 @@ properties:
         default: ''
         description: 'a run that is not a candidate ('''' for none): SB3''s TD3 as the recipe''s DDPG,
           whose P(> recipe) is P(SB3 > in-house)'
+  two_bubbles_study:
+    type: object
+    description: 'The ``two_bubbles_study`` section: the sample, the direct search and its cost, the drift
+      figure, and the'
+    additionalProperties: false
+    properties:
+      runs:
+        type: object
+        additionalProperties: *id012
+        description: 'run name -> overrides (and its own seeds); default: the recipe, unchanged'
+      seeds:
+        type: array
+        items:
+          type: integer
+          minimum: 0
+        minItems: 1
+        default:
+        - 1
+        - 2
+        - 3
+        description: the seeds of every run without its own
+      eval_grid_points:
+        type: integer
+        minimum: 1
+        default: 21
+        description: 'the final grid: this many x0 times this many x_T'
+      eval_max_steps:
+        type: integer
+        minimum: 1
+        default: 15
+        description: actions per final-grid episode
+      chosen:
+        type: string
+        default: recipe
+        description: the run whose best-evaluated seed is played on the sample against the search
+      sample_size:
+        type: integer
+        minimum: 1
+        default: 200
+        description: the fixed sample of (start, target) pairs configurations
+      sample_seed:
+        type: integer
+        minimum: 0
+        default: 2026
+        description: 'the sample''s seed (environment row i: sample_seed + i)'
+      search_max_steps:
+        type: integer
+        minimum: 1
+        default: 20
+        description: the direct search's steps per episode environment steps
+      search_candidates:
+        type: integer
+        minimum: 2
+        default: 11
+        description: the direct search's grid points per amplitude
+      search_phases:
+        type: integer
+        minimum: 1
+        default: 4
+        description: with two_bubbles.phase_control, the direct search's phases (k / search_phases cycles)
+      drift_centre_over_lambda:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        default: 0.125
+        description: 'the drift figure: the pair''s midpoint (the 50 kHz pressure antinode) lambda0'
+      drift_separations_over_lambda:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+          maximum: 0.5
+        minItems: 1
+        default:
+        - 0.006
+        - 0.008
+        - 0.012
+        - 0.016
+        - 0.024
+        - 0.032
+        - 0.048
+        description: the drift figure's separations (k1 D <= 0.3 up to 0.024 lambda0) lambda0
+      drift_pa0_bar:
+        type: array
+        items:
+          type: number
+          minimum: 0.0
+        minItems: 1
+        default:
+        - 0.0
+        - 0.0
+        - 0.02
+        description: 'the drift figure''s weak drivings: PA0 of each... bar'
+      drift_pa1_bar:
+        type: array
+        items:
+          type: number
+          minimum: 0.0
+        minItems: 1
+        default:
+        - 0.01
+        - 0.02
+        - 0.0
+        description: '...and its PA1 bar'

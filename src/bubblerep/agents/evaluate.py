@@ -3,7 +3,8 @@
 :func:`evaluate_pairs` steps all pairs together through one batched environment
 (autoreset disabled, so a finished episode is not simulated again) and records
 per pair whether and when the target was reached; training calls it on a small
-grid, the evaluation map on a large one.
+grid, the evaluation map on a large one. A pair is one bubble's (x0, x_T) or, in
+the two-bubble environment, both bubbles' ((x0_a, x0_b), (x_T,a, x_T,b)).
 """
 
 from __future__ import annotations
@@ -13,26 +14,30 @@ from dataclasses import dataclass, fields
 
 import gymnasium as gym
 import numpy as np
-from gymnasium.vector import AutoresetMode
+
+from ..progress import progress_bar
 
 
 @dataclass
 class PairEvaluation:
     """Per pair (first axis): the outcome of one deterministic episode."""
 
-    x0: np.ndarray                 # initial position, x/lambda0
-    x_target: np.ndarray           # target position, x/lambda0
+    x0: np.ndarray                 # initial position, x/lambda0 ((n, 2) for two bubbles)
+    x_target: np.ndarray           # target position, x/lambda0 (as x0)
     success: np.ndarray            # bool: the target was reached within the step limit
-    failed: np.ndarray             # bool: a simulation failed
+    failed: np.ndarray             # bool: a simulation failed (or the bubbles touched)
+    touching: np.ndarray           # bool: two bubbles touched (coalescence); always False for one
     steps: np.ndarray              # actions taken until the episode ended (success, failure or limit)
-    final_distance: np.ndarray     # |x - x_T| at the end, lambda0
+    x_final: np.ndarray            # the position at the end, lambda0 (as x0)
+    final_distance: np.ndarray     # |x - x_T| at the end, lambda0 (as x0)
     discounted_return: np.ndarray  # sum gamma^k r_k, plus the hold tail (see evaluate_pairs)
     first_obs: np.ndarray          # (n, obs_dim) observation at reset
-    actions: np.ndarray            # (n, max_steps, 2) bar; NaN after the episode's end
-    # with record_trajectories (else empty): each step's start state [R/R0, its tau-derivative, x/lambda0, its
-    # tau-derivative, tau (cycles), h (cycles)] and the per-cycle mean positions (lambda0); NaN after the end
-    start_states: np.ndarray       # (n, max_steps, 6), or (n, 0, 6)
-    x_cycles: np.ndarray           # (n, max_steps * step_cycles), or (n, 0)
+    actions: np.ndarray            # (n, max_steps, action width): bar (and a phase); NaN after the episode's end
+    # with record_trajectories (else empty): each step's start state [the env's y (R/R0, its tau-derivative,
+    # x/lambda0, its tau-derivative per bubble), tau (cycles), h (cycles)] and the per-cycle mean positions
+    # (lambda0); NaN after the end
+    start_states: np.ndarray       # (n, max_steps, 6) ((n, max_steps, 10) for two bubbles), or (n, 0, 6)
+    x_cycles: np.ndarray           # (n, max_steps * step_cycles) ((..., 2) for two bubbles), or (n, 0)
 
     @property
     def success_rate(self) -> float:
@@ -84,9 +89,27 @@ def grid_pairs(lo: float, hi: float, points: int) -> tuple[np.ndarray, np.ndarra
     return x0.ravel(), x_target.ravel()
 
 
+def training_configurations(env, points: int) -> tuple[np.ndarray, np.ndarray]:
+    """What a training run's evaluations play: one bubble's ``points`` x ``points`` grid of (x0, x_T) over the
+    window (:func:`grid_pairs`), or for two bubbles ``points``^2 configurations drawn as the task draws them
+    from ``two_bubbles.validation_seed`` (kept apart from the sample the controllers are judged on).
+
+    Args:
+        env: the training's batched environment.
+        points: ``training.eval_grid_points``.
+
+    Returns:
+        (x0, x_target): (points^2,) each, or (points^2, 2) for two bubbles, lambda0.
+    """
+    task = getattr(env, "task", None)  # only the two-bubble environment has one
+    if task is not None:
+        return env.drawn_configurations(points ** 2, task.validation_seed)
+    return grid_pairs(env.settings.x_min_over_lambda, env.settings.x_max_over_lambda, points)
+
+
 def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, x_target, max_steps: int, *,
                    gamma: float = 0.99, success_absorbing: bool = True, seed: int = 0,
-                   record_trajectories: bool = False) -> PairEvaluation:
+                   record_trajectories: bool = False, progress: bool = False) -> PairEvaluation:
     """Run ``act`` from each (x0, x_T) for at most ``max_steps`` steps, all pairs in one batched env.
 
     The discounted return adds, for an episode whose end is not absorbing (the step limit, or a reached
@@ -96,34 +119,38 @@ def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, 
     Args:
         act: batched observations and simulation state -> actions in bar (a :mod:`bubblerep.controllers`
             controller, or a policy); the state holds ``rows``, which pairs are asked.
-        env_like: a :class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` whose system, solver, env
-            settings (and numba threads) and domain randomisation are used.
-        x0, x_target: the pairs' start and target positions, λ0.
+        env_like: a batched environment (:class:`~bubblerep.envs.vector_env.BubblePositionVectorEnv` or
+            :class:`~bubblerep.envs.two_bubble_env.TwoBubblePositionVectorEnv`) whose ``evaluation_copy`` is played:
+            its system, solver, env settings (and numba threads), randomisation or two-bubble task.
+        x0, x_target: the pairs' start and target positions, λ0: (n,), or (n, 2) for two bubbles.
         max_steps: the step limit.
         gamma: the discount of the returned return.
         success_absorbing: whether a reached target ends the return (no tail).
         seed: pair i's environment is seeded with ``seed + i`` (what the randomisation draws).
         record_trajectories: keep each step's start state and the per-cycle mean positions (an ensemble's
             trajectories; a map does without).
+        progress: show a bar over the steps.
 
     Returns:
         the per-pair outcome.
     """
     x0, x_target = np.asarray(x0, float), np.asarray(x_target, float)
-    n = x0.size
-    env = type(env_like)(n, env_like.system, env_like.solver, env_like.settings, max_episode_steps=max_steps,
-                         autoreset_mode=AutoresetMode.DISABLED, randomization=env_like.randomization)
+    n = x0.shape[0]
+    env = env_like.evaluation_copy(n, max_steps)
     obs, _ = env.reset(seed=seed, options={"x0": x0, "x_target": x_target})
     first_obs = obs.copy()
     running = np.ones(n, bool)
-    out = {k: np.zeros(n, bool) for k in ("success", "failed")}
+    out = {k: np.zeros(n, bool) for k in ("success", "failed", "touching")}
     steps, ret = np.zeros(n, np.int64), np.zeros(n)
     last_reward, absorbing = np.zeros(n), np.zeros(n, bool)
     x_final = x0.copy()
-    actions = np.full((n, max_steps, 2), np.nan)
+    width = env.single_action_space.shape[0]
+    actions = np.full((n, max_steps, width), np.nan)
     cycles = env.settings.step_cycles
     recorded = max_steps if record_trajectories else 0
-    start_states, x_cycles = np.full((n, recorded, 6), np.nan), np.full((n, recorded * cycles), np.nan)
+    start_states = np.full((n, recorded, env.simulation_state()["y"].shape[1] + 2), np.nan)
+    x_cycles = np.full((n, recorded * cycles, *x0.shape[1:]), np.nan)
+    bar = progress_bar(total=max_steps, unit="step", desc="episodes", disable=not progress)
     for k in range(max_steps):
         # only the running episodes are asked (a finished one is held by the env, its action ignored)
         now = env.simulation_state()
@@ -131,7 +158,7 @@ def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, 
             start_states[running, k] = np.column_stack([now["y"], now["tau"], now["h"]])[running]
         state = {key: value[running] for key, value in now.items()}
         state["rows"] = np.flatnonzero(running)  # which environments these are (for stateful controllers)
-        a = np.zeros((n, 2), np.float32)
+        a = np.zeros((n, width), np.float32)
         a[running] = np.asarray(act(obs[running], state), np.float32)
         actions[running, k] = a[running]
         obs, reward, terminated, truncated, info = env.step(a)
@@ -142,15 +169,19 @@ def evaluate_pairs(act: Callable[[np.ndarray, dict], np.ndarray], env_like, x0, 
         if record_trajectories:
             x_cycles[running, k * cycles:(k + 1) * cycles] = info["x_mean_cycles"][running]
         for key in out:
-            out[key] |= info[key] & running
+            out[key] |= info.get(key, False) & running
         ended = running & (terminated | truncated)
         absorbing |= ended & terminated & (success_absorbing | ~info["success"])
         running &= ~ended
+        bar.update(1)
+        bar.set_postfix(running=int(running.sum()), reached=int(out["success"].sum()))
         if not running.any():
             break
+    bar.close()
     tail = np.where(absorbing, 0.0, gamma ** steps * last_reward / (1.0 - gamma))
-    return PairEvaluation(x0=x0, x_target=x_target, success=out["success"], failed=out["failed"], steps=steps,
-                          final_distance=np.abs(x_final - x_target), discounted_return=ret + tail,
+    return PairEvaluation(x0=x0, x_target=x_target, success=out["success"], failed=out["failed"],
+                          touching=out["touching"], steps=steps,
+                          x_final=x_final, final_distance=np.abs(x_final - x_target), discounted_return=ret + tail,
                           first_obs=first_obs, actions=actions, start_states=start_states, x_cycles=x_cycles)
 
 

@@ -28,7 +28,7 @@ from ..bookkeeping.machine import machine_label
 from ..io import atomic_path
 from ..params import ParameterError
 from ..progress import progress_bar
-from .evaluate import PairEvaluation, evaluate_pairs, grid_pairs
+from .evaluate import PairEvaluation, evaluate_pairs, training_configurations
 from .networks import Actor
 from .settings import SB3_ALGORITHMS, DDPGSettings, TrainingSettings
 from .train import TrainingLog, TrainResult, log_dataset, resolve_device
@@ -150,9 +150,7 @@ class _Recurrent:
 
 def _evaluate(model, env, agent: DDPGSettings, settings: TrainingSettings) -> dict:
     """The deterministic policy on the eval grid (the in-house trainer's evaluation; no critic estimate)."""
-    env_settings = env.settings
-    x0, x_target = grid_pairs(env_settings.x_min_over_lambda, env_settings.x_max_over_lambda,
-                              settings.eval_grid_points)
+    x0, x_target = training_configurations(env, settings.eval_grid_points)
     if agent.algorithm == "recurrent_ppo":
         act = _Recurrent(model)
     else:
@@ -189,7 +187,7 @@ def _callback(env, agent: DDPGSettings, settings: TrainingSettings, state: dict,
                 log.add(episode_end_step=step, episode_return=float(state["ep_return"][i]),
                         episode_length=int(state["ep_length"][i]), episode_success=float(info["success"]),
                         episode_failed=float(info["failed"]),
-                        episode_final_distance=float(abs(info["x"] - info["x_target"])))
+                        episode_final_distance=float(np.mean(np.abs(info["x"] - info["x_target"]))))
                 state["ep_return"][i], state["ep_length"][i] = 0.0, 0
             now = time.perf_counter()
             log.add(step=step, **dict.fromkeys(_UNLOGGED, np.nan), noise_std_bar=np.nan, failures=state["failures"],

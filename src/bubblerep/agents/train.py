@@ -29,7 +29,7 @@ from ..io import atomic_path, cf_attrs
 from ..params import ParameterError
 from ..progress import progress_bar
 from .ddpg import DDPG, ReplayBuffer
-from .evaluate import PairEvaluation, evaluate_pairs, grid_pairs
+from .evaluate import PairEvaluation, evaluate_pairs, training_configurations
 from .settings import DDPGSettings, TrainingSettings
 
 
@@ -59,7 +59,7 @@ _LOG_FIELDS = {
     "episode_length": ("episode", np.int64, "1", "episode length in environment steps"),
     "episode_success": ("episode", float, "1", "target reached (1), not (0), unknown (NaN)"),
     "episode_failed": ("episode", float, "1", "simulation failed (1), not (0), unknown (NaN)"),
-    "episode_final_distance": ("episode", float, "lambda0", "|x - x_T| at the episode's end"),
+    "episode_final_distance": ("episode", float, "lambda0", "|x - x_T| at the episode's end (two bubbles: their mean)"),
     "critic_loss": ("step", float, "1", "mean critic loss"),
     "actor_loss": ("step", float, "1", "mean actor loss"),
     "actor_grad_norm": ("step", float, "1", "mean actor gradient norm (before clipping)"),
@@ -244,9 +244,7 @@ def _evaluation_envs(env, radii_um: tuple[float, ...]) -> list:
 
 def _evaluate(agent: DDPG, env, agent_settings: DDPGSettings, settings: TrainingSettings) -> dict[str, float]:
     """The deterministic policy on the eval grid (at each eval radius), and the critic's view of its start states."""
-    env_settings = env.settings
-    x0, x_target = grid_pairs(env_settings.x_min_over_lambda, env_settings.x_max_over_lambda,
-                              settings.eval_grid_points)
+    x0, x_target = training_configurations(env, settings.eval_grid_points)
     parts = [evaluate_pairs(lambda obs, state: agent.act(obs), e, x0, x_target, settings.eval_max_steps,
                             gamma=agent_settings.gamma, success_absorbing=agent_settings.success_end == "absorbing")
              for e in _evaluation_envs(env, settings.eval_radii_um)]
@@ -319,7 +317,8 @@ def _record_transitions(state: LoopState, agent: DDPG, buffer: ReplayBuffer, act
             episode_length=int(state.ep_length[i]),
             episode_success=float(info["success"][i]) if "success" in info else np.nan,
             episode_failed=float(info["failed"][i]) if "failed" in info else np.nan,
-            episode_final_distance=float(abs(info["x"][i] - info["x_target"][i])) if "x_target" in info else np.nan)
+            episode_final_distance=(float(np.mean(np.abs(info["x"][i] - info["x_target"][i])))  # two: their mean
+                                    if "x_target" in info else np.nan))
         state.ep_return[i], state.ep_length[i] = 0.0, 0
     state.prev_done = terminated | truncated
     state.obs = next_obs

@@ -31,10 +31,10 @@ STAGES = (
           ("experiments.physics.linear_theory", "experiments.physics.bifurcation"), ()),
     Stage("figures", "Figs. 1-2 rendered (every stage renders its own figures through `bubblerep plot`)",
           (), ("plots.fig1", "plots.fig2"), has_package=False),
-    Stage("training", "every training job (sweep, ablation, robustness, agents), the direct search's "
+    Stage("training", "every training job (sweep, ablation, robustness, agents, two bubbles), the direct search's "
           "demonstrations, the randomised runs' policies",
-          ("agents.train", "agents.sb3_train", "agents.policy", "envs.vector_env", "experiments.training.selection",
-           "experiments.training.demonstrations", "controllers"), ()),
+          ("agents.train", "agents.sb3_train", "agents.policy", "envs.vector_env", "envs.two_bubble_env",
+           "experiments.training.selection", "experiments.training.demonstrations", "controllers"), ()),
     Stage("evaluate", "the controllers' map and case study (Figs. 5-6), their table, a policy file scored",
           ("experiments.evaluate.evaluation", "experiments.evaluate.evaluation_map", "experiments.evaluate.comparison",
            "experiments.evaluate.linear_comparison", "experiments.evaluate.control_speed", "controllers",

@@ -15,9 +15,27 @@ from ..params import ParameterError
 from .common import Parser, add_config_args, env_settings, load_config, write_dataset
 
 
+def _training_env(args: argparse.Namespace, raw, cfg, training, autoreset: dict):
+    """The batched environment a run trains on: one bubble (with the randomisation), or with ``--two-bubbles``
+    the pair of the two_bubbles section."""
+    if not args.two_bubbles:
+        from ..envs.vector_env import BubblePositionVectorEnv
+
+        return BubblePositionVectorEnv(training.num_envs, cfg.system, cfg.solver, env_settings(cfg, args.threads),
+                                       randomization=cfg.randomization, **autoreset)
+    from ..envs import two_bubble_config_objects
+    from ..envs.two_bubble_env import TwoBubblePositionVectorEnv
+
+    if training.eval_radii_um or args.demonstrations:
+        raise ParameterError("--two-bubbles: the pair's radii are the task's (no training.eval_radii_um) and the "
+                             "demonstrations are one bubble's (no --demonstrations)")
+    system, solver, _, task = two_bubble_config_objects(raw)
+    return TwoBubblePositionVectorEnv(training.num_envs, system, solver, env_settings(cfg, args.threads), task,
+                                      **autoreset)
+
+
 def _train(args: argparse.Namespace) -> int:
     from ..agents.settings import SB3_ALGORITHMS
-    from ..envs.vector_env import BubblePositionVectorEnv
 
     raw, cfg = load_config(args)
     overrides = {k: v for k, v in (("total_env_steps", args.total_env_steps),
@@ -34,8 +52,7 @@ def _train(args: argparse.Namespace) -> int:
     else:
         from ..agents.train import train
         autoreset = {}
-    env = BubblePositionVectorEnv(training.num_envs, cfg.system, cfg.solver, env_settings(cfg, args.threads),
-                                  randomization=cfg.randomization, **autoreset)
+    env = _training_env(args, raw, cfg, training, autoreset)
     resume = args.resume
     if args.resume_if_exists:
         if not args.checkpoint:
@@ -238,7 +255,10 @@ def register(stages) -> None:
         "train", help="train an agent (DDPG, TD3, or SB3's PPO, SAC, TD3, RecurrentPPO) on the control problem",
         description="Train agent.algorithm (sections agent, training, env) on the batched environment: DDPG or "
                     "TD3 in-house, or with the sb3 extra Stable-Baselines3's sb3_td3, sac, ppo, recurrent_ppo; "
-                    "writes the training log (NetCDF) and, with --policy-out, the trained actor.",
+                    "writes the training log (NetCDF) and, with --policy-out, the trained actor. With "
+                    "--two-bubbles the environment is the two-bubble task (bubblerep/TwoBubblePosition-v0, "
+                    "the two_bubbles section), evaluated on training.eval_grid_points^2 configurations drawn "
+                    "from two_bubbles.validation_seed.",
         epilog="example: bubblerep train --config config/quick.yaml --total-env-steps 2000 --log-out log.nc "
                "--policy-out policy.pt")
     add_config_args(tr)
@@ -250,6 +270,8 @@ def register(stages) -> None:
     tr.add_argument("--checkpoint-every", type=int, metavar="N",
                     help="override training.checkpoint_every_env_steps (0: only at the end)")
     tr.add_argument("--threads", type=int, metavar="N", help="numba threads of the batched env (env.threads)")
+    tr.add_argument("--two-bubbles", action="store_true",
+                    help="train on two coupled bubbles (the two_bubbles section) instead of one")
     tr.add_argument("--demonstrations", metavar="FILE.nc",
                     help="the direct search's transitions (bubblerep demonstrations), for "
                          "training.demonstrations: direct_search")

@@ -14,13 +14,14 @@ def _search(args: argparse.Namespace) -> int:
 
     raw, cfg = load_config(args)
     objects = two_bubble_config_objects(raw)
-    task = cfg.two_bubbles
-    sample = fixed_sample(objects, task.sample_size, task.sample_seed)
-    search = TwoBubbleDirectSearch(*objects, candidates=task.search_candidates, threads=args.threads)
-    result = play(objects, search, sample, task.search_max_steps, progress=not args.no_progress)
+    study = cfg.two_bubbles_study
+    sample = fixed_sample(objects, study.sample_size, study.sample_seed)
+    search = TwoBubbleDirectSearch(*objects, candidates=study.search_candidates, phases=study.search_phases,
+                                   threads=args.threads)
+    result = play(objects, search, sample, study.search_max_steps, progress=not args.no_progress)
     result.attrs["simulations_per_decision"] = search.simulations / max(search.decisions, 1)
     out = write_dataset(result, args.out, "bubblerep two-bubbles search: the direct search on the fixed sample", raw,
-                        seed=task.sample_seed)
+                        seed=study.sample_seed)
     reached = result.success.values
     steps = result.steps_to_target.values[reached]
     mean_steps = f"{steps.mean():.2f}" if steps.size else "none reached"
@@ -41,10 +42,10 @@ def _drift(args: argparse.Namespace) -> int:
 
     raw, cfg = load_config(args)
     system, solver, _, task = two_bubble_config_objects(raw)
-    study = drift_study(system, solver, task)
-    out = write_dataset(study, args.out, "bubblerep two-bubbles drift: the drift against the separation", raw)
+    drift = drift_study(system, solver, task, cfg.two_bubbles_study)
+    out = write_dataset(drift, args.out, "bubblerep two-bubbles drift: the drift against the separation", raw)
     print(f"wrote {out}")
-    for path in save_figure(plot(study), args.figure, dpi=cfg.figures.dpi):
+    for path in save_figure(plot(drift), args.figure, dpi=cfg.figures.dpi):
         print(f"wrote {path}")
     return 0
 
@@ -57,7 +58,7 @@ def register(stages) -> None:
     actions = pair.add_subparsers(dest="two_bubbles_stage", required=True, metavar="ACTION", parser_class=Parser)
     search = actions.add_parser(
         "search", help="the direct search on the fixed sample: its success, steps and cost",
-        description="Draws the fixed sample (two_bubbles.sample_size configurations from sample_seed, as the "
+        description="Draws the fixed sample (two_bubbles_study.sample_size configurations from sample_seed, as the "
                     "environment draws them) and plays each as one episode of at most search_max_steps steps, "
                     "the direct search deciding each step (a search_candidates^2 amplitude grid, one step ahead, "
                     "the environment's reward). Writes per configuration its outcome and steps, per step the "
@@ -70,8 +71,9 @@ def register(stages) -> None:
     search.set_defaults(func=_search)
     drift = actions.add_parser(
         "drift", help="the drift against the separation at weak driving: simulated, linear theory, primary beside",
-        description="At each of two_bubbles.drift_separations_over_lambda and each weak driving (drift_pa0_bar, "
-                    "drift_pa1_bar), two bubbles of radii_um about drift_centre_over_lambda: the coupling's drift of "
+        description="At each of two_bubbles_study.drift_separations_over_lambda and each weak driving "
+                    "(drift_pa0_bar, drift_pa1_bar), two bubbles of two_bubbles.radii_um about "
+                    "drift_centre_over_lambda: the coupling's drift of "
                     "their distance simulated (coupled minus uncoupled, cycles 150-450) and from linear theory, and "
                     "the primary forces' drift of it; the dataset and its figure.",
         epilog="example: bubblerep two-bubbles drift --config config/config.yaml --out drift.nc --figure drift")

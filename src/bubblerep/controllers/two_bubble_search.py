@@ -21,14 +21,14 @@ class TwoBubbleDirectSearch:
     bubbles' mean shaped reward, the success bonus, the failure penalty for a failed or touching pair); with
     ``lookahead=2`` every candidate is followed by each of the m again and a first step is scored by the best
     two-step sum (m^2 simulations of a step per decision). With the task's ``phase_control`` the 50 kHz wave's
-    phase is a third control: the grid holds every amplitude pair at each of ``search_phases`` phases
-    (k / search_phases cycles), so m = candidates^2 x search_phases. ``seconds`` and ``simulations`` add up the cost.
+    phase is a third control: the grid holds every amplitude pair at each of ``phases`` phases
+    (k / phases cycles), so m = candidates^2 x phases. ``seconds`` and ``simulations`` add up the cost.
     """
 
     name = "direct_search"
 
     def __init__(self, system: System, solver: Solver, settings: EnvSettings, task: TwoBubbleTask,
-                 candidates: int = 11, lookahead: int = 1, threads: int | None = None):
+                 candidates: int = 11, lookahead: int = 1, phases: int = 4, threads: int | None = None):
         """A search over a ``candidates`` x ``candidates`` amplitude grid.
 
         Args:
@@ -36,13 +36,15 @@ class TwoBubbleDirectSearch:
             settings, task: the ``env`` and ``two_bubbles`` sections (the step, the reward, the radii).
             candidates: grid points per amplitude (the paper's search: 11).
             lookahead: 1 (one step ahead) or 2.
+            phases: with ``task.phase_control``, the phases of the 50 kHz wave tried (``two_bubbles_study.
+                search_phases``); without it the phase stays 0.
             threads: numba threads of the batched integration.
         """
         if lookahead not in (1, 2):
             raise ValueError(f"lookahead = {lookahead}: the search looks one or two steps ahead")
         axis = np.linspace(settings.pa_min_bar, settings.pa_max_bar, int(candidates))
-        phases = np.arange(task.search_phases) / task.search_phases if task.phase_control else [0.0]
-        pa0, pa1, phase = np.meshgrid(axis, axis, phases, indexing="ij")
+        tried = np.arange(phases) / phases if task.phase_control else [0.0]
+        pa0, pa1, phase = np.meshgrid(axis, axis, tried, indexing="ij")
         # (m, 3): PA0, PA1 (bar) and the phase (cycles of f1); the env takes the phase only with phase_control
         self.grid = np.stack([pa0.ravel(), pa1.ravel(), phase.ravel()], axis=1)
         self.actions = self.grid if task.phase_control else self.grid[:, :2]

@@ -144,6 +144,33 @@ class TwoBubblePositionVectorEnv(BatchState, VectorEnv):
         self._elapsed = np.zeros(n, np.int64)
         self._autoreset = np.zeros(n, bool)
 
+    def evaluation_copy(self, num_envs: int, max_episode_steps: int) -> TwoBubblePositionVectorEnv:
+        """Environments of this physics, solver, settings and task whose ended episodes hold (DISABLED autoreset):
+        what an evaluation plays.
+
+        Args:
+            num_envs: how many.
+            max_episode_steps: the evaluation's step limit.
+
+        Returns:
+            a new batched environment.
+        """
+        return type(self)(num_envs, self.system, self.solver, self.settings, self.task,
+                          max_episode_steps=max_episode_steps, autoreset_mode=AutoresetMode.DISABLED)
+
+    def drawn_configurations(self, size: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+        """``size`` (start, target) configurations as this task draws them: row i of a batch seeded ``seed``.
+
+        Args:
+            size: how many configurations.
+            seed: the batch's seed.
+
+        Returns:
+            (x0, x_target), (size, 2) each, lambda0.
+        """
+        _, info = type(self)(size, self.system, self.solver, self.settings, self.task).reset(seed=seed)
+        return info["x"], info["x_target"]
+
     @property
     def positions(self) -> np.ndarray:
         """(n, 2) the bubbles' positions now, lambda0 (a view)."""
@@ -170,11 +197,15 @@ class TwoBubblePositionVectorEnv(BatchState, VectorEnv):
         self._restart_clocks(rows)
 
     def _draw_target(self, i: int) -> tuple[float, float]:
-        """Row i's targets: a uniform pair, or where ``target_steps`` random steps take the pair from its start
-        (redrawn while the pair touches, fails, leaves the window or ends outside the separations)."""
+        """Row i's targets: a uniform pair in the start's order, or where ``target_steps`` random steps take the
+        pair from its start (redrawn while the pair touches, fails, leaves the window or ends outside the
+        separations)."""
         s, task, rng = self.settings, self.task, self._rngs[i]
         if task.targets == "uniform":
-            return task.draw_pair(rng, s.x_min_over_lambda, s.x_max_over_lambda)
+            x_a, x_b = task.draw_pair(rng, s.x_min_over_lambda, s.x_max_over_lambda)
+            start_a, start_b = self._y[i, 2::4]
+            # on one axis the bubbles cannot pass each other without touching: a swapped pair is unreachable
+            return (x_a, x_b) if (x_b > x_a) == (start_b > start_a) else (x_b, x_a)
         while True:
             y, tau, h = self._y[i:i + 1], 0.0, self.solver.h_init_cycles
             for _ in range(task.target_steps):

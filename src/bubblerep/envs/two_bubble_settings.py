@@ -36,8 +36,9 @@ class TwoBubbleTask(Section):
 
     targets: str = choice(
         "uniform", ("uniform", "reachable"),
-        doc="uniform: drawn as the starts; reachable: where target_steps steps of random amplitudes (uniform in "
-            "the action space) take the pair from its start, redrawn while the pair touches, leaves the window, "
+        doc="uniform: drawn as the starts, in the start's order (on one axis the bubbles cannot pass each other); "
+            "reachable: where target_steps steps of random amplitudes (uniform in the action space) take the pair "
+            "from its start, redrawn while the pair touches, leaves the window, "
             "ends outside the separations or moves less than target_distance_min_over_lambda, so that some action "
             "sequence reaches them (slow: most random walks of close bubbles end in a collision)")
     target_steps: int = bounded(3, 1, unit="environment steps", doc="the random steps that place reachable targets")
@@ -48,27 +49,12 @@ class TwoBubbleTask(Section):
     phase_control: bool = field(default=False, metadata={
         "doc": "a third action: the phase of the 50 kHz wave in cycles of that wave, [0, 1] (MPDRL's extra "
                "control), held with the amplitudes for the step"})
-    search_phases: int = bounded(4, 1, doc="with phase_control, the direct search's phases (k / search_phases cycles)")
-    sample_size: int = bounded(200, 1, unit="configurations",
-                               doc="the two_bubbles stage's fixed sample of (start, target) pairs")
-    sample_seed: int = bounded(2026, 0, doc="the sample's seed (environment row i: sample_seed + i)")
-    search_max_steps: int = bounded(20, 1, unit="environment steps", doc="the direct search's steps per episode")
-    search_candidates: int = bounded(11, 2, doc="the direct search's grid points per amplitude")
-
-    drift_centre_over_lambda: float = bounded(
-        0.125, 0.0, 0.5, unit="lambda0", doc="the drift figure: the pair's midpoint (the 50 kHz pressure antinode)")
-    drift_separations_over_lambda: tuple[float, ...] = bounded(
-        (0.006, 0.008, 0.012, 0.016, 0.024, 0.032, 0.048), 0.0, 0.5, lo_open=True, unit="lambda0",
-        doc="the drift figure's separations (k1 D <= 0.3 up to 0.024 lambda0)")
-    drift_pa0_bar: tuple[float, ...] = bounded((0.0, 0.0, 0.02), 0.0, unit="bar",
-                                              doc="the drift figure's weak drivings: PA0 of each...")
-    drift_pa1_bar: tuple[float, ...] = bounded((0.01, 0.02, 0.0), 0.0, unit="bar", doc="...and its PA1")
+    validation_seed: int = bounded(
+        7, 0, doc="a training run's evaluations: training.eval_grid_points^2 configurations drawn from this seed "
+                  "(rows validation_seed + i, apart from two_bubbles_study.sample_seed's)")
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if len(self.drift_pa0_bar) != len(self.drift_pa1_bar):
-            raise ParameterError(f"two_bubbles.drift_pa0_bar and drift_pa1_bar must be as long (got "
-                                 f"{len(self.drift_pa0_bar)} and {len(self.drift_pa1_bar)})")
         if len(self.radii_um) != 2:
             raise ParameterError(f"two_bubbles.radii_um = {list(self.radii_um)} must hold two radii (a, b)")
         if not self.separation_min_over_lambda < self.separation_max_over_lambda:

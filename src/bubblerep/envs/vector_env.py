@@ -65,6 +65,20 @@ class BubblePositionVectorEnv(BatchState, VectorEnv):
         self._setup(system or System(), solver or Solver(), settings or EnvSettings(), num_envs,
                     max_episode_steps, autoreset_mode, randomization or Randomization())
 
+    def evaluation_copy(self, num_envs: int, max_episode_steps: int) -> BubblePositionVectorEnv:
+        """Environments of this physics, solver, settings and randomisation whose ended episodes hold (DISABLED
+        autoreset): what an evaluation plays.
+
+        Args:
+            num_envs: how many.
+            max_episode_steps: the evaluation's step limit.
+
+        Returns:
+            a new batched environment.
+        """
+        return type(self)(num_envs, self.system, self.solver, self.settings, max_episode_steps=max_episode_steps,
+                          autoreset_mode=AutoresetMode.DISABLED, randomization=self.randomization)
+
     def _setup(self, system, solver, settings, num_envs, max_episode_steps, autoreset_mode, randomization) -> None:
         if int(num_envs) < 1:
             raise ParameterError(f"num_envs = {num_envs} must be >= 1")

@@ -161,7 +161,8 @@ def expected_core_minutes(job: Mapping[str, Any]) -> float:
     60 000 steps about 8 core-minutes for the simulation and a small network, plus the updates, which grow
     with the hidden layers' weights (64-64: 8.0, 128-128: 9.0, 256-256-256: 15.4 measured); an evaluation
     at several exact sizes (``training.eval_radii_um``) adds about a tenth of a run per extra size (the
-    evaluation is 4-14 % of a run).
+    evaluation is 4-14 % of a run). A job on two bubbles (its config holds ``two_bubbles``) simulates at about
+    2.8 times the cost (benchmarks/results/two_bubbles.json: the env step).
 
     Args:
         job: a resolved job config (:meth:`RunSet.run_config`).
@@ -172,7 +173,8 @@ def expected_core_minutes(job: Mapping[str, Any]) -> float:
     layers = job["agent"]["hidden_layers"]
     weights = sum(a * b for a, b in zip(layers, layers[1:]))
     extra_sizes = max(len(job["training"]["eval_radii_um"]) - 1, 0)
-    per_60k_steps = 8.0 + 6e-5 * weights
+    simulation = 8.0 * (2.8 if "two_bubbles" in job else 1.0)
+    per_60k_steps = simulation + 6e-5 * weights
     return job["training"]["total_env_steps"] / 60_000 * per_60k_steps * (1.0 + 0.1 * extra_sizes)
 
 

@@ -15,8 +15,8 @@ from ...solvers.pair import solve_pair_batch
 TRANSIENT_CYCLES, MEASURED_CYCLES = 150, 300  # the drift is read after the start's transient
 
 
-def drift_study(system, solver, task) -> xr.Dataset:
-    """The distance's drift at every separation and driving of the task's drift settings.
+def drift_study(system, solver, task, study) -> xr.Dataset:
+    """The distance's drift at every separation and driving of the study's drift settings.
 
     Each pair starts at rest about ``drift_centre_over_lambda``; the simulated secondary drift is the change of
     (D with the coupling) - (D without) from cycle 150 to cycle 450 (cycle means), over 300 cycles; the linear
@@ -25,17 +25,18 @@ def drift_study(system, solver, task) -> xr.Dataset:
 
     Args:
         system, solver: the physics and the integrator.
-        task: the ``two_bubbles`` section (radii, centre, separations, drivings).
+        task: the ``two_bubbles`` section (the radii).
+        study: the ``two_bubbles_study`` section (the centre, the separations, the drivings).
 
     Returns:
         ``secondary_simulated``, ``secondary_linear``, ``primary_linear`` on (driving, separation), lambda0 per
         cycle (positive: the distance grows).
     """
-    d = np.asarray(task.drift_separations_over_lambda, float)
-    pa0, pa1 = np.asarray(task.drift_pa0_bar, float), np.asarray(task.drift_pa1_bar, float)
+    d = np.asarray(study.drift_separations_over_lambda, float)
+    pa0, pa1 = np.asarray(study.drift_pa0_bar, float), np.asarray(study.drift_pa1_bar, float)
     grid_pa0, grid_d = np.meshgrid(pa0, d, indexing="ij")
     grid_pa1 = np.meshgrid(pa1, d, indexing="ij")[0]
-    x_a, x_b = task.drift_centre_over_lambda - grid_d / 2, task.drift_centre_over_lambda + grid_d / 2
+    x_a, x_b = study.drift_centre_over_lambda - grid_d / 2, study.drift_centre_over_lambda + grid_d / 2
     y0 = np.zeros((grid_d.size, 8))
     y0[:, 0] = y0[:, 4] = 1.0
     y0[:, 2], y0[:, 6] = x_a.ravel(), x_b.ravel()
@@ -63,5 +64,5 @@ def drift_study(system, solver, task) -> xr.Dataset:
         coords={"separation": ("separation", d, cf_attrs("1", "separation D/lambda0")),
                 "pa0_bar": ("driving", pa0, cf_attrs("bar", "PA0")),
                 "pa1_bar": ("driving", pa1, cf_attrs("bar", "PA1"))},
-        attrs={"radii_um": list(task.radii_um), "centre_over_lambda": task.drift_centre_over_lambda,
+        attrs={"radii_um": list(task.radii_um), "centre_over_lambda": study.drift_centre_over_lambda,
                "transient_cycles": TRANSIENT_CYCLES, "measured_cycles": MEASURED_CYCLES})

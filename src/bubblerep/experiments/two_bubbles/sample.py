@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import xarray as xr
-from gymnasium.vector import AutoresetMode
 
-from ...envs.two_bubble_env import TwoBubblePositionVectorEnv
+from ...agents.evaluate import evaluate_pairs
+from ...controllers.base import TimedController
+from ...envs.two_bubble_env import TwoBubblePositionVectorEnv, checked_action
 from ...io import cf_attrs
-from ...progress import progress_bar
 from ...solvers.pair import solve_pair_batch
 from ...solvers.status import Status
 
@@ -28,16 +26,16 @@ def fixed_sample(objects, size: int, seed: int) -> xr.Dataset:
     Returns:
         ``x0`` and ``x_target`` on (config, bubble), lambda0.
     """
-    _, info = TwoBubblePositionVectorEnv(size, *objects).reset(seed=seed)
+    x0, x_target = TwoBubblePositionVectorEnv(1, *objects).drawn_configurations(size, seed)
     dims = ("config", "bubble")
-    return xr.Dataset({"x0": (dims, info["x"], cf_attrs("1", "start position x/lambda0")),
-                       "x_target": (dims, info["x_target"], cf_attrs("1", "target position x/lambda0"))},
+    return xr.Dataset({"x0": (dims, x0, cf_attrs("1", "start position x/lambda0")),
+                       "x_target": (dims, x_target, cf_attrs("1", "target position x/lambda0"))},
                       coords={"bubble": ("bubble", ["a", "b"]), "config": np.arange(size)})
 
 
 def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool = False) -> xr.Dataset:
     """Each configuration of ``sample`` as one episode of at most ``max_steps`` steps, the controller deciding for
-    the episodes still running (all in one batched environment).
+    the episodes still running (all in one batched environment, :func:`~bubblerep.agents.evaluate.evaluate_pairs`).
 
     Args:
         objects: (system, solver, env settings, task).
@@ -54,65 +52,54 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
         primary's); as attributes the controller's ``decision_seconds`` per decision and the share of steps in
         which the coupling matters (above :data:`COUPLING_MATTERS` for either bubble).
     """
-    n = sample.sizes["config"]
-    env = TwoBubblePositionVectorEnv(n, *objects, max_episode_steps=max_steps, autoreset_mode=AutoresetMode.DISABLED)
-    obs, info = env.reset(options={"x0": sample.x0.values, "x_target": sample.x_target.values})
-    width = env.single_action_space.shape[0]  # PA0, PA1 (and with phase_control the phase)
-    x = np.full((n, max_steps + 1, 2), np.nan)
-    pa = np.full((n, max_steps, width), np.nan)
-    x[:, 0] = info["x"]
-    share = np.full((n, max_steps, 2), np.nan)
     system, solver, settings, task = objects
-    running = np.ones(n, bool)
-    steps = np.zeros(n, np.int64)
-    success, touching, failed = (np.zeros(n, bool) for _ in range(3))
-    seconds, decisions = 0.0, 0
-    with progress_bar(total=max_steps, unit="step", desc="two bubbles", disable=not progress) as bar:
-        for k in range(max_steps):
-            rows = np.flatnonzero(running)
-            if rows.size == 0:
-                break
-            state = {key: value[rows] for key, value in env.simulation_state().items()}
-            start = time.perf_counter()
-            actions = np.zeros((n, width))
-            actions[rows] = controller(obs[rows], state)
-            seconds += time.perf_counter() - start
-            decisions += rows.size
-            obs, _, terminated, truncated, info = env.step(actions)
-            pa[rows, k], x[rows, k + 1] = actions[rows], info["x"][rows]
-            alone = solve_pair_batch(system, solver, info["pa_bar"][rows, 0], info["pa_bar"][rows, 1], state["y"],
-                                     settings.step_cycles, 0, tau0=state["tau"], h0_cycles=state["h"],
-                                     radii_um=task.radii_um, coupled=False, phase1_rad=info["phase1_rad"][rows])
-            ok = (alone.status == Status.OK) & (info["status"][rows] == Status.OK)
-            moved_alone = alone.state[:, 2::4] - x[rows, k]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                share[rows[ok], k] = np.abs(x[rows, k + 1] - x[rows, k] - moved_alone)[ok] / np.abs(moved_alone)[ok]
-            steps[rows] += 1
-            success |= info["success"]
-            touching |= info["touching"]
-            failed |= info["failed"]
-            running &= ~(terminated | truncated)
-            bar.update(1)
-            bar.set_postfix(running=int(running.sum()), reached=int(success.sum()))
+    timed = TimedController(controller)
+    played = evaluate_pairs(timed, TwoBubblePositionVectorEnv(1, *objects), sample.x0.values,
+                            sample.x_target.values, max_steps, record_trajectories=True, progress=progress)
+    n, steps = played.steps.size, played.steps
+    # the positions after each step: the next step's start, and the episode's end after its last step
+    x = np.full((n, max_steps + 1, 2), np.nan)
+    x[:, 0] = played.x0
+    x[:, 1:max_steps] = played.start_states[:, 1:, 2:8:4]
+    taken = np.isfinite(played.actions[..., 0])
+    last = np.arange(max_steps)[None, :] == (steps - 1)[:, None]
+    x[:, 1:][last] = played.x_final[steps > 0]
+    x[:, 1:][~taken] = np.nan
+    share = np.full((n, max_steps, 2), np.nan)
+    # every step again without the coupling, in one batch; a step that failed (an episode's last) is not measured
+    measured = taken & ~(last & played.failed[:, None])
+    rows, ks = np.nonzero(measured)
+    if rows.size:
+        start = played.start_states[rows, ks]
+        action = checked_action(played.actions[rows, ks], settings, task, rows.size)
+        alone = solve_pair_batch(system, solver, action[:, 0], action[:, 1], start[:, :8], settings.step_cycles, 0,
+                                 tau0=start[:, 8], h0_cycles=start[:, 9], radii_um=task.radii_um, coupled=False,
+                                 phase1_rad=action[:, 2])
+        ok = alone.status == Status.OK
+        moved_alone = alone.state[:, 2::4] - x[rows, ks]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            share[rows[ok], ks[ok]] = (np.abs(x[rows, ks + 1] - x[rows, ks] - moved_alone) / np.abs(moved_alone))[ok]
+    decisions = int(taken.sum())
+    width = played.actions.shape[2]
     dims = ("config",)
     return xr.Dataset(
         {"x0": sample.x0, "x_target": sample.x_target,
-         "success": (dims, success, {"long_name": "both bubbles reached their targets"}),
-         "touching": (dims, touching, {"long_name": "the bubbles touched (coalescence: a failure)"}),
-         "failed": (dims, failed, {"long_name": "the episode ended in a failed step (touching included)"}),
+         "success": (dims, played.success, {"long_name": "both bubbles reached their targets"}),
+         "touching": (dims, played.touching, {"long_name": "the bubbles touched (coalescence: a failure)"}),
+         "failed": (dims, played.failed, {"long_name": "the episode ended in a failed step (touching included)"}),
          "steps": (dims, steps, cf_attrs("1", "environment steps taken")),
-         "steps_to_target": (dims, np.where(success, steps, np.nan).astype(float),
+         "steps_to_target": (dims, np.where(played.success, steps, np.nan).astype(float),
                              cf_attrs("1", "environment steps to both targets (NaN: not reached)")),
          "x": (("config", "step", "bubble"), x, cf_attrs("1", "position x/lambda0 after each step (0: the start)")),
-         "action": (("config", "action_step", "component"), pa,
+         "action": (("config", "action_step", "component"), played.actions.astype(float),
                     {"long_name": "the action: PA0, PA1 (bar) and with phase_control the 50 kHz phase (cycles)"}),
          "coupling_share": (("config", "action_step", "bubble"), share,
                             cf_attrs("1", "|displacement - uncoupled displacement| / |uncoupled displacement|"))},
         coords={"step": np.arange(max_steps + 1), "action_step": np.arange(max_steps),
                 "component": ["pa0_bar", "pa1_bar", "phase1_cycles"][:width]},
-        attrs={"decision_seconds": seconds / max(decisions, 1), "decisions": decisions,
+        attrs={"decision_seconds": timed.seconds / max(decisions, 1), "decisions": decisions,
                "coupling_matters_share": _matters_share(share),
-               "success_rate": float(success.mean()), "max_steps": max_steps})
+               "success_rate": float(played.success.mean()), "max_steps": max_steps})
 
 
 def _matters_share(share: np.ndarray) -> float:
