@@ -275,12 +275,15 @@ two_bubbles:                     # two coupled bubbles (docs/reference/two-bubbl
   separation_min_over_lambda: 0.01  # start and target pairs at least 0.6 mm apart...
   separation_max_over_lambda: 0.05  # ...and at most 3 mm: inside the coupling's range (0.08 lambda0)
   targets: uniform               # drawn as the starts, in their order (reachable: where random steps take the pair)
+  phase_control: true            # the 50 kHz phase a third action: without it the search is stuck on a third (docs)
 
 two_bubbles_study:               # snakemake two_bubbles (not in all): the sample, the search, the trained runs
   seeds: [1, 2, 3]
   runs:
     recipe: {}                   # the paper's DDPG recipe (agent, training above) on the pair
   chosen: recipe                 # the run whose best-evaluated seed plays the sample
+  policy: trained                # trained: that seed; committed: models/two_bubble_policy.pt
+  search_max_steps: 10           # the pilot's successes took at most 6; a search stuck stays stuck
 
 agents:                          # which agent controls best (docs/results/agents.md): snakemake agents (not in all)
   seeds: [1, 2]                  # the screening: two seeds per variant (the recipe: the five-seed study's runs)

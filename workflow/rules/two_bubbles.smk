@@ -4,15 +4,21 @@
 # Target: two_bubbles (not in `all`: beyond the paper).
 
 
-rule two_bubbles_search:
+TWO_BUBBLES = SETTINGS.two_bubbles_study
+PAIR_RESULTS = f"{RESULTS}/two_bubbles"
+
+
+rule two_bubbles_search_part:
     message:
-        "Two bubbles: the direct search on the fixed sample"
+        "Two bubbles: the direct search on part {wildcards.part} of the fixed sample"
     output:
-        f"{RESULTS}/two_bubbles/search.nc",
+        f"{PAIR_RESULTS}/search/part{{part}}.nc",
     log:
-        logs("two_bubbles/search"),
+        logs("two_bubbles/search_part{part}"),
     benchmark:
-        benchmarks("two_bubbles/search")
+        benchmarks("two_bubbles/search_part{part}")
+    wildcard_constraints:
+        part=r"\d+",
     threads: stage_threads(2)
     resources:
         mem_mb=MEM_MB["small"],
@@ -21,8 +27,27 @@ rule two_bubbles_search:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "two_bubbles", "two_bubbles_study"),
         source=stage_source("two_bubbles", "experiments.two_bubbles.sample", "controllers"),
     shell:
-        "{BUBBLEREP} two-bubbles search --config-json {params.config:q} --threads {threads} --no-progress "
-        "--out {output} > {log} 2>&1"
+        "{BUBBLEREP} two-bubbles search --config-json {params.config:q} --part {wildcards.part} "
+        "--threads {threads} --no-progress --out {output} > {log} 2>&1"
+
+
+rule two_bubbles_search:
+    message:
+        "Two bubbles: the direct search's parts as one sample"
+    input:
+        expand(rules.two_bubbles_search_part.output, part=range(TWO_BUBBLES.search_parts)),
+    output:
+        f"{PAIR_RESULTS}/search.nc",
+    log:
+        logs("two_bubbles/search"),
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
+    params:
+        source=stage_source("two_bubbles", "experiments.two_bubbles.sample"),
+    shell:
+        "{BUBBLEREP} two-bubbles merge --parts {input} --out {output} > {log} 2>&1"
 
 
 rule two_bubbles_drift:
@@ -48,7 +73,64 @@ rule two_bubbles_drift:
         "> {log} 2>&1"
 
 
+COMMITTED_PAIR_POLICY = os.path.join(workflow.basedir, "models", "two_bubble_policy.pt")
+
+
+def pair_policy_inputs(w):
+    """The shipped policy, or the chosen run's logs and policies (one per seed)."""
+    if TWO_BUBBLES.policy == "committed":
+        return [COMMITTED_PAIR_POLICY]
+    return [*study_files("two_bubbles", "log.nc", [TWO_BUBBLES.chosen]),
+            *study_files("two_bubbles", "policy.pt", [TWO_BUBBLES.chosen])]
+
+
+rule two_bubbles_policy:
+    message:
+        "Two bubbles: the policy of {TWO_BUBBLES.chosen}'s best-evaluated seed, or the shipped one"
+    input:
+        pair_policy_inputs,
+    output:
+        policy=f"{PAIR_RESULTS}/policy.pt",
+        selection=f"{PAIR_RESULTS}/policy.json",
+    log:
+        logs("two_bubbles/policy"),
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
+    params:
+        chosen_from=lambda w: (f"--committed {COMMITTED_PAIR_POLICY}" if TWO_BUBBLES.policy == "committed" else
+                               "--log " + " ".join(study_files("two_bubbles", "log.nc", [TWO_BUBBLES.chosen]))),
+        source=stage_source("two_bubbles", "experiments.training.selection"),
+    shell:
+        "{BUBBLEREP} policy select --run {TWO_BUBBLES.chosen} {params.chosen_from} --out {output.policy} > {log} 2>&1"
+
+
+rule two_bubbles_play:
+    message:
+        "Two bubbles: the policy on the fixed sample"
+    input:
+        policy=rules.two_bubbles_policy.output.policy,
+    output:
+        f"{PAIR_RESULTS}/policy_play.nc",
+    log:
+        logs("two_bubbles/policy_play"),
+    benchmark:
+        benchmarks("two_bubbles/policy_play")
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["evaluate"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "two_bubbles", "two_bubbles_study"),
+        source=stage_source("two_bubbles", "experiments.two_bubbles.sample", "controllers", "agents.policy"),
+    shell:
+        "{BUBBLEREP} two-bubbles play --config-json {params.config:q} --policy {input.policy} --no-progress "
+        "--out {output} > {log} 2>&1"
+
+
 rule two_bubbles:
     input:
+        rules.two_bubbles_play.output,
         rules.two_bubbles_search.output,
         rules.two_bubbles_drift.output,

@@ -1530,6 +1530,14 @@ properties:
         type: string
         default: recipe
         description: the run whose best-evaluated seed is played on the sample against the search
+      policy:
+        type: string
+        enum:
+        - trained
+        - committed
+        default: trained
+        description: 'trained: the chosen run''s best-evaluated seed; committed: models/two_bubble_policy.pt
+          (no training)'
       sample_size:
         type: integer
         minimum: 1
@@ -1555,6 +1563,12 @@ properties:
         minimum: 1
         default: 4
         description: with two_bubbles.phase_control, the direct search's phases (k / search_phases cycles)
+      search_chunk:
+        type: integer
+        minimum: 1
+        default: 25
+        description: 'the search''s job size: the sample in parts of this many, one resumable job each
+          configurations'
       drift_centre_over_lambda:
         type: number
         minimum: 0.0

@@ -79,7 +79,7 @@ _EVAL_FIELDS = {
     "eval_final_distance": ("mean |x - x_T| at the episode's end", "lambda0"),
     "eval_q_initial": ("mean critic estimate Q(s0, pi(s0)) over the pairs", "1"),
     "eval_mc_return": ("mean discounted return of the deterministic episodes (with the hold tail)", "1"),
-    "eval_action_mean": ("mean deterministic action over all steps taken", "bar"),
+    "eval_action_mean": ("mean deterministic action over all steps taken (the two-bubble phase: cycles)", "bar"),
     "eval_action_at_bound": ("fraction of deterministic actions within 1% of a bound", "1"),
 }
 _UPDATE_FIELDS = ("critic_loss", "actor_loss", "actor_grad_norm", "actor_saturation")  # means over an iteration
@@ -142,13 +142,15 @@ def log_dataset(log: TrainingLog) -> xr.Dataset:
         ``_EVAL_FIELDS`` entry with CF units; attributes ``seconds_<phase>`` (s) and ``fraction_<phase>``.
     """
     total = sum(log.seconds.values()) or 1.0
+    means = log.evals.get("eval_action_mean") or [[0.0, 0.0]]
+    width = len(means[0])  # PA0, PA1 (and the two-bubble task's phase)
     data = {name: (dim, np.array(log.series[name], dtype), cf_attrs(units, long_name))
             for name, (dim, dtype, units, long_name) in _LOG_FIELDS.items()}
     for name, (long_name, units) in _EVAL_FIELDS.items():
         if name != "eval_step":
             values = np.array(log.evals[name], float)
             dims = ("eval", "component") if name == "eval_action_mean" else ("eval",)
-            data[name] = (dims, values.reshape(-1, 2) if len(dims) == 2 else values, cf_attrs(units, long_name))
+            data[name] = (dims, values.reshape(-1, width) if len(dims) == 2 else values, cf_attrs(units, long_name))
     coords = {name: (dim, np.array(log.series[name], np.int64), cf_attrs("1", long_name))
               for name, (dim, long_name) in _COORDS.items()}
     if log.eval_radii_um:
@@ -161,7 +163,8 @@ def log_dataset(log: TrainingLog) -> xr.Dataset:
         data,
         coords={"eval_step": ("eval", np.array(log.evals["eval_step"], np.int64),
                               cf_attrs("1", _EVAL_FIELDS["eval_step"][0])),
-                "component": ("component", ["pa0", "pa1"], {"long_name": "pressure-amplitude component"}),
+                "component": ("component", ["pa0", "pa1", "phase1"][:width],
+                              {"long_name": "action component: pressure amplitudes (bar), the f1 phase (cycles)"}),
                 **coords},
         attrs={f"seconds_{k}": v for k, v in log.seconds.items()}
         | {f"fraction_{k}": v / total for k, v in log.seconds.items()}

@@ -4,24 +4,75 @@ from __future__ import annotations
 
 import argparse
 
+from ..params import ParameterError
 from .common import Parser, add_config_args, load_config, write_dataset
 
 
 def _search(args: argparse.Namespace) -> int:
     from ..controllers.two_bubble_search import TwoBubbleDirectSearch
     from ..envs import two_bubble_config_objects
-    from ..experiments.two_bubbles.sample import COUPLING_MATTERS, fixed_sample, play
+    from ..experiments.two_bubbles.sample import fixed_sample, play
 
     raw, cfg = load_config(args)
     objects = two_bubble_config_objects(raw)
     study = cfg.two_bubbles_study
     sample = fixed_sample(objects, study.sample_size, study.sample_seed)
+    if args.part is not None:
+        first = args.part * study.search_chunk
+        if not 0 <= first < study.sample_size:
+            raise ParameterError(f"--part {args.part}: the sample's {study.sample_size} configurations make "
+                                 f"{study.search_parts} parts of {study.search_chunk} (0 to {study.search_parts - 1})")
+        sample = sample.isel(config=slice(first, first + study.search_chunk))
     search = TwoBubbleDirectSearch(*objects, candidates=study.search_candidates, phases=study.search_phases,
                                    threads=args.threads)
     result = play(objects, search, sample, study.search_max_steps, progress=not args.no_progress)
     result.attrs["simulations_per_decision"] = search.simulations / max(search.decisions, 1)
     out = write_dataset(result, args.out, "bubblerep two-bubbles search: the direct search on the fixed sample", raw,
                         seed=study.sample_seed)
+    _summary(result)
+    print(f"wrote {out}")
+    return 0
+
+
+def _play(args: argparse.Namespace) -> int:
+    from ..agents.policy import load_policy
+    from ..controllers.base import PolicyController
+    from ..envs import two_bubble_config_objects
+    from ..envs.two_bubble_env import pair_spaces
+    from ..experiments.two_bubbles.sample import fixed_sample, play
+
+    raw, cfg = load_config(args)
+    objects = two_bubble_config_objects(raw)
+    study = cfg.two_bubbles_study
+    policy = load_policy(args.policy)
+    observation, action = pair_spaces(objects[2], objects[3])
+    if (policy.spec["obs_dim"], policy.spec["act_dim"]) != (observation.shape[0], action.shape[0]):
+        raise ParameterError(f"{args.policy} maps {policy.spec['obs_dim']} observations to {policy.spec['act_dim']} "
+                             f"actions; the two-bubble task takes {observation.shape[0]} and {action.shape[0]} "
+                             f"(two_bubbles.phase_control = {objects[3].phase_control})")
+    sample = fixed_sample(objects, study.sample_size, study.sample_seed)
+    result = play(objects, PolicyController(policy), sample, study.search_max_steps, progress=not args.no_progress)
+    out = write_dataset(result, args.out, "bubblerep two-bubbles play: a policy on the fixed sample", raw,
+                        seed=study.sample_seed)
+    _summary(result)
+    print(f"wrote {out}")
+    return 0
+
+
+def _merge(args: argparse.Namespace) -> int:
+    from ..experiments.two_bubbles.sample import merged_parts
+    from ..io import load_netcdf, write_netcdf
+
+    result = merged_parts([load_netcdf(path) for path in args.parts])
+    _summary(result)
+    print(f"wrote {write_netcdf(result, args.out)}")
+    return 0
+
+
+def _summary(result) -> None:
+    """One line: the configurations reached, touched, the steps, a decision's cost, the coupling's share."""
+    from ..experiments.two_bubbles.sample import COUPLING_MATTERS
+
     reached = result.success.values
     steps = result.steps_to_target.values[reached]
     mean_steps = f"{steps.mean():.2f}" if steps.size else "none reached"
@@ -30,8 +81,6 @@ def _search(args: argparse.Namespace) -> int:
           f"{1e3 * result.attrs['decision_seconds']:.0f} ms a decision; the coupling is over "
           f"{COUPLING_MATTERS:g} of a bubble's displacement in {100 * result.attrs['coupling_matters_share']:.0f} % "
           f"of the steps")
-    print(f"wrote {out}")
-    return 0
 
 
 def _drift(args: argparse.Namespace) -> int:
@@ -66,9 +115,31 @@ def register(stages) -> None:
         epilog="example: bubblerep two-bubbles search --config config/config.yaml --out search.nc --threads 2")
     add_config_args(search)
     search.add_argument("--out", required=True, metavar="FILE.nc", help="the episodes")
+    search.add_argument("--part", type=int, metavar="K", help="only part K (0-based) of the sample: its "
+                        "two_bubbles_study.search_chunk configurations from K x search_chunk (a resumable job each)")
     search.add_argument("--threads", type=int, default=1, metavar="N", help="numba threads (default 1)")
     search.add_argument("--no-progress", action="store_true", help="no progress bar")
     search.set_defaults(func=_search)
+    played = actions.add_parser(
+        "play", help="a policy on the fixed sample: its success, steps and cost, as the search's",
+        description="Plays a trained policy (bubblerep train --two-bubbles: 6 observations, 2 actions, or 3 with "
+                    "two_bubbles.phase_control) on the search's fixed sample, each configuration one episode of at "
+                    "most two_bubbles_study.search_max_steps steps; writes what two-bubbles search writes.",
+        epilog="example: bubblerep two-bubbles play --config config/config.yaml --policy models/two_bubble_policy.pt "
+               "--out policy_play.nc")
+    add_config_args(played)
+    played.add_argument("--policy", required=True, metavar="FILE.pt", help="the policy")
+    played.add_argument("--out", required=True, metavar="FILE.nc", help="the episodes")
+    played.add_argument("--no-progress", action="store_true", help="no progress bar")
+    played.set_defaults(func=_play)
+    merge = actions.add_parser(
+        "merge", help="the search's parts (two-bubbles search --part) as one file",
+        description="Concatenates the parts of the sample played separately, in the order given, and recomputes "
+                    "the whole's decisions, mean decision cost, coupling share and success rate.",
+        epilog="example: bubblerep two-bubbles merge --parts part0.nc part1.nc --out search.nc")
+    merge.add_argument("--parts", nargs="+", required=True, metavar="FILE.nc", help="the parts, in order")
+    merge.add_argument("--out", required=True, metavar="FILE.nc", help="the whole sample's episodes")
+    merge.set_defaults(func=_merge)
     drift = actions.add_parser(
         "drift", help="the drift against the separation at weak driving: simulated, linear theory, primary beside",
         description="At each of two_bubbles_study.drift_separations_over_lambda and each weak driving "

@@ -102,6 +102,26 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
                "success_rate": float(played.success.mean()), "max_steps": max_steps})
 
 
+def merged_parts(parts: list[xr.Dataset]) -> xr.Dataset:
+    """The parts of one sample played separately (:func:`play` on consecutive slices) as one play of it.
+
+    Args:
+        parts: the parts, in the sample's order.
+
+    Returns:
+        the configurations concatenated, with the attributes of the whole: decisions, the mean decision's
+        seconds, the coupling's share and the success rate over every part.
+    """
+    whole = xr.concat(parts, dim="config", data_vars="minimal", coords="minimal", compat="override",
+                      combine_attrs="override")
+    decisions = sum(int(part.attrs["decisions"]) for part in parts)
+    seconds = sum(part.attrs["decision_seconds"] * int(part.attrs["decisions"]) for part in parts)
+    whole.attrs.update(decisions=decisions, decision_seconds=seconds / max(decisions, 1),
+                       coupling_matters_share=_matters_share(whole.coupling_share.values),
+                       success_rate=float(whole.success.mean()))
+    return whole
+
+
 def _matters_share(share: np.ndarray) -> float:
     """The share of the measured steps in which the coupling's share of either bubble's displacement is above
     :data:`COUPLING_MATTERS` (0 without a measured step)."""

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ...envs.two_bubble_settings import TwoBubbleTask
-from ...params import ParameterError, bounded, free_field
+from ...params import ParameterError, bounded, choice, free_field
 from ..training.runs import RunSet
 
 
@@ -25,6 +25,9 @@ class TwoBubbleStudy(RunSet):
     seeds: tuple[int, ...] = bounded((1, 2, 3), 0, doc="the seeds of every run without its own")
     chosen: str = free_field("recipe", checked_by="TwoBubbleStudy.__post_init__",
                              doc="the run whose best-evaluated seed is played on the sample against the search")
+    policy: str = choice("trained", ("trained", "committed"),
+                         doc="trained: the chosen run's best-evaluated seed; committed: models/two_bubble_policy.pt "
+                             "(no training)")
 
     sample_size: int = bounded(200, 1, unit="configurations", doc="the fixed sample of (start, target) pairs")
     sample_seed: int = bounded(2026, 0, doc="the sample's seed (environment row i: sample_seed + i)")
@@ -32,6 +35,8 @@ class TwoBubbleStudy(RunSet):
     search_candidates: int = bounded(11, 2, doc="the direct search's grid points per amplitude")
     search_phases: int = bounded(4, 1, doc="with two_bubbles.phase_control, the direct search's phases "
                                            "(k / search_phases cycles)")
+    search_chunk: int = bounded(25, 1, unit="configurations",
+                                doc="the search's job size: the sample in parts of this many, one resumable job each")
 
     drift_centre_over_lambda: float = bounded(
         0.125, 0.0, 0.5, unit="lambda0", doc="the drift figure: the pair's midpoint (the 50 kHz pressure antinode)")
@@ -59,6 +64,11 @@ class TwoBubbleStudy(RunSet):
         if len(self.drift_pa0_bar) != len(self.drift_pa1_bar):
             raise ParameterError(f"two_bubbles_study.drift_pa0_bar and drift_pa1_bar must be as long (got "
                                  f"{len(self.drift_pa0_bar)} and {len(self.drift_pa1_bar)})")
+
+    @property
+    def search_parts(self) -> int:
+        """How many parts of ``search_chunk`` configurations the sample makes (the last may be shorter)."""
+        return -(-self.sample_size // self.search_chunk)
 
     def run_config(self, config: Mapping[str, Any], name: str, seed: int) -> dict[str, Any]:
         """One training job's resolved config: :meth:`RunSet.run_config`'s, plus the task it trains on.
