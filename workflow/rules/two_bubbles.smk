@@ -103,7 +103,8 @@ rule two_bubbles_policy:
                                "--log " + " ".join(study_files("two_bubbles", "log.nc", [TWO_BUBBLES.chosen]))),
         source=stage_source("two_bubbles", "experiments.training.selection"),
     shell:
-        "{BUBBLEREP} policy select --run {TWO_BUBBLES.chosen} {params.chosen_from} --out {output.policy} > {log} 2>&1"
+        "{BUBBLEREP} two-bubbles select --run {TWO_BUBBLES.chosen} {params.chosen_from} --out {output.policy} "
+        "> {log} 2>&1"
 
 
 rule two_bubbles_play:

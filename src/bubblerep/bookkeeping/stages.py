@@ -57,9 +57,10 @@ STAGES = (
           "on the goals and its shipped seed",
           ("experiments.agents.screening", "experiments.agents.goals", "experiments.evaluate.ensemble",
            "experiments.sweep.selection"), ("plots.agents",)),
-    Stage("two_bubbles", "two coupled bubbles: the task's fixed sample and the direct search on it, the drift "
-          "against the separation", ("experiments.two_bubbles.sample", "experiments.two_bubbles.drift", "controllers"),
-          ("plots.two_bubble_drift",)),
+    Stage("two_bubbles", "two coupled bubbles: the task's fixed sample, the direct search and the learned policy "
+          "on it, the drift against the separation",
+          ("experiments.two_bubbles.sample", "experiments.two_bubbles.drift", "controllers",
+           "experiments.training.selection", "agents.policy"), ("plots.two_bubble_drift",)),
     Stage("report", "the claims table: every claim of the paper against ours",
           ("experiments.report.claims",), ()),
     Stage("publish", "a finished run into docs/ and models/, with its manifest", (), ()),

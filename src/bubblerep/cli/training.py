@@ -171,16 +171,9 @@ def _policy_episodes(args: argparse.Namespace) -> int:
 
 
 def _policy_select(args: argparse.Namespace) -> int:
-    from ..experiments.training.selection import best_evaluated, committed_policy, install_policy
-    from ..io import load_netcdf
+    from ..experiments.training.selection import select_policy
 
-    if args.committed:
-        source, selection = committed_policy(args.committed)
-    else:
-        logs = {json.loads(log.attrs["config"])["training"]["seed"]: log for log in map(load_netcdf, args.log)}
-        policies = {seed: Path(path).with_name("policy.pt") for seed, path in zip(logs, args.log)}
-        source, selection = best_evaluated(logs, policies, args.run)
-    install_policy(source, selection, args.out)
+    select_policy(args.log, args.committed, args.run, args.out)
     return 0
 
 

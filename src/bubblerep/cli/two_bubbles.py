@@ -59,6 +59,13 @@ def _play(args: argparse.Namespace) -> int:
     return 0
 
 
+def _select(args: argparse.Namespace) -> int:
+    from ..experiments.training.selection import select_policy
+
+    select_policy(args.log, args.committed, args.run, args.out)
+    return 0
+
+
 def _merge(args: argparse.Namespace) -> int:
     from ..experiments.two_bubbles.sample import merged_parts
     from ..io import load_netcdf, write_netcdf
@@ -132,6 +139,19 @@ def register(stages) -> None:
     played.add_argument("--out", required=True, metavar="FILE.nc", help="the episodes")
     played.add_argument("--no-progress", action="store_true", help="no progress bar")
     played.set_defaults(func=_play)
+    select = actions.add_parser(
+        "select", help="the two-bubble policy: a run's best-evaluated seed, or the shipped one",
+        description="As bubblerep policy select, for the two_bubbles stage: copies the policy of the seed whose best "
+                    "evaluation during training (on the validation sample) was best, or --committed, to OUT, and "
+                    "writes OUT.json (what was chosen, why).",
+        epilog="example: bubblerep two-bubbles select --run recipe --committed models/two_bubble_policy.pt "
+               "--out policy.pt")
+    source = select.add_mutually_exclusive_group(required=True)
+    source.add_argument("--log", nargs="+", metavar="FILE.nc", help="the seeds' training logs")
+    source.add_argument("--committed", metavar="FILE.pt", help="the shipped policy instead")
+    select.add_argument("--run", default="", metavar="NAME", help="the run's name, for the record")
+    select.add_argument("--out", required=True, metavar="FILE.pt", help="the chosen policy; the record: FILE.json")
+    select.set_defaults(func=_select)
     merge = actions.add_parser(
         "merge", help="the search's parts (two-bubbles search --part) as one file",
         description="Concatenates the parts of the sample played separately, in the order given, and recomputes "

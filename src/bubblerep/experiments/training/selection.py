@@ -52,6 +52,27 @@ def best_evaluated(logs: dict[int, Any], policies: dict[int, Path], run: str) ->
                                 if k.startswith("best_")} for s, log in logs.items()}}
 
 
+def select_policy(log_paths, committed: str | None, run: str, out: str) -> None:
+    """``bubblerep policy select``: the best-evaluated seed of a run (each seed's ``policy.pt`` beside its log),
+    or a shipped policy, installed at ``out`` with the record of the choice.
+
+    Args:
+        log_paths: the seeds' training logs (not read with ``committed``).
+        committed: a shipped policy file instead, or None.
+        run: the run's name, for the record.
+        out: the chosen policy's path (the record: ``out`` with .json).
+    """
+    from ...io import load_netcdf
+
+    if committed:
+        source, selection = committed_policy(committed)
+    else:
+        logs = {json.loads(log.attrs["config"])["training"]["seed"]: log for log in map(load_netcdf, log_paths)}
+        policies = {seed: Path(path).with_name("policy.pt") for seed, path in zip(logs, log_paths)}
+        source, selection = best_evaluated(logs, policies, run)
+    install_policy(source, selection, out)
+
+
 def install_policy(source: Path, selection: dict[str, Any], out: str) -> None:
     """Copy the chosen policy file to ``out`` and write how it was chosen beside it (``out`` with .json)."""
     import shutil
