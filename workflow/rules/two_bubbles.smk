@@ -8,16 +8,20 @@ TWO_BUBBLES = SETTINGS.two_bubbles_study
 PAIR_RESULTS = f"{RESULTS}/two_bubbles"
 
 
+CONFIGURATIONS = "sample|slice"  # the fixed sample; the success map's slice
+
+
 rule two_bubbles_search_part:
     message:
-        "Two bubbles: the direct search on part {wildcards.part} of the fixed sample"
+        "Two bubbles: the direct search on part {wildcards.part} of the {wildcards.configurations}"
     output:
-        f"{PAIR_RESULTS}/search/part{{part}}.nc",
+        f"{PAIR_RESULTS}/{{configurations}}_search/part{{part}}.nc",
     log:
-        logs("two_bubbles/search_part{part}"),
+        logs("two_bubbles/{configurations}_search_part{part}"),
     benchmark:
-        benchmarks("two_bubbles/search_part{part}")
+        benchmarks("two_bubbles/{configurations}_search_part{part}")
     wildcard_constraints:
+        configurations=CONFIGURATIONS,
         part=r"\d+",
     threads: stage_threads(2)
     resources:
@@ -27,19 +31,23 @@ rule two_bubbles_search_part:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "two_bubbles", "two_bubbles_study"),
         source=stage_source("two_bubbles", "experiments.two_bubbles.sample", "controllers"),
     shell:
-        "{BUBBLEREP} two-bubbles search --config-json {params.config:q} --part {wildcards.part} "
+        "{BUBBLEREP} two-bubbles search --config-json {params.config:q} --configurations {wildcards.configurations} "
+        "--part {wildcards.part} "
         "--threads {threads} --no-progress --out {output} > {log} 2>&1"
 
 
 rule two_bubbles_search:
     message:
-        "Two bubbles: the direct search's parts as one sample"
+        "Two bubbles: the direct search's parts on the {wildcards.configurations} as one file"
     input:
-        expand(rules.two_bubbles_search_part.output, part=range(TWO_BUBBLES.search_parts)),
+        lambda w: expand(rules.two_bubbles_search_part.output, configurations=w.configurations,
+                         part=range(TWO_BUBBLES.parts(w.configurations))),
     output:
-        f"{PAIR_RESULTS}/search.nc",
+        f"{PAIR_RESULTS}/{{configurations}}_search.nc",
     log:
-        logs("two_bubbles/search"),
+        logs("two_bubbles/{configurations}_search"),
+    wildcard_constraints:
+        configurations=CONFIGURATIONS,
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
@@ -109,15 +117,17 @@ rule two_bubbles_policy:
 
 rule two_bubbles_play:
     message:
-        "Two bubbles: the policy on the fixed sample"
+        "Two bubbles: the policy on the {wildcards.configurations}"
     input:
         policy=rules.two_bubbles_policy.output.policy,
     output:
-        f"{PAIR_RESULTS}/policy_play.nc",
+        f"{PAIR_RESULTS}/{{configurations}}_play.nc",
     log:
-        logs("two_bubbles/policy_play"),
+        logs("two_bubbles/{configurations}_play"),
     benchmark:
-        benchmarks("two_bubbles/policy_play")
+        benchmarks("two_bubbles/{configurations}_play")
+    wildcard_constraints:
+        configurations=CONFIGURATIONS,
     threads: 1
     resources:
         mem_mb=MEM_MB["small"],
@@ -126,12 +136,41 @@ rule two_bubbles_play:
         config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "two_bubbles", "two_bubbles_study"),
         source=stage_source("two_bubbles", "experiments.two_bubbles.sample", "controllers", "agents.policy"),
     shell:
-        "{BUBBLEREP} two-bubbles play --config-json {params.config:q} --policy {input.policy} --no-progress "
+        "{BUBBLEREP} two-bubbles play --config-json {params.config:q} --configurations {wildcards.configurations} "
+        "--policy {input.policy} --no-progress "
         "--out {output} > {log} 2>&1"
+
+
+rule two_bubbles_compare:
+    message:
+        "Two bubbles: the policy against the direct search, the control figure"
+    input:
+        sample_search=expand(rules.two_bubbles_search.output, configurations="sample"),
+        sample_play=expand(rules.two_bubbles_play.output, configurations="sample"),
+        slice_search=expand(rules.two_bubbles_search.output, configurations="slice"),
+        slice_play=expand(rules.two_bubbles_play.output, configurations="slice"),
+    output:
+        csv=f"{PAIR_RESULTS}/comparison.csv",
+        figure=figure_outputs("two_bubble_control", "two_bubble_control", "Two bubbles"),
+    log:
+        logs("two_bubbles/compare"),
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "figures"),
+        source=stage_source("two_bubbles", "experiments.two_bubbles.compare", "plots.two_bubble_control"),
+        stem=lambda wildcards, output: figure_stem(wildcards, output.figure),
+    shell:
+        "{BUBBLEREP} two-bubbles compare --config-json {params.config:q} --sample-search {input.sample_search} "
+        "--sample-play {input.sample_play} --slice-search {input.slice_search} --slice-play {input.slice_play} "
+        "--out {output.csv} --figure {params.stem} > {log} 2>&1"
 
 
 rule two_bubbles:
     input:
-        rules.two_bubbles_play.output,
-        rules.two_bubbles_search.output,
+        rules.two_bubbles_compare.output,
+        expand(rules.two_bubbles_search.output, configurations=("sample", "slice")),
+        expand(rules.two_bubbles_play.output, configurations=("sample", "slice")),
         rules.two_bubbles_drift.output,

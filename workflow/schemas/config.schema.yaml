@@ -1569,6 +1569,29 @@ properties:
         default: 25
         description: 'the search''s job size: the sample in parts of this many, one resumable job each
           configurations'
+      map_start_over_lambda:
+        type: array
+        items:
+          type: number
+          minimum: 0.0
+          maximum: 0.5
+        minItems: 1
+        default:
+        - 0.12
+        - 0.15
+        description: the success map's one start pair (x_a, x_b); its targets span a grid of bubble a's
+          target and the pair's separation, in the start's order lambda0
+      map_target_points:
+        type: integer
+        minimum: 2
+        default: 8
+        description: the map's targets of bubble a, from the window's left end to its right end less the
+          largest separation
+      map_separation_points:
+        type: integer
+        minimum: 2
+        default: 5
+        description: the map's separations, from separation_min to separation_max
       drift_centre_over_lambda:
         type: number
         minimum: 0.0

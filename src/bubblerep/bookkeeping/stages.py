@@ -59,8 +59,9 @@ STAGES = (
            "experiments.sweep.selection"), ("plots.agents",)),
     Stage("two_bubbles", "two coupled bubbles: the task's fixed sample, the direct search and the learned policy "
           "on it, the drift against the separation",
-          ("experiments.two_bubbles.sample", "experiments.two_bubbles.drift", "controllers",
-           "experiments.training.selection", "agents.policy"), ("plots.two_bubble_drift",)),
+          ("experiments.two_bubbles.sample", "experiments.two_bubbles.drift", "experiments.two_bubbles.compare",
+           "controllers", "experiments.training.selection", "agents.policy"),
+          ("plots.two_bubble_drift", "plots.two_bubble_control")),
     Stage("report", "the claims table: every claim of the paper against ours",
           ("experiments.report.claims",), ()),
     Stage("publish", "a finished run into docs/ and models/, with its manifest", (), ()),

@@ -36,6 +36,15 @@ def load_config(args: argparse.Namespace) -> tuple[dict[str, Any], Config]:
     return raw, validate_config(raw)
 
 
+def add_selection_args(parser) -> None:
+    """A policy's choice among a run's seeds: their logs or a shipped file, the run's name, the output."""
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--log", nargs="+", metavar="FILE.nc", help="the seeds' training logs")
+    source.add_argument("--committed", metavar="FILE.pt", help="a shipped policy instead (models/*.pt)")
+    parser.add_argument("--run", default="", metavar="NAME", help="the run's name, for the record")
+    parser.add_argument("--out", required=True, metavar="FILE.pt", help="the chosen policy; the record: FILE.json")
+
+
 def write_dataset(ds, out: str, title: str, raw_config: dict[str, Any], seed: int | None = None) -> Path:
     """Add the provenance attributes and write atomically."""
     from ..io import provenance, write_netcdf

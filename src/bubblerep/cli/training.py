@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..params import ParameterError
-from .common import Parser, add_config_args, env_settings, load_config, write_dataset
+from .common import Parser, add_config_args, add_selection_args, env_settings, load_config, write_dataset
 
 
 def _training_env(args: argparse.Namespace, raw, cfg, training, autoreset: dict):
@@ -185,11 +185,7 @@ def _register_select(pol_stages) -> None:
                     "OUT.json (what was chosen, why).",
         epilog="example: bubblerep policy select --run universal --log results/paper/robustness/universal/seed1/"
                "log.nc results/paper/robustness/universal/seed2/log.nc --out results/paper/universal/policy.pt")
-    source = select.add_mutually_exclusive_group(required=True)
-    source.add_argument("--log", nargs="+", metavar="FILE.nc", help="the seeds' training logs")
-    source.add_argument("--committed", metavar="FILE.pt", help="a shipped policy instead (models/*.pt)")
-    select.add_argument("--run", default="", metavar="NAME", help="the run's name, for the record")
-    select.add_argument("--out", required=True, metavar="FILE.pt", help="the chosen policy; the record: FILE.json")
+    add_selection_args(select)
     select.set_defaults(func=_policy_select)
 
 

@@ -5,64 +5,90 @@ from __future__ import annotations
 import argparse
 
 from ..params import ParameterError
-from .common import Parser, add_config_args, load_config, write_dataset
+from .common import Parser, add_config_args, add_selection_args, load_config, write_dataset
 
 
-def _search(args: argparse.Namespace) -> int:
-    from ..controllers.two_bubble_search import TwoBubbleDirectSearch
+def _played(args: argparse.Namespace, controller_for, title: str) -> int:
+    """Play ``controller_for(objects, study)`` on the configurations ``--configurations`` (and ``--part``) name,
+    write the episodes with the controller's ``simulations_per_decision`` where it counts them, print the summary."""
     from ..envs import two_bubble_config_objects
-    from ..experiments.two_bubbles.sample import fixed_sample, play
+    from ..experiments.two_bubbles.sample import configurations, play
 
     raw, cfg = load_config(args)
     objects = two_bubble_config_objects(raw)
     study = cfg.two_bubbles_study
-    sample = fixed_sample(objects, study.sample_size, study.sample_seed)
-    if args.part is not None:
-        first = args.part * study.search_chunk
-        if not 0 <= first < study.sample_size:
-            raise ParameterError(f"--part {args.part}: the sample's {study.sample_size} configurations make "
-                                 f"{study.search_parts} parts of {study.search_chunk} (0 to {study.search_parts - 1})")
-        sample = sample.isel(config=slice(first, first + study.search_chunk))
-    search = TwoBubbleDirectSearch(*objects, candidates=study.search_candidates, phases=study.search_phases,
-                                   threads=args.threads)
-    result = play(objects, search, sample, study.search_max_steps, progress=not args.no_progress)
-    result.attrs["simulations_per_decision"] = search.simulations / max(search.decisions, 1)
-    out = write_dataset(result, args.out, "bubblerep two-bubbles search: the direct search on the fixed sample", raw,
-                        seed=study.sample_seed)
+    chosen = configurations(objects, study, args.configurations, getattr(args, "part", None))
+    controller = controller_for(objects, study)
+    result = play(objects, controller, chosen, study.search_max_steps, progress=not args.no_progress)
+    if hasattr(controller, "simulations"):
+        result.attrs["simulations_per_decision"] = controller.simulations / max(controller.decisions, 1)
+    result.attrs["configurations"] = args.configurations
+    out = write_dataset(result, args.out, title, raw, seed=study.sample_seed)
     _summary(result)
     print(f"wrote {out}")
     return 0
+
+
+def _search(args: argparse.Namespace) -> int:
+    from ..controllers.two_bubble_search import TwoBubbleDirectSearch
+
+    def search(objects, study):
+        return TwoBubbleDirectSearch(*objects, candidates=study.search_candidates, phases=study.search_phases,
+                                     threads=args.threads)
+
+    return _played(args, search, "bubblerep two-bubbles search: the direct search on the task's configurations")
 
 
 def _play(args: argparse.Namespace) -> int:
     from ..agents.policy import load_policy
     from ..controllers.base import PolicyController
-    from ..envs import two_bubble_config_objects
     from ..envs.two_bubble_env import pair_spaces
-    from ..experiments.two_bubbles.sample import fixed_sample, play
 
-    raw, cfg = load_config(args)
-    objects = two_bubble_config_objects(raw)
-    study = cfg.two_bubbles_study
     policy = load_policy(args.policy)
-    observation, action = pair_spaces(objects[2], objects[3])
-    if (policy.spec["obs_dim"], policy.spec["act_dim"]) != (observation.shape[0], action.shape[0]):
-        raise ParameterError(f"{args.policy} maps {policy.spec['obs_dim']} observations to {policy.spec['act_dim']} "
-                             f"actions; the two-bubble task takes {observation.shape[0]} and {action.shape[0]} "
-                             f"(two_bubbles.phase_control = {objects[3].phase_control})")
-    sample = fixed_sample(objects, study.sample_size, study.sample_seed)
-    result = play(objects, PolicyController(policy), sample, study.search_max_steps, progress=not args.no_progress)
-    out = write_dataset(result, args.out, "bubblerep two-bubbles play: a policy on the fixed sample", raw,
-                        seed=study.sample_seed)
-    _summary(result)
-    print(f"wrote {out}")
-    return 0
+
+    def checked(objects, study):
+        observation, action = pair_spaces(objects[2], objects[3])
+        if (policy.spec["obs_dim"], policy.spec["act_dim"]) != (observation.shape[0], action.shape[0]):
+            raise ParameterError(f"{args.policy} maps {policy.spec['obs_dim']} observations to "
+                                 f"{policy.spec['act_dim']} actions; the two-bubble task takes {observation.shape[0]} "
+                                 f"and {action.shape[0]} (two_bubbles.phase_control = {objects[3].phase_control})")
+        return PolicyController(policy)
+
+    return _played(args, checked, "bubblerep two-bubbles play: a policy on the task's configurations")
 
 
 def _select(args: argparse.Namespace) -> int:
     from ..experiments.training.selection import select_policy
 
     select_policy(args.log, args.committed, args.run, args.out)
+    return 0
+
+
+def _compare(args: argparse.Namespace) -> int:
+    import csv
+    import io
+
+    from ..experiments.two_bubbles.compare import case_configuration, comparison
+    from ..io import load_netcdf, write_text
+    from ..plots.style import save_figure
+    from ..plots.two_bubble_control import plot
+
+    _, cfg = load_config(args)
+    plays = {"search": load_netcdf(args.sample_search), "policy": load_netcdf(args.sample_play)}
+    slices = {"search": load_netcdf(args.slice_search), "policy": load_netcdf(args.slice_play)}
+    rows = [{"configurations_set": name, **comparison(pair["search"], pair["policy"])}
+            for name, pair in (("sample", plays), ("slice", slices))]
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    print(f"wrote {write_text(args.out, text.getvalue())}")
+    for row in rows:
+        print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()))
+    case = case_configuration(plays["search"], plays["policy"])
+    figure = plot(plays, slices, case, cfg.env.step_cycles, cfg.env.success_tolerance_over_lambda)
+    for path in save_figure(figure, args.figure, dpi=cfg.figures.dpi):
+        print(f"wrote {path}")
     return 0
 
 
@@ -106,6 +132,17 @@ def _drift(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_episode_args(parser) -> None:
+    """The config, the configurations played (and a part of them), the output and the progress bar."""
+    add_config_args(parser)
+    parser.add_argument("--configurations", choices=("sample", "slice"), default="sample",
+                        help="the fixed sample (default) or the success map's slice (two_bubbles_study.map_*)")
+    parser.add_argument("--part", type=int, metavar="K", help="only part K (0-based): two_bubbles_study.search_chunk "
+                        "configurations from K x search_chunk (a resumable job each)")
+    parser.add_argument("--out", required=True, metavar="FILE.nc", help="the episodes")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     pair = stages.add_parser("two-bubbles", help="two coupled bubbles: the task's sample and its direct search",
@@ -113,31 +150,26 @@ def register(stages) -> None:
                                          "section): its fixed sample of configurations and the controllers on it.")
     actions = pair.add_subparsers(dest="two_bubbles_stage", required=True, metavar="ACTION", parser_class=Parser)
     search = actions.add_parser(
-        "search", help="the direct search on the fixed sample: its success, steps and cost",
+        "search", help="the direct search on the fixed sample (or the map's slice): its success, steps and cost",
         description="Draws the fixed sample (two_bubbles_study.sample_size configurations from sample_seed, as the "
-                    "environment draws them) and plays each as one episode of at most search_max_steps steps, "
-                    "the direct search deciding each step (a search_candidates^2 amplitude grid, one step ahead, "
-                    "the environment's reward). Writes per configuration its outcome and steps, per step the "
-                    "positions and amplitudes.",
-        epilog="example: bubblerep two-bubbles search --config config/config.yaml --out search.nc --threads 2")
-    add_config_args(search)
-    search.add_argument("--out", required=True, metavar="FILE.nc", help="the episodes")
-    search.add_argument("--part", type=int, metavar="K", help="only part K (0-based) of the sample: its "
-                        "two_bubbles_study.search_chunk configurations from K x search_chunk (a resumable job each)")
+                    "environment draws them), or the success map's slice, and plays each as one episode of at most "
+                    "search_max_steps steps, the direct search deciding each step (a search_candidates^2 amplitude "
+                    "grid, with two_bubbles.phase_control at search_phases phases, one step ahead, the "
+                    "environment's reward). Writes per configuration its outcome and steps, per step the positions "
+                    "and actions, per cycle the mean positions.",
+        epilog="example: bubblerep two-bubbles search --config config/config.yaml --part 0 --out part0.nc --threads 2")
+    _add_episode_args(search)
     search.add_argument("--threads", type=int, default=1, metavar="N", help="numba threads (default 1)")
-    search.add_argument("--no-progress", action="store_true", help="no progress bar")
     search.set_defaults(func=_search)
     played = actions.add_parser(
-        "play", help="a policy on the fixed sample: its success, steps and cost, as the search's",
+        "play", help="a policy on the fixed sample (or the map's slice): its success, steps and cost",
         description="Plays a trained policy (bubblerep train --two-bubbles: 6 observations, 2 actions, or 3 with "
-                    "two_bubbles.phase_control) on the search's fixed sample, each configuration one episode of at "
-                    "most two_bubbles_study.search_max_steps steps; writes what two-bubbles search writes.",
+                    "two_bubbles.phase_control) on the search's configurations, each one episode of at most "
+                    "two_bubbles_study.search_max_steps steps; writes what two-bubbles search writes.",
         epilog="example: bubblerep two-bubbles play --config config/config.yaml --policy models/two_bubble_policy.pt "
-               "--out policy_play.nc")
-    add_config_args(played)
+               "--out sample_play.nc")
+    _add_episode_args(played)
     played.add_argument("--policy", required=True, metavar="FILE.pt", help="the policy")
-    played.add_argument("--out", required=True, metavar="FILE.nc", help="the episodes")
-    played.add_argument("--no-progress", action="store_true", help="no progress bar")
     played.set_defaults(func=_play)
     select = actions.add_parser(
         "select", help="the two-bubble policy: a run's best-evaluated seed, or the shipped one",
@@ -146,11 +178,7 @@ def register(stages) -> None:
                     "writes OUT.json (what was chosen, why).",
         epilog="example: bubblerep two-bubbles select --run recipe --committed models/two_bubble_policy.pt "
                "--out policy.pt")
-    source = select.add_mutually_exclusive_group(required=True)
-    source.add_argument("--log", nargs="+", metavar="FILE.nc", help="the seeds' training logs")
-    source.add_argument("--committed", metavar="FILE.pt", help="the shipped policy instead")
-    select.add_argument("--run", default="", metavar="NAME", help="the run's name, for the record")
-    select.add_argument("--out", required=True, metavar="FILE.pt", help="the chosen policy; the record: FILE.json")
+    add_selection_args(select)
     select.set_defaults(func=_select)
     merge = actions.add_parser(
         "merge", help="the search's parts (two-bubbles search --part) as one file",
@@ -160,6 +188,22 @@ def register(stages) -> None:
     merge.add_argument("--parts", nargs="+", required=True, metavar="FILE.nc", help="the parts, in order")
     merge.add_argument("--out", required=True, metavar="FILE.nc", help="the whole sample's episodes")
     merge.set_defaults(func=_merge)
+    compare = actions.add_parser(
+        "compare", help="the policy against the search: the goals' measures and the control figure",
+        description="Reads the search's and the policy's plays of the fixed sample and of the success map's slice; "
+                    "writes per set the configurations each reaches, the policy's share of the search's, its steps "
+                    "over the search's (mean over the configurations both reach), the decisions' cost and the "
+                    "coupling's share of the search's steps (CSV), and the figure: the case study (the sample's "
+                    "configuration both reach that takes the search most steps) and the two success maps.",
+        epilog="example: bubblerep two-bubbles compare --config config/config.yaml --sample-search s.nc "
+               "--sample-play p.nc --slice-search ss.nc --slice-play sp.nc --out comparison.csv --figure control")
+    add_config_args(compare)
+    for name, played in (("sample-search", "the search on the sample"), ("sample-play", "the policy on the sample"),
+                         ("slice-search", "the search on the slice"), ("slice-play", "the policy on the slice")):
+        compare.add_argument(f"--{name}", required=True, metavar="FILE.nc", help=f"{played}: its episodes")
+    compare.add_argument("--out", required=True, metavar="FILE.csv", help="the measures, one row a set")
+    compare.add_argument("--figure", required=True, metavar="STEM", help="the figure (STEM.png, STEM.pdf)")
+    compare.set_defaults(func=_compare)
     drift = actions.add_parser(
         "drift", help="the drift against the separation at weak driving: simulated, linear theory, primary beside",
         description="At each of two_bubbles_study.drift_separations_over_lambda and each weak driving "

@@ -9,6 +9,7 @@ from ...agents.evaluate import evaluate_pairs
 from ...controllers.base import TimedController
 from ...envs.two_bubble_env import TwoBubblePositionVectorEnv, checked_action
 from ...io import cf_attrs
+from ...params import ParameterError
 from ...solvers.pair import solve_pair_batch
 from ...solvers.status import Status
 
@@ -33,6 +34,66 @@ def fixed_sample(objects, size: int, seed: int) -> xr.Dataset:
                       coords={"bubble": ("bubble", ["a", "b"]), "config": np.arange(size)})
 
 
+def target_slice(objects, study) -> xr.Dataset:
+    """The success map's configurations: the start pair ``map_start_over_lambda`` and targets over a grid of
+    bubble a's target (``map_target_points`` across the window, less the largest separation) and the pair's
+    separation (``map_separation_points``), bubble b's target on the side of a where it starts.
+
+    Args:
+        objects: (system, solver, env settings, task).
+        study: the ``two_bubbles_study`` section.
+
+    Returns:
+        ``x0`` and ``x_target`` on (config, bubble), with each configuration's ``target_a`` and ``separation``
+        (lambda0); config is target_a-major.
+    """
+    _, _, settings, task = objects
+    lo, hi = settings.x_min_over_lambda, settings.x_max_over_lambda
+    start = np.asarray(study.map_start_over_lambda, float)
+    task.check_pair("two_bubbles_study.map_start_over_lambda", start, lo, hi)
+    side = 1.0 if start[1] > start[0] else -1.0
+    gap = np.linspace(task.separation_min_over_lambda, task.separation_max_over_lambda, study.map_separation_points)
+    reach = task.separation_max_over_lambda
+    target_a = np.linspace(lo, hi - reach, study.map_target_points) if side > 0 else \
+        np.linspace(lo + reach, hi, study.map_target_points)
+    grid_a, grid_gap = (g.ravel() for g in np.meshgrid(target_a, gap, indexing="ij"))
+    dims = ("config", "bubble")
+    return xr.Dataset({"x0": (dims, np.tile(start, (grid_a.size, 1)), cf_attrs("1", "start position x/lambda0")),
+                       "x_target": (dims, np.column_stack([grid_a, grid_a + side * grid_gap]),
+                                    cf_attrs("1", "target position x/lambda0")),
+                       "target_a": ("config", grid_a, cf_attrs("1", "bubble a's target x/lambda0")),
+                       "separation": ("config", grid_gap, cf_attrs("1", "the targets' separation D/lambda0"))},
+                      coords={"bubble": ("bubble", ["a", "b"]), "config": np.arange(grid_a.size)})
+
+
+def configurations(objects, study, which: str, part: int | None = None) -> xr.Dataset:
+    """A set of configurations the stage plays, whole or one part of it.
+
+    Args:
+        objects: (system, solver, env settings, task).
+        study: the ``two_bubbles_study`` section.
+        which: ``sample`` (:func:`fixed_sample`) or ``slice`` (:func:`target_slice`).
+        part: only part ``part`` (0-based): its ``search_chunk`` configurations; None: all.
+
+    Returns:
+        the configurations (``x0``, ``x_target`` on (config, bubble)).
+
+    Raises:
+        ParameterError: an unknown set, or a part beyond the set's last.
+    """
+    if which not in study.sizes():
+        raise ParameterError(f"configurations {which!r}: sample or slice")
+    chosen = fixed_sample(objects, study.sample_size, study.sample_seed) if which == "sample" else \
+        target_slice(objects, study)
+    if part is None:
+        return chosen
+    parts = study.parts(which)
+    if not 0 <= part < parts:
+        raise ParameterError(f"part {part}: the {which}'s {study.sizes()[which]} configurations make {parts} parts "
+                             f"of two_bubbles_study.search_chunk = {study.search_chunk} (0 to {parts - 1})")
+    return chosen.isel(config=slice(part * study.search_chunk, (part + 1) * study.search_chunk))
+
+
 def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool = False) -> xr.Dataset:
     """Each configuration of ``sample`` as one episode of at most ``max_steps`` steps, the controller deciding for
     the episodes still running (all in one batched environment, :func:`~bubblerep.agents.evaluate.evaluate_pairs`).
@@ -45,8 +106,9 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
         progress: show a bar over the steps.
 
     Returns:
-        per configuration ``success``, ``touching``, ``failed``, ``steps`` (the steps taken), ``steps_to_target``
-        (NaN where not reached), and per step the positions ``x`` (after the step; step 0 the start), the
+        the sample's variables; per configuration ``success``, ``touching``, ``failed``, ``steps`` (the steps
+        taken), ``steps_to_target`` (NaN where not reached); per cycle the mean positions ``x_cycles``; and per step
+        the positions ``x`` (after the step; step 0 the start), the
         controller's ``action`` and ``coupling_share``: per bubble |dx - dx_uncoupled| / |dx_uncoupled|, the step's
         displacement with the coupling against the same step without it (the secondary force's effect over the
         primary's); as attributes the controller's ``decision_seconds`` per decision and the share of steps in
@@ -83,7 +145,7 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
     width = played.actions.shape[2]
     dims = ("config",)
     return xr.Dataset(
-        {"x0": sample.x0, "x_target": sample.x_target,
+        {**{name: sample[name] for name in sample.data_vars},
          "success": (dims, played.success, {"long_name": "both bubbles reached their targets"}),
          "touching": (dims, played.touching, {"long_name": "the bubbles touched (coalescence: a failure)"}),
          "failed": (dims, played.failed, {"long_name": "the episode ended in a failed step (touching included)"}),
@@ -91,11 +153,14 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
          "steps_to_target": (dims, np.where(played.success, steps, np.nan).astype(float),
                              cf_attrs("1", "environment steps to both targets (NaN: not reached)")),
          "x": (("config", "step", "bubble"), x, cf_attrs("1", "position x/lambda0 after each step (0: the start)")),
+         "x_cycles": (("config", "cycle", "bubble"), played.x_cycles,
+                      cf_attrs("1", "each acoustic cycle's mean position x/lambda0 (NaN after the episode)")),
          "action": (("config", "action_step", "component"), played.actions.astype(float),
                     {"long_name": "the action: PA0, PA1 (bar) and with phase_control the 50 kHz phase (cycles)"}),
          "coupling_share": (("config", "action_step", "bubble"), share,
                             cf_attrs("1", "|displacement - uncoupled displacement| / |uncoupled displacement|"))},
         coords={"step": np.arange(max_steps + 1), "action_step": np.arange(max_steps),
+                "cycle": ("cycle", np.arange(1, played.x_cycles.shape[1] + 1), cf_attrs("1", "acoustic cycle of f0")),
                 "component": ["pa0_bar", "pa1_bar", "phase1_cycles"][:width]},
         attrs={"decision_seconds": timed.seconds / max(decisions, 1), "decisions": decisions,
                "coupling_matters_share": _matters_share(share),

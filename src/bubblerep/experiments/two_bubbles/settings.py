@@ -38,6 +38,14 @@ class TwoBubbleStudy(RunSet):
     search_chunk: int = bounded(25, 1, unit="configurations",
                                 doc="the search's job size: the sample in parts of this many, one resumable job each")
 
+    map_start_over_lambda: tuple[float, ...] = bounded(
+        (0.12, 0.15), 0.0, 0.5, unit="lambda0",
+        doc="the success map's one start pair (x_a, x_b); its targets span a grid of bubble a's target and the "
+            "pair's separation, in the start's order")
+    map_target_points: int = bounded(8, 2, doc="the map's targets of bubble a, from the window's left end to its "
+                                               "right end less the largest separation")
+    map_separation_points: int = bounded(5, 2, doc="the map's separations, from separation_min to separation_max")
+
     drift_centre_over_lambda: float = bounded(
         0.125, 0.0, 0.5, unit="lambda0", doc="the drift figure: the pair's midpoint (the 50 kHz pressure antinode)")
     drift_separations_over_lambda: tuple[float, ...] = bounded(
@@ -61,14 +69,27 @@ class TwoBubbleStudy(RunSet):
         if self.chosen not in self.runs:
             raise ParameterError(f"two_bubbles_study.chosen = {self.chosen!r} is not one of its runs: "
                                  f"{', '.join(self.runs) or '(none)'}")
+        if len(self.map_start_over_lambda) != 2:
+            raise ParameterError(f"two_bubbles_study.map_start_over_lambda = {list(self.map_start_over_lambda)} "
+                                 f"must be one pair (x_a, x_b)")
         if len(self.drift_pa0_bar) != len(self.drift_pa1_bar):
             raise ParameterError(f"two_bubbles_study.drift_pa0_bar and drift_pa1_bar must be as long (got "
                                  f"{len(self.drift_pa0_bar)} and {len(self.drift_pa1_bar)})")
 
-    @property
-    def search_parts(self) -> int:
-        """How many parts of ``search_chunk`` configurations the sample makes (the last may be shorter)."""
-        return -(-self.sample_size // self.search_chunk)
+    def sizes(self) -> dict[str, int]:
+        """How many configurations each set holds: the fixed ``sample`` and the success map's ``slice``."""
+        return {"sample": self.sample_size, "slice": self.map_target_points * self.map_separation_points}
+
+    def parts(self, configurations: str) -> int:
+        """How many parts of ``search_chunk`` configurations a set makes (the last may be shorter).
+
+        Args:
+            configurations: ``sample`` or ``slice``.
+
+        Returns:
+            the number of parts.
+        """
+        return -(-self.sizes()[configurations] // self.search_chunk)
 
     def run_config(self, config: Mapping[str, Any], name: str, seed: int) -> dict[str, Any]:
         """One training job's resolved config: :meth:`RunSet.run_config`'s, plus the task it trains on.

@@ -1,0 +1,77 @@
+"""The two_bubbles stage's sets and judgement: the success map's slice of targets, the sets' parts, the policy's
+measures against the search's, the case study's configuration, and the control figure."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from bubblerep.envs import two_bubble_config_objects
+from bubblerep.experiments.two_bubbles.compare import case_configuration, comparison
+from bubblerep.experiments.two_bubbles.sample import configurations, play, target_slice
+from bubblerep.experiments.two_bubbles.settings import TwoBubbleStudy
+from bubblerep.params import ParameterError
+
+CONFIG = {"env": {"step_cycles": 5}}
+OBJECTS = two_bubble_config_objects(CONFIG)
+STUDY = TwoBubbleStudy.from_config({"sample_size": 3, "search_chunk": 2, "search_max_steps": 2,
+                                    "map_target_points": 3, "map_separation_points": 2}, {})
+
+
+def test_the_slice_spans_bubble_as_targets_and_the_separations_in_the_starts_order():
+    grid = target_slice(OBJECTS, STUDY)
+    assert grid.sizes["config"] == 6 and (grid.x0.values == [0.12, 0.15]).all()
+    np.testing.assert_allclose(np.unique(grid.target_a), [0.05, 0.125, 0.20])
+    np.testing.assert_allclose(grid.x_target.values[:, 1] - grid.x_target.values[:, 0], grid.separation.values)
+    assert set(np.round(grid.separation.values, 9)) == {0.01, 0.05}
+    flipped = TwoBubbleStudy.from_config({"map_start_over_lambda": [0.15, 0.12], "map_target_points": 2,
+                                          "map_separation_points": 2}, {})
+    other = target_slice(OBJECTS, flipped)
+    assert (other.x_target.values[:, 1] < other.x_target.values[:, 0]).all()
+    assert (other.x_target.values >= 0.05).all() and (other.x_target.values <= 0.25).all()
+
+
+def test_a_set_splits_into_parts_of_search_chunk_and_a_part_beyond_the_last_is_refused():
+    whole = configurations(OBJECTS, STUDY, "sample")
+    parts = [configurations(OBJECTS, STUDY, "sample", k) for k in range(STUDY.parts("sample"))]
+    assert [p.sizes["config"] for p in parts] == [2, 1]
+    np.testing.assert_array_equal(np.concatenate([p.x0.values for p in parts]), whole.x0.values)
+    with pytest.raises(ParameterError, match="make 2 parts"):
+        configurations(OBJECTS, STUDY, "sample", 2)
+    with pytest.raises(ParameterError, match="sample or slice"):
+        configurations(OBJECTS, STUDY, "grid")
+
+
+def _played(success, steps, seconds, touching=None):
+    n = len(success)
+    return xr.Dataset({"x0": (("config", "bubble"), np.zeros((n, 2))),
+                       "x_target": (("config", "bubble"), np.tile([0.1, 0.2], (n, 1))),
+                       "success": ("config", np.array(success)), "steps": ("config", np.array(steps)),
+                       "touching": ("config", np.array(touching or [False] * n))},
+                      attrs={"decision_seconds": seconds, "coupling_matters_share": 0.5})
+
+
+def test_the_policy_is_measured_on_the_configurations_the_search_reaches():
+    search = _played([True, True, True, False], [2, 4, 1, 10], 2.0)
+    policy = _played([True, False, True, True], [3, 10, 1, 2], 1e-4, touching=[False, True, False, False])
+    c = comparison(search, policy)
+    assert (c["search_reached"], c["policy_reached"], c["policy_touching"]) == (3, 3, 1)
+    assert c["policy_share_of_search"] == pytest.approx(2 / 3)
+    assert c["steps_ratio"] == pytest.approx((3 / 2 + 1 / 1) / 2)
+    assert c["search_over_policy_cost"] == pytest.approx(2e4)
+    assert case_configuration(search, policy) == 0  # of those both reach, the search's longest
+    with pytest.raises(ValueError, match="different configurations"):
+        comparison(search, policy.assign(x0=policy.x0 + 0.01))
+
+
+def test_the_control_figure_renders_the_case_study_and_both_maps():
+    from bubblerep.plots.two_bubble_control import plot
+
+    def push(obs, state):
+        return np.column_stack([np.full(len(obs), 0.5), np.full(len(obs), 0.3), np.full(len(obs), 0.25)])
+
+    phased = two_bubble_config_objects({**CONFIG, "two_bubbles": {"phase_control": True}})
+    sample = play(phased, push, configurations(phased, STUDY, "sample"), 2)
+    grid = play(phased, push, configurations(phased, STUDY, "slice"), 2)
+    assert sample.x_cycles.shape == (3, 10, 2) and "target_a" in grid
+    fig = plot({"search": sample, "policy": sample}, {"search": grid, "policy": grid}, 0, 5, 0.01)
+    assert len(fig.axes) >= 5
