@@ -51,8 +51,13 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
                         "sb3_ddpg": {"agent": {"algorithm": "sb3_td3"}},
                         "demos": {"env": {"max_episode_steps": 2},  # the search's episodes: 2 steps, 121 sims each
                                   "training": {"demonstrations": "direct_search", "demonstration_episodes": 2}}}},
+    "two_bubbles": {"phase_control": True},
+    "two_bubbles_study": {"seeds": [1], "sample_size": 2, "search_chunk": 1, "search_max_steps": 2,
+                          "search_candidates": 2, "search_phases": 2, "map_target_points": 2,
+                          "map_separation_points": 2, "drift_separations_over_lambda": [0.024],
+                          "drift_pa0_bar": [0.0], "drift_pa1_bar": [0.01]},
 }
-TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal", "agents", "agents_goals")
+TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal", "agents", "agents_goals", "two_bubbles")
 pytestmark = pytest.mark.slow  # every test here runs Snakemake; most need the tiny run (about 3 minutes)
 
 
@@ -225,6 +230,20 @@ def test_the_chosen_variants_seeds_meet_the_goals_and_one_is_shipped(workdir):
     assert [row.split("|")[1].strip() for row in rows] == ["recipe", "sac_seed1"]
     selection = json.loads((root / "policy.json").read_text())
     assert selection["seed"] == 1 and load_netcdf(root / "chosen_seeds.nc").sizes["seed"] == 1
+
+
+def test_the_two_bubble_stage_trains_on_the_pair_and_judges_the_policy_against_the_search(workdir):
+    import pandas as pd
+
+    root = workdir / "results" / "tiny" / "two_bubbles"
+    log = load_netcdf(root / "recipe" / "seed1" / "log.nc")
+    assert log.eval_step.values.tolist() == [32, 64] and list(log.component.values) == ["pa0", "pa1", "phase1"]
+    search = load_netcdf(root / "sample_search.nc")  # two parts of one configuration, merged
+    assert search.sizes["config"] == 2 and search.attrs["simulations_per_decision"] == 8
+    table = pd.read_csv(root / "comparison.csv")
+    assert table["configurations_set"].tolist() == ["sample", "slice"] and table["configurations"].tolist() == [2, 4]
+    assert json.loads((root / "policy.json").read_text())["seed"] == 1
+    assert (workdir / "figures" / "tiny" / "two_bubble_control.png").stat().st_size > 1000
 
 
 def test_adding_an_ablation_run_trains_only_that_run(workdir):
