@@ -71,3 +71,11 @@ def test_the_parts_of_a_sample_merge_into_the_whole_samples_play():
         np.testing.assert_array_equal(parts[name].values, whole[name].values)
     assert parts.attrs["decisions"] == whole.attrs["decisions"]
     assert parts.attrs["coupling_matters_share"] == whole.attrs["coupling_matters_share"]
+
+
+def test_the_pair_policys_card_names_both_bubbles_observations(trained):
+    from bubblerep.agents.policy_card import policy_card
+
+    card = policy_card(trained / "policy.pt", load_netcdf(trained / "log.nc"), None, "0000000")
+    assert len(card["observation"]) == 6 and card["observation"][3].startswith("bubble b: ")
+    assert card["network"]["action_high_bar"] == [1.0, 1.0, 1.0] and "two_bubbles" in card["config"]

@@ -39,7 +39,6 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
     else:
         steps, failures = int(log.attrs["env_steps"]), int(log.attrs["failed_simulations"])
     seconds = {k.removeprefix("seconds_"): float(v) for k, v in log.attrs.items() if k.startswith("seconds_")}
-    from ..envs.settings import EnvSettings
     from .policy import RECURRENT_FORMAT
 
     config = json.loads(log.attrs["config"])
@@ -53,7 +52,7 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
                               "action_low_bar": spec["action_low"], "action_high_bar": spec["action_high"]}}
     card = {
         **policy,
-        "observation": list(EnvSettings.from_dict(config.get("env")).observation_layout),
+        "observation": _observation(config),
         "selection": spec["metadata"].get("selection"), "best_evaluation": spec["metadata"].get("best"),
         "training": {"env_steps": steps, "episodes": int(log.sizes["episode"]), "failed_simulations": failures,
                      "seconds": seconds, "git_commit": log.attrs.get("git_commit"),
@@ -63,6 +62,17 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
         card["grid_evaluation"] = {key: grid[key] for key in ("points", "max_steps", "success_rate",
                                                               "mean_steps_to_target")}
     return {**card, "config": config, "written_by": written_by}
+
+
+def _observation(config: dict[str, Any]) -> list[str]:
+    """What each observed value is: one bubble's layout, or for a policy of the two-bubble task (its config holds
+    the ``two_bubbles`` section) that layout for bubble a, then for bubble b."""
+    from ..envs.settings import EnvSettings
+
+    layout = EnvSettings.from_dict(config.get("env")).observation_layout
+    if "two_bubbles" not in config:
+        return list(layout)
+    return [f"bubble {name}: {entry}" for name in "ab" for entry in layout]
 
 
 def robustness_scores(summary_csv: str | Path, policy: str) -> list[dict[str, Any]]:
