@@ -129,3 +129,22 @@ def test_the_secondary_drift_falls_as_the_inverse_square_of_the_distance():
     d = np.array([0.012, 0.024])
     drifts = _coupling_drift((60.0, 60.0), 0.25 - d / 2, 0.25 + d / 2, 0.02, 0.0)
     assert np.log2(drifts[1] / drifts[0]) == pytest.approx(-2.0, abs=0.15)
+
+
+def test_each_radius_deviation_from_the_uncoupled_motion_falls_as_the_inverse_distance():
+    """Equal 60 um bubbles about the 25 kHz antinode at 0.02 bar, D = 0.012 and 0.024 lambda0 (k1 D <= 0.3): the
+    part of R(t) at the drive's frequency that the coupling adds (coupled minus uncoupled, cycles 40-60, after the
+    start's ringing has decayed) halves when D doubles, as the radiated pressure's 1/D. (The per-cycle range of R
+    carries the natural frequency's harmonics as well and falls as D^-1.3 here; docs/model.md.)"""
+    times = np.linspace(40.0, 60.0, 20 * 64 + 1)
+
+    def radius(d, coupled):
+        ca, cb, k = pair_coefficients(SYSTEM, 0.02, 0.0, 60.0, 60.0, coupled)
+        sol = solve_ivp(rhs_pair_vector, (0.0, 60.0), _rest(0.25 - d / 2) + _rest(0.25 + d / 2), args=(ca, cb, k),
+                        t_eval=times, **TOL)
+        return sol.y[[0, 5]]
+
+    added = [np.abs(np.mean((radius(d, True) - radius(d, False)) * np.exp(-2j * np.pi * times), axis=1))
+             for d in (0.012, 0.024)]
+    slopes = np.log2(added[1] / added[0])
+    np.testing.assert_allclose(slopes, -1.0, atol=0.1)
