@@ -57,7 +57,8 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
                           "map_separation_points": 2, "drift_separations_over_lambda": [0.024],
                           "drift_pa0_bar": [0.0], "drift_pa1_bar": [0.01]},
 }
-TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal", "agents", "agents_goals", "two_bubbles")
+TARGETS = ("all", "learning_ablation", "sweep_statistics", "universal", "agents", "agents_goals", "agents_beside",
+           "two_bubbles")
 pytestmark = pytest.mark.slow  # every test here runs Snakemake; most need the tiny run (about 3 minutes)
 
 

@@ -83,12 +83,13 @@ def _hashes(root):
 # an edit of one stage's module -> the stages whose hash changes: that stage and those that import it
 EDITS = {
     "experiments/physics/settings.py": {"physics"},
-    "experiments/maps/settings.py": {"maps", "robustness"},  # the universal velocity figure reads the maps' summary
+    # the universal velocity figure and the agents study's point-1 panel read the maps' summary
+    "experiments/maps/settings.py": {"maps", "robustness", "agents"},
     "experiments/training/runs.py": {"sweep_statistics", "robustness"},  # run sets; last publish's docstring edit
     "experiments/evaluate/ensemble.py": {"evaluate", "maps", "sweep", "sweep_statistics", "learning", "robustness",
                                          "agents", "report"},
     "experiments/report/claims.py": {"report"},
-    "plots/fig7.py": {"maps", "robustness"},  # the universal velocity figure draws as Fig. 7
+    "plots/fig7.py": {"maps", "robustness", "agents"},  # the universal velocity figure, agents_beside draw as Fig. 7
     "cli/maps.py": {"maps"},
     "config.py": {row.name for row in STAGES},  # every command parses its config
 }

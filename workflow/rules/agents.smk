@@ -107,3 +107,31 @@ rule agents_goals:
         "{BUBBLEREP} agents goals {params.policies} {params.grid} --search-map {input.search_map} --velocity-summary "
         "{input.velocity} --config-json {params.config:q} --markdown {output.markdown} > {log} 2>&1"
 
+
+
+rule agents_beside:
+    message:
+        "The agents study's pick beside the paper's agent: Figs. 6-7 redrawn (case-study ensembles, point 1)"
+    input:
+        paper=rules.case_study_policy.output.policy,
+        shipped=rules.agents_policy.output.policy,
+        point1=expand(rules.velocity_map.output, point=1),
+    output:
+        nc=f"{RESULTS}/agents/beside.nc",
+        figure=figure_outputs("agents_beside", "agents_beside", "Agents"),
+    log:
+        logs("agents/beside"),
+    benchmark:
+        benchmarks("agents/beside")
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["evaluate"],
+        runtime=RUNTIME_MIN["evaluate"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "evaluation", "figures"),
+        source=stage_source("agents", "experiments.agents.beside", "plots.agents_beside"),
+        stem=lambda wildcards, output: figure_stem(wildcards, output.figure),
+    shell:
+        "{BUBBLEREP} agents beside --policy paper={input.paper} --policy {AGENTS.chosen}={input.shipped} "
+        "--velocity-map {input.point1} --config-json {params.config:q} --out {output.nc} --figure {params.stem} "
+        "> {log} 2>&1"

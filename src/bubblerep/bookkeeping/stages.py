@@ -55,8 +55,8 @@ STAGES = (
           ("plots.robustness", "plots.universal", "plots.universal_velocity", "plots.universal_budget")),
     Stage("agents", "the agents study: the variants of the recipe screened against it, the plan's pick, its seeds "
           "on the goals and its shipped seed",
-          ("experiments.agents.screening", "experiments.agents.goals", "experiments.evaluate.ensemble",
-           "experiments.sweep.selection"), ("plots.agents",)),
+          ("experiments.agents.screening", "experiments.agents.goals", "experiments.agents.beside",
+           "experiments.evaluate.ensemble", "experiments.sweep.selection"), ("plots.agents", "plots.agents_beside")),
     Stage("two_bubbles", "two coupled bubbles: the task's fixed sample, the direct search and the learned policy "
           "on it, the drift against the separation",
           ("experiments.two_bubbles.sample", "experiments.two_bubbles.drift", "experiments.two_bubbles.compare",

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from .common import Parser, add_config_args, load_config
+from .common import Parser, add_config_args, load_config, write_dataset
 
 
 def _screening(args: argparse.Namespace) -> int:
@@ -70,33 +70,60 @@ def _select(args: argparse.Namespace) -> int:
     return 0
 
 
+def _named_policies(specs, cfg) -> dict:
+    """``--policy NAME=FILE.pt`` (repeated) as name -> (the loaded policy, the env settings it observes)."""
+    from ..agents.policy import load_policy
+    from ..params import ParameterError
+    from .common import env_settings
+
+    named = {}
+    for spec in specs:
+        name, sep, path = spec.partition("=")
+        if not sep:
+            raise ParameterError(f"--policy {spec!r}: expected NAME=FILE.pt")
+        policy = load_policy(path)
+        named[name] = (policy, policy.observation_settings(env_settings(cfg, None)))
+    return named
+
+
 def _goals(args: argparse.Namespace) -> int:
     import csv
 
-    from ..agents.policy import load_policy
     from ..experiments.agents.goals import goals_markdown, measure_goals
     from ..io import load_netcdf, write_text
-    from ..params import ParameterError
-    from .common import env_settings
 
     _, cfg = load_config(args)
     with open(args.velocity_summary, newline="") as f:
         point1 = next(row for row in csv.DictReader(f) if row["point"] == "1")
     search_map = load_netcdf(args.search_map)
     rows = {}
-    for spec in args.policy:
-        name, sep, path = spec.partition("=")
-        if not sep:
-            raise ParameterError(f"--policy {spec!r}: expected NAME=FILE.pt")
-        policy = load_policy(path)
-        rows[name] = measure_goals(policy, cfg.system, cfg.solver, policy.observation_settings(env_settings(cfg, None)),
-                                   cfg.evaluation, search_map, float(point1["optimum_velocity"]),
-                                   grid_points=args.grid_points, grid_steps=args.grid_steps)
+    for name, (policy, settings) in _named_policies(args.policy, cfg).items():
+        rows[name] = measure_goals(policy, cfg.system, cfg.solver, settings, cfg.evaluation, search_map,
+                                   float(point1["optimum_velocity"]), grid_points=args.grid_points,
+                                   grid_steps=args.grid_steps)
         print(f"{name}: {rows[name]}")
     text = goals_markdown(rows)
     if args.markdown:
         write_text(args.markdown, text + "\n")
     print(text)
+    return 0
+
+
+def _beside(args: argparse.Namespace) -> int:
+    from ..experiments.agents.beside import case_studies
+    from ..io import load_netcdf
+    from ..plots.agents_beside import plot
+    from ..plots.style import save_figure
+
+    raw, cfg = load_config(args)
+    case = case_studies(_named_policies(args.policy, cfg), cfg.system, cfg.solver, cfg.evaluation)
+    print(f"wrote {write_dataset(case, args.out, 'The agents study: its pick beside the paper agent', raw)}")
+    for name in case.policy.values:
+        reached = case.cycles_to_target.sel(policy=name).values
+        print(f"{name}: {int((reached >= 0).sum())} of {reached.size} arrive; point 1 action "
+              f"{case.point1_action_bar.sel(policy=name).values.round(3).tolist()} bar")
+    for path in save_figure(plot(case, load_netcdf(args.velocity_map)), args.figure, dpi=cfg.figures.dpi):
+        print(f"wrote {path}")
     return 0
 
 
@@ -150,6 +177,22 @@ def register(stages) -> None:
     add_config_args(goals)
     goals.add_argument("--markdown", type=Path, metavar="FILE.md", help="the page's table")
     goals.set_defaults(func=_goals)
+    beside = actions.add_parser(
+        "beside", help="Figs. 6-7 for the pick beside the paper's agent: case-study ensembles, point-1 actions",
+        description="Plays each policy on the case study as an ensemble (evaluation.case_ensemble_members starts, "
+                    "case_ensemble_spacing_over_lambda apart, trajectories kept) and takes its first action at "
+                    "Fig. 7's point 1 (the case study's start); writes them and the figure: the ensembles and "
+                    "member 0's amplitudes, and the point-1 velocity map with every policy's action.",
+        epilog="example: bubblerep agents beside --policy paper=models/case_study_policy.pt --policy "
+               "sac=models/agents_policy.pt --velocity-map results/paper/velocity_maps/point1.nc "
+               "--config config/config.yaml --out beside.nc --figure agents_beside")
+    beside.add_argument("--policy", required=True, action="append", metavar="NAME=FILE.pt",
+                        help="repeatable, in the figure's order")
+    beside.add_argument("--velocity-map", required=True, metavar="FILE.nc", help="Fig. 7's point-1 velocity map")
+    beside.add_argument("--out", required=True, metavar="FILE.nc", help="the ensembles and first actions")
+    beside.add_argument("--figure", required=True, metavar="STEM", help="the figure (STEM.png, STEM.pdf)")
+    add_config_args(beside)
+    beside.set_defaults(func=_beside)
     select = actions.add_parser(
         "select", help="the shipped seed of a run: the seed whose selection ensemble does best",
         description="Plays every seed's policy of --run (RUN/seedK/policy.pt under --study) as an ensemble on the "
