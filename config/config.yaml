@@ -304,4 +304,4 @@ agents:                          # which agent controls best (docs/results/agent
       agent: {algorithm: sb3_td3}
       seeds: [1, 2, 3]
   cross_check: sb3_ddpg          # not a candidate: P(it > recipe) is P(SB3 > in-house), its interval should hold 0.5
-  chosen: ""                     # the screening's pick (then its seeds: [1, 2, 3, 4, 5]); snakemake agents_goals
+  chosen: ""                     # the pick (then its seeds: [1, 2, 3, 4, 5]); snakemake agents_goals, agents_beside
