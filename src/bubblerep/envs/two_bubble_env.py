@@ -342,7 +342,8 @@ class TwoBubblePositionEnv(gym.Env):
     **Starting state**: both bubbles at rest (R = R0, no velocity), acoustic phase 0; the two start positions
     uniform in the window with their distance in [``two_bubbles.separation_min_over_lambda``,
     ``separation_max_over_lambda``] = [0.01, 0.05] λ0 (by rejection; either bubble may be the left one). The
-    targets (``two_bubbles.targets``): *uniform* (default), drawn as the starts; or *reachable*, where
+    targets (``two_bubbles.targets``): *uniform* (default), drawn as the starts and put in the start's order (on
+    one axis the bubbles cannot pass each other without touching); or *reachable*, where
     ``two_bubbles.target_steps`` (3) steps of random amplitudes take the pair from its start, redrawn while it
     touches, leaves the window, ends outside the separations or neither bubble's target is
     ``two_bubbles.target_distance_min_over_lambda`` (0.02 λ0) from its start, so that some sequence of actions
