@@ -65,6 +65,12 @@ def test_the_command_scores_shipped_seeds_and_keeps_only_the_screenings():
     assert "| 5 |" in rows[0] and all("| 2 |" in row for row in rows[1:])
     same = [rows[k].replace("**", "").split("|")[3:6] for k in (1, 2)]
     assert same[0] == same[1]  # the same seeds' M, mean and worst under either name
+    cross = subprocess.run([sys.executable, "-m", "bubblerep", "agents", "screening", "--study", str(SEEDS),
+                            "--recipe", str(SEEDS / "tanh_256_256"), "--variants", "relu_256_256_256",
+                            f"relu3={SEEDS / 'relu_256_256_256'}", "--seeds", "1", "2", "--not-candidates", "relu3"],
+                           capture_output=True, text=True, cwd=ROOT)
+    rows = [line for line in cross.stdout.splitlines() if line.startswith("| `relu")]
+    assert "| 2 |" in rows[0] and "| 5 |" in rows[1]  # a cross-check keeps every seed it has
     missing = subprocess.run([sys.executable, "-m", "bubblerep", "agents", "screening", "--study", str(SEEDS),
                               "--recipe", str(SEEDS / "tanh_256_256"), "--variants", "nothing_here"],
                              capture_output=True, text=True, cwd=ROOT)

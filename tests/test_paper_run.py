@@ -37,7 +37,7 @@ NOT_FROM_THE_RUN = {
     "docs/agents/runs/ppo/*": "0fe1aef",  # the SB3 variants and demos, at the commit that built them
     "docs/agents/runs/rppo/*": "0fe1aef",
     "docs/agents/runs/sac/*": "0fe1aef",
-    "docs/agents/checkpoints/*": "0fe1aef",  # the unfinished runs, to resume (the agents page)
+    "docs/agents/runs/sb3_ddpg/*": "0fe1aef",
     "docs/agents/runs/*": "2c43ba3",
     "docs/figures/agents.*": "6b70882",
 }

@@ -22,7 +22,8 @@ def _screening(args: argparse.Namespace) -> int:
     for spec in args.variants:
         name, sep, folder = spec.partition("=")
         seeds = seeds_in(Path(folder) if sep else Path(args.study) / name)
-        logs[name] = {s: log for s, log in seeds.items() if not args.seeds or s in args.seeds}
+        own = name in (args.not_candidates or ())  # the cross-check keeps every seed it has (agents.runs' own)
+        logs[name] = {s: log for s, log in seeds.items() if own or not args.seeds or s in args.seeds}
     missing = [variant for variant, seeds in logs.items() if not seeds]
     if missing:
         raise ParameterError(f"no finished seed of {', '.join(missing)} (seedK/log.nc or seedK/episodes.nc under "
@@ -151,7 +152,8 @@ def register(stages) -> None:
     screen.add_argument("--not-candidates", nargs="+", metavar="RUN",
                         help="variants scored but never picked (the cross-check, agents.cross_check)")
     screen.add_argument("--seeds", nargs="+", type=int, metavar="K",
-                        help="score only these seeds of each variant (the screening's; the recipe keeps all its own)")
+                        help="score only these seeds of each candidate (the screening's; the recipe and the "
+                             "--not-candidates keep all their own)")
     add_config_args(screen)
     screen.add_argument("--csv", type=Path, metavar="FILE.csv", help="the table's numbers")
     screen.add_argument("--markdown", type=Path, metavar="FILE.md", help="the page's table")
