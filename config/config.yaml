@@ -298,10 +298,12 @@ agents:                          # which agent controls best (docs/results/agent
     demos:       {training: {demonstrations: direct_search}}  # the buffer starts with the search's 256 episodes
     # Stable-Baselines3 (the sb3 extra): the recipe's network, learning rate, gamma and batch
     ppo:         {agent: {algorithm: ppo}, training: {num_envs: 16, total_env_steps: 120000}}  # the paper's outlook
-    sac:         {agent: {algorithm: sac}}                                  # entropy-regularised, stochastic actor
+    sac:                         # entropy-regularised, stochastic actor; the pick: its five seeds
+      agent: {algorithm: sac}
+      seeds: [1, 2, 3, 4, 5]
     rppo:        {agent: {algorithm: recurrent_ppo}, training: {num_envs: 16, total_env_steps: 120000}}  # an LSTM
     sb3_ddpg:                    # the cross-check: SB3's TD3 as the recipe's DDPG (one critic, no smoothing, delay 2)
       agent: {algorithm: sb3_td3}
       seeds: [1, 2, 3]
   cross_check: sb3_ddpg          # not a candidate: P(it > recipe) is P(SB3 > in-house), its interval should hold 0.5
-  chosen: ""                     # the pick (then its seeds: [1, 2, 3, 4, 5]); snakemake agents_goals, agents_beside
+  chosen: sac                    # the plan's pick (docs/results/agents.md); snakemake agents_goals, agents_beside
