@@ -68,6 +68,7 @@ nav:
       - Robust control: results/robustness.md
       - Universal control: results/universal.md
       - "Agents study (the plan, its results)": results/agents.md
+      - Two coupled bubbles: results/two-bubbles.md
       - Claims: results/claims.md
       - The paper run and stage times: results/paper-run.md
       - Benchmarks: results/benchmarks.md
