@@ -38,6 +38,7 @@ NOT_FROM_THE_RUN = {
     "docs/agents/runs/rppo/*": "0fe1aef",
     "docs/agents/runs/sac/*": "0fe1aef",
     "docs/agents/runs/sb3_ddpg/*": "0fe1aef",
+    "docs/agents/runs/demos/*": "0fe1aef",
     "docs/agents/runs/*": "2c43ba3",
     "docs/figures/agents.*": "6b70882",
 }
