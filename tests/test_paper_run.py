@@ -39,6 +39,7 @@ NOT_FROM_THE_RUN = {
     "docs/agents/runs/sac/*": "0fe1aef",
     "docs/agents/runs/sb3_ddpg/*": "0fe1aef",
     "docs/agents/runs/demos/*": "0fe1aef",
+    "docs/two_bubbles/search_pilot/*": "53eb576",  # the two-bubble search's first part on the paper config
     "docs/agents/runs/*": "2c43ba3",
     "docs/figures/agents.*": "6b70882",
 }
@@ -47,7 +48,7 @@ NOT_FROM_THE_RUN = {
 ON_THE_RUNS_COMMIT = ("docs/sweep/statistics/*", "docs/figures/fig3_seeds.*", "docs/figures/fig4_seeds.*",
                       "docs/figures/improvement.*")
 RESULT_FOLDERS = ("docs/figures", "docs/sweep", "docs/evaluate", "docs/velocity_maps", "docs/robustness",
-                  "docs/universal", "docs/ablation", "docs/cluster", "docs/agents", "models")
+                  "docs/universal", "docs/ablation", "docs/cluster", "docs/agents", "docs/two_bubbles", "models")
 
 
 def _utc(text: str) -> dt.datetime:
