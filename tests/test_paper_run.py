@@ -36,6 +36,7 @@ NOT_FROM_THE_RUN = {
     "docs/cluster/*": "0381427",
     "docs/agents/runs/ppo/*": "0fe1aef",  # the SB3 variants and demos, at the commit that built them
     "docs/agents/runs/rppo/*": "0fe1aef",
+    "docs/agents/runs/sac/seed3/*": "5b9186f",  # the pick's seeds 3-5, at the commit that picked it
     "docs/agents/runs/sac/*": "0fe1aef",
     "docs/agents/runs/sb3_ddpg/*": "0fe1aef",
     "docs/agents/runs/demos/*": "0fe1aef",
