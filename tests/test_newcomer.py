@@ -242,8 +242,8 @@ def test_load_policy_on_a_directory_says_it_is_one(tmp_path):
         load_policy(tmp_path)
 
 
-@pytest.mark.parametrize("args, says", [(["fig8"], "unknown target 'fig8'; the targets: agents, agents_goals, "
-                                                   "agents_policy, all, "),
+@pytest.mark.parametrize("args, says", [(["fig8"], "unknown target 'fig8'; the targets: agents, agents_beside, "
+                                                   "agents_goals, agents_policy, all, "),
                                         (["--cores", "0", "fig1"], "--cores must be at least 1")])
 def test_a_command_line_mistake_is_a_few_lines_before_snakemake_starts(args, says):
     """An unknown target (Snakemake: 23 lines without the targets) and --cores 0 (Snakemake: waits forever)."""

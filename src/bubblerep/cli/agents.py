@@ -128,6 +128,26 @@ def _beside(args: argparse.Namespace) -> int:
     return 0
 
 
+def _register_beside(actions) -> None:
+    """The ``agents beside`` subcommand (Figs. 6-7 for the pick beside the paper's agent)."""
+    beside = actions.add_parser(
+        "beside", help="Figs. 6-7 for the pick beside the paper's agent: case-study ensembles, point-1 actions",
+        description="Plays each policy on the case study as an ensemble (evaluation.case_ensemble_members starts, "
+                    "case_ensemble_spacing_over_lambda apart, trajectories kept) and takes its first action at "
+                    "Fig. 7's point 1 (the case study's start); writes them and the figure: the ensembles and "
+                    "member 0's amplitudes, and the point-1 velocity map with every policy's action.",
+        epilog="example: bubblerep agents beside --policy paper=models/case_study_policy.pt --policy "
+               "sac=models/agents_policy.pt --velocity-map results/paper/velocity_maps/point1.nc "
+               "--config config/config.yaml --out beside.nc --figure agents_beside")
+    beside.add_argument("--policy", required=True, action="append", metavar="NAME=FILE.pt",
+                        help="repeatable, in the figure's order")
+    beside.add_argument("--velocity-map", required=True, metavar="FILE.nc", help="Fig. 7's point-1 velocity map")
+    beside.add_argument("--out", required=True, metavar="FILE.nc", help="the ensembles and first actions")
+    beside.add_argument("--figure", required=True, metavar="STEM", help="the figure (STEM.png, STEM.pdf)")
+    add_config_args(beside)
+    beside.set_defaults(func=_beside)
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     agents = stages.add_parser("agents", help="the agents study: which algorithm and recipe controls best",
@@ -179,22 +199,7 @@ def register(stages) -> None:
     add_config_args(goals)
     goals.add_argument("--markdown", type=Path, metavar="FILE.md", help="the page's table")
     goals.set_defaults(func=_goals)
-    beside = actions.add_parser(
-        "beside", help="Figs. 6-7 for the pick beside the paper's agent: case-study ensembles, point-1 actions",
-        description="Plays each policy on the case study as an ensemble (evaluation.case_ensemble_members starts, "
-                    "case_ensemble_spacing_over_lambda apart, trajectories kept) and takes its first action at "
-                    "Fig. 7's point 1 (the case study's start); writes them and the figure: the ensembles and "
-                    "member 0's amplitudes, and the point-1 velocity map with every policy's action.",
-        epilog="example: bubblerep agents beside --policy paper=models/case_study_policy.pt --policy "
-               "sac=models/agents_policy.pt --velocity-map results/paper/velocity_maps/point1.nc "
-               "--config config/config.yaml --out beside.nc --figure agents_beside")
-    beside.add_argument("--policy", required=True, action="append", metavar="NAME=FILE.pt",
-                        help="repeatable, in the figure's order")
-    beside.add_argument("--velocity-map", required=True, metavar="FILE.nc", help="Fig. 7's point-1 velocity map")
-    beside.add_argument("--out", required=True, metavar="FILE.nc", help="the ensembles and first actions")
-    beside.add_argument("--figure", required=True, metavar="STEM", help="the figure (STEM.png, STEM.pdf)")
-    add_config_args(beside)
-    beside.set_defaults(func=_beside)
+    _register_beside(actions)
     select = actions.add_parser(
         "select", help="the shipped seed of a run: the seed whose selection ensemble does best",
         description="Plays every seed's policy of --run (RUN/seedK/policy.pt under --study) as an ensemble on the "
