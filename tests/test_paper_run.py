@@ -37,6 +37,7 @@ NOT_FROM_THE_RUN = {
     "docs/agents/runs/ppo/*": "0fe1aef",  # the SB3 variants and demos, at the commit that built them
     "docs/agents/runs/rppo/*": "0fe1aef",
     "docs/agents/runs/sac/seed3/*": "5b9186f",  # the pick's seeds 3-5, at the commit that picked it
+    "docs/agents/checkpoints/*": "5b9186f",  # the unfinished runs, to resume (the agents page)
     "docs/agents/runs/sac/*": "0fe1aef",
     "docs/agents/runs/sb3_ddpg/*": "0fe1aef",
     "docs/agents/runs/demos/*": "0fe1aef",
