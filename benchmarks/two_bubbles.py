@@ -61,6 +61,14 @@ def first_step_seconds(env, seeds, n) -> float:
     return statistics.median(times)
 
 
+def _pair_objects(phase_control: bool):
+    """The paper config's two-bubble objects with the 50 kHz phase as an action or not (the config's own choice
+    aside, so that each row measures what it names)."""
+    config = read_config(CONFIG)
+    return two_bubble_config_objects({**config, "two_bubbles": {**(config.get("two_bubbles") or {}),
+                                                                "phase_control": phase_control}})
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--envs", type=int, default=16, help="environments per batched step (default 16)")
@@ -72,7 +80,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     system, solver, settings, randomization = config_objects(CONFIG)
-    pair_objects = two_bubble_config_objects(CONFIG)
+    pair_objects = _pair_objects(phase_control=False)  # the amplitudes alone, as one bubble's search
     one = BubblePositionVectorEnv(args.envs, system, solver, settings, randomization=randomization)
     two = TwoBubblePositionVectorEnv(args.envs, *pair_objects)
     for env in (one, two):  # compile (or read numba's cache) first
@@ -94,8 +102,7 @@ def main() -> None:
         search(obs, env.simulation_state())
         decision[name] = {"simulations_per_decision": int(search.grid.shape[0]),
                           "ms": 1e3 * search.seconds / search.decisions}
-    phased = two_bubble_config_objects({**read_config(CONFIG), "two_bubbles": {
-        **(read_config(CONFIG).get("two_bubbles") or {}), "phase_control": True}})
+    phased = _pair_objects(phase_control=True)
     with_phase = TwoBubbleDirectSearch(*phased, candidates=11, threads=1)
     env = TwoBubblePositionVectorEnv(n, *phased)
     obs, _ = env.reset(seed=100)
