@@ -86,7 +86,7 @@ rule agents_goals:
         chosen=chosen_jobs,
         policies=list(goals_policies().values()),
         search_map=expand(rules.evaluation_map.output, controller="direct_search"),
-        velocity=rules.velocity_summary.output.csv,
+        point1=expand(rules.velocity_map.output, point=1),
         shipped=rules.agents_policy.output.policy,
     output:
         markdown=f"{RESULTS}/agents/goals.md",
@@ -104,8 +104,8 @@ rule agents_goals:
         policies=" ".join(f"--policy {name}={path}" for name, path in goals_policies().items()),
         grid=f"--grid-points {AGENTS.eval_grid_points} --grid-steps {AGENTS.eval_max_steps}",
     shell:
-        "{BUBBLEREP} agents goals {params.policies} {params.grid} --search-map {input.search_map} --velocity-summary "
-        "{input.velocity} --config-json {params.config:q} --markdown {output.markdown} > {log} 2>&1"
+        "{BUBBLEREP} agents goals {params.policies} {params.grid} --search-map {input.search_map} --velocity-map "
+        "{input.point1} --config-json {params.config:q} --markdown {output.markdown} > {log} 2>&1"
 
 
 

@@ -88,19 +88,17 @@ def _named_policies(specs, cfg) -> dict:
 
 
 def _goals(args: argparse.Namespace) -> int:
-    import csv
-
     from ..experiments.agents.goals import goals_markdown, measure_goals
+    from ..experiments.maps.velocity_map import velocity_summary
     from ..io import load_netcdf, write_text
 
     _, cfg = load_config(args)
-    with open(args.velocity_summary, newline="") as f:
-        point1 = next(row for row in csv.DictReader(f) if row["point"] == "1")
+    optimum_velocity = velocity_summary(load_netcdf(args.velocity_map)).optimum_velocity
     search_map = load_netcdf(args.search_map)
     rows = {}
     for name, (policy, settings) in _named_policies(args.policy, cfg).items():
         rows[name] = measure_goals(policy, cfg.system, cfg.solver, settings, cfg.evaluation, search_map,
-                                   float(point1["optimum_velocity"]), grid_points=args.grid_points,
+                                   optimum_velocity, grid_points=args.grid_points,
                                    grid_steps=args.grid_steps)
         print(f"{name}: {rows[name]}")
     text = goals_markdown(rows)
@@ -186,14 +184,14 @@ def register(stages) -> None:
                     "direct search's own map (--search-map: its cells and step limit; the mean of the policy's steps "
                     "over the search's on the cells both reach, and the cells only the search reaches), on the case "
                     "study as an ensemble (evaluation.case_ensemble_members starts, 1e-9 lambda0 apart) and at "
-                    "Fig. 7's point 1 (its action's velocity over the optimum's of --velocity-summary's point 1).",
+                    "Fig. 7's point 1 (its action's velocity over the optimum of --velocity-map, point 1's map).",
         epilog="example: bubblerep agents goals --policy recipe=models/case_study_policy.pt --search-map "
-               "results/paper/evaluate/map_direct_search.nc --velocity-summary docs/velocity_maps/summary.csv "
+               "results/paper/evaluate/map_direct_search.nc --velocity-map results/paper/velocity_maps/point1.nc "
                "--config config/config.yaml")
     goals.add_argument("--policy", required=True, action="append", metavar="NAME=FILE.pt", help="repeatable")
     goals.add_argument("--search-map", required=True, metavar="FILE.nc", help="the direct search's evaluation map")
-    goals.add_argument("--velocity-summary", required=True, metavar="FILE.csv",
-                       help="the velocity maps' summary (its point 1's optimum velocity)")
+    goals.add_argument("--velocity-map", required=True, metavar="FILE.nc",
+                       help="Fig. 7's point-1 velocity map (its optimum's velocity is the reference)")
     goals.add_argument("--grid-points", type=int, default=21, metavar="N", help="the grid: N x N pairs (21)")
     goals.add_argument("--grid-steps", type=int, default=15, metavar="N", help="its step limit (15)")
     add_config_args(goals)
