@@ -98,6 +98,19 @@ def test_touching_bubbles_end_the_episode_as_a_failure():
     assert info["touching"] and info["failed"] and terminated and reward == -100.0 and info["status"] == "TOUCHING"
 
 
+@pytest.mark.parametrize("window_exit", ["clip", "terminate"])
+def test_leaving_the_window_ends_the_episode_as_a_failure_only_with_the_tasks_terminate(window_exit):
+    # the 50 kHz wave at 0.6 bar takes both bubbles below x_min = 0.05 in one step
+    config = {"env": {**SHORT["env"], "step_cycles": 50, "window_exit": "clip"},
+              "two_bubbles": {"window_exit": window_exit}}
+    env = TwoBubblePositionEnv(*two_bubble_config_objects(config))
+    env.reset(seed=0, options={"x0": (0.052, 0.07), "x_target": (0.10, 0.12)})
+    _, reward, terminated, _, info = env.step((0.0, 0.6))
+    assert info["status"] == "OK" and (info["x"] < 0.05).any()
+    stops = window_exit == "terminate"
+    assert info["left_window"] == terminated == stops and (reward == -100.0) == stops
+
+
 @pytest.mark.parametrize("options, message", [
     ({"x0": (0.12, 0.125)}, "apart"),
     ({"x_target": (0.02, 0.05)}, "must lie in"),

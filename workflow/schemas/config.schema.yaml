@@ -953,6 +953,15 @@ properties:
         default: 0.02
         description: a reachable target pair is redrawn until one bubble's target lies at least this far
           from its start (no episode is won by standing still) lambda0
+      window_exit:
+        type: string
+        enum:
+        - clip
+        - terminate
+        default: clip
+        description: 'either bubble outside [env.x_min, env.x_max]: clip the observation and go on (as
+          one bubble''s default), or terminate with env.failure_penalty, so that a step that leaves scores
+          as a failure (the pair''s own: env.window_exit is one bubble''s)'
       phase_control:
         type: boolean
         default: false

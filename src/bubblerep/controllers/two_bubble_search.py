@@ -18,7 +18,8 @@ class TwoBubbleDirectSearch:
     """Each decision integrates the pair for one environment step under every pair of a ``candidates`` x
     ``candidates`` grid over [pa_min, pa_max]^2, from each environment's true state (one batch of n x m pairs,
     m = candidates^2), and takes the candidate of the highest step reward (:func:`pair_outcome`: the two
-    bubbles' mean shaped reward, the success bonus, the failure penalty for a failed or touching pair); with
+    bubbles' mean shaped reward, the success bonus, the failure penalty for a failed or touching pair, and with
+    ``two_bubbles.window_exit: terminate`` for a pair that leaves the window); with
     ``lookahead=2`` every candidate is followed by each of the m again and a first step is scored by the best
     two-step sum (m^2 simulations of a step per decision). With the task's ``phase_control`` the 50 kHz wave's
     phase is a third control: the grid holds every amplitude pair at each of ``phases`` phases
@@ -61,7 +62,7 @@ class TwoBubbleDirectSearch:
                                  coupled=self.task.coupled, phase1_rad=2.0 * np.pi * np.tile(self.grid[:, 2], n),
                                  threads=self.threads)
         self.simulations += n * m
-        reward, terminated = pair_outcome(self.settings, batch.state[:, 2::4], np.repeat(x_target, m, axis=0),
+        reward, terminated = pair_outcome(self.settings, self.task, batch.state[:, 2::4], np.repeat(x_target, m, axis=0),
                                           batch.status)[:2]
         return batch, reward.reshape(n, m), terminated.reshape(n, m)
 

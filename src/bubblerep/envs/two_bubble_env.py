@@ -74,11 +74,11 @@ def checked_action(action, settings: EnvSettings, task: TwoBubbleTask, envs: int
     return np.column_stack([checked_amplitudes(a[:, :2], settings, envs), 2.0 * np.pi * np.mod(a[:, 2], 1.0)])
 
 
-def pair_outcome(settings: EnvSettings, x_new, x_target, status):
+def pair_outcome(settings: EnvSettings, task: TwoBubbleTask, x_new, x_target, status):
     """The reward and end flags of a step for arrays of pairs (:class:`TwoBubblePositionEnv` states the reward).
 
     Args:
-        settings: the ``env`` section.
+        settings, task: the ``env`` section and the ``two_bubbles`` section (its ``window_exit``).
         x_new, x_target: (n, 2) positions at the end of the step and targets, lambda0.
         status: (n,) the integrator's status codes (``TOUCHING`` when the bubbles met).
 
@@ -90,7 +90,7 @@ def pair_outcome(settings: EnvSettings, x_new, x_target, status):
     touching = status == Status.TOUCHING
     arrived = np.abs(x_new - x_target) < settings.success_tolerance_over_lambda
     success = ~failed & arrived.all(axis=1)
-    left = ~failed & ~settings.in_window(x_new).all(axis=1) if settings.window_exit == "terminate" \
+    left = ~failed & ~settings.in_window(x_new).all(axis=1) if task.window_exit == "terminate" \
         else np.zeros_like(failed)
     shaped = settings.reward(x_new, x_target).mean(axis=1) + np.where(success, settings.success_reward, 0.0)
     reward = np.where(failed | left, settings.failure_penalty, shaped)
@@ -270,7 +270,7 @@ class TwoBubblePositionVectorEnv(BatchState, VectorEnv):
             r_min[active], r_max[active] = np.nanmin(batch.r_min, axis=1), np.nanmax(batch.r_max, axis=1)
             steps[active] = batch.accepted_steps + batch.rejected_steps
         x_new = self.positions.copy()
-        reward, terminated, success, failed, touching, left = pair_outcome(s, x_new, self._x_target, status)
+        reward, terminated, success, failed, touching, left = pair_outcome(s, self.task, x_new, self._x_target, status)
         self._elapsed[active] += 1
         truncated = ~terminated & (self._elapsed >= self.max_episode_steps)
         self._x_prev[active] = x_before[active]
@@ -336,7 +336,7 @@ class TwoBubblePositionEnv(gym.Env):
       ``env.success_tolerance_over_lambda`` of their targets;
     * a step whose simulation failed, or in which the bubbles touched (D <= R_a + R_b, coalescence):
       ``env.failure_penalty``;
-    * with ``env.window_exit: terminate``, a step that takes either bubble out of the window:
+    * with ``two_bubbles.window_exit: terminate``, a step that takes either bubble out of the window:
       ``env.failure_penalty``.
 
     **Starting state**: both bubbles at rest (R = R0, no velocity), acoustic phase 0; the two start positions
@@ -351,8 +351,8 @@ class TwoBubblePositionEnv(gym.Env):
     "x_target": (x_a, x_b)})`` fixes them (the start is always drawn, so fixing it keeps the stream).
 
     **Episode end**: *terminated* on success (both within tolerance), on a failed simulation or touching
-    bubbles, or (``window_exit: terminate``) on leaving the window; *truncated* after ``env.max_episode_steps``
-    (12) steps by the TimeLimit of ``gymnasium.make`` / :func:`bubblerep.envs.make_env` (``two_bubbles=True``).
+    bubbles, or (``two_bubbles.window_exit: terminate``) on leaving the window; *truncated* after
+    ``env.max_episode_steps`` (12) steps by the TimeLimit of ``gymnasium.make`` / :func:`bubblerep.envs.make_env` (``two_bubbles=True``).
 
     **info**: ``x`` and ``x_target`` ((2,) λ0); after a step also ``pa_bar``, ``phase1_rad`` (the phase
     applied, rad; 0 without ``phase_control``), ``x_mean_cycles`` ((cycles, 2), the per-cycle mean positions),

@@ -1,6 +1,7 @@
 """The ``two_bubbles`` config section: the two-bubble task's sizes, coupling and separations, as data.
 
-The window, the step, the reward and the episode's length are the ``env`` section's, shared with one bubble.
+The window, the step, the reward and the episode's length are the ``env`` section's, shared with one bubble;
+what a pair does on leaving the window is the task's own (``window_exit``).
 """
 
 from __future__ import annotations
@@ -46,6 +47,11 @@ class TwoBubbleTask(Section):
         0.02, 0.0, 0.5, unit="lambda0", doc="a reachable target pair is redrawn until one bubble's target lies at "
                                             "least this far from its start (no episode is won by standing still)")
 
+    window_exit: str = choice(
+        "clip", ("clip", "terminate"),
+        doc="either bubble outside [env.x_min, env.x_max]: clip the observation and go on (as one bubble's "
+            "default), or terminate with env.failure_penalty, so that a step that leaves scores as a failure "
+            "(the pair's own: env.window_exit is one bubble's)")
     phase_control: bool = field(default=False, metadata={
         "doc": "a third action: the phase of the 50 kHz wave in cycles of that wave, [0, 1] (MPDRL's extra "
                "control), held with the amplitudes for the step"})
