@@ -138,7 +138,7 @@ def test_point_1_of_the_shipped_policy_is_the_velocity_maps():
 def test_the_goals_of_a_policy_on_a_tiny_map(tmp_path):
     from bubblerep.agents.policy import load_policy
     from bubblerep.config import read_config, validate_config
-    from bubblerep.experiments.agents.goals import goals_markdown, measure_goals
+    from bubblerep.experiments.agents.goals import goals_markdown, goals_table, measure_goals
     from bubblerep.experiments.evaluate.evaluation import make_controller
     from bubblerep.experiments.evaluate.evaluation_map import evaluation_map
     from bubblerep.experiments.evaluate.settings import EvaluationSettings
@@ -155,7 +155,11 @@ def test_the_goals_of_a_policy_on_a_tiny_map(tmp_path):
     assert 0 <= goals.grid_success <= 1 and goals.case_members == 2 and 0 <= goals.case_reached <= 2
     assert goals.cells_both_reach + goals.cells_search_only <= 4
     assert goals.point1_over_optimum == pytest.approx(0.00033918 / 0.0006365, rel=1e-3)
-    assert "| shipped |" in goals_markdown({"shipped": goals})
+    rows = {"recipe": goals, "sac_seed1": goals}
+    assert "| sac_seed1 (shipped) |" in goals_markdown(rows, "sac_seed1") and "| recipe |" in goals_markdown(rows)
+    table = goals_table(rows, "sac_seed1")
+    assert table.shipped.tolist() == [False, True] and table.point1_pa0_bar[1] == goals.point1_action_bar[0]
+    assert table.grid_success[0] == goals.grid_success and table.case_members[1] == 2
 
 
 def test_the_chosen_and_the_cross_check_must_be_runs_of_the_study():

@@ -72,6 +72,14 @@ def constructed(tmp_path):
                   "success_min": [0.98, 0.68, 0.97, 0.9, 0.99, 0.96, 0.94],
                   "success_max": [0.98, 0.72, 0.97, 0.95, 0.99, 0.96, 0.94]}).to_csv(
         results / "robustness" / "summary.csv", index=False)
+    # the agents study's goals: seed 2 misses the grid's 98 %, so the row differs although the shipped seed is fast
+    goals = pd.DataFrame({"policy": ["recipe", "sac_seed1", "sac_seed2"], "shipped": [False, True, False],
+                          "grid_success": [0.99, 1.0, 0.97], "steps_over_search": [1.5, 0.95, 1.05],
+                          "cells_search_only": [1, 0, 0], "case_median_cycles": [300.0, 250.0, 300.0],
+                          "case_reached": [40, 40, 39], "case_members": [40, 40, 40],
+                          "point1_over_optimum": [0.53, 0.97, 0.9]})
+    (tmp_path / "repo" / "docs" / "agents").mkdir(parents=True)
+    goals.to_csv(tmp_path / "repo" / "docs" / "agents" / "goals.csv", index=False)
     bench.mkdir(parents=True)
     (bench / "policy_inference.json").write_text(json.dumps({"single_obs_ms": 0.05}))
     (bench / "velocity_map.json").write_text(json.dumps({"cuda_s": None, "cuda_device": None, "cpu_2threads_s": 200.0}))
@@ -123,6 +131,14 @@ def test_every_verdict_path(tmp_path):
     outlook = [c.claim for c in CLAIMS if c.claim.startswith("outlook")][0]
     assert verdict[outlook] == DIFFERS  # 94 % at +10 %: below 95 %
     assert table.loc[outlook, "ours"] == "universal policy 94.0%-99.0% over 3 sizes (worst at R0 x 1.1)"
+    agents = [c.claim for c in CLAIMS if c.claim.startswith("beyond the paper: an agent")][0]
+    assert verdict[agents] == DIFFERS
+    assert table.loc[agents, "ours"] == ("2 seeds: grid 97.0%-100.0%; the shipped sac_seed1 0.95 × the search's steps "
+                                         "(seeds' median 1.00), point 1 97%; case study 39-40 of 40 arriving, "
+                                         "medians 250-300 cycles")
+    goals = repo / "docs" / "agents" / "goals.csv"
+    pd.read_csv(goals).replace({"grid_success": {0.97: 0.99}}).to_csv(goals, index=False)
+    assert evaluate_claims(results, bench, repo).set_index("claim").loc[agents, "verdict"] == REPRODUCED
     assert verdict["policy inference: 1.2 ms per decision (GPU, with transfer)"] == REPRODUCED
     assert verdict["a 256 × 256 direct-search map takes 4-5 s (GTX 1070)"] == DIFFERS
     md = markdown_table(evaluate_claims(results, bench, repo)).splitlines()

@@ -90,6 +90,7 @@ rule agents_goals:
         shipped=rules.agents_policy.output.policy,
     output:
         markdown=f"{RESULTS}/agents/goals.md",
+        csv=f"{RESULTS}/agents/goals.csv",
     log:
         logs("agents/goals"),
     benchmark:
@@ -105,7 +106,8 @@ rule agents_goals:
         grid=f"--grid-points {AGENTS.eval_grid_points} --grid-steps {AGENTS.eval_max_steps}",
     shell:
         "{BUBBLEREP} agents goals {params.policies} {params.grid} --search-map {input.search_map} --velocity-map "
-        "{input.point1} --config-json {params.config:q} --markdown {output.markdown} > {log} 2>&1"
+        "{input.point1} --shipped {input.shipped} --config-json {params.config:q} --markdown {output.markdown} "
+        "--csv {output.csv} > {log} 2>&1"
 
 
 

@@ -88,22 +88,29 @@ def _named_policies(specs, cfg) -> dict:
 
 
 def _goals(args: argparse.Namespace) -> int:
-    from ..experiments.agents.goals import goals_markdown, measure_goals
+    from ..experiments.agents.goals import goals_markdown, goals_table, measure_goals
     from ..experiments.maps.velocity_map import velocity_summary
     from ..io import load_netcdf, write_text
+    from ..params import ParameterError
 
     _, cfg = load_config(args)
     optimum_velocity = velocity_summary(load_netcdf(args.velocity_map)).optimum_velocity
     search_map = load_netcdf(args.search_map)
+    files = dict(spec.partition("=")[::2] for spec in args.policy)
+    shipped = next((name for name, path in files.items()
+                    if args.shipped and Path(path).read_bytes() == args.shipped.read_bytes()), None)
+    if args.shipped and shipped is None:
+        raise ParameterError(f"--shipped {args.shipped}: no --policy has its bytes (it names one of them)")
     rows = {}
     for name, (policy, settings) in _named_policies(args.policy, cfg).items():
         rows[name] = measure_goals(policy, cfg.system, cfg.solver, settings, cfg.evaluation, search_map,
-                                   optimum_velocity, grid_points=args.grid_points,
-                                   grid_steps=args.grid_steps)
+                                   optimum_velocity, grid_points=args.grid_points, grid_steps=args.grid_steps)
         print(f"{name}: {rows[name]}")
-    text = goals_markdown(rows)
+    text = goals_markdown(rows, shipped)
     if args.markdown:
         write_text(args.markdown, text + "\n")
+    if args.csv:
+        write_text(args.csv, goals_table(rows, shipped).to_csv(index=False))
     print(text)
     return 0
 
@@ -195,7 +202,10 @@ def register(stages) -> None:
     goals.add_argument("--grid-points", type=int, default=21, metavar="N", help="the grid: N x N pairs (21)")
     goals.add_argument("--grid-steps", type=int, default=15, metavar="N", help="its step limit (15)")
     add_config_args(goals)
+    goals.add_argument("--shipped", type=Path, metavar="FILE.pt",
+                       help="the shipped policy: the --policy with its bytes is marked (agents_policy's choice)")
     goals.add_argument("--markdown", type=Path, metavar="FILE.md", help="the page's table")
+    goals.add_argument("--csv", type=Path, metavar="FILE.csv", help="the same as a table (the claims read it)")
     goals.set_defaults(func=_goals)
     _register_beside(actions)
     select = actions.add_parser(

@@ -62,8 +62,8 @@ class TwoBubbleDirectSearch:
                                  coupled=self.task.coupled, phase1_rad=2.0 * np.pi * np.tile(self.grid[:, 2], n),
                                  threads=self.threads)
         self.simulations += n * m
-        reward, terminated = pair_outcome(self.settings, self.task, batch.state[:, 2::4], np.repeat(x_target, m, axis=0),
-                                          batch.status)[:2]
+        reward, terminated = pair_outcome(self.settings, self.task, batch.state[:, 2::4],
+                                          np.repeat(x_target, m, axis=0), batch.status)[:2]
         return batch, reward.reshape(n, m), terminated.reshape(n, m)
 
     def __call__(self, obs, state):

@@ -352,7 +352,8 @@ class TwoBubblePositionEnv(gym.Env):
 
     **Episode end**: *terminated* on success (both within tolerance), on a failed simulation or touching
     bubbles, or (``two_bubbles.window_exit: terminate``) on leaving the window; *truncated* after
-    ``env.max_episode_steps`` (12) steps by the TimeLimit of ``gymnasium.make`` / :func:`bubblerep.envs.make_env` (``two_bubbles=True``).
+    ``env.max_episode_steps`` (12) steps by the TimeLimit of ``gymnasium.make`` /
+    :func:`bubblerep.envs.make_env` (``two_bubbles=True``).
 
     **info**: ``x`` and ``x_target`` ((2,) λ0); after a step also ``pa_bar``, ``phase1_rad`` (the phase
     applied, rad; 0 without ``phase_control``), ``x_mean_cycles`` ((cycles, 2), the per-cycle mean positions),

@@ -96,17 +96,43 @@ def measure_goals(policy, system, solver, env_settings, evaluation, search_map: 
                  point1_over_optimum=velocity / optimum_velocity)
 
 
-def goals_markdown(rows: dict[str, Goals]) -> str:
+def goals_table(rows: dict[str, Goals], shipped: str | None = None):
+    """The goals' measures as a table, one policy a row (the claims' source, ``docs/agents/goals.csv``).
+
+    Args:
+        rows: a policy's name -> its measures.
+        shipped: the name of the shipped policy's row (its ``shipped`` column true), if any.
+
+    Returns:
+        a pandas DataFrame: policy, shipped, and every field of :class:`Goals` (the point-1 action as
+        point1_pa0_bar, point1_pa1_bar).
+    """
+    import dataclasses
+
+    import pandas as pd
+
+    records = []
+    for name, g in rows.items():
+        fields = dataclasses.asdict(g)
+        pa0, pa1 = fields.pop("point1_action_bar")
+        records.append({"policy": name, "shipped": name == shipped, **fields, "point1_pa0_bar": pa0,
+                        "point1_pa1_bar": pa1})
+    return pd.DataFrame(records)
+
+
+def goals_markdown(rows: dict[str, Goals], shipped: str | None = None) -> str:
     """The agents page's table of the goals' measures, one policy a row.
 
     Args:
         rows: a policy's name -> its measures.
+        shipped: the name of the shipped policy's row (marked), if any.
 
     Returns:
         the Markdown table.
     """
     first = next(iter(rows.values()))
-    lines = [[name, f"{100 * g.grid_success:.1f} %", f"{g.steps_over_search:.2f} ({g.cells_both_reach})",
+    lines = [[f"{name} (shipped)" if name == shipped else name, f"{100 * g.grid_success:.1f} %",
+              f"{g.steps_over_search:.2f} ({g.cells_both_reach})",
               g.cells_search_only, f"{g.case_median_cycles:.0f}", f"{g.case_reached} of {g.case_members}",
               f"({g.point1_action_bar[0]:.2f}, {g.point1_action_bar[1]:.2f})", f"{100 * g.point1_over_optimum:.0f} %"]
              for name, g in rows.items()]

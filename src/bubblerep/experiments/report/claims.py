@@ -179,6 +179,25 @@ def _robust(table):
             f"{beside}", robust.success_mean >= 0.9)
 
 
+def _agents_goals(table):
+    """The agents study's chosen variant on the goals (docs/results/agents.md): every seed's grid and case
+    study, the shipped seed's speed against the direct search and its action at Fig. 7's point 1."""
+    seeds = table[table.policy != "recipe"]
+    shipped = seeds[seeds.shipped.astype(bool)]
+    if seeds.empty or len(shipped) != 1:
+        raise KeyError("the chosen variant's seeds and one shipped seed")
+    best = shipped.iloc[0]
+    median_ratio = float(seeds.steps_over_search.median())
+    case_ok = bool(((seeds.case_median_cycles <= 300) & (seeds.case_reached >= 0.95 * seeds.case_members)).all())
+    ok = (seeds.grid_success.min() >= 0.98 and seeds.grid_success.mean() >= 0.99 and best.cells_search_only == 0
+          and best.steps_over_search <= 1.0 and median_ratio <= 1.1 and case_ok and best.point1_over_optimum >= 0.9)
+    return (f"{len(seeds)} seeds: grid {seeds.grid_success.min():.1%}-{seeds.grid_success.max():.1%}; the shipped "
+            f"{best.policy} {best.steps_over_search:.2f} × the search's steps (seeds' median {median_ratio:.2f}), "
+            f"point 1 {best.point1_over_optimum:.0%}; case study {seeds.case_reached.min()}-"
+            f"{seeds.case_reached.max()} of {best.case_members} arriving, medians "
+            f"{seeds.case_median_cycles.min():.0f}-{seeds.case_median_cycles.max():.0f} cycles"), bool(ok)
+
+
 def _universal(table):
     """The universal policy at every exact R0 of the robustness stage (its training range, R0 (1 +- 10 %))."""
     rows = table[(table.policy == "universal") & table.perturbation.isin(["nominal", "radius"])]
@@ -258,6 +277,11 @@ CLAIMS = [
     Claim("outlook: 'to develop universal control one can extend the observation vector with an equilibrium "
           "bubble size'", "proposed, not done", "the universal policy (R0 observed) >= 95 % of the grid at every "
           "R0 of its training range", "robustness/summary.csv", _universal),
+    Claim("beyond the paper: an agent at least as fast as the direct search, on every seed (the outlook names PPO)",
+          "not done", "the agents study's pick, every seed >= 98 % of the 21 × 21 grid (mean >= 99 %) and its case "
+          "study's median <= 300 cycles with >= 95 % arriving; the shipped seed <= 1.00 × the search's steps on "
+          "every cell the search reaches (the seeds' median <= 1.10 ×), point 1 >= 90 % of the optimum",
+          "docs/agents/goals.csv", _agents_goals),
     Claim("policy inference: 1.2 ms per decision (GPU, with transfer)", "1.2 ms", "ours at most 1.2 ms (CPU)",
           "benchmarks/policy_inference.json",
           lambda r: (f"{r['single_obs_ms']:.3f} ms (one observation, one CPU thread)", r["single_obs_ms"] <= 1.2)),
