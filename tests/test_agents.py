@@ -136,9 +136,11 @@ def test_point_1_of_the_shipped_policy_is_the_velocity_maps():
 
 
 def test_the_goals_of_a_policy_on_a_tiny_map(tmp_path):
+    import pandas as pd
+
     from bubblerep.agents.policy import load_policy
     from bubblerep.config import read_config, validate_config
-    from bubblerep.experiments.agents.goals import goals_markdown, goals_table, measure_goals
+    from bubblerep.experiments.agents.goals import goals_from_table, goals_markdown, goals_table, measure_goals
     from bubblerep.experiments.evaluate.evaluation import make_controller
     from bubblerep.experiments.evaluate.evaluation_map import evaluation_map
     from bubblerep.experiments.evaluate.settings import EvaluationSettings
@@ -160,6 +162,9 @@ def test_the_goals_of_a_policy_on_a_tiny_map(tmp_path):
     table = goals_table(rows, "sac_seed1")
     assert table.shipped.tolist() == [False, True] and table.point1_pa0_bar[1] == goals.point1_action_bar[0]
     assert table.grid_success[0] == goals.grid_success and table.case_members[1] == 2
+    table.to_csv(tmp_path / "goals.csv", index=False)
+    again, shipped = goals_from_table(pd.read_csv(tmp_path / "goals.csv"))
+    assert shipped == "sac_seed1" and goals_markdown(again, shipped) == goals_markdown(rows, "sac_seed1")
 
 
 def test_the_chosen_and_the_cross_check_must_be_runs_of_the_study():

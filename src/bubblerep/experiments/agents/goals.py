@@ -120,6 +120,25 @@ def goals_table(rows: dict[str, Goals], shipped: str | None = None):
     return pd.DataFrame(records)
 
 
+def goals_from_table(table) -> tuple[dict[str, Goals], str | None]:
+    """:func:`goals_table`'s rows as measures again (the page's table from the committed CSV).
+
+    Args:
+        table: a DataFrame as :func:`goals_table` writes it.
+
+    Returns:
+        (a policy's name -> its measures, the shipped policy's name or None).
+    """
+    import dataclasses
+
+    names = [f.name for f in dataclasses.fields(Goals) if f.name != "point1_action_bar"]
+    rows = {r["policy"]: Goals(**{n: r[n] for n in names},
+                               point1_action_bar=(float(r["point1_pa0_bar"]), float(r["point1_pa1_bar"])))
+            for r in table.to_dict("records")}
+    shipped = table.policy[table.shipped.astype(bool)]
+    return rows, (str(shipped.iloc[0]) if len(shipped) else None)
+
+
 def goals_markdown(rows: dict[str, Goals], shipped: str | None = None) -> str:
     """The agents page's table of the goals' measures, one policy a row.
 
