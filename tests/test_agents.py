@@ -77,18 +77,20 @@ def test_the_command_scores_shipped_seeds_and_keeps_only_the_screenings():
     assert missing.returncode == 2 and "no finished seed of nothing_here" in missing.stderr
 
 
-def test_the_agents_page_shows_the_screening_of_the_shipped_runs():
-    """The results of docs/results/agents.md are the output of the command the page names, on the shipped runs."""
+@pytest.mark.parametrize("block, nth", [("agents-screening", 0), ("agents-chosen", 1)])
+def test_the_agents_page_shows_the_screening_of_the_shipped_runs(block, nth):
+    """The tables of docs/results/agents.md are the output of the commands the page names (the screening, then the
+    chosen variant's every seed), on the shipped runs."""
     import re
     import shlex
 
     page = (ROOT / "docs" / "results" / "agents.md").read_text()
-    block = page.split("<!-- agents-screening: begin -->\n", 1)[1].split("<!-- agents-screening: end -->", 1)[0]
-    command = re.search(r"`(bubblerep agents screening [^`]*)`", page).group(1)
+    table = page.split(f"<!-- {block}: begin -->\n", 1)[1].split(f"<!-- {block}: end -->", 1)[0]
+    command = re.findall(r"`(bubblerep agents screening [^`]*)`", page)[nth]
     proc = subprocess.run([sys.executable, "-m", "bubblerep", *shlex.split(command)[1:], "--config",
                            "config/config.yaml"], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
-    assert block.strip() == proc.stdout[proc.stdout.index("| variant"):].strip()
+    assert table.strip() == proc.stdout[proc.stdout.index("| variant"):].strip()
 
 
 def test_relu3s_screening_seeds_are_the_five_seed_studys_jobs():
@@ -176,3 +178,17 @@ def test_the_chosen_and_the_cross_check_must_be_runs_of_the_study():
     for key in ("chosen", "cross_check"):
         with pytest.raises(ParameterError, match=f"agents.{key} = 'ppo' is not one of its runs: td3"):
             AgentsStudy.from_config({"runs": runs, key: "ppo"}, {})
+
+
+def test_the_agents_page_shows_the_committed_goals_and_they_are_the_csvs():
+    """The goals block of docs/results/agents.md is agents_goals's table (docs/agents/goals.md), which is the
+    committed CSV's (the claims' source) written again."""
+    import pandas as pd
+
+    from bubblerep.experiments.agents.goals import goals_from_table, goals_markdown
+
+    page = (ROOT / "docs" / "results" / "agents.md").read_text()
+    block = page.split("<!-- agents-goals: begin -->\n", 1)[1].split("<!-- agents-goals: end -->", 1)[0]
+    committed = (ROOT / "docs" / "agents" / "goals.md").read_text()
+    assert block == committed
+    assert committed == goals_markdown(*goals_from_table(pd.read_csv(ROOT / "docs" / "agents" / "goals.csv"))) + "\n"

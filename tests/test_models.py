@@ -15,7 +15,8 @@ ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "models"
 _SWEEP = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["sweep"]
 SEEDS = _SWEEP["runs"][_SWEEP["case_study"]]["seeds"]  # every seed of the case-study network is shipped
-SHIPPED = ["case_study_policy", *(f"case_study_seed{s}" for s in SEEDS), "robust_policy", "universal_policy"]
+SHIPPED = ["case_study_policy", *(f"case_study_seed{s}" for s in SEEDS), "robust_policy", "universal_policy",
+           "agents_policy"]
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -75,3 +76,17 @@ def test_the_universal_policy_observes_r0_and_ships_its_training_budget():
     for path in budget:
         log = load_netcdf(path)
         assert "eval_success_by_radius" in log and log.sizes["episode"] > 0
+
+
+def test_the_agents_policy_is_the_picked_variants_seed_the_selection_chose():
+    """models/agents_policy.pt is the agents study's pick (agents.chosen) at the seed its selection ensembles chose,
+    byte for byte the shipped run's policy, with that run's config."""
+    agents = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["agents"]
+    selection = json.loads((ROOT / "docs" / "agents" / "selection.json").read_text())
+    card = json.loads((MODELS / "agents_policy.json").read_text())
+    assert selection["run"] == agents["chosen"] and selection["seed"] in agents["runs"][agents["chosen"]]["seeds"]
+    run = ROOT / "docs" / "agents" / "runs" / agents["chosen"] / f"seed{selection['seed']}"
+    assert (MODELS / "agents_policy.pt").read_bytes() == (run / "policy.pt").read_bytes()
+    assert card["config"]["agent"]["algorithm"] == agents["runs"][agents["chosen"]]["agent"]["algorithm"]
+    assert card["config"]["training"]["seed"] == selection["seed"]
+    assert card["grid_evaluation"]["points"] == agents["eval_grid_points"] == 21

@@ -36,8 +36,14 @@ NOT_FROM_THE_RUN = {
     "docs/cluster/*": "0381427",
     "docs/agents/runs/ppo/*": "0fe1aef",  # the SB3 variants and demos, at the commit that built them
     "docs/agents/runs/rppo/*": "0fe1aef",
+    "docs/agents/goals.*": "c18b568",  # the pick's goals, its shipped seed and Figs. 6-7 beside the paper's agent
+    "docs/agents/selection.json": "c18b568",
+    "docs/agents/chosen_seeds.nc": "c18b568",
+    "docs/figures/agents_beside.*": "c18b568",
+    "models/agents_policy.*": "0fe1aef",  # seed 1 of sac, its card naming the commit that trained it
     "docs/agents/runs/sac/seed3/*": "5b9186f",  # the pick's seeds 3-5, at the commit that picked it
-    "docs/agents/checkpoints/*": "5b9186f",  # the unfinished runs, to resume (the agents page)
+    "docs/agents/runs/sac/seed4/*": "5b9186f",
+    "docs/agents/runs/sac/seed5/*": "5b9186f",
     "docs/agents/runs/sac/*": "0fe1aef",
     "docs/agents/runs/sb3_ddpg/*": "0fe1aef",
     "docs/agents/runs/demos/*": "0fe1aef",

@@ -69,6 +69,28 @@ def test_a_resumed_run_goes_on_from_its_checkpoint(tmp_path):
                                   first.log.episode_return.values)
 
 
+def test_a_checkpoint_written_mid_run_carries_the_clock_to_the_resumed_run(tmp_path, monkeypatch):
+    """A run stopped after its first checkpoint (here: its second evaluation raises) resumes with the simulation and
+    update time it had spent, not only its evaluations'."""
+    import bubblerep.agents.sb3_train as sb3_train
+
+    agent, training = _settings("sac", checkpoint_every_env_steps=96)
+    evaluate, calls = sb3_train._evaluate, []
+
+    def stopped_on_the_second(*args):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt("the session's end")
+        return evaluate(*args)
+
+    monkeypatch.setattr(sb3_train, "_evaluate", stopped_on_the_second)
+    with pytest.raises(KeyboardInterrupt):
+        train_sb3(_env(), agent, training, checkpoint=tmp_path / "ck.pt", progress=False)
+    saved = torch.load(tmp_path / "ck.pt", weights_only=False)
+    assert saved["steps"] == 96
+    assert saved["state"]["log"].seconds["simulation"] > 0 and saved["state"]["log"].seconds["updates"] > 0
+
+
 def test_a_recurrent_policy_trains_is_scored_by_its_log_and_is_refused_by_the_portable_inference(tmp_path):
     from bubblerep.agents.policy import PolicyFileError, write_recurrent_model
 

@@ -272,20 +272,27 @@ def train_sb3(env, agent: DDPGSettings, settings: TrainingSettings, *, checkpoin
     here, machines = machine_label(), list(state["log"].trained_on)
     state["log"].trained_on = machines if here in machines else [*machines, here]
 
+    log = state["log"]
+    booked = {"at": time.perf_counter(), "evaluation": log.seconds["evaluation"], "stepping": vec.seconds_stepping}
+
+    def book():
+        """The clock since the last booking into the log, so that a checkpoint carries it to a resumed run:
+        the simulation, and the rest of SB3's time (its updates and its own bookkeeping) as updates."""
+        now, simulation = time.perf_counter(), vec.seconds_stepping - booked["stepping"]
+        log.seconds["simulation"] += simulation
+        log.seconds["updates"] += now - booked["at"] - simulation - (log.seconds["evaluation"] - booked["evaluation"])
+        booked.update(at=now, evaluation=log.seconds["evaluation"], stepping=vec.seconds_stepping)
+
     def save(current):
+        book()
         _save(checkpoint, current, state)
 
     with progress_bar(total=settings.total_env_steps, initial=done, unit="step", desc=f"training {agent.algorithm}",
                       disable=not progress) as bar:
         recorder, evaluate_now = _callback(vec, agent, settings, state, bar, save if checkpoint else (lambda m: None))
-        log = state["log"]
-        start, evaluation, stepping = time.perf_counter(), log.seconds["evaluation"], vec.seconds_stepping
         if done < settings.total_env_steps:
             model.learn(settings.total_env_steps - done, callback=recorder, reset_num_timesteps=resume is None)
-        simulation = vec.seconds_stepping - stepping
-        log.seconds["simulation"] += simulation
-        # the rest of SB3's clock: its updates and its own bookkeeping together
-        log.seconds["updates"] += time.perf_counter() - start - simulation - (log.seconds["evaluation"] - evaluation)
+        book()
     steps = model.num_timesteps
     evals = state["log"].evals["eval_step"]
     if settings.eval_every_env_steps and (not evals or evals[-1] != steps):
