@@ -225,12 +225,16 @@ def test_the_agents_study_trains_each_sb3_algorithm_and_the_demonstrations_and_s
 
 
 def test_the_chosen_variants_seeds_meet_the_goals_and_one_is_shipped(workdir):
+    import pandas as pd
+
     root = workdir / "results" / "tiny" / "agents"
     header, *rows = [line for line in (root / "goals.md").read_text().splitlines() if line.startswith("| ")]
     assert "| 2 × 2 grid, 2 steps |" in header
-    assert [row.split("|")[1].strip() for row in rows] == ["recipe", "sac_seed1"]
+    assert [row.split("|")[1].strip() for row in rows] == ["recipe", "sac_seed1 (shipped)"]
     selection = json.loads((root / "policy.json").read_text())
     assert selection["seed"] == 1 and load_netcdf(root / "chosen_seeds.nc").sizes["seed"] == 1
+    goals = pd.read_csv(root / "goals.csv")
+    assert goals.policy.tolist() == ["recipe", "sac_seed1"] and goals.shipped.tolist() == [False, True]
 
 
 def test_the_two_bubble_stage_trains_on_the_pair_and_judges_the_policy_against_the_search(workdir):
