@@ -275,7 +275,7 @@ two_bubbles:                     # two coupled bubbles (docs/reference/two-bubbl
   separation_min_over_lambda: 0.01  # start and target pairs at least 0.6 mm apart...
   separation_max_over_lambda: 0.05  # ...and at most 3 mm: inside the coupling's range (0.08 lambda0)
   targets: uniform               # drawn as the starts, in their order (reachable: where random steps take the pair)
-  window_exit: terminate         # a step that takes a bubble out of the window fails (clip: 6 of 9 search misses left)
+  window_exit: clip              # terminate measured worse for the search (part 1: 14 of 25, clip 16): an excursion comes back
   phase_control: true            # the 50 kHz phase a third action: without it the search is stuck on a third (docs)
 
 two_bubbles_study:               # snakemake two_bubbles (not in all): the sample, the search, the trained runs
