@@ -71,17 +71,26 @@ def _select(args: argparse.Namespace) -> int:
     return 0
 
 
-def _named_policies(specs, cfg) -> dict:
-    """``--policy NAME=FILE.pt`` (repeated) as name -> (the loaded policy, the env settings it observes)."""
-    from ..agents.policy import load_policy
+def _policy_files(specs) -> dict[str, Path]:
+    """``--policy NAME=FILE.pt`` (repeated) as name -> file."""
     from ..params import ParameterError
-    from .common import env_settings
 
-    named = {}
+    files = {}
     for spec in specs:
         name, sep, path = spec.partition("=")
         if not sep:
             raise ParameterError(f"--policy {spec!r}: expected NAME=FILE.pt")
+        files[name] = Path(path)
+    return files
+
+
+def _named_policies(specs, cfg) -> dict:
+    """``--policy NAME=FILE.pt`` (repeated) as name -> (the loaded policy, the env settings it observes)."""
+    from ..agents.policy import load_policy
+    from .common import env_settings
+
+    named = {}
+    for name, path in _policy_files(specs).items():
         policy = load_policy(path)
         named[name] = (policy, policy.observation_settings(env_settings(cfg, None)))
     return named
@@ -96,9 +105,8 @@ def _goals(args: argparse.Namespace) -> int:
     _, cfg = load_config(args)
     optimum_velocity = velocity_summary(load_netcdf(args.velocity_map)).optimum_velocity
     search_map = load_netcdf(args.search_map)
-    files = dict(spec.partition("=")[::2] for spec in args.policy)
-    shipped = next((name for name, path in files.items()
-                    if args.shipped and Path(path).read_bytes() == args.shipped.read_bytes()), None)
+    shipped = next((name for name, path in _policy_files(args.policy).items()
+                    if args.shipped and path.read_bytes() == args.shipped.read_bytes()), None)
     if args.shipped and shipped is None:
         raise ParameterError(f"--shipped {args.shipped}: no --policy has its bytes (it names one of them)")
     rows = {}

@@ -5,7 +5,7 @@ point 1 against the optimum. None of these takes part in picking a variant or a 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 import xarray as xr
@@ -107,15 +107,13 @@ def goals_table(rows: dict[str, Goals], shipped: str | None = None):
         a pandas DataFrame: policy, shipped, and every field of :class:`Goals` (the point-1 action as
         point1_pa0_bar, point1_pa1_bar).
     """
-    import dataclasses
-
     import pandas as pd
 
     records = []
     for name, g in rows.items():
-        fields = dataclasses.asdict(g)
-        pa0, pa1 = fields.pop("point1_action_bar")
-        records.append({"policy": name, "shipped": name == shipped, **fields, "point1_pa0_bar": pa0,
+        measures = asdict(g)
+        pa0, pa1 = measures.pop("point1_action_bar")
+        records.append({"policy": name, "shipped": name == shipped, **measures, "point1_pa0_bar": pa0,
                         "point1_pa1_bar": pa1})
     return pd.DataFrame(records)
 
@@ -129,9 +127,7 @@ def goals_from_table(table) -> tuple[dict[str, Goals], str | None]:
     Returns:
         (a policy's name -> its measures, the shipped policy's name or None).
     """
-    import dataclasses
-
-    names = [f.name for f in dataclasses.fields(Goals) if f.name != "point1_action_bar"]
+    names = [f.name for f in fields(Goals) if f.name != "point1_action_bar"]
     rows = {r["policy"]: Goals(**{n: r[n] for n in names},
                                point1_action_bar=(float(r["point1_pa0_bar"]), float(r["point1_pa1_bar"])))
             for r in table.to_dict("records")}
