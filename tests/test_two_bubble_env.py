@@ -8,7 +8,7 @@ from gymnasium.utils.env_checker import check_env
 from gymnasium.vector import AutoresetMode
 
 from bubblerep.envs import TWO_BUBBLE_ENV_ID, make_env, two_bubble_config_objects
-from bubblerep.envs.two_bubble_env import TwoBubblePositionEnv, TwoBubblePositionVectorEnv
+from bubblerep.envs.two_bubble_env import TwoBubblePositionEnv, TwoBubblePositionVectorEnv, pair_outcome
 from bubblerep.params import ParameterError
 
 SHORT = {"env": {"step_cycles": 10, "max_episode_steps": 3, "success_reward": 100.0, "failure_penalty": -100.0}}
@@ -109,6 +109,21 @@ def test_leaving_the_window_ends_the_episode_as_a_failure_only_with_the_tasks_te
     assert info["status"] == "OK" and (info["x"] < 0.05).any()
     stops = window_exit == "terminate"
     assert info["left_window"] == terminated == stops and (reward == -100.0) == stops
+
+
+@pytest.mark.parametrize("pair_reward", ["mean", "worst"])
+def test_the_pairs_reward_is_the_mean_or_the_worse_of_its_bubbles_shaped_rewards(pair_reward):
+    settings, task = two_bubble_config_objects({"two_bubbles": {"pair_reward": pair_reward}})[2:]
+    x_target = np.array([[0.10, 0.14], [0.10, 0.14], [0.10, 0.14]])
+    # one bubble on its target, the other far; both half way; both within tolerance
+    x_new = np.array([[0.10, 0.24], [0.13, 0.17], [0.105, 0.135]])
+    reward, terminated, success = pair_outcome(settings, task, x_new, x_target, np.zeros(3, int))[:3]
+    each = settings.reward(x_new, x_target)
+    combined = each.min(axis=1) if pair_reward == "worst" else each.mean(axis=1)
+    assert np.array_equal(reward, combined + np.array([0.0, 0.0, settings.success_reward]))
+    assert success.tolist() == terminated.tolist() == [False, False, True]
+    # the concave shaped reward: the mean prefers one bubble home to both half way, the worse bubble does not
+    assert (reward[0] > reward[1]) == (pair_reward == "mean")
 
 
 @pytest.mark.parametrize("options, message", [

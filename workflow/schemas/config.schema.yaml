@@ -962,6 +962,16 @@ properties:
         description: 'either bubble outside [env.x_min, env.x_max]: clip the observation and go on (as
           one bubble''s default), or terminate with env.failure_penalty, so that a step that leaves scores
           as a failure (the pair''s own: env.window_exit is one bubble''s)'
+      pair_reward:
+        type: string
+        enum:
+        - mean
+        - worst
+        default: mean
+        description: 'the pair''s shaped reward from its bubbles'' r_a, r_b: mean, (r_a + r_b) / 2; worst,
+          min(r_a, r_b), so that only bringing both in pays (r = 1 - (d / d_max)^0.2 is concave in d:
+          the mean pays most for one bubble at its target and the other anywhere, a trap for a greedy
+          search)'
       phase_control:
         type: boolean
         default: false

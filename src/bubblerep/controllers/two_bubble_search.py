@@ -18,12 +18,13 @@ class TwoBubbleDirectSearch:
     """Each decision integrates the pair for one environment step under every pair of a ``candidates`` x
     ``candidates`` grid over [pa_min, pa_max]^2, from each environment's true state (one batch of n x m pairs,
     m = candidates^2), and takes the candidate of the highest step reward (:func:`pair_outcome`: the two
-    bubbles' mean shaped reward, the success bonus, the failure penalty for a failed or touching pair, and with
-    ``two_bubbles.window_exit: terminate`` for a pair that leaves the window); with
-    ``lookahead=2`` every candidate is followed by each of the m again and a first step is scored by the best
-    two-step sum (m^2 simulations of a step per decision). With the task's ``phase_control`` the 50 kHz wave's
-    phase is a third control: the grid holds every amplitude pair at each of ``phases`` phases
-    (k / phases cycles), so m = candidates^2 x phases. ``seconds`` and ``simulations`` add up the cost.
+    bubbles' shaped reward as ``two_bubbles.pair_reward`` pairs it, the success bonus, the failure penalty for
+    a failed or touching pair, and with ``two_bubbles.window_exit: terminate`` for a pair that leaves the
+    window); with ``lookahead=2`` every candidate is followed by each of the m again and a first step is
+    scored by the best two-step sum (m^2 simulations of a step per decision). With the task's
+    ``phase_control`` the 50 kHz wave's phase is a third control: the grid holds every amplitude pair at each
+    of ``phases`` phases (k / phases cycles), so m = candidates^2 x phases. ``seconds`` and ``simulations`` add
+    up the cost.
     """
 
     name = "direct_search"

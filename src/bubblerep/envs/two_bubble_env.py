@@ -78,7 +78,7 @@ def pair_outcome(settings: EnvSettings, task: TwoBubbleTask, x_new, x_target, st
     """The reward and end flags of a step for arrays of pairs (:class:`TwoBubblePositionEnv` states the reward).
 
     Args:
-        settings, task: the ``env`` section and the ``two_bubbles`` section (its ``window_exit``).
+        settings, task: the ``env`` section and the ``two_bubbles`` section (its ``window_exit``, ``pair_reward``).
         x_new, x_target: (n, 2) positions at the end of the step and targets, lambda0.
         status: (n,) the integrator's status codes (``TOUCHING`` when the bubbles met).
 
@@ -92,7 +92,9 @@ def pair_outcome(settings: EnvSettings, task: TwoBubbleTask, x_new, x_target, st
     success = ~failed & arrived.all(axis=1)
     left = ~failed & ~settings.in_window(x_new).all(axis=1) if task.window_exit == "terminate" \
         else np.zeros_like(failed)
-    shaped = settings.reward(x_new, x_target).mean(axis=1) + np.where(success, settings.success_reward, 0.0)
+    each = settings.reward(x_new, x_target)
+    shaped = (each.min(axis=1) if task.pair_reward == "worst" else each.mean(axis=1)) \
+        + np.where(success, settings.success_reward, 0.0)
     reward = np.where(failed | left, settings.failure_penalty, shaped)
     return reward, success | failed | left, success, failed, touching, left
 
@@ -332,7 +334,8 @@ class TwoBubblePositionEnv(gym.Env):
     **Reward**: with r_i = 1 - (d_i / d_max,i)^k each bubble's shaped reward of the single task (d_i = |x_T,i -
     x_t,i|, d_max,i = max(x_max - x_T,i, x_T,i - x_min), k = ``env.reward_exponent``):
 
-    * a step that simulated: (r_a + r_b) / 2, plus ``env.success_reward`` on the step that brings both within
+    * a step that simulated: (r_a + r_b) / 2 (``two_bubbles.pair_reward: mean``, the default) or min(r_a, r_b)
+      (``worst``), plus ``env.success_reward`` on the step that brings both within
       ``env.success_tolerance_over_lambda`` of their targets;
     * a step whose simulation failed, or in which the bubbles touched (D <= R_a + R_b, coalescence):
       ``env.failure_penalty``;
@@ -368,7 +371,8 @@ class TwoBubblePositionEnv(gym.Env):
 
     **Version history**
 
-    * v0: the amplitudes as the action, and with ``two_bubbles.phase_control`` the 50 kHz wave's phase.
+    * v0: the amplitudes as the action, and with ``two_bubbles.phase_control`` the 50 kHz wave's phase; the
+      pair's reward the mean or (``two_bubbles.pair_reward: worst``) the worse of its bubbles'.
     """
 
     metadata = {"render_modes": []}
