@@ -276,13 +276,15 @@ two_bubbles:                     # two coupled bubbles (docs/reference/two-bubbl
   separation_max_over_lambda: 0.05  # ...and at most 3 mm: inside the coupling's range (0.08 lambda0)
   targets: uniform               # drawn as the starts, in their order (reachable: where random steps take the pair)
   window_exit: clip              # terminate measured worse for the search (part 1: 14 of 25, clip 16): an excursion comes back
+  pair_reward: worst             # the worse bubble's: the mean's search ended one bubble home, the other stuck (docs/model.md)
+  success_tolerance_over_lambda: 0.0125  # 0.75 mm: the worst-reward search's misses ended 0.010-0.013 from home
   phase_control: true            # the 50 kHz phase a third action: without it the search is stuck on a third (docs)
 
 two_bubbles_study:               # snakemake two_bubbles (not in all): the sample, the search, the trained runs
   seeds: [1, 2, 3]
-  runs:
-    recipe: {}                   # the paper's DDPG recipe (agent, training above) on the pair
-  chosen: recipe                 # the run whose best-evaluated seed plays the sample
+  runs:                          # the agents study's pick (docs/results/agents.md), the recipe's network and budget
+    sac: {agent: {algorithm: sac}}
+  chosen: sac                    # the run whose best-evaluated seed plays the sample
   policy: trained                # trained: that seed; committed: models/two_bubble_policy.pt
   search_max_steps: 10           # the pilot's successes took at most 6; a search stuck stays stuck
 

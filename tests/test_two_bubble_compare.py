@@ -1,6 +1,8 @@
 """The two_bubbles stage's sets and judgement: the success map's slice of targets, the sets' parts, the policy's
 measures against the search's, the case study's configuration, and the control figure."""
 
+import json
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -61,6 +63,18 @@ def test_the_policy_is_measured_on_the_configurations_the_search_reaches():
     assert case_configuration(search, policy) == 0  # of those both reach, the search's longest
     with pytest.raises(ValueError, match="different configurations"):
         comparison(search, policy.assign(x0=policy.x0 + 0.01))
+
+
+def test_a_search_of_another_task_is_refused_as_the_reference():
+    search = _played([True], [2], 2.0)
+    policy = _played([True], [3], 1e-4)
+    task = {"env": {"step_cycles": 50}, "two_bubbles": {"pair_reward": "worst"}}
+    other = {**task, "two_bubbles": {"pair_reward": "mean"}}
+    search.attrs["config"], policy.attrs["config"] = json.dumps(task), json.dumps({**task, "figures": {"dpi": 9}})
+    assert comparison(search, policy)["search_reached"] == 1  # a section outside the task may differ
+    policy.attrs["config"] = json.dumps(other)
+    with pytest.raises(ValueError, match="different tasks.*two_bubbles: search .*worst.* vs policy .*mean"):
+        comparison(search, policy)
 
 
 def test_the_control_figure_renders_the_case_study_and_both_maps():

@@ -126,6 +126,15 @@ def test_the_pairs_reward_is_the_mean_or_the_worse_of_its_bubbles_shaped_rewards
     assert (reward[0] > reward[1]) == (pair_reward == "mean")
 
 
+def test_the_pairs_success_tolerance_is_the_tasks_not_one_bubbles():
+    x_target = np.array([[0.10, 0.14]])
+    x_new = x_target + [[0.011, -0.011]]
+    for env_tol, pair_tol, arrived in ((0.01, 0.01, False), (0.02, 0.01, False), (0.01, 0.0125, True)):
+        settings, task = two_bubble_config_objects({"env": {"success_tolerance_over_lambda": env_tol},
+                                                    "two_bubbles": {"success_tolerance_over_lambda": pair_tol}})[2:]
+        assert pair_outcome(settings, task, x_new, x_target, np.zeros(1, int))[2].tolist() == [arrived]
+
+
 @pytest.mark.parametrize("options, message", [
     ({"x0": (0.12, 0.125)}, "apart"),
     ({"x_target": (0.02, 0.05)}, "must lie in"),

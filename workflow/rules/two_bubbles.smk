@@ -84,6 +84,13 @@ rule two_bubbles_drift:
 COMMITTED_PAIR_POLICY = os.path.join(workflow.basedir, "models", "two_bubble_policy.pt")
 
 
+def pair_search(configurations):
+    """The direct search's play of a set: replayed here, or the committed reference (no core-hours)."""
+    if TWO_BUBBLES.search == "committed":
+        return os.path.join(workflow.basedir, "docs", "two_bubbles", f"{configurations}_search.nc")
+    return expand(rules.two_bubbles_search.output, configurations=configurations)[0]
+
+
 def pair_policy_inputs(w):
     """The shipped policy, or the chosen run's logs and policies (one per seed)."""
     if TWO_BUBBLES.policy == "committed":
@@ -145,9 +152,9 @@ rule two_bubbles_compare:
     message:
         "Two bubbles: the policy against the direct search, the control figure"
     input:
-        sample_search=expand(rules.two_bubbles_search.output, configurations="sample"),
+        sample_search=pair_search("sample"),
         sample_play=expand(rules.two_bubbles_play.output, configurations="sample"),
-        slice_search=expand(rules.two_bubbles_search.output, configurations="slice"),
+        slice_search=pair_search("slice"),
         slice_play=expand(rules.two_bubbles_play.output, configurations="slice"),
     output:
         csv=f"{PAIR_RESULTS}/comparison.csv",
@@ -159,7 +166,7 @@ rule two_bubbles_compare:
         mem_mb=MEM_MB["small"],
         runtime=RUNTIME_MIN["small"],
     params:
-        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "figures"),
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "two_bubbles", "figures"),
         source=stage_source("two_bubbles", "experiments.two_bubbles.compare", "plots.two_bubble_control"),
         stem=lambda wildcards, output: figure_stem(wildcards, output.figure),
     shell:
@@ -171,6 +178,7 @@ rule two_bubbles_compare:
 rule two_bubbles:
     input:
         rules.two_bubbles_compare.output,
-        expand(rules.two_bubbles_search.output, configurations=("sample", "slice")),
+        pair_search("sample"),
+        pair_search("slice"),
         expand(rules.two_bubbles_play.output, configurations=("sample", "slice")),
         rules.two_bubbles_drift.output,

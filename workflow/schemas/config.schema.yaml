@@ -962,6 +962,13 @@ properties:
         description: 'either bubble outside [env.x_min, env.x_max]: clip the observation and go on (as
           one bubble''s default), or terminate with env.failure_penalty, so that a step that leaves scores
           as a failure (the pair''s own: env.window_exit is one bubble''s)'
+      success_tolerance_over_lambda:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.5
+        default: 0.01
+        description: 'both bubbles within this of their targets is a success (the pair''s own: env.success_tolerance_over_lambda
+          is one bubble''s) lambda0'
       pair_reward:
         type: string
         enum:
@@ -1557,6 +1564,15 @@ properties:
         default: trained
         description: 'trained: the chosen run''s best-evaluated seed; committed: models/two_bubble_policy.pt
           (no training)'
+      search:
+        type: string
+        enum:
+        - played
+        - committed
+        default: played
+        description: 'played: the direct search replayed on the sample and the slice (core-hours); committed:
+          its reference plays, docs/two_bubbles/{sample,slice}_search.nc, refused where their task differs
+          from the config''s'
       sample_size:
         type: integer
         minimum: 1

@@ -68,12 +68,13 @@ def _compare(args: argparse.Namespace) -> int:
     import csv
     import io
 
+    from ..envs.two_bubble_settings import TwoBubbleTask
     from ..experiments.two_bubbles.compare import case_configuration, comparison
     from ..io import load_netcdf, write_text
     from ..plots.style import save_figure
     from ..plots.two_bubble_control import plot
 
-    _, cfg = load_config(args)
+    raw, cfg = load_config(args)
     plays = {"search": load_netcdf(args.sample_search), "policy": load_netcdf(args.sample_play)}
     slices = {"search": load_netcdf(args.slice_search), "policy": load_netcdf(args.slice_play)}
     rows = [{"configurations_set": name, **comparison(pair["search"], pair["policy"])}
@@ -86,7 +87,8 @@ def _compare(args: argparse.Namespace) -> int:
     for row in rows:
         print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()))
     case = case_configuration(plays["search"], plays["policy"])
-    figure = plot(plays, slices, case, cfg.env.step_cycles, cfg.env.success_tolerance_over_lambda)
+    tolerance = TwoBubbleTask.from_dict(raw.get("two_bubbles")).success_tolerance_over_lambda
+    figure = plot(plays, slices, case, cfg.env.step_cycles, tolerance)
     for path in save_figure(figure, args.figure, dpi=cfg.figures.dpi):
         print(f"wrote {path}")
     return 0

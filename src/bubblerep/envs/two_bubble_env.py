@@ -78,7 +78,8 @@ def pair_outcome(settings: EnvSettings, task: TwoBubbleTask, x_new, x_target, st
     """The reward and end flags of a step for arrays of pairs (:class:`TwoBubblePositionEnv` states the reward).
 
     Args:
-        settings, task: the ``env`` section and the ``two_bubbles`` section (its ``window_exit``, ``pair_reward``).
+        settings, task: the ``env`` section and the ``two_bubbles`` section (its tolerance, ``pair_reward``,
+            ``window_exit``).
         x_new, x_target: (n, 2) positions at the end of the step and targets, lambda0.
         status: (n,) the integrator's status codes (``TOUCHING`` when the bubbles met).
 
@@ -88,7 +89,7 @@ def pair_outcome(settings: EnvSettings, task: TwoBubbleTask, x_new, x_target, st
     status = np.asarray(status)
     failed = status != Status.OK
     touching = status == Status.TOUCHING
-    arrived = np.abs(x_new - x_target) < settings.success_tolerance_over_lambda
+    arrived = np.abs(x_new - x_target) < task.success_tolerance_over_lambda
     success = ~failed & arrived.all(axis=1)
     left = ~failed & ~settings.in_window(x_new).all(axis=1) if task.window_exit == "terminate" \
         else np.zeros_like(failed)
@@ -336,7 +337,7 @@ class TwoBubblePositionEnv(gym.Env):
 
     * a step that simulated: (r_a + r_b) / 2 (``two_bubbles.pair_reward: mean``, the default) or min(r_a, r_b)
       (``worst``), plus ``env.success_reward`` on the step that brings both within
-      ``env.success_tolerance_over_lambda`` of their targets;
+      ``two_bubbles.success_tolerance_over_lambda`` of their targets;
     * a step whose simulation failed, or in which the bubbles touched (D <= R_a + R_b, coalescence):
       ``env.failure_penalty``;
     * with ``two_bubbles.window_exit: terminate``, a step that takes either bubble out of the window:

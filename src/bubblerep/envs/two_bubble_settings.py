@@ -1,7 +1,8 @@
 """The ``two_bubbles`` config section: the two-bubble task's sizes, coupling and separations, as data.
 
-The window, the step, the reward and the episode's length are the ``env`` section's, shared with one bubble;
-what a pair does on leaving the window is the task's own (``window_exit``).
+The window, the step, the reward's shape and the episode's length are the ``env`` section's, shared with one
+bubble; the success tolerance, how the two bubbles' rewards make the pair's and what a pair does on leaving the
+window are the task's own.
 """
 
 from __future__ import annotations
@@ -52,6 +53,10 @@ class TwoBubbleTask(Section):
         doc="either bubble outside [env.x_min, env.x_max]: clip the observation and go on (as one bubble's "
             "default), or terminate with env.failure_penalty, so that a step that leaves scores as a failure "
             "(the pair's own: env.window_exit is one bubble's)")
+    success_tolerance_over_lambda: float = bounded(
+        0.01, 0.0, 0.5, lo_open=True, unit="lambda0",
+        doc="both bubbles within this of their targets is a success (the pair's own: "
+            "env.success_tolerance_over_lambda is one bubble's)")
     pair_reward: str = choice(
         "mean", ("mean", "worst"),
         doc="the pair's shaped reward from its bubbles' r_a, r_b: mean, (r_a + r_b) / 2; worst, min(r_a, r_b), so "

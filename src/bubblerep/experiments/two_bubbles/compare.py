@@ -3,10 +3,34 @@ study's configuration."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import xarray as xr
 
 COUPLING_SHARE_GOAL = 0.25  # the coupling must matter on at least this share of the search's steps
+# the sections that make the task: a search played (or committed) on other physics or another task is no reference
+TASK_SECTIONS = ("liquid", "bubble", "drive", "model", "solver", "env", "two_bubbles")
+
+
+def check_same_task(search: xr.Dataset, policy: xr.Dataset) -> None:
+    """Refuse two plays of different tasks, by the configs they record (``config`` attribute; a play without
+    one, made outside the pipeline, is not checked).
+
+    Args:
+        search, policy: the two plays.
+
+    Raises:
+        ValueError: a task section differs, named with both values.
+    """
+    if "config" not in search.attrs or "config" not in policy.attrs:
+        return
+    a, b = json.loads(search.attrs["config"]), json.loads(policy.attrs["config"])
+    differ = [name for name in TASK_SECTIONS if a.get(name) != b.get(name)]
+    if differ:
+        detail = "; ".join(f"{name}: search {a.get(name)} vs policy {b.get(name)}" for name in differ)
+        raise ValueError(f"the search and the policy played different tasks ({detail}): replay the search "
+                         f"(two_bubbles_study.search: played) or commit one of this task")
 
 
 def comparison(search: xr.Dataset, policy: xr.Dataset) -> dict[str, float]:
@@ -22,8 +46,9 @@ def comparison(search: xr.Dataset, policy: xr.Dataset) -> dict[str, float]:
         touching count and milliseconds a decision, their ratio; the coupling's share of the search's steps.
 
     Raises:
-        ValueError: the two plays are of different configurations.
+        ValueError: the two plays are of different configurations or tasks (:func:`check_same_task`).
     """
+    check_same_task(search, policy)
     if not (np.array_equal(search.x0.values, policy.x0.values)
             and np.array_equal(search.x_target.values, policy.x_target.values)):
         raise ValueError("the search and the policy played different configurations")

@@ -29,6 +29,10 @@ class TwoBubbleStudy(RunSet):
                          doc="trained: the chosen run's best-evaluated seed; committed: models/two_bubble_policy.pt "
                              "(no training)")
 
+    search: str = choice("played", ("played", "committed"),
+                         doc="played: the direct search replayed on the sample and the slice (core-hours); committed: "
+                             "its reference plays, docs/two_bubbles/{sample,slice}_search.nc, refused where their "
+                             "task differs from the config's")
     sample_size: int = bounded(200, 1, unit="configurations", doc="the fixed sample of (start, target) pairs")
     sample_seed: int = bounded(2026, 0, doc="the sample's seed (environment row i: sample_seed + i)")
     search_max_steps: int = bounded(20, 1, unit="environment steps", doc="the direct search's steps per episode")
