@@ -115,5 +115,7 @@ two_bubbles_study:               # snakemake two_bubbles --configfile config/qui
   sample_size: 8
   search_max_steps: 6
   search_candidates: 5
+  ladder_candidates: [3]
+  ladder_phases: [2]
   map_target_points: 3
   map_separation_points: 2

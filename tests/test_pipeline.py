@@ -53,7 +53,8 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
                                   "training": {"demonstrations": "direct_search", "demonstration_episodes": 2}}}},
     "two_bubbles": {"phase_control": True},
     "two_bubbles_study": {"seeds": [1], "sample_size": 2, "search_chunk": 1, "search_max_steps": 2,
-                          "search_candidates": 2, "search_phases": 2, "map_target_points": 2,
+                          "search_candidates": 2, "search_phases": 2, "ladder_candidates": [2],
+                          "ladder_phases": [1], "map_target_points": 2,
                           "map_separation_points": 2, "drift_separations_over_lambda": [0.024],
                           "drift_pa0_bar": [0.0], "drift_pa1_bar": [0.01]},
 }
@@ -247,6 +248,11 @@ def test_the_two_bubble_stage_trains_on_the_pair_and_judges_the_policy_against_t
     assert search.sizes["config"] == 2 and search.attrs["simulations_per_decision"] == 8
     table = pd.read_csv(root / "comparison.csv")
     assert table["configurations_set"].tolist() == ["sample", "slice"] and table["configurations"].tolist() == [2, 4]
+    coarser = load_netcdf(root / "ladder" / "sample_search_2x2x1.nc")  # the ladder's one rung: 4 simulations
+    assert coarser.sizes["config"] == 2 and coarser.attrs["simulations_per_decision"] == 4
+    sample = table.iloc[0]
+    assert sample.costed_search in ("2x2x1", "2x2x2") and sample.matching_search in ("none", sample.costed_search)
+    assert sample.benchmark_search_over_policy_cost > 1  # one simulated step against one forward pass
     assert json.loads((root / "policy.json").read_text())["seed"] == 1
     assert (workdir / "figures" / "tiny" / "two_bubble_control.png").stat().st_size > 1000
 

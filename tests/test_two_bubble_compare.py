@@ -8,7 +8,13 @@ import pytest
 import xarray as xr
 
 from bubblerep.envs import two_bubble_config_objects
-from bubblerep.experiments.two_bubbles.compare import case_configuration, comparison
+from bubblerep.experiments.two_bubbles.compare import (
+    case_configuration,
+    cheapest_matching,
+    comparison,
+    matching_search_row,
+    search_name,
+)
 from bubblerep.experiments.two_bubbles.sample import configurations, play, target_slice
 from bubblerep.experiments.two_bubbles.settings import TwoBubbleStudy
 from bubblerep.params import ParameterError
@@ -75,6 +81,38 @@ def test_a_search_of_another_task_is_refused_as_the_reference():
     policy.attrs["config"] = json.dumps(other)
     with pytest.raises(ValueError, match="different tasks.*two_bubbles: search .*worst.* vs policy .*mean"):
         comparison(search, policy)
+
+
+def _grid(success, candidates, phases):
+    played = _played(success, [1] * len(success), 1.0)
+    played.attrs.update(search_candidates=candidates, search_phases=phases,
+                        simulations_per_decision=candidates ** 2 * phases)
+    return played
+
+
+BENCHMARK = {"decision": {"two_bubbles_with_phase": {"simulations_per_decision": 484, "ms": 968.0}},
+             "policy_forward": {"two_bubbles_ms": 0.02}, "search_over_policy": {"one_bubble": 3e4}}
+
+
+def test_the_costed_search_is_the_cheapest_that_reaches_as_many_as_the_policy():
+    reference, coarse, coarsest = _grid([1, 1, 1, 0], 11, 4), _grid([1, 1, 0, 0], 5, 2), _grid([1, 0, 0, 0], 3, 2)
+    searches = [reference, coarse, coarsest]
+    assert cheapest_matching(searches, _played([1, 0, 1, 0], [1] * 4, 1e-4)) is coarse
+    assert cheapest_matching(searches, _played([0, 0, 0, 1], [1] * 4, 1e-4)) is coarsest
+    assert cheapest_matching(searches, _played([1, 1, 1, 1], [1] * 4, 1e-4)) is None
+    row = matching_search_row(searches, _played([1, 0, 1, 0], [1] * 4, 1e-4), BENCHMARK)
+    assert (row["matching_search"], row["costed_search"], row["costed_search_reached"]) == ("5x5x2", "5x5x2", 2)
+    assert row["benchmark_search_ms_per_decision"] == pytest.approx(50 * 2.0)  # 2 ms a simulated step
+    assert row["benchmark_search_over_policy_cost"] == pytest.approx(100.0 / 0.02)
+    unmatched = matching_search_row(searches, _played([1, 1, 1, 1], [1] * 4, 1e-4), BENCHMARK)
+    assert (unmatched["matching_search"], unmatched["costed_search"]) == ("none", "11x11x4")
+
+
+def test_a_search_without_its_grid_recorded_is_named_from_its_config():
+    old = _played([True], [1], 1.0)
+    old.attrs["config"] = json.dumps({"two_bubbles": {"phase_control": False},
+                                      "two_bubbles_study": {"search_candidates": 11, "search_phases": 4}})
+    assert search_name(old) == "11x11x1" and search_name(_grid([True], 7, 2)) == "7x7x2"
 
 
 def test_the_control_figure_renders_the_case_study_and_both_maps():

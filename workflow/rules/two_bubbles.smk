@@ -36,6 +36,38 @@ rule two_bubbles_search_part:
         "--threads {threads} --no-progress --out {output} > {log} 2>&1"
 
 
+rule two_bubbles_ladder:
+    message:
+        "Two bubbles: a coarser direct search ({wildcards.candidates} x {wildcards.candidates} x "
+        "{wildcards.phases}) on the sample"
+    output:
+        f"{PAIR_RESULTS}/ladder/sample_search_{{candidates}}x{{candidates}}x{{phases}}.nc",
+    log:
+        logs("two_bubbles/ladder_{candidates}x{phases}"),
+    benchmark:
+        benchmarks("two_bubbles/ladder_{candidates}x{phases}")
+    wildcard_constraints:
+        candidates=r"\d+",
+        phases=r"\d+",
+    threads: stage_threads(2)
+    resources:
+        mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["evaluate"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "env", "two_bubbles", "two_bubbles_study"),
+        source=stage_source("two_bubbles", "experiments.two_bubbles.sample", "controllers"),
+    shell:
+        "{BUBBLEREP} two-bubbles search --config-json {params.config:q} --configurations sample "
+        "--candidates {wildcards.candidates} --phases {wildcards.phases} "
+        "--threads {threads} --no-progress --out {output} > {log} 2>&1"
+
+
+LADDER = [os.path.join(workflow.basedir, "docs", "two_bubbles", "ladder", f"sample_search_{c}x{c}x{p}.nc")
+          if TWO_BUBBLES.search == "committed" else f"{PAIR_RESULTS}/ladder/sample_search_{c}x{c}x{p}.nc"
+          for c, p in TWO_BUBBLES.ladder()]  # the coarser searches: replayed, or committed with the reference
+PAIR_BENCHMARK = os.path.join(workflow.basedir, "benchmarks", "results", "two_bubbles.json")
+
+
 rule two_bubbles_search:
     message:
         "Two bubbles: the direct search's parts on the {wildcards.configurations} as one file"
@@ -156,6 +188,8 @@ rule two_bubbles_compare:
         sample_play=expand(rules.two_bubbles_play.output, configurations="sample"),
         slice_search=pair_search("slice"),
         slice_play=expand(rules.two_bubbles_play.output, configurations="slice"),
+        ladder=LADDER,
+        benchmark=PAIR_BENCHMARK,
     output:
         csv=f"{PAIR_RESULTS}/comparison.csv",
         figure=figure_outputs("two_bubble_control", "two_bubble_control", "Two bubbles"),
@@ -172,7 +206,8 @@ rule two_bubbles_compare:
     shell:
         "{BUBBLEREP} two-bubbles compare --config-json {params.config:q} --sample-search {input.sample_search} "
         "--sample-play {input.sample_play} --slice-search {input.slice_search} --slice-play {input.slice_play} "
-        "--out {output.csv} --figure {params.stem} > {log} 2>&1"
+        "--ladder {input.ladder} --benchmark {input.benchmark} --out {output.csv} --figure {params.stem} "
+        "> {log} 2>&1"
 
 
 rule two_bubbles:
@@ -180,5 +215,6 @@ rule two_bubbles:
         rules.two_bubbles_compare.output,
         pair_search("sample"),
         pair_search("slice"),
+        LADDER,
         expand(rules.two_bubbles_play.output, configurations=("sample", "slice")),
         rules.two_bubbles_drift.output,

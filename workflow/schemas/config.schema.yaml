@@ -1598,6 +1598,24 @@ properties:
         minimum: 1
         default: 4
         description: with two_bubbles.phase_control, the direct search's phases (k / search_phases cycles)
+      ladder_candidates:
+        type: array
+        items:
+          type: integer
+          minimum: 2
+        minItems: 0
+        default: []
+        description: 'coarser searches played on the whole sample, each one job: grid points per amplitude
+          of each...'
+      ladder_phases:
+        type: array
+        items:
+          type: integer
+          minimum: 1
+        minItems: 0
+        default: []
+        description: '...and its phases; the cheapest of them and the reference that reaches as many configurations
+          as the policy is the one whose decision cost the claims row sets against the policy''s'
       search_chunk:
         type: integer
         minimum: 1

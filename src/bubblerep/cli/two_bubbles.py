@@ -21,7 +21,8 @@ def _played(args: argparse.Namespace, controller_for, title: str) -> int:
     controller = controller_for(objects, study)
     result = play(objects, controller, chosen, study.search_max_steps, progress=not args.no_progress)
     if hasattr(controller, "simulations"):
-        result.attrs["simulations_per_decision"] = controller.simulations / max(controller.decisions, 1)
+        result.attrs.update(simulations_per_decision=controller.simulations / max(controller.decisions, 1),
+                            search_candidates=controller.candidates, search_phases=controller.phases)
     result.attrs["configurations"] = args.configurations
     out = write_dataset(result, args.out, title, raw, seed=study.sample_seed)
     _summary(result)
@@ -33,8 +34,8 @@ def _search(args: argparse.Namespace) -> int:
     from ..controllers.two_bubble_search import TwoBubbleDirectSearch
 
     def search(objects, study):
-        return TwoBubbleDirectSearch(*objects, candidates=study.search_candidates, phases=study.search_phases,
-                                     threads=args.threads)
+        return TwoBubbleDirectSearch(*objects, candidates=args.candidates or study.search_candidates,
+                                     phases=args.phases or study.search_phases, threads=args.threads)
 
     return _played(args, search, "bubblerep two-bubbles search: the direct search on the task's configurations")
 
@@ -67,9 +68,11 @@ def _select(args: argparse.Namespace) -> int:
 def _compare(args: argparse.Namespace) -> int:
     import csv
     import io
+    import json
+    from pathlib import Path
 
     from ..envs.two_bubble_settings import TwoBubbleTask
-    from ..experiments.two_bubbles.compare import case_configuration, comparison
+    from ..experiments.two_bubbles.compare import case_configuration, comparison, matching_search_row
     from ..io import load_netcdf, write_text
     from ..plots.style import save_figure
     from ..plots.two_bubble_control import plot
@@ -79,6 +82,13 @@ def _compare(args: argparse.Namespace) -> int:
     slices = {"search": load_netcdf(args.slice_search), "policy": load_netcdf(args.slice_play)}
     rows = [{"configurations_set": name, **comparison(pair["search"], pair["policy"])}
             for name, pair in (("sample", plays), ("slice", slices))]
+    ladder = [load_netcdf(path) for path in args.ladder]
+    for coarser in ladder:
+        comparison(coarser, plays["policy"])  # the same configurations and task, or refused
+    benchmark = json.loads(Path(args.benchmark).read_text())
+    matching = matching_search_row([plays["search"], *ladder], plays["policy"], benchmark)
+    rows = [{**row, **{k: (v if row["configurations_set"] == "sample" else "") for k, v in matching.items()}}
+            for row in rows]
     text = io.StringIO()
     writer = csv.DictWriter(text, fieldnames=list(rows[0]), lineterminator="\n")
     writer.writeheader()
@@ -145,6 +155,35 @@ def _add_episode_args(parser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
+def _add_compare(actions) -> None:
+    """The ``compare`` subcommand's parser (its own: the policy against the search takes many files)."""
+    compare = actions.add_parser(
+        "compare", help="the policy against the search: the goals' measures and the control figure",
+        description="Reads the search's and the policy's plays of the fixed sample and of the success map's slice; "
+                    "writes per set the configurations each reaches, the policy's share of the search's, its steps "
+                    "over the search's (mean over the configurations both reach), the decisions' cost and the "
+                    "coupling's share of the search's steps, and on the sample the cheapest search (of the "
+                    "reference and --ladder) that reaches as many as the policy, with its decision cost against "
+                    "the policy's from --benchmark (CSV); and the figure: the case study (the sample's "
+                    "configuration both reach that takes the search most steps) and the two success maps.",
+        epilog="example: bubblerep two-bubbles compare --config config/config.yaml --sample-search s.nc "
+               "--sample-play p.nc --slice-search ss.nc --slice-play sp.nc --ladder s5x5x2.nc "
+               "--benchmark benchmarks/results/two_bubbles.json --out comparison.csv --figure control")
+    add_config_args(compare)
+    for name, played in (("sample-search", "the search on the sample"), ("sample-play", "the policy on the sample"),
+                         ("slice-search", "the search on the slice"), ("slice-play", "the policy on the slice")):
+        compare.add_argument(f"--{name}", required=True, metavar="FILE.nc", help=f"{played}: its episodes")
+    compare.add_argument("--ladder", nargs="*", default=[], metavar="FILE.nc",
+                         help="coarser searches on the sample (two-bubbles search --candidates --phases): the "
+                              "cheapest that reaches as many as the policy is the one costed")
+    compare.add_argument("--benchmark", required=True, metavar="FILE.json",
+                         help="the two-bubble benchmark's record (benchmarks/results/two_bubbles.json): the "
+                              "decisions' costs side by side")
+    compare.add_argument("--out", required=True, metavar="FILE.csv", help="the measures, one row a set")
+    compare.add_argument("--figure", required=True, metavar="STEM", help="the figure (STEM.png, STEM.pdf)")
+    compare.set_defaults(func=_compare)
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     pair = stages.add_parser("two-bubbles", help="two coupled bubbles: the task's sample and its direct search",
@@ -162,6 +201,9 @@ def register(stages) -> None:
         epilog="example: bubblerep two-bubbles search --config config/config.yaml --part 0 --out part0.nc --threads 2")
     _add_episode_args(search)
     search.add_argument("--threads", type=int, default=1, metavar="N", help="numba threads (default 1)")
+    search.add_argument("--candidates", type=int, metavar="C", help="grid points per amplitude (default: "
+                        "two_bubbles_study.search_candidates; a coarser search of two_bubbles_study.ladder_*)")
+    search.add_argument("--phases", type=int, metavar="P", help="phases (default: two_bubbles_study.search_phases)")
     search.set_defaults(func=_search)
     played = actions.add_parser(
         "play", help="a policy on the fixed sample (or the map's slice): its success, steps and cost",
@@ -190,22 +232,7 @@ def register(stages) -> None:
     merge.add_argument("--parts", nargs="+", required=True, metavar="FILE.nc", help="the parts, in order")
     merge.add_argument("--out", required=True, metavar="FILE.nc", help="the whole sample's episodes")
     merge.set_defaults(func=_merge)
-    compare = actions.add_parser(
-        "compare", help="the policy against the search: the goals' measures and the control figure",
-        description="Reads the search's and the policy's plays of the fixed sample and of the success map's slice; "
-                    "writes per set the configurations each reaches, the policy's share of the search's, its steps "
-                    "over the search's (mean over the configurations both reach), the decisions' cost and the "
-                    "coupling's share of the search's steps (CSV), and the figure: the case study (the sample's "
-                    "configuration both reach that takes the search most steps) and the two success maps.",
-        epilog="example: bubblerep two-bubbles compare --config config/config.yaml --sample-search s.nc "
-               "--sample-play p.nc --slice-search ss.nc --slice-play sp.nc --out comparison.csv --figure control")
-    add_config_args(compare)
-    for name, played in (("sample-search", "the search on the sample"), ("sample-play", "the policy on the sample"),
-                         ("slice-search", "the search on the slice"), ("slice-play", "the policy on the slice")):
-        compare.add_argument(f"--{name}", required=True, metavar="FILE.nc", help=f"{played}: its episodes")
-    compare.add_argument("--out", required=True, metavar="FILE.csv", help="the measures, one row a set")
-    compare.add_argument("--figure", required=True, metavar="STEM", help="the figure (STEM.png, STEM.pdf)")
-    compare.set_defaults(func=_compare)
+    _add_compare(actions)
     drift = actions.add_parser(
         "drift", help="the drift against the separation at weak driving: simulated, linear theory, primary beside",
         description="At each of two_bubbles_study.drift_separations_over_lambda and each weak driving "

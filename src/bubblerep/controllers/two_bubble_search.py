@@ -52,6 +52,7 @@ class TwoBubbleDirectSearch:
         self.actions = self.grid if task.phase_control else self.grid[:, :2]
         self.system, self.solver, self.settings, self.task = system, solver, settings, task
         self.lookahead, self.threads = lookahead, threads
+        self.candidates, self.phases = int(candidates), len(tried)
         self.decisions, self.simulations, self.seconds = 0, 0, 0.0
 
     def _step_all(self, y, tau, h, x_target):

@@ -82,3 +82,77 @@ def case_configuration(search: xr.Dataset, policy: xr.Dataset) -> int:
             key = np.where(chosen, search.steps.values + travel, -np.inf)
             return int(np.argmax(key))
     return 0
+
+
+def search_name(played: xr.Dataset) -> str:
+    """A search's grid as its name, ``CxCxP`` (candidates per amplitude, phases tried): from its play's
+    attributes, or for a play that predates them, from the ``two_bubbles_study`` section of the config it
+    records."""
+    if "search_candidates" in played.attrs:
+        candidates, phases = played.attrs["search_candidates"], played.attrs["search_phases"]
+    else:
+        config = json.loads(played.attrs["config"])
+        study = config["two_bubbles_study"]
+        candidates = study["search_candidates"]
+        phases = study["search_phases"] if config["two_bubbles"]["phase_control"] else 1
+    return f"{candidates}x{candidates}x{phases}"
+
+
+def cheapest_matching(searches: list[xr.Dataset], policy: xr.Dataset) -> xr.Dataset | None:
+    """Of the searches played on the policy's configurations, the cheapest (fewest simulations a decision) that
+    reaches as many of them as the policy does.
+
+    Args:
+        searches: plays of the direct search at different grids (their ``simulations_per_decision``).
+        policy: the policy's play of the same configurations.
+
+    Returns:
+        that search's play, or None where none matches the policy.
+    """
+    reached = int(policy.success.sum())
+    matching = [s for s in searches if int(s.success.sum()) >= reached]
+    return min(matching, key=lambda s: s.attrs["simulations_per_decision"]) if matching else None
+
+
+def decision_costs(benchmark: dict, simulations_per_decision: float) -> dict[str, float]:
+    """A search's and the policy's decision cost from the two-bubble benchmark's side-by-side run
+    (``benchmarks/results/two_bubbles.json``): the search's milliseconds as its simulations times the
+    benchmark's milliseconds per simulated step of the pair with the phase, and one bubble's search over policy.
+
+    Args:
+        benchmark: the benchmark's record.
+        simulations_per_decision: the search's simulated steps of the pair per decision.
+
+    Returns:
+        ``search_ms_per_decision``, ``policy_ms_per_decision``, ``search_over_policy_cost`` for the pair and
+        ``one_bubble_search_over_policy_cost`` (the 11 x 11 search on one bubble against its policy).
+    """
+    phased = benchmark["decision"]["two_bubbles_with_phase"]
+    search_ms = simulations_per_decision * phased["ms"] / phased["simulations_per_decision"]
+    policy_ms = benchmark["policy_forward"]["two_bubbles_ms"]
+    return {"search_ms_per_decision": search_ms, "policy_ms_per_decision": policy_ms,
+            "search_over_policy_cost": search_ms / policy_ms,
+            "one_bubble_search_over_policy_cost": benchmark["search_over_policy"]["one_bubble"]}
+
+
+def matching_search_row(searches: list[xr.Dataset], policy: xr.Dataset, benchmark: dict) -> dict[str, object]:
+    """The claims row's measures: the cheapest search that matches the policy (:func:`cheapest_matching`) and
+    its decision cost against the policy's (:func:`decision_costs`); where none matches, the costliest played.
+
+    Args:
+        searches: the reference search and the coarser ones, played on the sample.
+        policy: the policy's play of the sample.
+        benchmark: the two-bubble benchmark's record.
+
+    Returns:
+        ``matching_search`` (its grid, or ``none``), the grid costed (``costed_search``), its reached count and
+        simulations a decision, and :func:`decision_costs` measures for it (prefixed ``benchmark_``).
+    """
+    chosen = cheapest_matching(searches, policy)
+    costed = chosen if chosen is not None else max(searches, key=lambda s: s.attrs["simulations_per_decision"])
+    costs = decision_costs(benchmark, costed.attrs["simulations_per_decision"])
+    return {"matching_search": search_name(chosen) if chosen is not None else "none",
+            "costed_search": search_name(costed), "costed_search_reached": int(costed.success.sum()),
+            "costed_simulations_per_decision": float(costed.attrs["simulations_per_decision"]),
+            **{f"benchmark_{k}": v for k, v in costs.items()}}
+

@@ -39,6 +39,13 @@ class TwoBubbleStudy(RunSet):
     search_candidates: int = bounded(11, 2, doc="the direct search's grid points per amplitude")
     search_phases: int = bounded(4, 1, doc="with two_bubbles.phase_control, the direct search's phases "
                                            "(k / search_phases cycles)")
+    ladder_candidates: tuple[int, ...] = bounded(
+        (), 2, may_be_empty=True,
+        doc="coarser searches played on the whole sample, each one job: grid points per amplitude of each...")
+    ladder_phases: tuple[int, ...] = bounded(
+        (), 1, may_be_empty=True,
+        doc="...and its phases; the cheapest of them and the reference that reaches as many configurations as the "
+            "policy is the one whose decision cost the claims row sets against the policy's")
     search_chunk: int = bounded(25, 1, unit="configurations",
                                 doc="the search's job size: the sample in parts of this many, one resumable job each")
 
@@ -76,6 +83,9 @@ class TwoBubbleStudy(RunSet):
         if len(self.map_start_over_lambda) != 2:
             raise ParameterError(f"two_bubbles_study.map_start_over_lambda = {list(self.map_start_over_lambda)} "
                                  f"must be one pair (x_a, x_b)")
+        if len(self.ladder_candidates) != len(self.ladder_phases):
+            raise ParameterError(f"two_bubbles_study.ladder_candidates and ladder_phases must be as long (got "
+                                 f"{len(self.ladder_candidates)} and {len(self.ladder_phases)})")
         if len(self.drift_pa0_bar) != len(self.drift_pa1_bar):
             raise ParameterError(f"two_bubbles_study.drift_pa0_bar and drift_pa1_bar must be as long (got "
                                  f"{len(self.drift_pa0_bar)} and {len(self.drift_pa1_bar)})")
@@ -108,3 +118,8 @@ class TwoBubbleStudy(RunSet):
         """
         return {**super().run_config(config, name, seed),
                 "two_bubbles": TwoBubbleTask.from_dict(config.get("two_bubbles")).to_dict()}
+
+    def ladder(self) -> list[tuple[int, int]]:
+        """The coarser searches, (candidates, phases) each, in the config's order."""
+        return list(zip(self.ladder_candidates, self.ladder_phases))
+
