@@ -80,6 +80,16 @@ def constructed(tmp_path):
                           "point1_over_optimum": [0.53, 0.97, 0.9]})
     (tmp_path / "repo" / "docs" / "agents").mkdir(parents=True)
     goals.to_csv(tmp_path / "repo" / "docs" / "agents" / "goals.csv", index=False)
+    # two bubbles: the policy reaches 150 of 200; the 5 x 5 x 2 search is the cheapest that reaches as many
+    (tmp_path / "repo" / "docs" / "two_bubbles").mkdir(parents=True)
+    pd.DataFrame({"configurations_set": ["sample", "slice"], "configurations": [200, 40], "search_reached": [170, 30],
+                  "policy_reached": [150, 25], "matching_search": ["5x5x2", ""], "costed_search": ["5x5x2", ""],
+                  "costed_search_reached": [155, np.nan], "costed_simulations_per_decision": [50.0, np.nan],
+                  "benchmark_search_ms_per_decision": [1500.0, np.nan],
+                  "benchmark_policy_ms_per_decision": [0.03, np.nan],
+                  "benchmark_search_over_policy_cost": [5e4, np.nan],
+                  "benchmark_one_bubble_search_over_policy_cost": [3.6e4, np.nan]}).to_csv(
+        tmp_path / "repo" / "docs" / "two_bubbles" / "comparison.csv", index=False)
     bench.mkdir(parents=True)
     (bench / "policy_inference.json").write_text(json.dumps({"single_obs_ms": 0.05}))
     (bench / "velocity_map.json").write_text(json.dumps({"cuda_s": None, "cuda_device": None, "cpu_2threads_s": 200.0}))
@@ -139,6 +149,14 @@ def test_every_verdict_path(tmp_path):
     goals = repo / "docs" / "agents" / "goals.csv"
     pd.read_csv(goals).replace({"grid_success": {0.97: 0.99}}).to_csv(goals, index=False)
     assert evaluate_claims(results, bench, repo).set_index("claim").loc[agents, "verdict"] == REPRODUCED
+    pair = [c.claim for c in CLAIMS if c.claim.startswith("conclusion: the direct search's")][0]
+    assert verdict[pair] == REPRODUCED  # 5e4 policy decisions a search decision against one bubble's 3.6e4
+    assert table.loc[pair, "ours"] == (
+        "the policy reaches 150 of 200 (the search 170); the cheapest search reaching as many (5x5x2, 50 "
+        "simulations): 1500 ms a decision, 5e+04 × the policy's 0.030 ms; one bubble's search 3.6e+04 ×")
+    comparison = repo / "docs" / "two_bubbles" / "comparison.csv"
+    pd.read_csv(comparison).replace({"benchmark_search_over_policy_cost": {5e4: 3e4}}).to_csv(comparison, index=False)
+    assert evaluate_claims(results, bench, repo).set_index("claim").loc[pair, "verdict"] == DIFFERS
     assert verdict["policy inference: 1.2 ms per decision (GPU, with transfer)"] == REPRODUCED
     assert verdict["a 256 × 256 direct-search map takes 4-5 s (GTX 1070)"] == DIFFERS
     md = markdown_table(evaluate_claims(results, bench, repo)).splitlines()

@@ -198,6 +198,22 @@ def _agents_goals(table):
             f"{seeds.case_median_cycles.min():.0f}-{seeds.case_median_cycles.max():.0f} cycles"), bool(ok)
 
 
+def _pair_cost(table):
+    """The two-bubble study (docs/results/two-bubbles.md): the cheapest search that reaches as many of the
+    sample as the policy, its decision cost against the policy's forward pass, beside one bubble's search's."""
+    rows = table[table.configurations_set == "sample"]
+    if rows.empty:
+        raise KeyError("the sample's row")
+    r = rows.iloc[0]
+    pair, one = float(r.benchmark_search_over_policy_cost), float(r.benchmark_one_bubble_search_over_policy_cost)
+    matched = (f"the cheapest search reaching as many ({r.costed_search}, {r.costed_simulations_per_decision:.0f} "
+               f"simulations)" if r.matching_search != "none" else
+               f"no search played reaches as many; the costliest ({r.costed_search}) reaches {r.costed_search_reached}")
+    return (f"the policy reaches {r.policy_reached} of {r.configurations} (the search {r.search_reached}); {matched}: "
+            f"{r.benchmark_search_ms_per_decision:.0f} ms a decision, {pair:.3g} × the policy's "
+            f"{r.benchmark_policy_ms_per_decision:.3f} ms; one bubble's search {one:.3g} ×"), bool(pair > one)
+
+
 def _universal(table):
     """The universal policy at every exact R0 of the robustness stage (its training range, R0 (1 +- 10 %))."""
     rows = table[(table.policy == "universal") & table.perturbation.isin(["nominal", "radius"])]
@@ -282,6 +298,11 @@ CLAIMS = [
           "study's median <= 300 cycles with >= 95 % arriving; the shipped seed <= 1.00 × the search's steps on "
           "every cell the search reaches (the seeds' median <= 1.10 ×), point 1 >= 90 % of the optimum",
           "docs/agents/goals.csv", _agents_goals),
+    Claim("conclusion: the direct search's computation time 'scales unfavourably' when a secondary bubble is "
+          "added, compared to the network inference", "stated, not measured",
+          "on two coupled bubbles, the cheapest search that reaches as many of the fixed sample as the policy costs "
+          "more policy decisions per decision than one bubble's search does (benchmarks/results/two_bubbles.json)",
+          "docs/two_bubbles/comparison.csv", _pair_cost),
     Claim("policy inference: 1.2 ms per decision (GPU, with transfer)", "1.2 ms", "ours at most 1.2 ms (CPU)",
           "benchmarks/policy_inference.json",
           lambda r: (f"{r['single_obs_ms']:.3f} ms (one observation, one CPU thread)", r["single_obs_ms"] <= 1.2)),
