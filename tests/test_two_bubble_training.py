@@ -52,6 +52,12 @@ def test_play_runs_the_policy_on_the_sample_and_refuses_one_of_other_spaces(trai
     assert "of 3 configurations reached" in capsys.readouterr().out
     ds = load_netcdf(out)
     assert ds.sizes["config"] == 3 and ds.action.shape == (3, 2, 3) and (ds.steps <= 2).all()
+    # shipped: the card scores the policy by its play of the sample
+    assert main(["policy", "card", "--policy", str(trained / "policy.pt"), "--log", str(trained / "log.nc"),
+                 "--grid", str(out), "--out", str(tmp_path / "pair_policy.json")]) == 0
+    scored = json.loads((tmp_path / "pair_policy.json").read_text())["grid_evaluation"]
+    assert (scored["points"], scored["max_steps"]) == (3, 2)
+    assert scored["success_rate"] == pytest.approx(float(ds.success.mean()))
     unphased = {**CONFIG, "two_bubbles": {"phase_control": False}}
     assert main(["two-bubbles", "play", "--config-json", json.dumps(unphased), "--policy",
                  str(trained / "policy.pt"), "--out", str(out), "--no-progress"]) == 2

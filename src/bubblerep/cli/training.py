@@ -156,7 +156,13 @@ def _policy_card(args: argparse.Namespace) -> int:
     from ..experiments.evaluate.evaluation_map import map_summary
     from ..io import load_netcdf
 
-    grid = dataclasses.asdict(map_summary(load_netcdf(args.grid)))
+    scored = load_netcdf(args.grid)
+    if "config" in scored.dims:  # a two-bubble policy: its play of the task's fixed sample
+        from ..experiments.two_bubbles.sample import play_summary
+
+        grid = play_summary(scored)
+    else:
+        grid = dataclasses.asdict(map_summary(scored))
     card = write_card(args.policy, load_netcdf(args.log), grid, args.out, args.robustness, args.robustness_policy)
     print(f"wrote {card}")
     return 0
@@ -291,7 +297,8 @@ def register(stages) -> None:
                "--log .../log.nc --grid .../grid.nc --out models/case_study_policy.json")
     card.add_argument("--policy", required=True, metavar="FILE.pt", help="the exported policy to ship")
     card.add_argument("--log", required=True, metavar="FILE.nc", help="its training log")
-    card.add_argument("--grid", required=True, metavar="FILE.nc", help="its policy-grid evaluation")
+    card.add_argument("--grid", required=True, metavar="FILE.nc",
+                      help="its policy-grid evaluation (a two-bubble policy: its two-bubbles play of the sample)")
     card.add_argument("--robustness", metavar="SUMMARY.csv",
                       help="the robustness stage's summary: the card gets the policy's success under every condition")
     card.add_argument("--robustness-policy", default="universal", metavar="NAME",

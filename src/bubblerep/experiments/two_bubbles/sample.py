@@ -167,6 +167,23 @@ def play(objects, controller, sample: xr.Dataset, max_steps: int, progress: bool
                "success_rate": float(played.success.mean()), "max_steps": max_steps})
 
 
+def play_summary(played: xr.Dataset) -> dict[str, float | int]:
+    """A play's summary in the keys of a one-bubble grid's (:func:`~bubblerep.experiments.evaluate.
+    evaluation_map.map_summary`) that a policy's card reads.
+
+    Args:
+        played: :func:`play`'s result (a policy's play of the fixed sample, for its card).
+
+    Returns:
+        ``points`` (the configurations), ``max_steps``, ``success_rate`` and ``mean_steps_to_target`` (over
+        the configurations reached; NaN where none).
+    """
+    reached = played.steps_to_target.values[played.success.values]
+    return {"points": int(played.sizes["config"]), "max_steps": int(played.attrs["max_steps"]),
+            "success_rate": float(played.success.mean()),
+            "mean_steps_to_target": float(reached.mean()) if reached.size else float("nan")}
+
+
 def merged_parts(parts: list[xr.Dataset]) -> xr.Dataset:
     """The parts of one sample played separately (:func:`play` on consecutive slices) as one play of it.
 
