@@ -58,6 +58,14 @@ def test_play_runs_the_policy_on_the_sample_and_refuses_one_of_other_spaces(trai
     scored = json.loads((tmp_path / "pair_policy.json").read_text())["grid_evaluation"]
     assert (scored["points"], scored["max_steps"]) == (3, 2)
     assert scored["success_rate"] == pytest.approx(float(ds.success.mean()))
+    # the page's table: one row a play
+    capsys.readouterr()
+    assert main(["two-bubbles", "table", "--play", f"policy={out}", "--play", f"again={out}"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    reached = int(ds.success.sum())
+    assert len(lines) == 4 and lines[2].startswith(f"| policy | {reached} of 3 (") and lines[3].startswith("| again |")
+    assert main(["two-bubbles", "table", "--play", str(out)]) == 2
+    assert "expected NAME=FILE" in capsys.readouterr().err
     unphased = {**CONFIG, "two_bubbles": {"phase_control": False}}
     assert main(["two-bubbles", "play", "--config-json", json.dumps(unphased), "--policy",
                  str(trained / "policy.pt"), "--out", str(out), "--no-progress"]) == 2

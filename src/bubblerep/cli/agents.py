@@ -73,15 +73,9 @@ def _select(args: argparse.Namespace) -> int:
 
 def _policy_files(specs) -> dict[str, Path]:
     """``--policy NAME=FILE.pt`` (repeated) as name -> file."""
-    from ..params import ParameterError
+    from .common import named_files
 
-    files = {}
-    for spec in specs:
-        name, sep, path = spec.partition("=")
-        if not sep:
-            raise ParameterError(f"--policy {spec!r}: expected NAME=FILE.pt")
-        files[name] = Path(path)
-    return files
+    return named_files(specs, "--policy", "sac_seed1=docs/agents/runs/sac/seed1/policy.pt")
 
 
 def _named_policies(specs, cfg) -> dict:

@@ -60,3 +60,27 @@ def env_settings(cfg: Config, threads: int | None):
     return type(cfg.env).from_dict({**cfg.env.to_dict(), "threads": threads})
 
 
+def named_files(specs, flag: str, example: str) -> dict[str, Path]:
+    """Repeated ``FLAG NAME=FILE`` arguments as name -> file, in the order given.
+
+    Args:
+        specs: the flag's values (None or empty: none given).
+        flag: the flag, for the error (``--policy``).
+        example: one good value, for the error (``universal=models/universal_policy.pt``).
+
+    Returns:
+        name -> path.
+
+    Raises:
+        ParameterError: a value without its name or its file.
+    """
+    from ..params import ParameterError
+
+    files = {}
+    for spec in specs or ():
+        name, sep, path = spec.partition("=")
+        if not sep or not name or not path:
+            raise ParameterError(f"{flag} {spec!r}: expected NAME=FILE, e.g. {example}")
+        files[name] = Path(path)
+    return files
+

@@ -42,15 +42,10 @@ def _robustness(args: argparse.Namespace) -> int:
 def _named_policies(specs) -> dict:
     """NAME=FILE.pt arguments -> name -> policy."""
     from ..agents.policy import load_policy
-    from ..params import ParameterError
+    from .common import named_files
 
-    out = {}
-    for spec in specs or ():
-        name, sep, path = spec.partition("=")
-        if not sep or not name or not path:
-            raise ParameterError(f"--policy {spec!r}: expected NAME=FILE.pt, e.g. universal=models/universal_policy.pt")
-        out[name] = load_policy(path)
-    return out
+    return {name: load_policy(path)
+            for name, path in named_files(specs, "--policy", "universal=models/universal_policy.pt").items()}
 
 
 def _radius_map(args: argparse.Namespace) -> int:

@@ -104,6 +104,25 @@ def _compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def _table(args: argparse.Namespace) -> int:
+    from ..experiments.two_bubbles.compare import check_same_task, plays_markdown
+    from ..io import load_netcdf, write_text
+    from .common import named_files
+
+    plays = {name: load_netcdf(path) for name, path in
+             named_files(args.play, "--play", "search=docs/two_bubbles/sample_search.nc").items()}
+    first = next(iter(plays.values()))
+    for played in plays.values():
+        check_same_task(first, played)
+        if played.sizes["config"] != first.sizes["config"]:
+            raise ParameterError("--play: every play must be of the same configurations")
+    text = plays_markdown(plays)
+    print(text, end="")
+    if args.out:
+        print(f"wrote {write_text(args.out, text)}")
+    return 0
+
+
 def _merge(args: argparse.Namespace) -> int:
     from ..experiments.two_bubbles.sample import merged_parts
     from ..io import load_netcdf, write_netcdf
@@ -224,6 +243,15 @@ def register(stages) -> None:
                "--out policy.pt")
     add_selection_args(select)
     select.set_defaults(func=_select)
+    table = actions.add_parser(
+        "table", help="plays of one set side by side as a markdown table (the results page's blocks)",
+        description="One row a play (two-bubbles search, play or merge output) of the same configurations: reached, "
+                    "touching, mean steps, decisions, simulations and milliseconds a decision, the coupling's share.",
+        epilog="example: bubblerep two-bubbles table --play search=docs/two_bubbles/sample_search.nc "
+               "--play policy=sample_play.nc")
+    table.add_argument("--play", required=True, action="append", metavar="NAME=FILE.nc", help="repeatable, in order")
+    table.add_argument("--out", metavar="FILE.md", help="also write the table here")
+    table.set_defaults(func=_table)
     merge = actions.add_parser(
         "merge", help="the search's parts (two-bubbles search --part) as one file",
         description="Concatenates the parts of the sample played separately, in the order given, and recomputes "

@@ -8,6 +8,8 @@ import json
 import numpy as np
 import xarray as xr
 
+from ... import markdown
+
 COUPLING_SHARE_GOAL = 0.25  # the coupling must matter on at least this share of the search's steps
 # the sections that make the task: a search played (or committed) on other physics or another task is no reference
 TASK_SECTIONS = ("liquid", "bubble", "drive", "model", "solver", "env", "two_bubbles")
@@ -155,4 +157,30 @@ def matching_search_row(searches: list[xr.Dataset], policy: xr.Dataset, benchmar
             "costed_search": search_name(costed), "costed_search_reached": int(costed.success.sum()),
             "costed_simulations_per_decision": float(costed.attrs["simulations_per_decision"]),
             **{f"benchmark_{k}": v for k, v in costs.items()}}
+
+
+def plays_markdown(plays: dict[str, xr.Dataset]) -> str:
+    """The plays of one set of configurations side by side, one row a controller (the results page's block).
+
+    Args:
+        plays: name -> a :func:`~bubblerep.experiments.two_bubbles.sample.play` result (the reference search,
+            the coarser ones, the policy), all of the same configurations.
+
+    Returns:
+        a markdown table: configurations reached (share), touching, mean steps over those reached, decisions,
+        simulations and milliseconds a decision (as played, beside other jobs), the coupling's share of the steps.
+    """
+    rows = []
+    for name, played in plays.items():
+        reached = played.success.values
+        steps = played.steps_to_target.values[reached]
+        sims = played.attrs.get("simulations_per_decision")
+        rows.append([name, f"{int(reached.sum())} of {reached.size} ({reached.mean():.1%})",
+                     int(played.touching.sum()), f"{steps.mean():.2f}" if steps.size else "-",
+                     int(played.attrs["decisions"]), f"{sims:.0f}" if sims is not None else "-",
+                     f"{1e3 * played.attrs['decision_seconds']:.3g}",
+                     f"{played.attrs['coupling_matters_share']:.0%}"])
+    return markdown.table(["controller", "reached", "touching", "mean steps (reached)", "decisions",
+                           "simulations a decision", "ms a decision (as played)", "steps the coupling matters in"],
+                          rows)
 
