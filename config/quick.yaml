@@ -110,8 +110,9 @@ agents:                          # snakemake agents --configfile config/quick.ya
 
 two_bubbles_study:               # snakemake two_bubbles --configfile config/quick.yaml: 8 configurations, 6 steps
   seeds: [1]
-  runs:
-    recipe: {training: {total_env_steps: 500}}
+  runs:                          # the paper config's learner (SB3's SAC: the sb3 extra), at the quick size
+    sac: {agent: {algorithm: sac}, training: {total_env_steps: 500}}
+  chosen: sac
   sample_size: 8
   search_max_steps: 6
   search_candidates: 5
