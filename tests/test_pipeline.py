@@ -354,6 +354,16 @@ def test_committed_case_study_policy_needs_no_training(tmp_path):
     assert not (tmp_path / "results" / "tiny" / "train").exists()
 
 
+def test_the_committed_two_bubble_search_is_read_not_replayed(tmp_path):
+    """two_bubbles_study.search: committed: the paper config's search reference (docs/two_bubbles/) feeds the
+    comparison; no search job is planned."""
+    study = {**TINY["two_bubbles_study"], "search": "committed", "ladder_candidates": [], "ladder_phases": []}
+    rows = planned(tmp_path, {**TINY, "two_bubbles_study": study}, "two_bubbles")
+    rules = {rule for _, rule, _ in rows}
+    assert "two_bubbles_compare" in rules and not rules & {"two_bubbles_search_part", "two_bubbles_search",
+                                                           "two_bubbles_ladder"}
+
+
 def test_committed_randomised_policies_need_no_training(tmp_path):
     """robust_policy / universal_policy: committed: the shipped policies, and the universal budget figure from
     the shipped per-episode logs, with no training job."""

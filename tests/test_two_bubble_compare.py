@@ -31,6 +31,10 @@ def test_the_slice_spans_bubble_as_targets_and_the_separations_in_the_starts_ord
     np.testing.assert_allclose(np.unique(grid.target_a), [0.05, 0.125, 0.20])
     np.testing.assert_allclose(grid.x_target.values[:, 1] - grid.x_target.values[:, 0], grid.separation.values)
     assert set(np.round(grid.separation.values, 9)) == {0.01, 0.05}
+    task, settings = OBJECTS[3], OBJECTS[2]
+    paper = target_slice(OBJECTS, TwoBubbleStudy.from_config({}, {}))  # its grid rounds below 0.01 at one end
+    for x_target in paper.x_target.values:  # every configuration's targets a valid reset option
+        task.check_pair("x_target", x_target, settings.x_min_over_lambda, settings.x_max_over_lambda)
     flipped = TwoBubbleStudy.from_config({"map_start_over_lambda": [0.15, 0.12], "map_target_points": 2,
                                           "map_separation_points": 2}, {})
     other = target_slice(OBJECTS, flipped)

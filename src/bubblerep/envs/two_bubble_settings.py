@@ -118,7 +118,8 @@ class TwoBubbleTask(Section):
         if not ((lo <= values) & (values <= hi)).all():
             raise ParameterError(f"reset option {name} = {values.tolist()} must lie in [{lo}, {hi}] lambda0")
         gap = abs(values[1] - values[0])
-        if not self.separation_min_over_lambda <= gap <= self.separation_max_over_lambda:
+        # a grid on the bounds (the success map's slice) lands a rounding off them
+        if not self.separation_min_over_lambda - 1e-12 <= gap <= self.separation_max_over_lambda + 1e-12:
             raise ParameterError(f"reset option {name} = {values.tolist()}: the bubbles {gap:.4g} lambda0 apart, "
                                  f"must be [{self.separation_min_over_lambda}, {self.separation_max_over_lambda}]")
         return float(values[0]), float(values[1])
