@@ -178,9 +178,14 @@ def plays_markdown(plays: dict[str, xr.Dataset]) -> str:
         rows.append([name, f"{int(reached.sum())} of {reached.size} ({reached.mean():.1%})",
                      int(played.touching.sum()), f"{steps.mean():.2f}" if steps.size else "-",
                      int(played.attrs["decisions"]), f"{sims:.0f}" if sims is not None else "-",
-                     f"{1e3 * played.attrs['decision_seconds']:.3g}",
+                     _milliseconds(1e3 * played.attrs["decision_seconds"]),
                      f"{played.attrs['coupling_matters_share']:.0%}"])
     return markdown.table(["controller", "reached", "touching", "mean steps (reached)", "decisions",
                            "simulations a decision", "ms a decision (as played)", "steps the coupling matters in"],
                           rows)
+
+
+def _milliseconds(ms: float) -> str:
+    """A decision's cost as the table shows it: whole milliseconds for a search, three decimals for a policy."""
+    return f"{ms:.0f}" if ms >= 1 else f"{ms:.3f}"
 
