@@ -133,23 +133,23 @@ def test_the_control_figure_renders_the_case_study_and_both_maps():
     assert len(fig.axes) >= 5
 
 
-def test_the_pages_sample_block_is_the_table_of_the_committed_plays(capsys):
-    """docs/results/two-bubbles.md's block is `bubblerep two-bubbles table` on the committed search reference,
-    and that reference was played on the paper config's task and sample."""
+@pytest.mark.parametrize("which", ["sample", "slice"])
+def test_the_pages_blocks_are_the_tables_of_the_committed_plays(which, capsys):
+    """docs/results/two-bubbles.md's blocks are `bubblerep two-bubbles table` on the committed search
+    references, and each was played on the paper config's task and configurations."""
     from pathlib import Path
 
     from bubblerep.cli import main
     from bubblerep.config import read_config
     from bubblerep.envs.settings import EnvSettings
     from bubblerep.envs.two_bubble_settings import TwoBubbleTask
-    from bubblerep.experiments.two_bubbles.sample import fixed_sample
     from bubblerep.io import load_netcdf
     from bubblerep.params import Solver
 
     root = Path(__file__).resolve().parents[1]
     page = (root / "docs" / "results" / "two-bubbles.md").read_text()
-    block = page.split("<!-- two-bubbles-sample: begin -->\n", 1)[1].split("<!-- two-bubbles-sample: end -->", 1)[0]
-    search = root / "docs" / "two_bubbles" / "sample_search.nc"
+    block = page.split(f"<!-- two-bubbles-{which}: begin -->\n", 1)[1].split(f"<!-- two-bubbles-{which}: end -->")[0]
+    search = root / "docs" / "two_bubbles" / f"{which}_search.nc"
     assert main(["two-bubbles", "table", "--play", f"search 11x11x4={search}"]) == 0
     assert capsys.readouterr().out == block
     paper = read_config(root / "config" / "config.yaml")
@@ -158,5 +158,5 @@ def test_the_pages_sample_block_is_the_table_of_the_committed_plays(capsys):
         resolved = section.from_dict(paper[section.SECTION]).to_dict()
         assert recorded[section.SECTION] == {key: resolved[key] for key in recorded[section.SECTION]}, section.SECTION
     study = TwoBubbleStudy.from_config(paper["two_bubbles_study"], paper)
-    drawn = fixed_sample(two_bubble_config_objects(paper), study.sample_size, study.sample_seed)
+    drawn = configurations(two_bubble_config_objects(paper), study, which)
     np.testing.assert_array_equal(load_netcdf(search).x_target.values, drawn.x_target.values)
