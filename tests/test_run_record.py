@@ -113,9 +113,9 @@ def test_a_stop_ends_the_command_and_its_jobs_and_the_segment_says_interrupted(t
               "print('Finished jobid: 1 (Rule: a)', flush=True); job.wait(); sys.exit(1)")
     proc = subprocess.Popen([sys.executable, "-m", "bubblerep", "run-record", "--out", str(out), "--log",
                              str(tmp_path / "run.log"), "--", sys.executable, "-c", script], env=env)
-    for _ in range(300):
-        if out.exists() and json.loads(out.read_text())["segments"][-1]["jobs_finished"] == 1:
-            break
+    deadline = time.monotonic() + 120  # a loaded machine may take long to start Python twice
+    while not (job.exists() and out.exists() and json.loads(out.read_text())["segments"][-1]["jobs_finished"] == 1):
+        assert time.monotonic() < deadline and proc.poll() is None, "the command never reached its first job"
         time.sleep(0.1)
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(timeout=30) != 0
