@@ -51,6 +51,9 @@ NOT_FROM_THE_RUN = {
     "docs/two_bubbles/search_pilot/sample_search_part1_reachable.nc": "117f661",  # ...with reachable targets
     "docs/two_bubbles/sample_search.nc": "e5013b0",  # the search's reference on the settled task, its parts' times
     "docs/two_bubbles/stage_times/sample_search_part*": "e5013b0",
+    "docs/two_bubbles/ladder/*": "4b05ce7",  # the coarser searches on the sample
+    "docs/two_bubbles/stage_times/ladder_*": "4b05ce7",
+    "docs/two_bubbles/runs/*": "e5013b0",  # the pair's SAC seeds, trained on the settled task
     "docs/two_bubbles/slice_search.nc": "4b05ce7",  # the success map's slice, after its rounding was allowed
     "docs/two_bubbles/stage_times/slice_search_part*": "4b05ce7",
     "docs/two_bubbles/search_pilot/sample_search_part?_worst.nc": "9534dbf",  # parts 1-2, the worse bubble's reward
