@@ -72,7 +72,7 @@ def _compare(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from ..envs.two_bubble_settings import TwoBubbleTask
-    from ..experiments.two_bubbles.compare import case_configuration, comparison, matching_search_row
+    from ..experiments.two_bubbles.compare import case_configuration, check_same_plays, comparison, matching_search_row
     from ..io import load_netcdf, write_text
     from ..plots.style import save_figure
     from ..plots.two_bubble_control import plot
@@ -84,7 +84,7 @@ def _compare(args: argparse.Namespace) -> int:
             for name, pair in (("sample", plays), ("slice", slices))]
     ladder = [load_netcdf(path) for path in args.ladder]
     for coarser in ladder:
-        comparison(coarser, plays["policy"])  # the same configurations and task, or refused
+        check_same_plays(coarser, plays["policy"])
     benchmark = json.loads(Path(args.benchmark).read_text())
     matching = matching_search_row([plays["search"], *ladder], plays["policy"], benchmark)
     rows = [{**row, **{k: (v if row["configurations_set"] == "sample" else "") for k, v in matching.items()}}

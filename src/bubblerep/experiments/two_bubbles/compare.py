@@ -35,6 +35,21 @@ def check_same_task(search: xr.Dataset, policy: xr.Dataset) -> None:
                          f"(two_bubbles_study.search: played) or commit one of this task")
 
 
+def check_same_plays(search: xr.Dataset, policy: xr.Dataset) -> None:
+    """Refuse two plays of different configurations or tasks (:func:`check_same_task`).
+
+    Args:
+        search, policy: the two plays.
+
+    Raises:
+        ValueError: their starts or targets differ, or their tasks.
+    """
+    check_same_task(search, policy)
+    if not (np.array_equal(search.x0.values, policy.x0.values)
+            and np.array_equal(search.x_target.values, policy.x_target.values)):
+        raise ValueError("the search and the policy played different configurations")
+
+
 def comparison(search: xr.Dataset, policy: xr.Dataset) -> dict[str, float]:
     """The policy's play of a set of configurations against the search's play of the same set.
 
@@ -50,10 +65,7 @@ def comparison(search: xr.Dataset, policy: xr.Dataset) -> dict[str, float]:
     Raises:
         ValueError: the two plays are of different configurations or tasks (:func:`check_same_task`).
     """
-    check_same_task(search, policy)
-    if not (np.array_equal(search.x0.values, policy.x0.values)
-            and np.array_equal(search.x_target.values, policy.x_target.values)):
-        raise ValueError("the search and the policy played different configurations")
+    check_same_plays(search, policy)
     by_search, by_policy = search.success.values, policy.success.values
     both = by_search & by_policy
     ratio = policy.steps.values[both] / search.steps.values[both]
