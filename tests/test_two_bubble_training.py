@@ -92,4 +92,5 @@ def test_the_pair_policys_card_names_both_bubbles_observations(trained):
 
     card = policy_card(trained / "policy.pt", load_netcdf(trained / "log.nc"), None, "0000000")
     assert len(card["observation"]) == 6 and card["observation"][3].startswith("bubble b: ")
-    assert card["network"]["action_high_bar"] == [1.0, 1.0, 1.0] and "two_bubbles" in card["config"]
+    assert card["network"]["action_high"] == [1.0, 1.0, 1.0] and "two_bubbles" in card["config"]
+    assert card["network"]["action"][2].startswith("phase of the 50 kHz wave")

@@ -14,6 +14,9 @@ from typing import Any
 
 import xarray as xr
 
+# what each action entry is, in order: the amplitudes, then (a two-bubble policy with phase control) the phase
+ACTION_LABELS = ["PA0 (bar)", "PA1 (bar)", "phase of the 50 kHz wave (cycles of it)"]
+
 
 def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] | None,
                 written_by: str) -> dict[str, Any]:
@@ -27,9 +30,9 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
         written_by: the commit of the code writing the card.
 
     Returns:
-        the card: policy file and digest, network, observation layout, selection, training (steps,
-        episodes, failures, seconds per phase, commit), the grid evaluation, the config, ``written_by``; for a
-        recurrent model no file, digest nor network, but ``not_shipped`` saying why.
+        the card: policy file and digest, network (each action entry's meaning and bounds), observation layout,
+        selection, training (steps, episodes, failures, seconds per phase, commit), the grid evaluation, the
+        config, ``written_by``; for a recurrent model no file, digest nor network, but ``not_shipped`` saying why.
     """
     import torch
 
@@ -49,7 +52,8 @@ def policy_card(policy_path: str | Path, log: xr.Dataset, grid: dict[str, Any] |
         policy = {"policy": Path(policy_path).name,
                   "policy_sha256": hashlib.sha256(Path(policy_path).read_bytes()).hexdigest(),
                   "network": {"hidden_layers": spec["hidden_layers"], "activation": spec["activation"],
-                              "action_low_bar": spec["action_low"], "action_high_bar": spec["action_high"]}}
+                              "action": ACTION_LABELS[:len(spec["action_low"])],
+                              "action_low": spec["action_low"], "action_high": spec["action_high"]}}
     card = {
         **policy,
         "observation": _observation(config),
