@@ -12,6 +12,7 @@ from bubblerep.experiments.two_bubbles.compare import (
     case_configuration,
     cheapest_matching,
     comparison,
+    cost_and_success,
     matching_search_row,
     search_name,
 )
@@ -112,6 +113,13 @@ def test_the_costed_search_is_the_cheapest_that_reaches_as_many_as_the_policy():
     assert (unmatched["matching_search"], unmatched["costed_search"]) == ("none", "11x11x4")
 
 
+def test_each_controllers_cost_is_the_benchmarks_and_its_success_its_play():
+    reference, coarse = _grid([1, 1, 1, 0], 11, 4), _grid([1, 0, 0, 0], 3, 2)
+    points = cost_and_success([reference, coarse], _played([1, 1, 0, 0], [1] * 4, 1e-4), BENCHMARK)
+    assert points == [("3x3x2", pytest.approx(18 * 2.0), 1), ("11x11x4", pytest.approx(968.0), 3),
+                      ("policy", 0.02, 2)]
+
+
 def test_a_search_without_its_grid_recorded_is_named_from_its_config():
     old = _played([True], [1], 1.0)
     old.attrs["config"] = json.dumps({"two_bubbles": {"phase_control": False},
@@ -129,8 +137,11 @@ def test_the_control_figure_renders_the_case_study_and_both_maps():
     sample = play(phased, push, configurations(phased, STUDY, "sample"), 2)
     grid = play(phased, push, configurations(phased, STUDY, "slice"), 2)
     assert sample.x_cycles.shape == (3, 10, 2) and "target_a" in grid
-    fig = plot({"search": sample, "policy": sample}, {"search": grid, "policy": grid}, 0, 5, 0.01)
+    costs = [("3x3x2", 20.0, 1), ("11x11x4", 900.0, 2), ("policy", 0.02, 1)]
+    fig = plot({"search": sample, "policy": sample}, {"search": grid, "policy": grid}, 0, 5, 0.01, costs)
     assert len(fig.axes) >= 5
+    cost_axis = next(ax for ax in fig.axes if ax.get_xscale() == "log")
+    assert [t.get_text() for t in cost_axis.texts] == ["3x3x2", "11x11x4"]
 
 
 @pytest.mark.parametrize("which", ["sample", "slice"])

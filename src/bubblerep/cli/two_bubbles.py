@@ -72,7 +72,13 @@ def _compare(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from ..envs.two_bubble_settings import TwoBubbleTask
-    from ..experiments.two_bubbles.compare import case_configuration, check_same_plays, comparison, matching_search_row
+    from ..experiments.two_bubbles.compare import (
+        case_configuration,
+        check_same_plays,
+        comparison,
+        cost_and_success,
+        matching_search_row,
+    )
     from ..io import load_netcdf, write_text
     from ..plots.style import save_figure
     from ..plots.two_bubble_control import plot
@@ -98,7 +104,8 @@ def _compare(args: argparse.Namespace) -> int:
         print(", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()))
     case = case_configuration(plays["search"], plays["policy"])
     tolerance = TwoBubbleTask.from_dict(raw.get("two_bubbles")).success_tolerance_over_lambda
-    figure = plot(plays, slices, case, cfg.env.step_cycles, tolerance)
+    costs = cost_and_success([plays["search"], *ladder], plays["policy"], benchmark)
+    figure = plot(plays, slices, case, cfg.env.step_cycles, tolerance, costs)
     for path in save_figure(figure, args.figure, dpi=cfg.figures.dpi):
         print(f"wrote {path}")
     return 0
@@ -184,7 +191,8 @@ def _add_compare(actions) -> None:
                     "coupling's share of the search's steps, and on the sample the cheapest search (of the "
                     "reference and --ladder) that reaches as many as the policy, with its decision cost against "
                     "the policy's from --benchmark (CSV); and the figure: the case study (the sample's "
-                    "configuration both reach that takes the search most steps) and the two success maps.",
+                    "configuration both reach that takes the search most steps), the two success maps, and each "
+                    "controller's success on the sample against its decision cost.",
         epilog="example: bubblerep two-bubbles compare --config config/config.yaml --sample-search s.nc "
                "--sample-play p.nc --slice-search ss.nc --slice-play sp.nc --ladder s5x5x2.nc "
                "--benchmark benchmarks/results/two_bubbles.json --out comparison.csv --figure control")

@@ -1,5 +1,6 @@
 """Two bubbles under control, the learned policy beside the direct search: the case study as Fig. 6 (both
-bubbles' positions over the cycles, the actions), and the success map over the slice of targets."""
+bubbles' positions over the cycles, the actions), the success map over the slice of targets, and each
+controller's success on the sample against its decision cost (the paper's scaling sentence, drawn)."""
 
 from __future__ import annotations
 
@@ -11,11 +12,12 @@ from .style import new_figure, styled
 
 CONTROLLERS = (("search", "direct search", "--"), ("policy", "policy", "-"))
 BUBBLE_COLOURS = ("tab:blue", "tab:orange")
+ACTION_LIMITS, ACTION_TICKS = (-0.05, 1.4), np.linspace(0.0, 1.0, 6)  # the actions' legend above their range
 
 
 @styled
 def plot(plays: dict[str, xr.Dataset], slices: dict[str, xr.Dataset], case: int, step_cycles: int,
-         tolerance_over_lambda: float) -> Figure:
+         tolerance_over_lambda: float, costs: list[tuple[str, float, int]]) -> Figure:
     """The figure.
 
     Args:
@@ -25,6 +27,8 @@ def plot(plays: dict[str, xr.Dataset], slices: dict[str, xr.Dataset], case: int,
             (:func:`~bubblerep.experiments.two_bubbles.compare.case_configuration`).
         step_cycles: acoustic cycles per step.
         tolerance_over_lambda: the success tolerance, lambda0 (the targets' bands).
+        costs: (name, ms a decision, configurations reached) of each search and of the policy, ``policy`` last
+            (:func:`~bubblerep.experiments.two_bubbles.compare.cost_and_success`).
 
     Returns:
         the figure.
@@ -36,9 +40,7 @@ def plot(plays: dict[str, xr.Dataset], slices: dict[str, xr.Dataset], case: int,
     _case_study(track, acts, plays, case, step_cycles, tolerance_over_lambda)
     for ax, (key, name, _) in zip(maps, CONTROLLERS):
         _success_map(ax, slices[key], name, fig)
-    notes = fig.add_subplot(grid[1, 1:])
-    notes.axis("off")
-    notes.text(0.0, 1.0, _summary_text(plays, slices), va="top", family="monospace", fontsize=8)
+    _cost_panel(fig.add_subplot(grid[1, 1:]), costs, plays)
     return fig
 
 
@@ -61,12 +63,15 @@ def _case_study(track, acts, plays, case, step_cycles, tolerance) -> None:
         if phase_axis is not None:
             phase_axis.plot(edges[:-1] + step_cycles / 2, one.action.values[taken, 2],
                             "o" if key == "search" else "s", mfc="none", color="tab:green", label=f"{name}: phase")
+    handles, labels = acts.get_legend_handles_labels()
     if phase_axis is not None:
-        phase_axis.set(ylim=(-0.05, 1.05), ylabel="50 kHz phase (cycles, markers)")
+        phase_axis.set(ylim=ACTION_LIMITS, yticks=ACTION_TICKS, ylabel="50 kHz phase (cycles, markers)")
+        more = phase_axis.get_legend_handles_labels()  # one legend for both axes
+        handles, labels = handles + more[0], labels + more[1]
     track.set(ylabel="x / λ0", title=f"configuration {case}: both bubbles to their targets (bands: tolerance)")
     track.legend(fontsize=7, ncol=2)
-    acts.set(xlabel="acoustic cycles (f0)", ylabel="amplitude (bar)", ylim=(-0.05, 1.05))
-    acts.legend(fontsize=7, ncol=2, loc="upper right")
+    acts.set(xlabel="acoustic cycles (f0)", ylabel="amplitude (bar)", ylim=ACTION_LIMITS, yticks=ACTION_TICKS)
+    acts.legend(handles, labels, fontsize=7, ncol=3, loc="upper right")
 
 
 def _success_map(ax, played: xr.Dataset, name: str, fig) -> None:
@@ -94,14 +99,21 @@ def _edges(centres: np.ndarray) -> np.ndarray:
     return np.concatenate([[2 * centres[0] - mid[0]], mid, [2 * centres[-1] - mid[-1]]])
 
 
-def _summary_text(plays, slices) -> str:
+def _cost_panel(ax, costs: list[tuple[str, float, int]], plays: dict[str, xr.Dataset]) -> None:
+    """Configurations reached on the sample against the milliseconds of one decision, log scale: the searches
+    as a line from the coarsest grid to the reference, the policy as one point, and its steps beside the
+    search's."""
     from ..experiments.two_bubbles.compare import comparison
 
-    rows = []
-    for label, pair in (("sample", plays), ("slice", slices)):
-        c = comparison(pair["search"], pair["policy"])
-        rows.append(f"{label}: {c['configurations']} configurations; search reaches {c['search_reached']}, "
-                    f"policy {c['policy_reached']}\n  the policy reaches {100 * c['policy_share_of_search']:.0f} % "
-                    f"of the search's, in {c['steps_ratio']:.2f} x its steps\n  a decision: search "
-                    f"{c['search_ms_per_decision']:.0f} ms, policy {c['policy_ms_per_decision']:.2f} ms")
-    return "\n".join(rows)
+    *searches, (_, policy_ms, policy_reached) = costs
+    ax.plot([c[1] for c in searches], [c[2] for c in searches], "o--", color="0.3", label="direct search (grid)")
+    for name, ms, reached in searches:
+        ax.annotate(name, (ms, reached), textcoords="offset points", xytext=(6, -10), fontsize=7)
+    ax.plot([policy_ms], [policy_reached], "s", color="tab:green", ms=8, label="policy (forward pass)")
+    ax.axhline(policy_reached, color="tab:green", lw=0.8, ls=":")
+    c = comparison(plays["search"], plays["policy"])
+    ax.set(xscale="log", xlabel="ms a decision (benchmark, one CPU thread; the env step excluded)",
+           ylabel=f"configurations reached of {c['configurations']}", ylim=(0, c["configurations"]),
+           title=f"the sample: the policy reaches {100 * c['policy_share_of_search']:.0f} % of the reference's "
+                 f"count, in {c['steps_ratio']:.2f} x its steps")
+    ax.legend(fontsize=7, loc="lower right")

@@ -171,6 +171,23 @@ def matching_search_row(searches: list[xr.Dataset], policy: xr.Dataset, benchmar
             **{f"benchmark_{k}": v for k, v in costs.items()}}
 
 
+def cost_and_success(searches: list[xr.Dataset], policy: xr.Dataset, benchmark: dict) -> list[tuple[str, float, int]]:
+    """Each controller's decision cost against its success on the sample: the control figure's cost panel.
+
+    Args:
+        searches: the reference search and the coarser ones, played on the sample.
+        policy: the policy's play of the sample.
+        benchmark: the two-bubble benchmark's record (each cost from its side-by-side run, :func:`decision_costs`).
+
+    Returns:
+        (name, ms a decision, configurations reached): the searches by their grid (cheapest first), then
+        ``policy``.
+    """
+    points = [(search_name(s), decision_costs(benchmark, s.attrs["simulations_per_decision"])["search_ms_per_decision"],
+               int(s.success.sum())) for s in sorted(searches, key=lambda s: s.attrs["simulations_per_decision"])]
+    return [*points, ("policy", benchmark["policy_forward"]["two_bubbles_ms"], int(policy.success.sum()))]
+
+
 def plays_markdown(plays: dict[str, xr.Dataset]) -> str:
     """The plays of one set of configurations side by side, one row a controller (the results page's block).
 
