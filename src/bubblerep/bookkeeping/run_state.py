@@ -20,10 +20,10 @@ from ..io import write_text
 
 MANIFEST = "manifest.json"
 _TOPS = ("results", "figures", "logs")
-_METADATA, _INCOMPLETE = Path(".snakemake") / "metadata", Path(".snakemake") / "incomplete"
+METADATA, _INCOMPLETE = Path(".snakemake") / "metadata", Path(".snakemake") / "incomplete"
 
 
-def _decoded(folder: Path) -> dict[str, Path]:
+def snakemake_records(folder: Path) -> dict[str, Path]:
     """Snakemake's per-output records under ``folder`` (its file names: the output path, URL-safe base64, split
     into folders named with a leading @ where long) by the output path they stand for."""
     out = {}
@@ -40,7 +40,7 @@ def _decoded(folder: Path) -> dict[str, Path]:
 def _finished_files(run: str, root: Path) -> list[Path]:
     """The run's files (relative to ``root``) that a stop leaves usable: no incomplete output, and of a training
     job's checkpoint only the unfinished job's (a finished job's log.nc stands beside it)."""
-    incomplete = set(_decoded(root / _INCOMPLETE))
+    incomplete = set(snakemake_records(root / _INCOMPLETE))
     files = []
     for top in _TOPS:
         for path in sorted((root / top / run).rglob("*")):
@@ -70,7 +70,7 @@ def save_state(run: str, root: str | Path = ".", to: str | Path | None = None) -
     for part in ("files", "metadata"):
         shutil.rmtree(to / part, ignore_errors=True)
     files = _finished_files(run, root)
-    records = _decoded(root / _METADATA)
+    records = snakemake_records(root / METADATA)
     manifest = {"run": run, "files": {}, "metadata": {}}  # metadata: output -> its record's path under it
     for rel in files:
         target = to / "files" / rel
@@ -78,9 +78,9 @@ def save_state(run: str, root: str | Path = ".", to: str | Path | None = None) -
         shutil.copyfile(root / rel, target)
         manifest["files"][rel.as_posix()] = (root / rel).stat().st_mtime_ns
         if rel.as_posix() in records:
-            record = records[rel.as_posix()].relative_to(root / _METADATA)
+            record = records[rel.as_posix()].relative_to(root / METADATA)
             (to / "metadata" / record).parent.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(root / _METADATA / record, to / "metadata" / record)
+            shutil.copyfile(root / METADATA / record, to / "metadata" / record)
             manifest["metadata"][rel.as_posix()] = record.as_posix()
     return write_text(to / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
 
@@ -107,7 +107,7 @@ def restore_state(run: str, root: str | Path = ".", source: str | Path | None = 
         shutil.copyfile(source / "files" / rel, target)
         os.utime(target, ns=(mtime_ns, mtime_ns))
     for record in manifest["metadata"].values():
-        target = root / _METADATA / record
+        target = root / METADATA / record
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(source / "metadata" / record, target)
     return len(manifest["files"])

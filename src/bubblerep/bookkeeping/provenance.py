@@ -1,0 +1,148 @@
+"""Whether published results are still what the code at HEAD computes: judged by stage, not by commit.
+
+A run's Snakemake records (``.snakemake/metadata``, one per output: the rule, its shell text or run block,
+its params, which hold the stage's code hash and its config sections, and its inputs) are kept with the
+published files, the checkout's path written as :data:`ROOT_TOKEN` so that they hold in any clone. To judge
+them at another commit, :func:`outputs_to_remake` puts them into an empty working directory beside an empty
+placeholder for every output (dated a day ahead, so that no modification time triggers anything) and asks
+Snakemake, on the run's own config and targets, which outputs it would remake
+(``--summary --rerun-triggers params code input``): those whose code, params or set of inputs changed, and
+everything downstream of them, by Snakemake's own rules. A file the checkout holds that a job read (a
+committed reference, a benchmark record) counts by its SHA-256, which the records keep beside
+(:func:`repository_inputs`). Snakemake's ``--list-changes params`` is not used: in 9.27 it lists the first
+output of every job, changed or not.
+
+Standard library only, as its sibling :mod:`~bubblerep.bookkeeping.run_state`.
+"""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Iterable
+from pathlib import Path
+
+from .run_state import METADATA, snakemake_records
+
+ROOT_TOKEN = "{root}"  # the checkout's absolute path in a kept record
+_AHEAD_S = 86400.0  # the placeholders' modification time, ahead of any checkout's files
+
+
+def kept_records(workdir: str | Path, root: str | Path, prefixes: Iterable[str]) -> dict[str, dict]:
+    """Snakemake's records of the outputs under ``prefixes`` (``results/paper/``, ``figures/paper/``), for
+    keeping with a publish.
+
+    Args:
+        workdir: the run's working directory (its ``.snakemake/metadata``).
+        root: the checkout whose path the records hold (the Snakefile's folder), written as :data:`ROOT_TOKEN`.
+        prefixes: the output paths' beginnings to keep (relative to ``workdir``).
+
+    Returns:
+        output path -> its record, without the times, host-specific fields and checksums Snakemake keeps.
+    """
+    prefixes = tuple(prefixes)
+    kept = {}
+    for output, path in sorted(snakemake_records(Path(workdir) / METADATA).items()):
+        if not output.startswith(prefixes):
+            continue
+        record = json.loads(path.read_text())
+        if record.get("incomplete"):
+            continue
+        for key in ("starttime", "endtime", "job_hash", "external_jobid", "input_checksums"):
+            record.pop(key, None)
+        kept[output] = json.loads(json.dumps(record).replace(str(Path(root).resolve()), ROOT_TOKEN))
+    return kept
+
+
+def repository_inputs(records: dict[str, dict]) -> list[str]:
+    """The checkout's own files the recorded jobs read (``{root}/...`` inputs), relative to the checkout."""
+    prefix = ROOT_TOKEN + "/"
+    return sorted({name.removeprefix(prefix) for record in records.values() for name in record.get("input", [])
+                   if name.startswith(prefix)})
+
+
+def file_digests(root: str | Path, names: Iterable[str]) -> dict[str, str | None]:
+    """SHA-256 of each file under ``root`` (None for one that is not there)."""
+    root = Path(root)
+    return {name: (hashlib.sha256((root / name).read_bytes()).hexdigest() if (root / name).is_file() else None)
+            for name in names}
+
+
+def record_path(output: str) -> Path:
+    """Where Snakemake keeps an output's record under ``.snakemake/metadata``: the path in URL-safe base64,
+    cut into folders named with a leading @ where it is longer than a file name may be."""
+    encoded = base64.urlsafe_b64encode(output.encode()).decode()
+    limit = (os.pathconf("/", "PC_NAME_MAX") if os.name == "posix" else 255) - 1
+    parts = [encoded[i:i + limit] for i in range(0, len(encoded), limit)]
+    return Path(*["@" + part for part in parts[:-1]], parts[-1])
+
+
+def write_placeholders(records: dict[str, dict], workdir: str | Path, root: str | Path) -> None:
+    """An empty file for every recorded output and its record, the records pointing at ``root``.
+
+    Args:
+        records: :func:`kept_records`.
+        workdir: an empty working directory.
+        root: the checkout judged (its path replaces :data:`ROOT_TOKEN`).
+    """
+    workdir, ahead = Path(workdir), time.time() + _AHEAD_S
+    text = str(Path(root).resolve())
+    for output, record in records.items():
+        placeholder = workdir / output
+        placeholder.parent.mkdir(parents=True, exist_ok=True)
+        placeholder.touch()
+        os.utime(placeholder, (ahead, ahead))
+        target = workdir / METADATA / record_path(output)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_text(json.dumps(record).replace(ROOT_TOKEN, text))
+
+
+def pending_outputs(summary: str) -> dict[str, str]:
+    """The outputs a ``snakemake --summary`` table plans to remake (``update pending``), with their rules."""
+    lines = [line.split("\t") for line in summary.splitlines() if "\t" in line]
+    if not lines or lines[0][0] != "output_file":
+        raise ValueError("not a snakemake --summary table:\n" + summary[-2000:])
+    header = lines[0]
+    column = {name: header.index(name) for name in ("output_file", "rule", "plan")}
+    return {row[column["output_file"]]: row[column["rule"]] for row in lines[1:]
+            if len(row) == len(header) and row[column["plan"]] == "update pending"}
+
+
+def outputs_to_remake(records: dict[str, dict], root: str | Path, config: dict, targets: Iterable[str],
+                      extra_args: Iterable[str] = ()) -> dict[str, str]:
+    """The recorded outputs the checkout at ``root`` would remake, on the recorded run's config and targets.
+
+    Args:
+        records: :func:`kept_records` of the run.
+        root: the checkout judged (its ``Snakefile``).
+        config: the run's config (as its publish wrote it).
+        targets: the run's targets (``all``).
+        extra_args: more ``snakemake`` arguments.
+
+    Returns:
+        output -> its rule, for every output Snakemake would remake: its job's code, params or inputs changed,
+        or those of a job upstream.
+
+    Raises:
+        RuntimeError: Snakemake did not build the DAG (its message's end).
+    """
+    root = Path(root).resolve()
+    with tempfile.TemporaryDirectory(prefix="bubblerep-provenance-") as tmp:
+        workdir = Path(tmp) / "run"
+        write_placeholders(records, workdir, root)
+        configfile = Path(tmp) / "config.json"  # YAML is a superset of JSON
+        configfile.write_text(json.dumps(config))
+        done = subprocess.run(
+            [sys.executable, "-m", "snakemake", "--snakefile", str(root / "Snakefile"), "--directory",
+             str(workdir), "--configfile", str(configfile), "--rerun-triggers", "params", "code", "input",
+             "--summary", "--nolock", *extra_args, *targets],
+            capture_output=True, text=True, cwd=root, env={**os.environ, "PYTHONPATH": str(root / "src")})
+    if done.returncode != 0:
+        raise RuntimeError(f"snakemake --summary failed ({done.returncode}):\n{done.stderr[-3000:]}")
+    return {output: rule for output, rule in pending_outputs(done.stdout).items() if output in records}
