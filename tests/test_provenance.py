@@ -9,6 +9,7 @@ import sys
 import pytest
 
 from bubblerep.bookkeeping.provenance import (
+    NOT_IN_DAG,
     ROOT_TOKEN,
     file_digests,
     kept_records,
@@ -88,7 +89,13 @@ def test_a_table_that_is_not_a_summary_is_refused():
         pending_outputs("Building DAG of jobs...\n")
     table = ("output_file\tdate\trule\tlog-file(s)\tstatus\tplan\n"
              "a\t-\tr\t\tok\tno update\nb\t-\ts\t\tx\tupdate pending\n")
-    assert pending_outputs(table) == {"b": "s"}
+    assert pending_outputs(table) == ({"b": "s"}, {"a", "b"})
+
+
+def test_an_output_its_targets_no_longer_make_is_to_be_remade(run):
+    root, records = run
+    (root / "Snakefile").write_text(SNAKEFILE.replace('input: "out/b.txt"', 'input: "out/a.txt"'))
+    assert outputs_to_remake(records, root, {"value": 1}, ["all"]) == {"out/b.txt": NOT_IN_DAG}
 
 
 def test_the_checkout_judged_must_be_a_workflow(run, tmp_path):

@@ -6,11 +6,14 @@ import hashlib
 import json
 import re
 import shutil
+from pathlib import Path
 
 import pytest
-from test_pipeline import ROOT, TINY, snakemake
+from conftest import append_edit
+from test_pipeline import ROOT, TARGETS, TINY, snakemake
 
 from bubblerep.cli import main
+from bubblerep.experiments.publish.currency import stale_files
 from bubblerep.io import git_commit
 
 pytestmark = pytest.mark.slow
@@ -89,6 +92,73 @@ def test_publish_ends_with_a_manifest_of_every_file_it_wrote_and_a_manifest_alon
     record = work / "runs" / "tiny" / "record.json"
     record.parent.mkdir(parents=True, exist_ok=True)
     record.write_text(json.dumps({"commit": "0" * 40}))
+    before = (work / "docs/published.json").read_text()
     assert main(["publish", "--run", "tiny", "--root", str(work), "--manifest-only", "--also", "docs/report.html"]) == 0
     alone = json.loads((work / "docs/published.json").read_text())
+    (work / "docs/published.json").write_text(before)  # the provenance tests read the publish's own
     assert alone == {"commit": "0" * 40, "published_by": git_commit(), "files": files}
+
+
+def _tiny_manifest(work):
+    """The publish's manifest, its targets the ones the tiny run ran (the publish rule records ``all``)."""
+    manifest = json.loads((work / "docs/published.json").read_text())
+    manifest["provenance"]["targets"] = list(TARGETS)
+    return manifest
+
+
+def test_the_manifest_says_what_each_published_file_is_made_from(published):
+    work, _ = published
+    manifest = json.loads((work / "docs/published.json").read_text())
+    sources = manifest["provenance"]["sources"]
+    assert set(sources) == set(manifest["files"])
+    assert sources["docs/figures/fig1_linear_theory.png"] == {"made_by": "copy",
+                                                               "from": ["figures/tiny/fig1_linear_theory.png"]}
+    assert sources["docs/stage_times/fig1.benchmark.tsv"]["from"] == ["figures/tiny/fig1_linear_theory.pdf",
+                                                                     "figures/tiny/fig1_linear_theory.png"]
+    card = sources["models/case_study_policy.json"]
+    assert card["made_by"] == "publish" and "results/tiny/evaluate/map_policy.nc" in card["from"]
+    records = manifest["provenance"]["records"]
+    assert records["results/tiny/linear_theory.nc"]["rule"] == "linear_theory" and str(ROOT) not in str(records)
+
+
+def _checkout_copy(tmp_path):
+    """The checkout without its history, environment and run folders: to edit without touching the tree."""
+    copy, everywhere = tmp_path / "checkout", shutil.ignore_patterns(".git", ".venv", "__pycache__", ".pytest_cache")
+    runs = {"results", "figures", "logs", "runs", ".snakemake"}  # at the top only: benchmarks/results is the code's
+
+    def ignore(folder, names):
+        return everywhere(folder, names) | (runs & set(names) if Path(folder) == ROOT else set())
+
+    shutil.copytree(ROOT, copy, ignore=ignore)
+    return copy
+
+
+def test_a_checkout_elsewhere_finds_every_file_current_and_a_page_or_test_edit_changes_none(published, tmp_path):
+    work, _ = published
+    copy = _checkout_copy(tmp_path)
+    append_edit(copy / "docs" / "index.md")
+    append_edit(copy / "tests" / "test_publish.py")
+    assert stale_files(_tiny_manifest(work), copy) == {}
+
+
+def test_an_edit_of_one_figures_code_makes_that_figure_and_what_is_made_from_it_stale(published, tmp_path):
+    work, _ = published
+    copy = _checkout_copy(tmp_path)
+    append_edit(copy / "src" / "bubblerep" / "plots" / "fig1.py")
+    stale = stale_files(_tiny_manifest(work), copy)
+    assert set(stale) == {"docs/figures/fig1_linear_theory.png", "docs/figures/fig1_linear_theory.pdf",
+                          "docs/stage_times/fig1.benchmark.tsv", "docs/stage_times.md", "docs/report.html"}
+    assert "rule fig1" in stale["docs/figures/fig1_linear_theory.png"]
+
+
+def test_an_edit_of_a_committed_reference_a_job_read_makes_what_is_downstream_stale(published, tmp_path):
+    work, _ = published
+    manifest = _tiny_manifest(work)
+    read = manifest["provenance"]["checkout_inputs"]
+    assert read, "the tiny run reads no committed file"
+    copy = _checkout_copy(tmp_path)
+    name = sorted(read)[0]
+    with open(copy / name, "ab") as f:
+        f.write(b"\n")
+    stale = stale_files(manifest, copy)  # Snakemake sees no change (the placeholders are newer): the digest does
+    assert stale and set(stale.values()) == {"a committed file a job upstream of it read has changed"}, (name, stale)

@@ -3,8 +3,9 @@
 # (the figures, tables and claims; the benchmark files and the stage-time tables, with the packing from the
 # run's log, runs/{run_name}/run.log where run-record keeps it; the cards of the policies it trained), after
 # the report (snakemake --report docs/report.html, on the config this run resolved), and last the manifest
-# docs/published.json (the commit, every published file's SHA-256). No output files: a target that runs each
-# time it is asked for.
+# docs/published.json (the commit, every published file's SHA-256, and the run's provenance: its Snakemake
+# records, config and targets, from which `bubblerep published-check` tells a later checkout's stale files).
+# No output files: a target that runs each time it is asked for.
 
 rule publish:
     message:
@@ -24,4 +25,4 @@ rule publish:
         shell('"{sys.executable}" -m snakemake --snakefile {workflow.main_snakefile:q} --configfile '
               "{params.config_file:q} --report docs/report.html --nolock > {log} 2>&1")
         shell("{BUBBLEREP} publish --run {SETTINGS.run_name} --cores {workflow.cores} --also docs/report.html "
-              ">> {log} 2>&1")
+              "--config {params.config_file:q} --checkout {workflow.basedir:q} >> {log} 2>&1")

@@ -31,6 +31,7 @@ from pathlib import Path
 from .run_state import METADATA, snakemake_records
 
 ROOT_TOKEN = "{root}"  # the checkout's absolute path in a kept record
+NOT_IN_DAG = "(none: not in the targets' DAG)"  # the rule of a recorded output the targets no longer make
 _AHEAD_S = 86400.0  # the placeholders' modification time, ahead of any checkout's files
 
 
@@ -83,39 +84,45 @@ def record_path(output: str) -> Path:
     return Path(*["@" + part for part in parts[:-1]], parts[-1])
 
 
-def write_placeholders(records: dict[str, dict], workdir: str | Path, root: str | Path) -> None:
+def write_placeholders(records: dict[str, dict], workdir: str | Path, root: str | Path,
+                       also: Iterable[str] = ()) -> None:
     """An empty file for every recorded output and its record, the records pointing at ``root``.
 
     Args:
         records: :func:`kept_records`.
         workdir: an empty working directory.
         root: the checkout judged (its path replaces :data:`ROOT_TOKEN`).
+        also: more files a job leaves that Snakemake counts as its outputs but keeps no record of (its
+            benchmark file).
     """
     workdir, ahead = Path(workdir), time.time() + _AHEAD_S
     text = str(Path(root).resolve())
-    for output, record in records.items():
-        placeholder = workdir / output
+    for name in [*records, *also]:
+        placeholder = workdir / name
         placeholder.parent.mkdir(parents=True, exist_ok=True)
         placeholder.touch()
         os.utime(placeholder, (ahead, ahead))
+    for output, record in records.items():
         target = workdir / METADATA / record_path(output)
         target.parent.mkdir(parents=True, exist_ok=True)
         target.write_text(json.dumps(record).replace(ROOT_TOKEN, text))
 
 
-def pending_outputs(summary: str) -> dict[str, str]:
-    """The outputs a ``snakemake --summary`` table plans to remake (``update pending``), with their rules."""
+def pending_outputs(summary: str) -> tuple[dict[str, str], set[str]]:
+    """The outputs a ``snakemake --summary`` table plans to remake (``update pending``), with their rules, and
+    every output it lists."""
     lines = [line.split("\t") for line in summary.splitlines() if "\t" in line]
     if not lines or lines[0][0] != "output_file":
         raise ValueError("not a snakemake --summary table:\n" + summary[-2000:])
     header = lines[0]
     column = {name: header.index(name) for name in ("output_file", "rule", "plan")}
-    return {row[column["output_file"]]: row[column["rule"]] for row in lines[1:]
-            if len(row) == len(header) and row[column["plan"]] == "update pending"}
+    rows = [row for row in lines[1:] if len(row) == len(header)]
+    return ({row[column["output_file"]]: row[column["rule"]] for row in rows
+             if row[column["plan"]] == "update pending"}, {row[column["output_file"]] for row in rows})
 
 
 def outputs_to_remake(records: dict[str, dict], root: str | Path, config: dict, targets: Iterable[str],
-                      extra_args: Iterable[str] = ()) -> dict[str, str]:
+                      also: Iterable[str] = (), extra_args: Iterable[str] = ()) -> dict[str, str]:
     """The recorded outputs the checkout at ``root`` would remake, on the recorded run's config and targets.
 
     Args:
@@ -123,11 +130,13 @@ def outputs_to_remake(records: dict[str, dict], root: str | Path, config: dict, 
         root: the checkout judged (its ``Snakefile``).
         config: the run's config (as its publish wrote it).
         targets: the run's targets (``all``).
+        also: the jobs' files without a record that Snakemake wants to see (:func:`write_placeholders`).
         extra_args: more ``snakemake`` arguments.
 
     Returns:
         output -> its rule, for every output Snakemake would remake: its job's code, params or inputs changed,
-        or those of a job upstream.
+        or those of a job upstream; an output no longer in the targets' DAG (its rule gone, or not run for
+        them) as :data:`NOT_IN_DAG`, since nothing says it would come out the same.
 
     Raises:
         RuntimeError: Snakemake did not build the DAG (its message's end).
@@ -135,7 +144,7 @@ def outputs_to_remake(records: dict[str, dict], root: str | Path, config: dict, 
     root = Path(root).resolve()
     with tempfile.TemporaryDirectory(prefix="bubblerep-provenance-") as tmp:
         workdir = Path(tmp) / "run"
-        write_placeholders(records, workdir, root)
+        write_placeholders(records, workdir, root, also)
         configfile = Path(tmp) / "config.json"  # YAML is a superset of JSON
         configfile.write_text(json.dumps(config))
         done = subprocess.run(
@@ -145,4 +154,6 @@ def outputs_to_remake(records: dict[str, dict], root: str | Path, config: dict, 
             capture_output=True, text=True, cwd=root, env={**os.environ, "PYTHONPATH": str(root / "src")})
     if done.returncode != 0:
         raise RuntimeError(f"snakemake --summary failed ({done.returncode}):\n{done.stderr[-3000:]}")
-    return {output: rule for output, rule in pending_outputs(done.stdout).items() if output in records}
+    pending, listed = pending_outputs(done.stdout)
+    return {output: pending.get(output, NOT_IN_DAG) for output in records
+            if output in pending or output not in listed}

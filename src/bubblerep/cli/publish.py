@@ -22,11 +22,32 @@ def _publish(args: argparse.Namespace) -> int:
         print(f"wrote {write_manifest(root, files, commit)} ({len(files)} files)")
         return 0
     log = run_log(args.run, root)
-    written = publish(args.run, root, log, args.cores, also)
+    config = None
+    if args.config:
+        import yaml
+
+        config = yaml.safe_load(Path(args.config).read_text())
+    written = publish(args.run, root, log, args.cores, also, config, args.checkout or root, tuple(args.targets))
     print(f"published {len(written)} files from results/{args.run}, figures/{args.run} and logs/{args.run} "
           f"into {root}/docs and {root}/models, their manifest {written[-1]}" +
           (f" (packing from {log})" if log else " (no run log: no packing)"))
     return 0
+
+
+def _published_check(args: argparse.Namespace) -> int:
+    import json
+
+    from ..experiments.publish.currency import stale_files
+
+    manifest = json.loads(Path(args.manifest).read_text())
+    if "provenance" not in manifest:
+        raise ParameterError(f"{args.manifest} has no provenance (published before it was recorded): "
+                             "publish the run again with --config")
+    stale = stale_files(manifest, Path(args.checkout))
+    for name, reason in sorted(stale.items()):
+        print(f"stale: {name}: {reason}")
+    print(f"{len(stale)} of {len(manifest['provenance']['sources'])} published files stale at {args.checkout}")
+    return 1 if stale else 0
 
 
 def register(stages) -> None:
@@ -38,8 +59,11 @@ def register(stages) -> None:
                                         "keeps it, else docs/RUN_run.log), writes the cards of the policies it "
                                         "trained into models/, and last docs/published.json: the commit of the "
                                         "run's record (runs/RUN/record.json, else docs/RUN_run.json; this "
-                                        "checkout's without one), this checkout's, and the SHA-256 of every file "
-                                        "published.",
+                                        "checkout's without one), this checkout's, the SHA-256 of every file "
+                                        "published and, with --config, the run's provenance: its Snakemake "
+                                        "records, config and targets, what each file is made from, from which "
+                                        "a later checkout tells which published files it would compute "
+                                        "otherwise (bubblerep published-check).",
                             epilog="example: bubblerep publish --run paper --also docs/report.html   (after "
                                    "snakemake --cores 2 all and its --report)")
     command.add_argument("--run", required=True, metavar="NAME", help="the run's name (run_name: paper, quick, ...)")
@@ -47,8 +71,28 @@ def register(stages) -> None:
     command.add_argument("--cores", type=int, default=2, metavar="N", help="the run's --cores (default 2)")
     command.add_argument("--also", nargs="*", default=[], metavar="FILE",
                      help="files published beside the run's (the report), relative to ROOT: in the manifest too")
+    command.add_argument("--config", metavar="FILE.yaml",
+                         help="the config the run ran on (the publish rule writes it): the manifest then records "
+                              "the run's provenance")
+    command.add_argument("--checkout", metavar="DIR",
+                         help="the checkout that ran it, its Snakefile's folder (default: ROOT)")
+    command.add_argument("--targets", nargs="+", default=["all"], metavar="TARGET",
+                         help="the targets the run ran (default: all)")
     command.add_argument("--manifest-only", action="store_true",
                      help="write only the manifest of what a publish of the run writes, with the commit of the "
                           "run's record (runs/RUN/record.json, else docs/RUN_run.json): for a run published by a "
                           "checkout from before the manifest")
     command.set_defaults(func=_publish)
+    check = stages.add_parser("published-check", help="which published files a checkout would compute otherwise",
+                              description="Replays the manifest's Snakemake records beside placeholders and asks "
+                                          "Snakemake, on the run's config and targets, what the checkout would "
+                                          "remake (its code, params or inputs changed, or a job's upstream); "
+                                          "a published file made from such a file is stale, as is one whose "
+                                          "upstream read a committed file that has changed since, publish's own "
+                                          "work where publish's code changed, and all where constraints.txt "
+                                          "changed. Exit 1 where any is stale.",
+                              epilog="example: bubblerep published-check   (at the repository's root)")
+    check.add_argument("--manifest", default="docs/published.json", metavar="FILE",
+                       help="the publish's manifest (default docs/published.json)")
+    check.add_argument("--checkout", default=".", metavar="DIR", help="the checkout judged (default: here)")
+    check.set_defaults(func=_published_check)

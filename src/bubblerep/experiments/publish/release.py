@@ -123,7 +123,7 @@ def _write_card(policy: Path, log: Path, grid: dict, out: Path, robustness_csv: 
     return write_card(policy, load_netcdf(log), grid, out, robustness_csv, robustness_policy)
 
 
-def card_jobs(run: str, root: Path) -> list[tuple[Path, Callable[[], Path]]]:
+def card_jobs(run: str, root: Path) -> list[tuple[Path, Callable[[], Path], list[Path]]]:
     """The cards a publish of the run writes into ``models/``, each with the call that writes it: the
     case-study policy (scored on the evaluation map) and every seed of its network (on its final grid), and
     the robust policy (on the robustness stage's exact-model grid, with every condition) where it was trained.
@@ -133,28 +133,30 @@ def card_jobs(run: str, root: Path) -> list[tuple[Path, Callable[[], Path]]]:
         root: the working directory.
 
     Returns:
-        (card, writer) pairs; none for a policy the run took from ``models/``.
+        (card, writer, the run's files it is made from) triples, the policy first; none for a policy the run
+        took from ``models/``.
     """
     results, models = root / "results" / run, root / "models"
     jobs = []
 
-    def job(out: Path, policy: Path, log: Path, grid: Callable[[], dict], *robustness) -> None:
-        jobs.append((out, lambda: _write_card(policy, log, grid(), out, *robustness)))
+    def job(out: Path, policy: Path, log: Path, grid_file: Path, grid: Callable[[Path], dict], *robustness) -> None:
+        jobs.append((out, lambda: _write_card(policy, log, grid(grid_file), out, *robustness),
+                     [policy, log, grid_file, *robustness[:1]]))
 
     chosen = json.loads((results / "case_study" / "policy.json").read_text())
     if chosen["source"] == "trained":
         for seed in sorted(p.parent for p in (results / "train" / chosen["run"]).glob("seed*/grid.nc")):
-            job(models / f"case_study_{seed.name}.json", seed / "policy.pt", seed / "log.nc",
-                lambda seed=seed: _grid_of(seed / "grid.nc"))
+            job(models / f"case_study_{seed.name}.json", seed / "policy.pt", seed / "log.nc", seed / "grid.nc",
+                _grid_of)
         trained = job_dir(results / "train", chosen["run"], chosen["seed"])
         job(models / "case_study_policy.json", results / "case_study" / "policy.pt", trained / "log.nc",
-            lambda: _grid_of(results / "evaluate" / "map_policy.nc"))
+            results / "evaluate" / "map_policy.nc", _grid_of)
     robust = results / "robust" / "policy.json"
     if robust.is_file() and json.loads(robust.read_text())["source"] == "trained":
         chosen, stage = json.loads(robust.read_text()), results / "robustness"
         job(models / "robust_policy.json", results / "robust" / "policy.pt",
-            job_dir(stage, chosen["run"], chosen["seed"]) / "log.nc",
-            lambda: _nominal_grid(stage / "robustness.nc", "robust"), stage / "summary.csv", "robust")
+            job_dir(stage, chosen["run"], chosen["seed"]) / "log.nc", stage / "robustness.nc",
+            lambda path: _nominal_grid(path, "robust"), stage / "summary.csv", "robust")
     return jobs
 
 
@@ -173,7 +175,7 @@ def published_files(run: str, root: Path) -> list[Path]:
     files += [root / STAGE_TIMES / path.relative_to(root / "logs" / run)
               for path in (root / "logs" / run).rglob(f"*{SUFFIX}")]
     files.append(root / "docs" / "stage_times.md")
-    for card, _ in card_jobs(run, root):
+    for card, _, _ in card_jobs(run, root):
         files += [card, card.with_suffix(".pt")]
     return sorted(files)
 
@@ -212,14 +214,17 @@ def run_commit(run: str, root: Path) -> str | None:
     return json.loads(record.read_text())["commit"] if record else None
 
 
-def write_manifest(root: Path, files: list[Path], commit: str) -> Path:
+def write_manifest(root: Path, files: list[Path], commit: str, provenance: dict | None = None) -> Path:
     """:data:`MANIFEST`: the commit that computed the published files, the one that published them (this
-    checkout's: they differ where the publish came later) and each file's SHA-256.
+    checkout's: they differ where the publish came later), each file's SHA-256 and, where given, the run's
+    provenance, from which a later checkout judges each file current or stale
+    (:mod:`~bubblerep.experiments.publish.currency`).
 
     Args:
         root: the publishing root; the manifest names files relative to it.
         files: the published files (each must exist).
         commit: the run's code commit (its record's).
+        provenance: :func:`~bubblerep.experiments.publish.currency.provenance`, or None.
 
     Returns:
         the manifest's path.
@@ -227,11 +232,14 @@ def write_manifest(root: Path, files: list[Path], commit: str) -> Path:
     digests = {path.relative_to(root).as_posix(): hashlib.sha256(path.read_bytes()).hexdigest()
                for path in sorted(files)}
     manifest = {"commit": commit, "published_by": git_commit(), "files": digests}
+    if provenance is not None:
+        manifest["provenance"] = provenance
     return write_text(root / MANIFEST, json.dumps(manifest, indent=1) + "\n")
 
 
 def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None, cores: int = 2,
-            also: tuple[Path, ...] = ()) -> list[Path]:
+            also: tuple[Path, ...] = (), config: dict | None = None, checkout: str | Path | None = None,
+            targets: tuple[str, ...] = ("all",)) -> list[Path]:
     """Publish the run: the copies, the benchmark files, the stage-time tables, the cards and the manifest.
 
     Args:
@@ -239,17 +247,70 @@ def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None,
         root: the working directory the run wrote under (the repository's root for the paper run).
         run_log: the run's Snakemake log, for the packing (None: the tables without it).
         cores: the run's ``--cores``.
-        also: files published beside these, named in the manifest too (the report).
+        also: files published beside these, named in the manifest too (the report, made from the figures).
+        config: the config the run ran on: the manifest then records the run's provenance (None: it does not).
+        checkout: the checkout that ran it (default ``root``).
+        targets: the targets it ran.
 
     Returns:
         every file written, the manifest last.
     """
     root = Path(root)
-    written = [_copy(source, target) for source, target in copied_files(run, root)]
-    written += publish_benchmarks(run, root)
+    copies = copied_files(run, root)
+    written = [_copy(source, target) for source, target in copies]
+    benchmark_files = publish_benchmarks(run, root)
+    written += benchmark_files
     written.append(write_text(root / "docs" / "stage_times.md",
                               stage_times_markdown(root, Path(run_log) if run_log else None, cores)))
-    for card, write in card_jobs(run, root):
+    cards = card_jobs(run, root)
+    for card, write, _ in cards:
         written += [write(), card.with_suffix(".pt")]
     files = [*written, *(root / path for path in also)]
-    return written + [write_manifest(root, files, run_commit(run, root) or git_commit())]
+    recorded = None
+    if config is not None:
+        from ...bookkeeping.provenance import kept_records
+        from .currency import provenance
+
+        checkout = Path(checkout) if checkout else root
+        records = kept_records(root, checkout, [f"results/{run}/", f"figures/{run}/"])
+        sources = file_sources(run, root, records, copies, benchmark_files, cards, also)
+        recorded = provenance(records, checkout, config, targets, sources)
+    return written + [write_manifest(root, files, run_commit(run, root) or git_commit(), recorded)]
+
+
+def file_sources(run: str, root: Path, records: dict[str, dict], copies: list[tuple[Path, Path]],
+                 benchmark_files: list[Path], cards: list[tuple[Path, Callable[[], Path], list[Path]]],
+                 also: tuple[Path, ...]) -> dict[str, dict]:
+    """What each published file is made from: a copy of a run file (its benchmark file: of the job's outputs),
+    or publish's own work from run files (the stage-time table from every timed job, a card from its policy,
+    log and grid, the files ``also`` names from the run's figures).
+
+    Args:
+        run: the run's name.
+        root: the working directory.
+        records: the run's kept Snakemake records.
+        copies: :func:`copied_files`.
+        benchmark_files: the published benchmark files.
+        cards: :func:`card_jobs`.
+        also: the files published beside (the report).
+
+    Returns:
+        published file -> {"made_by": copy or publish, "from": the run's files}, paths relative to ``root``.
+    """
+    from .currency import COPY, PUBLISH, benchmark_sources
+
+    def rel(path: Path) -> str:
+        return path.relative_to(root).as_posix()
+
+    timed = benchmark_sources(records)
+    sources = {rel(target): {"made_by": COPY, "from": [rel(source)]} for source, target in copies}
+    for path in benchmark_files:
+        sources[rel(path)] = {"made_by": COPY,
+                              "from": timed.get(f"logs/{run}/{path.relative_to(root / STAGE_TIMES).as_posix()}", [])}
+    sources["docs/stage_times.md"] = {"made_by": PUBLISH, "from": sorted({s for v in timed.values() for s in v})}
+    for card, _, made_from in cards:
+        sources[rel(card)] = {"made_by": PUBLISH, "from": [rel(path) for path in made_from]}
+        sources[rel(card.with_suffix(".pt"))] = {"made_by": COPY, "from": [rel(made_from[0])]}
+    figures = sorted(name for name in records if name.startswith(f"figures/{run}/"))
+    sources.update({Path(path).as_posix(): {"made_by": PUBLISH, "from": figures} for path in also})
+    return sources

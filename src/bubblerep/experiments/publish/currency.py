@@ -1,0 +1,107 @@
+"""Whether each published file is current at a checkout: the manifest's provenance and its judgement.
+
+A publish records (:func:`provenance`) the run's Snakemake records
+(:func:`~bubblerep.bookkeeping.provenance.kept_records`), the config and targets it ran, for every published
+file the run's files it was made from (:func:`sources``), the SHA-256 of each checkout file a job read and
+of ``constraints.txt``, and the hash of publish's own code. :func:`stale_files` judges them at a checkout. A
+published file is stale where a run file it comes from would be remade (Snakemake's judgement: the job's code,
+params or inputs changed, or a job's upstream of it), where a checkout file a job upstream of it read has
+changed, where publish wrote it (a card, a table, the report) and publish's code changed, and everywhere where
+``constraints.txt`` changed. A page, a test, or code no recorded job runs leaves every file current.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from pathlib import Path
+
+from ...bookkeeping.provenance import file_digests, outputs_to_remake, repository_inputs
+from ...bookkeeping.stage_sources import stage_hash
+
+PUBLISH_MODULES = ("experiments.publish.release", "experiments.publish.currency", "agents.policy_card")
+COPY, PUBLISH = "copy", "publish"  # how a published file was made from its sources
+
+
+def publish_code_hash(checkout: str | Path) -> str:
+    """The hash of the code ``bubblerep publish`` runs at ``checkout`` (its command module and
+    :data:`PUBLISH_MODULES` with all they import), as a rule's ``source`` param is."""
+    return stage_hash("publish", *PUBLISH_MODULES, root=Path(checkout) / "src" / "bubblerep")
+
+
+def benchmark_sources(records: dict[str, dict]) -> dict[str, list[str]]:
+    """Each job's benchmark file (``X.benchmark.tsv`` beside its log ``X.log``: the rules name both so) with
+    the job's outputs."""
+    sources: dict[str, list[str]] = {}
+    for output, record in records.items():
+        for log in record.get("log", []):
+            if log.endswith(".log"):
+                sources.setdefault(log.removesuffix(".log") + ".benchmark.tsv", []).append(output)
+    return {name: sorted(outputs) for name, outputs in sources.items()}
+
+
+def provenance(records: dict[str, dict], checkout: str | Path, config: dict, targets: Iterable[str],
+               sources: dict[str, dict]) -> dict:
+    """The manifest's ``provenance`` part.
+
+    Args:
+        records: the run's :func:`~bubblerep.bookkeeping.provenance.kept_records`.
+        checkout: the checkout that ran it (the Snakefile's folder).
+        config: the config it ran on (as the publish rule wrote it).
+        targets: the targets it ran (``all``).
+        sources: published file -> {"made_by": :data:`COPY` or :data:`PUBLISH`, "from": the run's files}.
+
+    Returns:
+        targets, config, records, sources, the checkout files' and ``constraints.txt``'s SHA-256, publish's
+        code hash.
+    """
+    return {"targets": list(targets), "config": config, "records": records, "sources": sources,
+            "checkout_inputs": file_digests(checkout, repository_inputs(records)),
+            "constraints_sha256": file_digests(checkout, ["constraints.txt"])["constraints.txt"],
+            "publish_code": publish_code_hash(checkout)}
+
+
+def downstream(records: dict[str, dict], changed: set[str]) -> set[str]:
+    """The recorded outputs that read any of ``changed`` (run outputs, or checkout files as ``{root}/NAME``),
+    directly or through other recorded outputs."""
+    stale, grown = set(), True
+    while grown:
+        grown = False
+        for output, record in records.items():
+            if output not in stale and any(name in changed or name in stale for name in record.get("input", [])):
+                stale.add(output)
+                grown = True
+    return stale
+
+
+def stale_files(manifest: dict, checkout: str | Path) -> dict[str, str]:
+    """The published files of ``manifest`` that ``checkout`` would not compute as published, each with why.
+
+    Args:
+        manifest: the publish's manifest (``docs/published.json``) with its ``provenance``.
+        checkout: the checkout judged.
+
+    Returns:
+        published file -> the reason, for every stale one (empty: all current).
+    """
+    from ...bookkeeping.provenance import ROOT_TOKEN
+
+    part, checkout = manifest["provenance"], Path(checkout)
+    files = part["sources"]
+    if file_digests(checkout, ["constraints.txt"])["constraints.txt"] != part["constraints_sha256"]:
+        return dict.fromkeys(files, "constraints.txt changed")
+    records = part["records"]
+    remade = outputs_to_remake(records, checkout, part["config"], part["targets"], benchmark_sources(records))
+    changed = {f"{ROOT_TOKEN}/{name}" for name, digest in file_digests(checkout, part["checkout_inputs"]).items()
+               if digest != part["checkout_inputs"][name]}
+    reading = downstream(records, changed)
+    publish_changed = publish_code_hash(checkout) != part["publish_code"]
+    stale = {}
+    for name, entry in files.items():
+        from_remade = sorted(s for s in entry["from"] if s in remade)
+        if from_remade:
+            stale[name] = f"{from_remade[0]} would be remade (rule {remade[from_remade[0]]})"
+        elif any(s in reading for s in entry["from"]):
+            stale[name] = "a committed file a job upstream of it read has changed"
+        elif entry["made_by"] == PUBLISH and publish_changed:
+            stale[name] = "publish's code changed"
+    return stale
