@@ -13,6 +13,7 @@ from bubblerep.experiments.two_bubbles.compare import (
     cheapest_matching,
     comparison,
     cost_and_success,
+    directions_markdown,
     matching_search_row,
     search_name,
 )
@@ -118,6 +119,16 @@ def test_each_controllers_cost_is_the_benchmarks_and_its_success_its_play():
     points = cost_and_success([reference, coarse], _played([1, 1, 0, 0], [1] * 4, 1e-4), BENCHMARK)
     assert points == [("3x3x2", pytest.approx(18 * 2.0), 1), ("11x11x4", pytest.approx(968.0), 3),
                       ("policy", 0.02, 2)]
+
+
+def test_the_directions_table_counts_each_controllers_successes_by_where_the_targets_lie():
+    search = _played([True, True, True, False], [1] * 4, 1.0)
+    policy = _played([False, True, True, False], [1] * 4, 1e-4)
+    shifted = {"x_target": (("config", "bubble"), search.x0.values + np.array([[-.01, -.02], [.01, .02],
+                                                                               [.01, -.01], [-.01, -.01]]))}
+    text = directions_markdown({"search": search.assign(shifted), "policy": policy.assign(shifted)})
+    assert "| both to the left | 2 | 1 | 0 |" in text and "| both to the right | 1 | 1 | 1 |" in text
+    assert "| one each way | 1 | 1 | 1 |" in text
 
 
 def test_a_search_without_its_grid_recorded_is_named_from_its_config():

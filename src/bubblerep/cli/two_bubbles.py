@@ -112,7 +112,7 @@ def _compare(args: argparse.Namespace) -> int:
 
 
 def _table(args: argparse.Namespace) -> int:
-    from ..experiments.two_bubbles.compare import check_same_task, plays_markdown
+    from ..experiments.two_bubbles.compare import check_same_task, directions_markdown, plays_markdown
     from ..io import load_netcdf, write_text
     from .common import named_files
 
@@ -123,7 +123,7 @@ def _table(args: argparse.Namespace) -> int:
         check_same_task(first, played)
         if played.sizes["config"] != first.sizes["config"]:
             raise ParameterError("--play: every play must be of the same configurations")
-    text = plays_markdown(plays)
+    text = directions_markdown(plays) if args.by_direction else plays_markdown(plays)
     print(text, end="")
     if args.out:
         print(f"wrote {write_text(args.out, text)}")
@@ -254,10 +254,14 @@ def register(stages) -> None:
     table = actions.add_parser(
         "table", help="plays of one set side by side as a markdown table (the results page's blocks)",
         description="One row a play (two-bubbles search, play or merge output) of the same configurations: reached, "
-                    "touching, mean steps, decisions, simulations and milliseconds a decision, the coupling's share.",
+                    "touching, mean steps, decisions, simulations and milliseconds a decision, the coupling's share; "
+                    "with --by-direction, one row a way the targets lie from the starts (both to the left, both to "
+                    "the right, one each way) and one column a play: the configurations each reaches.",
         epilog="example: bubblerep two-bubbles table --play search=docs/two_bubbles/sample_search.nc "
                "--play policy=sample_play.nc")
     table.add_argument("--play", required=True, action="append", metavar="NAME=FILE.nc", help="repeatable, in order")
+    table.add_argument("--by-direction", action="store_true",
+                       help="the configurations reached by the way the targets lie from the starts")
     table.add_argument("--out", metavar="FILE.md", help="also write the table here")
     table.set_defaults(func=_table)
     merge = actions.add_parser(

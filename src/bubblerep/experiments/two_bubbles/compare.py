@@ -214,6 +214,32 @@ def plays_markdown(plays: dict[str, xr.Dataset]) -> str:
                           rows)
 
 
+# the configurations by where the targets lie from the starts (x/lambda0 grows to the window's right end)
+DIRECTIONS = (("both to the left", lambda shift: shift.max(axis=1) < 0),
+              ("both to the right", lambda shift: shift.min(axis=1) > 0),
+              ("one each way", lambda shift: (shift.max(axis=1) >= 0) & (shift.min(axis=1) <= 0)))
+
+
+def directions_markdown(plays: dict[str, xr.Dataset]) -> str:
+    """The configurations each controller reaches, by the way the targets lie from the starts: where a
+    controller falls short (the results page's block).
+
+    Args:
+        plays: name -> a play of the same configurations.
+
+    Returns:
+        a markdown table, one row a direction (its count of configurations), one column a controller.
+    """
+    first = next(iter(plays.values()))
+    shift = first.x_target.values - first.x0.values
+    rows = []
+    for label, selects in DIRECTIONS:
+        chosen = selects(shift)
+        reached = [int(played.success.values[chosen].sum()) for played in plays.values()]
+        rows.append([label, int(chosen.sum()), *reached])
+    return markdown.table(["targets from the starts", "configurations", *(f"{name}: reached" for name in plays)], rows)
+
+
 def _milliseconds(ms: float) -> str:
     """A decision's cost as the table shows it: whole milliseconds for a search, three decimals for a policy."""
     return f"{ms:.0f}" if ms >= 1 else f"{ms:.3f}"
