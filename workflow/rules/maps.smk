@@ -48,6 +48,9 @@ rule velocity_ensemble:
     benchmark:
         benchmarks("velocity_maps/ensemble")
     threads: stage_threads(2)
+    # longest first, as the training jobs (training_priority: expected core-minutes): its 30 core-minutes on one
+    # thread started 23 minutes after its input, behind the four maps, and ran alone for the run's last 10
+    priority: 30
     resources:
         gpu=1 if MAP_BACKEND == "cuda" else 0,
         mem_mb=MEM_MB["velocity_map"],
