@@ -289,7 +289,7 @@ two_bubbles_study:               # snakemake two_bubbles (not in all): the sampl
   search_max_steps: 10           # the pilot's successes took at most 6; a search stuck stays stuck
   ladder_candidates: [3, 5, 7]   # coarser searches on the sample (18, 50, 196 simulations a decision against 484):
   ladder_phases: [2, 2, 4]       # the cheapest that matches the policy's success is the one the claims row costs
-  search: played                 # played: the search replayed here (core-hours); committed: docs/two_bubbles/
+  search: committed              # played: the search replayed here (core-hours); committed: docs/two_bubbles/
 
 agents:                          # which agent controls best (docs/results/agents.md): snakemake agents (not in all)
   seeds: [1, 2]                  # the screening: two seeds per variant (the recipe: the five-seed study's runs)
