@@ -126,9 +126,12 @@ def test_the_directions_table_counts_each_controllers_successes_by_where_the_tar
     policy = _played([False, True, True, False], [1] * 4, 1e-4)
     shifted = {"x_target": (("config", "bubble"), search.x0.values + np.array([[-.01, -.02], [.01, .02],
                                                                                [.01, -.01], [-.01, -.01]]))}
-    text = directions_markdown({"search": search.assign(shifted), "policy": policy.assign(shifted)})
-    assert "| both to the left | 2 | 1 | 0 |" in text and "| both to the right | 1 | 1 | 1 |" in text
-    assert "| one each way | 1 | 1 | 1 |" in text
+    path = {"x": (("config", "step", "bubble"), np.stack([search.x0.values, search.x0.values + 0.01], axis=1)),
+            "action": (("config", "action_step", "component"), np.tile([0.5, 0.25, 0.0], (4, 1, 1)))}
+    moved = {**shifted, **path}
+    text = directions_markdown({"search": search.assign(moved), "policy": policy.assign(moved)})
+    assert "| both to the left | 2 | 1 | 0.50, 0.25 | +0.0100 | 0 | 0.50, 0.25 | +0.0100 |" in text
+    assert "| both to the right | 1 | 1 |" in text and "| one each way | 1 | 1 |" in text
 
 
 def test_a_search_without_its_grid_recorded_is_named_from_its_config():

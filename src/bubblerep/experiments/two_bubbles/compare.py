@@ -221,23 +221,31 @@ DIRECTIONS = (("both to the left", lambda shift: shift.max(axis=1) < 0),
 
 
 def directions_markdown(plays: dict[str, xr.Dataset]) -> str:
-    """The configurations each controller reaches, by the way the targets lie from the starts: where a
-    controller falls short (the results page's block).
+    """The configurations each controller reaches, by the way the targets lie from the starts, with how hard it
+    drives and how far it moves the pair on its first step there: where a controller falls short (the results
+    page's block).
 
     Args:
         plays: name -> a play of the same configurations.
 
     Returns:
-        a markdown table, one row a direction (its count of configurations), one column a controller.
+        a markdown table, one row a direction (its count of configurations); per controller the configurations
+        reached, the mean first PA0 and PA1 (bar) and the pair's mean first-step shift (lambda0, both bubbles).
     """
     first = next(iter(plays.values()))
     shift = first.x_target.values - first.x0.values
     rows = []
     for label, selects in DIRECTIONS:
         chosen = selects(shift)
-        reached = [int(played.success.values[chosen].sum()) for played in plays.values()]
-        rows.append([label, int(chosen.sum()), *reached])
-    return markdown.table(["targets from the starts", "configurations", *(f"{name}: reached" for name in plays)], rows)
+        row = [label, int(chosen.sum())]
+        for played in plays.values():
+            action = played.action.values[chosen, 0, :2].mean(axis=0)
+            moved = (played.x.values[chosen, 1, :] - played.x.values[chosen, 0, :]).mean()
+            row += [int(played.success.values[chosen].sum()), f"{action[0]:.2f}, {action[1]:.2f}", f"{moved:+.4f}"]
+        rows.append(row)
+    columns = [f"{name}: {what}" for name in plays for what in ("reached", "first PA0, PA1 (bar)",
+                                                                "first step's shift (λ0)")]
+    return markdown.table(["targets from the starts", "configurations", *columns], rows)
 
 
 def _milliseconds(ms: float) -> str:
