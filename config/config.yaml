@@ -284,8 +284,12 @@ two_bubbles_study:               # snakemake two_bubbles (not in all): the sampl
   seeds: [1, 2, 3]
   runs:                          # the agents study's pick (docs/results/agents.md), the recipe's network and budget
     sac: {agent: {algorithm: sac}}
+    sac_120k:                    # the budget check: seed 2 continued from its 60 000-step end (its checkpoint)
+      agent: {algorithm: sac}
+      training: {total_env_steps: 120000}
+      seeds: [2]
   chosen: sac                    # the run whose best-evaluated seed plays the sample
-  policy: trained                # trained: that seed; committed: models/two_bubble_policy.pt
+  policy: committed              # trained: that seed; committed: models/two_bubble_policy.pt
   search_max_steps: 10           # the pilot's successes took at most 6; a search stuck stays stuck
   ladder_candidates: [3, 5, 7]   # coarser searches on the sample (18, 50, 196 simulations a decision against 484):
   ladder_phases: [2, 2, 4]       # the cheapest that matches the policy's success is the one the claims row costs

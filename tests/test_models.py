@@ -16,7 +16,7 @@ MODELS = ROOT / "models"
 _SWEEP = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["sweep"]
 SEEDS = _SWEEP["runs"][_SWEEP["case_study"]]["seeds"]  # every seed of the case-study network is shipped
 SHIPPED = ["case_study_policy", *(f"case_study_seed{s}" for s in SEEDS), "robust_policy", "universal_policy",
-           "agents_policy"]
+           "agents_policy", "two_bubble_policy"]
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -29,8 +29,8 @@ def test_a_committed_policy_loads_and_matches_its_card(name):
     assert card["network"]["hidden_layers"] == spec["hidden_layers"] == list(card["config"]["agent"]["hidden_layers"])
     assert card["network"]["activation"] == spec["activation"] == card["config"]["agent"]["activation"]
     observation = np.full(policy.obs_dim, 0.4, np.float32)  # positions (and for the universal policy R0 / 60 um)
-    action = policy(observation)
-    assert action.shape == (2,) and np.all((action >= 0) & (action <= 1))
+    action = policy(observation)  # the amplitudes (and for the two-bubble policy the 50 kHz wave's phase)
+    assert action.shape == (len(spec["action_low"]),) and np.all((action >= 0) & (action <= 1))
 
 
 @pytest.mark.parametrize("seed", SEEDS)
@@ -90,3 +90,22 @@ def test_the_agents_policy_is_the_picked_variants_seed_the_selection_chose():
     assert card["config"]["agent"]["algorithm"] == agents["runs"][agents["chosen"]]["agent"]["algorithm"]
     assert card["config"]["training"]["seed"] == selection["seed"]
     assert card["grid_evaluation"]["points"] == agents["eval_grid_points"] == 21
+
+
+def test_the_two_bubble_policy_is_the_pair_studys_seed_the_selection_chose():
+    """models/two_bubble_policy.pt is two_bubbles_study.chosen at its best-evaluated seed
+    (docs/two_bubbles/selection.json), byte for byte that shipped run's policy, trained on the paper config's
+    task: both bubbles' observations in, both amplitudes and the phase out, scored on the 200-configuration sample."""
+    from bubblerep.envs.two_bubble_settings import TwoBubbleTask
+
+    paper = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    study = paper["two_bubbles_study"]
+    selection = json.loads((ROOT / "docs" / "two_bubbles" / "selection.json").read_text())
+    card = json.loads((MODELS / "two_bubble_policy.json").read_text())
+    assert selection["run"] == study["chosen"] and selection["seed"] in study["seeds"]
+    run = ROOT / "docs" / "two_bubbles" / "runs" / study["chosen"] / f"seed{selection['seed']}"
+    assert (MODELS / "two_bubble_policy.pt").read_bytes() == (run / "policy.pt").read_bytes()
+    assert card["config"]["training"]["seed"] == selection["seed"]
+    assert card["config"]["two_bubbles"] == TwoBubbleTask.from_dict(paper["two_bubbles"]).to_dict()
+    assert load_policy(MODELS / "two_bubble_policy.pt").obs_dim == 6 and len(card["network"]["action"]) == 3
+    assert card["grid_evaluation"]["points"] == 200

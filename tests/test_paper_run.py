@@ -54,6 +54,15 @@ NOT_FROM_THE_RUN = {
     "docs/two_bubbles/ladder/*": "4b05ce7",  # the coarser searches on the sample
     "docs/two_bubbles/stage_times/ladder_*": "4b05ce7",
     "docs/two_bubbles/runs/*": "e5013b0",  # the pair's SAC seeds, trained on the settled task
+    "docs/two_bubbles/stage_times/sac_*": "e5013b0",
+    "models/two_bubble_policy.*": "e5013b0",  # seed 2 of them, its card naming the commit that trained it
+    "docs/two_bubbles/*_play.nc": "18ee476",  # the shipped policy's plays, the comparison and its figures
+    "docs/two_bubbles/seeds/*": "18ee476",
+    "docs/two_bubbles/comparison.csv": "18ee476",
+    "docs/two_bubbles/selection.json": "18ee476",
+    "docs/two_bubbles/stage_times/*_play*": "18ee476",
+    "docs/two_bubbles/stage_times/drift*": "18ee476",
+    "docs/figures/two_bubble_*": "18ee476",
     "docs/two_bubbles/slice_search.nc": "4b05ce7",  # the success map's slice, after its rounding was allowed
     "docs/two_bubbles/stage_times/slice_search_part*": "4b05ce7",
     "docs/two_bubbles/search_pilot/sample_search_part?_worst.nc": "9534dbf",  # parts 1-2, the worse bubble's reward

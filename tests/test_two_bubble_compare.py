@@ -158,10 +158,23 @@ def test_the_control_figure_renders_the_case_study_and_both_maps():
     assert [t.get_text() for t in cost_axis.texts] == ["3x3x2", "11x11x4"]
 
 
-@pytest.mark.parametrize("which", ["sample", "slice"])
-def test_the_pages_blocks_are_the_tables_of_the_committed_plays(which, capsys):
-    """docs/results/two-bubbles.md's blocks are `bubblerep two-bubbles table` on the committed search
-    references, and each was played on the paper config's task and configurations."""
+# the page's blocks: block -> (the set, `two-bubbles table` options, its plays by the names the page gives them)
+_LADDER = [(f"search {c}x{c}x{p}", f"ladder/sample_search_{c}x{c}x{p}.nc") for c, p in ((7, 4), (5, 2), (3, 2))]
+PAGE_BLOCKS = {
+    "sample": ("sample", [], [("search 11x11x4", "sample_search.nc")]),
+    "slice": ("slice", [], [("search 11x11x4", "slice_search.nc")]),
+    "policy": ("sample", [], [("search 11x11x4", "sample_search.nc"), *_LADDER, ("policy (seed 2)", "sample_play.nc"),
+                              ("seed 1", "seeds/sample_play_seed1.nc"), ("seed 3", "seeds/sample_play_seed3.nc")]),
+    "directions": ("sample", ["--by-direction"], [("search", "sample_search.nc"), ("policy", "sample_play.nc")]),
+    "slice-policy": ("slice", [], [("search 11x11x4", "slice_search.nc"), ("policy", "slice_play.nc")]),
+}
+
+
+@pytest.mark.parametrize("block", list(PAGE_BLOCKS))
+def test_the_pages_blocks_are_the_tables_of_the_committed_plays(block, capsys):
+    """docs/results/two-bubbles.md's blocks are `bubblerep two-bubbles table` on the committed plays (the
+    search's references, the ladder's, the shipped policy's and its seeds'), and each was played on the paper
+    config's task and configurations."""
     from pathlib import Path
 
     from bubblerep.cli import main
@@ -173,15 +186,18 @@ def test_the_pages_blocks_are_the_tables_of_the_committed_plays(which, capsys):
 
     root = Path(__file__).resolve().parents[1]
     page = (root / "docs" / "results" / "two-bubbles.md").read_text()
-    block = page.split(f"<!-- two-bubbles-{which}: begin -->\n", 1)[1].split(f"<!-- two-bubbles-{which}: end -->")[0]
-    search = root / "docs" / "two_bubbles" / f"{which}_search.nc"
-    assert main(["two-bubbles", "table", "--play", f"search 11x11x4={search}"]) == 0
-    assert capsys.readouterr().out == block
+    which, options, named = PAGE_BLOCKS[block]
+    text = page.split(f"<!-- two-bubbles-{block}: begin -->\n", 1)[1].split(f"<!-- two-bubbles-{block}: end -->")[0]
+    plays = {name: root / "docs" / "two_bubbles" / file for name, file in named}
+    arguments = [a for name, path in plays.items() for a in ("--play", f"{name}={path}")]
+    assert main(["two-bubbles", "table", *options, *arguments]) == 0
+    assert capsys.readouterr().out == text
     paper = read_config(root / "config" / "config.yaml")
-    recorded = json.loads(load_netcdf(search).attrs["config"])
-    for section in (EnvSettings, TwoBubbleTask, Solver):  # the task as the paper config resolves it
-        resolved = section.from_dict(paper[section.SECTION]).to_dict()
-        assert recorded[section.SECTION] == {key: resolved[key] for key in recorded[section.SECTION]}, section.SECTION
     study = TwoBubbleStudy.from_config(paper["two_bubbles_study"], paper)
     drawn = configurations(two_bubble_config_objects(paper), study, which)
-    np.testing.assert_array_equal(load_netcdf(search).x_target.values, drawn.x_target.values)
+    for name, path in plays.items():
+        recorded = json.loads(load_netcdf(path).attrs["config"])
+        for section in (EnvSettings, TwoBubbleTask, Solver):  # the task as the paper config resolves it
+            resolved = section.from_dict(paper[section.SECTION]).to_dict()
+            assert recorded[section.SECTION] == {key: resolved[key] for key in recorded[section.SECTION]}, name
+        np.testing.assert_array_equal(load_netcdf(path).x_target.values, drawn.x_target.values)
