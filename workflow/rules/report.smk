@@ -4,6 +4,11 @@ from bubblerep.experiments.report.claims import CLAIMS
 
 BENCHMARKS = os.path.join(workflow.basedir, "benchmarks", "results")
 REPOSITORY = workflow.basedir  # its docs/ holds the committed studies the claims read (the sweep on many seeds)
+# the committed files the claims read (the studies published from their own runs, the benchmark records): inputs,
+# so that a new one makes the table stale (bubblerep published-check); one not committed yet is a row not computed
+COMMITTED_SOURCES = [os.path.join(REPOSITORY, source)
+                     for source in sorted({c.source for c in CLAIMS if c.source.startswith(("benchmarks/", "docs/"))})
+                     if os.path.exists(os.path.join(REPOSITORY, source))]
 
 
 rule claims:
@@ -11,6 +16,7 @@ rule claims:
         "The claims table: every claim of the paper against this run's results"
     input:
         sorted({f"{RESULTS}/{c.source}" for c in CLAIMS if not c.source.startswith(("benchmarks/", "docs/"))}),
+        committed=COMMITTED_SOURCES,
     output:
         csv=report(f"{RESULTS}/claims.csv", caption=os.path.join(REPORT, "claims.rst"), category="Claims"),
         md=f"{RESULTS}/claims.md",
