@@ -164,7 +164,8 @@ PAGE_BLOCKS = {
     "sample": ("sample", [], [("search 11x11x4", "sample_search.nc")]),
     "slice": ("slice", [], [("search 11x11x4", "slice_search.nc")]),
     "policy": ("sample", [], [("search 11x11x4", "sample_search.nc"), *_LADDER, ("policy (seed 2)", "sample_play.nc"),
-                              ("seed 1", "seeds/sample_play_seed1.nc"), ("seed 3", "seeds/sample_play_seed3.nc")]),
+                              ("seed 1", "seeds/sample_play_seed1.nc"), ("seed 3", "seeds/sample_play_seed3.nc"),
+                              ("seed 2 at 120 000 steps", "seeds/sample_play_sac_120k_seed2.nc")]),
     "directions": ("sample", ["--by-direction"], [("search", "sample_search.nc"), ("policy", "sample_play.nc")]),
     "slice-policy": ("slice", [], [("search 11x11x4", "slice_search.nc"), ("policy", "slice_play.nc")]),
 }
