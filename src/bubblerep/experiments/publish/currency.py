@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from pathlib import Path
 
-from ...bookkeeping.provenance import file_digests, outputs_to_remake, repository_inputs
+from ...bookkeeping.provenance import ROOT_TOKEN, file_digests, outputs_to_remake, repository_inputs
 from ...bookkeeping.stage_sources import stage_hash
 
 PUBLISH_MODULES = ("experiments.publish.release", "experiments.publish.currency", "agents.policy_card")
@@ -83,8 +83,6 @@ def stale_files(manifest: dict, checkout: str | Path) -> dict[str, str]:
     Returns:
         published file -> the reason, for every stale one (empty: all current).
     """
-    from ...bookkeeping.provenance import ROOT_TOKEN
-
     part, checkout = manifest["provenance"], Path(checkout)
     files = part["sources"]
     if file_digests(checkout, ["constraints.txt"])["constraints.txt"] != part["constraints_sha256"]:
