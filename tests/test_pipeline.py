@@ -39,7 +39,7 @@ TINY = {  # the paper config's solver and optimizer (run in its own folder, the 
                    "push_pa_steps": 2, "push_max_steps": 2, "search_candidates": 2, "search_map_points": 2,
                    "case_max_steps": 3, "case_ensemble_members": 3},
     "velocity_map": {"pa0_points": 3, "pa1_points": 2, "backend": "cpu", "ensemble_members": 2, "ensemble_points": 2},
-    "chaos": {"pa_points": 2},
+    "chaos": {"pa_points": 2, "grid_points": 2, "grid_max_steps": 2},  # the 21 x 21 grid alone took 3 minutes
     "sweep_statistics": {"seeds": [1, 2], "bootstrap_resamples": 200, "curve_points": 11},
     "robustness": {"eval_grid_points": 2, "eval_max_steps": 2, "radius_levels": [0.05], "amplitude_error_levels": [0.1],
                    "position_noise_levels": [0.002], "noise_seeds": [1], "search_radii_um": [57.0],
@@ -401,6 +401,7 @@ def test_tiny_evaluation_maps_every_controller_and_renders_figs_5_6(workdir):
     assert ensemble.point.values.tolist() == [2, 3, 4] and ensemble.sizes["member"] == 2
     chaos = load_netcdf(workdir / "results" / "tiny" / "chaos" / "chaos.nc")
     assert dict(chaos.growth.sizes) == {"x0": 3, "pa0": 2, "pa1": 2}
+    assert dict(chaos.grid_growth.sizes) == {"pair": 4, "grid_step": 2}  # the policy on the 2 x 2 grid
     assert (workdir / "figures" / "tiny" / "chaos.png").stat().st_size > 1000
     lin = load_netcdf(root / "linear_vs_simulated.nc")
     assert lin.rule.values.tolist() == ["faster_component", "single_component"]
