@@ -66,14 +66,16 @@ def test_at_the_same_code_nothing_is_remade_and_a_new_rule_changes_nothing(run):
 
 def test_a_changed_param_remakes_its_job_and_those_downstream(run):
     root, records = run
-    assert outputs_to_remake(records, root, {"value": 2}, ["all"]) == {"out/a.txt": "a", "out/b.txt": "b"}
+    assert outputs_to_remake(records, root, {"value": 2}, ["all"]) == {"out/a.txt": "rule a: params changed",
+                                                                    "out/b.txt": "rule b: upstream remade"}
 
 
 def test_a_changed_shell_text_remakes_that_job_alone(run):
     root, records = run
     (root / "Snakefile").write_text(SNAKEFILE.replace("cat {input.a} {input.reference}",
                                                       "cat {input.reference} {input.a}"))
-    assert outputs_to_remake(records, root, {"value": 1}, ["all"]) == {"out/b.txt": "b"}
+    remade = outputs_to_remake(records, root, {"value": 1}, ["all"])
+    assert remade == {"out/b.txt": "rule b: rule implementation changed"}
 
 
 def test_a_record_lies_where_snakemake_keeps_it(tmp_path):
@@ -89,7 +91,7 @@ def test_a_table_that_is_not_a_summary_is_refused():
         pending_outputs("Building DAG of jobs...\n")
     table = ("output_file\tdate\trule\tlog-file(s)\tstatus\tplan\n"
              "a\t-\tr\t\tok\tno update\nb\t-\ts\t\tx\tupdate pending\n")
-    assert pending_outputs(table) == ({"b": "s"}, {"a", "b"})
+    assert pending_outputs(table) == ({"b": "rule s: x"}, {"a", "b"})
 
 
 def test_an_output_its_targets_no_longer_make_is_to_be_remade(run):

@@ -109,16 +109,18 @@ def write_placeholders(records: dict[str, dict], workdir: str | Path, root: str 
 
 
 def pending_outputs(summary: str) -> tuple[dict[str, str], set[str]]:
-    """The outputs a ``snakemake --summary`` table plans to remake (``update pending``), with their rules, and
-    every output it lists."""
+    """The outputs a ``snakemake --summary`` table plans to remake (``update pending``), each with its rule and
+    Snakemake's reason (``rule NAME: params changed``), and every output it lists."""
     lines = [line.split("\t") for line in summary.splitlines() if "\t" in line]
     if not lines or lines[0][0] != "output_file":
         raise ValueError("not a snakemake --summary table:\n" + summary[-2000:])
     header = lines[0]
-    column = {name: header.index(name) for name in ("output_file", "rule", "plan")}
-    rows = [row for row in lines[1:] if len(row) == len(header)]
-    return ({row[column["output_file"]]: row[column["rule"]] for row in rows
-             if row[column["plan"]] == "update pending"}, {row[column["output_file"]] for row in rows})
+    column = {name: header.index(name) for name in ("output_file", "rule", "status", "plan")}
+    rows = [dict(zip(column, (row[i] for i in column.values()))) for row in lines[1:] if len(row) == len(header)]
+    because = {"ok": "upstream remade"}  # Snakemake's status of a job remade for one upstream of it
+    pending = {row["output_file"]: f"rule {row['rule']}: {because.get(row['status'], row['status'])}"
+               for row in rows if row["plan"] == "update pending"}
+    return pending, {row["output_file"] for row in rows}
 
 
 def outputs_to_remake(records: dict[str, dict], root: str | Path, config: dict, targets: Iterable[str],
@@ -134,7 +136,8 @@ def outputs_to_remake(records: dict[str, dict], root: str | Path, config: dict, 
         extra_args: more ``snakemake`` arguments.
 
     Returns:
-        output -> its rule, for every output Snakemake would remake: its job's code, params or inputs changed,
+        output -> its rule and Snakemake's reason (:func:`pending_outputs`), for every output Snakemake would
+        remake: its job's code, params or inputs changed,
         or those of a job upstream; an output no longer in the targets' DAG (its rule gone, or not run for
         them) as :data:`NOT_IN_DAG`, since nothing says it would come out the same.
 

@@ -46,8 +46,35 @@ def _published_check(args: argparse.Namespace) -> int:
     stale = stale_files(manifest, Path(args.checkout))
     for name, reason in sorted(stale.items()):
         print(f"stale: {name}: {reason}")
-    print(f"{len(stale)} of {len(manifest['provenance']['sources'])} published files stale at {args.checkout}")
+    judged = len(manifest["provenance"]["sources"]) + sum(len(s["sources"]) for s in manifest.get("studies", []))
+    print(f"{len(stale)} of {judged} published files stale at {args.checkout} (the run's and the studies')")
     return 1 if stale else 0
+
+
+def _publish_study(args: argparse.Namespace) -> int:
+    import json
+
+    import yaml
+
+    from ..experiments.publish.release import MANIFEST
+    from ..experiments.publish.studies import merged_config, study_entry, with_entry
+
+    root, checkout = Path(args.root), Path(args.checkout)
+    if not (checkout / ".snakemake" / "metadata").is_dir():
+        raise ParameterError(f"--checkout {checkout}: no .snakemake/metadata (not a folder a study's jobs ran in)")
+    manifest_path = Path(args.manifest) if args.manifest else root / MANIFEST
+    manifest = json.loads(manifest_path.read_text())
+    configs = [checkout / "config" / "config.yaml", *(Path(f) for f in args.configfile)]
+    config = merged_config(*(yaml.safe_load(f.read_text()) or {} for f in configs))
+    published = sorted({p for pattern in args.files for p in root.glob(pattern) if p.is_file()})
+    if not published:
+        raise ParameterError(f"--files {' '.join(args.files)}: no file under {root}")
+    entry = study_entry(args.study, checkout, config, published, root)
+    manifest["studies"] = with_entry(manifest.get("studies", []), entry)
+    manifest_path.write_text(json.dumps(manifest, indent=1) + "\n")
+    print(f"{args.study} from {checkout.name} ({entry['commit'][:7]}): {len(entry['sources'])} of {len(published)} "
+          f"files are copies of its outputs ({len(entry['records'])} records kept) -> {manifest_path}")
+    return 0
 
 
 def register(stages) -> None:
@@ -83,6 +110,26 @@ def register(stages) -> None:
                           "run's record (runs/RUN/record.json, else docs/RUN_run.json): for a run published by a "
                           "checkout from before the manifest")
     command.set_defaults(func=_publish)
+    study = stages.add_parser("publish-study", help="a study's provenance from the checkout its jobs ran in",
+                              description="Finds, among the outputs Snakemake recorded in a study's checkout, "
+                                          "the ones the committed files are byte-for-byte copies of, and writes "
+                                          "their records, those of everything upstream, the study's config and "
+                                          "the SHA-256 of the committed files its jobs read into the manifest's "
+                                          "studies (one entry per checkout, replaced where it is there): "
+                                          "bubblerep published-check judges them beside the run. A later "
+                                          "publish keeps them.",
+                              epilog="example: bubblerep publish-study --study two_bubbles --checkout "
+                                     "../pair-final-a --files 'docs/two_bubbles/**/*' 'models/two_bubble_policy.*'")
+    study.add_argument("--study", required=True, metavar="NAME", help="the study's name (agents, two_bubbles)")
+    study.add_argument("--checkout", required=True, metavar="DIR",
+                       help="the checkout the study's jobs ran in (its .snakemake/metadata)")
+    study.add_argument("--configfile", nargs="*", default=[], metavar="FILE",
+                       help="the config files its jobs ran on after its config/config.yaml, as given to snakemake")
+    study.add_argument("--files", nargs="+", required=True, metavar="GLOB",
+                       help="the committed files to look for, relative to ROOT")
+    study.add_argument("--root", default=".", metavar="DIR", help="the repository published into (default: here)")
+    study.add_argument("--manifest", metavar="FILE", help="the manifest (default ROOT/docs/published.json)")
+    study.set_defaults(func=_publish_study)
     check = stages.add_parser("published-check", help="which published files a checkout would compute otherwise",
                               description="Replays the manifest's Snakemake records beside placeholders and asks "
                                           "Snakemake, on the run's config and targets, what the checkout would "
@@ -90,7 +137,8 @@ def register(stages) -> None:
                                           "a published file made from such a file is stale, as is one whose "
                                           "upstream read a committed file that has changed since, publish's own "
                                           "work where publish's code changed, and all where constraints.txt "
-                                          "changed. Exit 1 where any is stale.",
+                                          "changed; the studies published from their own runs alike, each on "
+                                          "its own config (bubblerep publish-study). Exit 1 where any is stale.",
                               epilog="example: bubblerep published-check   (at the repository's root)")
     check.add_argument("--manifest", default="docs/published.json", metavar="FILE",
                        help="the publish's manifest (default docs/published.json)")

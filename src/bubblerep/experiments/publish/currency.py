@@ -7,7 +7,8 @@ of ``constraints.txt``, and the hash of publish's own code. :func:`stale_files` 
 published file is stale where a run file it comes from would be remade (Snakemake's judgement: the job's code,
 params or inputs changed, or a job's upstream of it), where a checkout file a job upstream of it read has
 changed, where publish wrote it (a card, a table, the report) and publish's code changed, and everywhere where
-``constraints.txt`` changed. A page, a test, or code no recorded job runs leaves every file current.
+``constraints.txt`` changed. A page, a test, or code no recorded job runs leaves every file current. The
+studies published from their own runs are judged alike (:mod:`~bubblerep.experiments.publish.studies`).
 """
 
 from __future__ import annotations
@@ -18,7 +19,8 @@ from pathlib import Path
 from ...bookkeeping.provenance import ROOT_TOKEN, file_digests, outputs_to_remake, repository_inputs
 from ...bookkeeping.stage_sources import stage_hash
 
-PUBLISH_MODULES = ("experiments.publish.release", "experiments.publish.currency", "agents.policy_card")
+PUBLISH_MODULES = ("experiments.publish.release", "experiments.publish.currency", "experiments.publish.studies",
+                   "agents.policy_card")
 COPY, PUBLISH = "copy", "publish"  # how a published file was made from its sources
 
 
@@ -74,7 +76,8 @@ def downstream(records: dict[str, dict], changed: set[str]) -> set[str]:
 
 
 def stale_files(manifest: dict, checkout: str | Path) -> dict[str, str]:
-    """The published files of ``manifest`` that ``checkout`` would not compute as published, each with why.
+    """The published files of ``manifest`` that ``checkout`` would not compute as published, each with why:
+    the run's (its ``provenance``) and each study's (its ``studies``, judged on the study's own config).
 
     Args:
         manifest: the publish's manifest (``docs/published.json``) with its ``provenance``.
@@ -84,20 +87,44 @@ def stale_files(manifest: dict, checkout: str | Path) -> dict[str, str]:
         published file -> the reason, for every stale one (empty: all current).
     """
     part, checkout = manifest["provenance"], Path(checkout)
+    stale = _stale(part, checkout, part["targets"], publish_code_hash(checkout) != part["publish_code"])
+    for study in manifest.get("studies", []):
+        stale.update(stale_study_files(study, checkout))
+    return stale
+
+
+def stale_study_files(study: dict, checkout: str | Path) -> dict[str, str]:
+    """The files of one study's entry (:func:`~bubblerep.experiments.publish.studies.study_entry`) that
+    ``checkout`` would not compute as published, on the study's own config, its targets the files it
+    published from.
+
+    Args:
+        study: an entry of the manifest's ``studies``.
+        checkout: the checkout judged.
+
+    Returns:
+        published file -> the study, its checkout and commit, and the reason.
+    """
+    targets = sorted({s for entry in study["sources"].values() for s in entry["from"]})
+    label = f"study {study['study']} ({study['checkout']}, {study['commit'][:7]})"
+    return {name: f"{label}: {why}" for name, why in _stale(study, Path(checkout), targets, False).items()}
+
+
+def _stale(part: dict, checkout: Path, targets: list[str], publish_changed: bool) -> dict[str, str]:
+    """Which of ``part``'s published files are stale at ``checkout`` (:func:`stale_files`), with why."""
     files = part["sources"]
     if file_digests(checkout, ["constraints.txt"])["constraints.txt"] != part["constraints_sha256"]:
         return dict.fromkeys(files, "constraints.txt changed")
     records = part["records"]
-    remade = outputs_to_remake(records, checkout, part["config"], part["targets"], benchmark_sources(records))
+    remade = outputs_to_remake(records, checkout, part["config"], targets, benchmark_sources(records))
     changed = {f"{ROOT_TOKEN}/{name}" for name, digest in file_digests(checkout, part["checkout_inputs"]).items()
                if digest != part["checkout_inputs"][name]}
     reading = downstream(records, changed)
-    publish_changed = publish_code_hash(checkout) != part["publish_code"]
     stale = {}
     for name, entry in files.items():
         from_remade = sorted(s for s in entry["from"] if s in remade)
         if from_remade:
-            stale[name] = f"{from_remade[0]} would be remade (rule {remade[from_remade[0]]})"
+            stale[name] = f"{from_remade[0]} would be remade ({remade[from_remade[0]]})"
         elif any(s in reading for s in entry["from"]):
             stale[name] = "a committed file a job upstream of it read has changed"
         elif entry["made_by"] == PUBLISH and publish_changed:

@@ -218,7 +218,8 @@ def write_manifest(root: Path, files: list[Path], commit: str, provenance: dict 
     """:data:`MANIFEST`: the commit that computed the published files, the one that published them (this
     checkout's: they differ where the publish came later), each file's SHA-256 and, where given, the run's
     provenance, from which a later checkout judges each file current or stale
-    (:mod:`~bubblerep.experiments.publish.currency`).
+    (:mod:`~bubblerep.experiments.publish.currency`); the studies an earlier manifest there lists
+    (:mod:`~bubblerep.experiments.publish.studies`) are kept.
 
     Args:
         root: the publishing root; the manifest names files relative to it.
@@ -234,6 +235,10 @@ def write_manifest(root: Path, files: list[Path], commit: str, provenance: dict 
     manifest = {"commit": commit, "published_by": git_commit(), "files": digests}
     if provenance is not None:
         manifest["provenance"] = provenance
+    previous = root / MANIFEST  # the studies published from their own runs stay (bubblerep publish-study)
+    studies = json.loads(previous.read_text()).get("studies") if previous.is_file() else None
+    if studies:
+        manifest["studies"] = studies
     return write_text(root / MANIFEST, json.dumps(manifest, indent=1) + "\n")
 
 

@@ -1,0 +1,91 @@
+"""A study published from its own run (experiments/publish/studies.py): on a two-rule workflow run for real in
+its own git checkout, the entry finds the run file each published file copies, keeps the records upstream of
+it, and is judged current at the same code and stale, with the rule and Snakemake's reason, after an edit
+of the rule that made it; a newer checkout's entry takes over the files it also holds."""
+
+import json
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from bubblerep.experiments.publish.currency import stale_study_files
+from bubblerep.experiments.publish.studies import merged_config, study_entry, upstream_records, with_entry
+
+SNAKEFILE = '''
+rule a:
+    output: "results/a.txt"
+    params: value=config["value"]
+    shell: "echo {params.value} > {output}"
+
+rule b:
+    input: a=rules.a.output, reference=workflow.basedir + "/reference.txt"
+    output: "results/b.txt"
+    shell: "cat {input.a} {input.reference} > {output}"
+'''
+
+
+def _git(folder, *args):
+    subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=folder, check=True,
+                   capture_output=True)
+
+
+@pytest.fixture
+def study(tmp_path):
+    """A study's checkout (committed, its config on value 1) run in place, and a repository holding a copy of
+    its results/b.txt and a file no job made."""
+    checkout = tmp_path / "study-checkout"
+    (checkout / "config").mkdir(parents=True)
+    (checkout / "Snakefile").write_text(SNAKEFILE)
+    (checkout / "reference.txt").write_text("reference\n")
+    (checkout / "config" / "config.yaml").write_text("value: 1\n")
+    _git(checkout, "init", "-q")
+    _git(checkout, "add", ".")
+    _git(checkout, "commit", "-qm", "the study's code")
+    subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "results/b.txt", "--configfile",
+                    "config/config.yaml"], cwd=checkout, check=True, capture_output=True)
+    repo = tmp_path / "repo"
+    (repo / "docs" / "study").mkdir(parents=True)
+    shutil.copyfile(checkout / "results" / "b.txt", repo / "docs" / "study" / "b.txt")
+    (repo / "docs" / "study" / "notes.txt").write_text("written by hand\n")
+    published = sorted((repo / "docs" / "study").iterdir())
+    return checkout, repo, study_entry("s", checkout, {"value": 1}, published, repo)
+
+
+def test_the_entry_names_the_copied_run_file_its_records_and_the_committed_inputs(study):
+    checkout, _, entry = study
+    assert entry["sources"] == {"docs/study/b.txt": {"made_by": "copy", "from": ["results/b.txt"]}}
+    assert sorted(entry["records"]) == ["results/a.txt", "results/b.txt"]  # b and what it was made from
+    assert list(entry["checkout_inputs"]) == ["reference.txt"] and str(checkout) not in json.dumps(entry)
+    head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=checkout, capture_output=True, text=True).stdout.strip()
+    assert entry["commit"] == head and entry["checkout"] == "study-checkout"
+
+
+def test_the_study_is_current_at_its_own_code_and_stale_after_an_edit_of_its_rule(study, tmp_path):
+    checkout, _, entry = study
+    head = tmp_path / "head"
+    shutil.copytree(checkout, head, ignore=shutil.ignore_patterns(".snakemake", "results", ".git"))
+    assert stale_study_files(entry, head) == {}
+    (head / "Snakefile").write_text(SNAKEFILE.replace("cat {input.a} {input.reference}",
+                                                      "cat {input.reference} {input.a}"))
+    stale = stale_study_files(entry, head)
+    assert list(stale) == ["docs/study/b.txt"]
+    assert stale["docs/study/b.txt"].startswith(f"study s (study-checkout, {entry['commit'][:7]}): ")
+    assert stale["docs/study/b.txt"].endswith("results/b.txt would be remade (rule b: rule implementation changed)")
+
+
+def test_a_newer_entry_of_the_same_files_takes_them_over():
+    old = {"study": "s", "checkout": "one", "sources": {"x": {}, "y": {}}, "files": {"x": "1", "y": "2"}}
+    new = {"study": "s", "checkout": "two", "sources": {"y": {}}, "files": {"y": "3"}}
+    merged = with_entry([old], new)
+    assert [(e["checkout"], sorted(e["sources"])) for e in merged] == [("one", ["x"]), ("two", ["y"])]
+    assert with_entry(merged, {**new, "sources": {"x": {}, "y": {}}, "files": {"x": "4", "y": "3"}})[0][
+        "checkout"] == "two"  # the older entry, left with no file, is gone
+
+
+def test_configs_merge_as_snakemakes_configfiles_and_records_upstream_are_followed():
+    assert merged_config({"a": {"b": 1, "c": 2}, "d": 1}, {"a": {"c": 3}, "e": 4}) == {
+        "a": {"b": 1, "c": 3}, "d": 1, "e": 4}
+    records = {"z": {"input": ["y"]}, "y": {"input": ["{root}/ref", "x"]}, "x": {}, "w": {}}
+    assert list(upstream_records(records, ["z"])) == ["x", "y", "z"]
