@@ -11,6 +11,7 @@ import pytest
 from bubblerep.bookkeeping.provenance import (
     NOT_IN_DAG,
     ROOT_TOKEN,
+    UPSTREAM,
     file_digests,
     kept_records,
     outputs_to_remake,
@@ -67,7 +68,7 @@ def test_at_the_same_code_nothing_is_remade_and_a_new_rule_changes_nothing(run):
 def test_a_changed_param_remakes_its_job_and_those_downstream(run):
     root, records = run
     assert outputs_to_remake(records, root, {"value": 2}, ["all"]) == {"out/a.txt": "rule a: params changed",
-                                                                    "out/b.txt": "rule b: upstream remade"}
+                                                                    "out/b.txt": f"rule b: {UPSTREAM}"}
 
 
 def test_a_changed_shell_text_remakes_that_job_alone(run):

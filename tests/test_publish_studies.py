@@ -10,7 +10,7 @@ import sys
 
 import pytest
 
-from bubblerep.experiments.publish.currency import stale_study_files
+from bubblerep.experiments.publish.currency import currency_table, stale_study_files
 from bubblerep.experiments.publish.studies import merged_config, study_entry, upstream_records, with_entry
 
 SNAKEFILE = '''
@@ -87,5 +87,15 @@ def test_a_newer_entry_of_the_same_files_takes_them_over():
 def test_configs_merge_as_snakemakes_configfiles_and_records_upstream_are_followed():
     assert merged_config({"a": {"b": 1, "c": 2}, "d": 1}, {"a": {"c": 3}, "e": 4}) == {
         "a": {"b": 1, "c": 3}, "d": 1, "e": 4}
-    records = {"z": {"input": ["y"]}, "y": {"input": ["{root}/ref", "x"]}, "x": {}, "w": {}}
-    assert list(upstream_records(records, ["z"])) == ["x", "y", "z"]
+    records = {"z": {"rule": "c", "input": ["y"]}, "y": {"rule": "b", "input": ["{root}/ref", "x"]},
+               "y2": {"rule": "b", "input": ["{root}/ref", "x"]}, "x": {"rule": "a"}, "w": {"rule": "d"}}
+    assert list(upstream_records(records, ["z"])) == ["x", "y", "y2", "z"]  # y2: y's job's other output
+
+
+def test_the_currency_table_counts_each_checkouts_current_files_and_names_why_the_rest_are_not(study, tmp_path):
+    checkout, _, entry = study
+    head = tmp_path / "head"
+    shutil.copytree(checkout, head, ignore=shutil.ignore_patterns(".snakemake", "results", ".git"))
+    (head / "Snakefile").write_text(SNAKEFILE.replace('echo {params.value} >', 'echo {params.value} >>'))
+    row = currency_table({"studies": [entry]}, head).splitlines()[2]
+    assert row == f"| s (study-checkout) | `{entry['commit'][:7]}` | 1 | 0 | rule a: rule implementation changed (1) |"

@@ -32,6 +32,7 @@ from .run_state import METADATA, snakemake_records
 
 ROOT_TOKEN = "{root}"  # the checkout's absolute path in a kept record
 NOT_IN_DAG = "(none: not in the targets' DAG)"  # the rule of a recorded output the targets no longer make
+UPSTREAM = "upstream remade"  # why Snakemake remakes an output whose own job is unchanged
 _AHEAD_S = 86400.0  # the placeholders' modification time, ahead of any checkout's files
 
 
@@ -117,7 +118,7 @@ def pending_outputs(summary: str) -> tuple[dict[str, str], set[str]]:
     header = lines[0]
     column = {name: header.index(name) for name in ("output_file", "rule", "status", "plan")}
     rows = [dict(zip(column, (row[i] for i in column.values()))) for row in lines[1:] if len(row) == len(header)]
-    because = {"ok": "upstream remade"}  # Snakemake's status of a job remade for one upstream of it
+    because = {"ok": UPSTREAM}  # Snakemake's status of a job remade for one upstream of it
     pending = {row["output_file"]: f"rule {row['rule']}: {because.get(row['status'], row['status'])}"
                for row in rows if row["plan"] == "update pending"}
     return pending, {row["output_file"] for row in rows}

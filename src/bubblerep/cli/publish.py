@@ -40,9 +40,15 @@ def _published_check(args: argparse.Namespace) -> int:
     from ..experiments.publish.currency import stale_files
 
     manifest = json.loads(Path(args.manifest).read_text())
-    if "provenance" not in manifest:
+    if "provenance" not in manifest and not args.markdown:
         raise ParameterError(f"{args.manifest} has no provenance (published before it was recorded): "
                              "publish the run again with --config")
+    if args.markdown:
+        from ..experiments.publish.currency import currency_table
+        from ..io import write_text
+
+        print(f"wrote {write_text(Path(args.markdown), currency_table(manifest, Path(args.checkout)))}")
+        return 0
     stale = stale_files(manifest, Path(args.checkout))
     for name, reason in sorted(stale.items()):
         print(f"stale: {name}: {reason}")
@@ -143,4 +149,7 @@ def register(stages) -> None:
     check.add_argument("--manifest", default="docs/published.json", metavar="FILE",
                        help="the publish's manifest (default docs/published.json)")
     check.add_argument("--checkout", default=".", metavar="DIR", help="the checkout judged (default: here)")
+    check.add_argument("--markdown", metavar="FILE.md",
+                       help="write a table instead: the run and each study's checkout, its files, how many are "
+                            "current and why the rest are not (exit 0)")
     check.set_defaults(func=_published_check)

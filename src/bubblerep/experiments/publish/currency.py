@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from pathlib import Path
 
-from ...bookkeeping.provenance import ROOT_TOKEN, file_digests, outputs_to_remake, repository_inputs
+from ...bookkeeping.provenance import ROOT_TOKEN, UPSTREAM, file_digests, outputs_to_remake, repository_inputs
 from ...bookkeeping.stage_sources import stage_hash
 
 PUBLISH_MODULES = ("experiments.publish.release", "experiments.publish.currency", "experiments.publish.studies",
@@ -75,22 +75,59 @@ def downstream(records: dict[str, dict], changed: set[str]) -> set[str]:
     return stale
 
 
-def stale_files(manifest: dict, checkout: str | Path) -> dict[str, str]:
+def stale_files(manifest: dict, checkout: str | Path, studies: bool = True) -> dict[str, str]:
     """The published files of ``manifest`` that ``checkout`` would not compute as published, each with why:
     the run's (its ``provenance``) and each study's (its ``studies``, judged on the study's own config).
 
     Args:
         manifest: the publish's manifest (``docs/published.json``) with its ``provenance``.
         checkout: the checkout judged.
+        studies: judge the studies too (one Snakemake DAG each), not only the run.
 
     Returns:
         published file -> the reason, for every stale one (empty: all current).
     """
     part, checkout = manifest["provenance"], Path(checkout)
     stale = _stale(part, checkout, part["targets"], publish_code_hash(checkout) != part["publish_code"])
-    for study in manifest.get("studies", []):
+    for study in manifest.get("studies", []) if studies else []:
         stale.update(stale_study_files(study, checkout))
     return stale
+
+
+def currency_table(manifest: dict, checkout: str | Path) -> str:
+    """A Markdown table of how current the run (where the manifest has its provenance) and each study's
+    checkout are at ``checkout``: their files, how many are current, and each reason for the rest with its
+    count (:func:`stale_files`)."""
+    from ...markdown import table
+
+    def row(label: str, commit: str, files: dict, stale: dict[str, str]) -> list[object]:
+        reasons: dict[str, int] = {}
+        for why in stale.values():  # the rule and Snakemake's status, not the file: one line per cause
+            cause = why.split("would be remade (", 1)[-1].rstrip(")") if "would be remade" in why else why
+            reasons[cause] = reasons.get(cause, 0) + 1
+        causes = "; ".join(f"{cause} ({n})" for cause, n in sorted(reasons.items())) or "-"
+        return [label, f"`{commit[:7]}`", len(files), len(files) - len(stale), causes]
+
+    rows = [row("the paper run", manifest["commit"], manifest["provenance"]["sources"],
+                stale_files(manifest, checkout, studies=False))] if "provenance" in manifest else []
+    for study in manifest.get("studies", []):
+        stale = {name: why.split(": ", 1)[1] for name, why in stale_study_files(study, checkout).items()}
+        rows.append(row(f"{study['study']} ({study['checkout']})", study["commit"], study["sources"], stale))
+    return table(["published by", "code commit", "files", "current", "stale: the rule that would remake them "
+                  "and why (files)"], rows)
+
+
+def _first_cause(records: dict[str, dict], remade: dict[str, str], output: str) -> str:
+    """The output upstream of ``output`` (or itself) that Snakemake remakes for its own job, not for one
+    upstream of it: the change a remade file comes from (the first in order, where there are several)."""
+    seen, todo = set(), [output]
+    while todo:
+        name = todo.pop(0)
+        if name in remade and not remade[name].endswith(UPSTREAM):
+            return name
+        seen.add(name)
+        todo += sorted(i for i in records.get(name, {}).get("input", []) if i in remade and i not in seen)
+    return output
 
 
 def stale_study_files(study: dict, checkout: str | Path) -> dict[str, str]:
@@ -124,7 +161,8 @@ def _stale(part: dict, checkout: Path, targets: list[str], publish_changed: bool
     for name, entry in files.items():
         from_remade = sorted(s for s in entry["from"] if s in remade)
         if from_remade:
-            stale[name] = f"{from_remade[0]} would be remade ({remade[from_remade[0]]})"
+            cause = _first_cause(records, remade, from_remade[0])
+            stale[name] = f"{cause} would be remade ({remade[cause]})"
         elif any(s in reading for s in entry["from"]):
             stale[name] = "a committed file a job upstream of it read has changed"
         elif entry["made_by"] == PUBLISH and publish_changed:

@@ -13,6 +13,7 @@ current where its own checkout's jobs are what HEAD would run, on the study's ow
 from __future__ import annotations
 
 import hashlib
+import json
 import subprocess
 from collections.abc import Iterable
 from pathlib import Path
@@ -42,14 +43,23 @@ def code_commit(checkout: str | Path) -> str:
                           capture_output=True, text=True, check=True).stdout.strip()
 
 
+def _job(record: dict) -> str:
+    """What the records of one job's outputs share (Snakemake keeps one per output)."""
+    return json.dumps([record.get(key) for key in ("rule", "shellcmd", "params", "input", "log")])
+
+
 def upstream_records(records: dict[str, dict], outputs: Iterable[str]) -> dict[str, dict]:
-    """The records of ``outputs`` and of every recorded output they were made from, directly or not."""
+    """The records of ``outputs``, of the other outputs of their jobs (a job with a missing output is judged
+    otherwise), and of every recorded output they were made from, directly or not."""
+    jobs: dict[str, list[str]] = {}
+    for name, record in records.items():
+        jobs.setdefault(_job(record), []).append(name)
     todo, kept = list(outputs), {}
     while todo:
         name = todo.pop()
         if name in records and name not in kept:
             kept[name] = records[name]
-            todo += records[name].get("input", [])
+            todo += [*records[name].get("input", []), *jobs[_job(records[name])]]
     return dict(sorted(kept.items()))
 
 
@@ -95,10 +105,10 @@ def study_entry(study: str, checkout: str | Path, config: dict, published: Itera
 
 
 def with_entry(studies: list[dict], entry: dict) -> list[dict]:
-    """``studies`` with ``entry`` in place of the one of the same study and checkout, else added; a file the
-    new entry holds leaves the others."""
+    """``studies`` with ``entry`` in place of the one of the same study and checkout, else added (not where it
+    holds no file); a file the new entry holds leaves the others."""
     others = [e for e in studies if (e["study"], e["checkout"]) != (entry["study"], entry["checkout"])]
     for other in others:
         for name in set(entry["sources"]) & set(other["sources"]):
             del other["sources"][name], other["files"][name]
-    return sorted([e for e in others if e["sources"]] + [entry], key=lambda e: (e["study"], e["checkout"]))
+    return sorted([e for e in [*others, entry] if e["sources"]], key=lambda e: (e["study"], e["checkout"]))
