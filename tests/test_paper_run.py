@@ -139,6 +139,18 @@ def test_every_committed_result_is_the_runs_or_a_listed_exception():
         assert f"`{commit}`" in PAGE, (pattern, commit)
 
 
+def test_each_study_checkout_in_the_manifest_is_the_one_the_page_lists_and_its_files_are_committed_as_copied():
+    """The manifest's studies (bubblerep publish-study) name, for each file, the checkout whose job made it: its
+    code commit is the one the page's list gives that file, and the committed copy is the bytes it recorded."""
+    studies = MANIFEST["studies"]
+    assert {s["study"] for s in studies} == {"agents", "two_bubbles"}
+    for study in studies:
+        for name, digest in study["files"].items():
+            assert name not in MANIFEST["files"] and _exception(name) == study["commit"][:7], (name, study["checkout"])
+            assert hashlib.sha256((ROOT / name).read_bytes()).hexdigest() == digest, name
+            assert study["sources"][name]["from"] and all(s in study["records"] for s in study["sources"][name]["from"])
+
+
 def _commits_named(name: str) -> list[str]:
     """The commits a committed file names as the one that computed it: a dataset's ``git_commit``, a card's
     training commit."""

@@ -1,7 +1,7 @@
 """A study published from its own run (experiments/publish/studies.py): on a two-rule workflow run for real in
 its own git checkout, the entry finds the run file each published file copies, keeps the records upstream of
 it, and is judged current at the same code and stale, with the rule and Snakemake's reason, after an edit
-of the rule that made it; a newer checkout's entry takes over the files it also holds."""
+of the rule that made it; a file two checkouts made stays with the first."""
 
 import json
 import shutil
@@ -75,13 +75,14 @@ def test_the_study_is_current_at_its_own_code_and_stale_after_an_edit_of_its_rul
     assert stale["docs/study/b.txt"].endswith("results/b.txt would be remade (rule b: rule implementation changed)")
 
 
-def test_a_newer_entry_of_the_same_files_takes_them_over():
-    old = {"study": "s", "checkout": "one", "sources": {"x": {}, "y": {}}, "files": {"x": "1", "y": "2"}}
-    new = {"study": "s", "checkout": "two", "sources": {"y": {}}, "files": {"y": "3"}}
-    merged = with_entry([old], new)
+def test_a_file_two_checkouts_made_stays_with_the_first_and_an_entry_is_replaced_whole():
+    old = {"study": "s", "checkout": "one", "sources": {"x": {}}, "files": {"x": "1"}}
+    new = {"study": "s", "checkout": "two", "sources": {"x": {}, "y": {}}, "files": {"x": "1", "y": "2"}}
+    merged = with_entry([old], new)  # two's x: a copy of one's (a selection copies a trained policy)
     assert [(e["checkout"], sorted(e["sources"])) for e in merged] == [("one", ["x"]), ("two", ["y"])]
-    assert with_entry(merged, {**new, "sources": {"x": {}, "y": {}}, "files": {"x": "4", "y": "3"}})[0][
-        "checkout"] == "two"  # the older entry, left with no file, is gone
+    again = with_entry(merged, {**old, "sources": {"z": {}}, "files": {"z": "3"}})
+    assert [(e["checkout"], sorted(e["sources"])) for e in again] == [("one", ["z"]), ("two", ["y"])]
+    assert with_entry([], {**old, "sources": {}, "files": {}}) == []  # an entry with no file is not kept
 
 
 def test_configs_merge_as_snakemakes_configfiles_and_records_upstream_are_followed():

@@ -118,6 +118,10 @@ def _page_block(page: str, name: str) -> str:
     return text.split(begin, 1)[1].split(end, 1)[0]
 
 
+def test_the_paper_run_page_embeds_the_committed_currency_table():
+    assert _page_block("results/paper-run.md", "published-check") == (DOCS / "published_check.md").read_text()
+
+
 def test_the_claims_page_embeds_the_committed_claims_table():
     assert _page_block("results/claims.md", "claims") == (DOCS / "claims.md").read_text()
 

@@ -95,7 +95,7 @@ def test_a_results_page_states_results_and_leaves_history_to_the_changelog(page)
     """No long paragraph of commit hashes on a results page: how a run was remade, which commit failed and why,
     is the changelog's or the run record's (a paragraph of 200 words or more naming two commits or more)."""
     for paragraph in page.read_text().split("\n\n"):
-        if paragraph.lstrip().startswith("|"):
-            continue  # a table
+        if all(line.startswith(("|", "<!--")) for line in paragraph.strip().splitlines()):
+            continue  # a table (in its generated block's markers)
         commits = set(re.findall(r"`([0-9a-f]{7,40})`", paragraph))
         assert not (len(paragraph.split()) >= 200 and len(commits) >= 2), paragraph[:300]

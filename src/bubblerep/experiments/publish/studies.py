@@ -106,9 +106,10 @@ def study_entry(study: str, checkout: str | Path, config: dict, published: Itera
 
 def with_entry(studies: list[dict], entry: dict) -> list[dict]:
     """``studies`` with ``entry`` in place of the one of the same study and checkout, else added (not where it
-    holds no file); a file the new entry holds leaves the others."""
+    holds no file); a file another checkout's entry holds stays there: the first checkout whose job made those
+    bytes made it (a later one's copy, a selection's, is not where it was computed)."""
     others = [e for e in studies if (e["study"], e["checkout"]) != (entry["study"], entry["checkout"])]
-    for other in others:
-        for name in set(entry["sources"]) & set(other["sources"]):
-            del other["sources"][name], other["files"][name]
+    held = {name for other in others for name in other["sources"]}
+    entry = {**entry, "sources": {k: v for k, v in entry["sources"].items() if k not in held},
+             "files": {k: v for k, v in entry["files"].items() if k not in held}}
     return sorted([e for e in [*others, entry] if e["sources"]], key=lambda e: (e["study"], e["checkout"]))
