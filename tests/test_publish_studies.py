@@ -9,21 +9,12 @@ import subprocess
 import sys
 
 import pytest
+from test_provenance import SNAKEFILE as TWO_RULES
 
 from bubblerep.experiments.publish.currency import currency_table, stale_study_files
 from bubblerep.experiments.publish.studies import merged_config, study_entry, upstream_records, with_entry
 
-SNAKEFILE = '''
-rule a:
-    output: "results/a.txt"
-    params: value=config["value"]
-    shell: "echo {params.value} > {output}"
-
-rule b:
-    input: a=rules.a.output, reference=workflow.basedir + "/reference.txt"
-    output: "results/b.txt"
-    shell: "cat {input.a} {input.reference} > {output}"
-'''
+SNAKEFILE = TWO_RULES.replace("out/", "results/")  # a study writes under results/, as the pipeline does
 
 
 def _git(folder, *args):
