@@ -12,6 +12,8 @@ rule publish:
         "Publishing the run into docs/ and models/: figures, tables, claims, stage times, cards, the report"
     input:
         rules.all.input,
+        # each seed of the case-study network scored on the 21 x 21 grid, for its card (all does not need them)
+        study_files("train", "grid.nc", runs=[SWEEP.case_study]) if SWEEP.case_study_policy == "trained" else [],
     localrule: True
     params:
         config_file=f"{LOGS}/publish_config.yaml",
@@ -25,4 +27,4 @@ rule publish:
         shell('"{sys.executable}" -m snakemake --snakefile {workflow.main_snakefile:q} --configfile '
               "{params.config_file:q} --report docs/report.html --nolock > {log} 2>&1")
         shell("{BUBBLEREP} publish --run {SETTINGS.run_name} --cores {workflow.cores} --also docs/report.html "
-              "--config {params.config_file:q} --checkout {workflow.basedir:q} >> {log} 2>&1")
+              "--config {params.config_file:q} --checkout {workflow.basedir:q} --targets all publish >> {log} 2>&1")
