@@ -23,8 +23,10 @@ rule publish:
         import yaml
 
         Path(params.config_file).write_text(yaml.safe_dump(dict(config), sort_keys=True))
+        # the targets the run made, for its provenance: universal (not in all) where it ran in this folder
+        made = "all publish" + (" universal" if Path(rules.radius_study.output.nc).is_file() else "")
         Path("docs").mkdir(exist_ok=True)  # the report comes first, into a fresh clone's docs/ too
         shell('"{sys.executable}" -m snakemake --snakefile {workflow.main_snakefile:q} --configfile '
               "{params.config_file:q} --report docs/report.html --nolock > {log} 2>&1")
         shell("{BUBBLEREP} publish --run {SETTINGS.run_name} --cores {workflow.cores} --also docs/report.html "
-              "--config {params.config_file:q} --checkout {workflow.basedir:q} --targets all publish >> {log} 2>&1")
+              "--config {params.config_file:q} --checkout {workflow.basedir:q} --targets {made} >> {log} 2>&1")
