@@ -136,11 +136,29 @@ def test_every_bound_number_of_the_results_pages_is_what_its_file_gives():
 
 def test_the_pending_numbers_only_shrink():
     """Quotes that no committed file gives yet (a dataset not committed, a sum, an estimate) are listed as pending;
-    the list started at 217 and may only shrink: a new number comes with its source."""
+    the list started at 217 and may only shrink: a new number comes with its source (166 after the earlier
+    draws' tables and the claims table were cited)."""
     import json
 
     ledger = json.loads((DOCS / "results" / "numbers.json").read_text())
-    assert sum(map(len, ledger["pending"].values())) <= 217
+    assert sum(map(len, ledger["pending"].values())) <= 166
+
+
+def test_a_pending_number_a_person_checked_is_not_bound_by_chance(tmp_path):
+    from bubblerep.bookkeeping import page_numbers as pn
+
+    page = _tiny_repo(tmp_path, value="0.1287")  # "87.5 %" is not there; a page's "13 %" would read 0.1287
+    page.write_text("From `docs/scores.csv`: the drift agrees within 13 %.\n")
+    ledger, _ = pn.bind(tmp_path)
+    assert ledger["bound"]["docs/results/page.md"][0]["source"] == "docs/scores.csv"  # by chance
+    entry = ledger["bound"].pop("docs/results/page.md")[0]
+    ledger["pending"] = {"docs/results/page.md": [{"quote": entry["quote"], "context": entry["context"],
+                                                    pn.NO_SOURCE: "a sum over the bins, no file holds it"}]}
+    pn.write_ledger(tmp_path, ledger)
+    again, unbound = pn.bind(tmp_path)
+    assert unbound == [] and "docs/results/page.md" not in again["bound"]
+    assert again["pending"]["docs/results/page.md"][0][pn.NO_SOURCE].startswith("a sum")
+    assert pn.check(tmp_path) == []
 
 
 def _tiny_repo(tmp_path, value="0.875"):

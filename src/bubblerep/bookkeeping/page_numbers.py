@@ -13,7 +13,8 @@ longer gives (a remade run) or that has no entry (a new sentence) is a problem. 
 their entries, from the page's own sources first; it never rebinds a quote whose entry disagrees, since then
 the prose must follow the file. A quote that no source gives yet is listed under ``pending`` (a number whose
 dataset is not committed, a sum of quotes, an estimate): the list may shrink, never grow, so that every new
-number of a page comes with its source.
+number of a page comes with its source. A pending entry with a ``no_source`` reason (:data:`NO_SOURCE`) is one a
+person checked, whose value a source shows only by chance (0.1287 read as "13 %"): :func:`bind` leaves it.
 
 A binding finds *a* cell that shows the number, the page's own sources first: a number that a cited file holds
 by chance in another cell binds there. Citing the file a sentence quotes, next to it, is what keeps that rare.
@@ -30,6 +31,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 RESULTS = Path("docs") / "results"
+NO_SOURCE = "no_source"  # a pending entry a person checked: why no source gives it (a source shows it by chance)
 LEDGER = RESULTS / "numbers.json"
 CONFIG = Path("config") / "config.yaml"
 DATA_SUFFIXES = (".csv", ".json", ".nc", ".yaml", ".md")
@@ -289,7 +291,8 @@ def check(root: Path, ledger: dict | None = None) -> list[str]:
 def bind(root: Path, allow_pending: bool = False) -> tuple[dict, list[str]]:
     """The ledger with an entry for every quote that has none, from the first source of :func:`page_sources` that
     gives it; entries that still match are kept, one whose value moved within its source (a table grew) follows
-    it there, and one whose source no longer holds it is kept as it is (a problem for :func:`check`).
+    it there, and one whose source no longer holds it is kept as it is (a problem for :func:`check`); a pending
+    entry with a :data:`NO_SOURCE` reason stays pending.
 
     Args:
         root: the repository.
@@ -309,7 +312,7 @@ def bind(root: Path, allow_pending: bool = False) -> tuple[dict, list[str]]:
             if entry is not None and "source" in entry and not _still_shows(quote, entry, sources):
                 # the same source, the value moved (a table grew): follow it; a value gone stays a problem
                 entry = _find(quote, [entry["source"]], sources) or entry
-            if entry is None or "source" not in entry:
+            if entry is None or ("source" not in entry and NO_SOURCE not in entry):
                 found = _find(quote, page_sources(page.relative_to(root), root), sources)
                 if found is not None:
                     entry = found
