@@ -167,6 +167,16 @@ def test_the_sweep_statistics_page_embeds_the_tables_of_the_committed_dataset():
     assert committed == markdown_tables(tables(load_netcdf(DOCS / "sweep" / "statistics" / "statistics.nc")))
 
 
+def test_the_universal_pages_compute_tables_are_the_committed_logs_own_clocks():
+    from bubblerep.bookkeeping.training_clock import clock_table
+
+    study = DOCS / "universal" / "study"
+    runs = ("universal_centred", "universal_relu3", "universal_relu3_centred", "universal_relu3_centred_120k")
+    assert _page_block("results/universal.md", "universal-compute") == clock_table({r: study / r for r in runs})
+    assert _page_block("results/universal.md", "universal-first-compute") == clock_table(
+        {"universal": study / "universal"})
+
+
 def test_the_universal_page_embeds_the_tables_of_the_committed_radius_study():
     from bubblerep.experiments.robustness.radius_study import universal_markdown
     from bubblerep.io import load_netcdf

@@ -92,6 +92,24 @@ def _cluster_record(args: argparse.Namespace) -> int:
     return 0
 
 
+def _training_clock(args: argparse.Namespace) -> int:
+    from ..bookkeeping.training_clock import clock_table
+    from ..io import write_text
+
+    runs = {}
+    for spec in args.runs:
+        name, sep, folder = spec.partition("=")
+        if not sep or not name or not folder:
+            raise ParameterError(f"{spec!r}: expected NAME=FOLDER, e.g. sac=docs/agents/runs/sac")
+        runs[name] = folder
+    text = clock_table(runs)
+    if args.out:
+        print(f"wrote {write_text(args.out, text)}")
+    else:
+        print(text, end="")
+    return 0
+
+
 def _page_numbers(args: argparse.Namespace) -> int:
     from ..bookkeeping import page_numbers
 
@@ -115,6 +133,15 @@ def _page_numbers(args: argparse.Namespace) -> int:
 
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
+    clock = stages.add_parser("training-clock", help="a study's training jobs by their own clock, as a table",
+                              description="Sums each job's trainer timers (seconds_simulation, _updates, "
+                                          "_evaluation, _other in its episodes.nc or log.nc) per run and over "
+                                          "the runs given: the compute table a study's page embeds.",
+                              epilog="example: bubblerep training-clock sac=docs/agents/runs/sac "
+                                     "td3=docs/agents/runs/td3")
+    clock.add_argument("runs", nargs="+", metavar="NAME=FOLDER", help="a run and its folder (seed*/episodes.nc)")
+    clock.add_argument("--out", metavar="FILE.md", help="write the table there (default: print it)")
+    clock.set_defaults(func=_training_clock)
     record = stages.add_parser("run-record", help="run a command (the paper run) and write its record as JSON",
                            description="Runs the command after --, shows its output and appends it to the log, "
                                        "and keeps a JSON record as it goes (at every finished job): the command, "
