@@ -177,6 +177,15 @@ def test_the_universal_pages_compute_tables_are_the_committed_logs_own_clocks():
         {"universal": study / "universal"})
 
 
+def test_the_sweep_statistics_pages_compute_table_is_the_shipped_seeds_own_clocks():
+    from bubblerep.bookkeeping.training_clock import clock_table
+
+    runs = ("relu_128", "relu_64_64", "relu_128_128", "relu_256_256", "relu_128_128_128", "relu_256_256_256",
+            "tanh_128_128", "tanh_256_256")
+    assert _page_block("results/sweep-statistics.md", "sweep-statistics-compute") == clock_table(
+        {r: DOCS / "sweep" / "seeds" / r for r in runs})
+
+
 def test_the_universal_page_embeds_the_tables_of_the_committed_radius_study():
     from bubblerep.experiments.robustness.radius_study import universal_markdown
     from bubblerep.io import load_netcdf
