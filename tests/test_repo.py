@@ -186,6 +186,13 @@ def test_the_sweep_statistics_pages_compute_table_is_the_shipped_seeds_own_clock
         {r: DOCS / "sweep" / "seeds" / r for r in runs})
 
 
+def test_the_agents_pages_compute_table_is_every_shipped_runs_own_clock():
+    from bubblerep.bookkeeping.training_clock import clock_table
+
+    runs = sorted(p for p in (DOCS / "agents" / "runs").iterdir() if p.is_dir())
+    assert _page_block("results/agents.md", "agents-compute") == clock_table({p.name: p for p in runs})
+
+
 def test_the_universal_page_embeds_the_tables_of_the_committed_radius_study():
     from bubblerep.experiments.robustness.radius_study import universal_markdown
     from bubblerep.io import load_netcdf

@@ -1,7 +1,8 @@
 """What each training job of a study cost by its own clock: the trainer's four timers (simulation, updates,
 evaluation, the rest; ``seconds_*`` in every training log, shipped in each job's ``episodes.nc``), summed per
-run and over the runs given, as a table the study's page embeds. A job resumed from a checkpoint counts what
-its log holds: every segment, since the timers resume with it.
+run and over the runs given, as a table the study's page embeds. A job resumed from a checkpoint counts every
+segment up to it (the timers travel with the checkpoint); work lost to a stop after the last checkpoint is not
+counted.
 """
 
 from __future__ import annotations
