@@ -13,6 +13,7 @@ studies published from their own runs are judged alike (:mod:`~bubblerep.experim
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -21,13 +22,20 @@ from ...bookkeeping.stage_sources import stage_hash
 
 PUBLISH_MODULES = ("experiments.publish.release", "experiments.publish.currency", "experiments.publish.studies",
                    "agents.policy_card")
+PUBLISH_FILES = ("workflow/rules/publish.smk", "workflow/report/*")  # the rule's text, the report's captions
 COPY, PUBLISH = "copy", "publish"  # how a published file was made from its sources
 
 
 def publish_code_hash(checkout: str | Path) -> str:
-    """The hash of the code ``bubblerep publish`` runs at ``checkout`` (its command module and
-    :data:`PUBLISH_MODULES` with all they import), as a rule's ``source`` param is."""
-    return stage_hash("publish", *PUBLISH_MODULES, root=Path(checkout) / "src" / "bubblerep")
+    """The hash of the code ``snakemake publish`` runs at ``checkout``: ``bubblerep publish``'s command module
+    and :data:`PUBLISH_MODULES` with all they import (as a rule's ``source`` param is), the publish rule's file
+    and the report's captions (:data:`PUBLISH_FILES`), which the report is made from."""
+    checkout = Path(checkout)
+    digest = hashlib.sha256(stage_hash("publish", *PUBLISH_MODULES, root=checkout / "src" / "bubblerep").encode())
+    for pattern in PUBLISH_FILES:
+        for path in sorted(checkout.glob(pattern)):
+            digest.update(path.relative_to(checkout).as_posix().encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
 
 
 def benchmark_sources(records: dict[str, dict]) -> dict[str, list[str]]:
