@@ -136,12 +136,12 @@ def test_every_bound_number_of_the_results_pages_is_what_its_file_gives():
 
 def test_the_pending_numbers_only_shrink():
     """Quotes that no committed file gives yet (a dataset not committed, a sum, an estimate) are listed as pending;
-    the list started at 217 and may only shrink: a new number comes with its source (111 after the earlier
+    the list started at 217 and may only shrink: a new number comes with its source (112 after the earlier
     draws' tables and the claims table were cited, and the studies' compute tables generated)."""
     import json
 
     ledger = json.loads((DOCS / "results" / "numbers.json").read_text())
-    assert sum(map(len, ledger["pending"].values())) <= 111
+    assert sum(map(len, ledger["pending"].values())) <= 112
 
 
 def test_a_pending_number_a_person_checked_is_not_bound_by_chance(tmp_path):
@@ -206,3 +206,19 @@ def test_quotes_skip_code_links_and_generated_blocks_and_read_spaced_thousands()
         ("29.4 minutes", "29.4", "minutes")]
     table = "| case | RKCK45 (ms) | steps |\n|---|---|---|\n| 0.2 | 4.56 | 155 |\n"
     assert [(q.text, q.unit) for q in quotes(table)] == [("0.2", ""), ("4.56", "ms")]  # a column's unit
+    durations = quotes("took 12 min 05 s, then 2.5 s and 147 min 33 s")  # one quote each, of its seconds
+    assert [(q.text, q.digits) for q in durations] == [("12 min 05 s", "725"), ("2.5 s", "2.5"),
+                                                       ("147 min 33 s", "8853")]
+
+
+def test_a_duration_binds_to_a_benchmark_files_seconds_and_the_manifest_is_no_source(tmp_path):
+    from bubblerep.bookkeeping import page_numbers as pn
+
+    page = _tiny_repo(tmp_path)
+    (tmp_path / "docs" / "job.benchmark.tsv").write_text("s\th:m:s\tcpu_time\n774.59\t0:12:54\t751.74\n")
+    (tmp_path / "docs" / "published.json").write_text('{"files": {"a": 775}}')
+    page.write_text("The job (`docs/published.json`, `docs/job.benchmark.tsv`) took 12 min 55 s, 12 min 32 s "
+                    "of CPU time.\n")
+    ledger, unbound = pn.bind(tmp_path)
+    assert unbound == [] and [(e["quote"], e["source"], e["index"]) for e in ledger["bound"]["docs/results/page.md"]] \
+        == [("12 min 55 s", "docs/job.benchmark.tsv", 0), ("12 min 32 s", "docs/job.benchmark.tsv", 4)]

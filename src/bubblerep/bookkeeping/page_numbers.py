@@ -31,10 +31,11 @@ from pathlib import Path
 from typing import NamedTuple
 
 RESULTS = Path("docs") / "results"
+NOT_TABLES = ("docs/published.json",)  # the publish's manifest: hashes and records, whose numbers say nothing
 NO_SOURCE = "no_source"  # a pending entry a person checked: why no source gives it (a source shows it by chance)
 LEDGER = RESULTS / "numbers.json"
 CONFIG = Path("config") / "config.yaml"
-DATA_SUFFIXES = (".csv", ".json", ".nc", ".yaml", ".md")
+DATA_SUFFIXES = (".csv", ".tsv", ".json", ".nc", ".yaml", ".md")  # .tsv: a rule's benchmark file
 NC_MAX_VALUES = 5000  # a variable larger than this is a map, not something prose quotes
 NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
 BLOCK = re.compile(r"<!-- ([a-z0-9_-]+): begin -->(.*?)<!-- \1: end -->", re.S)
@@ -43,6 +44,11 @@ UNITS = ("%", "×", "cycles", "ms", "s", "min", "minutes", "h", "core-minutes", 
 # a number as the pages write it: 60 000 (thin or plain space between thousands), 0.065, 87.8; then its unit
 QUOTE = re.compile(r"(?<![\w.\-/#])(\d{1,3}(?:[ \u2009\u202f]\d{3})+(?![\d.])|\d+(?:\.\d+)?)(?![\w.])"
                    r"(?:\s?(" + "|".join(map(re.escape, UNITS)) + r")(?![\w-]))?")
+
+
+# a duration as the pages write one (minutes_text: "12 min 05 s"), read as one quote of that many seconds
+DURATION = re.compile(r"(?<![\w.\-/#])(\d+) min (\d{1,2}) s(?![\w-])")
+SECONDS_AS_MIN_S = "min s"  # a duration quote's unit
 
 
 class Quote(NamedTuple):
@@ -74,21 +80,25 @@ def quotes(page_text: str) -> list[Quote]:
         page_text: a results page's Markdown.
 
     Returns:
-        every decimal, every number with a unit of :data:`UNITS`; not the bare integers (counts, figure and
-        section numbers, years).
+        every decimal, every number with a unit of :data:`UNITS` and every duration (``12 min 05 s``: one
+        quote of its seconds, unit :data:`SECONDS_AS_MIN_S`); not the bare integers (counts, figure and section
+        numbers, years).
     """
     text = prose(page_text)
-    out = []
+    found = [(match.start(), match.group(0), str(60 * int(match.group(1)) + int(match.group(2))), SECONDS_AS_MIN_S)
+             for match in DURATION.finditer(text)]
+    durations = [match.span() for match in DURATION.finditer(text)]
     for match in QUOTE.finditer(text):
+        if any(start <= match.start() < end for start, end in durations):
+            continue  # part of a duration, quoted whole above
         digits = re.sub(r"[ \u2009\u202f]", "", match.group(1))
         unit = match.group(2) or _column_unit(text, match.start())
         if "." not in digits and not unit or re.search(r"(Section|Sec\.|Table|Fig\.|Figs\.|Eq\.)\s*$",
                                                          text[max(0, match.start() - 12):match.start()]):
             continue  # a count, a size, a year; a section's, table's or figure's number
-        before = " ".join(text[max(0, match.start() - 120):match.start()].split())[-40:]
-        out.append(Quote(" ".join(match.group(0).split()), digits, unit, before,
-                         text.count("\n", 0, match.start()) + 1))
-    return out
+        found.append((match.start(), " ".join(match.group(0).split()), digits, unit))
+    return [Quote(quote, digits, unit, " ".join(text[max(0, at - 120):at].split())[-40:],
+                  text.count("\n", 0, at) + 1) for at, quote, digits, unit in sorted(found)]
 
 
 def _column_unit(text: str, at: int) -> str:
@@ -138,9 +148,9 @@ def file_numbers(path: Path) -> list[float]:
             for item in value:
                 add(item)
 
-    if path.suffix == ".csv":
+    if path.suffix in (".csv", ".tsv"):
         with path.open(newline="") as f:
-            for row in csv.reader(f):
+            for row in csv.reader(f, delimiter="," if path.suffix == ".csv" else "\t"):
                 for cell in row:
                     add(cell)
     elif path.suffix == ".json":
@@ -198,7 +208,7 @@ def _is_table(path: Path) -> bool:
     """Whether a cited file holds data: a CSV, JSON, YAML or NetCDF file, or a generated Markdown table (in a
     folder under docs/, not a page of the site, whose numbers move whenever its prose is edited); nothing under
     docs/results/ (the pages and this ledger)."""
-    if path.parent == RESULTS:
+    if path.parent == RESULTS or path.as_posix() in NOT_TABLES:
         return False
     return path.suffix != ".md" or (len(path.parts) > 2 and path.parts[0] == "docs")
 
