@@ -95,14 +95,9 @@ def _cluster_record(args: argparse.Namespace) -> int:
 def _training_clock(args: argparse.Namespace) -> int:
     from ..bookkeeping.training_clock import clock_table
     from ..io import write_text
+    from .common import named_files
 
-    runs = {}
-    for spec in args.runs:
-        name, sep, folder = spec.partition("=")
-        if not sep or not name or not folder:
-            raise ParameterError(f"{spec!r}: expected NAME=FOLDER, e.g. sac=docs/agents/runs/sac")
-        runs[name] = folder
-    text = clock_table(runs)
+    text = clock_table(named_files(args.runs, "training-clock", "sac=docs/agents/runs/sac"))
     if args.out:
         print(f"wrote {write_text(args.out, text)}")
     else:
