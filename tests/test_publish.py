@@ -22,7 +22,8 @@ pytestmark = pytest.mark.slow
 TABLES = ["docs/claims.csv", "docs/claims.md", "docs/sweep/summary.csv", "docs/sweep/summary.md",
           "docs/evaluate/controllers.csv", "docs/evaluate/controllers.md", "docs/velocity_maps/summary.csv",
           "docs/velocity_maps/summary.md", "docs/robustness/summary.csv", "docs/robustness/summary.md",
-          "docs/stage_times.md", "docs/report.html"]
+          "docs/stage_times.md", "docs/report.html", "docs/evaluate/push_scan.nc", "docs/chaos/chaos.nc",
+          "docs/velocity_maps/ensemble.nc", "docs/evaluate/case_study_steps.csv"]
 CARDS = ["case_study_policy", "case_study_seed1", "case_study_seed2", "robust_policy"]
 
 

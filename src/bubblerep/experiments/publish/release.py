@@ -1,8 +1,10 @@
 """Publishing a run: everything ``docs/``, ``models/`` and the README take from it, written in one step
 (``snakemake publish``, after ``all``).
 
-From the run's ``results/RUN``, ``figures/RUN`` and ``logs/RUN`` it copies the figures, the tables and the
-claims (:data:`COPIED`) and the rules' benchmark files, writes the stage-time tables (with the packing, from
+From the run's ``results/RUN``, ``figures/RUN`` and ``logs/RUN`` it copies the figures, the tables, the
+claims and the small datasets the pages quote (:data:`COPIED`) and the rules' benchmark files, derives the
+tables a page quotes from a dataset too large to commit (:mod:`~bubblerep.experiments.publish.derived`),
+writes the stage-time tables (with the packing, from
 the run's own log where ``run-record`` keeps one) and the cards of the policies the run trained (the
 case-study policy and each seed of its network, and the robust policy where the run trained it). The report
 (``snakemake --report``) is the rule's first command. The run's record and log are ``run-record``'s: it keeps
@@ -26,6 +28,7 @@ from pathlib import Path
 from ...bookkeeping.stage_times import SUFFIX, markdown_table, read_benchmarks
 from ...io import git_commit, load_netcdf, write_text
 from ..training.jobs import job_dir
+from .derived import derived_tables, write_derived_tables
 
 # (source under the run's folders, its place under the publishing root); {run} is the run's name
 COPIED = (
@@ -35,6 +38,9 @@ COPIED = (
     ("results/{run}/claims.md", "docs"),
     ("results/{run}/train/summary.*", "docs/sweep"),
     ("results/{run}/evaluate/controllers.*", "docs/evaluate"),
+    ("results/{run}/evaluate/push_scan.nc", "docs/evaluate"),
+    ("results/{run}/chaos/chaos.nc", "docs/chaos"),
+    ("results/{run}/velocity_maps/ensemble.nc", "docs/velocity_maps"),
     ("results/{run}/velocity_maps/summary.*", "docs/velocity_maps"),
     ("results/{run}/robustness/summary.*", "docs/robustness"),
     ("results/{run}/universal/radius_study.*", "docs/universal"),
@@ -172,6 +178,7 @@ def published_files(run: str, root: Path) -> list[Path]:
         the paths, sorted.
     """
     files = [target for _, target in copied_files(run, root)]
+    files += [table for _, table in derived_tables(run, root)]
     files += [root / STAGE_TIMES / path.relative_to(root / "logs" / run)
               for path in (root / "logs" / run).rglob(f"*{SUFFIX}")]
     files.append(root / "docs" / "stage_times.md")
@@ -267,6 +274,7 @@ def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None,
     written += benchmark_files
     written.append(write_text(root / "docs" / "stage_times.md",
                               stage_times_markdown(root, Path(run_log) if run_log else None, cores)))
+    written += write_derived_tables(run, root)
     cards = card_jobs(run, root)
     for card, write, _ in cards:
         written += [write(), card.with_suffix(".pt")]
@@ -278,17 +286,17 @@ def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None,
 
         checkout = Path(checkout) if checkout else root
         records = kept_records(root, checkout, [f"results/{run}/", f"figures/{run}/"])
-        sources = file_sources(run, root, records, copies, benchmark_files, cards, also)
+        sources = file_sources(run, root, records, copies, benchmark_files, cards, also, derived_tables(run, root))
         recorded = provenance(records, checkout, config, targets, sources)
     return written + [write_manifest(root, files, run_commit(run, root) or git_commit(), recorded)]
 
 
 def file_sources(run: str, root: Path, records: dict[str, dict], copies: list[tuple[Path, Path]],
                  benchmark_files: list[Path], cards: list[tuple[Path, Callable[[], Path], list[Path]]],
-                 also: tuple[Path, ...]) -> dict[str, dict]:
+                 also: tuple[Path, ...], derived: list[tuple[Path, Path]] = ()) -> dict[str, dict]:
     """What each published file is made from: a copy of a run file (its benchmark file: of the job's outputs),
-    or publish's own work from run files (the stage-time table from every timed job, a card from its policy,
-    log and grid, the files ``also`` names from the run's figures).
+    or publish's own work from run files (the stage-time table from every timed job, a derived table from its
+    dataset, a card from its policy, log and grid, the files ``also`` names from the run's figures).
 
     Args:
         run: the run's name.
@@ -298,6 +306,7 @@ def file_sources(run: str, root: Path, records: dict[str, dict], copies: list[tu
         benchmark_files: the published benchmark files.
         cards: :func:`card_jobs`.
         also: the files published beside (the report).
+        derived: :func:`~bubblerep.experiments.publish.derived.derived_tables`.
 
     Returns:
         published file -> {"made_by": copy or publish, "from": the run's files}, paths relative to ``root``.
@@ -312,6 +321,7 @@ def file_sources(run: str, root: Path, records: dict[str, dict], copies: list[tu
     for path in benchmark_files:
         sources[rel(path)] = {"made_by": COPY,
                               "from": timed.get(f"logs/{run}/{path.relative_to(root / STAGE_TIMES).as_posix()}", [])}
+    sources.update({rel(table): {"made_by": PUBLISH, "from": [rel(source)]} for source, table in derived})
     sources["docs/stage_times.md"] = {"made_by": PUBLISH, "from": sorted({s for v in timed.values() for s in v})}
     for card, _, made_from in cards:
         sources[rel(card)] = {"made_by": PUBLISH, "from": [rel(path) for path in made_from]}
