@@ -1,15 +1,29 @@
 """Tables a publish derives from a run's datasets too large to commit, so that a page's numbers have a source.
 
-The case study's dataset (``results/RUN/evaluate/case_study.nc``, megabytes: every ensemble member's per-cycle
-positions) is where the evaluation page's account of each controller's steps comes from; the publish commits
-the per-step part of it as ``docs/evaluate/case_study_steps.csv``: per controller and step, the amplitudes it
-chose and where the bubble was at the step's end.
+Each table is a few hundred bytes to a few kilobytes of CSV, made from one or more of the run's datasets
+(:data:`TABLES`), and the manifest names them as its sources:
+
+- ``docs/evaluate/case_study_steps.csv``: per controller and step of the case study, the amplitudes it chose and
+  where the bubble was at the step's end (``case_study.nc``, megabytes: every ensemble member's per-cycle
+  positions);
+- ``docs/evaluate/linear_vs_simulated.csv``: per constant-push rule and amplitude, the case study's simulated
+  and linear-theory cycles and their ratio; ``docs/evaluate/push_map_summary.csv``: what the 101 × 101 map says
+  of the push against linear theory and of the trained agent against both (``linear_vs_simulated.nc``);
+- ``docs/chaos/integrators.csv``: per start of the integrators' comparison, how many cells of the one-step map
+  the two integrators end apart, by how much, and each one's optimum (``chaos.nc``: its maps are too large for
+  a page's sources);
+- ``docs/universal/velocity_by_radius.csv``: per bubble size of the radius study, the one-step velocity map's
+  fastest pair, the universal policy's action on it, the share of pairs that move toward the target and the
+  map's correlation with the nominal size's (the 256 × 256 maps, megabytes each).
 """
 
 from __future__ import annotations
 
 import csv
 import io
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,8 +31,25 @@ import numpy as np
 from ...io import load_netcdf, write_text
 
 CASE_STUDY = "results/{run}/evaluate/case_study.nc"
-CASE_STUDY_STEPS = "docs/evaluate/case_study_steps.csv"
+LINEAR = "results/{run}/evaluate/linear_vs_simulated.nc"
+CHAOS = "results/{run}/chaos/chaos.nc"
+RADIUS_MAPS = "results/{run}/universal/velocity_*um.nc"
 CASE_STUDY_COLUMNS = ("controller", "step", "cycle_end", "pa0_bar", "pa1_bar", "x_end_over_lambda")
+LINEAR_COLUMNS = ("rule", "amplitude_bar", "simulated_cycles", "linear_cycles", "simulated_over_linear")
+INTEGRATOR_COLUMNS = ("start", "x_over_lambda", "policy_pa0_bar", "policy_pa1_bar", "cells_apart_share",
+                      "max_apart_over_lambda", "policy_cell_apart_over_lambda")
+RADIUS_COLUMNS = ("radius_um", "optimum_pa0_bar", "optimum_pa1_bar", "optimum_velocity_lambda_per_kcycle",
+                  "policy_pa0_bar", "policy_pa1_bar", "policy_velocity_lambda_per_kcycle",
+                  "share_toward_target", "correlation_with_middle_radius")
+PREDICTION_STEPS = 3  # the agent against linear theory where its prediction exceeds this many steps
+
+
+def _csv(header, rows) -> str:
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows(rows)
+    return out.getvalue()
 
 
 def case_study_steps_csv(ds) -> str:
@@ -31,9 +62,7 @@ def case_study_steps_csv(ds) -> str:
         one row per controller and step, amplitudes in bar to 4 digits, positions in λ0 to 5.
     """
     cycles = int(ds.attrs["step_cycles"])
-    out = io.StringIO()
-    writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(CASE_STUDY_COLUMNS)
+    rows = []
     for name in ds.controller.values:
         pa = ds.pa.sel(controller=name).values
         x_mean = ds.x_mean.sel(controller=name).values
@@ -41,24 +70,185 @@ def case_study_steps_csv(ds) -> str:
             if np.isnan(pa0):  # past this controller's last step
                 break
             cycle_end = int(step) * cycles
-            writer.writerow([str(name), int(step), cycle_end, f"{pa0:.4f}", f"{pa1:.4f}",
-                             f"{x_mean[cycle_end - 1]:.5f}"])
-    return out.getvalue()
+            rows.append([str(name), int(step), cycle_end, f"{pa0:.4f}", f"{pa1:.4f}", f"{x_mean[cycle_end - 1]:.5f}"])
+    return _csv(CASE_STUDY_COLUMNS, rows)
 
 
-def derived_tables(run: str, root: Path) -> list[tuple[Path, Path]]:
-    """The derived tables a publish of the run writes, each with the run's dataset it comes from (none where
-    the run has not made that dataset).
+def linear_push_csv(ds) -> str:
+    """The case study's constant push, simulated against linear theory, as CSV text (:data:`LINEAR_COLUMNS`).
+
+    Args:
+        ds: the linear comparison (:func:`~bubblerep.experiments.evaluate.linear_comparison.linear_comparison`).
+
+    Returns:
+        one row per rule and amplitude that linear theory says arrives; the simulated cycles (and the ratio) are
+        empty where the simulation does not arrive.
+    """
+    rows = []
+    for rule in ds.rule.values:
+        simulated = ds.case_simulated_cycles.sel(rule=rule).values
+        linear = ds.case_linear_cycles.sel(rule=rule).values
+        for amplitude, sim, lin in zip(ds.amplitude.values, simulated, linear):
+            if not (np.isfinite(lin) and lin > 0):
+                continue
+            arrived = np.isfinite(sim)
+            rows.append([str(rule), f"{amplitude:.2f}", f"{sim:.0f}" if arrived else "", f"{lin:.0f}",
+                         f"{sim / lin:.4f}" if arrived else ""])
+    return _csv(LINEAR_COLUMNS, rows)
+
+
+def push_map_summary_csv(ds, step_cycles: int) -> str:
+    """What the 101 × 101 map says of the constant push and the trained agent against linear theory, as
+    ``quantity,value`` CSV text.
+
+    Args:
+        ds: the linear comparison (its map variables over x0 × x_T).
+        step_cycles: cycles of one step.
+
+    Returns:
+        the cells both the push and linear theory reach and the median of their ratio; the cells where linear
+        theory predicts more than :data:`PREDICTION_STEPS` steps and the agent arrives, and the share of them
+        where the agent is faster; the cells with x_T > x0, the share of them the push reaches, and the lowest
+        x0 from which it reaches none of them.
+    """
+    linear, push, policy = (ds[f"map_{name}_cycles"].values for name in ("linear", "push", "policy"))
+    long = np.isfinite(linear) & (linear > PREDICTION_STEPS * step_cycles) & np.isfinite(policy)
+    x0 = ds.x0.values
+    rightward = x0[:, None] < ds.x_target.values[None, :]
+    reached = np.isfinite(push) & rightward
+    # the first row past the last one the push reaches a rightward cell from, among rows that have such cells
+    after = np.arange(x0.size) > (np.flatnonzero(reached.any(axis=1)).max(initial=-1))
+    beyond = np.flatnonzero(after & rightward.any(axis=1))
+    none_from = x0[beyond[0]] if beyond.size else np.nan
+    rows = [("cells the push and linear theory both reach", int(ds.attrs["map_cells_compared"])),
+            ("median simulated over linear cycles on them",
+             f"{float(ds.attrs['map_median_simulated_over_linear']):.4f}"),
+            (f"cells where linear theory predicts more than {PREDICTION_STEPS} steps, the agent arriving",
+             int(long.sum())),
+            ("share of them where the agent is faster than the prediction",
+             f"{np.mean(policy[long] < linear[long]):.4f}" if long.any() else ""),
+            ("cells with x_T > x0", int(rightward.sum())),
+            ("share of them the push reaches", f"{reached.sum() / rightward.sum():.4f}"),
+            ("lowest x0 from which the push reaches no cell with x_T > x0 (lambda0)",
+             f"{none_from:.4f}" if np.isfinite(none_from) else "")]
+    return _csv(("quantity", "value"), rows)
+
+
+def _start(case, label: str) -> tuple[np.ndarray, np.ndarray]:
+    """The state and the policy's action at a start of the integrators' comparison ("point 2", "step 5")."""
+    kind, number = label.split()
+    if kind == "point":
+        return case.point_state.sel(point=int(number)).values, case.point_action.sel(point=int(number)).values
+    step = dict(controller=0, case_step=int(number) - 1)
+    return case.step_state.isel(**step).values, case.step_action.isel(**step).values
+
+
+def integrators_csv(chaos, case) -> str:
+    """Per start of the chaos stage's integrators' comparison, how the two integrators' one-step maps differ,
+    as CSV text (:data:`INTEGRATOR_COLUMNS`, then each integrator's optimum toward the case study's target).
+
+    Args:
+        chaos: the chaos stage's dataset (:func:`~bubblerep.experiments.maps.chaos.chaos_study`).
+        case: the case study it was taken on.
+
+    Returns:
+        one row per start: its position, the policy's action there, the share of cells further apart than the
+        stage's threshold, the largest distance, the distance at the grid cell nearest the policy's action, and
+        the pair each integrator ends closest to the target from.
+    """
+    pa0, pa1 = chaos.pa0.values, chaos.pa1.values
+    names = [str(n) for n in chaos.integrator.values]
+    header = (*INTEGRATOR_COLUMNS, *(f"optimum_{n}_pa{k}_bar" for n in names for k in (0, 1)))
+    rows = []
+    for label in chaos.start.values:
+        state, action = _start(case, str(label))
+        x = float(state[2])
+        apart = chaos.integrator_apart.sel(start=label).values
+        cell = (np.abs(pa0 - action[0]).argmin(), np.abs(pa1 - action[1]).argmin())
+        row = [str(label), f"{x:.5f}", f"{action[0]:.4f}", f"{action[1]:.4f}",
+               f"{float(chaos.integrators_disagree.sel(start=label)):.4f}", f"{np.nanmax(apart):.3g}",
+               f"{apart[cell]:.3g}"]
+        toward = np.sign(float(case.attrs["x_target"]) - x)
+        for name in names:
+            ends = chaos.integrator_x_final.sel(start=label, integrator=name).values
+            best = np.unravel_index(np.nanargmax(toward * (ends - x)), ends.shape)
+            row += [f"{pa0[best[0]]:.4f}", f"{pa1[best[1]]:.4f}"]
+        rows.append(row)
+    return _csv(header, rows)
+
+
+def _radius_um(path: Path) -> float:
+    return float(re.fullmatch(r"velocity_(\d+(?:\.\d+)?)um\.nc", path.name).group(1))
+
+
+def velocity_by_radius_csv(paths: list[Path]) -> str:
+    """The radius study's one-step velocity maps, one row per bubble size, as CSV text (:data:`RADIUS_COLUMNS`).
+
+    Args:
+        paths: the maps (``velocity_{R0}um.nc``, :func:`~bubblerep.experiments.maps.velocity_map.velocity_map`
+            with the universal policy's action), at sizes symmetric about the nominal one.
+
+    Returns:
+        per size: the fastest pair toward the target and its velocity, the policy's pair and its velocity
+        (10⁻³ λ0 per cycle), the share of the map's pairs that move the bubble toward the target, and the map's
+        correlation with the middle size's map (the nominal R0: the radius study's sizes are ±10 % about it).
+    """
+    maps = sorted(((_radius_um(p), load_netcdf(p)) for p in paths), key=lambda item: item[0])
+    middle = maps[len(maps) // 2][1].velocity.values.ravel()
+    rows = []
+    for radius, ds in maps:
+        a = ds.attrs
+        toward = np.sign(float(a["x_target"]) - float(np.asarray(a["state"])[2]))
+        velocity = ds.velocity.values.ravel()
+        both = np.isfinite(velocity) & np.isfinite(middle)
+        rows.append([f"{radius:g}", *(f"{v:.4f}" for v in np.asarray(a["optimum_pa_bar"])),
+                     f"{1e3 * float(a['optimum_velocity']):.4f}", *(f"{v:.4f}" for v in np.asarray(a["agent_pa_bar"])),
+                     f"{1e3 * float(a['agent_velocity']):.4f}", f"{np.mean(toward * velocity[both] > 0):.4f}",
+                     f"{np.corrcoef(velocity[both], middle[both])[0, 1]:.4f}"])
+    return _csv(RADIUS_COLUMNS, rows)
+
+
+@dataclass(frozen=True)
+class DerivedTable:
+    """One table a publish derives: where it goes, the run files it reads (patterns, ``{run}`` the run's name,
+    a glob for several) and how it is made from their paths."""
+
+    table: str
+    sources: tuple[str, ...]
+    make: Callable[[list[Path]], str]
+
+
+TABLES = (
+    DerivedTable("docs/evaluate/case_study_steps.csv", (CASE_STUDY,),
+                 lambda paths: case_study_steps_csv(load_netcdf(paths[0]))),
+    DerivedTable("docs/evaluate/linear_vs_simulated.csv", (LINEAR,),
+                 lambda paths: linear_push_csv(load_netcdf(paths[0]))),
+    DerivedTable("docs/evaluate/push_map_summary.csv", (LINEAR, CASE_STUDY),
+                 lambda paths: push_map_summary_csv(load_netcdf(paths[0]),
+                                                    int(load_netcdf(paths[1]).attrs["step_cycles"]))),
+    DerivedTable("docs/chaos/integrators.csv", (CHAOS, CASE_STUDY),
+                 lambda paths: integrators_csv(load_netcdf(paths[0]), load_netcdf(paths[1]))),
+    DerivedTable("docs/universal/velocity_by_radius.csv", (RADIUS_MAPS,), velocity_by_radius_csv),
+)
+
+
+def derived_tables(run: str, root: Path) -> list[tuple[list[Path], Path]]:
+    """The derived tables a publish of the run writes, each with the run's datasets it comes from (none where
+    the run has not made one of them).
 
     Args:
         run: the run's name.
         root: the working directory.
 
     Returns:
-        (source, table) pairs.
+        (sources, table) pairs, in the order of :data:`TABLES`.
     """
-    source = root / CASE_STUDY.format(run=run)
-    return [(source, root / CASE_STUDY_STEPS)] if source.is_file() else []
+    found = []
+    for derived in TABLES:
+        matches = [sorted(root.glob(pattern.format(run=run))) for pattern in derived.sources]
+        if all(matches):
+            found.append(([path for group in matches for path in group], root / derived.table))
+    return found
 
 
 def write_derived_tables(run: str, root: Path) -> list[Path]:
@@ -71,4 +261,5 @@ def write_derived_tables(run: str, root: Path) -> list[Path]:
     Returns:
         the tables written.
     """
-    return [write_text(table, case_study_steps_csv(load_netcdf(source))) for source, table in derived_tables(run, root)]
+    makers = {root / derived.table: derived.make for derived in TABLES}
+    return [write_text(table, makers[table](sources)) for sources, table in derived_tables(run, root)]

@@ -293,10 +293,10 @@ def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None,
 
 def file_sources(run: str, root: Path, records: dict[str, dict], copies: list[tuple[Path, Path]],
                  benchmark_files: list[Path], cards: list[tuple[Path, Callable[[], Path], list[Path]]],
-                 also: tuple[Path, ...], derived: list[tuple[Path, Path]] = ()) -> dict[str, dict]:
+                 also: tuple[Path, ...], derived: list[tuple[list[Path], Path]] = ()) -> dict[str, dict]:
     """What each published file is made from: a copy of a run file (its benchmark file: of the job's outputs),
     or publish's own work from run files (the stage-time table from every timed job, a derived table from its
-    dataset, a card from its policy, log and grid, the files ``also`` names from the run's figures).
+    datasets, a card from its policy, log and grid, the files ``also`` names from the run's figures).
 
     Args:
         run: the run's name.
@@ -321,7 +321,8 @@ def file_sources(run: str, root: Path, records: dict[str, dict], copies: list[tu
     for path in benchmark_files:
         sources[rel(path)] = {"made_by": COPY,
                               "from": timed.get(f"logs/{run}/{path.relative_to(root / STAGE_TIMES).as_posix()}", [])}
-    sources.update({rel(table): {"made_by": PUBLISH, "from": [rel(source)]} for source, table in derived})
+    sources.update({rel(table): {"made_by": PUBLISH, "from": [rel(source) for source in made_from]}
+                    for made_from, table in derived})
     sources["docs/stage_times.md"] = {"made_by": PUBLISH, "from": sorted({s for v in timed.values() for s in v})}
     for card, _, made_from in cards:
         sources[rel(card)] = {"made_by": PUBLISH, "from": [rel(path) for path in made_from]}
