@@ -1,5 +1,5 @@
-"""The tables a publish derives from a run's datasets too large to commit: the case study's steps, the linear
-comparison, the integrators' maps, the radius study's velocity maps."""
+"""The tables a publish derives from a run's datasets too large to commit: Fig. 2's ends, the case study's
+steps, the linear comparison, the integrators' maps, the radius study's velocity maps."""
 
 import csv
 import io
@@ -10,6 +10,7 @@ import xarray as xr
 from bubblerep.experiments.publish.derived import (
     CASE_STUDY_COLUMNS,
     RADIUS_COLUMNS,
+    bifurcation_ends_csv,
     case_study_steps_csv,
     derived_tables,
     integrators_csv,
@@ -131,3 +132,15 @@ def test_a_table_whose_datasets_the_run_did_not_make_is_not_derived(tmp_path):
     (tmp_path / "results/run/evaluate/case_study.nc").touch()
     found = {table.name: [s.name for s in sources] for sources, table in derived_tables("run", tmp_path)}
     assert found["push_map_summary.csv"] == ["linear_vs_simulated.nc", "case_study.nc"]
+
+
+def test_the_bifurcation_table_gives_each_levels_lowest_and_highest_end_over_the_starts():
+    def level(pa1, x):  # x: (pa0, x0, cycle)
+        return xr.Dataset({"x_mean": (("pa0", "x0", "cycle"), np.asarray(x))},
+                          coords={"pa0": [0.1, 0.2], "x0": [0.1, 0.15], "pa1": pa1})
+
+    high = level(0.2, np.full((2, 2, 3), 0.05))
+    low = level(0.1, [[[0.12, 0.13, 0.14], [0.13, 0.13, 0.13]], [[0.2, 0.2, 0.2], [0.04, 0.04, np.nan]]])
+    rows = [tuple(r.values()) for r in _rows(bifurcation_ends_csv([high, low]))]
+    assert rows == [("0.100", "0.1000", "2", "0.13000", "0.13000"), ("0.100", "0.2000", "2", "0.04000", "0.20000"),
+                    ("0.200", "0.1000", "2", "0.05000", "0.05000"), ("0.200", "0.2000", "2", "0.05000", "0.05000")]

@@ -24,7 +24,8 @@ TABLES = ["docs/claims.csv", "docs/claims.md", "docs/sweep/summary.csv", "docs/s
           "docs/velocity_maps/summary.md", "docs/robustness/summary.csv", "docs/robustness/summary.md",
           "docs/stage_times.md", "docs/report.html", "docs/evaluate/push_scan.nc", "docs/chaos/chaos.nc",
           "docs/velocity_maps/ensemble.nc", "docs/evaluate/case_study_steps.csv",
-          "docs/evaluate/linear_vs_simulated.csv", "docs/evaluate/push_map_summary.csv", "docs/chaos/integrators.csv"]
+          "docs/evaluate/linear_vs_simulated.csv", "docs/evaluate/push_map_summary.csv", "docs/chaos/integrators.csv",
+          "docs/physics/bifurcation_ends.csv"]
 CARDS = ["case_study_policy", "case_study_seed1", "case_study_seed2", "robust_policy"]
 
 

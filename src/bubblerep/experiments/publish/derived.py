@@ -3,6 +3,8 @@
 Each table is a few hundred bytes to a few kilobytes of CSV, made from one or more of the run's datasets
 (:data:`TABLES`), and the manifest names them as its sources:
 
+- ``docs/physics/bifurcation_ends.csv``: per PA1 level and PA0 of Fig. 2, the lowest and highest end position
+  over the starts (the mean over the recorded cycles; the bifurcation datasets keep every recorded cycle);
 - ``docs/evaluate/case_study_steps.csv``: per controller and step of the case study, the amplitudes it chose and
   where the bubble was at the step's end (``case_study.nc``, megabytes: every ensemble member's per-cycle
   positions);
@@ -30,10 +32,12 @@ import numpy as np
 
 from ...io import load_netcdf, write_text
 
+BIFURCATION = "results/{run}/bifurcation/pa1_*bar.nc"
 CASE_STUDY = "results/{run}/evaluate/case_study.nc"
 LINEAR = "results/{run}/evaluate/linear_vs_simulated.nc"
 CHAOS = "results/{run}/chaos/chaos.nc"
 RADIUS_MAPS = "results/{run}/universal/velocity_*um.nc"
+BIFURCATION_COLUMNS = ("pa1_bar", "pa0_bar", "starts", "x_end_min_over_lambda", "x_end_max_over_lambda")
 CASE_STUDY_COLUMNS = ("controller", "step", "cycle_end", "pa0_bar", "pa1_bar", "x_end_over_lambda")
 LINEAR_COLUMNS = ("rule", "amplitude_bar", "simulated_cycles", "linear_cycles", "simulated_over_linear")
 INTEGRATOR_COLUMNS = ("start", "x_over_lambda", "policy_pa0_bar", "policy_pa1_bar", "cells_apart_share",
@@ -50,6 +54,26 @@ def _csv(header, rows) -> str:
     writer.writerow(header)
     writer.writerows(rows)
     return out.getvalue()
+
+
+def bifurcation_ends_csv(datasets) -> str:
+    """Fig. 2's end states, per PA1 level and PA0, as CSV text (:data:`BIFURCATION_COLUMNS`).
+
+    Args:
+        datasets: the bifurcation stage's datasets (:func:`~bubblerep.experiments.physics.bifurcation.bifurcation`),
+            one per PA1 level.
+
+    Returns:
+        per level (ascending) and PA0: how many starts, and the lowest and highest of their mean positions over
+        the recorded cycles (what Fig. 2 plots), in λ0 to 5 digits.
+    """
+    rows = []
+    for ds in sorted(datasets, key=lambda d: float(d.pa1)):
+        ends = ds.x_mean.mean("cycle").values  # (pa0, x0)
+        for pa0, row in zip(ds.pa0.values, ends):
+            rows.append([f"{float(ds.pa1):.3f}", f"{pa0:.4f}", row.size, f"{np.nanmin(row):.5f}",
+                         f"{np.nanmax(row):.5f}"])
+    return _csv(BIFURCATION_COLUMNS, rows)
 
 
 def case_study_steps_csv(ds) -> str:
@@ -219,6 +243,8 @@ class DerivedTable:
 
 
 TABLES = (
+    DerivedTable("docs/physics/bifurcation_ends.csv", (BIFURCATION,),
+                 lambda paths: bifurcation_ends_csv([load_netcdf(path) for path in paths])),
     DerivedTable("docs/evaluate/case_study_steps.csv", (CASE_STUDY,),
                  lambda paths: case_study_steps_csv(load_netcdf(paths[0]))),
     DerivedTable("docs/evaluate/linear_vs_simulated.csv", (LINEAR,),
