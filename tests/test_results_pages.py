@@ -137,11 +137,12 @@ def test_every_bound_number_of_the_results_pages_is_what_its_file_gives():
 def test_the_pending_numbers_only_shrink():
     """Quotes that no committed file gives yet (a dataset not committed, a sum, an estimate) are listed as pending;
     the list started at 217 and may only shrink: a new number comes with its source (113 after the earlier
-    draws' tables and the claims table were cited, and the studies' compute tables generated)."""
+    draws' tables and the claims table were cited, and the studies' compute tables generated; 76 after the
+    pages cited the studies' logs, the many-seed comparisons and the Xeon run's controllers table)."""
     import json
 
     ledger = json.loads((DOCS / "results" / "numbers.json").read_text())
-    assert sum(map(len, ledger["pending"].values())) <= 113
+    assert sum(map(len, ledger["pending"].values())) <= 76
 
 
 def test_a_pending_number_a_person_checked_is_not_bound_by_chance(tmp_path):
