@@ -73,7 +73,7 @@ def test_the_map_summary_counts_the_cells_it_names():
     values = [r["value"] for r in _rows(push_map_summary_csv(ds, step_cycles=50))]
     # linear > 150 cycles with the agent arriving: (0.1, 0.2) and (0.2, 0.3); the agent faster on the first only
     assert values == ["3", "0.5000", "2", "0.5000", "3", "1.0000", ""]
-    push[1][2] = nan  # now no rightward cell is reached from x0 = 0.2 on
+    push[1][2] = nan  # now the push misses the one cell right of x0 = 0.2: more than half of that row's
     ds["map_push_cycles"] = (("x0", "x_target"), push)
     assert [r["value"] for r in _rows(push_map_summary_csv(ds, 50))][5:] == ["0.6667", "0.2000"]
 

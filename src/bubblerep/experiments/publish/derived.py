@@ -133,17 +133,18 @@ def push_map_summary_csv(ds, step_cycles: int) -> str:
         the cells both the push and linear theory reach and the median of their ratio; the cells where linear
         theory predicts more than :data:`PREDICTION_STEPS` steps and the agent arrives, and the share of them
         where the agent is faster; the cells with x_T > x0, the share of them the push reaches, and the lowest
-        x0 from which it reaches none of them.
+        x0 where it misses more than half of them (where the strong push turns the bubble back).
     """
     linear, push, policy = (ds[f"map_{name}_cycles"].values for name in ("linear", "push", "policy"))
     long = np.isfinite(linear) & (linear > PREDICTION_STEPS * step_cycles) & np.isfinite(policy)
     x0 = ds.x0.values
     rightward = x0[:, None] < ds.x_target.values[None, :]
     reached = np.isfinite(push) & rightward
-    # the first row past the last one the push reaches a rightward cell from, among rows that have such cells
-    after = np.arange(x0.size) > (np.flatnonzero(reached.any(axis=1)).max(initial=-1))
-    beyond = np.flatnonzero(after & rightward.any(axis=1))
-    none_from = x0[beyond[0]] if beyond.size else np.nan
+    # where the strong push turns back: the first row in which it misses most of the cells to its right
+    with np.errstate(invalid="ignore", divide="ignore"):
+        missed = 1 - reached.sum(axis=1) / rightward.sum(axis=1)
+    turning = np.flatnonzero(missed > 0.5)
+    turns_at = x0[turning[0]] if turning.size else np.nan
     rows = [("cells the push and linear theory both reach", int(ds.attrs["map_cells_compared"])),
             ("median simulated over linear cycles on them",
              f"{float(ds.attrs['map_median_simulated_over_linear']):.4f}"),
@@ -153,8 +154,8 @@ def push_map_summary_csv(ds, step_cycles: int) -> str:
              f"{np.mean(policy[long] < linear[long]):.4f}" if long.any() else ""),
             ("cells with x_T > x0", int(rightward.sum())),
             ("share of them the push reaches", f"{reached.sum() / rightward.sum():.4f}"),
-            ("lowest x0 from which the push reaches no cell with x_T > x0 (lambda0)",
-             f"{none_from:.4f}" if np.isfinite(none_from) else "")]
+            ("lowest x0 where the push misses more than half of the cells with x_T > x0 (lambda0)",
+             f"{turns_at:.4f}" if np.isfinite(turns_at) else "")]
     return _csv(("quantity", "value"), rows)
 
 
