@@ -71,13 +71,15 @@ NOT_FROM_THE_RUN = {
     "docs/two_bubbles/search_pilot/*": "53eb576",  # the two-bubble search's first part on the paper config
     "docs/agents/runs/*": "2c43ba3",
     "docs/figures/agents.*": "6b70882",
+    # the many-seed statistics re-scored from the shipped seeds after the run (the stage's code is the run's)
+    "docs/sweep/statistics/*": "7aa8d5e",
+    "docs/figures/fig3_seeds.*": "7aa8d5e",
+    "docs/figures/fig4_seeds.*": "7aa8d5e",
+    "docs/figures/improvement.*": "7aa8d5e",
 }
-# what the run computed outside `all`, on its own commit: the many-seed statistics re-scored (their policies'
-# grids and case studies under the portable inference) from the shipped seeds
-ON_THE_RUNS_COMMIT = ("docs/sweep/statistics/*", "docs/figures/fig3_seeds.*", "docs/figures/fig4_seeds.*",
-                      "docs/figures/improvement.*")
 RESULT_FOLDERS = ("docs/figures", "docs/sweep", "docs/evaluate", "docs/velocity_maps", "docs/robustness",
-                  "docs/universal", "docs/ablation", "docs/cluster", "docs/agents", "docs/two_bubbles", "models")
+                  "docs/universal", "docs/ablation", "docs/cluster", "docs/agents", "docs/two_bubbles", "docs/physics",
+                  "docs/chaos", "models")
 
 
 def _utc(text: str) -> dt.datetime:
@@ -88,7 +90,7 @@ def _exception(name: str) -> str | None:
     for pattern, commit in NOT_FROM_THE_RUN.items():
         if fnmatch.fnmatch(name, pattern):
             return commit
-    return RECORD["commit"][:7] if any(fnmatch.fnmatch(name, p) for p in ON_THE_RUNS_COMMIT) else None
+    return None
 
 
 def _committed_results() -> list[str]:
@@ -106,9 +108,9 @@ def test_the_record_has_every_field_and_its_segments_add_up():
     for segment in segments:
         assert segment["machine"]["cpu"] and segment["torch_cpu_capability"] and segment["cores"] == 2
         assert segment["state"] in ("finished", "interrupted", "lost", "failed")
-    # every job of `all` finished; the run's one failure was its publish (the page says why), done after it
+    # every job of `all` finished, and the publish with them
     log = (ROOT / "docs" / "paper_run.log").read_text()
-    assert re.findall(r"^Error in rule (\w+):", log.split("# run-record: segment")[-1], re.M) == ["publish"]
+    assert re.findall(r"^Error in rule (\w+):", log.split("# run-record: segment")[-1], re.M) == []
     assert "Finished jobid: 0 (Rule: all)" in log
     assert PUBLISH["exit_code"] == 0 and PUBLISH["commit"] == MANIFEST["published_by"]
     assert "publish" in PUBLISH["command"] and "--cores 2" in PUBLISH["command"]
