@@ -139,15 +139,16 @@ def test_the_pending_numbers_only_shrink():
     the list started at 217 and may only shrink: a new number comes with its source (113 after the earlier
     draws' tables and the claims table were cited, and the studies' compute tables generated; 76 after the
     pages cited the studies' logs, the many-seed comparisons and the Xeon run's controllers table; 16 after
-    the publish derived the tables of the datasets too large to commit). Each one left is a person's checked
-    reason (a goal, a plan's estimate, a one-off measurement, a map), and any new one must carry one."""
+    the publish derived the tables of the datasets too large to commit; 12 once a sentence
+    stopped quoting a band of the growth map). Each one left is a person's checked
+    reason (a goal, a plan's estimate, an estimate, a one-off measurement), and any new one must carry one."""
     import json
 
     from bubblerep.bookkeeping.page_numbers import NO_SOURCE
 
     ledger = json.loads((DOCS / "results" / "numbers.json").read_text())
     pending = [entry for entries in ledger["pending"].values() for entry in entries]
-    assert len(pending) <= 16 and all(NO_SOURCE in entry for entry in pending)
+    assert len(pending) <= 12 and all(NO_SOURCE in entry for entry in pending)
 
 
 def test_a_pending_number_a_person_checked_is_not_bound_by_chance(tmp_path):
