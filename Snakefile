@@ -47,6 +47,7 @@ rule all:
     default_target: True
     input:
         rules.fig1.output,
+        rules.linear_drift.output,
         rules.fig2.output,
         rules.fig3.input,
         rules.fig4.input,

@@ -43,6 +43,14 @@ linear_theory:                   # Fig. 1
   pa0_bar: 0.2                   # amplitudes at which the linear drift (arrows, lower panel) is evaluated
   pa1_bar: 0.2
   observation_window_over_lambda: [0.05, 0.25]  # the control window [x_min, x_max] (paper, Table 2)
+  # the drift check (rule linear_drift; the linear-feedback controller's amplitude limits rest on it): each
+  # component alone at each amplitude, from rest at each start; the simulated drift over cycles 50-100
+  # against the linear drift at the bubble's mean position over them
+  drift_x0_over_lambda: [0.07, 0.1, 0.15, 0.2, 0.23]
+  drift_pa0_bar: [0.1, 0.2, 0.3]
+  drift_pa1_bar: [0.05, 0.1, 0.15]
+  drift_settle_cycles: 50
+  drift_measure_cycles: 50
 
 bifurcation:                     # Fig. 2: mean position over PA0 at fixed PA1
   pa1_bar: [0.1]                 # one diagram (and NetCDF file) per value; the paper shows 0.1 bar

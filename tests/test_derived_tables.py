@@ -9,11 +9,13 @@ import xarray as xr
 
 from bubblerep.experiments.publish.derived import (
     CASE_STUDY_COLUMNS,
+    DRIFT_COLUMNS,
     RADIUS_COLUMNS,
     bifurcation_ends_csv,
     case_study_steps_csv,
     derived_tables,
     integrators_csv,
+    linear_drift_csv,
     linear_push_csv,
     push_map_summary_csv,
     velocity_by_radius_csv,
@@ -144,3 +146,18 @@ def test_the_bifurcation_table_gives_each_levels_lowest_and_highest_end_over_the
     rows = [tuple(r.values()) for r in _rows(bifurcation_ends_csv([high, low]))]
     assert rows == [("0.100", "0.1000", "2", "0.13000", "0.13000"), ("0.100", "0.2000", "2", "0.04000", "0.20000"),
                     ("0.200", "0.1000", "2", "0.05000", "0.05000"), ("0.200", "0.2000", "2", "0.05000", "0.05000")]
+
+
+def test_the_drift_table_has_a_row_per_case_and_start_and_the_ratio_less_one():
+    ds = xr.Dataset({"simulated_drift": (("case", "x0"), [[2e-5, 1e-5], [-4e-4, 1e-4]]),
+                     "linear_drift": (("case", "x0"), [[1e-5, 1e-5], [1e-4, 1e-4]]),
+                     "mean_position": (("case", "x0"), [[0.071, 0.2], [0.08, 0.21]])},
+                    coords={"component": ("case", ["f0", "f1"]), "pa": ("case", [0.2, 0.15]), "x0": [0.07, 0.2]})
+    ds["simulated_over_linear"] = ds.simulated_drift / ds.linear_drift
+    rows = _rows(linear_drift_csv(ds))
+    assert tuple(rows[0]) == DRIFT_COLUMNS
+    assert [(r["component"], r["pa_bar"], r["x0_over_lambda"]) for r in rows] == [
+        ("f0", "0.2", "0.07"), ("f0", "0.2", "0.2"), ("f1", "0.15", "0.07"), ("f1", "0.15", "0.2")]
+    assert [r["simulated_over_linear"] for r in rows] == ["2.0000", "1.0000", "-4.0000", "1.0000"]
+    assert [r["relative_difference"] for r in rows] == ["1.0000", "0.0000", "-5.0000", "0.0000"]
+    assert rows[2]["simulated_drift_lambda_per_kcycle"] == "-0.4" and rows[2]["mean_position_over_lambda"] == "0.08000"

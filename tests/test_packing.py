@@ -1,9 +1,18 @@
 """The packing of a run's cores, read from its Snakemake log and benchmark files."""
 
+import json
+
 import pytest
 from test_stage_times import write
 
-from bubblerep.bookkeeping.packing import attach_cpu_times, packing_summary, packing_table, read_schedule
+from bubblerep.bookkeeping.packing import (
+    attach_cpu_times,
+    kernel_packing,
+    packing_summary,
+    packing_table,
+    read_schedule,
+    run_packing,
+)
 from bubblerep.bookkeeping.stage_times import read_benchmarks
 from bubblerep.cli import main
 
@@ -112,3 +121,32 @@ def test_a_job_logged_by_its_message_takes_its_threads_and_benchmark_from_its_co
     jobs = attach_cpu_times(read_schedule(tmp_path / "run.log"), read_benchmarks(tmp_path / "logs"))
     assert [(j.jobid, j.rule, j.threads, j.end_s, j.cpu_seconds) for j in jobs] == [
         (4, "velocity_map", 2, 50.0, 80.0), (5, "publish", 1, 50.0, 0.0)]
+
+
+def _record(*segments):
+    return {"segments": [dict(core_minutes=core, cpu_minutes=cpu, scheduler_cpu_minutes=own)
+                         for core, cpu, own in segments]}
+
+
+def test_the_kernels_count_takes_snakemakes_own_cpu_out_of_the_work_and_refuses_a_cut_or_open_run():
+    kernel = kernel_packing(_record((210.0, 201.0, 1.0)))
+    assert kernel["held_s"] == 12600.0 and kernel["work_cpu_s"] == 12000.0 and kernel["ratio"] == 1.05
+    unmeasured = kernel_packing(_record((210.0, 201.0, None)))  # a record from before the scheduler's count
+    assert unmeasured["scheduler_cpu_s"] is None and unmeasured["work_cpu_s"] == 12060.0
+    with pytest.raises(ValueError, match="2 segments"):
+        kernel_packing(_record((1.0, 1.0, 0.0), (1.0, 1.0, 0.0)))
+    with pytest.raises(ValueError, match="did not finish"):
+        kernel_packing(_record((None, None, None)))
+
+
+def test_the_command_adds_the_kernels_count_from_the_runs_record(run, tmp_path, capsys):
+    record = tmp_path / "record.json"
+    record.write_text(json.dumps(_record((10.0, 9.5, 0.1))))
+    assert main(["stage-times", "--logs", str(run / "logs"), "--schedule", str(run / "run.log"),
+                 "--record", str(record)]) == 0
+    out = capsys.readouterr().out
+    assert "| … of them Snakemake's own | 0.10 |" in out
+    assert "| packing ratio by the kernel's count (held / the jobs' CPU-minutes) | 1.064 |" in out
+    summary = run_packing(run / "run.log", read_benchmarks(run / "logs"), 2)
+    assert "| … of them Snakemake's own | not recorded (counted as work) |" in packing_table(
+        summary, kernel_packing(_record((10.0, 9.5, None))))

@@ -1,5 +1,6 @@
 """The repository's promises: CI runs the README's test command verbatim."""
 
+import json
 import os
 import re
 from pathlib import Path
@@ -208,12 +209,13 @@ def test_the_paper_run_page_stage_times_are_generated_from_the_committed_benchma
     assert _page_block("results/paper-run.md", "stage-times") == stage_table(read_benchmarks(DOCS / "stage_times"))
 
 
-def test_the_paper_run_page_packing_is_generated_from_the_committed_log_and_benchmark_files():
-    from bubblerep.bookkeeping.packing import packing_table, run_packing
+def test_the_paper_run_page_packing_is_generated_from_the_committed_log_benchmark_files_and_record():
+    from bubblerep.bookkeeping.packing import kernel_packing, packing_table, run_packing
     from bubblerep.bookkeeping.stage_times import read_benchmarks
 
     packing = run_packing(DOCS / "paper_run.log", read_benchmarks(DOCS / "stage_times"), cores=2)
-    assert _page_block("results/paper-run.md", "packing") == packing_table(packing)
+    kernel = kernel_packing(json.loads((DOCS / "paper_run.json").read_text()))
+    assert _page_block("results/paper-run.md", "packing") == packing_table(packing, kernel)
 
 
 def test_the_paper_run_pages_estimate_for_the_other_cpu_is_generated_from_both_runs_benchmark_files():

@@ -12,7 +12,7 @@ import pytest
 
 from bubblerep.bookkeeping import run_record
 from bubblerep.bookkeeping.machine import machine
-from bubblerep.bookkeeping.run_record import cores_of, jobs_done
+from bubblerep.bookkeeping.run_record import cores_of, jobs_done, own_cpu_seconds
 from bubblerep.cli import main
 
 SNAKEMAKE_TAIL = """[Wed Dec 16 18:00:00 2026]
@@ -59,6 +59,7 @@ def test_a_segment_keeps_the_exit_code_the_jobs_and_the_machine(tmp_path, capsys
     assert segment["state"] == "failed" and segment["jobs_finished"] == 1  # fig1; the target `all` is no job
     assert record["jobs"] == 40 and record["cores"] == 2 and segment["torch_cpu_capability"]
     assert segment["core_minutes"] == pytest.approx(2 * segment["wall_seconds"] / 60, abs=0.1)
+    assert 0 <= segment["scheduler_cpu_minutes"] <= segment["cpu_minutes"] + 0.01  # the command's own, in its total
     assert record["start_utc"] <= record["end_utc"] and record["start_utc"].endswith("+00:00")
     log = (tmp_path / "run.log").read_text()
     assert log.startswith("# run-record: segment 1 started") and "40 of 40 steps" in capsys.readouterr().out
@@ -132,3 +133,12 @@ def test_a_finished_run_copies_its_record_and_log_where_the_repository_keeps_the
     assert main([*args, sys.executable, "-c", "print('done')"]) == 0
     assert json.loads(final.read_text()) == json.loads(out.read_text())
     assert final.with_suffix(".log").read_text() == log.read_text()
+
+
+def test_a_process_own_cpu_time_is_read_from_proc_and_none_for_one_that_is_gone():
+    own = own_cpu_seconds(os.getpid())
+    times = os.times()
+    assert own == pytest.approx(times.user + times.system, abs=0.05)
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    child.wait()
+    assert own_cpu_seconds(child.pid) is None

@@ -1,4 +1,5 @@
-# Physics stages: linear theory (Fig. 1 data) and the bifurcation diagrams (Fig. 2 data).
+# Physics stages: linear theory (Fig. 1 data), how far it carries (the drift check) and the bifurcation diagrams
+# (Fig. 2 data).
 
 
 rule linear_theory:
@@ -19,6 +20,26 @@ rule linear_theory:
         source=stage_source("physics", "experiments.physics.linear_theory"),
     shell:
         "{BUBBLEREP} linear-theory --config-json {params.config:q} --out {output} > {log} 2>&1"
+
+
+rule linear_drift:
+    message:
+        "The drift check: the simulated drift against linear theory, each component alone"
+    output:
+        f"{RESULTS}/linear_drift.nc",
+    log:
+        logs("linear_drift"),
+    benchmark:
+        benchmarks("linear_drift")
+    threads: 1
+    resources:
+        mem_mb=MEM_MB["small"],
+        runtime=RUNTIME_MIN["small"],
+    params:
+        config=stage_config(*PHYSICS_SECTIONS, "solver", "linear_theory"),
+        source=stage_source("physics", "experiments.physics.linear_drift"),
+    shell:
+        "{BUBBLEREP} linear-drift --config-json {params.config:q} --threads {threads} --out {output} > {log} 2>&1"
 
 
 rule bifurcation:

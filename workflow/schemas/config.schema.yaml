@@ -170,6 +170,52 @@ properties:
         - 0.05
         - 0.25
         description: lambda0
+      drift_x0_over_lambda:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+          exclusiveMaximum: 0.5
+        minItems: 1
+        default:
+        - 0.07
+        - 0.1
+        - 0.15
+        - 0.2
+        - 0.23
+        description: lambda0
+      drift_pa0_bar:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+        minItems: 1
+        default:
+        - 0.1
+        - 0.2
+        - 0.3
+        description: bar
+      drift_pa1_bar:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0.0
+        minItems: 1
+        default:
+        - 0.05
+        - 0.1
+        - 0.15
+        description: bar
+      drift_settle_cycles:
+        type: integer
+        minimum: 0
+        default: 50
+        description: cycles
+      drift_measure_cycles:
+        type: integer
+        minimum: 1
+        default: 50
+        description: cycles
   bifurcation:
     type: object
     description: The ``bifurcation`` config section.

@@ -18,6 +18,15 @@ cores:
     (a two-thread stage's serial parts, a job's start-up), which only the job itself can win back;
 - the longest stretch with a core free, and when it began: where the order of jobs lost most.
 
+The benchmark files undercount a job's CPU time: Snakemake samples it (``snakemake/benchmark.py``: every 0.5 s
+for the first 30 samples, then every ``BENCHMARK_INTERVAL`` = 30 s) and keeps the last sample, so the CPU a
+long job spends after its last sample, up to 30 s, is in no file, and shows as core-time held, not computing.
+Where the run's record (``bubblerep run-record``) is given, the kernel's count is added: the CPU time of every
+process the run started (their ``getrusage`` children's time, nothing sampled), less Snakemake's own process
+where the record has it, against the core-minutes the run held (cores × its wall time, start-up included):
+the packing by the kernel's count. A job a stop cut has its CPU in that count, so it is shown for a run of one
+segment only.
+
 A run of several starts (``bubblerep run-record`` appends a ``# run-record: segment N started`` line to its log
 at each) is packed segment by segment and summed: the time between two segments (no machine) is no one's,
 and a job a stop cut is core-time held without a result, restarted work counted as waste.
@@ -225,19 +234,46 @@ def run_packing(log_path: str | Path, benchmarks: list[dict], cores: int) -> dic
             "gap_start_s": longest["gap_start_s"], "segments": len(parts)}
 
 
+def kernel_packing(record: dict) -> dict:
+    """The packing by the kernel's count, from a run's record (a run of one segment, finished).
+
+    Args:
+        record: the run's record (:mod:`bubblerep.bookkeeping.run_record`).
+
+    Returns:
+        ``held_s`` (the core-seconds the run held: cores × wall time), ``cpu_s`` (the CPU time of every process
+        it started), ``scheduler_cpu_s`` (Snakemake's own; None where the record has none), ``work_cpu_s``
+        (the jobs': the CPU time less Snakemake's where known) and ``ratio`` (held / work).
+
+    Raises:
+        ValueError: the record has several segments, or no CPU count (an unfinished segment).
+    """
+    if len(record["segments"]) != 1:
+        raise ValueError(f"a run of {len(record['segments'])} segments: a stop's cut jobs are in the kernel's count")
+    segment = record["segments"][0]
+    if segment.get("cpu_minutes") is None or segment.get("core_minutes") is None:
+        raise ValueError("the record's segment has no CPU count: it did not finish")
+    held, cpu = 60.0 * segment["core_minutes"], 60.0 * segment["cpu_minutes"]
+    own = segment.get("scheduler_cpu_minutes")
+    scheduler = None if own is None else 60.0 * own
+    work = cpu - (scheduler or 0.0)
+    return {"held_s": held, "cpu_s": cpu, "scheduler_cpu_s": scheduler, "work_cpu_s": work, "ratio": held / work}
+
+
 def _intervals(jobs: list[ScheduledJob]):
     """The consecutive intervals between any two job starts or finishes."""
     edges = sorted({t for j in jobs for t in (j.start_s, j.end_s)})
     return zip(edges[:-1], edges[1:])
 
 
-def packing_table(summary: dict) -> str:
-    """The packing as a Markdown table (what ``bubblerep stage-times --schedule`` adds)."""
+def packing_table(summary: dict, kernel: dict | None = None) -> str:
+    """The packing as a Markdown table (what ``bubblerep stage-times --schedule`` adds), with the packing by the
+    kernel's count (:func:`kernel_packing`) where given."""
     c = summary["cores"]
     over = f", summed over its {summary['segments']} segments" if summary.get("segments", 1) > 1 else ""
     rows = [
         (f"wall time (first job's start to last job's end{over})", minutes_text(summary["wall_s"])),
-        ("core-minutes (CPU time of every job)", f"{summary['core_s'] / 60:.1f}"),
+        ("core-minutes (CPU time of every job, its benchmark file's: sampled)", f"{summary['core_s'] / 60:.1f}"),
         (f"floor on {c} cores (core-minutes / {c})", minutes_text(summary["floor_s"])),
         ("packing ratio (wall time / floor; 1 is perfect)", f"{summary['ratio']:.2f}"),
         (f"idle core-minutes ({c} × wall time − core-minutes)", f"{summary['idle_core_s'] / 60:.1f}"),
@@ -246,4 +282,12 @@ def packing_table(summary: dict) -> str:
         ("the longest stretch with a core free", f"{minutes_text(summary['gap_s'])}, from minute "
                                                   f"{summary['gap_start_s'] / 60:.1f}"),
     ]
+    if kernel is not None:
+        own = kernel["scheduler_cpu_s"]
+        rows += [
+            (f"by the kernel's count: core-minutes held ({c} × the run's wall time)", f"{kernel['held_s'] / 60:.1f}"),
+            ("… CPU-minutes of every process the run started", f"{kernel['cpu_s'] / 60:.1f}"),
+            ("… of them Snakemake's own", "not recorded (counted as work)" if own is None else f"{own / 60:.2f}"),
+            ("packing ratio by the kernel's count (held / the jobs' CPU-minutes)", f"{kernel['ratio']:.3f}"),
+        ]
     return markdown.table(["packing", "measured"], rows)

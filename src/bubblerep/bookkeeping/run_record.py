@@ -1,12 +1,13 @@
 """The record of one whole run (``docs/paper_run.json``): what ran, from which commit, when, how long, where.
 
-A run may take several starts (a session ends, a machine is lost): each start of ``bubblerep run-record`` on
-the same record appends a **segment** (start, end, the CPU and torch's kernel capability, jobs finished,
-core-minutes) and the record is rewritten as the run goes (at each finished job), so a killed run leaves its
-segment behind. A segment found open when the next one starts was lost with its machine: its end is the last
-time it was seen. A record resumes only on its own commit. The log is appended to, a header line per segment.
-The whole run's numbers are the segments' sums; the number of jobs is Snakemake's own count from the last
-segment's output (its last ``N of M steps (100%) done``).
+A run may take several starts (a session ends, a machine is lost): each start of ``bubblerep run-record`` on the
+same record appends a **segment** (start, end, the CPU and torch's kernel capability, jobs finished,
+core-minutes, the CPU-minutes of all it ran by the kernel's count and of Snakemake's own process) and the record
+is rewritten as the run goes (at each finished job), so a killed run leaves its segment behind. A segment found
+open when the next one starts was lost with its machine: its end is the last time it was seen. A record resumes
+only on its own commit. The log is appended to, a header line per segment. The whole run's numbers are the
+segments' sums; the number of jobs is Snakemake's own count from the last segment's output (its last ``N of M
+steps (100%) done``).
 """
 
 from __future__ import annotations
@@ -112,15 +113,19 @@ class _Segment:
         self.data = {"start_utc": _utc_now(), "last_seen_utc": _utc_now(), "end_utc": None, "state": "running",
                      "machine": machine(), "torch_cpu_capability": torch_capability(), "cores": cores_of(command),
                      "jobs_finished": 0, "wall_seconds": None, "core_minutes": None, "cpu_minutes": None,
-                     "exit_code": None, "jobs": None}
+                     "scheduler_cpu_minutes": None, "exit_code": None, "jobs": None}
         record["segments"].append(self.data)
         self.write()
 
     def write(self) -> None:
         write_text(self.out, json.dumps(summarise(self.record), indent=1) + "\n")
 
-    def saw(self, line: str) -> None:
-        """Count a finished job (not the target rule ``all``) and write the record."""
+    def saw(self, line: str, pid: int) -> None:
+        """Count a finished job (not the target rule ``all``) and write the record; note the command's own CPU time
+        (``pid``'s, Snakemake's: the scheduler's share of ``cpu_minutes``), as of its latest line."""
+        own = own_cpu_seconds(pid)
+        if own is not None:
+            self.data["scheduler_cpu_minutes"] = round(own / 60.0, 2)
         found = _FINISHED.match(line)
         if found:
             self.data["jobs_finished"] += found.group(1) != "all"
@@ -139,6 +144,16 @@ class _Segment:
         if self.stopped_by:
             self.data["stopped_by"] = signal.Signals(self.stopped_by).name
         self.write()
+
+
+def own_cpu_seconds(pid: int) -> float | None:
+    """User and system time of process ``pid`` itself, its children not counted (Linux's /proc; None where there
+    is none or the process is gone)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")  # utime, stime: the stat's 14th, 15th
 
 
 def _children_cpu_seconds() -> float:
@@ -185,7 +200,7 @@ def run_recorded(command: list[str], log: str | Path, out: str | Path) -> dict:
                 keep.write(line)
                 keep.flush()
                 tail = (tail + [line])[-200:]
-                segment.saw(line)
+                segment.saw(line, proc.pid)
         finally:
             for s, handler in previous.items():
                 signal.signal(s, handler)

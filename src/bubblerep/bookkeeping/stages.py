@@ -27,8 +27,9 @@ class Stage(NamedTuple):
 
 
 STAGES = (
-    Stage("physics", "linear theory (Fig. 1's data), bifurcation diagrams (Fig. 2's)",
-          ("experiments.physics.linear_theory", "experiments.physics.bifurcation"), ()),
+    Stage("physics", "linear theory (Fig. 1's data), the simulated drift against it, bifurcation diagrams (Fig. 2's)",
+          ("experiments.physics.linear_theory", "experiments.physics.linear_drift", "experiments.physics.bifurcation"),
+          ()),
     Stage("figures", "Figs. 1-2 rendered (every stage renders its own figures through `bubblerep plot`)",
           (), ("plots.fig1", "plots.fig2"), has_package=False),
     Stage("training", "every training job (sweep, ablation, robustness, agents, two bubbles), the direct search's "

@@ -18,12 +18,15 @@ def _stage_times(args: argparse.Namespace) -> int:
         raise ParameterError(f"no *.benchmark.tsv under {args.logs}")
     table = markdown_table(rows)
     if args.schedule:
-        from ..bookkeeping.packing import packing_table, run_packing
+        import json
+
+        from ..bookkeeping.packing import kernel_packing, packing_table, run_packing
 
         try:
-            table += "\nPacking:\n\n" + packing_table(run_packing(args.schedule, rows, args.cores))
-        except ValueError as error:
-            raise ParameterError(f"--schedule {args.schedule}: {error}") from None
+            kernel = kernel_packing(json.loads(Path(args.record).read_text())) if args.record else None
+            table += "\nPacking:\n\n" + packing_table(run_packing(args.schedule, rows, args.cores), kernel)
+        except (ValueError, OSError) as error:
+            raise ParameterError(f"--schedule {args.schedule} / --record {args.record}: {error}") from None
     if args.other:
         from ..bookkeeping.stage_times import estimate_table, other_cpu_estimate
 
@@ -126,6 +129,37 @@ def _page_numbers(args: argparse.Namespace) -> int:
     return 1 if problems else 0
 
 
+def _register_stage_times(stages) -> None:
+    """``stage-times``: its parser (register's longest)."""
+    times = stages.add_parser("stage-times", help="the stage-time table (Markdown) from Snakemake's benchmark files",
+                           description="Reads LOGS/**/*.benchmark.tsv (every rule's benchmark: file) and prints two "
+                                       "Markdown tables: per stage (jobs, summed wall and CPU time, cores busy, "
+                                       "peak memory: the paper-run page's table), then per job with a subtotal "
+                                       "per stage and the total. With --schedule (the run's Snakemake log), a third: "
+                                       "the packing (wall time against core-minutes / cores, the idle core-minutes "
+                                       "with no job and held by a job, the tail), from that run alone; with "
+                                       "--record (its run-record), also by the kernel's count of its CPU time "
+                                       "(the benchmark files sample it every 30 s). With "
+                                       "--other (another CPU's benchmark files of the same jobs, an older run), a "
+                                       "fourth: this run's CPU time per stage carried over to that CPU by the two "
+                                       "CPUs' ratio on the jobs both timed, an estimate.",
+                           epilog="example: bubblerep stage-times --logs logs/paper --schedule logs/paper_run.log "
+                                  "--record docs/paper_run.json "
+                                  "--other docs/paper_run_xeon/stage_times --cpus 'AMD EPYC' 'Intel Xeon'")
+    times.add_argument("--logs", required=True, metavar="DIR", help="a run's log folder, e.g. logs/paper")
+    times.add_argument("--schedule", metavar="FILE.log",
+                    help="the same run's Snakemake log (run-record --log): add the packing table")
+    times.add_argument("--record", metavar="FILE.json",
+                       help="the same run's record (run-record): add the packing by the kernel's count")
+    times.add_argument("--cores", type=int, default=2, metavar="N", help="the run's --cores (default 2)")
+    times.add_argument("--other", metavar="DIR",
+                       help="another CPU's benchmark files of the same jobs: add the estimate")
+    times.add_argument("--cpus", nargs=2, default=("this CPU", "the other CPU"), metavar=("HERE", "OTHER"),
+                    help="the two CPUs' names for the estimate's header")
+    times.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
+    times.set_defaults(func=_stage_times)
+
+
 def register(stages) -> None:
     """Add this module's subcommands to the ``bubblerep`` parser's ``stages``."""
     clock = stages.add_parser("training-clock", help="a study's training jobs by their own clock, as a table",
@@ -167,28 +201,7 @@ def register(stages) -> None:
     state.add_argument("--state", metavar="DIR", help="the state folder (default: ROOT/runs/NAME)")
     state.set_defaults(func=_run_state)
 
-    times = stages.add_parser("stage-times", help="the stage-time table (Markdown) from Snakemake's benchmark files",
-                           description="Reads LOGS/**/*.benchmark.tsv (every rule's benchmark: file) and prints two "
-                                       "Markdown tables: per stage (jobs, summed wall and CPU time, cores busy, "
-                                       "peak memory: the paper-run page's table), then per job with a subtotal "
-                                       "per stage and the total. With --schedule (the run's Snakemake log), a third: "
-                                       "the packing (wall time against core-minutes / cores, the idle core-minutes "
-                                       "with no job and held by a job, the tail), from that run alone. With "
-                                       "--other (another CPU's benchmark files of the same jobs, an older run), a "
-                                       "fourth: this run's CPU time per stage carried over to that CPU by the two "
-                                       "CPUs' ratio on the jobs both timed, an estimate.",
-                           epilog="example: bubblerep stage-times --logs logs/paper --schedule logs/paper_run.log "
-                                  "--other docs/paper_run_xeon/stage_times --cpus 'AMD EPYC' 'Intel Xeon'")
-    times.add_argument("--logs", required=True, metavar="DIR", help="a run's log folder, e.g. logs/paper")
-    times.add_argument("--schedule", metavar="FILE.log",
-                    help="the same run's Snakemake log (run-record --log): add the packing table")
-    times.add_argument("--cores", type=int, default=2, metavar="N", help="the run's --cores (default 2)")
-    times.add_argument("--other", metavar="DIR",
-                       help="another CPU's benchmark files of the same jobs: add the estimate")
-    times.add_argument("--cpus", nargs=2, default=("this CPU", "the other CPU"), metavar=("HERE", "OTHER"),
-                    help="the two CPUs' names for the estimate's header")
-    times.add_argument("--out", metavar="FILE.md", help="write here instead of printing")
-    times.set_defaults(func=_stage_times)
+    _register_stage_times(stages)
 
     cluster = stages.add_parser("cluster-record",
                                 help="a run on SLURM: each job's id, state, time, resources asked, used",

@@ -1,4 +1,5 @@
-"""The physics stages: ``linear-theory`` (Fig. 1 data) and ``bifurcation`` (Fig. 2 data)."""
+"""The physics stages: ``linear-theory`` (Fig. 1 data), ``linear-drift`` (how far linear theory carries) and
+``bifurcation`` (Fig. 2 data)."""
 
 from __future__ import annotations
 
@@ -15,6 +16,20 @@ def _linear_theory(args: argparse.Namespace) -> int:
     raw, cfg = load_config(args)
     ds = linear_theory_dataset(cfg.system, cfg.linear_theory)
     print(f"wrote {write_dataset(ds, args.out, 'Linear theory of the dual-frequency standing wave (Fig. 1)', raw)}")
+    return 0
+
+
+def _linear_drift(args: argparse.Namespace) -> int:
+    from ..experiments.physics.linear_drift import linear_drift_check
+
+    raw, cfg = load_config(args)
+    ds = linear_drift_check(cfg.system, cfg.solver, cfg.linear_theory, threads=args.threads)
+    ratio = ds.simulated_over_linear
+    for case in range(ds.case.size):
+        r = ratio.isel(case=case).values
+        print(f"{str(ds.component.values[case])} alone at {float(ds.pa.values[case]):g} bar: simulated / linear "
+              f"drift {r.min():.3f} to {r.max():.3f} over x0 = {', '.join(f'{x:g}' for x in ds.x0.values)}")
+    print(f"wrote {write_dataset(ds, args.out, 'The simulated drift against linear theory', raw)}")
     return 0
 
 
@@ -45,6 +60,17 @@ def register(stages) -> None:
     add_config_args(lin)
     lin.add_argument("--out", required=True, metavar="FILE.nc", help="where to write the Fig. 1 data")
     lin.set_defaults(func=_linear_theory)
+
+    drift = stages.add_parser(
+        "linear-drift", help="how far linear theory carries: the simulated drift against it (NetCDF)",
+        description="Each component alone at each amplitude of linear_theory.drift_pa0_bar / drift_pa1_bar, from "
+                    "rest at each linear_theory.drift_x0_over_lambda: the drift over drift_measure_cycles cycles "
+                    "after drift_settle_cycles, against the linear drift at the bubble's mean position over them.",
+        epilog="example: bubblerep linear-drift --config config/config.yaml --out drift.nc")
+    add_config_args(drift)
+    drift.add_argument("--threads", type=int, help="CPU threads (default: all)")
+    drift.add_argument("--out", required=True, metavar="FILE.nc", help="where to write the check's data")
+    drift.set_defaults(func=_linear_drift)
 
     bif = stages.add_parser(
         "bifurcation", help="Fig. 2 data: mean positions over PA0 at one PA1 (NetCDF)",

@@ -23,6 +23,14 @@ class LinearTheorySettings(Section):
     pa0_bar: float = bounded(0.2, 0.0, lo_open=True, unit="bar")
     pa1_bar: float = bounded(0.2, 0.0, lo_open=True, unit="bar")
     observation_window_over_lambda: tuple[float, ...] = bounded((0.05, 0.25), 0.0, 0.5, unit="lambda0")
+    # the drift check (how far linear theory carries; rule linear_drift): each component alone at each of its
+    # amplitudes, from rest at each start; the drift over the measured cycles after the settling ones
+    drift_x0_over_lambda: tuple[float, ...] = bounded((0.07, 0.1, 0.15, 0.2, 0.23), 0.0, 0.5, lo_open=True,
+                                                      hi_open=True, unit="lambda0")
+    drift_pa0_bar: tuple[float, ...] = bounded((0.1, 0.2, 0.3), 0.0, lo_open=True, unit="bar")
+    drift_pa1_bar: tuple[float, ...] = bounded((0.05, 0.1, 0.15), 0.0, lo_open=True, unit="bar")
+    drift_settle_cycles: int = bounded(50, 0, unit="cycles")
+    drift_measure_cycles: int = bounded(50, 1, unit="cycles")
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,8 @@ Each table is a few hundred bytes to a few kilobytes of CSV, made from one or mo
 
 - ``docs/physics/bifurcation_ends.csv``: per PA1 level and PA0 of Fig. 2, the lowest and highest end position
   over the starts (the mean over the recorded cycles; the bifurcation datasets keep every recorded cycle);
+- ``docs/physics/linear_drift.csv``: the drift check, per component, amplitude and start: the simulated and the
+  linear drift, their ratio and its distance from one (``linear_drift.nc``: NetCDF, as every stage writes);
 - ``docs/evaluate/case_study_steps.csv``: per controller and step of the case study, the amplitudes it chose and
   where the bubble was at the step's end (``case_study.nc``, megabytes: every ensemble member's per-cycle
   positions);
@@ -33,11 +35,15 @@ import numpy as np
 from ...io import load_netcdf, write_text
 
 BIFURCATION = "results/{run}/bifurcation/pa1_*bar.nc"
+LINEAR_DRIFT = "results/{run}/linear_drift.nc"
 CASE_STUDY = "results/{run}/evaluate/case_study.nc"
 LINEAR = "results/{run}/evaluate/linear_vs_simulated.nc"
 CHAOS = "results/{run}/chaos/chaos.nc"
 RADIUS_MAPS = "results/{run}/universal/velocity_*um.nc"
 BIFURCATION_COLUMNS = ("pa1_bar", "pa0_bar", "starts", "x_end_min_over_lambda", "x_end_max_over_lambda")
+DRIFT_COLUMNS = ("component", "pa_bar", "x0_over_lambda", "mean_position_over_lambda",
+                 "simulated_drift_lambda_per_kcycle", "linear_drift_lambda_per_kcycle", "simulated_over_linear",
+                 "relative_difference")
 CASE_STUDY_COLUMNS = ("controller", "step", "cycle_end", "pa0_bar", "pa1_bar", "x_end_over_lambda")
 LINEAR_COLUMNS = ("rule", "amplitude_bar", "simulated_cycles", "linear_cycles", "simulated_over_linear")
 INTEGRATOR_COLUMNS = ("start", "x_over_lambda", "policy_pa0_bar", "policy_pa1_bar", "cells_apart_share",
@@ -74,6 +80,26 @@ def bifurcation_ends_csv(datasets) -> str:
             rows.append([f"{float(ds.pa1):.3f}", f"{pa0:.4f}", row.size, f"{np.nanmin(row):.5f}",
                          f"{np.nanmax(row):.5f}"])
     return _csv(BIFURCATION_COLUMNS, rows)
+
+
+def linear_drift_csv(ds) -> str:
+    """The drift check as CSV text (:data:`DRIFT_COLUMNS`), one row per component, amplitude and start.
+
+    Args:
+        ds: the drift check (:func:`~bubblerep.experiments.physics.linear_drift.linear_drift_check`).
+
+    Returns:
+        the rows in the dataset's order; drifts in 10⁻³ λ0 per cycle of f0, the relative difference being the
+        ratio less one (negative past -1 where the two drifts point opposite ways).
+    """
+    rows = []
+    for case in range(ds.case.size):
+        one = ds.isel(case=case)
+        for x0, position, sim, lin, ratio in zip(one.x0.values, one.mean_position.values, one.simulated_drift.values,
+                                                 one.linear_drift.values, one.simulated_over_linear.values):
+            rows.append([str(one.component.values), f"{float(one.pa):g}", f"{x0:g}", f"{position:.5f}",
+                         f"{1e3 * sim:.6g}", f"{1e3 * lin:.6g}", f"{ratio:.4f}", f"{ratio - 1:.4f}"])
+    return _csv(DRIFT_COLUMNS, rows)
 
 
 def case_study_steps_csv(ds) -> str:
@@ -246,6 +272,8 @@ class DerivedTable:
 TABLES = (
     DerivedTable("docs/physics/bifurcation_ends.csv", (BIFURCATION,),
                  lambda paths: bifurcation_ends_csv([load_netcdf(path) for path in paths])),
+    DerivedTable("docs/physics/linear_drift.csv", (LINEAR_DRIFT,),
+                 lambda paths: linear_drift_csv(load_netcdf(paths[0]))),
     DerivedTable("docs/evaluate/case_study_steps.csv", (CASE_STUDY,),
                  lambda paths: case_study_steps_csv(load_netcdf(paths[0]))),
     DerivedTable("docs/evaluate/linear_vs_simulated.csv", (LINEAR,),

@@ -87,13 +87,14 @@ def publish_benchmarks(run: str, root: Path) -> list[Path]:
     return [_copy(path, target / path.relative_to(logs)) for path in sorted(logs.rglob(f"*{SUFFIX}"))]
 
 
-def stage_times_markdown(root: Path, run_log: Path | None, cores: int) -> str:
+def stage_times_markdown(root: Path, run_log: Path | None, cores: int, record: Path | None = None) -> str:
     """The stage-time tables of the published benchmark files, with the packing where the run's log is given.
 
     Args:
         root: the publishing root (its :data:`STAGE_TIMES`).
         run_log: the run's Snakemake log (``run-record --log``), or None.
         cores: the run's ``--cores``.
+        record: the run's record (``run-record``), for the packing by the kernel's count; None: without it.
 
     Returns:
         the Markdown (``docs/stage_times.md``).
@@ -101,9 +102,10 @@ def stage_times_markdown(root: Path, run_log: Path | None, cores: int) -> str:
     rows = read_benchmarks(root / STAGE_TIMES)
     text = markdown_table(rows)
     if run_log is not None and run_log.is_file():
-        from ...bookkeeping.packing import packing_table, run_packing
+        from ...bookkeeping.packing import kernel_packing, packing_table, run_packing
 
-        text += "\nPacking:\n\n" + packing_table(run_packing(run_log, rows, cores))
+        kernel = kernel_packing(json.loads(record.read_text())) if record is not None else None
+        text += "\nPacking:\n\n" + packing_table(run_packing(run_log, rows, cores), kernel)
     return text
 
 
@@ -206,6 +208,11 @@ def run_log(run: str, root: Path) -> Path | None:
     return _run_file(run, root, "run.log", "run.log")
 
 
+def run_record(run: str, root: Path) -> Path | None:
+    """The run's record (``runs/RUN/record.json`` while it goes, else ``docs/RUN_run.json``), or None."""
+    return _run_file(run, root, "record.json", "run.json")
+
+
 def run_commit(run: str, root: Path) -> str | None:
     """The commit whose code computed the run: its record's (``runs/RUN/record.json`` while it goes, else
     ``docs/RUN_run.json``).
@@ -217,7 +224,7 @@ def run_commit(run: str, root: Path) -> str | None:
     Returns:
         the commit, or None for a run without a record.
     """
-    record = _run_file(run, root, "record.json", "run.json")
+    record = run_record(run, root)
     return json.loads(record.read_text())["commit"] if record else None
 
 
@@ -273,7 +280,8 @@ def publish(run: str, root: str | Path = ".", run_log: str | Path | None = None,
     benchmark_files = publish_benchmarks(run, root)
     written += benchmark_files
     written.append(write_text(root / "docs" / "stage_times.md",
-                              stage_times_markdown(root, Path(run_log) if run_log else None, cores)))
+                              stage_times_markdown(root, Path(run_log) if run_log else None, cores,
+                                                   run_record(run, root))))
     written += write_derived_tables(run, root)
     cards = card_jobs(run, root)
     for card, write, _ in cards:
