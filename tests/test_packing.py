@@ -150,3 +150,12 @@ def test_the_command_adds_the_kernels_count_from_the_runs_record(run, tmp_path, 
     summary = run_packing(run / "run.log", read_benchmarks(run / "logs"), 2)
     assert "| … of them Snakemake's own | not recorded (counted as work) |" in packing_table(
         summary, kernel_packing(_record((10.0, 9.5, None))))
+
+
+def test_a_record_from_before_segments_is_refused_in_words(run, tmp_path):
+    record = tmp_path / "old.json"
+    record.write_text(json.dumps({"commit": "abc", "wall_seconds": 60.0}))
+    with pytest.raises(ValueError, match="before run-record kept segments"):
+        kernel_packing(json.loads(record.read_text()))
+    assert main(["stage-times", "--logs", str(run / "logs"), "--schedule", str(run / "run.log"),
+                 "--record", str(record)]) == 2

@@ -2,6 +2,7 @@
 committed results' (docs/): a remade paper run that changes one fails here until the prose follows."""
 
 import csv
+import re
 from collections import Counter
 from pathlib import Path
 
@@ -140,15 +141,16 @@ def test_the_pending_numbers_only_shrink():
     draws' tables and the claims table were cited, and the studies' compute tables generated; 76 after the
     pages cited the studies' logs, the many-seed comparisons and the Xeon run's controllers table; 16 after
     the publish derived the tables of the datasets too large to commit; 12 once a sentence
-    stopped quoting a band of the growth map). Each one left is a person's checked
-    reason (a goal, a plan's estimate, an estimate, a one-off measurement), and any new one must carry one."""
+    stopped quoting a band of the growth map; 6 once the drift check was a stage and the Xeon run's packing a
+    committed table). What is left is a goal or an estimate, and says so: no measurement is pending."""
     import json
 
     from bubblerep.bookkeeping.page_numbers import NO_SOURCE
 
     ledger = json.loads((DOCS / "results" / "numbers.json").read_text())
     pending = [entry for entries in ledger["pending"].values() for entry in entries]
-    assert len(pending) <= 12 and all(NO_SOURCE in entry for entry in pending)
+    assert len(pending) <= 6 and all(NO_SOURCE in entry for entry in pending)
+    assert all(re.search(r"\bgoal|\bestimate", entry[NO_SOURCE]) for entry in pending), pending
 
 
 def test_a_pending_number_a_person_checked_is_not_bound_by_chance(tmp_path):

@@ -246,8 +246,10 @@ def kernel_packing(record: dict) -> dict:
         (the jobs': the CPU time less Snakemake's where known) and ``ratio`` (held / work).
 
     Raises:
-        ValueError: the record has several segments, or no CPU count (an unfinished segment).
+        ValueError: the record has several segments, or no CPU count (an unfinished segment, an old record).
     """
+    if "segments" not in record:
+        raise ValueError("a record from before run-record kept segments: it has no CPU count")
     if len(record["segments"]) != 1:
         raise ValueError(f"a run of {len(record['segments'])} segments: a stop's cut jobs are in the kernel's count")
     segment = record["segments"][0]

@@ -287,6 +287,14 @@ TABLES = (
 )
 
 
+def _made(run: str, root: Path):
+    """Each table of :data:`TABLES` whose datasets the run has made, with their paths."""
+    for derived in TABLES:
+        matches = [sorted(root.glob(pattern.format(run=run))) for pattern in derived.sources]
+        if all(matches):
+            yield derived, [path for group in matches for path in group]
+
+
 def derived_tables(run: str, root: Path) -> list[tuple[list[Path], Path]]:
     """The derived tables a publish of the run writes, each with the run's datasets it comes from (none where
     the run has not made one of them).
@@ -298,12 +306,7 @@ def derived_tables(run: str, root: Path) -> list[tuple[list[Path], Path]]:
     Returns:
         (sources, table) pairs, in the order of :data:`TABLES`.
     """
-    found = []
-    for derived in TABLES:
-        matches = [sorted(root.glob(pattern.format(run=run))) for pattern in derived.sources]
-        if all(matches):
-            found.append(([path for group in matches for path in group], root / derived.table))
-    return found
+    return [(sources, root / derived.table) for derived, sources in _made(run, root)]
 
 
 def write_derived_tables(run: str, root: Path) -> list[Path]:
@@ -316,5 +319,4 @@ def write_derived_tables(run: str, root: Path) -> list[Path]:
     Returns:
         the tables written.
     """
-    makers = {root / derived.table: derived.make for derived in TABLES}
-    return [write_text(table, makers[table](sources)) for sources, table in derived_tables(run, root)]
+    return [write_text(root / derived.table, derived.make(sources)) for derived, sources in _made(run, root)]
