@@ -39,6 +39,7 @@ exclude_docs: |
   cluster/*.log
   /claims.md
   /stage_times.md
+  paper_run_xeon/stage_times.md
   sweep/summary.md
   sweep/statistics/statistics.md
   evaluate/controllers.md
