@@ -161,8 +161,8 @@ def test_execution_keys_rerun_nothing(workdir):
     # (the learning study's speed reruns too: it is measured against the direct search's map)
     ("evaluate", {"push_scan", "evaluation_map", "case_study", "controllers_table", "linear_comparison",
                   "policy_grid", "policy_speed"},
-     {"train", "case_study_seeds", "sweep_summary", "sweep_figure", "bifurcation", "linear_theory"}),
-    ("physics", {"linear_theory", "bifurcation"},
+     {"train", "case_study_seeds", "sweep_summary", "sweep_figure", "bifurcation", "linear_theory", "linear_drift"}),
+    ("physics", {"linear_theory", "linear_drift", "bifurcation"},
      {"train", "policy_grid", "evaluation_map", "case_study", "push_scan", "velocity_map", "robustness_stage"}),
 ])
 def test_an_edit_of_one_command_module_reruns_only_its_stages(workdir, tmp_path, command, stages, untouched):
