@@ -24,8 +24,8 @@ from pathlib import Path
 from bubblerep.experiments.publish.digests import cpu_identity
 
 ROOT = Path(__file__).resolve().parents[1]
-BURN = ("import os, time; t = time.process_time()\nwhile time.process_time() - t < {seconds}: pass\n"
-        "c = os.times(); print(c.user + c.system)")
+BURN = ("import os, sys, time\nt = time.process_time()\nwhile time.process_time() - t < float(sys.argv[1]): pass\n"
+        "c = os.times()\nprint(c.user + c.system)\n")  # the job: burn argv[1] CPU seconds, print its own CPU time
 SNAKEFILE = '''
 rule all:
     input: expand("cpu_{{s}}.txt", s={seconds})
@@ -41,7 +41,7 @@ def measure(seconds: list[int]) -> list[dict]:
     """Each job's own CPU time and its benchmark file's, in seconds."""
     with tempfile.TemporaryDirectory() as folder:
         work = Path(folder)
-        (work / "burn.py").write_text("import sys\n" + BURN.format(seconds="float(sys.argv[1])"))
+        (work / "burn.py").write_text(BURN)
         (work / "Snakefile").write_text(SNAKEFILE.format(seconds=seconds, python=sys.executable))
         snakemake = shutil.which("snakemake", path=str(Path(sys.executable).parent)) or "snakemake"
         subprocess.run([snakemake, "--cores", "1", "--quiet", "all"], cwd=work, check=True, capture_output=True)
